@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.22)
+project(hedcut VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HEDCUT_BUILD_TESTS "Build the test suite" ON)
+option(HEDCUT_BUILD_BENCH "Build the benchmark" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+find_package(OpenCVModules REQUIRED)   # cmake/FindOpenCVModules.cmake
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+
+# Our own code builds clean with these on.
+set(HEDCUT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# --- shaders: validated offline, then embedded (cmake/EmbedShaders.cmake) ---------------
+file(GLOB HEDCUT_SHADER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.comp)
+file(GLOB HEDCUT_SHADER_INCLUDES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*.glsl)
+set(HEDCUT_SHADER_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_shaders.cpp)
+add_custom_command(
+  OUTPUT ${HEDCUT_SHADER_CPP}
+  COMMAND ${CMAKE_COMMAND}
+          -DSHADER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/shaders
+          -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/generated
+          -DVALIDATOR=${GLSLANG_VALIDATOR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedShaders.cmake
+  DEPENDS ${HEDCUT_SHADER_SOURCES} ${HEDCUT_SHADER_INCLUDES}
+          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedShaders.cmake
+  COMMENT "Validating and embedding GLSL shaders"
+  VERBATIM)
+
+# --- the library ----------------------------------------------------------------------
+add_library(hedcut_core STATIC
+  src/core/grid_math.cpp
+  src/core/mba.cpp
+  src/gpu/context.cpp
+  src/gpu/gl.cpp
+  src/gpu/shaders.cpp
+  src/pipeline/pipeline.cpp
+  src/pipeline/debug_views.cpp
+  src/io/image_io.cpp
+  src/metrics/quality.cpp
+  ${HEDCUT_SHADER_CPP})
+target_include_directories(hedcut_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(hedcut_core PUBLIC PkgConfig::EPOXY PkgConfig::EGL OpenCVModules::OpenCV
+                      nlohmann_json::nlohmann_json)
+target_compile_options(hedcut_core PRIVATE ${HEDCUT_WARNINGS})
+target_compile_definitions(hedcut_core PUBLIC HEDCUT_VERSION="${PROJECT_VERSION}")
+
+add_executable(hedcut src/app/main.cpp)
+target_link_libraries(hedcut PRIVATE hedcut_core CLI11::CLI11)
+target_compile_options(hedcut PRIVATE ${HEDCUT_WARNINGS})
+
+add_executable(hedcut-quality src/app/quality_main.cpp)
+target_link_libraries(hedcut-quality PRIVATE hedcut_core CLI11::CLI11)
+target_compile_options(hedcut-quality PRIVATE ${HEDCUT_WARNINGS})
+
+if(HEDCUT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HEDCUT_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(hedcut-bench bench/bench_pipeline.cpp)
+  target_link_libraries(hedcut-bench PRIVATE hedcut_core benchmark::benchmark)
+  target_compile_options(hedcut-bench PRIVATE ${HEDCUT_WARNINGS})
+  target_compile_definitions(hedcut-bench PRIVATE HEDCUT_CLIPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/clips")
+endif()

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages hedcut needs to build, test and run.
+# Safe to run again: apt-get skips what is already there.
+set -euo pipefail
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends \
+  build-essential cmake ninja-build pkg-config ca-certificates \
+  libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglvnd-dev \
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-video-dev \
+  libcli11-dev nlohmann-json3-dev libglm-dev \
+  glslang-tools \
+  libgtest-dev libgmock-dev libbenchmark-dev \
+  libavformat-dev libavcodec-dev libswscale-dev libavutil-dev \
+  libglfw3-dev

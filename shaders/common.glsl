@@ -1,0 +1,71 @@
+// Shared helpers, included by the passes (expanded at build time by EmbedShaders.cmake).
+// The CPU mirror of every formula here is src/core/grid_math.cpp; keep the two in step.
+
+// Periodic reflection function, §5.2 Eq. (1): S(x) = S(x + d) = min(x, d - x), 0 <= x < d.
+float periodicS(float x, float d) {
+  float m = x - d * floor(x / d);
+  return min(m, d - m);
+}
+
+// Deterministic "random" value in [0, 1) from the pixel and a seed (PCG-style integer
+// hash), so the same input and seed give the same output on every machine.
+uint pcgHash(uint v) {
+  uint state = v * 747796405u + 2891336453u;
+  uint word = ((state >> ((state >> 28u) + 4u)) ^ state) * 277803737u;
+  return (word >> 22u) ^ word;
+}
+float hash01(ivec2 p, uint seed) {
+  uint h = pcgHash(uint(p.x) ^ pcgHash(uint(p.y) ^ pcgHash(seed)));
+  return float(h >> 8) * (1.0 / 16777216.0);
+}
+
+// Unit eigenvector of the larger eigenvalue of the structure tensor [E F; F G] (§4.2),
+// from whichever of the two closed forms is better conditioned.
+vec2 majorEigenvector(float E, float F, float G) {
+  float l1 = 0.5 * (E + G + sqrt((E - G) * (E - G) + 4.0 * F * F));
+  vec2 a = vec2(F, l1 - E);
+  vec2 b = vec2(l1 - G, F);
+  vec2 v = dot(a, a) > dot(b, b) ? a : b;
+  float n = length(v);
+  return n > 1e-12 ? v / n : vec2(1.0, 0.0);
+}
+
+// Covered area of the d x d window by a centred disc of radius s (the exact form the
+// Appendix B approximation stands for).
+float clippedDiscArea(float s, float d) {
+  float a = 0.5 * d;
+  if (s <= a) return 3.14159265 * s * s;
+  if (s >= a * 1.41421356) return d * d;
+  float seg = s * s * acos(a / s) - a * sqrt(s * s - a * a);
+  return 3.14159265 * s * s - 4.0 * seg;
+}
+
+// Dot radius for tone b (§6.1 and Appendix B). model 0: the paper's Appendix B
+// approximation with the root read as (d/2)^2 (see docs/method.md); model 1: exact
+// clipped-disc area inverted by bisection.
+float dotRadius(float b, float d, int model) {
+  float ink = clamp(1.0 - b, 0.0, 1.0);
+  float s = d * sqrt(ink / 3.14159265);
+  if (s <= 0.5 * d) return s;
+  if (model == 0) {
+    float k = 0.5 * d - d * sqrt(clamp(b, 0.0, 1.0) / (4.0 - 3.14159265));
+    return sqrt(k * k + 0.25 * d * d);
+  }
+  float lo = 0.5 * d, hi = 0.70710678 * d;
+  for (int i = 0; i < 24; ++i) {
+    float mid = 0.5 * (lo + hi);
+    if (clippedDiscArea(mid, d) < ink * d * d) lo = mid; else hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Hatching line width for tone b (§6.2): b = (d - h)^2 / d^2.
+float hatchWidth(float b, float d) { return d * (1.0 - sqrt(clamp(b, 0.0, 1.0))); }
+
+// Ink of a pixel at distance dist from a primitive whose edge lies at `edge`, with an
+// antialiasing band of width delta centred on the edge (§6.1: the paper's band runs from
+// edge - delta to edge, which shrinks every primitive by delta/2).
+float inkCoverage(float dist, float edge, float delta) {
+  if (delta <= 0.0) return dist < edge ? 1.0 : 0.0;
+  return clamp((edge + 0.5 * delta - dist) / delta, 0.0, 1.0);
+}

@@ -1,0 +1,23 @@
+#version 450
+// Edge tangent flow start (Kang, Lee, Chui 2007): the Sobel gradient rotated by 90
+// degrees, normalised, with the gradient magnitude kept for the magnitude weight. The
+// image-wide maximum magnitude goes to an SSBO (positive floats order like their bits).
+layout(local_size_x = 16, local_size_y = 16) in;
+layout(binding = 0) uniform sampler2D uLum;
+layout(rgba32f, binding = 0) uniform writeonly image2D uEtf;  // (tx, ty, |g|, 0)
+layout(std430, binding = 0) buffer MaxMag { uint maxMagBits; };
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 size = imageSize(uEtf);
+  if (p.x >= size.x || p.y >= size.y) return;
+  float v[9];
+  for (int j = -1; j <= 1; ++j)
+    for (int i = -1; i <= 1; ++i)
+      v[(j + 1) * 3 + (i + 1)] = texelFetch(uLum, clamp(p + ivec2(i, j), ivec2(0), size - 1), 0).r;
+  float gx = (v[2] + 2.0 * v[5] + v[8]) - (v[0] + 2.0 * v[3] + v[6]);
+  float gy = (v[6] + 2.0 * v[7] + v[8]) - (v[0] + 2.0 * v[1] + v[2]);
+  float mag = length(vec2(gx, gy));
+  vec2 t = mag > 1e-6 ? vec2(-gy, gx) / mag : vec2(0.0);
+  imageStore(uEtf, p, vec4(t, mag, 0.0));
+  atomicMax(maxMagBits, floatBitsToUint(mag));
+}

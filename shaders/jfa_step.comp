@@ -1,0 +1,30 @@
+#version 450
+// One jump-flooding step of size k: keep the nearest of the seeds known at the 9 pixels
+// p + {-k, 0, k}^2.
+layout(local_size_x = 16, local_size_y = 16) in;
+layout(binding = 0) uniform sampler2D uSrc;
+layout(rg32f, binding = 0) uniform writeonly image2D uDst;
+uniform int uStep;
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 size = imageSize(uDst);
+  if (p.x >= size.x || p.y >= size.y) return;
+  vec2 best = texelFetch(uSrc, p, 0).xy;
+  vec2 pf = vec2(p);
+  float bestD = best.x < 0.0 ? 1e30 : dot(best - pf, best - pf);
+  for (int j = -1; j <= 1; ++j)
+    for (int i = -1; i <= 1; ++i) {
+      if (i == 0 && j == 0) continue;
+      ivec2 q = p + ivec2(i, j) * uStep;
+      if (q.x < 0 || q.y < 0 || q.x >= size.x || q.y >= size.y) continue;
+      vec2 s = texelFetch(uSrc, q, 0).xy;
+      if (s.x < 0.0) continue;
+      float d2 = dot(s - pf, s - pf);
+      // Ties go to the smaller seed index so the result does not depend on visit order.
+      if (d2 < bestD || (d2 == bestD && (s.y < best.y || (s.y == best.y && s.x < best.x)))) {
+        bestD = d2;
+        best = s;
+      }
+    }
+  imageStore(uDst, p, vec4(best, 0.0, 0.0));
+}

@@ -1,0 +1,40 @@
+// Stripe pattern synthesis, the match of §5.2: find x minimising
+//   E(w, s_x) = sum_{i=-r..r} (S(i + x) - w[i])^2,  0 <= x < d,
+// analytically. On each half-pixel subrange [m/2, m/2 + 1/2], m = 0..2d-1, every
+// S(i + x) is linear in x (a_i + sigma_i x, sigma_i = +-1), so E = n x^2 - 2 x A + C with
+// A = sum sigma_i (w_i - a_i) and C = sum (w_i - a_i)^2, minimised at x = A / n clamped to
+// the subrange. Returns t = s_x[0] = S(x) of the best x. CPU mirror:
+// core::analyticMatch in src/core/grid_math.cpp.
+// RADIUS (r) is a compile-time define so the loops unroll.
+#ifndef RADIUS
+#define RADIUS 6
+#endif
+const int kTaps = 2 * RADIUS + 1;
+
+float matchStripe(float w[kTaps], float d) {
+  int subranges = int(2.0 * d + 0.5);
+  float bestCost = 1e30, bestX = 0.0;
+  float halfD = 0.5 * d;
+  for (int m = 0; m < subranges; ++m) {
+    float lo = 0.5 * float(m);
+    float xm = lo + 0.25;
+    float A = 0.0, C = 0.0;
+    for (int k = 0; k < kTaps; ++k) {
+      float i = float(k - RADIUS);
+      float u = i + xm;
+      float wrap = floor(u / d);
+      float fm = u - wrap * d;
+      float sigma, a;
+      if (fm < halfD) { sigma = 1.0; a = i - wrap * d; }
+      else { sigma = -1.0; a = (wrap + 1.0) * d - i; }
+      float e = w[k] - a;
+      A += sigma * e;
+      C += e * e;
+    }
+    float n = float(kTaps);
+    float x = clamp(A / n, lo, lo + 0.5);
+    float cost = n * x * x - 2.0 * x * A + C;
+    if (cost < bestCost) { bestCost = cost; bestX = x; }
+  }
+  return periodicS(bestX, d);
+}

@@ -1,0 +1,28 @@
+#version 450
+#include "common.glsl"
+#include "stripe_common.glsl"
+// Split stripe window, first half: at every pixel q, the average of 2r+1 bilinear samples
+// of the pattern along q's own row direction (the tangent for t0, the normal for t1).
+// stripe_match.comp then samples this across the flow. The split averages each row along
+// the local flow at that row instead of along the centre pixel's straight tangent; see
+// docs/method.md for its measured effect.
+layout(local_size_x = 16, local_size_y = 16) in;
+layout(binding = 0) uniform sampler2D uGrid;   // bilinear
+layout(binding = 1) uniform sampler2D uField;  // nearest
+layout(r32f, binding = 0) uniform writeonly image2D uRows;
+uniform int uPattern;
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 size = imageSize(uRows);
+  if (p.x >= size.x || p.y >= size.y) return;
+  vec2 t = texelFetch(uField, p, 0).xy;
+  vec2 rowDir = uPattern == 0 ? t : vec2(-t.y, t.x);
+  vec2 inv = 1.0 / vec2(size);
+  vec2 pc = vec2(p) + 0.5;
+  float sum = 0.0;
+  for (int j = -RADIUS; j <= RADIUS; ++j) {
+    vec2 g = texture(uGrid, (pc + float(j) * rowDir) * inv).xy;
+    sum += uPattern == 0 ? g.x : g.y;
+  }
+  imageStore(uRows, p, vec4(sum / float(kTaps)));
+}

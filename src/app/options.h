@@ -1,0 +1,39 @@
+#pragma once
+// The command-line options shared by hedcut and hedcut-quality, bound to PipelineParams.
+#include <CLI/CLI.hpp>
+
+#include <map>
+#include <string>
+
+#include "core/params.h"
+
+namespace hedcut::app {
+
+inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
+  app.add_option("-d,--spacing", p.spacing, "grid spacing d in pixels (paper: 6)")
+      ->check(CLI::Range(2, 64))->capture_default_str();
+  app.add_option("-r,--radius", p.radius, "stripe window radius r; 0 means r = d")
+      ->check(CLI::Range(0, 64))->capture_default_str();
+  app.add_option("-n,--iterations", p.iterations, "stripe-synthesis iterations per pattern")
+      ->check(CLI::Range(0, 100))->capture_default_str();
+  app.add_option("-q,--isophotes", p.isophoteLevels, "isophote quantisation levels q (0 = none)")
+      ->check(CLI::Range(0, 4))->capture_default_str();
+  app.add_option("--smax", p.sMax, "hatch where the dot radius exceeds this; 0 = pure hatching")
+      ->check(CLI::Range(0.0f, 1000.0f))->capture_default_str();
+  app.add_option("--delta", p.delta, "antialiasing band width in pixels")
+      ->check(CLI::Range(0.0f, 8.0f))->capture_default_str();
+  app.add_option("--tone-sigma", p.toneSigma, "Gaussian smoothing of the tone map, pixels")
+      ->check(CLI::Range(0.0f, 20.0f))->capture_default_str();
+  app.add_option("--seed", p.seed, "seed of the hashed t1 start")->capture_default_str();
+  app.add_flag("!--no-lines", p.drawLines, "leave the feature lines out of the output");
+  const std::map<std::string, StripeWindow> windows{{"split", StripeWindow::Split}, {"paper", StripeWindow::Paper}};
+  app.add_option("--window", p.window, "stripe window: split (fast) or paper (full oriented window)")
+      ->transform(CLI::CheckedTransformer(windows, CLI::ignore_case))->capture_default_str();
+  const std::map<std::string, DotModel> models{{"appendix-b", DotModel::AppendixB}, {"exact", DotModel::Exact}};
+  app.add_option("--dot-model", p.dotModel, "dot radius above d/2: appendix-b or exact")
+      ->transform(CLI::CheckedTransformer(models, CLI::ignore_case))->capture_default_str();
+  app.add_option("--fdog-tau", p.fdog.tau, "FDoG threshold tau on 1 + tanh(H)")
+      ->check(CLI::Range(0.0f, 2.0f))->capture_default_str();
+}
+
+}  // namespace hedcut::app

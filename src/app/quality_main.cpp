@@ -1,0 +1,73 @@
+// hedcut-quality: the quality figures of a hedcut rendering of one image, as JSON.
+//   alignment and spacing: on a --no-lines --smax 100 rendering (pure stippling)
+//   tone: PSNR of the rendering with the given options, blurred at sigma = 4, against the
+//         blurred input luminance
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/core/utils/logger.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+#include "app/options.h"
+#include "gpu/context.h"
+#include "io/image_io.h"
+#include "metrics/quality.h"
+#include "pipeline/pipeline.h"
+
+int main(int argc, char** argv) {
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  hedcut::PipelineParams params;
+  std::vector<std::string> inputs;
+  CLI::App app{"hedcut-quality: grid alignment, spacing and tone figures of hedcut renderings, as JSON",
+               "hedcut-quality"};
+  app.add_option("inputs", inputs, "input images")->required();
+  hedcut::app::addPipelineOptions(app, params);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "hedcut-quality: error: %s\n", e.what());
+    return 2;
+  }
+  try {
+    std::string why;
+    auto ctx = hedcut::gpu::GpuContext::create(why);
+    if (!ctx) {
+      std::fprintf(stderr, "hedcut-quality: error: GPU: %s\n", why.c_str());
+      return 1;
+    }
+    nlohmann::json report = nlohmann::json::array();
+    for (const auto& in : inputs) {
+      const cv::Mat bgr = hedcut::io::loadImage(in, 40'000'000);
+      hedcut::Pipeline toned(params);
+      const cv::Mat out = toned.run(bgr);
+      const double psnr = hedcut::metrics::blurredPsnr(out, hedcut::metrics::luminance(bgr), 4.0);
+      hedcut::PipelineParams dotsOnly = params;
+      dotsOnly.drawLines = false;
+      dotsOnly.sMax = 100.0f;
+      hedcut::Pipeline dots(dotsOnly);
+      const auto st = hedcut::metrics::measureDots(dots.run(bgr), params.spacing);
+      report.push_back({{"input", in},
+                        {"width", bgr.cols},
+                        {"height", bgr.rows},
+                        {"window", params.window == hedcut::StripeWindow::Split ? "split" : "paper"},
+                        {"tone_psnr_db", psnr},
+                        {"dots", st.dots},
+                        {"dots_measured", st.measured},
+                        {"alignment_median_deg", st.medianDeviationDeg},
+                        {"spacing_mean_px", st.spacingMean},
+                        {"spacing_cv", st.spacingCv},
+                        {"renderer", ctx->info().renderer}});
+    }
+    std::cout << report.dump(2) << "\n";
+    return 0;
+  } catch (const hedcut::io::IoError& e) {
+    std::fprintf(stderr, "hedcut-quality: error: %s: %s\n", e.path().c_str(), e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hedcut-quality: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,51 @@
+#pragma once
+// Every parameter of the per-frame pipeline, with the paper's defaults (§7.2: d = r = 6,
+// five iterations, s_max = 3, q = 3 isophote levels, delta = 1 px) and Kang et al.'s for
+// the line drawing. Filled with designated initialisers; never global.
+#include <cstdint>
+
+namespace hedcut {
+
+enum class StripeWindow {
+  Split,  // row averages along the local flow, then samples across it: 2(2r+1) samples
+  Paper,  // the paper's (2r+1) x (2r+1) oriented window centred on each pixel
+};
+
+enum class DotModel {
+  AppendixB,  // §6.1 up to s = d/2, the Appendix B approximation above it
+  Exact,      // the exact area of a disc clipped by the d x d window, inverted
+};
+
+struct EtfParams {
+  int radius = 5;        // mu, the neighbourhood radius
+  int iterations = 3;    // 2 to 3 in Kang et al.
+  float eta = 1.0f;      // magnitude-weight steepness
+};
+
+struct FdogParams {
+  float sigmaC = 1.0f;   // DoG across the flow, sigma_s = 1.6 sigma_c
+  float rho = 0.99f;     // noise suppression
+  float sigmaM = 3.0f;   // Gaussian along the flow
+  float tau = 0.98f;     // threshold on 1 + tanh(H), with H on luminance in [0, 1]
+};
+
+struct PipelineParams {
+  int spacing = 6;               // d, grid spacing in pixels (§5.1)
+  int radius = 0;                // r, stripe window radius; 0 means r = d (§5.2)
+  int iterations = 5;            // stripe-synthesis passes per pattern (§5.2, §7.2)
+  int isophoteLevels = 3;        // q (§4.1), 0..4; 0 and 1 add no isophotes
+  float sMax = 3.0f;             // hatching where the dot radius exceeds this (§6.3)
+  float delta = 1.0f;            // antialiasing band width, pixels (§6.1)
+  float toneSigma = 1.5f;        // Gaussian smoothing of the tone map T (§6)
+  int mbaFinestCell = 8;         // finest MBA lattice spacing, pixels (§4.2)
+  std::uint32_t seed = 1;        // hash seed for the t1 start
+  bool drawLines = true;         // feature lines on top (§3)
+  StripeWindow window = StripeWindow::Split;
+  DotModel dotModel = DotModel::AppendixB;
+  EtfParams etf;
+  FdogParams fdog;
+
+  int effectiveRadius() const { return radius > 0 ? radius : spacing; }
+};
+
+}  // namespace hedcut

@@ -1,0 +1,43 @@
+#pragma once
+// Headless OpenGL 4.5 core context through EGL.
+//
+// Contract: GpuContext::create() tries the EGL device platform first (real GPUs, NVIDIA
+// headless included), then Mesa's surfaceless platform (llvmpipe on CPU-only machines).
+// On failure it returns an empty optional and fills `error` with one line naming every
+// platform tried and why each failed. The context is made current on the calling thread.
+#include <optional>
+#include <string>
+
+#include <epoxy/egl.h>
+
+namespace hedcut::gpu {
+
+struct GpuInfo {
+  std::string platform;  // "EGL device" or "EGL surfaceless (Mesa)"
+  std::string vendor;
+  std::string renderer;
+  std::string version;
+};
+
+class GpuContext {
+ public:
+  static std::optional<GpuContext> create(std::string& error);
+
+  GpuContext(GpuContext&& other) noexcept;
+  GpuContext& operator=(GpuContext&& other) noexcept;
+  GpuContext(const GpuContext&) = delete;
+  GpuContext& operator=(const GpuContext&) = delete;
+  ~GpuContext();
+
+  const GpuInfo& info() const { return info_; }
+
+ private:
+  GpuContext() = default;
+  void release() noexcept;
+
+  EGLDisplay display_ = EGL_NO_DISPLAY;
+  EGLContext context_ = EGL_NO_CONTEXT;
+  GpuInfo info_;
+};
+
+}  // namespace hedcut::gpu

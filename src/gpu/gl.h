@@ -1,0 +1,158 @@
+#pragma once
+// Move-only RAII wrappers for the GL objects hedcut uses, and error checking.
+// Every function that can fail throws hedcut::gpu::GlError with the step named; the
+// pipeline catches it and reports it to its caller.
+#include <epoxy/gl.h>
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace hedcut::gpu {
+
+struct GlError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Drains glGetError; throws naming `where` if anything was pending.
+void checkGl(const char* where);
+
+// A GL name with a deleter: the common move-only shape of every wrapper below.
+template <void (*Delete)(GLuint)>
+class GlName {
+ public:
+  GlName() = default;
+  explicit GlName(GLuint id) : id_(id) {}
+  GlName(GlName&& o) noexcept : id_(std::exchange(o.id_, 0)) {}
+  GlName& operator=(GlName&& o) noexcept {
+    if (this != &o) {
+      reset();
+      id_ = std::exchange(o.id_, 0);
+    }
+    return *this;
+  }
+  GlName(const GlName&) = delete;
+  GlName& operator=(const GlName&) = delete;
+  ~GlName() { reset(); }
+  GLuint id() const { return id_; }
+  explicit operator bool() const { return id_ != 0; }
+  void reset() {
+    if (id_) Delete(id_);
+    id_ = 0;
+  }
+
+ private:
+  GLuint id_ = 0;
+};
+
+namespace detail {
+inline void deleteTexture(GLuint id) { glDeleteTextures(1, &id); }
+inline void deleteBuffer(GLuint id) { glDeleteBuffers(1, &id); }
+inline void deleteProgram(GLuint id) { glDeleteProgram(id); }
+inline void deleteQuery(GLuint id) { glDeleteQueries(1, &id); }
+}  // namespace detail
+
+// An immutable-storage 2D texture of one internal format (R32F, RG32F, RGBA32F, RG32I...).
+class Texture {
+ public:
+  Texture() = default;
+  Texture(int width, int height, GLenum internalFormat);
+  int width() const { return w_; }
+  int height() const { return h_; }
+  GLenum format() const { return fmt_; }
+  GLuint id() const { return name_.id(); }
+  explicit operator bool() const { return static_cast<bool>(name_); }
+
+  // Uploads tightly packed float data with `channels` components per texel.
+  void upload(const float* data, int channels);
+  // Reads back the texture as floats with `channels` components per texel.
+  std::vector<float> download(int channels) const;
+
+ private:
+  GlName<detail::deleteTexture> name_;
+  int w_ = 0, h_ = 0;
+  GLenum fmt_ = 0;
+};
+
+// Returns at once when `tex` already has this size and format (mpv's ra_tex_resize).
+void ensureTexture(Texture& tex, int width, int height, GLenum internalFormat);
+
+// A shader storage buffer.
+class Buffer {
+ public:
+  Buffer() = default;
+  explicit Buffer(size_t bytes, const void* data = nullptr);
+  GLuint id() const { return name_.id(); }
+  size_t size() const { return bytes_; }
+  void upload(const void* data, size_t bytes);
+  void download(void* data, size_t bytes) const;
+
+ private:
+  GlName<detail::deleteBuffer> name_;
+  size_t bytes_ = 0;
+};
+
+// A linked compute program with its uniform locations cached by name.
+class ComputeProgram {
+ public:
+  ComputeProgram() = default;
+  // Compiles `source`; throws GlError with the info log on failure, and keeps any
+  // warning the driver printed in warnings().
+  ComputeProgram(const std::string& name, const std::string& source);
+  GLuint id() const { return name_.id(); }
+  const std::string& label() const { return label_; }
+  const std::string& warnings() const { return warnings_; }
+  void use() const { glUseProgram(name_.id()); }
+  GLint uniform(const char* uname) const;  // -1 if the driver optimised it out
+  void set(const char* u, float v) const { glProgramUniform1f(id(), uniform(u), v); }
+  void set(const char* u, int v) const { glProgramUniform1i(id(), uniform(u), v); }
+  void set(const char* u, unsigned v) const { glProgramUniform1ui(id(), uniform(u), v); }
+  void set(const char* u, float x, float y) const { glProgramUniform2f(id(), uniform(u), x, y); }
+  void set(const char* u, int x, int y) const { glProgramUniform2i(id(), uniform(u), x, y); }
+  // Dispatches enough 16x16 groups to cover width x height and inserts the barrier the
+  // next pass needs (image and texture fetch).
+  void dispatch2D(int width, int height) const;
+
+ private:
+  GlName<detail::deleteProgram> name_;
+  std::string label_;
+  std::string warnings_;
+  mutable std::vector<std::pair<std::string, GLint>> uniforms_;
+};
+
+// Binds `tex` as image unit `unit` (read/write access as given).
+void bindImage(GLuint unit, const Texture& tex, GLenum access);
+// Binds `tex` for sampling on texture unit `unit` with bilinear (or nearest) filtering
+// and clamp-to-edge addressing.
+void bindSampler(GLuint unit, const Texture& tex, bool linear);
+
+struct PassTime {
+  std::string name;
+  double gpuMs = 0.0;   // from GL_TIMESTAMP queries
+  double wallMs = 0.0;  // wall clock between glFinish calls; 0 unless synchronous
+};
+
+// Times named passes: always with a pair of GL_TIMESTAMP queries, and, when synchronous,
+// also by the wall clock between glFinish calls (what a CPU-side pass such as the MBA
+// costs, and what llvmpipe's timestamps cannot show).
+class PassTimer {
+ public:
+  void setSynchronous(bool sync) { sync_ = sync; }
+  void begin(const std::string& name);
+  void end();
+  // Waits for the results; returns the times in pass order, merged by name.
+  std::vector<PassTime> collect();
+
+ private:
+  struct Entry {
+    std::string name;
+    GlName<detail::deleteQuery> start, stop;
+    double wallMs = 0.0;
+  };
+  std::vector<Entry> entries_;
+  bool sync_ = false;
+  double wallStart_ = 0.0;
+};
+
+}  // namespace hedcut::gpu

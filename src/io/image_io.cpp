@@ -1,0 +1,165 @@
+#include "io/image_io.h"
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace hedcut::io {
+namespace {
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+uint32_t be32(const unsigned char* p) { return (uint32_t(p[0]) << 24) | (uint32_t(p[1]) << 16) | (uint32_t(p[2]) << 8) | p[3]; }
+uint16_t be16(const unsigned char* p) { return static_cast<uint16_t>((p[0] << 8) | p[1]); }
+
+// Walks the JPEG markers to the first start-of-frame segment.
+bool jpegSize(std::ifstream& f, int& w, int& h) {
+  f.seekg(2);
+  unsigned char m[4];
+  while (f.read(reinterpret_cast<char*>(m), 2)) {
+    if (m[0] != 0xFF) return false;
+    while (m[1] == 0xFF) {  // fill bytes
+      if (!f.read(reinterpret_cast<char*>(&m[1]), 1)) return false;
+    }
+    const unsigned char marker = m[1];
+    if (marker == 0xD8 || (marker >= 0xD0 && marker <= 0xD7) || marker == 0x01) continue;
+    if (!f.read(reinterpret_cast<char*>(m), 2)) return false;
+    const int len = be16(m);
+    if (len < 2) return false;
+    const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
+    if (sof) {
+      unsigned char s[5];
+      if (!f.read(reinterpret_cast<char*>(s), 5)) return false;
+      h = be16(s + 1);
+      w = be16(s + 3);
+      return true;
+    }
+    f.seekg(len - 2, std::ios::cur);
+  }
+  return false;
+}
+
+}  // namespace
+
+ImageHeader readImageHeader(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw IoError(path, "no such file");
+  if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a folder, not an image");
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size == 0) throw IoError(path, "empty file (0 bytes)");
+  unsigned char head[32] = {};
+  f.read(reinterpret_cast<char*>(head), sizeof head);
+  const auto got = f.gcount();
+  f.clear();
+  ImageHeader h;
+  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
+  if (got >= 8 && std::memcmp(head, kPng, 8) == 0) {
+    if (got < 24 || std::memcmp(head + 12, "IHDR", 4) != 0) throw IoError(path, "truncated or corrupt PNG header");
+    h.format = "png";
+    h.width = static_cast<int>(be32(head + 16));
+    h.height = static_cast<int>(be32(head + 20));
+  } else if (got >= 3 && head[0] == 0xFF && head[1] == 0xD8 && head[2] == 0xFF) {
+    h.format = "jpeg";
+    if (!jpegSize(f, h.width, h.height)) throw IoError(path, "truncated or corrupt JPEG header");
+  } else {
+    if (!cv::haveImageReader(path)) throw IoError(path, "not an image (unrecognised format)");
+    h.format = "other";
+  }
+  if (h.format != "other" && (h.width <= 0 || h.height <= 0)) throw IoError(path, "image header gives a zero size");
+  return h;
+}
+
+cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels) {
+  const ImageHeader h = readImageHeader(path);
+  if (h.format != "other") {
+    const std::uint64_t px = std::uint64_t(h.width) * std::uint64_t(h.height);
+    if (px > maxPixels)
+      throw IoError(path, std::to_string(h.width) + "x" + std::to_string(h.height) + " exceeds the limit of " +
+                              std::to_string(maxPixels) + " pixels (--max-pixels)");
+  }
+  cv::Mat img;
+  try {
+    img = cv::imread(path, cv::IMREAD_COLOR);
+  } catch (const cv::Exception& e) {
+    throw IoError(path, "cannot decode: " + std::string(e.err));
+  }
+  if (img.empty()) throw IoError(path, "cannot decode (corrupt or unsupported image)");
+  if (std::uint64_t(img.cols) * std::uint64_t(img.rows) > maxPixels)
+    throw IoError(path, std::to_string(img.cols) + "x" + std::to_string(img.rows) + " exceeds the limit of " +
+                            std::to_string(maxPixels) + " pixels (--max-pixels)");
+  return img;
+}
+
+namespace {
+std::string tempNameFor(const std::string& path) {
+  const std::filesystem::path p(path);
+  return (p.parent_path() / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid()))).string();
+}
+}  // namespace
+
+void checkWritable(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg")
+    throw IoError(path, "unsupported output type '" + ext + "' (use .png, .jpg or .jpeg)");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a folder");
+  const std::string tmp = tempNameFor(path);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+  if (fd < 0) throw IoError(path, std::string("cannot write here: ") + std::strerror(errno));
+  ::close(fd);
+  std::filesystem::remove(tmp, ec);
+}
+
+void writeImageAtomic(const std::string& path, const cv::Mat& image) {
+  const std::string ext = lowerExtension(path);
+  std::vector<uchar> bytes;
+  std::vector<int> opts;
+  if (ext == ".jpg" || ext == ".jpeg") opts = {cv::IMWRITE_JPEG_QUALITY, 95};
+  else if (ext == ".png") opts = {cv::IMWRITE_PNG_COMPRESSION, 6};
+  else throw IoError(path, "unsupported output type '" + ext + "' (use .png, .jpg or .jpeg)");
+  try {
+    if (!cv::imencode(ext, image, bytes, opts)) throw IoError(path, "cannot encode image");
+  } catch (const cv::Exception& e) {
+    throw IoError(path, "cannot encode image: " + std::string(e.err));
+  }
+  const std::string tmp = tempNameFor(path);
+  FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw IoError(path, std::string("cannot write: ") + std::strerror(errno));
+  const size_t n = std::fwrite(bytes.data(), 1, bytes.size(), f);
+  const int flushErr = std::fflush(f);
+  const int syncErr = ::fsync(fileno(f));
+  const int err = errno;
+  const int closeErr = std::fclose(f);
+  if (n != bytes.size() || flushErr != 0 || syncErr != 0 || closeErr != 0) {
+    std::remove(tmp.c_str());
+    throw IoError(path, std::string("write failed: ") + std::strerror(err ? err : EIO));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    std::remove(tmp.c_str());
+    throw IoError(path, std::string("cannot rename into place: ") + std::strerror(e));
+  }
+}
+
+cv::Mat toU8(const cv::Mat& f) {
+  cv::Mat out;
+  f.convertTo(out, CV_8U, 255.0, 0.0);  // saturating, rounds to nearest
+  return out;
+}
+
+}  // namespace hedcut::io

@@ -1,0 +1,49 @@
+#pragma once
+// Image files in and out, with the checks a user's mistake needs: the header is read and
+// the pixel count checked before any decoding, and output is written to a temporary name
+// in the same folder and renamed only when whole.
+//
+// Every function reports failure through IoError, whose message is "<reason>" and whose
+// path() names the file, so the program can print "hedcut: error: <file>: <reason>".
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace hedcut::io {
+
+class IoError : public std::runtime_error {
+ public:
+  IoError(std::string path, const std::string& reason) : std::runtime_error(reason), path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+struct ImageHeader {
+  std::string format;  // "png", "jpeg", or "other" (decoded by OpenCV without a pre-check)
+  int width = 0, height = 0;
+};
+
+// Reads just enough of the file to know its format and size. Throws IoError for a
+// missing, unreadable, empty or truncated file, or one that is not an image.
+ImageHeader readImageHeader(const std::string& path);
+
+// Loads an image as 8-bit BGR. Throws IoError when the file fails readImageHeader, when
+// width * height exceeds maxPixels (checked before decoding), or when decoding fails.
+cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels);
+
+// Checks that `path` has an extension we can write (.png, .jpg, .jpeg) and that its folder
+// accepts a new file, by creating and removing the temporary file. Throws IoError.
+void checkWritable(const std::string& path);
+
+// Encodes `image` (8-bit gray or BGR) by the extension of `path` and writes it to a
+// temporary name beside it, then renames. Nothing is left at `path` on failure.
+void writeImageAtomic(const std::string& path, const cv::Mat& image);
+
+// Converts a float image in [0, 1] to 8 bits with rounding.
+cv::Mat toU8(const cv::Mat& f);
+
+}  // namespace hedcut::io

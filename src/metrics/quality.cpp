@@ -1,0 +1,107 @@
+#include "metrics/quality.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+namespace hedcut::metrics {
+
+DotStats measureDots(const cv::Mat& render, double spacing) {
+  CV_Assert(render.type() == CV_32FC1);
+  cv::Mat ink = render < 0.5f;
+  cv::Mat labels, stats, centroids;
+  const int n = cv::connectedComponentsWithStats(ink, labels, stats, centroids, 8, CV_32S);
+  // A dot is a component no larger than one grid cell; merged dots (dark tone) and lines
+  // are left out.
+  std::vector<cv::Point2d> dots;
+  for (int i = 1; i < n; ++i) {
+    const int area = stats.at<int>(i, cv::CC_STAT_AREA);
+    if (area > 0.8 * spacing * spacing) continue;
+    dots.emplace_back(centroids.at<double>(i, 0), centroids.at<double>(i, 1));
+  }
+  DotStats out;
+  out.dots = dots.size();
+  if (dots.size() < 5) return out;
+
+  // Bucket the dots by cells of size `spacing` for neighbour search.
+  const double cell = spacing;
+  const int gw = static_cast<int>(render.cols / cell) + 1, gh = static_cast<int>(render.rows / cell) + 1;
+  std::vector<std::vector<int>> grid(static_cast<size_t>(gw) * gh);
+  for (size_t i = 0; i < dots.size(); ++i) {
+    const int gx = std::clamp(static_cast<int>(dots[i].x / cell), 0, gw - 1);
+    const int gy = std::clamp(static_cast<int>(dots[i].y / cell), 0, gh - 1);
+    grid[static_cast<size_t>(gy) * gw + gx].push_back(static_cast<int>(i));
+  }
+  const double reach = 1.5 * spacing;
+  std::vector<double> deviations, nearest;
+  for (size_t i = 0; i < dots.size(); ++i) {
+    const cv::Point2d p = dots[i];
+    std::vector<std::pair<double, int>> cand;
+    const int gx = static_cast<int>(p.x / cell), gy = static_cast<int>(p.y / cell);
+    for (int y = gy - 2; y <= gy + 2; ++y)
+      for (int x = gx - 2; x <= gx + 2; ++x) {
+        if (x < 0 || y < 0 || x >= gw || y >= gh) continue;
+        for (int j : grid[static_cast<size_t>(y) * gw + x]) {
+          if (static_cast<size_t>(j) == i) continue;
+          const double dd = cv::norm(dots[static_cast<size_t>(j)] - p);
+          cand.emplace_back(dd, j);
+        }
+      }
+    if (cand.size() < 4) continue;
+    std::partial_sort(cand.begin(), cand.begin() + 4, cand.end());
+    if (cand[3].first > reach) continue;
+    std::array<double, 4> ang;
+    for (int k = 0; k < 4; ++k) {
+      const cv::Point2d v = dots[static_cast<size_t>(cand[static_cast<size_t>(k)].second)] - p;
+      ang[static_cast<size_t>(k)] = std::atan2(v.y, v.x) * 180.0 / std::numbers::pi;
+    }
+    std::sort(ang.begin(), ang.end());
+    double dev = 0.0;
+    for (int k = 0; k < 4; ++k) {
+      double gap = (k < 3 ? ang[static_cast<size_t>(k + 1)] : ang[0] + 360.0) - ang[static_cast<size_t>(k)];
+      dev += std::abs(gap - 90.0);
+    }
+    deviations.push_back(dev / 4.0);
+    nearest.push_back(cand[0].first);
+  }
+  out.measured = deviations.size();
+  if (deviations.empty()) return out;
+  auto mid = deviations.begin() + static_cast<long>(deviations.size() / 2);
+  std::nth_element(deviations.begin(), mid, deviations.end());
+  out.medianDeviationDeg = *mid;
+  double sum = 0.0, sum2 = 0.0;
+  for (double v : nearest) {
+    sum += v;
+    sum2 += v * v;
+  }
+  const double mean = sum / static_cast<double>(nearest.size());
+  out.spacingMean = mean;
+  out.spacingCv = std::sqrt(std::max(0.0, sum2 / static_cast<double>(nearest.size()) - mean * mean)) / mean;
+  return out;
+}
+
+cv::Mat luminance(const cv::Mat& bgr) {
+  CV_Assert(bgr.type() == CV_8UC3);
+  cv::Mat out(bgr.size(), CV_32FC1);
+  for (int y = 0; y < bgr.rows; ++y)
+    for (int x = 0; x < bgr.cols; ++x) {
+      const cv::Vec3b c = bgr.at<cv::Vec3b>(y, x);
+      out.at<float>(y, x) = (0.114f * c[0] + 0.587f * c[1] + 0.299f * c[2]) / 255.0f;
+    }
+  return out;
+}
+
+double blurredPsnr(const cv::Mat& a, const cv::Mat& b, double sigma) {
+  cv::Mat ba, bb;
+  cv::GaussianBlur(a, ba, cv::Size(0, 0), sigma, sigma, cv::BORDER_REFLECT);
+  cv::GaussianBlur(b, bb, cv::Size(0, 0), sigma, sigma, cv::BORDER_REFLECT);
+  cv::Mat diff = ba - bb;
+  const double mse = cv::mean(diff.mul(diff))[0];
+  return mse <= 1e-12 ? 120.0 : 10.0 * std::log10(1.0 / mse);
+}
+
+}  // namespace hedcut::metrics

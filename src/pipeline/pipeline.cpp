@@ -1,0 +1,312 @@
+#include "pipeline/pipeline.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/mba.h"
+#include "gpu/shaders.h"
+
+namespace hedcut {
+namespace {
+
+// One pass: a name on the timer for as long as the scope lives.
+class ScopedPass {
+ public:
+  ScopedPass(gpu::PassTimer& t, const char* name) : t_(t) { t_.begin(name); }
+  ~ScopedPass() { t_.end(); }
+  ScopedPass(const ScopedPass&) = delete;
+  ScopedPass& operator=(const ScopedPass&) = delete;
+
+ private:
+  gpu::PassTimer& t_;
+};
+
+int channelsOf(GLenum fmt) {
+  switch (fmt) {
+    case GL_R32F: return 1;
+    case GL_RG32F: return 2;
+    default: return 4;
+  }
+}
+
+}  // namespace
+
+Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(sizeof(GLuint)) {
+  const std::string radius = "#define RADIUS " + std::to_string(params_.effectiveRadius()) + "\n";
+  for (const char* f : {"luminance.comp", "gauss_blur.comp", "etf_init.comp", "etf_smooth.comp",
+                        "fdog_dog.comp", "fdog_flow.comp", "features.comp", "mba_eval.comp",
+                        "jfa_init.comp", "jfa_step.comp", "grid_init.comp", "render.comp"})
+    programs_.push_back({f, gpu::ComputeProgram(f, gpu::shaderSource(f))});
+  for (const char* f : {"stripe_paper.comp", "stripe_rowavg.comp", "stripe_match.comp"})
+    programs_.push_back({f, gpu::ComputeProgram(f, gpu::shaderSource(f, radius))});
+}
+
+const gpu::ComputeProgram& Pipeline::program(const char* file) const {
+  for (const auto& p : programs_)
+    if (std::string_view(p.file) == file) return p.prog;
+  throw gpu::GlError(std::string("no program ") + file);
+}
+
+void Pipeline::resize(int w, int h) {
+  width_ = w;
+  height_ = h;
+  gpu::ensureTexture(rgb_, w, h, GL_RGBA8);
+  for (gpu::Texture* t : {&lum_, &tone_, &scratchR_, &dog_, &rows_, &output_}) gpu::ensureTexture(*t, w, h, GL_R32F);
+  for (gpu::Texture* t : {&lines_, &field_, &seeds_, &seedsTmp_, &grid_, &gridTmp_}) gpu::ensureTexture(*t, w, h, GL_RG32F);
+  for (gpu::Texture* t : {&etf_, &etfTmp_, &features_, &tensor_}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
+}
+
+gpu::Texture& Pipeline::tex(Stage s) { return const_cast<gpu::Texture&>(std::as_const(*this).tex(s)); }
+
+const gpu::Texture& Pipeline::tex(Stage s) const {
+  switch (s) {
+    case Stage::Luminance: return lum_;
+    case Stage::Tone: return tone_;
+    case Stage::Etf: return etf_;
+    case Stage::Dog: return dog_;
+    case Stage::Lines: return lines_;
+    case Stage::Features: return features_;
+    case Stage::Tensor: return tensor_;
+    case Stage::Field: return field_;
+    case Stage::Seeds: return seeds_;
+    case Stage::Grid: return grid_;
+    case Stage::Output: return output_;
+  }
+  return output_;
+}
+
+cv::Mat Pipeline::download(Stage stage) const {
+  const gpu::Texture& t = tex(stage);
+  const int ch = channelsOf(t.format());
+  std::vector<float> data = t.download(ch);
+  cv::Mat m(t.height(), t.width(), CV_32FC(ch));
+  std::copy(data.begin(), data.end(), m.ptr<float>());
+  return m;
+}
+
+void Pipeline::setStage(Stage stage, const cv::Mat& values) {
+  gpu::Texture& t = tex(stage);
+  const int ch = channelsOf(t.format());
+  if (values.cols != t.width() || values.rows != t.height() || values.type() != CV_32FC(ch))
+    throw gpu::GlError("setStage: size or channel count does not match the stage");
+  cv::Mat c = values.isContinuous() ? values : values.clone();
+  t.upload(c.ptr<float>(), ch);
+}
+
+void Pipeline::upload(const cv::Mat& bgr) {
+  if (bgr.type() != CV_8UC3) throw gpu::GlError("upload: expected an 8-bit, 3-channel image");
+  resize(bgr.cols, bgr.rows);
+  cv::Mat c = bgr.isContinuous() ? bgr : bgr.clone();
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTextureSubImage2D(rgb_.id(), 0, 0, 0, width_, height_, GL_BGR, GL_UNSIGNED_BYTE, c.data);
+  gpu::checkGl("upload frame");
+}
+
+void Pipeline::tonePass() {
+  ScopedPass pass(timer_, "tone");
+  const auto& lum = program("luminance.comp");
+  gpu::bindSampler(0, rgb_, false);
+  gpu::bindImage(0, lum_, GL_WRITE_ONLY);
+  lum.dispatch2D(width_, height_);
+  // T: separable Gaussian, x then y.
+  const auto& blur = program("gauss_blur.comp");
+  blur.set("uSigma", params_.toneSigma);
+  blur.set("uDir", 1, 0);
+  gpu::bindSampler(0, lum_, false);
+  gpu::bindImage(0, scratchR_, GL_WRITE_ONLY);
+  blur.dispatch2D(width_, height_);
+  blur.set("uDir", 0, 1);
+  gpu::bindSampler(0, scratchR_, false);
+  gpu::bindImage(0, tone_, GL_WRITE_ONLY);
+  blur.dispatch2D(width_, height_);
+}
+
+void Pipeline::etfPass() {
+  ScopedPass pass(timer_, "etf");
+  const GLuint zero = 0;
+  maxMag_.upload(&zero, sizeof zero);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, maxMag_.id());
+  const auto& init = program("etf_init.comp");
+  gpu::bindSampler(0, lum_, false);
+  gpu::bindImage(0, etf_, GL_WRITE_ONLY);
+  init.dispatch2D(width_, height_);
+  const auto& smooth = program("etf_smooth.comp");
+  smooth.set("uRadius", params_.etf.radius);
+  smooth.set("uEta", params_.etf.eta);
+  for (int it = 0; it < params_.etf.iterations; ++it) {
+    smooth.set("uDir", 1, 0);
+    gpu::bindSampler(0, etf_, false);
+    gpu::bindImage(0, etfTmp_, GL_WRITE_ONLY);
+    smooth.dispatch2D(width_, height_);
+    smooth.set("uDir", 0, 1);
+    gpu::bindSampler(0, etfTmp_, false);
+    gpu::bindImage(0, etf_, GL_WRITE_ONLY);
+    smooth.dispatch2D(width_, height_);
+  }
+}
+
+void Pipeline::lineMapPass() {
+  ScopedPass pass(timer_, "fdog");
+  const auto& dog = program("fdog_dog.comp");
+  dog.set("uSigmaC", params_.fdog.sigmaC);
+  dog.set("uRho", params_.fdog.rho);
+  gpu::bindSampler(0, lum_, true);
+  gpu::bindSampler(1, etf_, false);
+  gpu::bindImage(0, dog_, GL_WRITE_ONLY);
+  dog.dispatch2D(width_, height_);
+  const auto& flow = program("fdog_flow.comp");
+  flow.set("uSigmaM", params_.fdog.sigmaM);
+  flow.set("uTau", params_.fdog.tau);
+  gpu::bindSampler(0, dog_, true);
+  gpu::bindSampler(1, etf_, false);
+  gpu::bindImage(0, lines_, GL_WRITE_ONLY);
+  flow.dispatch2D(width_, height_);
+}
+
+void Pipeline::featurePass() {
+  ScopedPass pass(timer_, "features");
+  const auto& f = program("features.comp");
+  f.set("uLevels", params_.isophoteLevels);
+  f.set("uUseLines", 1);
+  gpu::bindSampler(0, lines_, false);
+  gpu::bindSampler(1, tone_, false);
+  gpu::bindSampler(2, etf_, false);
+  gpu::bindImage(0, features_, GL_WRITE_ONLY);
+  f.dispatch2D(width_, height_);
+}
+
+void Pipeline::fieldPass() {
+  core::MbaLattice lattice;
+  {
+    // §4.2 on the CPU, as in the paper: structure tensors (tx^2, tx ty, ty^2) at the
+    // feature pixels, scanned in raster order so the result is deterministic.
+    ScopedPass pass(timer_, "mba");
+    const std::vector<float> feat = features_.download(4);
+    std::vector<core::MbaPoint> pts;
+    pts.reserve(feat.size() / 16);
+    for (int y = 0; y < height_; ++y)
+      for (int x = 0; x < width_; ++x) {
+        const float* f = &feat[(static_cast<size_t>(y) * width_ + x) * 4];
+        if (f[2] < 0.5f) continue;
+        pts.push_back({static_cast<float>(x), static_cast<float>(y), {f[0] * f[0], f[0] * f[1], f[1] * f[1]}});
+      }
+    featureCount_ = pts.size();
+    if (pts.empty()) {
+      // No feature at all (a flat frame): a constant horizontal flow.
+      pts.push_back({0.0f, 0.0f, {1.0f, 0.0f, 0.0f}});
+    }
+    lattice = core::mbaApproximate(pts, width_, height_, params_.mbaFinestCell);
+    std::vector<float> flat(static_cast<size_t>(lattice.cols) * lattice.rows * 4, 0.0f);
+    for (size_t i = 0; i < lattice.phi.size(); ++i)
+      for (int c = 0; c < 3; ++c) flat[i * 4 + static_cast<size_t>(c)] = lattice.phi[i][static_cast<size_t>(c)];
+    gpu::ensureTexture(lattice_, lattice.cols, lattice.rows, GL_RGBA32F);
+    lattice_.upload(flat.data(), 4);
+  }
+  ScopedPass pass(timer_, "field");
+  const auto& eval = program("mba_eval.comp");
+  eval.set("uCell", lattice.cell);
+  gpu::bindSampler(0, lattice_, false);
+  gpu::bindImage(0, tensor_, GL_WRITE_ONLY);
+  gpu::bindImage(1, field_, GL_WRITE_ONLY);
+  eval.dispatch2D(width_, height_);
+}
+
+void Pipeline::jfaPass() {
+  ScopedPass pass(timer_, "jfa");
+  const auto& init = program("jfa_init.comp");
+  gpu::bindSampler(0, features_, false);
+  gpu::bindImage(0, seeds_, GL_WRITE_ONLY);
+  init.dispatch2D(width_, height_);
+  // 1+JFA+2 (Rong and Tan 2006): a first step of 1, the halving steps N/2 .. 1, then 2
+  // and 1 again; together they remove nearly all of plain JFA's errors.
+  int n = 1;
+  while (n < std::max(width_, height_)) n *= 2;
+  std::vector<int> steps{1};
+  for (int k = n / 2; k >= 1; k /= 2) steps.push_back(k);
+  steps.push_back(2);
+  steps.push_back(1);
+  const auto& step = program("jfa_step.comp");
+  for (int k : steps) {
+    step.set("uStep", k);
+    gpu::bindSampler(0, seeds_, false);
+    gpu::bindImage(0, seedsTmp_, GL_WRITE_ONLY);
+    step.dispatch2D(width_, height_);
+    std::swap(seeds_, seedsTmp_);
+  }
+}
+
+void Pipeline::gridInitPass() {
+  ScopedPass pass(timer_, "grid-init");
+  const auto& init = program("grid_init.comp");
+  init.set("uSpacing", static_cast<float>(params_.spacing));
+  init.set("uSeed", params_.seed);
+  gpu::bindSampler(0, seeds_, false);
+  gpu::bindImage(0, grid_, GL_WRITE_ONLY);
+  init.dispatch2D(width_, height_);
+}
+
+void Pipeline::stripePass(int pattern, int iterations) {
+  ScopedPass pass(timer_, pattern == 0 ? "stripe-t0" : "stripe-t1");
+  const float d = static_cast<float>(params_.spacing);
+  for (int it = 0; it < iterations; ++it) {
+    if (params_.window == StripeWindow::Paper) {
+      const auto& p = program("stripe_paper.comp");
+      p.set("uPattern", pattern);
+      p.set("uSpacing", d);
+      gpu::bindSampler(0, grid_, true);
+      gpu::bindSampler(1, field_, false);
+      gpu::bindImage(0, gridTmp_, GL_WRITE_ONLY);
+      p.dispatch2D(width_, height_);
+    } else {
+      const auto& rows = program("stripe_rowavg.comp");
+      rows.set("uPattern", pattern);
+      gpu::bindSampler(0, grid_, true);
+      gpu::bindSampler(1, field_, false);
+      gpu::bindImage(0, rows_, GL_WRITE_ONLY);
+      rows.dispatch2D(width_, height_);
+      const auto& match = program("stripe_match.comp");
+      match.set("uPattern", pattern);
+      match.set("uSpacing", d);
+      gpu::bindSampler(0, rows_, true);
+      gpu::bindSampler(1, field_, false);
+      gpu::bindSampler(2, grid_, false);
+      gpu::bindImage(0, gridTmp_, GL_WRITE_ONLY);
+      match.dispatch2D(width_, height_);
+    }
+    std::swap(grid_, gridTmp_);
+  }
+}
+
+void Pipeline::renderPass() {
+  ScopedPass pass(timer_, "render");
+  const auto& r = program("render.comp");
+  r.set("uSpacing", static_cast<float>(params_.spacing));
+  r.set("uSMax", params_.sMax);
+  r.set("uDelta", params_.delta);
+  r.set("uDotModel", params_.dotModel == DotModel::Exact ? 1 : 0);
+  r.set("uDrawLines", params_.drawLines ? 1 : 0);
+  gpu::bindSampler(0, tone_, false);
+  gpu::bindSampler(1, grid_, false);
+  gpu::bindSampler(2, lines_, false);
+  gpu::bindImage(0, output_, GL_WRITE_ONLY);
+  r.dispatch2D(width_, height_);
+}
+
+cv::Mat Pipeline::run(const cv::Mat& bgr) {
+  upload(bgr);
+  tonePass();
+  etfPass();
+  lineMapPass();
+  featurePass();
+  fieldPass();
+  jfaPass();
+  gridInitPass();
+  stripePass(0, params_.iterations);
+  stripePass(1, params_.iterations);
+  renderPass();
+  return download(Stage::Output);
+}
+
+}  // namespace hedcut

@@ -1,0 +1,98 @@
+#pragma once
+// The per-frame hedcut pipeline of the paper (§3-§6.3), one named, timed GPU pass per
+// stage. Needs a current OpenGL 4.5 context (gpu::GpuContext). Throws gpu::GlError on a
+// GL failure, naming the pass.
+//
+// Stage order (pass names as they appear in the timings):
+//   tone      luminance and the Gaussian-smoothed tone map T (§6)
+//   etf       edge tangent flow (Kang et al. 2007)
+//   fdog      flow-based DoG line map (Kang et al. 2007) (§4.1)
+//   features  line pixels plus isophote pixels (§4.1)
+//   mba       structure tensors at feature pixels -> MBA lattice (CPU, §4.2)
+//   field     lattice evaluation and major eigenvector per pixel (§4.2)
+//   jfa       jump flooding distance to the nearest feature pixel (§5.2)
+//   grid-init t0 = S(distance), t1 = hash (§5.2)
+//   stripe-t0, stripe-t1  stripe synthesis iterations (§5.2)
+//   render    dots, hatching, style mixing, lines on top (§6.1-6.3, §3)
+#include <opencv2/core.hpp>
+
+#include <vector>
+
+#include "core/params.h"
+#include "gpu/gl.h"
+
+namespace hedcut {
+
+// The images the pipeline keeps on the GPU; each can be read back or, for tests and
+// warm starts, written.
+enum class Stage {
+  Luminance,  // R: luminance
+  Tone,       // R: T
+  Etf,        // RGBA: (tx, ty, |g|, 0)
+  Dog,        // R: DoG across the flow
+  Lines,      // RG: (0 line / 1 white, H)
+  Features,   // RGBA: (tx, ty, kind, 0), kind 0 none / 1 line / 2 isophote
+  Tensor,     // RGBA: interpolated (E, F, G, 0)
+  Field,      // RG: unit tangent of the feature vector field
+  Seeds,      // RG: coordinates of the nearest feature pixel, -1 if none
+  Grid,       // RG: (t0, t1)
+  Output,     // R: the rendered frame in [0, 1]
+};
+
+class Pipeline {
+ public:
+  explicit Pipeline(const PipelineParams& params);
+
+  const PipelineParams& params() const { return params_; }
+
+  // All passes on one frame (CV_8UC3, BGR as OpenCV reads it). Returns the rendered frame,
+  // CV_32FC1 in [0, 1], the input's size.
+  cv::Mat run(const cv::Mat& bgr);
+
+  // The passes one by one, in order (run() calls exactly these).
+  void upload(const cv::Mat& bgr);
+  void tonePass();
+  void etfPass();
+  void lineMapPass();
+  void featurePass();
+  void fieldPass();      // the mba and field passes
+  void jfaPass();
+  void gridInitPass();
+  void stripePass(int pattern, int iterations);
+  void renderPass();
+
+  // Allocates every image for a width x height frame (upload() does this too).
+  void resize(int width, int height);
+  // Reads a stage back as a float Mat with the stage's channel count.
+  cv::Mat download(Stage stage) const;
+  // Replaces a stage's contents with a float Mat of the frame's size (1, 2 or 4 channels
+  // as download() returns them).
+  void setStage(Stage stage, const cv::Mat& values);
+
+  // Times of the passes run since the last call, in pass order.
+  std::vector<gpu::PassTime> takeTimings() { return timer_.collect(); }
+  // When on, glFinish around every pass so wall-clock times per pass are exact.
+  void setSynchronousTiming(bool on) { timer_.setSynchronous(on); }
+  // Number of feature pixels found by the last featurePass / fieldPass.
+  size_t featureCount() const { return featureCount_; }
+
+ private:
+  gpu::Texture& tex(Stage s);
+  const gpu::Texture& tex(Stage s) const;
+  const gpu::ComputeProgram& program(const char* file) const;
+
+  PipelineParams params_;
+  int width_ = 0, height_ = 0;
+  size_t featureCount_ = 0;
+  gpu::PassTimer timer_;
+  gpu::Buffer maxMag_;
+  gpu::Texture rgb_, lum_, tone_, scratchR_, etf_, etfTmp_, dog_, lines_, features_, tensor_, field_,
+      seeds_, seedsTmp_, grid_, gridTmp_, rows_, output_, lattice_;
+  struct NamedProgram {
+    const char* file;
+    gpu::ComputeProgram prog;
+  };
+  std::vector<NamedProgram> programs_;
+};
+
+}  // namespace hedcut
