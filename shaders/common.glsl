@@ -51,6 +51,7 @@ float dotRadius(float b, float d, int model) {
     float k = 0.5 * d - d * sqrt(clamp(b, 0.0, 1.0) / (4.0 - 3.14159265));
     return sqrt(k * k + 0.25 * d * d);
   }
+  if (ink >= 1.0) return 0.70710678 * d;  // the area is flat there
   float lo = 0.5 * d, hi = 0.70710678 * d;
   for (int i = 0; i < 24; ++i) {
     float mid = 0.5 * (lo + hi);
@@ -68,4 +69,13 @@ float hatchWidth(float b, float d) { return d * (1.0 - sqrt(clamp(b, 0.0, 1.0)))
 float inkCoverage(float dist, float edge, float delta) {
   if (delta <= 0.0) return dist < edge ? 1.0 : 0.0;
   return clamp((edge + 0.5 * delta - dist) / delta, 0.0, 1.0);
+}
+
+// Ink of a pixel at distance dist from the centre line of a hatching line of half-width
+// e. Where e >= delta/2 this is inkCoverage, whose ramp keeps the line's area exactly;
+// a thinner line would get e + delta/2 - dist at its centre and twice its ink, so it is
+// drawn as a ramp of peak 2e/delta over the band instead, which keeps the area e.
+float lineCoverage(float dist, float e, float delta) {
+  if (delta <= 0.0 || e >= 0.5 * delta) return inkCoverage(dist, e, delta);
+  return (2.0 * e / delta) * clamp((delta - dist) / delta, 0.0, 1.0);
 }

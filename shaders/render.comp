@@ -23,7 +23,7 @@ void main() {
   vec2 g = texelFetch(uGrid, p, 0).xy;
   float s = dotRadius(b, uSpacing, uDotModel);
   float ink;
-  if (s > uSMax) ink = inkCoverage(min(g.x, g.y), 0.5 * hatchWidth(b, uSpacing), uDelta);
+  if (s > uSMax) ink = lineCoverage(min(g.x, g.y), 0.5 * hatchWidth(b, uSpacing), uDelta);
   else ink = inkCoverage(length(g), s, uDelta);
   float v = 1.0 - ink;
   if (uDrawLines != 0) v = min(v, texelFetch(uLines, p, 0).r);

@@ -1,1 +1,32 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+set(HEDCUT_TEST_DATA_DEFS
+  HEDCUT_CLIPS_DIR="${PROJECT_SOURCE_DIR}/clips"
+  HEDCUT_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+  HEDCUT_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
+
+# Unit tests: no GL needed.
+add_executable(hedcut-unit-tests
+  unit/test_grid_math.cpp unit/test_mba.cpp unit/test_image_io.cpp unit/test_metrics.cpp)
+target_link_libraries(hedcut-unit-tests PRIVATE hedcut_core GTest::gtest_main)
+target_compile_definitions(hedcut-unit-tests PRIVATE ${HEDCUT_TEST_DATA_DEFS})
+gtest_discover_tests(hedcut-unit-tests DISCOVERY_TIMEOUT 60)
+
+# GPU tests: need an EGL context; each reports SKIP (exit 77) when none can be made.
+add_executable(hedcut-gpu-tests gpu/gpu_main.cpp gpu/test_stripes.cpp gpu/test_jfa.cpp gpu/test_tone.cpp
+  gpu/test_pipeline.cpp)
+target_link_libraries(hedcut-gpu-tests PRIVATE hedcut_core GTest::gtest)
+target_compile_definitions(hedcut-gpu-tests PRIVATE ${HEDCUT_TEST_DATA_DEFS})
+foreach(suite GpuStripes GpuJfa GpuTone GpuPipeline GpuGolden)
+  add_test(NAME ${suite} COMMAND hedcut-gpu-tests --gtest_filter=${suite}.*)
+  set_tests_properties(${suite} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endforeach()
+
+# The command line: bad input and options give one clear line and the right exit code.
+add_test(NAME CliErrors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_errors.sh $<TARGET_FILE:hedcut>
+         ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
+set_tests_properties(CliErrors PROPERTIES TIMEOUT 300)
+add_test(NAME CliRun COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_run.sh $<TARGET_FILE:hedcut>
+         ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/cli-run)
+set_tests_properties(CliRun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

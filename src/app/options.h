@@ -32,6 +32,8 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
   const std::map<std::string, DotModel> models{{"appendix-b", DotModel::AppendixB}, {"exact", DotModel::Exact}};
   app.add_option("--dot-model", p.dotModel, "dot radius above d/2: appendix-b or exact")
       ->transform(CLI::CheckedTransformer(models, CLI::ignore_case))->capture_default_str();
+  app.add_option("--mba-cell", p.mbaFinestCell, "finest MBA lattice spacing in pixels (larger: smoother field)")
+      ->check(CLI::Range(2, 4096))->capture_default_str();
   app.add_option("--fdog-tau", p.fdog.tau, "FDoG threshold tau on 1 + tanh(H)")
       ->check(CLI::Range(0.0f, 2.0f))->capture_default_str();
 }

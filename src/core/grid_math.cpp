@@ -76,6 +76,7 @@ float dotRadius(float b, float d, DotModel model) {
     const float k = 0.5f * d - d * std::sqrt(std::clamp(b, 0.0f, 1.0f) / (4.0f - pi));
     return std::sqrt(k * k + 0.25f * d * d);
   }
+  if (ink >= 1.0f) return d / std::numbers::sqrt2_v<float>;  // the area is flat there
   float lo = 0.5f * d, hi = d / std::numbers::sqrt2_v<float>;
   for (int i = 0; i < 24; ++i) {
     const float mid = 0.5f * (lo + hi);
@@ -89,6 +90,11 @@ float hatchWidth(float b, float d) { return d * (1.0f - std::sqrt(std::clamp(b, 
 float inkCoverage(float dist, float edge, float delta) {
   if (delta <= 0.0f) return dist < edge ? 1.0f : 0.0f;
   return std::clamp((edge + 0.5f * delta - dist) / delta, 0.0f, 1.0f);
+}
+
+float lineCoverage(float dist, float e, float delta) {
+  if (delta <= 0.0f || e >= 0.5f * delta) return inkCoverage(dist, e, delta);
+  return (2.0f * e / delta) * std::clamp((delta - dist) / delta, 0.0f, 1.0f);
 }
 
 }  // namespace hedcut::core

@@ -31,5 +31,8 @@ float clippedDiscArea(float s, float d);
 float hatchWidth(float b, float d);
 // Ink in [0, 1] at distance `dist` from an edge at `edge`, band delta centred on it.
 float inkCoverage(float dist, float edge, float delta);
+// Ink at distance `dist` from the centre of a line of half-width e: inkCoverage, or for
+// lines thinner than the band a ramp of peak 2e/delta, so the line's area stays e.
+float lineCoverage(float dist, float e, float delta);
 
 }  // namespace hedcut::core

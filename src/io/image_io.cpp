@@ -52,6 +52,30 @@ bool jpegSize(std::ifstream& f, int& w, int& h) {
   return false;
 }
 
+// Points file descriptor 2 at /dev/null for its lifetime.
+class QuietStderr {
+ public:
+  QuietStderr() {
+    std::fflush(stderr);
+    saved_ = ::dup(2);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (saved_ >= 0 && null >= 0) ::dup2(null, 2);
+    if (null >= 0) ::close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      ::dup2(saved_, 2);
+      ::close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
 }  // namespace
 
 ImageHeader readImageHeader(const std::string& path) {
@@ -93,10 +117,15 @@ cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels) {
                               std::to_string(maxPixels) + " pixels (--max-pixels)");
   }
   cv::Mat img;
-  try {
-    img = cv::imread(path, cv::IMREAD_COLOR);
-  } catch (const cv::Exception& e) {
-    throw IoError(path, "cannot decode: " + std::string(e.err));
+  {
+    // libpng and libjpeg print their own complaints on stderr before OpenCV returns an
+    // empty image; the user gets our one line instead.
+    QuietStderr quiet;
+    try {
+      img = cv::imread(path, cv::IMREAD_COLOR);
+    } catch (const cv::Exception& e) {
+      throw IoError(path, "cannot decode: " + std::string(e.err));
+    }
   }
   if (img.empty()) throw IoError(path, "cannot decode (corrupt or unsupported image)");
   if (std::uint64_t(img.cols) * std::uint64_t(img.rows) > maxPixels)

@@ -1,0 +1,95 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "gpu_test.h"
+#include "io/image_io.h"
+#include "pipeline/pipeline.h"
+
+using namespace hedcut;
+namespace fs = std::filesystem;
+
+namespace {
+cv::Mat halfChelsea() {
+  cv::Mat img = cv::imread(std::string(HEDCUT_CLIPS_DIR) + "/chelsea.png", cv::IMREAD_COLOR), small;
+  cv::resize(img, small, cv::Size(img.cols / 2, img.rows / 2), 0, 0, cv::INTER_AREA);
+  return small;
+}
+}  // namespace
+
+TEST(GpuPipeline, OutputHasInputSizeAndRange) {
+  const cv::Mat img = halfChelsea();
+  Pipeline p(PipelineParams{});
+  const cv::Mat out = p.run(img);
+  EXPECT_EQ(out.size(), img.size());
+  double lo, hi;
+  cv::minMaxLoc(out, &lo, &hi);
+  EXPECT_GE(lo, 0.0);
+  EXPECT_LE(hi, 1.0);
+  EXPECT_LT(lo, 0.01);  // there is ink
+  EXPECT_GT(hi, 0.99);  // and paper
+  EXPECT_GT(p.featureCount(), 100u);
+}
+
+TEST(GpuPipeline, DeterministicForSameSeedAndDifferentForAnother) {
+  const cv::Mat img = halfChelsea();
+  Pipeline a(PipelineParams{.seed = 4}), b(PipelineParams{.seed = 4}), c(PipelineParams{.seed = 5});
+  const cv::Mat oa = io::toU8(a.run(img)), ob = io::toU8(b.run(img)), oc = io::toU8(c.run(img));
+  EXPECT_EQ(cv::countNonZero(oa != ob), 0) << "same input, options and seed must give the same frame";
+  EXPECT_GT(cv::countNonZero(oa != oc), 0) << "the seed must reach the t1 start";
+}
+
+TEST(GpuPipeline, OptionsChangeTheRendering) {
+  const cv::Mat img = halfChelsea();
+  const cv::Mat lines = Pipeline(PipelineParams{}).run(img);
+  const cv::Mat noLines = Pipeline(PipelineParams{.drawLines = false}).run(img);
+  EXPECT_GT(cv::mean(noLines)[0], cv::mean(lines)[0]) << "--no-lines must remove ink";
+  const cv::Mat hatch = Pipeline(PipelineParams{.sMax = 0.0f, .drawLines = false}).run(img);
+  EXPECT_GT(cv::countNonZero(cv::abs(hatch - noLines) > 0.5), img.total() / 20);
+}
+
+// Golden frame-diff on a bundled still. Thresholds:
+//  - mean |actual - golden| over the raw 8-bit pixels <= 1.5 levels: the same driver
+//    gives 0; another llvmpipe build or GPU may round bilinear weights differently and
+//    move antialiased dot edges by a level or two, which costs well under a level on
+//    average, while a changed formula moves whole dots and costs several levels.
+//  - max |difference| after a Gaussian blur of sigma 1.5 px <= 64 levels: one dot
+//    shifted by a pixel changes the blurred image by about 40 levels; a dot or a line
+//    segment that appears or vanishes changes it by 90 or more.
+// Update with HEDCUT_UPDATE_GOLDEN=1.
+TEST(GpuGolden, ChelseaHalfSize) {
+  const fs::path golden = fs::path(HEDCUT_GOLDEN_DIR) / "chelsea_half.png";
+  const cv::Mat actual = io::toU8(Pipeline(PipelineParams{}).run(halfChelsea()));
+  if (std::getenv("HEDCUT_UPDATE_GOLDEN")) {
+    io::writeImageAtomic(golden.string(), actual);
+    GTEST_SKIP() << "golden updated: " << golden;
+  }
+  const cv::Mat expected = cv::imread(golden.string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(expected.empty()) << "missing golden " << golden << " (run with HEDCUT_UPDATE_GOLDEN=1)";
+  ASSERT_EQ(expected.size(), actual.size());
+  cv::Mat diff;
+  cv::absdiff(actual, expected, diff);
+  const double mean = cv::mean(diff)[0];
+  cv::Mat ba, be, bdiff;
+  cv::GaussianBlur(actual, ba, cv::Size(0, 0), 1.5);
+  cv::GaussianBlur(expected, be, cv::Size(0, 0), 1.5);
+  cv::absdiff(ba, be, bdiff);
+  double maxBlurred;
+  cv::minMaxLoc(bdiff, nullptr, &maxBlurred);
+  const bool ok = mean <= 1.5 && maxBlurred <= 64.0;
+  if (!ok) {
+    const fs::path out = fs::path(HEDCUT_TEST_OUT_DIR) / "golden";
+    fs::create_directories(out);
+    io::writeImageAtomic((out / "actual.png").string(), actual);
+    cv::Mat vis;
+    diff.convertTo(vis, CV_8U, 4.0);
+    io::writeImageAtomic((out / "diff.png").string(), 255 - vis);
+    ADD_FAILURE() << "golden mismatch: mean " << mean << " (<= 1.5), blurred max " << maxBlurred
+                  << " (<= 64); wrote " << (out / "actual.png") << " and " << (out / "diff.png");
+  }
+  std::printf("[ golden   ] mean %.3f levels, blurred max %.1f levels\n", mean, maxBlurred);
+}

@@ -1,0 +1,190 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "core/grid_math.h"
+#include "gpu_test.h"
+#include "pipeline/pipeline.h"
+#include "io/image_io.h"
+#include <opencv2/imgproc.hpp>
+
+using namespace hedcut;
+
+namespace {
+
+// GL's bilinear lookup with clamp-to-edge, at pixel-space position (x, y) (texel centres
+// at i + 0.5), of channel ch.
+float bilinear(const cv::Mat& m, int ch, float x, float y) {
+  const float fx = x - 0.5f, fy = y - 0.5f;
+  const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+  const float ax = fx - static_cast<float>(x0), ay = fy - static_cast<float>(y0);
+  auto at = [&](int xi, int yi) {
+    xi = std::clamp(xi, 0, m.cols - 1);
+    yi = std::clamp(yi, 0, m.rows - 1);
+    return m.ptr<float>(yi)[xi * m.channels() + ch];
+  };
+  return (1 - ay) * ((1 - ax) * at(x0, y0) + ax * at(x0 + 1, y0)) + ay * ((1 - ax) * at(x0, y0 + 1) + ax * at(x0 + 1, y0 + 1));
+}
+
+// CPU reference of one stripe update (shaders/stripe_*.comp), both window forms.
+cv::Mat cpuStripeUpdate(const cv::Mat& grid, const cv::Mat& field, int pattern, int r, float d, StripeWindow window) {
+  const int w = grid.cols, h = grid.rows;
+  auto dirs = [&](int x, int y, cv::Point2f& wDir, cv::Point2f& rowDir) {
+    const cv::Vec2f t = field.at<cv::Vec2f>(y, x);
+    const cv::Point2f tt(t[0], t[1]), n(-t[1], t[0]);
+    wDir = pattern == 0 ? n : tt;
+    rowDir = pattern == 0 ? tt : n;
+  };
+  cv::Mat rows(h, w, CV_32FC1);
+  if (window == StripeWindow::Split)
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        cv::Point2f wDir, rowDir;
+        dirs(x, y, wDir, rowDir);
+        float sum = 0;
+        for (int j = -r; j <= r; ++j)
+          sum += bilinear(grid, pattern, x + 0.5f + j * rowDir.x, y + 0.5f + j * rowDir.y);
+        rows.at<float>(y, x) = sum / float(2 * r + 1);
+      }
+  cv::Mat out = grid.clone();
+  std::vector<float> win(static_cast<size_t>(2 * r + 1));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      cv::Point2f wDir, rowDir;
+      dirs(x, y, wDir, rowDir);
+      for (int k = -r; k <= r; ++k) {
+        const float cx = x + 0.5f + k * wDir.x, cy = y + 0.5f + k * wDir.y;
+        float v = 0;
+        if (window == StripeWindow::Split) {
+          v = bilinear(rows, 0, cx, cy);
+        } else {
+          for (int j = -r; j <= r; ++j) v += bilinear(grid, pattern, cx + j * rowDir.x, cy + j * rowDir.y);
+          v /= float(2 * r + 1);
+        }
+        win[static_cast<size_t>(k + r)] = v;
+      }
+      out.at<cv::Vec2f>(y, x)[pattern] = core::analyticMatch(win, d).t;
+    }
+  return out;
+}
+
+// Orientation of the pattern: the major axis of the gradient structure tensor over the
+// interior, and its coherence (1 for perfectly parallel stripes).
+void stripeOrientation(const cv::Mat& grid, int ch, int margin, double& angle, double& coherence) {
+  double jxx = 0, jxy = 0, jyy = 0;
+  for (int y = margin; y < grid.rows - margin; ++y)
+    for (int x = margin; x < grid.cols - margin; ++x) {
+      const float gx = 0.5f * (grid.at<cv::Vec2f>(y, x + 1)[ch] - grid.at<cv::Vec2f>(y, x - 1)[ch]);
+      const float gy = 0.5f * (grid.at<cv::Vec2f>(y + 1, x)[ch] - grid.at<cv::Vec2f>(y - 1, x)[ch]);
+      jxx += gx * gx; jxy += gx * gy; jyy += gy * gy;
+    }
+  angle = 0.5 * std::atan2(2 * jxy, jxx - jyy);
+  const double root = std::sqrt((jxx - jyy) * (jxx - jyy) + 4 * jxy * jxy);
+  coherence = root / (jxx + jyy);
+}
+
+// The period of the pattern along `dir`: the period P in [3, 10] whose Fourier component
+// along dir is strongest over the interior.
+double stripePeriod(const cv::Mat& grid, int ch, cv::Point2f dir, int margin) {
+  double mean = 0;
+  int n = 0;
+  for (int y = margin; y < grid.rows - margin; ++y)
+    for (int x = margin; x < grid.cols - margin; ++x) { mean += grid.at<cv::Vec2f>(y, x)[ch]; ++n; }
+  mean /= n;
+  double bestP = 0, bestMag = -1;
+  for (double P = 3.0; P <= 10.0; P += 0.02) {
+    double re = 0, im = 0;
+    for (int y = margin; y < grid.rows - margin; ++y)
+      for (int x = margin; x < grid.cols - margin; ++x) {
+        const double ph = 2 * 3.14159265358979 * (dir.x * x + dir.y * y) / P;
+        const double v = grid.at<cv::Vec2f>(y, x)[ch] - mean;
+        re += v * std::cos(ph); im += v * std::sin(ph);
+      }
+    const double mag = re * re + im * im;
+    if (mag > bestMag) { bestMag = mag; bestP = P; }
+  }
+  return bestP;
+}
+
+double angleBetweenAxes(double a, double b) {
+  double d = std::fmod(std::abs(a - b), 3.14159265358979);
+  return std::min(d, 3.14159265358979 - d) * 180.0 / 3.14159265358979;
+}
+
+}  // namespace
+
+// §5.2 on a constant field from a random start: straight stripes of period d, across the
+// flow for t0 and along it for t1.
+TEST(GpuStripes, ConstantFieldGivesStraightStripesOfPeriodD) {
+  const int w = 160, h = 128;
+  const float angle = 0.5f, d = 6.0f;
+  for (StripeWindow window : {StripeWindow::Split, StripeWindow::Paper}) {
+    Pipeline p(PipelineParams{.spacing = 6, .window = window});
+    p.resize(w, h);
+    p.setStage(Stage::Field, test::constantField(w, h, angle));
+    p.setStage(Stage::Grid, test::randomGrid(w, h, 0.0f, 3.0f, 5));
+    p.stripePass(0, 30);
+    p.stripePass(1, 30);
+    const cv::Mat g = p.download(Stage::Grid);
+    const cv::Point2f t(std::cos(angle), std::sin(angle)), n(-std::sin(angle), std::cos(angle));
+    for (int ch : {0, 1}) {
+      const cv::Point2f across = ch == 0 ? n : t;  // the direction the values change in
+      double ang, coh;
+      stripeOrientation(g, ch, 8, ang, coh);
+      const double period = stripePeriod(g, ch, across, 8);
+      const double off = angleBetweenAxes(ang, std::atan2(across.y, across.x));
+      std::printf("[ stripes  ] window %d t%d: gradient axis %.2f deg off, coherence %.3f, period %.2f px\n",
+                  int(window), ch, off, coh, period);
+      EXPECT_LT(off, 4.0) << "t" << ch << " stripes are not oriented by the field";
+      EXPECT_GT(coh, 0.85) << "t" << ch << " stripes are not straight";
+      EXPECT_NEAR(period, d, 0.3) << "t" << ch << " stripes do not have period d";
+      // The estimators can tell: the random start has no direction and no period.
+      if (window == StripeWindow::Split) {
+        const cv::Mat start = test::randomGrid(w, h, 0.0f, 3.0f, 5);
+        double a0, c0;
+        stripeOrientation(start, ch, 8, a0, c0);
+        EXPECT_LT(c0, 0.2);
+      }
+    }
+  }
+}
+
+// One GPU stripe update equals the CPU reference on a small input, both windows, both
+// patterns. Tolerance: the hardware's bilinear weights may be rounded (1/256 steps on
+// some GPUs), which moves w by ~1e-3 and, where two subranges nearly tie, can flip the
+// choice; so almost every pixel must agree to 2e-3.
+TEST(GpuStripes, OneUpdateEqualsCpuReference) {
+  const int w = 40, h = 32, r = 6;
+  const float d = 6.0f;
+  cv::Mat field(h, w, CV_32FC2);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float a = 0.3f + 0.02f * x + 0.015f * y;
+      field.at<cv::Vec2f>(y, x) = {std::cos(a), std::sin(a)};
+    }
+  const cv::Mat grid = test::randomGrid(w, h, 0.0f, 3.0f, 9);
+  for (StripeWindow window : {StripeWindow::Split, StripeWindow::Paper})
+    for (int pattern : {0, 1}) {
+      Pipeline p(PipelineParams{.spacing = 6, .radius = r, .window = window});
+      p.resize(w, h);
+      p.setStage(Stage::Field, field);
+      p.setStage(Stage::Grid, grid);
+      p.stripePass(pattern, 1);
+      const cv::Mat gpu = p.download(Stage::Grid);
+      const cv::Mat cpu = cpuStripeUpdate(grid, field, pattern, r, d, window);
+      int agree = 0;
+      double sumDiff = 0;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const float a = gpu.at<cv::Vec2f>(y, x)[pattern], b = cpu.at<cv::Vec2f>(y, x)[pattern];
+          sumDiff += std::abs(a - b);
+          if (std::abs(a - b) < 2e-3f) ++agree;
+          EXPECT_EQ(gpu.at<cv::Vec2f>(y, x)[1 - pattern], grid.at<cv::Vec2f>(y, x)[1 - pattern]);
+        }
+      EXPECT_GE(agree, static_cast<int>(0.99 * w * h)) << "window " << int(window) << " pattern " << pattern;
+      EXPECT_LT(sumDiff / (w * h), 2e-3) << "window " << int(window) << " pattern " << pattern;
+    }
+}

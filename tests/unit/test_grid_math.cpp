@@ -1,0 +1,142 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "core/grid_math.h"
+
+using namespace hedcut;
+using namespace hedcut::core;
+
+TEST(PeriodicS, MatchesDefinition) {
+  const float d = 6.0f;
+  EXPECT_FLOAT_EQ(periodicS(0.0f, d), 0.0f);
+  EXPECT_FLOAT_EQ(periodicS(1.5f, d), 1.5f);
+  EXPECT_FLOAT_EQ(periodicS(3.0f, d), 3.0f);
+  EXPECT_FLOAT_EQ(periodicS(4.0f, d), 2.0f);
+  EXPECT_FLOAT_EQ(periodicS(6.0f, d), 0.0f);
+  EXPECT_FLOAT_EQ(periodicS(-1.0f, d), 1.0f);  // periodic: S(-1) = S(5)
+  for (float x = -20.0f; x < 20.0f; x += 0.37f) {
+    EXPECT_NEAR(periodicS(x, d), periodicS(x + d, d), 1e-5f);
+    EXPECT_GE(periodicS(x, d), 0.0f);
+    EXPECT_LE(periodicS(x, d), d / 2);
+  }
+}
+
+// The analytic minimiser of §5.2 against a brute-force search over x.
+TEST(AnalyticMatch, EqualsBruteForceOnRandomWindows) {
+  std::mt19937 rng(7);
+  for (int d : {4, 6, 7, 8}) {
+    for (int r : {d, d / 2 + 1}) {
+      std::uniform_real_distribution<float> val(0.0f, 0.5f * static_cast<float>(d));
+      std::uniform_real_distribution<float> shift(0.0f, static_cast<float>(d));
+      std::normal_distribution<float> noise(0.0f, 0.4f);
+      for (int trial = 0; trial < 40; ++trial) {
+        std::vector<float> w(static_cast<size_t>(2 * r + 1));
+        const bool structured = trial % 2 == 0;  // half near a true stripe, half pure noise
+        const float x0 = shift(rng);
+        for (int i = -r; i <= r; ++i)
+          w[static_cast<size_t>(i + r)] = structured
+              ? periodicS(static_cast<float>(i) + x0, static_cast<float>(d)) + noise(rng)
+              : val(rng);
+        const StripeMatch a = analyticMatch(w, static_cast<float>(d));
+        // Brute force on a 1e-4 grid, then a local refinement on 1e-6.
+        double bestE = 1e30, bestX = 0;
+        for (int k = 0; k < d * 10000; ++k) {
+          const double x = k * 1e-4;
+          const double e = stripeCost(w, static_cast<float>(d), static_cast<float>(x));
+          if (e < bestE) { bestE = e; bestX = x; }
+        }
+        for (int k = -100; k <= 100; ++k) {
+          const double x = bestX + k * 1e-6;
+          const double e = stripeCost(w, static_cast<float>(d), static_cast<float>(x));
+          if (e < bestE) { bestE = e; bestX = x; }
+        }
+        EXPECT_NEAR(a.cost, stripeCost(w, static_cast<float>(d), a.x), 1e-3f) << "cost formula, d=" << d;
+        // E at the analytic x is the brute-force minimum, to 1e-4.
+        const double eA = stripeCost(w, static_cast<float>(d), a.x);
+        EXPECT_NEAR(eA, bestE, 1e-4) << "d=" << d << " r=" << r << " trial=" << trial;
+        // Where the minimum is clear, the updated value t = S(x) agrees too.
+        EXPECT_NEAR(a.t, periodicS(static_cast<float>(bestX), static_cast<float>(d)), 2e-3f)
+            << "d=" << d << " r=" << r << " trial=" << trial;
+      }
+    }
+  }
+}
+
+TEST(AnalyticMatch, RecoversExactShift) {
+  const float d = 6.0f;
+  for (float x0 : {0.0f, 0.3f, 1.25f, 2.9f, 3.5f, 5.75f}) {
+    std::vector<float> w;
+    for (int i = -6; i <= 6; ++i) w.push_back(periodicS(static_cast<float>(i) + x0, d));
+    const StripeMatch m = analyticMatch(w, d);
+    EXPECT_NEAR(m.cost, 0.0f, 1e-4f);
+    EXPECT_NEAR(m.t, periodicS(x0, d), 1e-4f);
+  }
+}
+
+TEST(DotRadius, FollowsSection61BelowHalfSpacing) {
+  const float d = 6.0f;
+  for (float b = 0.95f; b > 0.22f; b -= 0.05f)
+    EXPECT_NEAR(dotRadius(b, d, DotModel::AppendixB), d * std::sqrt((1 - b) / std::numbers::pi_v<float>), 1e-5f);
+}
+
+TEST(DotRadius, ContinuousAtHalfSpacingAndMonotone) {
+  for (float d : {4.0f, 6.0f, 9.0f}) {
+    for (DotModel model : {DotModel::AppendixB, DotModel::Exact}) {
+      const float bHalf = 1.0f - std::numbers::pi_v<float> / 4.0f;  // s = d/2 here
+      EXPECT_NEAR(dotRadius(bHalf + 1e-4f, d, model), d / 2, 2e-3f);
+      EXPECT_NEAR(dotRadius(bHalf - 1e-4f, d, model), d / 2, 2e-3f);
+      float prev = 1e9f;
+      for (int k = 0; k <= 1000; ++k) {
+        const float b = static_cast<float>(k) / 1000.0f;
+        const float s = dotRadius(b, d, model);
+        EXPECT_LE(s, prev + 1e-5f) << "radius must fall as tone brightens, b=" << b;
+        prev = s;
+      }
+      EXPECT_NEAR(dotRadius(0.0f, d, model), d / std::numbers::sqrt2_v<float>, 1e-3f);  // full cover
+      EXPECT_NEAR(dotRadius(1.0f, d, model), 0.0f, 1e-6f);
+    }
+  }
+}
+
+TEST(DotRadius, ExactModelReproducesCoveredArea) {
+  const float d = 6.0f;
+  for (float b = 0.02f; b < 0.99f; b += 0.03f) {
+    const float s = dotRadius(b, d, DotModel::Exact);
+    EXPECT_NEAR(clippedDiscArea(s, d) / (d * d), 1.0f - b, 1e-4f) << "b=" << b;
+  }
+}
+
+TEST(HatchWidth, PreservesToneInCell) {
+  const float d = 6.0f;
+  EXPECT_FLOAT_EQ(hatchWidth(1.0f, d), 0.0f);
+  EXPECT_FLOAT_EQ(hatchWidth(0.0f, d), d);
+  for (float b = 0.0f; b <= 1.0f; b += 0.1f) {
+    const float h = hatchWidth(b, d);
+    EXPECT_NEAR((d - h) * (d - h) / (d * d), b, 1e-5f);  // §6.2: b = (d - h)^2 / d^2
+  }
+}
+
+TEST(InkCoverage, BandIsCentredOnTheEdge) {
+  EXPECT_FLOAT_EQ(inkCoverage(2.0f, 2.0f, 1.0f), 0.5f);
+  EXPECT_FLOAT_EQ(inkCoverage(1.5f, 2.0f, 1.0f), 1.0f);
+  EXPECT_FLOAT_EQ(inkCoverage(2.5f, 2.0f, 1.0f), 0.0f);
+  EXPECT_FLOAT_EQ(inkCoverage(1.9f, 2.0f, 0.0f), 1.0f);
+  EXPECT_FLOAT_EQ(inkCoverage(2.1f, 2.0f, 0.0f), 0.0f);
+}
+
+// The ink of a line across its width integrates to its half-width, thin or thick.
+TEST(LineCoverage, KeepsTheLinesArea) {
+  for (float delta : {0.5f, 1.0f, 2.0f})
+    for (float e : {0.05f, 0.2f, 0.49f, 0.5f, 0.8f, 1.7f}) {
+      double area = 0.0;
+      const double step = 1e-4;
+      for (double x = 0.5 * step; x < 6.0; x += step) area += lineCoverage(float(x), e, delta) * step;
+      EXPECT_NEAR(area, e, 2e-3) << "e=" << e << " delta=" << delta;
+    }
+  // Continuous where the two forms meet.
+  EXPECT_NEAR(lineCoverage(0.3f, 0.5f, 1.0f), lineCoverage(0.3f, 0.4999f, 1.0f), 1e-3f);
+}
