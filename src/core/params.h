@@ -26,7 +26,7 @@ struct FdogParams {
   float sigmaC = 1.0f;   // DoG across the flow, sigma_s = 1.6 sigma_c
   float rho = 0.99f;     // noise suppression
   float sigmaM = 3.0f;   // Gaussian along the flow
-  float tau = 0.98f;     // threshold on 1 + tanh(H), with H on luminance in [0, 1]
+  float tau = 0.99f;     // threshold on 1 + tanh(H), with H on luminance in [0, 1]
 };
 
 struct PipelineParams {
@@ -37,7 +37,7 @@ struct PipelineParams {
   float sMax = 3.0f;             // hatching where the dot radius exceeds this (§6.3)
   float delta = 1.0f;            // antialiasing band width, pixels (§6.1)
   float toneSigma = 1.5f;        // Gaussian smoothing of the tone map T (§6)
-  int mbaFinestCell = 8;         // finest MBA lattice spacing, pixels (§4.2)
+  int mbaFinestCell = 32;        // finest MBA lattice spacing at most this, pixels (§4.2)
   std::uint32_t seed = 1;        // hash seed for the t1 start
   bool drawLines = true;         // feature lines on top (§3)
   StripeWindow window = StripeWindow::Split;

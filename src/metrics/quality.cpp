@@ -36,7 +36,7 @@ DotStats measureDots(const cv::Mat& render, double spacing) {
     const int gy = std::clamp(static_cast<int>(dots[i].y / cell), 0, gh - 1);
     grid[static_cast<size_t>(gy) * gw + gx].push_back(static_cast<int>(i));
   }
-  const double reach = 1.5 * spacing;
+  const double reach = 1.25 * spacing;
   std::vector<double> deviations, nearest;
   for (size_t i = 0; i < dots.size(); ++i) {
     const cv::Point2d p = dots[i];

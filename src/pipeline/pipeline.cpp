@@ -128,8 +128,12 @@ void Pipeline::etfPass() {
   const GLuint zero = 0;
   maxMag_.upload(&zero, sizeof zero);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, maxMag_.id());
+  // The gradient is taken on T, not on the raw luminance: Kang et al. smooth the input
+  // before the ETF, and on fur and grain the raw gradient's direction is noise, which the
+  // isophote pixels would carry into the field (measured: median grid deviation on
+  // clips/chelsea.png 7.4 deg from T, 8.2 deg from the raw luminance).
   const auto& init = program("etf_init.comp");
-  gpu::bindSampler(0, lum_, false);
+  gpu::bindSampler(0, tone_, false);
   gpu::bindImage(0, etf_, GL_WRITE_ONLY);
   init.dispatch2D(width_, height_);
   const auto& smooth = program("etf_smooth.comp");

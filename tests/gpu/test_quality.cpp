@@ -1,0 +1,33 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include <cstdio>
+
+#include "gpu_test.h"
+#include "metrics/quality.h"
+#include "pipeline/pipeline.h"
+
+using namespace hedcut;
+
+// The quality the paper claims, on the bundled photos at the default settings:
+//  - alignment: median deviation of the four-neighbour gaps from 90 deg <= 8 deg
+//    (blue-noise or Lloyd stippling gives about 30 deg), on a --no-lines --smax 100
+//    rendering;
+//  - spacing: coefficient of variation of nearest-neighbour spacing <= 0.12;
+//  - tone: PSNR of the output blurred at sigma 4 against the blurred input >= 22 dB,
+//    with lines on.
+TEST(GpuQuality, BundledPhotosMeetTheTargets) {
+  for (const char* name : {"chelsea.png", "coffee.png"}) {
+    const cv::Mat bgr = cv::imread(std::string(HEDCUT_CLIPS_DIR) + "/" + name, cv::IMREAD_COLOR);
+    ASSERT_FALSE(bgr.empty()) << name;
+    const double psnr = metrics::blurredPsnr(Pipeline(PipelineParams{}).run(bgr), metrics::luminance(bgr), 4.0);
+    const auto st = metrics::measureDots(Pipeline(PipelineParams{.sMax = 100.0f, .drawLines = false}).run(bgr), 6.0);
+    std::printf("[ quality  ] %-12s alignment %.2f deg (%zu of %zu dots), spacing CV %.3f, tone PSNR %.2f dB\n", name,
+                st.medianDeviationDeg, st.measured, st.dots, st.spacingCv, psnr);
+    EXPECT_GT(st.measured, 500u) << name;
+    EXPECT_LE(st.medianDeviationDeg, 8.0) << name;
+    EXPECT_LE(st.spacingCv, 0.12) << name;
+    EXPECT_GE(psnr, 22.0) << name;
+  }
+}
