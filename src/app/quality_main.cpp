@@ -7,6 +7,7 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "app/options.h"
@@ -22,6 +23,8 @@ int main(int argc, char** argv) {
   CLI::App app{"hedcut-quality: grid alignment, spacing and tone figures of hedcut renderings, as JSON",
                "hedcut-quality"};
   app.add_option("inputs", inputs, "input images")->required();
+  std::string dotMapDir;
+  app.add_option("--dot-map-dir", dotMapDir, "write each input's measured dots, coloured by deviation, as a PNG here");
   hedcut::app::addPipelineOptions(app, params);
   try {
     app.parse(argc, argv);
@@ -48,7 +51,12 @@ int main(int argc, char** argv) {
       dotsOnly.drawLines = false;
       dotsOnly.sMax = 100.0f;
       hedcut::Pipeline dots(dotsOnly);
-      const auto st = hedcut::metrics::measureDots(dots.run(bgr), params.spacing);
+      const cv::Mat dotRender = dots.run(bgr);
+      const auto st = hedcut::metrics::measureDots(dotRender, params.spacing);
+      if (!dotMapDir.empty())
+        hedcut::io::writeImageAtomic(
+            (std::filesystem::path(dotMapDir) / (std::filesystem::path(in).stem().string() + "-dots.png")).string(),
+            hedcut::metrics::drawDotMap(dotRender, st));
       report.push_back({{"input", in},
                         {"width", bgr.cols},
                         {"height", bgr.rows},
@@ -57,6 +65,7 @@ int main(int argc, char** argv) {
                         {"dots", st.dots},
                         {"dots_measured", st.measured},
                         {"alignment_median_deg", st.medianDeviationDeg},
+                        {"alignment_median_all_dots_deg", st.medianDeviationAllDeg},
                         {"spacing_mean_px", st.spacingMean},
                         {"spacing_cv", st.spacingCv},
                         {"renderer", ctx->info().renderer}});

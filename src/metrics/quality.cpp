@@ -12,7 +12,7 @@ namespace hedcut::metrics {
 
 DotStats measureDots(const cv::Mat& render, double spacing) {
   CV_Assert(render.type() == CV_32FC1);
-  cv::Mat ink = render < 0.5f;
+  cv::Mat ink = render <= 0.1f;
   cv::Mat labels, stats, centroids;
   const int n = cv::connectedComponentsWithStats(ink, labels, stats, centroids, 8, CV_32S);
   // A dot is a component no larger than one grid cell; merged dots (dark tone) and lines
@@ -37,7 +37,7 @@ DotStats measureDots(const cv::Mat& render, double spacing) {
     grid[static_cast<size_t>(gy) * gw + gx].push_back(static_cast<int>(i));
   }
   const double reach = 1.25 * spacing;
-  std::vector<double> deviations, nearest;
+  std::vector<double> deviations, nearest, all;
   for (size_t i = 0; i < dots.size(); ++i) {
     const cv::Point2d p = dots[i];
     std::vector<std::pair<double, int>> cand;
@@ -53,7 +53,6 @@ DotStats measureDots(const cv::Mat& render, double spacing) {
       }
     if (cand.size() < 4) continue;
     std::partial_sort(cand.begin(), cand.begin() + 4, cand.end());
-    if (cand[3].first > reach) continue;
     std::array<double, 4> ang;
     for (int k = 0; k < 4; ++k) {
       const cv::Point2d v = dots[static_cast<size_t>(cand[static_cast<size_t>(k)].second)] - p;
@@ -65,14 +64,21 @@ DotStats measureDots(const cv::Mat& render, double spacing) {
       double gap = (k < 3 ? ang[static_cast<size_t>(k + 1)] : ang[0] + 360.0) - ang[static_cast<size_t>(k)];
       dev += std::abs(gap - 90.0);
     }
+    all.push_back(dev / 4.0);
+    if (cand[3].first > reach) continue;
     deviations.push_back(dev / 4.0);
     nearest.push_back(cand[0].first);
+    out.samples.push_back({p.x, p.y, dev / 4.0});
   }
   out.measured = deviations.size();
   if (deviations.empty()) return out;
-  auto mid = deviations.begin() + static_cast<long>(deviations.size() / 2);
-  std::nth_element(deviations.begin(), mid, deviations.end());
-  out.medianDeviationDeg = *mid;
+  auto median = [](std::vector<double> v) {
+    auto mid = v.begin() + static_cast<long>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return *mid;
+  };
+  out.medianDeviationDeg = median(deviations);
+  out.medianDeviationAllDeg = median(all);
   double sum = 0.0, sum2 = 0.0;
   for (double v : nearest) {
     sum += v;
@@ -82,6 +88,19 @@ DotStats measureDots(const cv::Mat& render, double spacing) {
   out.spacingMean = mean;
   out.spacingCv = std::sqrt(std::max(0.0, sum2 / static_cast<double>(nearest.size()) - mean * mean)) / mean;
   return out;
+}
+
+cv::Mat drawDotMap(const cv::Mat& render, const DotStats& stats) {
+  cv::Mat u8, vis;
+  render.convertTo(u8, CV_8U, 255.0);
+  cv::cvtColor(u8, vis, cv::COLOR_GRAY2BGR);
+  vis = vis * 0.4 + cv::Scalar(153, 153, 153);
+  for (const DotSample& s : stats.samples) {
+    const cv::Scalar c = s.deviationDeg < 8 ? cv::Scalar(0, 160, 0) : s.deviationDeg < 20 ? cv::Scalar(0, 160, 255)
+                                                                                          : cv::Scalar(0, 0, 255);
+    cv::circle(vis, cv::Point(cvRound(s.x), cvRound(s.y)), 2, c, -1);
+  }
+  return vis;
 }
 
 cv::Mat luminance(const cv::Mat& bgr) {

@@ -8,7 +8,14 @@
 //  - tone: PSNR of the Gaussian-blurred output against the blurred input luminance.
 #include <opencv2/core.hpp>
 
+#include <vector>
+
 namespace hedcut::metrics {
+
+struct DotSample {
+  double x, y;          // centroid, pixels
+  double deviationDeg;  // mean |gap - 90| over its four neighbour gaps
+};
 
 struct DotStats {
   size_t dots = 0;              // dots detected
@@ -16,10 +23,21 @@ struct DotStats {
   double medianDeviationDeg = 0.0;
   double spacingMean = 0.0;
   double spacingCv = 0.0;
+  double medianDeviationAllDeg = 0.0;  // the same over every dot with four neighbours
+  std::vector<DotSample> samples;      // the measured dots
 };
 
 // `render` is CV_32FC1 in [0, 1] (ink dark). `spacing` is d.
+// Dots are the connected cores of the ink (ink >= 0.9, so antialiased edges of touching
+// dots do not join them) no larger than 0.8 d^2. A dot is measured when its four nearest
+// neighbours all lie within 1.25 d (a complete neighbourhood: between the first ring at d
+// and the diagonals at 1.41 d); a dot without one borders merged dark ink or blank paper,
+// where its nearest four would include diagonals. medianDeviationAllDeg keeps them in.
 DotStats measureDots(const cv::Mat& render, double spacing);
+
+// The measured dots drawn over the rendering: green under 8 deg, orange under 20 deg,
+// red above.
+cv::Mat drawDotMap(const cv::Mat& render, const DotStats& stats);
 
 // Luminance of an 8-bit BGR image, CV_32FC1 in [0, 1], with the pipeline's weights.
 cv::Mat luminance(const cv::Mat& bgr);
