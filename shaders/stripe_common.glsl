@@ -38,3 +38,19 @@ float matchStripe(float w[kTaps], float d) {
   }
   return periodicS(bestX, d);
 }
+
+// A window whose row averages are all but equal carries no stripe: the update would
+// pick the flattest template (t = d/4) and, its neighbours doing the same, a uniform
+// region is a fixed point that never grows stripes (it forms where the jump-flooding
+// start crosses the field at a steep angle). Such pixels restart from the seeded hash
+// while uReseed is set, and then organise like the hashed t1 start.
+uniform uint uReseed;   // 0: never; else the hash salt of this iteration
+bool flatWindow(float w[kTaps], float d) {
+  float lo = w[0], hi = w[0];
+  for (int k = 1; k < kTaps; ++k) { lo = min(lo, w[k]); hi = max(hi, w[k]); }
+  return hi - lo < 0.02 * d;
+}
+float updateStripe(float w[kTaps], float d, ivec2 p) {
+  if (uReseed != 0u && flatWindow(w, d)) return 0.5 * d * hash01(p, uReseed);
+  return matchStripe(w, d);
+}

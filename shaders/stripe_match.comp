@@ -21,6 +21,6 @@ void main() {
   float w[kTaps];
   for (int k = 0; k < kTaps; ++k) w[k] = texture(uRows, (pc + float(k - RADIUS) * wDir) * inv).r;
   vec2 old = texelFetch(uGrid, p, 0).xy;
-  float tNew = matchStripe(w, uSpacing);
+  float tNew = updateStripe(w, uSpacing, p);
   imageStore(uDst, p, vec4(uPattern == 0 ? vec2(tNew, old.y) : vec2(old.x, tNew), 0.0, 0.0));
 }

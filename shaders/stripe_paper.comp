@@ -32,6 +32,6 @@ void main() {
     w[k] = sum / float(kTaps);
   }
   vec2 old = texelFetch(uGrid, p, 0).xy;
-  float tNew = matchStripe(w, uSpacing);
+  float tNew = updateStripe(w, uSpacing, p);
   imageStore(uDst, p, vec4(uPattern == 0 ? vec2(tNew, old.y) : vec2(old.x, tNew), 0.0, 0.0));
 }

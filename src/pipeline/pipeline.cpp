@@ -56,6 +56,14 @@ void Pipeline::resize(int w, int h) {
   for (gpu::Texture* t : {&lum_, &tone_, &scratchR_, &dog_, &rows_, &output_}) gpu::ensureTexture(*t, w, h, GL_R32F);
   for (gpu::Texture* t : {&lines_, &field_, &seeds_, &seedsTmp_, &grid_, &gridTmp_}) gpu::ensureTexture(*t, w, h, GL_RG32F);
   for (gpu::Texture* t : {&etf_, &etfTmp_, &features_, &tensor_}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
+  // The stripe windows reach up to r * sqrt(2) pixels past the border. Clamping there
+  // would give rows of one repeated value, which flattens the pattern until a uniform
+  // t = d/4 region, a fixed point of the update, spreads from the border; mirroring
+  // continues the stripes instead.
+  for (gpu::Texture* t : {&grid_, &gridTmp_, &rows_}) {
+    glTextureParameteri(t->id(), GL_TEXTURE_WRAP_S, GL_MIRRORED_REPEAT);
+    glTextureParameteri(t->id(), GL_TEXTURE_WRAP_T, GL_MIRRORED_REPEAT);
+  }
 }
 
 gpu::Texture& Pipeline::tex(Stage s) { return const_cast<gpu::Texture&>(std::as_const(*this).tex(s)); }
@@ -255,10 +263,16 @@ void Pipeline::stripePass(int pattern, int iterations) {
   ScopedPass pass(timer_, pattern == 0 ? "stripe-t0" : "stripe-t1");
   const float d = static_cast<float>(params_.spacing);
   for (int it = 0; it < iterations; ++it) {
+    // Flat windows restart from the hash in the first half of the iterations only, so
+    // the restarted pixels have the second half to organise (stripe_common.glsl).
+    const unsigned reseed = 2 * it < iterations - 1
+        ? (params_.seed * 7919u + static_cast<unsigned>(pattern) * 131u + static_cast<unsigned>(it)) | 1u
+        : 0u;
     if (params_.window == StripeWindow::Paper) {
       const auto& p = program("stripe_paper.comp");
       p.set("uPattern", pattern);
       p.set("uSpacing", d);
+      p.set("uReseed", reseed);
       gpu::bindSampler(0, grid_, true);
       gpu::bindSampler(1, field_, false);
       gpu::bindImage(0, gridTmp_, GL_WRITE_ONLY);
@@ -273,6 +287,7 @@ void Pipeline::stripePass(int pattern, int iterations) {
       const auto& match = program("stripe_match.comp");
       match.set("uPattern", pattern);
       match.set("uSpacing", d);
+      match.set("uReseed", reseed);
       gpu::bindSampler(0, rows_, true);
       gpu::bindSampler(1, field_, false);
       gpu::bindSampler(2, grid_, false);

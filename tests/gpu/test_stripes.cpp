@@ -15,15 +15,20 @@ using namespace hedcut;
 
 namespace {
 
-// GL's bilinear lookup with clamp-to-edge, at pixel-space position (x, y) (texel centres
-// at i + 0.5), of channel ch.
+// GL's bilinear lookup with mirrored-repeat addressing (as the pipeline sets on its
+// stripe textures), at pixel-space position (x, y) (texel centres at i + 0.5), of
+// channel ch.
 float bilinear(const cv::Mat& m, int ch, float x, float y) {
   const float fx = x - 0.5f, fy = y - 0.5f;
   const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
   const float ax = fx - static_cast<float>(x0), ay = fy - static_cast<float>(y0);
   auto at = [&](int xi, int yi) {
-    xi = std::clamp(xi, 0, m.cols - 1);
-    yi = std::clamp(yi, 0, m.rows - 1);
+    auto mirror = [](int i, int n) {
+      i = ((i % (2 * n)) + 2 * n) % (2 * n);
+      return i < n ? i : 2 * n - 1 - i;
+    };
+    xi = mirror(xi, m.cols);
+    yi = mirror(yi, m.rows);
     return m.ptr<float>(yi)[xi * m.channels() + ch];
   };
   return (1 - ay) * ((1 - ax) * at(x0, y0) + ax * at(x0 + 1, y0)) + ay * ((1 - ax) * at(x0, y0 + 1) + ax * at(x0 + 1, y0 + 1));
