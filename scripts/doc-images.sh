@@ -11,4 +11,6 @@ build/hedcut clips/coffee.png -o "$out/coffee-hedcut.png"
 for f in 01-tone 02-lines 03-features 04-field-lic 05-stripes-t0 06-stripes-t1 07-grid; do
   cp "$tmp/chelsea/$f.png" "$out/chelsea-$f.png"
 done
-echo "wrote $(ls "$out" | wc -l) images into $out"
+
+build/hedcut-quality clips/chelsea.png --dot-map-dir "$out" >/dev/null
+echo "wrote the dot map"

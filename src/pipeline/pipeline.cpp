@@ -139,7 +139,7 @@ void Pipeline::etfPass() {
   // The gradient is taken on T, not on the raw luminance: Kang et al. smooth the input
   // before the ETF, and on fur and grain the raw gradient's direction is noise, which the
   // isophote pixels would carry into the field (measured: median grid deviation on
-  // clips/chelsea.png 7.4 deg from T, 8.2 deg from the raw luminance).
+  // clips/chelsea.png 7.4 deg from T, 8.1 deg from the raw luminance).
   const auto& init = program("etf_init.comp");
   gpu::bindSampler(0, tone_, false);
   gpu::bindImage(0, etf_, GL_WRITE_ONLY);
