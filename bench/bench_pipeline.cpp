@@ -27,6 +27,12 @@ cv::Mat gImage;
 
 using PassFn = std::function<void(hedcut::Pipeline&)>;
 
+hedcut::PipelineParams withWindow(hedcut::StripeWindow window) {
+  hedcut::PipelineParams p;
+  p.window = window;
+  return p;
+}
+
 double finishMs(const std::chrono::steady_clock::time_point& t0) {
   glFinish();
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -34,7 +40,7 @@ double finishMs(const std::chrono::steady_clock::time_point& t0) {
 
 // Times one pass; the pipeline has run once on the image, so every input is in place.
 void benchPass(benchmark::State& state, hedcut::StripeWindow window, PassFn pass) {
-  hedcut::Pipeline p(hedcut::PipelineParams{.window = window});
+  hedcut::Pipeline p(withWindow(window));
   p.run(gImage);
   glFinish();
   for (auto _ : state) {
@@ -46,7 +52,7 @@ void benchPass(benchmark::State& state, hedcut::StripeWindow window, PassFn pass
 }
 
 void benchTotal(benchmark::State& state, hedcut::StripeWindow window) {
-  hedcut::Pipeline p(hedcut::PipelineParams{.window = window});
+  hedcut::Pipeline p(withWindow(window));
   p.run(gImage);  // first run compiles the shaders in the driver
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -55,7 +61,7 @@ void benchTotal(benchmark::State& state, hedcut::StripeWindow window) {
     state.SetIterationTime(finishMs(t0) / 1000.0);
     p.takeTimings();
   }
-  state.counters["Mpx/s"] = benchmark::Counter(gImage.total() * 1e-6 * static_cast<double>(state.iterations()),
+  state.counters["Mpx/s"] = benchmark::Counter(static_cast<double>(gImage.total()) * 1e-6 * static_cast<double>(state.iterations()),
                                                benchmark::Counter::kIsRate);
 }
 

@@ -137,7 +137,11 @@ cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels) {
 namespace {
 std::string tempNameFor(const std::string& path) {
   const std::filesystem::path p(path);
-  return (p.parent_path() / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid()))).string();
+  std::string name = ".";
+  name += p.filename().string();
+  name += ".tmp-";
+  name += std::to_string(::getpid());
+  return (p.parent_path() / name).string();
 }
 }  // namespace
 

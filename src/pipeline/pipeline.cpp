@@ -121,14 +121,19 @@ void Pipeline::tonePass() {
   // T: separable Gaussian, x then y.
   const auto& blur = program("gauss_blur.comp");
   blur.set("uSigma", params_.toneSigma);
-  blur.set("uDir", 1, 0);
-  gpu::bindSampler(0, lum_, false);
-  gpu::bindImage(0, scratchR_, GL_WRITE_ONLY);
-  blur.dispatch2D(width_, height_);
-  blur.set("uDir", 0, 1);
-  gpu::bindSampler(0, scratchR_, false);
-  gpu::bindImage(0, tone_, GL_WRITE_ONLY);
-  blur.dispatch2D(width_, height_);
+  separable(blur, lum_, scratchR_, tone_);
+}
+
+void Pipeline::separable(const gpu::ComputeProgram& prog, const gpu::Texture& src, const gpu::Texture& tmp,
+                         const gpu::Texture& dst) {
+  prog.set("uDir", 1, 0);
+  gpu::bindSampler(0, src, false);
+  gpu::bindImage(0, tmp, GL_WRITE_ONLY);
+  prog.dispatch2D(width_, height_);
+  prog.set("uDir", 0, 1);
+  gpu::bindSampler(0, tmp, false);
+  gpu::bindImage(0, dst, GL_WRITE_ONLY);
+  prog.dispatch2D(width_, height_);
 }
 
 void Pipeline::etfPass() {
@@ -147,16 +152,7 @@ void Pipeline::etfPass() {
   const auto& smooth = program("etf_smooth.comp");
   smooth.set("uRadius", params_.etf.radius);
   smooth.set("uEta", params_.etf.eta);
-  for (int it = 0; it < params_.etf.iterations; ++it) {
-    smooth.set("uDir", 1, 0);
-    gpu::bindSampler(0, etf_, false);
-    gpu::bindImage(0, etfTmp_, GL_WRITE_ONLY);
-    smooth.dispatch2D(width_, height_);
-    smooth.set("uDir", 0, 1);
-    gpu::bindSampler(0, etfTmp_, false);
-    gpu::bindImage(0, etf_, GL_WRITE_ONLY);
-    smooth.dispatch2D(width_, height_);
-  }
+  for (int it = 0; it < params_.etf.iterations; ++it) separable(smooth, etf_, etfTmp_, etf_);
 }
 
 void Pipeline::lineMapPass() {

@@ -80,6 +80,9 @@ class Pipeline {
   gpu::Texture& tex(Stage s);
   const gpu::Texture& tex(Stage s) const;
   const gpu::ComputeProgram& program(const char* file) const;
+  // A separable pass: `prog` along x from src into tmp, then along y from tmp into dst.
+  void separable(const gpu::ComputeProgram& prog, const gpu::Texture& src, const gpu::Texture& tmp,
+                 const gpu::Texture& dst);
 
   PipelineParams params_;
   int width_ = 0, height_ = 0;

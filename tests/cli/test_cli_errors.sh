@@ -49,5 +49,10 @@ expect 2 "^hedcut: error: .*--frobnicate" "$CLIPS/chelsea.png" -o "$OUT/out.png"
 expect 2 "^hedcut: error: --output: missing" "$CLIPS/chelsea.png"
 expect 2 "^hedcut: error: input: missing" -o "$OUT/out.png"
 
+# No GPU context (glvnd pointed at no vendor): one line naming each EGL platform tried.
+export __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/egl_vendor.json
+expect 1 "^hedcut: error: GPU: no OpenGL 4.5 context: EGL device: .*; EGL surfaceless: " "$CLIPS/chelsea.png" -o "$OUT/out.png"
+unset __EGL_VENDOR_LIBRARY_FILENAMES
+
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]
