@@ -1,0 +1,160 @@
+#include "reader.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+extern "C" {
+#include <libavutil/imgutils.h>
+}
+
+namespace hedcut::video {
+
+VideoReader::VideoReader(const std::string& path, double startSeconds) : path_(path) {
+  std::error_code ec;
+  const bool pattern = path.find('%') != std::string::npos;
+  if (!pattern && !std::filesystem::exists(path, ec)) throw VideoError(path, "no such file");
+  if (!pattern && std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) == 0)
+    throw VideoError(path, "empty file (0 bytes)");
+  AVFormatContext* raw = nullptr;
+  int r = avformat_open_input(&raw, path.c_str(), nullptr, nullptr);
+  if (r < 0) throw VideoError(path, "cannot open as video: " + averr(r));
+  fmt_.reset(raw);
+  r = avformat_find_stream_info(fmt_.get(), nullptr);
+  if (r < 0) throw VideoError(path, "cannot read stream info: " + averr(r));
+
+  // The best video stream that is not an attached picture (cover art).
+  for (unsigned i = 0; i < fmt_->nb_streams; ++i) {
+    const AVStream* s = fmt_->streams[i];
+    if (s->codecpar->codec_type == AVMEDIA_TYPE_VIDEO && !(s->disposition & AV_DISPOSITION_ATTACHED_PIC)) {
+      if (videoStream_ < 0) videoStream_ = static_cast<int>(i);
+    }
+  }
+  const int best = av_find_best_stream(fmt_.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+  if (best >= 0 && !(fmt_->streams[best]->disposition & AV_DISPOSITION_ATTACHED_PIC)) videoStream_ = best;
+  if (videoStream_ < 0) throw VideoError(path, "no video stream");
+
+  AVStream* st = fmt_->streams[videoStream_];
+  const AVCodec* codec = avcodec_find_decoder(st->codecpar->codec_id);
+  if (!codec) throw VideoError(path, std::string("no decoder for ") + avcodec_get_name(st->codecpar->codec_id));
+  dec_.reset(avcodec_alloc_context3(codec));
+  if (!dec_) throw std::bad_alloc();
+  r = avcodec_parameters_to_context(dec_.get(), st->codecpar);
+  if (r < 0) throw VideoError(path, "decoder parameters: " + averr(r));
+  dec_->thread_count = 2;
+  r = avcodec_open2(dec_.get(), codec, nullptr);
+  if (r < 0) throw VideoError(path, "cannot open decoder: " + averr(r));
+
+  info_.width = st->codecpar->width;
+  info_.height = st->codecpar->height;
+  if (info_.width <= 0 || info_.height <= 0) throw VideoError(path, "video stream has no frame size");
+  info_.timeBase = st->time_base;
+  info_.frameRate = av_guess_frame_rate(fmt_.get(), st, nullptr);
+  if (info_.frameRate.num <= 0 || info_.frameRate.den <= 0) info_.frameRate = {25, 1};
+  if (st->duration > 0) info_.durationSeconds = static_cast<double>(st->duration) * av_q2d(st->time_base);
+  else if (fmt_->duration > 0) info_.durationSeconds = static_cast<double>(fmt_->duration) / AV_TIME_BASE;
+  exactFrameCount_ = st->nb_frames;
+  info_.frameCountEstimate = st->nb_frames > 0 ? st->nb_frames
+                                               : static_cast<int64_t>(std::llround(info_.durationSeconds * av_q2d(info_.frameRate)));
+  info_.codecName = codec->name;
+  info_.imageSequence = std::strstr(fmt_->iformat->name, "image2") != nullptr;
+
+  if (startSeconds > 0.0) {
+    startPts_ = static_cast<int64_t>(std::llround(startSeconds / av_q2d(st->time_base)));
+    if (st->start_time != AV_NOPTS_VALUE) startPts_ += st->start_time;
+    r = av_seek_frame(fmt_.get(), videoStream_, startPts_, AVSEEK_FLAG_BACKWARD);
+    if (r < 0) throw VideoError(path, "cannot seek to " + std::to_string(startSeconds) + " s: " + averr(r));
+    if (info_.frameCountEstimate > 0)
+      info_.frameCountEstimate = std::max<int64_t>(
+          0, info_.frameCountEstimate - static_cast<int64_t>(std::llround(startSeconds * av_q2d(info_.frameRate))));
+  }
+  frame_ = makeFrame();
+  pkt_ = makePacket();
+}
+
+void VideoReader::convert(const AVFrame& f, DecodedFrame& out) {
+  if (!sws_ || swsW_ != f.width || swsH_ != f.height || swsFmt_ != f.format) {
+    sws_.reset(sws_getContext(f.width, f.height, static_cast<AVPixelFormat>(f.format), f.width, f.height,
+                              AV_PIX_FMT_BGR24, SWS_BILINEAR, nullptr, nullptr, nullptr));
+    if (!sws_) throw VideoError(path_, "cannot convert the decoded pixel format");
+    swsW_ = f.width;
+    swsH_ = f.height;
+    swsFmt_ = f.format;
+  }
+  out.bgr.create(f.height, f.width, CV_8UC3);
+  uint8_t* dst[1] = {out.bgr.data};
+  int dstStride[1] = {static_cast<int>(out.bgr.step)};
+  sws_scale(sws_.get(), f.data, f.linesize, 0, f.height, dst, dstStride);
+}
+
+bool VideoReader::receive(DecodedFrame& out) {
+  for (;;) {
+    const int r = avcodec_receive_frame(dec_.get(), frame_.get());
+    if (r == AVERROR(EAGAIN)) return false;
+    if (r == AVERROR_EOF) {
+      done_ = true;
+      return false;
+    }
+    if (r < 0) {
+      ++corrupt_;
+      continue;
+    }
+    int64_t pts = frame_->best_effort_timestamp;
+    if (pts == AV_NOPTS_VALUE) pts = frame_->pts;
+    if (pts == AV_NOPTS_VALUE)  // no timestamps at all: from the frame rate
+      pts = av_rescale_q(nextIndex_, av_inv_q(info_.frameRate), info_.timeBase);
+    if (startPts_ != AV_NOPTS_VALUE && pts < startPts_) {
+      av_frame_unref(frame_.get());
+      continue;
+    }
+    convert(*frame_, out);
+    out.pts = pts;
+    out.seconds = static_cast<double>(pts) * av_q2d(info_.timeBase);
+    out.index = nextIndex_++;
+    av_frame_unref(frame_.get());
+    return true;
+  }
+}
+
+bool VideoReader::read(DecodedFrame& out) {
+  for (;;) {
+    if (receive(out)) return true;
+    if (done_) {
+      // A container that states its frame count and delivered fewer was cut short.
+      if (exactFrameCount_ > 0 && startPts_ == AV_NOPTS_VALUE && nextIndex_ < exactFrameCount_) truncated_ = true;
+      return false;
+    }
+    if (flushing_) {
+      // The decoder is drained only by receive(); EAGAIN while flushing means nothing
+      // more will come.
+      done_ = true;
+      return false;
+    }
+    if (!pending_) {
+      const int r = av_read_frame(fmt_.get(), pkt_.get());
+      if (r < 0) {
+        if (r != AVERROR_EOF) truncated_ = true;  // a read error before the end
+        avcodec_send_packet(dec_.get(), nullptr);  // drain
+        flushing_ = true;
+        continue;
+      }
+      if (pkt_->stream_index != videoStream_) {
+        if (sink_) sink_(*pkt_);
+        av_packet_unref(pkt_.get());
+        continue;
+      }
+      if (pkt_->flags & AV_PKT_FLAG_CORRUPT) ++corrupt_;
+    }
+    const int s = avcodec_send_packet(dec_.get(), pkt_.get());
+    if (s == AVERROR(EAGAIN)) {
+      pending_ = true;  // receive first, then send this packet again
+      continue;
+    }
+    pending_ = false;
+    if (s < 0 && s != AVERROR_EOF) ++corrupt_;  // the decoder rejected it: skip
+    av_packet_unref(pkt_.get());
+  }
+}
+
+}  // namespace hedcut::video

@@ -1,0 +1,83 @@
+#pragma once
+// Demuxes and decodes the best video stream of any input libav reads (files, and image
+// sequences such as frames/%04d.png through the image2 demuxer), one BGR frame at a
+// time, so memory stays flat however long the input. Packets of the other streams that
+// the writer may copy (audio) are handed out as they are read.
+//
+// Errors: open() throws VideoError naming the file (missing, not a media file, no
+// video stream, no decoder). During reading, a packet the decoder rejects is skipped and
+// counted (corruptPackets()); a read error before the end (a truncated file) ends the
+// stream early and sets truncated().
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "av.h"
+
+namespace hedcut::video {
+
+struct VideoInfo {
+  int width = 0, height = 0;
+  AVRational timeBase{1, 25};    // of the video stream: frame timestamps are in this
+  AVRational frameRate{25, 1};   // average (or guessed) frame rate
+  double durationSeconds = 0.0;  // 0 if unknown
+  int64_t frameCountEstimate = 0;  // 0 if unknown
+  std::string codecName;
+  bool imageSequence = false;
+};
+
+struct DecodedFrame {
+  cv::Mat bgr;          // CV_8UC3
+  int64_t pts = 0;      // in VideoInfo::timeBase
+  double seconds = 0.0;
+  int64_t index = 0;    // 0-based, in decode order of this reader
+};
+
+class VideoReader {
+ public:
+  // Opens `path`; when startSeconds > 0, seeks there (to the key frame before it) and
+  // drops the frames before startSeconds.
+  explicit VideoReader(const std::string& path, double startSeconds = 0.0);
+
+  const VideoInfo& info() const { return info_; }
+  const std::string& path() const { return path_; }
+  AVFormatContext* format() const { return fmt_.get(); }
+  int videoStreamIndex() const { return videoStream_; }
+
+  // Called with every packet of a non-video stream (the reader keeps ownership).
+  void setOtherPacketSink(std::function<void(const AVPacket&)> sink) { sink_ = std::move(sink); }
+
+  // The next frame; false at the end of the stream.
+  bool read(DecodedFrame& out);
+
+  int64_t corruptPackets() const { return corrupt_; }
+  bool truncated() const { return truncated_; }
+
+ private:
+  bool receive(DecodedFrame& out);
+  void convert(const AVFrame& f, DecodedFrame& out);
+
+  std::string path_;
+  InputFormatPtr fmt_;
+  CodecContextPtr dec_;
+  SwsPtr sws_;
+  FramePtr frame_;
+  PacketPtr pkt_;
+  int videoStream_ = -1;
+  VideoInfo info_;
+  std::function<void(const AVPacket&)> sink_;
+  int64_t startPts_ = AV_NOPTS_VALUE;
+  int64_t nextIndex_ = 0;
+  int64_t corrupt_ = 0;
+  bool truncated_ = false;
+  bool flushing_ = false;
+  bool pending_ = false;  // pkt_ holds a video packet the decoder refused with EAGAIN
+  int64_t exactFrameCount_ = 0;
+  bool done_ = false;
+  int swsW_ = 0, swsH_ = 0, swsFmt_ = -1;
+};
+
+}  // namespace hedcut::video

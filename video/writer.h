@@ -1,0 +1,74 @@
+#pragma once
+// Encodes frames to H.264 (libx264, yuv420p) in MP4 or Matroska by the output's
+// extension, or to an image sequence (a name with %d, such as frames/%04d.png, through
+// the image2 muxer). Keeps the frame timestamps as given (variable frame rate included),
+// and copies the audio streams of a source reader without re-encoding where the
+// container can hold their codec (others are left out, with a warning).
+//
+// A file is written under a temporary name beside the output and renamed by finish(),
+// so the output name only ever holds a whole, playable file. Errors throw VideoError
+// naming the output.
+#include <opencv2/core.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "av.h"
+
+namespace hedcut::video {
+
+class VideoReader;
+
+struct WriterConfig {
+  int width = 0, height = 0;       // of the frames passed to write()
+  AVRational timeBase{1, 25};      // of the pts passed to write()
+  AVRational frameRate{25, 1};     // nominal, for the encoder's rate control
+  int crf = 18;                    // libx264 constant rate factor
+  std::string preset = "fast";     // libx264 preset
+  int64_t ptsOffset = 0;           // subtracted from every pts (a --start offset)
+  double startSeconds = 0.0;       // audio before this is dropped, the rest shifted
+};
+
+class VideoWriter {
+ public:
+  // `audioSource` may be null; its non-video streams are mapped for copy.
+  VideoWriter(const std::string& path, const WriterConfig& config, const VideoReader* audioSource,
+              std::function<void(const std::string&)> warn);
+  ~VideoWriter();
+  VideoWriter(const VideoWriter&) = delete;
+  VideoWriter& operator=(const VideoWriter&) = delete;
+
+  // An 8-bit gray (CV_8UC1) or BGR (CV_8UC3) frame of the configured size.
+  void write(const cv::Mat& frame, int64_t pts);
+  // A packet of the source's other streams, as read; ignored if its stream is not mapped.
+  void writeOtherPacket(const AVPacket& pkt);
+  // Drains the encoder, writes the trailer and renames the file into place.
+  void finish();
+
+  int64_t framesWritten() const { return frames_; }
+  bool padded() const { return padW_ != config_.width || padH_ != config_.height; }
+
+ private:
+  void drain(bool flush);
+
+  std::string path_, tmpPath_;
+  WriterConfig config_;
+  std::function<void(const std::string&)> warn_;
+  OutputFormatPtr fmt_;
+  CodecContextPtr enc_;
+  SwsPtr sws_;
+  FramePtr frame_;
+  PacketPtr pkt_;
+  AVStream* videoStream_ = nullptr;
+  std::vector<int> streamMap_;                 // input stream -> output stream, -1 unmapped
+  std::vector<AVRational> inputTimeBases_;
+  int padW_ = 0, padH_ = 0;
+  int swsFormat_ = -1;
+  int64_t frames_ = 0;
+  int64_t lastPts_ = AV_NOPTS_VALUE;
+  bool finished_ = false;
+  bool imageSequence_ = false;
+};
+
+}  // namespace hedcut::video
