@@ -57,6 +57,7 @@ add_library(hedcut_core STATIC
   src/pipeline/debug_views.cpp
   src/io/image_io.cpp
   src/metrics/quality.cpp
+  src/temporal/motion.cpp
   ${HEDCUT_SHADER_CPP})
 target_include_directories(hedcut_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hedcut_core PUBLIC PkgConfig::EPOXY PkgConfig::EGL OpenCVModules::OpenCV
@@ -64,8 +65,9 @@ target_link_libraries(hedcut_core PUBLIC PkgConfig::EPOXY PkgConfig::EGL OpenCVM
 target_compile_options(hedcut_core PRIVATE ${HEDCUT_WARNINGS})
 target_compile_definitions(hedcut_core PUBLIC HEDCUT_VERSION="${PROJECT_VERSION}")
 
-add_executable(hedcut src/app/main.cpp)
-target_link_libraries(hedcut PRIVATE hedcut_core CLI11::CLI11)
+add_executable(hedcut src/app/main.cpp src/app/video_job.cpp)
+find_package(Threads REQUIRED)
+target_link_libraries(hedcut PRIVATE hedcut_core hedcut_video CLI11::CLI11 Threads::Threads)
 target_compile_options(hedcut PRIVATE ${HEDCUT_WARNINGS})
 
 add_executable(hedcut-quality src/app/quality_main.cpp)

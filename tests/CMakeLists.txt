@@ -30,3 +30,7 @@ set_tests_properties(CliErrors PROPERTIES TIMEOUT 300)
 add_test(NAME CliRun COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_run.sh $<TARGET_FILE:hedcut>
          ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/cli-run)
 set_tests_properties(CliRun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# Makes clips with known motion for the video tests.
+add_executable(hedcut-make-clip tools/make_clip.cpp)
+target_link_libraries(hedcut-make-clip PRIVATE hedcut_video CLI11::CLI11)

@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
@@ -162,6 +163,9 @@ void VideoWriter::drain(bool flush) {
     if (r == AVERROR(EAGAIN) && !flush) return;
     if (r == AVERROR_EOF || r == AVERROR(EAGAIN)) return;
     if (r < 0) throw VideoError(path_, "encoding failed: " + averr(r));
+    // Without a duration the MP4 muxer's edit list ends at the last frame's start, and
+    // demuxers then drop that frame; the nominal frame duration keeps it.
+    if (pkt_->duration <= 0) pkt_->duration = std::max<int64_t>(1, av_rescale_q(1, av_inv_q(config_.frameRate), enc_->time_base));
     av_packet_rescale_ts(pkt_.get(), enc_->time_base, videoStream_->time_base);
     pkt_->stream_index = videoStream_->index;
     const int w = av_interleaved_write_frame(fmt_.get(), pkt_.get());

@@ -2,12 +2,16 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utils/logger.hpp>
 
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <string>
 
 #include "app/options.h"
+#include "app/video_job.h"
+#include "video/av.h"
 #include "gpu/context.h"
 #include "gpu/gl.h"
 #include "io/image_io.h"
@@ -15,6 +19,20 @@
 #include "pipeline/pipeline.h"
 
 namespace {
+
+// Set by SIGINT/SIGTERM; the video loop polls it between frames. A signal handler can
+// only reach a global.
+std::atomic<bool> gStop{false};
+extern "C" void onSignal(int) { gStop.store(true); }
+
+bool isImagePath(const std::string& path) {
+  if (path.find('%') != std::string::npos) return false;
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* e : {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".pgm", ".ppm", ".pnm"})
+    if (ext == e) return true;
+  return false;
+}
 
 int fail(const std::string& what, const std::string& why, int code = 1) {
   std::fprintf(stderr, "hedcut: error: %s: %s\n", what.c_str(), why.c_str());
@@ -42,7 +60,19 @@ int main(int argc, char** argv) {
   app.add_option("--debug-dir", debugDir, "write every intermediate stage as a PNG into this folder");
   app.add_option("--max-pixels", maxPixels, "refuse inputs with more pixels than this")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 32))->capture_default_str();
-  app.add_flag("--timings", timings, "print each pass's time to stderr");
+  app.add_flag("--timings", timings, "print each pass's time to stderr (images)");
+  hedcut::app::VideoJobOptions vopt;
+  app.add_option("--warm-iterations", params.warmIterations, "video: stripe iterations from the warped previous grid")
+      ->check(CLI::Range(0, 100))->capture_default_str();
+  app.add_flag("--cold", vopt.cold, "video: process every frame independently (no warm start)");
+  app.add_option("--frames", vopt.maxFrames, "video: stop after N frames")->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
+  app.add_option("--start", vopt.startSeconds, "video: begin at this time, seconds")->check(CLI::Range(0.0, 1e9));
+  app.add_option("--warmup", vopt.warmupFrames, "video: frames before --start stylised to prime the grid, not written")
+      ->check(CLI::Range(0, 1000))->capture_default_str();
+  app.add_option("--crf", vopt.crf, "video: libx264 quality (0 best .. 51 worst)")->check(CLI::Range(0, 51))
+      ->capture_default_str();
+  app.add_option("--preset", vopt.preset, "video: libx264 preset")->capture_default_str();
+  app.add_flag("--quiet", vopt.quiet, "video: no progress display");
   app.add_flag("--gpu-info", gpuInfo, "print the GPU platform, vendor and renderer, then exit");
 
   try {
@@ -59,6 +89,42 @@ int main(int argc, char** argv) {
   if (!gpuInfo) {
     if (input.empty()) return fail("input", "missing (usage: hedcut INPUT -o OUTPUT [options]; see --help)", 2);
     if (output.empty()) return fail("--output", "missing (usage: hedcut INPUT -o OUTPUT [options])", 2);
+  }
+
+  if (!gpuInfo && !isImagePath(input)) {
+    // Video: frames streamed through libav (video/), warm-started frame to frame.
+    av_log_set_level(AV_LOG_QUIET);
+    if (isImagePath(output)) return fail(output, "a video input needs a video output (.mp4, .mkv, or frames/%04d.png)", 2);
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    vopt.input = input;
+    vopt.output = output;
+    try {
+      std::string why;
+      auto ctx = hedcut::gpu::GpuContext::create(why);
+      if (!ctx) return fail("GPU", why);
+      const auto warn = [](const std::string& m) { std::fprintf(stderr, "hedcut: warning: %s\n", m.c_str()); };
+      const auto r = hedcut::app::runVideoJob(vopt, params, gStop, warn);
+      if (r.corruptPackets > 0)
+        warn(input + ": " + std::to_string(r.corruptPackets) + " corrupt packet(s) skipped");
+      if (r.truncated) warn(input + ": the file ends early (truncated?); wrote the frames that decoded");
+      if (!vopt.quiet)
+        std::fprintf(stderr, "hedcut: %lld frames in %.1f s (%.2f fps)%s\n", static_cast<long long>(r.framesWritten),
+                     r.seconds, r.seconds > 0 ? static_cast<double>(r.framesWritten) / r.seconds : 0.0,
+                     vopt.cold ? ", cold" : "");
+      if (r.interrupted) {
+        std::fprintf(stderr, "hedcut: interrupted: wrote %lld of %s frames to %s\n", static_cast<long long>(r.framesWritten),
+                     r.framesExpected > 0 ? std::to_string(r.framesExpected).c_str() : "?", output.c_str());
+        return 130;
+      }
+      return 0;
+    } catch (const hedcut::video::VideoError& e) {
+      return fail(e.path(), e.what());
+    } catch (const hedcut::gpu::GlError& e) {
+      return fail("GPU", e.what());
+    } catch (const std::exception& e) {
+      return fail(input, e.what());
+    }
   }
 
   try {

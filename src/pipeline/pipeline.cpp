@@ -37,7 +37,8 @@ Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(size
   const std::string radius = "#define RADIUS " + std::to_string(params_.effectiveRadius()) + "\n";
   for (const char* f : {"luminance.comp", "gauss_blur.comp", "etf_init.comp", "etf_smooth.comp",
                         "fdog_dog.comp", "fdog_flow.comp", "features.comp", "mba_eval.comp",
-                        "jfa_init.comp", "jfa_step.comp", "grid_init.comp", "render.comp"})
+                        "jfa_init.comp", "jfa_step.comp", "grid_init.comp", "render.comp", "warp_prev.comp",
+                        "warm_merge.comp"})
     programs_.push_back({f, gpu::ComputeProgram(f, gpu::shaderSource(f))});
   for (const char* f : {"stripe_paper.comp", "stripe_rowavg.comp", "stripe_match.comp"})
     programs_.push_back({f, gpu::ComputeProgram(f, gpu::shaderSource(f, radius))});
@@ -50,12 +51,16 @@ const gpu::ComputeProgram& Pipeline::program(const char* file) const {
 }
 
 void Pipeline::resize(int w, int h) {
+  if (w != width_ || h != height_) hasPrevious_ = false;
   width_ = w;
   height_ = h;
   gpu::ensureTexture(rgb_, w, h, GL_RGBA8);
   for (gpu::Texture* t : {&lum_, &tone_, &scratchR_, &dog_, &rows_, &output_}) gpu::ensureTexture(*t, w, h, GL_R32F);
-  for (gpu::Texture* t : {&lines_, &field_, &seeds_, &seedsTmp_, &grid_, &gridTmp_}) gpu::ensureTexture(*t, w, h, GL_RG32F);
-  for (gpu::Texture* t : {&etf_, &etfTmp_, &features_, &tensor_}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
+  for (gpu::Texture* t : {&lines_, &field_, &seeds_, &seedsTmp_, &grid_, &gridTmp_, &prevGrid_, &warpedGrid_, &flow_})
+    gpu::ensureTexture(*t, w, h, GL_RG32F);
+  for (gpu::Texture* t : {&etf_, &etfTmp_, &features_, &tensor_, &prevTensor_, &warpedTensor_})
+    gpu::ensureTexture(*t, w, h, GL_RGBA32F);
+  gpu::ensureTexture(valid_, w, h, GL_R32F);
   // The stripe windows reach up to r * sqrt(2) pixels past the border. Clamping there
   // would give rows of one repeated value, which flattens the pattern until a uniform
   // t = d/4 region, a fixed point of the update, spreads from the border; mirroring
@@ -255,13 +260,13 @@ void Pipeline::gridInitPass() {
   init.dispatch2D(width_, height_);
 }
 
-void Pipeline::stripePass(int pattern, int iterations) {
+void Pipeline::stripePass(int pattern, int iterations, bool restartFlat) {
   ScopedPass pass(timer_, pattern == 0 ? "stripe-t0" : "stripe-t1");
   const float d = static_cast<float>(params_.spacing);
   for (int it = 0; it < iterations; ++it) {
     // Flat windows restart from the hash in the first half of the iterations only, so
     // the restarted pixels have the second half to organise (stripe_common.glsl).
-    const unsigned reseed = 2 * it < iterations - 1
+    const unsigned reseed = restartFlat && 2 * it < iterations - 1
         ? (params_.seed * 7919u + static_cast<unsigned>(pattern) * 131u + static_cast<unsigned>(it)) | 1u
         : 0u;
     if (params_.window == StripeWindow::Paper) {
@@ -307,6 +312,63 @@ void Pipeline::renderPass() {
   gpu::bindSampler(2, lines_, false);
   gpu::bindImage(0, output_, GL_WRITE_ONLY);
   r.dispatch2D(width_, height_);
+}
+
+void Pipeline::warmStartPass(const Motion& motion) {
+  ScopedPass pass(timer_, "warm-start");
+  cv::Mat flow = motion.backwardFlow.isContinuous() ? motion.backwardFlow : motion.backwardFlow.clone();
+  cv::Mat valid = motion.valid.isContinuous() ? motion.valid : motion.valid.clone();
+  if (flow.size() != cv::Size(width_, height_) || flow.type() != CV_32FC2 || valid.size() != flow.size() ||
+      valid.type() != CV_32FC1)
+    throw gpu::GlError("warm start: flow or mask does not match the frame");
+  flow_.upload(flow.ptr<float>(), 2);
+  valid_.upload(valid.ptr<float>(), 1);
+  const auto& warp = program("warp_prev.comp");
+  warp.set("uSpacing", static_cast<float>(params_.spacing));
+  gpu::bindSampler(0, prevGrid_, false);
+  gpu::bindSampler(1, prevTensor_, true);
+  gpu::bindSampler(2, flow_, false);
+  gpu::bindSampler(3, valid_, false);
+  gpu::bindImage(0, warpedGrid_, GL_WRITE_ONLY);
+  gpu::bindImage(1, warpedTensor_, GL_WRITE_ONLY);
+  warp.dispatch2D(width_, height_);
+  const auto& merge = program("warm_merge.comp");
+  merge.set("uFieldBlend", params_.fieldBlend);
+  gpu::bindSampler(0, warpedGrid_, false);
+  gpu::bindSampler(1, warpedTensor_, false);
+  gpu::bindSampler(2, valid_, false);
+  gpu::bindImage(0, tensor_, GL_READ_WRITE);
+  gpu::bindImage(1, field_, GL_WRITE_ONLY);
+  gpu::bindImage(2, grid_, GL_READ_WRITE);
+  merge.dispatch2D(width_, height_);
+}
+
+void Pipeline::keepForNextFrame() {
+  ScopedPass pass(timer_, "keep");
+  glCopyImageSubData(grid_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, prevGrid_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, width_, height_, 1);
+  glCopyImageSubData(tensor_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, prevTensor_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, width_,
+                     height_, 1);
+  gpu::checkGl("keep for next frame");
+  hasPrevious_ = true;
+}
+
+cv::Mat Pipeline::runFrame(const cv::Mat& bgr, const Motion* motion) {
+  upload(bgr);  // may drop the kept frame if the size changed
+  const bool warm = motion && hasPrevious_;
+  tonePass();
+  etfPass();
+  lineMapPass();
+  featurePass();
+  fieldPass();
+  jfaPass();
+  gridInitPass();
+  if (warm) warmStartPass(*motion);
+  const int n = warm ? params_.warmIterations : params_.iterations;
+  stripePass(0, n, !warm);
+  stripePass(1, n, !warm);
+  renderPass();
+  keepForNextFrame();
+  return download(Stage::Output);
 }
 
 cv::Mat Pipeline::run(const cv::Mat& bgr) {

@@ -49,6 +49,20 @@ class Pipeline {
   // CV_32FC1 in [0, 1], the input's size.
   cv::Mat run(const cv::Mat& bgr);
 
+  // Video: one frame, warm-started from the previous frame's grid and field when
+  // `motion` is given (and a previous frame was kept), cold otherwise. `backwardFlow`
+  // (CV_32FC2) maps each pixel of this frame to its position in the previous one;
+  // `valid` (CV_32FC1, 1 or 0) marks where that flow is consistent. Keeps this frame's
+  // grid and field for the next call.
+  struct Motion {
+    cv::Mat backwardFlow;
+    cv::Mat valid;
+  };
+  cv::Mat runFrame(const cv::Mat& bgr, const Motion* motion);
+  // Forgets the kept frame, so the next runFrame starts cold (a scene cut).
+  void dropPrevious() { hasPrevious_ = false; }
+  bool hasPrevious() const { return hasPrevious_; }
+
   // The passes one by one, in order (run() calls exactly these).
   void upload(const cv::Mat& bgr);
   void tonePass();
@@ -58,8 +72,14 @@ class Pipeline {
   void fieldPass();      // the mba and field passes
   void jfaPass();
   void gridInitPass();
-  void stripePass(int pattern, int iterations);
+  // restartFlat: let flat windows restart from the hash (cold starts; see stripe_common.glsl).
+  void stripePass(int pattern, int iterations, bool restartFlat = true);
   void renderPass();
+  // Video passes: the previous grid and tensors warped along the backward flow, then
+  // merged into this frame's cold start and field (shaders/warp_prev.comp,
+  // shaders/warm_merge.comp).
+  void warmStartPass(const Motion& motion);
+  void keepForNextFrame();
 
   // Allocates every image for a width x height frame (upload() does this too).
   void resize(int width, int height);
@@ -90,7 +110,9 @@ class Pipeline {
   gpu::PassTimer timer_;
   gpu::Buffer maxMag_;
   gpu::Texture rgb_, lum_, tone_, scratchR_, etf_, etfTmp_, dog_, lines_, features_, tensor_, field_,
-      seeds_, seedsTmp_, grid_, gridTmp_, rows_, output_, lattice_;
+      seeds_, seedsTmp_, grid_, gridTmp_, rows_, output_, lattice_, prevGrid_, prevTensor_, warpedGrid_,
+      warpedTensor_, flow_, valid_;
+  bool hasPrevious_ = false;
   struct NamedProgram {
     const char* file;
     gpu::ComputeProgram prog;

@@ -1,0 +1,25 @@
+#version 450
+#include "common.glsl"
+// Warm start (video), after this frame's own field and cold grid start are in place:
+//  - the field tensor is blended with its warped predecessor where the flow is valid,
+//    so orientations do not flicker, and the field recomputed from the blend;
+//  - the grid takes the warped previous grid where the flow is valid, and keeps the cold
+//    start (S(distance), hash) at disoccluded pixels.
+layout(local_size_x = 16, local_size_y = 16) in;
+layout(binding = 0) uniform sampler2D uWarpedGrid;
+layout(binding = 1) uniform sampler2D uWarpedTensor;
+layout(binding = 2) uniform sampler2D uValid;
+layout(rgba32f, binding = 0) uniform image2D uTensor;  // read-write: this frame's
+layout(rg32f, binding = 1) uniform writeonly image2D uField;
+layout(rg32f, binding = 2) uniform image2D uGrid;      // read-write: the cold start
+uniform float uFieldBlend;  // weight of the previous frame's tensor
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 size = imageSize(uGrid);
+  if (p.x >= size.x || p.y >= size.y) return;
+  if (texelFetch(uValid, p, 0).r < 0.5) return;
+  vec4 tensor = mix(imageLoad(uTensor, p), texelFetch(uWarpedTensor, p, 0), uFieldBlend);
+  imageStore(uTensor, p, tensor);
+  imageStore(uField, p, vec4(majorEigenvector(tensor.x, tensor.y, tensor.z), 0.0, 0.0));
+  imageStore(uGrid, p, vec4(texelFetch(uWarpedGrid, p, 0).xy, 0.0, 0.0));
+}

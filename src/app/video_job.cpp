@@ -1,0 +1,189 @@
+#include "app/video_job.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <thread>
+#include <unistd.h>
+#include <variant>
+
+#include "app/bounded_queue.h"
+#include "io/image_io.h"
+#include "pipeline/pipeline.h"
+#include "temporal/motion.h"
+#include "video/reader.h"
+#include "video/writer.h"
+
+namespace hedcut::app {
+namespace {
+
+struct FrameWork {
+  video::DecodedFrame frame;
+  temporal::MotionEstimate motion;  // empty for the first frame and after a cut
+  bool warm = false;
+  bool write = true;                // false for warm-up frames
+};
+struct Rendered {
+  cv::Mat gray;
+  int64_t pts = 0;
+};
+struct AudioPacket {
+  video::PacketPtr pkt;
+};
+using Upstream = std::variant<FrameWork, AudioPacket>;
+using Downstream = std::variant<Rendered, AudioPacket>;
+
+std::string clock(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const int t = static_cast<int>(s + 0.5);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%d:%02d", t / 60, t % 60);
+  return buf;
+}
+
+}  // namespace
+
+VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& params, const std::atomic<bool>& stop,
+                           const std::function<void(const std::string&)>& warn) {
+  const auto t0 = std::chrono::steady_clock::now();
+  VideoJobResult result;
+
+  // Warm-up frames start that many frame durations before the segment.
+  double readFrom = opt.startSeconds;
+  {
+    video::VideoReader probe(opt.input);
+    const double fps = av_q2d(probe.info().frameRate);
+    if (opt.warmupFrames > 0 && fps > 0) readFrom = std::max(0.0, opt.startSeconds - opt.warmupFrames / fps);
+  }
+  video::VideoReader reader(opt.input, readFrom);
+  const video::VideoInfo& info = reader.info();
+  result.framesExpected = info.frameCountEstimate;
+  if (opt.maxFrames >= 0 && (result.framesExpected == 0 || opt.maxFrames < result.framesExpected))
+    result.framesExpected = opt.maxFrames;
+
+  video::WriterConfig wc;
+  wc.width = info.width;
+  wc.height = info.height;
+  wc.timeBase = info.timeBase;
+  wc.frameRate = info.frameRate;
+  wc.crf = opt.crf;
+  wc.preset = opt.preset;
+  wc.startSeconds = opt.startSeconds;
+  wc.ptsOffset = static_cast<int64_t>(std::llround(opt.startSeconds / av_q2d(info.timeBase)));
+  if (reader.format()->streams[reader.videoStreamIndex()]->start_time != AV_NOPTS_VALUE)
+    wc.ptsOffset += reader.format()->streams[reader.videoStreamIndex()]->start_time;
+  video::VideoWriter writer(opt.output, wc, &reader, warn);
+
+  BoundedQueue<Upstream> up(3);
+  BoundedQueue<Downstream> down(3);
+  std::exception_ptr decodeError, encodeError;
+  std::atomic<bool> failed{false};  // no rename into place after an error
+
+  // Decode and optical flow.
+  std::thread decoder([&] {
+    try {
+      reader.setOtherPacketSink([&](const AVPacket& p) {
+        video::PacketPtr c(av_packet_clone(&p));
+        if (c) up.push(AudioPacket{std::move(c)});
+      });
+      temporal::MotionEstimator motion;
+      cv::Mat prevGray;
+      int64_t written = 0;
+      video::DecodedFrame f;
+      while (!stop.load() && reader.read(f)) {
+        FrameWork w;
+        w.write = f.seconds + 1e-9 >= opt.startSeconds;
+        if (w.write && opt.maxFrames >= 0 && written >= opt.maxFrames) break;
+        cv::Mat gray;
+        cv::cvtColor(f.bgr, gray, cv::COLOR_BGR2GRAY);
+        if (!opt.cold && !prevGray.empty()) {
+          w.motion = motion.estimate(prevGray, gray);
+          w.warm = !temporal::isSceneCut(prevGray, gray, w.motion.validFraction);
+          if (!w.warm) ++result.sceneCuts;
+        }
+        prevGray = gray;
+        w.frame = std::move(f);
+        f = {};
+        if (w.write) ++written;
+        if (!up.push(std::move(w))) break;
+      }
+      result.corruptPackets = reader.corruptPackets();
+      result.truncated = reader.truncated();
+    } catch (...) {
+      decodeError = std::current_exception();
+      failed.store(true);
+    }
+    up.close();
+  });
+
+  // Encode and mux.
+  std::thread encoder([&] {
+    try {
+      while (auto item = down.pop()) {
+        if (auto* r = std::get_if<Rendered>(&*item)) writer.write(r->gray, r->pts);
+        else writer.writeOtherPacket(*std::get<AudioPacket>(*item).pkt);
+      }
+      if (!failed.load()) writer.finish();
+    } catch (...) {
+      encodeError = std::current_exception();
+      down.close();
+    }
+  });
+
+  // The GPU pipeline, on this thread.
+  std::exception_ptr gpuError;
+  try {
+    Pipeline pipeline(params);
+    const bool tty = ::isatty(2);
+    auto lastReport = std::chrono::steady_clock::now();
+    int64_t done = 0;
+    while (auto item = up.pop()) {
+      if (auto* a = std::get_if<AudioPacket>(&*item)) {
+        if (!down.push(std::move(*a))) break;
+        continue;
+      }
+      FrameWork& w = std::get<FrameWork>(*item);
+      if (!w.warm) pipeline.dropPrevious();
+      Pipeline::Motion m;
+      if (w.warm) {
+        m.backwardFlow = w.motion.backward;
+        m.valid = w.motion.valid;
+      }
+      const cv::Mat out = pipeline.runFrame(w.frame.bgr, w.warm ? &m : nullptr);
+      pipeline.takeTimings();
+      if (!w.write) continue;
+      if (!down.push(Rendered{io::toU8(out), w.frame.pts})) break;
+      ++done;
+      const auto now = std::chrono::steady_clock::now();
+      if (!opt.quiet && (std::chrono::duration<double>(now - lastReport).count() > (tty ? 0.25 : 5.0))) {
+        lastReport = now;
+        const double el = std::chrono::duration<double>(now - t0).count();
+        const double fps = static_cast<double>(done) / el;
+        const int64_t total = result.framesExpected;
+        const double eta = total > 0 ? static_cast<double>(total - done) / fps : NAN;
+        std::fprintf(stderr, "%sframe %lld/%s  %.2f fps  ETA %s%s", tty ? "\r" : "", static_cast<long long>(done),
+                     total > 0 ? std::to_string(total).c_str() : "?", fps, clock(eta).c_str(), tty ? "   " : "\n");
+      }
+    }
+    if (!opt.quiet && tty) std::fprintf(stderr, "\r%60s\r", "");
+    result.framesWritten = done;
+  } catch (...) {
+    gpuError = std::current_exception();
+    failed.store(true);
+    up.close();
+  }
+  down.close();
+  decoder.join();
+  encoder.join();
+  if (gpuError) std::rethrow_exception(gpuError);
+  if (decodeError) std::rethrow_exception(decodeError);
+  if (encodeError) std::rethrow_exception(encodeError);
+  result.interrupted = stop.load();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace hedcut::app

@@ -1,0 +1,44 @@
+#pragma once
+// The video frame loop: decode -> optical flow -> GPU pipeline -> encode, overlapped on
+// three threads through bounded queues. The GPU pipeline runs on the calling thread,
+// which must hold the GL context.
+//
+// A segment (start, count) with warm-up frames before it can run on its own: the
+// warm-up frames are decoded and stylised to prime the grid but not written.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "core/params.h"
+
+namespace hedcut::app {
+
+struct VideoJobOptions {
+  std::string input, output;
+  double startSeconds = 0.0;   // --start
+  int64_t maxFrames = -1;      // --frames; -1 = all
+  int warmupFrames = 0;        // decoded and stylised before the start, not written
+  bool cold = false;           // --cold: every frame independent
+  int crf = 18;
+  std::string preset = "fast";
+  bool quiet = false;
+};
+
+struct VideoJobResult {
+  int64_t framesWritten = 0;
+  int64_t framesExpected = 0;  // 0 if unknown
+  int64_t corruptPackets = 0;
+  int64_t sceneCuts = 0;
+  bool truncated = false;
+  bool interrupted = false;
+  double seconds = 0.0;
+};
+
+// Runs the job. `stop` is polled between frames (SIGINT/SIGTERM set it): the frame in
+// hand is finished, the encoder flushed and the trailer written, so the output plays.
+// Throws video::VideoError or gpu::GlError; warnings go to `warn`.
+VideoJobResult runVideoJob(const VideoJobOptions& options, const PipelineParams& params,
+                           const std::atomic<bool>& stop, const std::function<void(const std::string&)>& warn);
+
+}  // namespace hedcut::app

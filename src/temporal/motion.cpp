@@ -1,0 +1,83 @@
+#include "temporal/motion.h"
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include <cmath>
+
+namespace hedcut::temporal {
+
+MotionEstimator::MotionEstimator() : dis_(cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_FAST)) {}
+MotionEstimator::~MotionEstimator() = default;
+
+cv::Mat warpBackward(const cv::Mat& image, const cv::Mat& backward, int interpolation) {
+  cv::Mat map(backward.size(), CV_32FC2);
+  for (int y = 0; y < backward.rows; ++y) {
+    const cv::Vec2f* b = backward.ptr<cv::Vec2f>(y);
+    cv::Vec2f* m = map.ptr<cv::Vec2f>(y);
+    for (int x = 0; x < backward.cols; ++x) m[x] = {static_cast<float>(x) + b[x][0], static_cast<float>(y) + b[x][1]};
+  }
+  cv::Mat out;
+  cv::remap(image, out, map, cv::noArray(), interpolation, cv::BORDER_REPLICATE);
+  return out;
+}
+
+cv::Mat consistencyMask(const cv::Mat& backward, const cv::Mat& forward) {
+  const cv::Mat fAtB = warpBackward(forward, backward, cv::INTER_LINEAR);
+  cv::Mat valid(backward.size(), CV_32FC1);
+  for (int y = 0; y < backward.rows; ++y) {
+    const cv::Vec2f* b = backward.ptr<cv::Vec2f>(y);
+    const cv::Vec2f* f = fAtB.ptr<cv::Vec2f>(y);
+    float* v = valid.ptr<float>(y);
+    for (int x = 0; x < backward.cols; ++x) {
+      const float sx = b[x][0] + f[x][0], sy = b[x][1] + f[x][1];
+      const float nb = b[x].dot(b[x]), nf = f[x].dot(f[x]);
+      const float px = static_cast<float>(x) + b[x][0], py = static_cast<float>(y) + b[x][1];
+      const bool inside = px >= 0 && py >= 0 && px <= static_cast<float>(backward.cols - 1) &&
+                          py <= static_cast<float>(backward.rows - 1);
+      v[x] = inside && sx * sx + sy * sy <= 0.01f * (nb + nf) + 0.5f ? 1.0f : 0.0f;
+    }
+  }
+  return valid;
+}
+
+cv::Mat motionBoundaries(const cv::Mat& flow) {
+  std::vector<cv::Mat> ch;
+  cv::split(flow, ch);
+  cv::Mat ux, uy, vx, vy;
+  cv::Sobel(ch[0], ux, CV_32F, 1, 0, 1, 0.5);
+  cv::Sobel(ch[0], uy, CV_32F, 0, 1, 1, 0.5);
+  cv::Sobel(ch[1], vx, CV_32F, 1, 0, 1, 0.5);
+  cv::Sobel(ch[1], vy, CV_32F, 0, 1, 1, 0.5);
+  cv::Mat grad2 = ux.mul(ux) + uy.mul(uy) + vx.mul(vx) + vy.mul(vy);
+  cv::Mat mag2 = ch[0].mul(ch[0]) + ch[1].mul(ch[1]);
+  cv::Mat boundary = grad2 > 0.01 * mag2 + 0.002;
+  cv::Mat out;
+  boundary.convertTo(out, CV_32F, 1.0 / 255.0);
+  return out;
+}
+
+MotionEstimate MotionEstimator::estimate(const cv::Mat& prevGray, const cv::Mat& curGray) {
+  MotionEstimate m;
+  dis_->calc(curGray, prevGray, m.backward);
+  dis_->calc(prevGray, curGray, m.forward);
+  m.valid = consistencyMask(m.backward, m.forward);
+  m.validFraction = cv::mean(m.valid)[0];
+  return m;
+}
+
+bool isSceneCut(const cv::Mat& prevGray, const cv::Mat& curGray, double validFraction, double histogramThreshold,
+                double minValid) {
+  auto hist = [](const cv::Mat& g) {
+    cv::Mat h;
+    const int bins = 64;
+    const float range[] = {0, 256};
+    const float* ranges[] = {range};
+    cv::calcHist(&g, 1, nullptr, cv::Mat(), h, 1, &bins, ranges);
+    return h / static_cast<double>(g.total());
+  };
+  const double l1 = cv::norm(hist(prevGray), hist(curGray), cv::NORM_L1) * 0.5;
+  return l1 > histogramThreshold || validFraction < minValid;
+}
+
+}  // namespace hedcut::temporal

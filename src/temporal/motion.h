@@ -1,0 +1,49 @@
+#pragma once
+// The temporal part of video: optical flow between consecutive input frames (OpenCV's
+// DIS), the forward/backward consistency mask, and scene-cut detection. Knows nothing of
+// the pipeline; the frame loop hands its result to Pipeline::runFrame.
+#include <opencv2/core.hpp>
+
+#include <memory>
+
+namespace cv {
+class DISOpticalFlow;
+}
+
+namespace hedcut::temporal {
+
+struct MotionEstimate {
+  cv::Mat forward;        // CV_32FC2: previous frame -> current
+  cv::Mat backward;       // CV_32FC2: current frame -> previous (what the warp samples)
+  cv::Mat valid;          // CV_32FC1: 1 where backward and forward agree, else 0
+  double validFraction = 0.0;
+};
+
+// Occlusion test of Lai et al. 2018 on the backward flow B and the forward flow F
+// sampled where B points: valid where |B + F(p + B)|^2 <= 0.01 (|B|^2 + |F(p + B)|^2) + 0.5.
+cv::Mat consistencyMask(const cv::Mat& backward, const cv::Mat& forward);
+
+// Motion boundaries (Lai et al.): |grad F|^2 > 0.01 |F|^2 + 0.002, as a 0/1 CV_32FC1 map.
+cv::Mat motionBoundaries(const cv::Mat& flow);
+
+// Warps `image` (any type) of the previous frame into the current one along `backward`.
+cv::Mat warpBackward(const cv::Mat& image, const cv::Mat& backward, int interpolation);
+
+class MotionEstimator {
+ public:
+  MotionEstimator();
+  ~MotionEstimator();
+  // Flow both ways between two 8-bit gray frames of the same size.
+  MotionEstimate estimate(const cv::Mat& prevGray, const cv::Mat& curGray);
+
+ private:
+  cv::Ptr<cv::DISOpticalFlow> dis_;
+};
+
+// A scene cut: the gray histograms differ by more than `histogramThreshold` (half the
+// L1 distance of the normalised 64-bin histograms, 0..1), or less than `minValid` of the
+// pixels have consistent flow.
+bool isSceneCut(const cv::Mat& prevGray, const cv::Mat& curGray, double validFraction,
+                double histogramThreshold = 0.5, double minValid = 0.3);
+
+}  // namespace hedcut::temporal

@@ -1,0 +1,160 @@
+// hedcut-make-clip: makes a test clip with known motion from a still: a window of
+// WIDTH x HEIGHT panned over the image by (dx, dy) pixels a frame (and optionally
+// zoomed), encoded through hedcut's own libav writer, with an optional AAC sine track.
+// The tests make their clips with it at test time; clips/ holds one made by it too.
+#include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/channel_layout.h>
+}
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "video/av.h"
+
+using namespace hedcut::video;
+
+namespace {
+
+// Writes video (BGR frames) and, if asked, a mono AAC sine into one file.
+int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps, bool audio, int crf) {
+  AVFormatContext* raw = nullptr;
+  if (avformat_alloc_output_context2(&raw, nullptr, nullptr, out.c_str()) < 0) return 1;
+  OutputFormatPtr fmt(raw);
+  const AVCodec* vc = avcodec_find_encoder_by_name("libx264");
+  CodecContextPtr venc(avcodec_alloc_context3(vc));
+  venc->width = frames[0].cols;
+  venc->height = frames[0].rows;
+  venc->pix_fmt = AV_PIX_FMT_YUV420P;
+  venc->time_base = {1, fps};
+  venc->framerate = {fps, 1};
+  venc->gop_size = fps;
+  if (fmt->oformat->flags & AVFMT_GLOBALHEADER) venc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+  AVDictionary* o = nullptr;
+  av_dict_set(&o, "crf", std::to_string(crf).c_str(), 0);
+  av_dict_set(&o, "preset", "medium", 0);
+  if (avcodec_open2(venc.get(), vc, &o) < 0) return 1;
+  av_dict_free(&o);
+  AVStream* vs = avformat_new_stream(fmt.get(), nullptr);
+  vs->time_base = venc->time_base;
+  avcodec_parameters_from_context(vs->codecpar, venc.get());
+
+  CodecContextPtr aenc;
+  AVStream* as = nullptr;
+  if (audio) {
+    const AVCodec* ac = avcodec_find_encoder(AV_CODEC_ID_AAC);
+    aenc.reset(avcodec_alloc_context3(ac));
+    aenc->sample_fmt = AV_SAMPLE_FMT_FLTP;
+    aenc->sample_rate = 44100;
+    av_channel_layout_default(&aenc->ch_layout, 1);
+    aenc->bit_rate = 64000;
+    aenc->time_base = {1, 44100};
+    if (fmt->oformat->flags & AVFMT_GLOBALHEADER) aenc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    if (avcodec_open2(aenc.get(), ac, nullptr) < 0) return 1;
+    as = avformat_new_stream(fmt.get(), nullptr);
+    as->time_base = aenc->time_base;
+    avcodec_parameters_from_context(as->codecpar, aenc.get());
+  }
+  if (avio_open(&fmt->pb, out.c_str(), AVIO_FLAG_WRITE) < 0) return 1;
+  if (avformat_write_header(fmt.get(), nullptr) < 0) return 1;
+
+  PacketPtr pkt = makePacket();
+  auto drain = [&](AVCodecContext* enc, AVStream* st) {
+    while (avcodec_receive_packet(enc, pkt.get()) == 0) {
+      if (pkt->duration <= 0 && enc->codec_type == AVMEDIA_TYPE_VIDEO) pkt->duration = 1;  // keeps MP4's last frame
+      av_packet_rescale_ts(pkt.get(), enc->time_base, st->time_base);
+      pkt->stream_index = st->index;
+      av_interleaved_write_frame(fmt.get(), pkt.get());
+    }
+  };
+  FramePtr vf = makeFrame();
+  vf->format = AV_PIX_FMT_YUV420P;
+  vf->width = venc->width;
+  vf->height = venc->height;
+  av_frame_get_buffer(vf.get(), 0);
+  SwsPtr sws(sws_getContext(venc->width, venc->height, AV_PIX_FMT_BGR24, venc->width, venc->height, AV_PIX_FMT_YUV420P,
+                            SWS_BILINEAR, nullptr, nullptr, nullptr));
+  FramePtr af;
+  int64_t samples = 0;
+  if (audio) {
+    af = makeFrame();
+    af->format = AV_SAMPLE_FMT_FLTP;
+    af->nb_samples = aenc->frame_size;
+    av_channel_layout_copy(&af->ch_layout, &aenc->ch_layout);
+    af->sample_rate = 44100;
+    av_frame_get_buffer(af.get(), 0);
+  }
+  for (size_t i = 0; i < frames.size(); ++i) {
+    av_frame_make_writable(vf.get());
+    const uint8_t* src[1] = {frames[i].data};
+    const int stride[1] = {static_cast<int>(frames[i].step)};
+    sws_scale(sws.get(), src, stride, 0, venc->height, vf->data, vf->linesize);
+    vf->pts = static_cast<int64_t>(i);
+    avcodec_send_frame(venc.get(), vf.get());
+    drain(venc.get(), vs);
+    while (audio && samples * fps < static_cast<int64_t>(i + 1) * 44100) {
+      av_frame_make_writable(af.get());
+      auto* d = reinterpret_cast<float*>(af->data[0]);
+      for (int k = 0; k < af->nb_samples; ++k)
+        d[k] = 0.2f * static_cast<float>(std::sin(2.0 * std::numbers::pi * 440.0 * static_cast<double>(samples + k) / 44100.0));
+      af->pts = samples;
+      samples += af->nb_samples;
+      avcodec_send_frame(aenc.get(), af.get());
+      drain(aenc.get(), as);
+    }
+  }
+  avcodec_send_frame(venc.get(), nullptr);
+  drain(venc.get(), vs);
+  if (audio) {
+    avcodec_send_frame(aenc.get(), nullptr);
+    drain(aenc.get(), as);
+  }
+  av_write_trailer(fmt.get());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string image, out;
+  int width = 320, height = 240, count = 30, fps = 25, crf = 18;
+  double dx = 2.0, dy = 0.0, zoom = 0.0, x0 = 0.0, y0 = 0.0;
+  bool audio = false;
+  CLI::App app{"hedcut-make-clip: a clip with known motion from a still", "hedcut-make-clip"};
+  app.add_option("image", image)->required();
+  app.add_option("output", out)->required();
+  app.add_option("--width", width);
+  app.add_option("--height", height);
+  app.add_option("--frames", count);
+  app.add_option("--fps", fps);
+  app.add_option("--dx", dx, "pan per frame, pixels");
+  app.add_option("--dy", dy);
+  app.add_option("--zoom", zoom, "scale change per frame (0.01 = 1 %)");
+  app.add_option("--x0", x0);
+  app.add_option("--y0", y0);
+  app.add_option("--crf", crf);
+  app.add_flag("--audio", audio, "add a 440 Hz AAC track");
+  CLI11_PARSE(app, argc, argv);
+  av_log_set_level(AV_LOG_ERROR);
+  const cv::Mat src = cv::imread(image, cv::IMREAD_COLOR);
+  if (src.empty()) {
+    std::fprintf(stderr, "hedcut-make-clip: error: %s: cannot read\n", image.c_str());
+    return 1;
+  }
+  std::vector<cv::Mat> frames;
+  for (int i = 0; i < count; ++i) {
+    // Frame pixel (x, y) shows source pixel (x0 + i dx + x / s, y0 + i dy + y / s).
+    const double s = 1.0 + zoom * i;
+    cv::Mat m = (cv::Mat_<double>(2, 3) << s, 0, -s * (x0 + i * dx), 0, s, -s * (y0 + i * dy));
+    cv::Mat f;
+    cv::warpAffine(src, f, m, cv::Size(width, height), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+    frames.push_back(f);
+  }
+  return makeClip(out, frames, fps, audio, crf);
+}
