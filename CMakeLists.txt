@@ -58,6 +58,7 @@ add_library(hedcut_core STATIC
   src/io/image_io.cpp
   src/metrics/quality.cpp
   src/temporal/motion.cpp
+  src/metrics/temporal_metrics.cpp
   ${HEDCUT_SHADER_CPP})
 target_include_directories(hedcut_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hedcut_core PUBLIC PkgConfig::EPOXY PkgConfig::EGL OpenCVModules::OpenCV
@@ -65,7 +66,7 @@ target_link_libraries(hedcut_core PUBLIC PkgConfig::EPOXY PkgConfig::EGL OpenCVM
 target_compile_options(hedcut_core PRIVATE ${HEDCUT_WARNINGS})
 target_compile_definitions(hedcut_core PUBLIC HEDCUT_VERSION="${PROJECT_VERSION}")
 
-add_executable(hedcut src/app/main.cpp src/app/video_job.cpp)
+add_executable(hedcut src/app/main.cpp src/app/video_job.cpp src/app/subcommands.cpp)
 find_package(Threads REQUIRED)
 target_link_libraries(hedcut PRIVATE hedcut_core hedcut_video CLI11::CLI11 Threads::Threads)
 target_compile_options(hedcut PRIVATE ${HEDCUT_WARNINGS})

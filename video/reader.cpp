@@ -108,10 +108,20 @@ bool VideoReader::receive(DecodedFrame& out) {
       av_frame_unref(frame_.get());
       continue;
     }
+    // Damaged data the demuxer resynchronised past shows as a gap in the timestamps:
+    // count the frames it swallowed (a variable-rate stream's longer gaps, over 2.5
+    // nominal frames, count too; it is only a warning).
+    const int64_t nominal = av_rescale_q(1, av_inv_q(info_.frameRate), info_.timeBase);
+    if (lastPts_ != AV_NOPTS_VALUE && nominal > 0 && pts - lastPts_ > (5 * nominal) / 2)
+      lost_ += (pts - lastPts_) / nominal - 1;
+    lastPts_ = pts;
     convert(*frame_, out);
     out.pts = pts;
     out.seconds = static_cast<double>(pts) * av_q2d(info_.timeBase);
     out.index = nextIndex_++;
+    lastSeconds_ = out.seconds - (fmt_->streams[videoStream_]->start_time != AV_NOPTS_VALUE
+                                      ? static_cast<double>(fmt_->streams[videoStream_]->start_time) * av_q2d(info_.timeBase)
+                                      : 0.0);
     av_frame_unref(frame_.get());
     return true;
   }
@@ -123,6 +133,10 @@ bool VideoReader::read(DecodedFrame& out) {
     if (done_) {
       // A container that states its frame count and delivered fewer was cut short.
       if (exactFrameCount_ > 0 && startPts_ == AV_NOPTS_VALUE && nextIndex_ < exactFrameCount_) truncated_ = true;
+      // One that states its duration and whose frames stop well before it, likewise.
+      const double frame = 1.0 / av_q2d(info_.frameRate);
+      if (info_.durationSeconds > 0 && nextIndex_ > 0 && lastSeconds_ + 3 * frame < info_.durationSeconds)
+        truncated_ = true;
       return false;
     }
     if (flushing_) {
@@ -134,11 +148,17 @@ bool VideoReader::read(DecodedFrame& out) {
     if (!pending_) {
       const int r = av_read_frame(fmt_.get(), pkt_.get());
       if (r < 0) {
-        if (r != AVERROR_EOF) truncated_ = true;  // a read error before the end
+        const bool atEnd = r == AVERROR_EOF || (fmt_->pb && avio_feof(fmt_->pb));
+        if (!atEnd && ++consecutiveErrors_ <= 1000) {
+          ++corrupt_;  // damaged data mid-file: the demuxer resynchronises on the next read
+          continue;
+        }
+        if (r != AVERROR_EOF) truncated_ = true;  // the data stops inside a packet
         avcodec_send_packet(dec_.get(), nullptr);  // drain
         flushing_ = true;
         continue;
       }
+      consecutiveErrors_ = 0;
       if (pkt_->stream_index != videoStream_) {
         if (sink_) sink_(*pkt_);
         av_packet_unref(pkt_.get());

@@ -53,7 +53,9 @@ class VideoReader {
   // The next frame; false at the end of the stream.
   bool read(DecodedFrame& out);
 
-  int64_t corruptPackets() const { return corrupt_; }
+  // Packets the demuxer or decoder rejected, plus frames missing from the timestamp
+  // sequence where damaged data was skipped.
+  int64_t corruptPackets() const { return corrupt_ + lost_; }
   bool truncated() const { return truncated_; }
 
  private:
@@ -76,6 +78,10 @@ class VideoReader {
   bool flushing_ = false;
   bool pending_ = false;  // pkt_ holds a video packet the decoder refused with EAGAIN
   int64_t exactFrameCount_ = 0;
+  int consecutiveErrors_ = 0;
+  double lastSeconds_ = 0.0;
+  int64_t lastPts_ = AV_NOPTS_VALUE;
+  int64_t lost_ = 0;
   bool done_ = false;
   int swsW_ = 0, swsH_ = 0, swsFmt_ = -1;
 };

@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -178,8 +179,10 @@ void VideoWriter::writeOtherPacket(const AVPacket& in) {
   const int out = streamMap_[static_cast<size_t>(in.stream_index)];
   if (out < 0) return;
   const AVRational itb = inputTimeBases_[static_cast<size_t>(in.stream_index)];
-  const int64_t start = static_cast<int64_t>(config_.startSeconds / av_q2d(itb));
-  if (in.pts != AV_NOPTS_VALUE && in.pts < start) return;
+  // With --start, audio before it is dropped and the rest shifted to begin at 0. Without,
+  // everything is kept: AAC's first packet has a negative pts (encoder priming).
+  const int64_t start = static_cast<int64_t>(std::llround(config_.startSeconds / av_q2d(itb)));
+  if (config_.startSeconds > 0.0 && in.pts != AV_NOPTS_VALUE && in.pts < start) return;
   PacketPtr p(av_packet_clone(&in));
   if (!p) throw std::bad_alloc();
   if (p->pts != AV_NOPTS_VALUE) p->pts -= start;

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "app/options.h"
+#include "app/subcommands.h"
 #include "app/video_job.h"
 #include "video/av.h"
 #include "gpu/context.h"
@@ -64,6 +65,8 @@ int main(int argc, char** argv) {
   hedcut::app::VideoJobOptions vopt;
   app.add_option("--warm-iterations", params.warmIterations, "video: stripe iterations from the warped previous grid")
       ->check(CLI::Range(0, 100))->capture_default_str();
+  app.add_option("--field-blend", params.fieldBlend, "video: weight of the warped previous field (0 = none)")
+      ->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
   app.add_flag("--cold", vopt.cold, "video: process every frame independently (no warm start)");
   app.add_option("--frames", vopt.maxFrames, "video: stop after N frames")->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
   app.add_option("--start", vopt.startSeconds, "video: begin at this time, seconds")->check(CLI::Range(0.0, 1e9));
@@ -75,6 +78,9 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", vopt.quiet, "video: no progress display");
   app.add_flag("--gpu-info", gpuInfo, "print the GPU platform, vendor and renderer, then exit");
 
+  const auto metricsCommand = hedcut::app::addMetricsCommand(app);
+  const auto diffCommand = hedcut::app::addDiffCommand(app);
+  app.require_subcommand(0, 1);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -86,6 +92,14 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  try {
+    for (const auto& cmd : {metricsCommand, diffCommand})
+      if (const int rc = cmd(); rc >= 0) return rc;
+  } catch (const hedcut::video::VideoError& e) {
+    return fail(e.path(), e.what());
+  } catch (const hedcut::io::IoError& e) {
+    return fail(e.path(), e.what());
+  }
   if (!gpuInfo) {
     if (input.empty()) return fail("input", "missing (usage: hedcut INPUT -o OUTPUT [options]; see --help)", 2);
     if (output.empty()) return fail("--output", "missing (usage: hedcut INPUT -o OUTPUT [options])", 2);
@@ -106,12 +120,12 @@ int main(int argc, char** argv) {
       const auto warn = [](const std::string& m) { std::fprintf(stderr, "hedcut: warning: %s\n", m.c_str()); };
       const auto r = hedcut::app::runVideoJob(vopt, params, gStop, warn);
       if (r.corruptPackets > 0)
-        warn(input + ": " + std::to_string(r.corruptPackets) + " corrupt packet(s) skipped");
+        warn(input + ": " + std::to_string(r.corruptPackets) + " corrupt packet(s) or lost frame(s) skipped");
       if (r.truncated) warn(input + ": the file ends early (truncated?); wrote the frames that decoded");
       if (!vopt.quiet)
         std::fprintf(stderr, "hedcut: %lld frames in %.1f s (%.2f fps)%s\n", static_cast<long long>(r.framesWritten),
                      r.seconds, r.seconds > 0 ? static_cast<double>(r.framesWritten) / r.seconds : 0.0,
-                     vopt.cold ? ", cold" : "");
+                     vopt.cold ? ", cold" : (", " + std::to_string(r.sceneCuts) + " scene cut(s)").c_str());
       if (r.interrupted) {
         std::fprintf(stderr, "hedcut: interrupted: wrote %lld of %s frames to %s\n", static_cast<long long>(r.framesWritten),
                      r.framesExpected > 0 ? std::to_string(r.framesExpected).c_str() : "?", output.c_str());

@@ -10,7 +10,7 @@
 
 namespace hedcut::metrics {
 
-DotStats measureDots(const cv::Mat& render, double spacing) {
+std::vector<cv::Point2d> detectDots(const cv::Mat& render, double spacing) {
   CV_Assert(render.type() == CV_32FC1);
   cv::Mat ink = render <= 0.1f;
   cv::Mat labels, stats, centroids;
@@ -23,6 +23,11 @@ DotStats measureDots(const cv::Mat& render, double spacing) {
     if (area > 0.8 * spacing * spacing) continue;
     dots.emplace_back(centroids.at<double>(i, 0), centroids.at<double>(i, 1));
   }
+  return dots;
+}
+
+DotStats measureDots(const cv::Mat& render, double spacing) {
+  const std::vector<cv::Point2d> dots = detectDots(render, spacing);
   DotStats out;
   out.dots = dots.size();
   if (dots.size() < 5) return out;

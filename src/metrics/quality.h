@@ -27,6 +27,10 @@ struct DotStats {
   std::vector<DotSample> samples;      // the measured dots
 };
 
+// The dots of a rendering (CV_32FC1, ink dark): centroids of the connected ink cores
+// (ink >= 0.9) no larger than 0.8 d^2.
+std::vector<cv::Point2d> detectDots(const cv::Mat& render, double spacing);
+
 // `render` is CV_32FC1 in [0, 1] (ink dark). `spacing` is d.
 // Dots are the connected cores of the ink (ink >= 0.9, so antialiased edges of touching
 // dots do not join them) no larger than 0.8 d^2. A dot is measured when its four nearest

@@ -17,13 +17,16 @@ extern "C" {
 #include <numbers>
 
 #include "video/av.h"
+#include "video/reader.h"
 
 using namespace hedcut::video;
 
 namespace {
 
 // Writes video (BGR frames) and, if asked, a mono AAC sine into one file.
-int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps, bool audio, int crf) {
+int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps, bool audio, int crf, bool vfr,
+             bool audioOnly) {
+  if (audioOnly) audio = true;
   AVFormatContext* raw = nullptr;
   if (avformat_alloc_output_context2(&raw, nullptr, nullptr, out.c_str()) < 0) return 1;
   OutputFormatPtr fmt(raw);
@@ -41,9 +44,12 @@ int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps
   av_dict_set(&o, "preset", "medium", 0);
   if (avcodec_open2(venc.get(), vc, &o) < 0) return 1;
   av_dict_free(&o);
-  AVStream* vs = avformat_new_stream(fmt.get(), nullptr);
-  vs->time_base = venc->time_base;
-  avcodec_parameters_from_context(vs->codecpar, venc.get());
+  AVStream* vs = nullptr;
+  if (!audioOnly) {
+    vs = avformat_new_stream(fmt.get(), nullptr);
+    vs->time_base = venc->time_base;
+    avcodec_parameters_from_context(vs->codecpar, venc.get());
+  }
 
   CodecContextPtr aenc;
   AVStream* as = nullptr;
@@ -95,10 +101,12 @@ int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps
     const uint8_t* src[1] = {frames[i].data};
     const int stride[1] = {static_cast<int>(frames[i].step)};
     sws_scale(sws.get(), src, stride, 0, venc->height, vf->data, vf->linesize);
-    vf->pts = static_cast<int64_t>(i);
-    avcodec_send_frame(venc.get(), vf.get());
-    drain(venc.get(), vs);
-    while (audio && samples * fps < static_cast<int64_t>(i + 1) * 44100) {
+    vf->pts = static_cast<int64_t>(vfr ? i + i / 3 : i);
+    if (!audioOnly) {
+      avcodec_send_frame(venc.get(), vf.get());
+      drain(venc.get(), vs);
+    }
+    while (audio && samples * fps < (vf->pts + 1) * 44100) {
       av_frame_make_writable(af.get());
       auto* d = reinterpret_cast<float*>(af->data[0]);
       for (int k = 0; k < af->nb_samples; ++k)
@@ -109,8 +117,10 @@ int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps
       drain(aenc.get(), as);
     }
   }
-  avcodec_send_frame(venc.get(), nullptr);
-  drain(venc.get(), vs);
+  if (!audioOnly) {
+    avcodec_send_frame(venc.get(), nullptr);
+    drain(venc.get(), vs);
+  }
   if (audio) {
     avcodec_send_frame(aenc.get(), nullptr);
     drain(aenc.get(), as);
@@ -125,7 +135,8 @@ int main(int argc, char** argv) {
   std::string image, out;
   int width = 320, height = 240, count = 30, fps = 25, crf = 18;
   double dx = 2.0, dy = 0.0, zoom = 0.0, x0 = 0.0, y0 = 0.0;
-  bool audio = false;
+  bool audio = false, fromVideo = false, vfr = false, audioOnly = false;
+  int skip = 0;
   CLI::App app{"hedcut-make-clip: a clip with known motion from a still", "hedcut-make-clip"};
   app.add_option("image", image)->required();
   app.add_option("output", out)->required();
@@ -140,14 +151,29 @@ int main(int argc, char** argv) {
   app.add_option("--y0", y0);
   app.add_option("--crf", crf);
   app.add_flag("--audio", audio, "add a 440 Hz AAC track");
+  app.add_flag("--video", fromVideo, "the input is a clip: take --frames frames after --skip, resized to the size");
+  app.add_option("--skip", skip, "with --video: frames to skip first");
+  app.add_flag("--vfr", vfr, "variable frame rate: every third frame lasts twice as long");
+  app.add_flag("--audio-only", audioOnly, "write only the audio track (a file without video)");
   CLI11_PARSE(app, argc, argv);
   av_log_set_level(AV_LOG_ERROR);
+  std::vector<cv::Mat> frames;
+  if (fromVideo) {
+    hedcut::video::VideoReader r(image);
+    hedcut::video::DecodedFrame f;
+    for (int i = 0; r.read(f) && static_cast<int>(frames.size()) < count; ++i) {
+      if (i < skip) continue;
+      cv::Mat small;
+      cv::resize(f.bgr, small, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+      frames.push_back(small);
+    }
+    return makeClip(out, frames, fps, audio, crf, vfr, audioOnly);
+  }
   const cv::Mat src = cv::imread(image, cv::IMREAD_COLOR);
   if (src.empty()) {
     std::fprintf(stderr, "hedcut-make-clip: error: %s: cannot read\n", image.c_str());
     return 1;
   }
-  std::vector<cv::Mat> frames;
   for (int i = 0; i < count; ++i) {
     // Frame pixel (x, y) shows source pixel (x0 + i dx + x / s, y0 + i dy + y / s).
     const double s = 1.0 + zoom * i;
@@ -156,5 +182,5 @@ int main(int argc, char** argv) {
     cv::warpAffine(src, f, m, cv::Size(width, height), cv::INTER_CUBIC, cv::BORDER_REFLECT);
     frames.push_back(f);
   }
-  return makeClip(out, frames, fps, audio, crf);
+  return makeClip(out, frames, fps, audio, crf, vfr, audioOnly);
 }

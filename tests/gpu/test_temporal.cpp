@@ -1,0 +1,98 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstdio>
+
+#include "gpu_test.h"
+#include "metrics/quality.h"
+#include "metrics/temporal_metrics.h"
+#include "pipeline/pipeline.h"
+#include "temporal/motion.h"
+
+using namespace hedcut;
+
+namespace {
+
+// Frames of a window panned over chelsea by (2, 1) px a frame: content moves by (-2, -1).
+std::vector<cv::Mat> pannedFrames(int count) {
+  const cv::Mat src = cv::imread(std::string(HEDCUT_CLIPS_DIR) + "/chelsea.png", cv::IMREAD_COLOR);
+  std::vector<cv::Mat> frames;
+  for (int k = 0; k < count; ++k) frames.push_back(src(cv::Rect(100 + 2 * k, 60 + k, 200, 150)).clone());
+  return frames;
+}
+
+// Renders the frames warm (or cold) with pure stippling.
+std::vector<cv::Mat> render(const std::vector<cv::Mat>& frames, bool warm) {
+  Pipeline p(PipelineParams{.sMax = 100.0f, .drawLines = false});
+  temporal::MotionEstimator flow;
+  std::vector<cv::Mat> out;
+  cv::Mat prevGray;
+  for (const cv::Mat& f : frames) {
+    cv::Mat gray;
+    cv::cvtColor(f, gray, cv::COLOR_BGR2GRAY);
+    if (warm && !prevGray.empty()) {
+      const auto m = flow.estimate(prevGray, gray);
+      Pipeline::Motion motion{m.backward, m.valid};
+      out.push_back(p.runFrame(f, &motion));
+    } else {
+      p.dropPrevious();
+      out.push_back(p.runFrame(f, nullptr));
+    }
+    prevGray = gray;
+  }
+  return out;
+}
+
+// Of the dots of frame t-1 away from the border, the share found in frame t within
+// 1 px of where the content moved them.
+double dotsFollowingContent(const cv::Mat& prev, const cv::Mat& cur, cv::Point2d shift) {
+  const auto a = metrics::detectDots(prev, 6.0), b = metrics::detectDots(cur, 6.0);
+  int total = 0, found = 0;
+  for (const auto& p : a) {
+    const cv::Point2d q = p + shift;
+    if (q.x < 12 || q.y < 12 || q.x > prev.cols - 12 || q.y > prev.rows - 12) continue;
+    ++total;
+    double best = 1e9;
+    for (const auto& r : b) best = std::min(best, cv::norm(r - q));
+    if (best <= 1.0) ++found;
+  }
+  return total ? double(found) / total : 0.0;
+}
+
+}  // namespace
+
+// With warm starts the dots of frame t are those of frame t-1 shifted with the content;
+// cold starts re-synthesise them and they jump.
+TEST(GpuTemporal, WarmDotsMoveWithTheContent) {
+  const auto frames = pannedFrames(6);
+  const auto warm = render(frames, true), cold = render(frames, false);
+  double warmShare = 0, coldShare = 0;
+  for (size_t t = 1; t < frames.size(); ++t) {
+    warmShare += dotsFollowingContent(warm[t - 1], warm[t], {-2, -1});
+    coldShare += dotsFollowingContent(cold[t - 1], cold[t], {-2, -1});
+  }
+  warmShare /= double(frames.size() - 1);
+  coldShare /= double(frames.size() - 1);
+  std::printf("[ temporal ] dots found where the content moved them: warm %.3f, cold %.3f\n", warmShare, coldShare);
+  EXPECT_GE(warmShare, 0.85);
+  EXPECT_LT(coldShare, 0.6);
+}
+
+// E_warp (Lai et al. 2018) with warm starts is at most a third of that with cold starts.
+TEST(GpuTemporal, WarpErrorWarmIsAThirdOfCold) {
+  const auto frames = pannedFrames(8);
+  const auto warm = render(frames, true), cold = render(frames, false);
+  metrics::WarpError ew, ec;
+  for (size_t t = 1; t < frames.size(); ++t) {
+    cv::Mat g0, g1;
+    cv::cvtColor(frames[t - 1], g0, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(frames[t], g1, cv::COLOR_BGR2GRAY);
+    ew.add(g0, g1, warm[t - 1], warm[t]);
+    ec.add(g0, g1, cold[t - 1], cold[t]);
+  }
+  std::printf("[ temporal ] E_warp raw: warm %.5f, cold %.5f (ratio %.3f); blurred: warm %.6f, cold %.6f\n", ew.raw(),
+              ec.raw(), ew.raw() / ec.raw(), ew.blurred(), ec.blurred());
+  EXPECT_LE(ew.raw(), ec.raw() / 3.0);
+}
