@@ -34,3 +34,12 @@ set_tests_properties(CliRun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 # Makes clips with known motion for the video tests.
 add_executable(hedcut-make-clip tools/make_clip.cpp)
 target_link_libraries(hedcut-make-clip PRIVATE hedcut_video CLI11::CLI11)
+add_executable(hedcut-probe tools/probe.cpp)
+target_link_libraries(hedcut-probe PRIVATE hedcut_video)
+
+# Video end to end through the CLI: round trips, audio, bad input, interruption, image
+# sequences, odd sizes, segments, goldens of the bundled clip. Exit 77 without a GPU.
+add_test(NAME VideoCli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/video/test_video_cli.sh $<TARGET_FILE:hedcut>
+         $<TARGET_FILE:hedcut-make-clip> $<TARGET_FILE:hedcut-probe> ${PROJECT_SOURCE_DIR}/clips
+         ${CMAKE_CURRENT_SOURCE_DIR}/golden ${CMAKE_CURRENT_BINARY_DIR}/video-out)
+set_tests_properties(VideoCli PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -100,6 +100,8 @@ bool VideoReader::receive(DecodedFrame& out) {
       ++corrupt_;
       continue;
     }
+    // A frame the decoder had to conceal errors in still comes out; count it.
+    if ((frame_->flags & AV_FRAME_FLAG_CORRUPT) || frame_->decode_error_flags) ++corrupt_;
     int64_t pts = frame_->best_effort_timestamp;
     if (pts == AV_NOPTS_VALUE) pts = frame_->pts;
     if (pts == AV_NOPTS_VALUE)  // no timestamps at all: from the frame rate

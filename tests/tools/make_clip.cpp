@@ -26,6 +26,14 @@ namespace {
 // Writes video (BGR frames) and, if asked, a mono AAC sine into one file.
 int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps, bool audio, int crf, bool vfr,
              bool audioOnly) {
+  if (out.find('%') != std::string::npos) {  // an image sequence, any size
+    for (size_t i = 0; i < frames.size(); ++i) {
+      char name[4096];
+      std::snprintf(name, sizeof name, out.c_str(), static_cast<int>(i + 1));
+      if (!cv::imwrite(name, frames[i])) return 1;
+    }
+    return 0;
+  }
   if (audioOnly) audio = true;
   AVFormatContext* raw = nullptr;
   if (avformat_alloc_output_context2(&raw, nullptr, nullptr, out.c_str()) < 0) return 1;

@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# Video through the command line. Clips with known content are made at test time by
+# hedcut-make-clip (a window panned over a bundled still, with a 440 Hz AAC track), kept
+# small (160 x 120) so the suite stays quick on llvmpipe.
+# Goldens of the bundled clip are updated with HEDCUT_UPDATE_GOLDEN=1.
+set -u
+HEDCUT=$1 MAKECLIP=$2 PROBE=$3 CLIPS=$4 GOLDEN=$5 OUT=$6
+rm -rf "$OUT"; mkdir -p "$OUT"
+if ! info=$("$HEDCUT" --gpu-info 2>&1); then echo "SKIP: $info"; exit 77; fi
+fails=0 passes=0
+ok() { echo "ok:   $1"; passes=$((passes + 1)); }
+bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
+check() { local what=$1; shift; if "$@"; then ok "$what"; else bad "$what"; fi; }
+fact() { "$PROBE" "$1" | awk -v k="$2" '$1 == k { $1 = ""; sub(/^ /, ""); print }'; }
+
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/pan.mp4" --width 160 --height 120 --frames 24 --dx 2 --dy 1 --audio
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/vfr.mkv" --width 160 --height 120 --frames 18 --dx 1 --vfr --audio
+mkdir -p "$OUT/oddseq"
+"$MAKECLIP" "$CLIPS/coffee.png" "$OUT/oddseq/%04d.png" --width 161 --height 121 --frames 6 --dx 1
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/long.mkv" --width 160 --height 120 --frames 400 --dx 0.5
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/audio-only.m4a" --audio-only --frames 10
+
+# Round trip: frame count, timestamps and audio survive (MP4, and Matroska with a
+# variable frame rate).
+check "mp4 round trip" "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/pan-out.mp4" --quiet
+check "mp4: frame count kept" test "$(fact "$OUT/pan-out.mp4" video_frames)" = "$(fact "$OUT/pan.mp4" video_frames)"
+check "mp4: timestamps kept" test "$(fact "$OUT/pan-out.mp4" pts)" = "$(fact "$OUT/pan.mp4" pts)"
+check "mp4: audio copied (same packets, same codec)" test "$(fact "$OUT/pan-out.mp4" audio_packets) $(fact "$OUT/pan-out.mp4" audio_codec)" = "$(fact "$OUT/pan.mp4" audio_packets) aac"
+check "mkv vfr round trip" "$HEDCUT" "$OUT/vfr.mkv" -o "$OUT/vfr-out.mkv" --quiet
+check "mkv vfr: timestamps kept" test "$(fact "$OUT/vfr-out.mkv" pts)" = "$(fact "$OUT/vfr.mkv" pts)"
+check "mkv vfr: audio copied" test "$(fact "$OUT/vfr-out.mkv" audio_packets)" = "$(fact "$OUT/vfr.mkv" audio_packets)"
+check "no temporary files left" bash -c "! ls -a '$OUT' | grep -q 'tmp-'"
+
+# Odd sizes are padded by one pixel, said once.
+"$HEDCUT" "$OUT/oddseq/%04d.png" -o "$OUT/odd-out.mkv" --quiet 2>"$OUT/odd.err"
+check "odd size padded to even" test "$(fact "$OUT/odd-out.mkv" size)" = "162x122"
+check "padding said once" test "$(grep -c 'padded to 162x122' "$OUT/odd.err")" = 1
+
+# Segments: --frames and --start.
+"$HEDCUT" "$OUT/pan.mp4" -o "$OUT/first5.mkv" --frames 5 --quiet
+check "--frames 5" test "$(fact "$OUT/first5.mkv" video_frames)" = 5
+"$HEDCUT" "$OUT/pan.mp4" -o "$OUT/from.mkv" --start 0.4 --warmup 2 --quiet
+check "--start 0.4 drops the first 10 frames" test "$(fact "$OUT/from.mkv" video_frames)" = 14
+check "--start output begins at 0" test "$(fact "$OUT/from.mkv" pts | awk '{print $1}')" = 0
+
+# Image sequences out and in.
+mkdir -p "$OUT/seq"
+"$HEDCUT" "$OUT/pan.mp4" -o "$OUT/seq/%04d.png" --frames 4 --quiet
+check "image sequence out" test "$(ls "$OUT/seq" | wc -l)" = 4
+check "image sequence in" "$HEDCUT" "$OUT/seq/%04d.png" -o "$OUT/seq.mkv" --quiet
+check "image sequence in: frames" test "$(fact "$OUT/seq.mkv" video_frames)" = 4
+
+# Bad and odd input.
+sz=$(stat -c %s "$OUT/long.mkv")
+head -c $((sz * 6 / 10)) "$OUT/long.mkv" >"$OUT/truncated.mkv"
+cp "$OUT/long.mkv" "$OUT/corrupt.mkv"
+head -c 4000 /dev/zero | tr '\0' '\377' | dd of="$OUT/corrupt.mkv" bs=1 seek=$((sz / 2)) conv=notrunc 2>/dev/null
+"$HEDCUT" "$OUT/truncated.mkv" -o "$OUT/truncated-out.mkv" --quiet 2>"$OUT/trunc.err"; rc=$?
+check "truncated: exit 0" test $rc = 0
+check "truncated: warning" grep -q "warning: .*truncated.mkv: the file ends early" "$OUT/trunc.err"
+n=$(fact "$OUT/truncated-out.mkv" video_frames)
+check "truncated: the frames that decoded ($n)" test "$n" -gt 100 -a "$n" -lt 400
+"$HEDCUT" "$OUT/corrupt.mkv" -o "$OUT/corrupt-out.mkv" --quiet 2>"$OUT/corrupt.err"; rc=$?
+check "corrupt: exit 0" test $rc = 0
+check "corrupt: warning with a count" grep -qE "warning: .*corrupt.mkv: [0-9]+ corrupt packet" "$OUT/corrupt.err"
+"$HEDCUT" "$OUT/audio-only.m4a" -o "$OUT/x.mp4" 2>"$OUT/novideo.err"; rc=$?
+check "no video stream: exit 1, one line" test $rc = 1 -a "$(wc -l <"$OUT/novideo.err")" = 1
+check "no video stream: says so" grep -q "^hedcut: error: $OUT/audio-only.m4a: no video stream" "$OUT/novideo.err"
+check "no video stream: no output" test ! -e "$OUT/x.mp4"
+echo "garbage" >"$OUT/garbage.mp4"
+"$HEDCUT" "$OUT/garbage.mp4" -o "$OUT/y.mp4" 2>"$OUT/garbage.err"; rc=$?
+check "not a video: exit 1, one line naming the file" test $rc = 1 -a "$(grep -c "^hedcut: error: $OUT/garbage.mp4: " "$OUT/garbage.err")" = 1
+
+# SIGINT finishes the frame in hand, writes the trailer: the output plays.
+"$HEDCUT" "$OUT/long.mkv" -o "$OUT/interrupted.mp4" --quiet 2>"$OUT/int.err" &
+pid=$!
+for _ in $(seq 1 100); do sleep 0.1; ls -a "$OUT" | grep -q 'interrupted.tmp-' && break; done
+sleep 2
+kill -INT $pid; wait $pid; rc=$?
+check "interrupted: exit 130" test $rc = 130
+check "interrupted: says N of M frames" grep -qE "interrupted: wrote [0-9]+ of 400 frames" "$OUT/int.err"
+n=$(fact "$OUT/interrupted.mp4" video_frames)
+check "interrupted: the file plays and holds the frames done ($n)" test -n "$n" -a "${n:-0}" -gt 0 -a "${n:-0}" -lt 400
+
+# Goldens: first, middle and last frame of the bundled clip. Thresholds as in the still
+# golden test (tests/gpu/test_pipeline.cpp): mean <= 1.5 levels raw; max <= 64 levels
+# after a sigma 1.5 blur, which a shifted dot stays under and a missing one does not.
+mkdir -p "$OUT/city"
+"$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/city/%04d.png" --quiet
+frames=$(ls "$OUT/city" | wc -l)
+for i in 1 $(((frames + 1) / 2)) $frames; do
+  f=$(printf '%04d.png' "$i")
+  if [ -n "${HEDCUT_UPDATE_GOLDEN:-}" ]; then cp "$OUT/city/$f" "$GOLDEN/city_$f"; fi
+  check "golden city frame $i (raw mean)" "$HEDCUT" diff "$GOLDEN/city_$f" "$OUT/city/$f" --max 255 --mean 1.5 --diff-dir "$OUT/golden-diff"
+  check "golden city frame $i (blurred max)" "$HEDCUT" diff "$GOLDEN/city_$f" "$OUT/city/$f" --blur 1.5 --max 64 --mean 255 --diff-dir "$OUT/golden-diff"
+done
+# And the diff tool can fail.
+check "diff tells different frames apart" bash -c "! '$HEDCUT' diff '$OUT/city/0001.png' '$OUT/city/$(printf '%04d' "$frames").png' >/dev/null"
+
+echo "$passes passed, $fails failed"
+[ "$fails" -eq 0 ]
