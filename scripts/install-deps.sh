@@ -13,5 +13,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libcli11-dev nlohmann-json3-dev libglm-dev \
   glslang-tools \
   libgtest-dev libgmock-dev libbenchmark-dev \
-  libavformat-dev libavcodec-dev libswscale-dev libavutil-dev \
+  libavformat-dev libavcodec-dev libswscale-dev libswresample-dev libavutil-dev \
   libglfw3-dev

@@ -3,7 +3,8 @@
 // extension, or to an image sequence (a name with %d, such as frames/%04d.png, through
 // the image2 muxer). Keeps the frame timestamps as given (variable frame rate included),
 // and copies the audio streams of a source reader without re-encoding where the
-// container can hold their codec (others are left out, with a warning).
+// container can hold their codec; the others are converted to AAC (decode, resample to
+// planar float, re-frame to the encoder's frame size, encode).
 //
 // A file is written under a temporary name beside the output and renamed by finish(),
 // so the output name only ever holds a whole, playable file. Errors throw VideoError
@@ -11,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -61,6 +63,10 @@ class VideoWriter {
   FramePtr frame_;
   PacketPtr pkt_;
   AVStream* videoStream_ = nullptr;
+  struct AudioTranscode;  // one input audio stream converted to AAC
+  void transcodePacket(AudioTranscode& t, const AVPacket* pkt);
+  void encodeAudio(AudioTranscode& t, bool flush);
+  std::vector<std::unique_ptr<AudioTranscode>> transcodes_;
   std::vector<int> streamMap_;                 // input stream -> output stream, -1 unmapped
   std::vector<AVRational> inputTimeBases_;
   int padW_ = 0, padH_ = 0;

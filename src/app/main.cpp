@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   app.add_option("--debug-dir", debugDir, "write every intermediate stage as a PNG into this folder");
   app.add_option("--max-pixels", maxPixels, "refuse inputs with more pixels than this")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 32))->capture_default_str();
-  app.add_flag("--timings", timings, "print each pass's time to stderr (images)");
+  app.add_flag("--timings", timings, "print each pass's time to stderr (per frame on average for video)");
   hedcut::app::VideoJobOptions vopt;
   app.add_option("--warm-iterations", params.warmIterations, "video: stripe iterations from the warped previous grid")
       ->check(CLI::Range(0, 100))->capture_default_str();
@@ -113,6 +113,7 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, onSignal);
     vopt.input = input;
     vopt.output = output;
+    vopt.timings = timings;
     try {
       std::string why;
       auto ctx = hedcut::gpu::GpuContext::create(why);
@@ -126,6 +127,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "hedcut: %lld frames in %.1f s (%.2f fps)%s\n", static_cast<long long>(r.framesWritten),
                      r.seconds, r.seconds > 0 ? static_cast<double>(r.framesWritten) / r.seconds : 0.0,
                      vopt.cold ? ", cold" : (", " + std::to_string(r.sceneCuts) + " scene cut(s)").c_str());
+      for (const auto& [name, ms] : r.meanMs) std::fprintf(stderr, "  %-16s %8.2f ms/frame\n", name.c_str(), ms);
       if (r.interrupted) {
         std::fprintf(stderr, "hedcut: interrupted: wrote %lld of %s frames to %s\n", static_cast<long long>(r.framesWritten),
                      r.framesExpected > 0 ? std::to_string(r.framesExpected).c_str() : "?", output.c_str());

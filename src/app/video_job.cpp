@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -80,6 +81,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   BoundedQueue<Upstream> up(3);
   BoundedQueue<Downstream> down(3);
   std::exception_ptr decodeError, encodeError;
+  double decodeMs = 0.0, flowMs = 0.0, encodeMs = 0.0;
   std::atomic<bool> failed{false};  // no rename into place after an error
 
   // Decode and optical flow.
@@ -90,17 +92,25 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         if (c) up.push(AudioPacket{std::move(c)});
       });
       temporal::MotionEstimator motion;
+      using clk = std::chrono::steady_clock;
       cv::Mat prevGray;
       int64_t written = 0;
       video::DecodedFrame f;
-      while (!stop.load() && reader.read(f)) {
+      for (;;) {
+        if (stop.load()) break;
+        const auto r0 = clk::now();
+        if (!reader.read(f)) break;
+        const auto r1 = clk::now();
+        decodeMs += std::chrono::duration<double, std::milli>(r1 - r0).count();
         FrameWork w;
         w.write = f.seconds + 1e-9 >= opt.startSeconds;
         if (w.write && opt.maxFrames >= 0 && written >= opt.maxFrames) break;
         cv::Mat gray;
         cv::cvtColor(f.bgr, gray, cv::COLOR_BGR2GRAY);
         if (!opt.cold && !prevGray.empty()) {
+          const auto f0 = clk::now();
           w.motion = motion.estimate(prevGray, gray);
+          flowMs += std::chrono::duration<double, std::milli>(clk::now() - f0).count();
           w.warm = !temporal::isSceneCut(prevGray, gray, w.motion.validFraction);
           if (!w.warm) ++result.sceneCuts;
         }
@@ -123,7 +133,11 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   std::thread encoder([&] {
     try {
       while (auto item = down.pop()) {
-        if (auto* r = std::get_if<Rendered>(&*item)) writer.write(r->gray, r->pts);
+        if (auto* r = std::get_if<Rendered>(&*item)) {
+          const auto e0 = std::chrono::steady_clock::now();
+          writer.write(r->gray, r->pts);
+          encodeMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - e0).count();
+        }
         else writer.writeOtherPacket(*std::get<AudioPacket>(*item).pkt);
       }
       if (!failed.load()) writer.finish();
@@ -137,6 +151,9 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   std::exception_ptr gpuError;
   try {
     Pipeline pipeline(params);
+    pipeline.setSynchronousTiming(opt.timings);
+    std::vector<std::pair<std::string, double>> passSum;
+    int64_t timedFrames = 0;
     const bool tty = ::isatty(2);
     auto lastReport = std::chrono::steady_clock::now();
     int64_t done = 0;
@@ -153,7 +170,12 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         m.valid = w.motion.valid;
       }
       const cv::Mat out = pipeline.runFrame(w.frame.bgr, w.warm ? &m : nullptr);
-      pipeline.takeTimings();
+      for (const auto& t : pipeline.takeTimings()) {
+        auto it = std::find_if(passSum.begin(), passSum.end(), [&](const auto& e) { return e.first == t.name; });
+        if (it == passSum.end()) passSum.emplace_back(t.name, t.wallMs);
+        else it->second += t.wallMs;
+      }
+      ++timedFrames;
       if (!w.write) continue;
       if (!down.push(Rendered{io::toU8(out), w.frame.pts})) break;
       ++done;
@@ -170,6 +192,8 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
     }
     if (!opt.quiet && tty) std::fprintf(stderr, "\r%60s\r", "");
     result.framesWritten = done;
+    if (opt.timings && timedFrames > 0)
+      for (const auto& [name, ms] : passSum) result.meanMs.emplace_back(name, ms / static_cast<double>(timedFrames));
   } catch (...) {
     gpuError = std::current_exception();
     failed.store(true);
@@ -181,6 +205,12 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   if (gpuError) std::rethrow_exception(gpuError);
   if (decodeError) std::rethrow_exception(decodeError);
   if (encodeError) std::rethrow_exception(encodeError);
+  if (opt.timings && result.framesWritten > 0) {
+    const double n = static_cast<double>(result.framesWritten);
+    result.meanMs.emplace_back("decode (thread)", decodeMs / n);
+    result.meanMs.emplace_back("flow (thread)", flowMs / n);
+    result.meanMs.emplace_back("encode (thread)", encodeMs / n);
+  }
   result.interrupted = stop.load();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

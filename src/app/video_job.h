@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/params.h"
 
@@ -23,6 +25,7 @@ struct VideoJobOptions {
   int crf = 18;
   std::string preset = "fast";
   bool quiet = false;
+  bool timings = false;        // glFinish between passes and report each pass's mean time
 };
 
 struct VideoJobResult {
@@ -33,6 +36,9 @@ struct VideoJobResult {
   bool truncated = false;
   bool interrupted = false;
   double seconds = 0.0;
+  // With timings: mean milliseconds per frame of each GPU pass, and of the other threads'
+  // work (decode, flow, encode), in order.
+  std::vector<std::pair<std::string, double>> meanMs;
 };
 
 // Runs the job. `stop` is polled between frames (SIGINT/SIGTERM set it): the frame in

@@ -226,7 +226,7 @@ void Pipeline::fieldPass() {
   eval.dispatch2D(width_, height_);
 }
 
-void Pipeline::jfaPass() {
+void Pipeline::jfaPass(int maxReach) {
   ScopedPass pass(timer_, "jfa");
   const auto& init = program("jfa_init.comp");
   gpu::bindSampler(0, features_, false);
@@ -236,6 +236,8 @@ void Pipeline::jfaPass() {
   // and 1 again; together they remove nearly all of plain JFA's errors.
   int n = 1;
   while (n < std::max(width_, height_)) n *= 2;
+  if (maxReach > 0)
+    while (n > 2 && n / 2 >= maxReach) n /= 2;
   std::vector<int> steps{1};
   for (int k = n / 2; k >= 1; k /= 2) steps.push_back(k);
   steps.push_back(2);
@@ -360,7 +362,10 @@ cv::Mat Pipeline::runFrame(const cv::Mat& bgr, const Motion* motion) {
   lineMapPass();
   featurePass();
   fieldPass();
-  jfaPass();
+  // On warm frames the distance start only serves the disoccluded pixels, which border
+  // what was visible: a 64 px reach finds their nearest feature pixel, at 9 jump steps
+  // instead of 13 for a 720-pixel-wide frame.
+  jfaPass(warm ? 64 : 0);
   gridInitPass();
   if (warm) warmStartPass(*motion);
   const int n = warm ? params_.warmIterations : params_.iterations;

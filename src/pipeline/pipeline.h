@@ -70,7 +70,9 @@ class Pipeline {
   void lineMapPass();
   void featurePass();
   void fieldPass();      // the mba and field passes
-  void jfaPass();
+  // maxReach > 0 starts the jump steps below it (video warm frames, where only disoccluded
+  // pixels use the result): exact for pixels whose nearest seed lies within it.
+  void jfaPass(int maxReach = 0);
   void gridInitPass();
   // restartFlat: let flat windows restart from the hash (cold starts; see stripe_common.glsl).
   void stripePass(int pattern, int iterations, bool restartFlat = true);

@@ -25,7 +25,7 @@ namespace {
 
 // Writes video (BGR frames) and, if asked, a mono AAC sine into one file.
 int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps, bool audio, int crf, bool vfr,
-             bool audioOnly) {
+             bool audioOnly, bool pcm) {
   if (out.find('%') != std::string::npos) {  // an image sequence, any size
     for (size_t i = 0; i < frames.size(); ++i) {
       char name[4096];
@@ -62,9 +62,9 @@ int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps
   CodecContextPtr aenc;
   AVStream* as = nullptr;
   if (audio) {
-    const AVCodec* ac = avcodec_find_encoder(AV_CODEC_ID_AAC);
+    const AVCodec* ac = avcodec_find_encoder(pcm ? AV_CODEC_ID_PCM_S16LE : AV_CODEC_ID_AAC);
     aenc.reset(avcodec_alloc_context3(ac));
-    aenc->sample_fmt = AV_SAMPLE_FMT_FLTP;
+    aenc->sample_fmt = pcm ? AV_SAMPLE_FMT_S16 : AV_SAMPLE_FMT_FLTP;
     aenc->sample_rate = 44100;
     av_channel_layout_default(&aenc->ch_layout, 1);
     aenc->bit_rate = 64000;
@@ -98,8 +98,8 @@ int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps
   int64_t samples = 0;
   if (audio) {
     af = makeFrame();
-    af->format = AV_SAMPLE_FMT_FLTP;
-    af->nb_samples = aenc->frame_size;
+    af->format = aenc->sample_fmt;
+    af->nb_samples = aenc->frame_size > 0 ? aenc->frame_size : 1024;
     av_channel_layout_copy(&af->ch_layout, &aenc->ch_layout);
     af->sample_rate = 44100;
     av_frame_get_buffer(af.get(), 0);
@@ -116,9 +116,11 @@ int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps
     }
     while (audio && samples * fps < (vf->pts + 1) * 44100) {
       av_frame_make_writable(af.get());
-      auto* d = reinterpret_cast<float*>(af->data[0]);
-      for (int k = 0; k < af->nb_samples; ++k)
-        d[k] = 0.2f * static_cast<float>(std::sin(2.0 * std::numbers::pi * 440.0 * static_cast<double>(samples + k) / 44100.0));
+      for (int k = 0; k < af->nb_samples; ++k) {
+        const double v = 0.2 * std::sin(2.0 * std::numbers::pi * 440.0 * static_cast<double>(samples + k) / 44100.0);
+        if (pcm) reinterpret_cast<int16_t*>(af->data[0])[k] = static_cast<int16_t>(v * 32767.0);
+        else reinterpret_cast<float*>(af->data[0])[k] = static_cast<float>(v);
+      }
       af->pts = samples;
       samples += af->nb_samples;
       avcodec_send_frame(aenc.get(), af.get());
@@ -143,7 +145,7 @@ int main(int argc, char** argv) {
   std::string image, out;
   int width = 320, height = 240, count = 30, fps = 25, crf = 18;
   double dx = 2.0, dy = 0.0, zoom = 0.0, x0 = 0.0, y0 = 0.0;
-  bool audio = false, fromVideo = false, vfr = false, audioOnly = false;
+  bool audio = false, fromVideo = false, vfr = false, audioOnly = false, pcm = false;
   int skip = 0;
   CLI::App app{"hedcut-make-clip: a clip with known motion from a still", "hedcut-make-clip"};
   app.add_option("image", image)->required();
@@ -163,19 +165,27 @@ int main(int argc, char** argv) {
   app.add_option("--skip", skip, "with --video: frames to skip first");
   app.add_flag("--vfr", vfr, "variable frame rate: every third frame lasts twice as long");
   app.add_flag("--audio-only", audioOnly, "write only the audio track (a file without video)");
+  app.add_flag("--pcm", pcm, "with --audio: 16-bit PCM instead of AAC (for Matroska)");
   CLI11_PARSE(app, argc, argv);
   av_log_set_level(AV_LOG_ERROR);
   std::vector<cv::Mat> frames;
   if (fromVideo) {
     hedcut::video::VideoReader r(image);
     hedcut::video::DecodedFrame f;
-    for (int i = 0; r.read(f) && static_cast<int>(frames.size()) < count; ++i) {
+    std::vector<cv::Mat> src;
+    for (int i = 0; r.read(f) && static_cast<int>(src.size()) < count; ++i) {
       if (i < skip) continue;
-      cv::Mat small;
-      cv::resize(f.bgr, small, cv::Size(width, height), 0, 0, cv::INTER_AREA);
-      frames.push_back(small);
+      cv::Mat sized;
+      cv::resize(f.bgr, sized, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+      src.push_back(sized);
     }
-    return makeClip(out, frames, fps, audio, crf, vfr, audioOnly);
+    // A source shorter than --frames plays forwards, backwards, forwards...
+    for (int i = 0; !src.empty() && static_cast<int>(frames.size()) < count; ++i) {
+      const int n = static_cast<int>(src.size()), period = n > 1 ? 2 * n - 2 : 1;
+      const int k = i % period;
+      frames.push_back(src[static_cast<size_t>(k < n ? k : period - k)]);
+    }
+    return makeClip(out, frames, fps, audio, crf, vfr, audioOnly, pcm);
   }
   const cv::Mat src = cv::imread(image, cv::IMREAD_COLOR);
   if (src.empty()) {
@@ -190,5 +200,5 @@ int main(int argc, char** argv) {
     cv::warpAffine(src, f, m, cv::Size(width, height), cv::INTER_CUBIC, cv::BORDER_REFLECT);
     frames.push_back(f);
   }
-  return makeClip(out, frames, fps, audio, crf, vfr, audioOnly);
+  return makeClip(out, frames, fps, audio, crf, vfr, audioOnly, pcm);
 }

@@ -29,6 +29,14 @@ check "mp4: audio copied (same packets, same codec)" test "$(fact "$OUT/pan-out.
 check "mkv vfr round trip" "$HEDCUT" "$OUT/vfr.mkv" -o "$OUT/vfr-out.mkv" --quiet
 check "mkv vfr: timestamps kept" test "$(fact "$OUT/vfr-out.mkv" pts)" = "$(fact "$OUT/vfr.mkv" pts)"
 check "mkv vfr: audio copied" test "$(fact "$OUT/vfr-out.mkv" audio_packets)" = "$(fact "$OUT/vfr.mkv" audio_packets)"
+# Audio the container cannot hold (PCM into MP4) is converted to AAC; MKV copies it.
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/pcm.mkv" --width 160 --height 120 --frames 12 --dx 1 --audio --pcm
+"$HEDCUT" "$OUT/pcm.mkv" -o "$OUT/pcm-out.mp4" --quiet 2>"$OUT/pcm.err"
+check "pcm into mp4: converted to AAC" test "$(fact "$OUT/pcm-out.mp4" audio_codec)" = aac
+check "pcm into mp4: said so" grep -q "converting it to AAC" "$OUT/pcm.err"
+check "pcm into mp4: whole audio (>= 20 AAC packets for 0.48 s)" test "$(fact "$OUT/pcm-out.mp4" audio_packets)" -ge 20
+"$HEDCUT" "$OUT/pcm.mkv" -o "$OUT/pcm-out.mkv" --quiet
+check "pcm into mkv: copied" test "$(fact "$OUT/pcm-out.mkv" audio_codec) $(fact "$OUT/pcm-out.mkv" audio_packets)" = "pcm_s16le $(fact "$OUT/pcm.mkv" audio_packets)"
 check "no temporary files left" bash -c "! ls -a '$OUT' | grep -q 'tmp-'"
 
 # Odd sizes are padded by one pixel, said once.
