@@ -24,7 +24,8 @@ void main() {
     vec4 o = texelFetch(uSrc, q, 0);
     float dt = dot(c.xy, o.xy);
     float phi = dt >= 0.0 ? 1.0 : -1.0;
-    float wm = 0.5 * (1.0 + tanh(uEta * (o.z * inv - gx)));
+    // (1 + tanh(x)) / 2 = 1 / (1 + exp(-2x)): one exp, where llvmpipe's tanh costs two.
+    float wm = 1.0 / (1.0 + exp(-2.0 * uEta * (o.z * inv - gx)));
     float wd = abs(dt);
     sum += phi * o.xy * wm * wd;
   }

@@ -19,17 +19,20 @@ float matchStripe(float w[kTaps], float d) {
     float lo = 0.5 * float(m);
     float xm = lo + 0.25;
     float A = 0.0, C = 0.0;
+    // u = i + xm walks up by 1 per tap; track its wrap count instead of a floor per tap.
+    float u = float(-RADIUS) + xm;
+    float wrap = floor(u / d);
+    float fm = u - wrap * d;
     for (int k = 0; k < kTaps; ++k) {
       float i = float(k - RADIUS);
-      float u = i + xm;
-      float wrap = floor(u / d);
-      float fm = u - wrap * d;
       float sigma, a;
       if (fm < halfD) { sigma = 1.0; a = i - wrap * d; }
       else { sigma = -1.0; a = (wrap + 1.0) * d - i; }
       float e = w[k] - a;
       A += sigma * e;
       C += e * e;
+      fm += 1.0;
+      if (fm >= d) { fm -= d; wrap += 1.0; }
     }
     float n = float(kTaps);
     float x = clamp(A / n, lo, lo + 0.5);
