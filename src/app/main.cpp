@@ -13,6 +13,7 @@
 #include "app/subcommands.h"
 #include "app/video_job.h"
 #include "video/av.h"
+#include "video/reader.h"
 #include "gpu/context.h"
 #include "gpu/gl.h"
 #include "io/image_io.h"
@@ -105,6 +106,10 @@ int main(int argc, char** argv) {
     if (output.empty()) return fail("--output", "missing (usage: hedcut INPUT -o OUTPUT [options])", 2);
   }
 
+  if (!gpuInfo) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(input, ec)) return fail(input, "is a folder, not an image or a video");
+  }
   if (!gpuInfo && !isImagePath(input)) {
     // Video: frames streamed through libav (video/), warm-started frame to frame.
     av_log_set_level(AV_LOG_QUIET);
@@ -115,6 +120,7 @@ int main(int argc, char** argv) {
     vopt.output = output;
     vopt.timings = timings;
     try {
+      { hedcut::video::VideoReader check(input); }  // bad input is told before any GPU work
       std::string why;
       auto ctx = hedcut::gpu::GpuContext::create(why);
       if (!ctx) return fail("GPU", why);

@@ -36,6 +36,9 @@ expect 1 "^hedcut: error: $OUT/truncated.png: cannot decode" "$OUT/truncated.png
 expect 1 "^hedcut: error: $OUT/huge.png: 65536x65536 exceeds the limit" "$OUT/huge.png" -o "$OUT/out.png"
 expect 1 "^hedcut: error: $CLIPS/chelsea.png: 451x300 exceeds the limit of 1000 pixels" "$CLIPS/chelsea.png" -o "$OUT/out.png" --max-pixels 1000
 expect 1 "^hedcut: error: $OUT: is a folder" "$OUT" -o "$OUT/out.png"
+expect 1 "^hedcut: error: $OUT/missing.mp4: no such file" "$OUT/missing.mp4" -o "$OUT/out.mp4"
+expect 2 "^hedcut: error: $OUT/out.png: a video input needs a video output" "$CLIPS/city.mp4" -o "$OUT/out.png"
+expect 2 "^hedcut: error: --crf: Value 60 not in range" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --crf 60
 expect 1 "^hedcut: error: $OUT/no/such/dir/out.png: cannot write here" "$CLIPS/chelsea.png" -o "$OUT/no/such/dir/out.png"
 expect 1 "^hedcut: error: $OUT/out.tiff: unsupported output type" "$CLIPS/chelsea.png" -o "$OUT/out.tiff"
 expect 2 "^hedcut: error: --spacing: Value 1 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --spacing 1
