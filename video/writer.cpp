@@ -13,6 +13,7 @@ extern "C" {
 #include <libswresample/swresample.h>
 }
 
+#include "io/temp_name.h"
 #include "reader.h"
 
 namespace hedcut::video {
@@ -34,23 +35,12 @@ struct VideoWriter::AudioTranscode {
   int64_t nextPts = AV_NOPTS_VALUE;  // in 1 / sample_rate
 };
 
-namespace {
-std::string temporaryName(const std::string& path) {
-  const std::filesystem::path p(path);
-  std::string name = ".";
-  name += p.stem().string();
-  name += ".tmp-";
-  name += std::to_string(::getpid());
-  name += p.extension().string();  // the muxer is chosen by the extension
-  return (p.parent_path() / name).string();
-}
-}  // namespace
 
 VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, const VideoReader* audioSource,
                          std::function<void(const std::string&)> warn)
     : path_(path), config_(config), warn_(std::move(warn)) {
   imageSequence_ = path.find('%') != std::string::npos;
-  tmpPath_ = imageSequence_ ? path : temporaryName(path);
+  tmpPath_ = imageSequence_ ? path : io::temporarySibling(path);
   AVFormatContext* raw = nullptr;
   int r = avformat_alloc_output_context2(&raw, nullptr, nullptr, tmpPath_.c_str());
   if (r < 0 || !raw) throw VideoError(path, "unsupported output type (use .mp4, .mkv, or a pattern such as %04d.png)");

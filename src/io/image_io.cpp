@@ -1,4 +1,5 @@
 #include "io/image_io.h"
+#include "io/temp_name.h"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -134,16 +135,6 @@ cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels) {
   return img;
 }
 
-namespace {
-std::string tempNameFor(const std::string& path) {
-  const std::filesystem::path p(path);
-  std::string name = ".";
-  name += p.filename().string();
-  name += ".tmp-";
-  name += std::to_string(::getpid());
-  return (p.parent_path() / name).string();
-}
-}  // namespace
 
 void checkWritable(const std::string& path) {
   const std::string ext = lowerExtension(path);
@@ -151,7 +142,7 @@ void checkWritable(const std::string& path) {
     throw IoError(path, "unsupported output type '" + ext + "' (use .png, .jpg or .jpeg)");
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a folder");
-  const std::string tmp = tempNameFor(path);
+  const std::string tmp = temporarySibling(path);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
   if (fd < 0) throw IoError(path, std::string("cannot write here: ") + std::strerror(errno));
   ::close(fd);
@@ -170,7 +161,7 @@ void writeImageAtomic(const std::string& path, const cv::Mat& image) {
   } catch (const cv::Exception& e) {
     throw IoError(path, "cannot encode image: " + std::string(e.err));
   }
-  const std::string tmp = tempNameFor(path);
+  const std::string tmp = temporarySibling(path);
   FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) throw IoError(path, std::string("cannot write: ") + std::strerror(errno));
   const size_t n = std::fwrite(bytes.data(), 1, bytes.size(), f);
