@@ -51,13 +51,14 @@ int main(int argc, char** argv) {
   std::uint64_t maxPixels = 40'000'000;
   bool gpuInfo = false, timings = false;
 
-  CLI::App app{"hedcut: photographs to hedcut illustrations, after \"Structure grid for directional stippling\"\n"
-               "(dots of fixed spacing and varying size along the feature flow, hatching for dark tone,\n"
-               "feature lines on top). Runs on the GPU through headless EGL + OpenGL 4.5.",
+  CLI::App app{"hedcut: video clips and photographs to hedcut illustrations, after \"Structure grid for\n"
+               "directional stippling\" (dots of fixed spacing and varying size along the feature flow, hatching\n"
+               "for dark tone, feature lines on top). Runs on the GPU through headless EGL + OpenGL 4.5; video\n"
+               "frames are warm-started from the previous frame's grid warped by optical flow.",
                "hedcut"};
   app.set_version_flag("--version", std::string("hedcut ") + HEDCUT_VERSION);
-  app.add_option("input", input, "input image (PNG, JPEG, or another format OpenCV reads)");
-  app.add_option("-o,--output", output, "output image; .png or .jpg/.jpeg by extension");
+  app.add_option("input", input, "input image (PNG, JPEG, ...) or video (anything libav reads; image sequences as frames/%04d.png)");
+  app.add_option("-o,--output", output, "output: .png/.jpg/.jpeg for an image; .mp4, .mkv or frames/%04d.png for a video");
   hedcut::app::addPipelineOptions(app, params);
   app.add_option("--debug-dir", debugDir, "write every intermediate stage as a PNG into this folder");
   app.add_option("--max-pixels", maxPixels, "refuse inputs with more pixels than this")
