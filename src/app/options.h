@@ -34,6 +34,8 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
       ->transform(CLI::CheckedTransformer(models, CLI::ignore_case))->capture_default_str();
   app.add_option("--mba-cell", p.mbaFinestCell, "finest MBA lattice spacing in pixels (larger: smoother field)")
       ->check(CLI::Range(2, 4096))->capture_default_str();
+  app.add_option("--etf-iterations", p.etf.iterations, "edge-tangent-flow smoothing iterations (Kang et al.: 2 to 3)")
+      ->check(CLI::Range(0, 10))->capture_default_str();
   app.add_option("--fdog-tau", p.fdog.tau, "FDoG threshold tau on 1 + tanh(H)")
       ->check(CLI::Range(0.0f, 2.0f))->capture_default_str();
 }

@@ -81,11 +81,10 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
     cv::Mat inBgr, outBgr, prevIn, prevOut;
     double psnrSum = 0.0, alignSum = 0.0, cvSum = 0.0;
     int frames = 0, gridFrames = 0;
+    // A shorter stylised clip (a --frames or interrupted run) is compared over its
+    // frames.
     while (in.next(inBgr)) {
-      if (!out.next(outBgr)) {
-        std::fprintf(stderr, "hedcut: error: %s: fewer frames than %s\n", o->output.c_str(), o->input.c_str());
-        return 1;
-      }
+      if (!out.next(outBgr)) break;
       if (inBgr.size() != outBgr.size()) {
         std::fprintf(stderr, "hedcut: error: %s: frame size differs from %s\n", o->output.c_str(), o->input.c_str());
         return 1;

@@ -91,7 +91,9 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         video::PacketPtr c(av_packet_clone(&p));
         if (c) up.push(AudioPacket{std::move(c)});
       });
-      temporal::MotionEstimator motion;
+      // Frames 640 px wide or more get their flow at half resolution (a quarter of the
+      // work); the warm start's stripe passes absorb the sub-pixel difference.
+      temporal::MotionEstimator motion(info.width >= 640 ? 0.5 : 1.0);
       using clk = std::chrono::steady_clock;
       cv::Mat prevGray;
       int64_t written = 0;

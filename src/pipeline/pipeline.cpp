@@ -149,7 +149,7 @@ void Pipeline::etfPass() {
   // The gradient is taken on T, not on the raw luminance: Kang et al. smooth the input
   // before the ETF, and on fur and grain the raw gradient's direction is noise, which the
   // isophote pixels would carry into the field (measured: median grid deviation on
-  // clips/chelsea.png 7.4 deg from T, 8.1 deg from the raw luminance).
+  // clips/chelsea.png 7.3 deg from T, 8.4 deg from the raw luminance).
   const auto& init = program("etf_init.comp");
   gpu::bindSampler(0, tone_, false);
   gpu::bindImage(0, etf_, GL_WRITE_ONLY);
@@ -196,16 +196,26 @@ void Pipeline::fieldPass() {
     // §4.2 on the CPU, as in the paper: structure tensors (tx^2, tx ty, ty^2) at the
     // feature pixels, scanned in raster order so the result is deterministic.
     ScopedPass pass(timer_, "mba");
+    // One point per 2 x 2 pixel block (the first feature pixel in raster order): the
+    // approximation's finest lattice is far coarser (28 px on a 450-px image), so the
+    // field hardly changes, and the CPU work falls to about a third (80 000 feature pixels
+    // at 720 x 528 took 49 ms); every line keeps points, being at least a pixel wide.
     const std::vector<float> feat = features_.download(4);
     std::vector<core::MbaPoint> pts;
     pts.reserve(feat.size() / 16);
+    const int bw = (width_ + 1) / 2;
+    std::vector<unsigned char> taken(static_cast<size_t>(bw) * ((height_ + 1) / 2), 0);
+    featureCount_ = 0;
     for (int y = 0; y < height_; ++y)
       for (int x = 0; x < width_; ++x) {
         const float* f = &feat[(static_cast<size_t>(y) * width_ + x) * 4];
         if (f[2] < 0.5f) continue;
+        ++featureCount_;
+        unsigned char& block = taken[static_cast<size_t>(y / 2) * bw + x / 2];
+        if (block) continue;
+        block = 1;
         pts.push_back({static_cast<float>(x), static_cast<float>(y), {f[0] * f[0], f[0] * f[1], f[1] * f[1]}});
       }
-    featureCount_ = pts.size();
     if (pts.empty()) {
       // No feature at all (a flat frame): a constant horizontal flow.
       pts.push_back({0.0f, 0.0f, {1.0f, 0.0f, 0.0f}});

@@ -7,7 +7,8 @@
 
 namespace hedcut::temporal {
 
-MotionEstimator::MotionEstimator() : dis_(cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_FAST)) {}
+MotionEstimator::MotionEstimator(double scale)
+    : dis_(cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_FAST)), scale_(scale) {}
 MotionEstimator::~MotionEstimator() = default;
 
 cv::Mat warpBackward(const cv::Mat& image, const cv::Mat& backward, int interpolation) {
@@ -59,8 +60,20 @@ cv::Mat motionBoundaries(const cv::Mat& flow) {
 
 MotionEstimate MotionEstimator::estimate(const cv::Mat& prevGray, const cv::Mat& curGray) {
   MotionEstimate m;
-  dis_->calc(curGray, prevGray, m.backward);
-  dis_->calc(prevGray, curGray, m.forward);
+  if (scale_ < 1.0) {
+    cv::Mat p, c, b, f;
+    cv::resize(prevGray, p, cv::Size(), scale_, scale_, cv::INTER_AREA);
+    cv::resize(curGray, c, cv::Size(), scale_, scale_, cv::INTER_AREA);
+    dis_->calc(c, p, b);
+    dis_->calc(p, c, f);
+    cv::resize(b, m.backward, curGray.size(), 0, 0, cv::INTER_LINEAR);
+    cv::resize(f, m.forward, curGray.size(), 0, 0, cv::INTER_LINEAR);
+    m.backward *= 1.0 / scale_;
+    m.forward *= 1.0 / scale_;
+  } else {
+    dis_->calc(curGray, prevGray, m.backward);
+    dis_->calc(prevGray, curGray, m.forward);
+  }
   m.valid = consistencyMask(m.backward, m.forward);
   m.validFraction = cv::mean(m.valid)[0];
   return m;

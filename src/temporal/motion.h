@@ -31,13 +31,16 @@ cv::Mat warpBackward(const cv::Mat& image, const cv::Mat& backward, int interpol
 
 class MotionEstimator {
  public:
-  MotionEstimator();
+  // scale < 1 computes the flow on frames downscaled by it (INTER_AREA) and scales the
+  // vectors back up: a quarter of the work at 0.5, for a flow that is smooth anyway.
+  explicit MotionEstimator(double scale = 1.0);
   ~MotionEstimator();
   // Flow both ways between two 8-bit gray frames of the same size.
   MotionEstimate estimate(const cv::Mat& prevGray, const cv::Mat& curGray);
 
  private:
   cv::Ptr<cv::DISOpticalFlow> dis_;
+  double scale_ = 1.0;
 };
 
 // A scene cut: the gray histograms differ by more than `histogramThreshold` (half the
