@@ -42,7 +42,7 @@ add_custom_command(
 # --- video/: the libav layer, frames in and frames out, knowing nothing of stylization ---
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libswresample libavutil)
 add_library(hedcut_video STATIC video/av.cpp video/reader.cpp video/writer.cpp)
-target_include_directories(hedcut_video PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(hedcut_video PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hedcut_video PUBLIC PkgConfig::LIBAV OpenCVModules::OpenCV)
 target_compile_options(hedcut_video PRIVATE ${HEDCUT_WARNINGS})
 

@@ -10,19 +10,14 @@ extern "C" {
 
 #include <memory>
 #include <stdexcept>
+
+#include "io/path_error.h"
 #include <string>
 
 namespace hedcut::video {
 
 // A libav failure: what() is the reason, path() the file it concerns.
-class VideoError : public std::runtime_error {
- public:
-  VideoError(std::string path, const std::string& reason) : std::runtime_error(reason), path_(std::move(path)) {}
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+using VideoError = PathError;
 
 // av_err2str for C++ (the macro uses a compound literal).
 std::string averr(int code);

@@ -41,6 +41,21 @@ int fail(const std::string& what, const std::string& why, int code = 1) {
   return code;
 }
 
+// Runs `body`, turning what it throws into the one error line: a file's error names the
+// file, a GL error the GPU, anything else the input.
+template <typename Body>
+int guarded(const std::string& input, Body&& body) {
+  try {
+    return body();
+  } catch (const hedcut::PathError& e) {
+    return fail(e.path(), e.what());
+  } catch (const hedcut::gpu::GlError& e) {
+    return fail("GPU", e.what());
+  } catch (const std::exception& e) {
+    return fail(input, e.what());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -94,14 +109,8 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  try {
-    for (const auto& cmd : {metricsCommand, diffCommand})
-      if (const int rc = cmd(); rc >= 0) return rc;
-  } catch (const hedcut::video::VideoError& e) {
-    return fail(e.path(), e.what());
-  } catch (const hedcut::io::IoError& e) {
-    return fail(e.path(), e.what());
-  }
+  for (const auto& cmd : {metricsCommand, diffCommand})
+    if (const int rc = guarded(input, cmd); rc >= 0) return rc;
   if (!gpuInfo) {
     if (input.empty()) return fail("input", "missing (usage: hedcut INPUT -o OUTPUT [options]; see --help)", 2);
     if (output.empty()) return fail("--output", "missing (usage: hedcut INPUT -o OUTPUT [options])", 2);
@@ -120,7 +129,7 @@ int main(int argc, char** argv) {
     vopt.input = input;
     vopt.output = output;
     vopt.timings = timings;
-    try {
+    return guarded(input, [&]() -> int {
       { hedcut::video::VideoReader check(input); }  // bad input is told before any GPU work
       std::string why;
       auto ctx = hedcut::gpu::GpuContext::create(why);
@@ -141,16 +150,10 @@ int main(int argc, char** argv) {
         return 130;
       }
       return 0;
-    } catch (const hedcut::video::VideoError& e) {
-      return fail(e.path(), e.what());
-    } catch (const hedcut::gpu::GlError& e) {
-      return fail("GPU", e.what());
-    } catch (const std::exception& e) {
-      return fail(input, e.what());
-    }
+    });
   }
 
-  try {
+  return guarded(input, [&]() -> int {
     cv::Mat bgr;
     if (!gpuInfo) {
       bgr = hedcut::io::loadImage(input, maxPixels);
@@ -191,11 +194,5 @@ int main(int argc, char** argv) {
                    ctx->info().renderer.c_str());
     }
     return 0;
-  } catch (const hedcut::io::IoError& e) {
-    return fail(e.path(), e.what());
-  } catch (const hedcut::gpu::GlError& e) {
-    return fail("GPU", e.what());
-  } catch (const std::exception& e) {
-    return fail(input, e.what());
-  }
+  });
 }

@@ -9,18 +9,13 @@
 
 #include <cstdint>
 #include <stdexcept>
+
+#include "io/path_error.h"
 #include <string>
 
 namespace hedcut::io {
 
-class IoError : public std::runtime_error {
- public:
-  IoError(std::string path, const std::string& reason) : std::runtime_error(reason), path_(std::move(path)) {}
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
+using IoError = PathError;
 
 struct ImageHeader {
   std::string format;  // "png", "jpeg", or "other" (decoded by OpenCV without a pre-check)
