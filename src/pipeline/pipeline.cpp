@@ -346,6 +346,7 @@ void Pipeline::warmStartPass(const Motion& motion) {
   warp.dispatch2D(width_, height_);
   const auto& merge = program("warm_merge.comp");
   merge.set("uFieldBlend", params_.fieldBlend);
+  gpu::bindSampler(3, features_, false);
   gpu::bindSampler(0, warpedGrid_, false);
   gpu::bindSampler(1, warpedTensor_, false);
   gpu::bindSampler(2, valid_, false);
