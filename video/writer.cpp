@@ -224,6 +224,14 @@ void VideoWriter::drain(bool flush) {
 }
 
 void VideoWriter::encodeAudio(AudioTranscode& t, bool flush) {
+  const auto writePackets = [&] {
+    while (avcodec_receive_packet(t.enc.get(), t.pkt.get()) == 0) {
+      av_packet_rescale_ts(t.pkt.get(), t.enc->time_base, t.out->time_base);
+      t.pkt->stream_index = t.out->index;
+      const int w = av_interleaved_write_frame(fmt_.get(), t.pkt.get());
+      if (w < 0) throw VideoError(path_, "write failed: " + averr(w));
+    }
+  };
   const int size = t.enc->frame_size > 0 ? t.enc->frame_size : 1024;
   while (av_audio_fifo_size(t.fifo.get()) >= size || (flush && av_audio_fifo_size(t.fifo.get()) > 0)) {
     const int n = std::min(size, av_audio_fifo_size(t.fifo.get()));
@@ -239,21 +247,27 @@ void VideoWriter::encodeAudio(AudioTranscode& t, bool flush) {
     t.nextPts += n;
     r = avcodec_send_frame(t.enc.get(), t.chunk.get());
     if (r < 0) throw VideoError(path_, "AAC encoding: " + averr(r));
-    while (avcodec_receive_packet(t.enc.get(), t.pkt.get()) == 0) {
-      av_packet_rescale_ts(t.pkt.get(), t.enc->time_base, t.out->time_base);
-      t.pkt->stream_index = t.out->index;
-      if ((r = av_interleaved_write_frame(fmt_.get(), t.pkt.get())) < 0) throw VideoError(path_, "write failed: " + averr(r));
-    }
+    writePackets();
   }
   if (flush) {
     avcodec_send_frame(t.enc.get(), nullptr);
-    while (avcodec_receive_packet(t.enc.get(), t.pkt.get()) == 0) {
-      av_packet_rescale_ts(t.pkt.get(), t.enc->time_base, t.out->time_base);
-      t.pkt->stream_index = t.out->index;
-      const int r = av_interleaved_write_frame(fmt_.get(), t.pkt.get());
-      if (r < 0) throw VideoError(path_, "write failed: " + averr(r));
-    }
+    writePackets();
   }
+}
+
+void VideoWriter::resampleIntoFifo(AudioTranscode& t, const AVFrame* in) {
+  av_frame_unref(t.converted.get());
+  t.converted->format = t.enc->sample_fmt;
+  t.converted->sample_rate = t.enc->sample_rate;
+  av_channel_layout_copy(&t.converted->ch_layout, &t.enc->ch_layout);
+  const int r = swr_convert_frame(t.swr.get(), t.converted.get(), in);
+  if (r < 0) throw VideoError(path_, "audio resampling: " + averr(r));
+  if (t.converted->nb_samples > 0)
+    av_audio_fifo_write(t.fifo.get(), reinterpret_cast<void**>(t.converted->extended_data), t.converted->nb_samples);
+}
+
+int64_t VideoWriter::startIn(AVRational tb) const {
+  return static_cast<int64_t>(std::llround(config_.startSeconds / av_q2d(tb)));
 }
 
 void VideoWriter::transcodePacket(AudioTranscode& t, const AVPacket* pkt) {
@@ -261,18 +275,11 @@ void VideoWriter::transcodePacket(AudioTranscode& t, const AVPacket* pkt) {
   const AVRational itb = inputTimeBases_[static_cast<size_t>(t.input)];
   while (avcodec_receive_frame(t.dec.get(), t.decoded.get()) == 0) {
     if (t.nextPts == AV_NOPTS_VALUE) {
-      const int64_t start = static_cast<int64_t>(std::llround(config_.startSeconds / av_q2d(itb)));
-      const int64_t first = t.decoded->pts == AV_NOPTS_VALUE ? 0 : t.decoded->pts - (config_.startSeconds > 0 ? start : 0);
+      const int64_t first = t.decoded->pts == AV_NOPTS_VALUE ? 0 : t.decoded->pts - startIn(itb);
       t.nextPts = std::max<int64_t>(0, av_rescale_q(first, itb, t.enc->time_base));
     }
-    av_frame_unref(t.converted.get());
-    t.converted->format = t.enc->sample_fmt;
-    t.converted->sample_rate = t.enc->sample_rate;
-    av_channel_layout_copy(&t.converted->ch_layout, &t.enc->ch_layout);
-    const int r = swr_convert_frame(t.swr.get(), t.converted.get(), t.decoded.get());
+    resampleIntoFifo(t, t.decoded.get());
     av_frame_unref(t.decoded.get());
-    if (r < 0) throw VideoError(path_, "audio resampling: " + averr(r));
-    av_audio_fifo_write(t.fifo.get(), reinterpret_cast<void**>(t.converted->extended_data), t.converted->nb_samples);
     encodeAudio(t, false);
   }
 }
@@ -280,19 +287,17 @@ void VideoWriter::transcodePacket(AudioTranscode& t, const AVPacket* pkt) {
 void VideoWriter::writeOtherPacket(const AVPacket& in) {
   if (in.stream_index < 0 || in.stream_index >= static_cast<int>(streamMap_.size())) return;
   const AVRational itb = inputTimeBases_[static_cast<size_t>(in.stream_index)];
+  // With --start, audio before it is dropped and the rest shifted to begin at 0. Without,
+  // everything is kept: AAC's first packet has a negative pts (encoder priming).
+  const int64_t start = startIn(itb);
+  if (config_.startSeconds > 0.0 && in.pts != AV_NOPTS_VALUE && in.pts < start) return;
   for (auto& t : transcodes_)
     if (t->input == in.stream_index) {
-      const int64_t start = static_cast<int64_t>(std::llround(config_.startSeconds / av_q2d(itb)));
-      if (config_.startSeconds > 0.0 && in.pts != AV_NOPTS_VALUE && in.pts < start) return;
       transcodePacket(*t, &in);
       return;
     }
   const int out = streamMap_[static_cast<size_t>(in.stream_index)];
   if (out < 0) return;
-  // With --start, audio before it is dropped and the rest shifted to begin at 0. Without,
-  // everything is kept: AAC's first packet has a negative pts (encoder priming).
-  const int64_t start = static_cast<int64_t>(std::llround(config_.startSeconds / av_q2d(itb)));
-  if (config_.startSeconds > 0.0 && in.pts != AV_NOPTS_VALUE && in.pts < start) return;
   PacketPtr p(av_packet_clone(&in));
   if (!p) throw std::bad_alloc();
   if (p->pts != AV_NOPTS_VALUE) p->pts -= start;
@@ -307,13 +312,8 @@ void VideoWriter::writeOtherPacket(const AVPacket& in) {
 void VideoWriter::finish() {
   if (finished_) return;
   for (auto& t : transcodes_) {
-    transcodePacket(*t, nullptr);  // drain the decoder
-    av_frame_unref(t->converted.get());
-    t->converted->format = t->enc->sample_fmt;
-    t->converted->sample_rate = t->enc->sample_rate;
-    av_channel_layout_copy(&t->converted->ch_layout, &t->enc->ch_layout);
-    if (swr_convert_frame(t->swr.get(), t->converted.get(), nullptr) >= 0 && t->converted->nb_samples > 0)
-      av_audio_fifo_write(t->fifo.get(), reinterpret_cast<void**>(t->converted->extended_data), t->converted->nb_samples);
+    transcodePacket(*t, nullptr);   // drain the decoder
+    resampleIntoFifo(*t, nullptr);  // and the resampler
     if (t->nextPts == AV_NOPTS_VALUE) t->nextPts = 0;
     encodeAudio(*t, true);
   }

@@ -66,6 +66,10 @@ class VideoWriter {
   struct AudioTranscode;  // one input audio stream converted to AAC
   void transcodePacket(AudioTranscode& t, const AVPacket* pkt);
   void encodeAudio(AudioTranscode& t, bool flush);
+  // Resamples `in` (nullptr: what the resampler still holds) into the frame FIFO.
+  void resampleIntoFifo(AudioTranscode& t, const AVFrame* in);
+  // config_.startSeconds in time base tb.
+  int64_t startIn(AVRational tb) const;
   std::vector<std::unique_ptr<AudioTranscode>> transcodes_;
   std::vector<int> streamMap_;                 // input stream -> output stream, -1 unmapped
   std::vector<AVRational> inputTimeBases_;
