@@ -27,14 +27,6 @@ namespace {
 std::atomic<bool> gStop{false};
 extern "C" void onSignal(int) { gStop.store(true); }
 
-bool isImagePath(const std::string& path) {
-  if (path.find('%') != std::string::npos) return false;
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  for (const char* e : {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".pgm", ".ppm", ".pnm"})
-    if (ext == e) return true;
-  return false;
-}
 
 int fail(const std::string& what, const std::string& why, int code = 1) {
   std::fprintf(stderr, "hedcut: error: %s: %s\n", what.c_str(), why.c_str());
@@ -120,10 +112,10 @@ int main(int argc, char** argv) {
     std::error_code ec;
     if (std::filesystem::is_directory(input, ec)) return fail(input, "is a folder, not an image or a video");
   }
-  if (!gpuInfo && !isImagePath(input)) {
+  if (!gpuInfo && !hedcut::io::isStillImagePath(input)) {
     // Video: frames streamed through libav (video/), warm-started frame to frame.
     av_log_set_level(AV_LOG_QUIET);
-    if (isImagePath(output)) return fail(output, "a video input needs a video output (.mp4, .mkv, or frames/%04d.png)", 2);
+    if (hedcut::io::isStillImagePath(output)) return fail(output, "a video input needs a video output (.mp4, .mkv, or frames/%04d.png)", 2);
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     vopt.input = input;

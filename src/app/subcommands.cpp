@@ -17,18 +17,12 @@
 namespace hedcut::app {
 namespace {
 
-bool isStill(const std::string& path) {
-  if (path.find('%') != std::string::npos) return false;
-  std::string ext = std::filesystem::path(path).extension().string();
-  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff";
-}
 
 // Frames of a still (one) or a clip, as 8-bit BGR, in order.
 class FrameSource {
  public:
   explicit FrameSource(const std::string& path) : path_(path) {
-    if (isStill(path)) still_ = io::loadImage(path, 1ull << 32);
+    if (io::isStillImagePath(path)) still_ = io::loadImage(path, 1ull << 32);
     else reader_ = std::make_unique<video::VideoReader>(path);
   }
   bool next(cv::Mat& bgr) {

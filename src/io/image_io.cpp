@@ -180,6 +180,14 @@ void writeImageAtomic(const std::string& path, const cv::Mat& image) {
   }
 }
 
+bool isStillImagePath(const std::string& path) {
+  if (path.find('%') != std::string::npos) return false;
+  const std::string ext = lowerExtension(path);
+  for (const char* e : {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".pgm", ".ppm", ".pnm"})
+    if (ext == e) return true;
+  return false;
+}
+
 cv::Mat toU8(const cv::Mat& f) {
   cv::Mat out;
   f.convertTo(out, CV_8U, 255.0, 0.0);  // saturating, rounds to nearest

@@ -38,6 +38,10 @@ void checkWritable(const std::string& path);
 // temporary name beside it, then renames. Nothing is left at `path` on failure.
 void writeImageAtomic(const std::string& path, const cv::Mat& image);
 
+// True for a path hedcut treats as a still image by its extension (.png, .jpg, .bmp,
+// .tif, .webp, .pnm family); a name with %d is an image sequence, so a clip.
+bool isStillImagePath(const std::string& path);
+
 // Converts a float image in [0, 1] to 8 bits with rounding.
 cv::Mat toU8(const cv::Mat& f);
 
