@@ -1,4 +1,5 @@
 #version 450
+#include "common.glsl"
 // Edge tangent flow start (Kang, Lee, Chui 2007): the Sobel gradient rotated by 90
 // degrees, normalised, with the gradient magnitude kept for the magnitude weight. The
 // image-wide maximum magnitude goes to an SSBO (positive floats order like their bits).
@@ -13,7 +14,7 @@ void main() {
   float v[9];
   for (int j = -1; j <= 1; ++j)
     for (int i = -1; i <= 1; ++i)
-      v[(j + 1) * 3 + (i + 1)] = texelFetch(uLum, clamp(p + ivec2(i, j), ivec2(0), size - 1), 0).r;
+      v[(j + 1) * 3 + (i + 1)] = texel(uLum, clamp(p + ivec2(i, j), ivec2(0), size - 1)).r;
   float gx = (v[2] + 2.0 * v[5] + v[8]) - (v[0] + 2.0 * v[3] + v[6]);
   float gy = (v[6] + 2.0 * v[7] + v[8]) - (v[0] + 2.0 * v[1] + v[2]);
   float mag = length(vec2(gx, gy));

@@ -1,35 +1,53 @@
 #version 450
+#include "common.glsl"
 // One 1D pass of ETF smoothing (Kang et al. 2007, Eq. 1-4), applied along x then along y
 // per iteration (the authors' separable speed-up):
 //   t'(x) = normalise( sum_y phi(x,y) t(y) w_s w_m w_d ),
 //   w_m = (1 + tanh(eta (g(y) - g(x)))) / 2, w_d = |t(x).t(y)|, phi = sign(t(x).t(y)).
+// (1 + tanh(z)) / 2 = 1 / (1 + exp(-2z)), and exp(-2 eta (g(y) - g(x))) =
+// exp(-2 eta g(y)) exp(2 eta g(x)): the first pass stores e(x) = exp(-2 eta g(x)) in .w,
+// so later passes take one exponential per pixel instead of one per tap (on llvmpipe
+// the exponentials were about a third of the pass). FIRST_PASS: the variant that has no
+// .w to read yet.
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uSrc;   // (tx, ty, |g|, 0)
-layout(rgba32f, binding = 0) uniform writeonly image2D uDst;
+layout(rgba32f, binding = 0) uniform writeonly image2D uDst;  // (tx, ty, |g|, e)
 layout(std430, binding = 0) buffer MaxMag { uint maxMagBits; };
 uniform ivec2 uDir;
-uniform int uRadius;   // mu
+// ETF_RADIUS (mu) is a define (Pipeline::Pipeline), so the loop unrolls.
+#ifndef ETF_RADIUS
+#define ETF_RADIUS 5
+#endif
 uniform float uEta;
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uDst);
   if (p.x >= size.x || p.y >= size.y) return;
   float inv = 1.0 / max(uintBitsToFloat(maxMagBits), 1e-6);
-  vec4 c = texelFetch(uSrc, p, 0);
+  vec4 c = texel(uSrc, p);
   float gx = c.z * inv;
+  float ex = exp(2.0 * uEta * gx);
   vec2 sum = vec2(0.0);
-  for (int i = -uRadius; i <= uRadius; ++i) {
+  for (int i = -ETF_RADIUS; i <= ETF_RADIUS; ++i) {
     ivec2 q = p + i * uDir;
     if (q.x < 0 || q.y < 0 || q.x >= size.x || q.y >= size.y) continue;
-    vec4 o = texelFetch(uSrc, q, 0);
+    vec4 o = texel(uSrc, q);
     float dt = dot(c.xy, o.xy);
     float phi = dt >= 0.0 ? 1.0 : -1.0;
-    // (1 + tanh(x)) / 2 = 1 / (1 + exp(-2x)): one exp, where llvmpipe's tanh costs two.
-    float wm = 1.0 / (1.0 + exp(-2.0 * uEta * (o.z * inv - gx)));
+#ifdef FIRST_PASS
+    float ey = exp(-2.0 * uEta * o.z * inv);
+#else
+    float ey = o.w;
+#endif
+    float wm = 1.0 / (1.0 + ey * ex);
     float wd = abs(dt);
     sum += phi * o.xy * wm * wd;
   }
   float n = length(sum);
   vec2 t = n > 1e-9 ? sum / n : c.xy;
-  imageStore(uDst, p, vec4(t, c.z, 0.0));
+  #ifdef FIRST_PASS
+  imageStore(uDst, p, vec4(t, c.z, 1.0 / ex));
+#else
+  imageStore(uDst, p, vec4(t, c.z, c.w));
+#endif
 }

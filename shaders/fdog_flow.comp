@@ -1,32 +1,37 @@
 #version 450
+#include "common.glsl"
 // FDoG, second stage (Kang et al. 2007, Eq. 8-9): accumulate the DoG response along the
 // flow curve through x (unit steps following the ETF both ways, flipping the tangent
 // where it reverses), weighted by G_sm, then threshold: a line where H < 0 and
 // 1 + tanh(H) < tau. Output: 0 on lines, 1 elsewhere; .g keeps H for the debug view.
+// The weights G_sm(u) come from the CPU (Pipeline::lineMapPass).
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uDog;   // bilinear
 layout(binding = 1) uniform sampler2D uEtf;   // nearest
 layout(rg32f, binding = 0) uniform writeonly image2D uLines;
-uniform float uSigmaM;
+// HALF = U = ceil(3 sm), a define (Pipeline::Pipeline).
+#ifndef HALF
+#define HALF 5
+#endif
+uniform float uWeights[HALF + 1];  // G_sm(u), u = 0 .. U, unnormalised
 uniform float uTau;
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uLines);
   if (p.x >= size.x || p.y >= size.y) return;
   vec2 inv = 1.0 / vec2(size);
-  int U = int(ceil(3.0 * uSigmaM));
   float sum = texelFetch(uDog, p, 0).r;
   float wsum = 1.0;
   for (int dir = -1; dir <= 1; dir += 2) {
     vec2 x = vec2(p) + 0.5;
-    vec2 prev = float(dir) * texelFetch(uEtf, p, 0).xy;
-    for (int u = 1; u <= U; ++u) {
-      vec2 t = texelFetch(uEtf, clamp(ivec2(floor(x)), ivec2(0), size - 1), 0).xy;
+    vec2 prev = float(dir) * texel(uEtf, p).xy;
+    for (int u = 1; u <= HALF; ++u) {
+      vec2 t = texel(uEtf, clamp(ivec2(floor(x)), ivec2(0), size - 1)).xy;
       if (dot(t, t) < 1e-12) break;
       if (dot(t, prev) < 0.0) t = -t;
       x += t;
       if (x.x < 0.0 || x.y < 0.0 || x.x >= float(size.x) || x.y >= float(size.y)) break;
-      float w = exp(-0.5 * float(u * u) / (uSigmaM * uSigmaM));
+      float w = uWeights[u];
       sum += w * texture(uDog, x * inv).r;
       wsum += w;
       prev = t;

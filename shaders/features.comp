@@ -1,4 +1,5 @@
 #version 450
+#include "common.glsl"
 // Feature pixels (§4.1): FDoG line pixels, plus isophote pixels where the tone map
 // quantised to q levels changes. An isophote pixel is marked on the darker side of the
 // boundary only, so isophotes are one pixel wide. Tangents come from the ETF; where the
@@ -12,7 +13,7 @@ layout(rgba32f, binding = 0) uniform writeonly image2D uFeatures;
 uniform int uLevels;        // q, 0 = no isophotes
 uniform int uUseLines;      // 0 leaves FDoG lines out of the feature map
 int level(ivec2 q, ivec2 size) {
-  float T = texelFetch(uTone, clamp(q, ivec2(0), size - 1), 0).r;
+  float T = texel(uTone, clamp(q, ivec2(0), size - 1)).r;
   return min(int(floor(T * float(uLevels))), uLevels - 1);
 }
 void main() {
@@ -20,7 +21,7 @@ void main() {
   ivec2 size = imageSize(uFeatures);
   if (p.x >= size.x || p.y >= size.y) return;
   float kind = 0.0;
-  if (uUseLines != 0 && texelFetch(uLines, p, 0).r < 0.5) kind = 1.0;
+  if (uUseLines != 0 && texel(uLines, p).r < 0.5) kind = 1.0;
   if (kind == 0.0 && uLevels > 1) {
     int l = level(p, size);
     bool edge = (p.x + 1 < size.x && level(p + ivec2(1, 0), size) > l) ||
@@ -29,12 +30,12 @@ void main() {
                 (p.y > 0 && level(p - ivec2(0, 1), size) > l);
     if (edge) kind = 2.0;
   }
-  vec2 t = texelFetch(uEtf, p, 0).xy;
+  vec2 t = texel(uEtf, p).xy;
   if (kind != 0.0 && dot(t, t) < 1e-12) {
-    float gx = texelFetch(uTone, clamp(p + ivec2(1, 0), ivec2(0), size - 1), 0).r -
-               texelFetch(uTone, clamp(p - ivec2(1, 0), ivec2(0), size - 1), 0).r;
-    float gy = texelFetch(uTone, clamp(p + ivec2(0, 1), ivec2(0), size - 1), 0).r -
-               texelFetch(uTone, clamp(p - ivec2(0, 1), ivec2(0), size - 1), 0).r;
+    float gx = texel(uTone, clamp(p + ivec2(1, 0), ivec2(0), size - 1)).r -
+               texel(uTone, clamp(p - ivec2(1, 0), ivec2(0), size - 1)).r;
+    float gy = texel(uTone, clamp(p + ivec2(0, 1), ivec2(0), size - 1)).r -
+               texel(uTone, clamp(p - ivec2(0, 1), ivec2(0), size - 1)).r;
     vec2 g = vec2(-gy, gx);
     t = dot(g, g) > 1e-12 ? normalize(g) : vec2(1.0, 0.0);
   }

@@ -2,19 +2,24 @@
 #include "common.glsl"
 // Structure grid start (§5.2): t0 = S(distance to the nearest feature pixel), by jump
 // flooding; t1 from a seeded hash in [0, d/2]. Without any feature pixel, t0 is hashed
-// too.
+// too. The seeds may be per uSeedScale x uSeedScale block (video warm frames): the
+// distance is still measured exactly, from this pixel to its block's seed, and is 0 at
+// every feature pixel itself (which warm_merge.comp relies on at line pixels).
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uSeeds;
+layout(binding = 1) uniform sampler2D uFeatures;   // .z: kind
 layout(rg32f, binding = 0) uniform writeonly image2D uGrid;
 uniform float uSpacing;
 uniform uint uSeed;
+uniform int uSeedScale;
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uGrid);
   if (p.x >= size.x || p.y >= size.y) return;
-  vec2 s = texelFetch(uSeeds, p, 0).xy;
+  vec2 s = texel(uSeeds, p / uSeedScale).xy;
   float half_d = 0.5 * uSpacing;
-  float t0 = s.x < 0.0 ? half_d * hash01(p, uSeed * 2u + 1u) : periodicS(length(s - vec2(p)), uSpacing);
+  float dist = texel(uFeatures, p).z > 0.5 ? 0.0 : length(s - vec2(p));
+  float t0 = s.x < 0.0 ? half_d * hash01(p, uSeed * 2u + 1u) : periodicS(dist, uSpacing);
   float t1 = half_d * hash01(p, uSeed * 2u);
   imageStore(uGrid, p, vec4(t0, t1, 0.0, 0.0));
 }

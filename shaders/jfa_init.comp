@@ -1,13 +1,23 @@
 #version 450
-// Jump flooding (Rong and Tan 2006), seeds: every feature pixel stores its own
-// coordinates; other pixels start empty (-1).
+#include "common.glsl"
+// Jump flooding (Rong and Tan 2006), seeds: a cell holding a feature pixel stores that
+// pixel's coordinates; other cells start empty (-1). A cell is one pixel (uScale 1) or a
+// uScale x uScale block, which then keeps its first feature pixel in raster order (video
+// warm frames: see Pipeline::jfaPass).
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uFeatures;   // .z: kind
 layout(rg32f, binding = 0) uniform writeonly image2D uSeeds;
+uniform int uScale;
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 c = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uSeeds);
-  if (p.x >= size.x || p.y >= size.y) return;
-  bool seed = texelFetch(uFeatures, p, 0).z > 0.5;
-  imageStore(uSeeds, p, seed ? vec4(vec2(p), 0.0, 0.0) : vec4(-1.0));
+  if (c.x >= size.x || c.y >= size.y) return;
+  ivec2 full = textureSize(uFeatures, 0);
+  vec4 seed = vec4(-1.0);
+  for (int j = uScale - 1; j >= 0; --j)
+    for (int i = uScale - 1; i >= 0; --i) {
+      ivec2 p = c * uScale + ivec2(i, j);
+      if (p.x < full.x && p.y < full.y && texel(uFeatures, p).z > 0.5) seed = vec4(vec2(p), 0.0, 0.0);
+    }
+  imageStore(uSeeds, c, seed);
 }

@@ -1,4 +1,5 @@
 #version 450
+#include "common.glsl"
 // Luminance of the input (Rec. 601 weights on the stored sRGB values), in [0, 1].
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uRgb;
@@ -7,6 +8,6 @@ void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uLum);
   if (p.x >= size.x || p.y >= size.y) return;
-  vec3 c = texelFetch(uRgb, p, 0).rgb;
+  vec3 c = texel(uRgb, p).rgb;
   imageStore(uLum, p, vec4(dot(c, vec3(0.299, 0.587, 0.114))));
 }

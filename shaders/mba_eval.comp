@@ -26,7 +26,7 @@ void main() {
   for (int l = 0; l < 4; ++l) {
     float bl = B(l, f.y);
     for (int k = 0; k < 4; ++k)
-      acc += B(k, f.x) * bl * texelFetch(uLattice, base + ivec2(k, l), 0).xyz;
+      acc += B(k, f.x) * bl * texel(uLattice, base + ivec2(k, l)).xyz;
   }
   imageStore(uTensor, p, vec4(acc, 0.0));
   imageStore(uField, p, vec4(majorEigenvector(acc.x, acc.y, acc.z), 0.0, 0.0));

@@ -19,13 +19,13 @@ void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uOut);
   if (p.x >= size.x || p.y >= size.y) return;
-  float b = clamp(texelFetch(uTone, p, 0).r, 0.0, 1.0);
-  vec2 g = texelFetch(uGrid, p, 0).xy;
+  float b = clamp(texel(uTone, p).r, 0.0, 1.0);
+  vec2 g = texel(uGrid, p).xy;
   float s = dotRadius(b, uSpacing, uDotModel);
   float ink;
   if (s > uSMax) ink = lineCoverage(min(g.x, g.y), 0.5 * hatchWidth(b, uSpacing), uDelta);
   else ink = inkCoverage(length(g), s, uDelta);
   float v = 1.0 - ink;
-  if (uDrawLines != 0) v = min(v, texelFetch(uLines, p, 0).r);
+  if (uDrawLines != 0) v = min(v, texel(uLines, p).r);
   imageStore(uOut, p, vec4(v));
 }

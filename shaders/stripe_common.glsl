@@ -5,14 +5,21 @@
 // A = sum sigma_i (w_i - a_i) and C = sum (w_i - a_i)^2, minimised at x = A / n clamped to
 // the subrange. Returns t = s_x[0] = S(x) of the best x. CPU mirror:
 // core::analyticMatch in src/core/grid_math.cpp.
-// RADIUS (r) is a compile-time define so the loops unroll.
+// RADIUS (r) and SPACING (d) are compile-time defines (Pipeline::Pipeline), so both loops
+// unroll and every tap's branch of S and offset a_i fold to constants: the match then
+// costs two multiply-adds a tap and subrange.
 #ifndef RADIUS
 #define RADIUS 6
 #endif
+#ifndef SPACING
+#define SPACING 6
+#endif
 const int kTaps = 2 * RADIUS + 1;
+const float kSpacing = float(SPACING);
 
-float matchStripe(float w[kTaps], float d) {
-  int subranges = int(2.0 * d + 0.5);
+float matchStripe(float w[kTaps]) {
+  const float d = kSpacing;
+  const int subranges = 2 * SPACING;
   float bestCost = 1e30, bestX = 0.0;
   float halfD = 0.5 * d;
   for (int m = 0; m < subranges; ++m) {
@@ -48,12 +55,12 @@ float matchStripe(float w[kTaps], float d) {
 // start crosses the field at a steep angle). Such pixels restart from the seeded hash
 // while uReseed is set, and then organise like the hashed t1 start.
 uniform uint uReseed;   // 0: never; else the hash salt of this iteration
-bool flatWindow(float w[kTaps], float d) {
+bool flatWindow(float w[kTaps]) {
   float lo = w[0], hi = w[0];
   for (int k = 1; k < kTaps; ++k) { lo = min(lo, w[k]); hi = max(hi, w[k]); }
-  return hi - lo < 0.02 * d;
+  return hi - lo < 0.02 * kSpacing;
 }
-float updateStripe(float w[kTaps], float d, ivec2 p) {
-  if (uReseed != 0u && flatWindow(w, d)) return 0.5 * d * hash01(p, uReseed);
-  return matchStripe(w, d);
+float updateStripe(float w[kTaps], ivec2 p) {
+  if (uReseed != 0u && flatWindow(w)) return 0.5 * kSpacing * hash01(p, uReseed);
+  return matchStripe(w);
 }

@@ -10,12 +10,11 @@ layout(binding = 0) uniform sampler2D uGrid;   // bilinear, (t0, t1)
 layout(binding = 1) uniform sampler2D uField;  // nearest, unit tangent
 layout(rg32f, binding = 0) uniform writeonly image2D uDst;
 uniform int uPattern;
-uniform float uSpacing;
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uDst);
   if (p.x >= size.x || p.y >= size.y) return;
-  vec2 t = texelFetch(uField, p, 0).xy;
+  vec2 t = texel(uField, p).xy;
   vec2 n = vec2(-t.y, t.x);
   vec2 wDir = uPattern == 0 ? n : t;
   vec2 rowDir = uPattern == 0 ? t : n;
@@ -31,7 +30,7 @@ void main() {
     }
     w[k] = sum / float(kTaps);
   }
-  vec2 old = texelFetch(uGrid, p, 0).xy;
-  float tNew = updateStripe(w, uSpacing, p);
+  vec2 old = texelFetch(uGrid, p, 0).xy;  // bilinear-bound: an exact fetch
+  float tNew = updateStripe(w, p);
   imageStore(uDst, p, vec4(uPattern == 0 ? vec2(tNew, old.y) : vec2(old.x, tNew), 0.0, 0.0));
 }

@@ -15,7 +15,7 @@ void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uRows);
   if (p.x >= size.x || p.y >= size.y) return;
-  vec2 t = texelFetch(uField, p, 0).xy;
+  vec2 t = texel(uField, p).xy;
   vec2 rowDir = uPattern == 0 ? t : vec2(-t.y, t.x);
   vec2 inv = 1.0 / vec2(size);
   vec2 pc = vec2(p) + 0.5;

@@ -24,12 +24,12 @@ void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uGrid);
   if (p.x >= size.x || p.y >= size.y) return;
-  if (texelFetch(uValid, p, 0).r < 0.5) return;
-  vec4 tensor = mix(imageLoad(uTensor, p), texelFetch(uWarpedTensor, p, 0), uFieldBlend);
+  if (texel(uValid, p).r < 0.5) return;
+  vec4 tensor = mix(imageLoad(uTensor, p), texel(uWarpedTensor, p), uFieldBlend);
   imageStore(uTensor, p, tensor);
   imageStore(uField, p, vec4(majorEigenvector(tensor.x, tensor.y, tensor.z), 0.0, 0.0));
-  vec2 g = texelFetch(uWarpedGrid, p, 0).xy;
-  float kind = texelFetch(uFeatures, p, 0).z;
+  vec2 g = texel(uWarpedGrid, p).xy;
+  float kind = texel(uFeatures, p).z;
   if (kind > 0.5 && kind < 1.5) g.x = imageLoad(uGrid, p).x;
   imageStore(uGrid, p, vec4(g, 0.0, 0.0));
 }

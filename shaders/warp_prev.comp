@@ -50,19 +50,19 @@ void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uWarpedGrid);
   if (p.x >= size.x || p.y >= size.y) return;
-  if (texelFetch(uValid, p, 0).r < 0.5) {
+  if (texel(uValid, p).r < 0.5) {
     imageStore(uWarpedGrid, p, vec4(0.0));
     imageStore(uWarpedTensor, p, vec4(0.0));
     return;
   }
-  vec2 q = vec2(p) + texelFetch(uFlow, p, 0).xy;  // source position, pixel-centre units
+  vec2 q = vec2(p) + texel(uFlow, p).xy;  // source position, pixel-centre units
   vec2 base = floor(q);
   vec2 f = q - base;
   ivec2 b = ivec2(base);
   ivec2 taps[4] = ivec2[4](b, b + ivec2(1, 0), b + ivec2(0, 1), b + ivec2(1, 1));
   vec4 t0, t1;
   for (int k = 0; k < 4; ++k) {
-    vec2 g = texelFetch(uPrevGrid, clamp(taps[k], ivec2(0), size - 1), 0).xy;
+    vec2 g = texel(uPrevGrid, clamp(taps[k], ivec2(0), size - 1)).xy;
     t0[k] = g.x;
     t1[k] = g.y;
   }

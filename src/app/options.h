@@ -36,6 +36,9 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
       ->check(CLI::Range(2, 4096))->capture_default_str();
   app.add_option("--etf-iterations", p.etf.iterations, "edge-tangent-flow smoothing iterations (Kang et al.: 2 to 3)")
       ->check(CLI::Range(0, 10))->capture_default_str();
+  app.add_option("--etf-warm-iterations", p.etf.warmIterations,
+                 "video: edge-tangent-flow iterations on frames warm-started from the previous one")
+      ->check(CLI::Range(0, 10))->capture_default_str();
   app.add_option("--fdog-tau", p.fdog.tau, "FDoG threshold tau on 1 + tanh(H)")
       ->check(CLI::Range(0.0f, 2.0f))->capture_default_str();
 }

@@ -154,8 +154,9 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   try {
     Pipeline pipeline(params);
     pipeline.setSynchronousTiming(opt.timings);
-    std::vector<std::pair<std::string, double>> passSum;
-    int64_t timedFrames = 0;
+    // Per pass: milliseconds summed over the first two frames, and over the rest.
+    std::vector<std::pair<std::string, std::pair<double, double>>> passSum;
+    int64_t framesRun = 0;
     const bool tty = ::isatty(2);
     auto lastReport = std::chrono::steady_clock::now();
     int64_t done = 0;
@@ -172,12 +173,16 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         m.valid = w.motion.valid;
       }
       const cv::Mat out = pipeline.runFrame(w.frame.bgr, w.warm ? &m : nullptr);
+      // The first frame (cold) and the second (the first warm one) include the driver's
+      // shader compilation, which llvmpipe does at a program's first dispatch and which
+      // would inflate a short clip's means: they are left out when there are more.
+      const bool compiles = framesRun < 2;
+      ++framesRun;
       for (const auto& t : pipeline.takeTimings()) {
         auto it = std::find_if(passSum.begin(), passSum.end(), [&](const auto& e) { return e.first == t.name; });
-        if (it == passSum.end()) passSum.emplace_back(t.name, t.wallMs);
-        else it->second += t.wallMs;
+        if (it == passSum.end()) it = passSum.insert(passSum.end(), {t.name, {0.0, 0.0}});
+        (compiles ? it->second.first : it->second.second) += t.wallMs;
       }
-      ++timedFrames;
       if (!w.write) continue;
       if (!down.push(Rendered{io::toU8(out), w.frame.pts})) break;
       ++done;
@@ -194,8 +199,10 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
     }
     if (!opt.quiet && tty) std::fprintf(stderr, "\r%60s\r", "");
     result.framesWritten = done;
-    if (opt.timings && timedFrames > 0)
-      for (const auto& [name, ms] : passSum) result.meanMs.emplace_back(name, ms / static_cast<double>(timedFrames));
+    if (opt.timings && framesRun > 0)
+      for (const auto& [name, ms] : passSum)
+        result.meanMs.emplace_back(name, framesRun > 2 ? ms.second / static_cast<double>(framesRun - 2)
+                                                       : ms.first / static_cast<double>(framesRun));
   } catch (...) {
     gpuError = std::current_exception();
     failed.store(true);

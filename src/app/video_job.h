@@ -36,8 +36,9 @@ struct VideoJobResult {
   bool truncated = false;
   bool interrupted = false;
   double seconds = 0.0;
-  // With timings: mean milliseconds per frame of each GPU pass, and of the other threads'
-  // work (decode, flow, encode), in order.
+  // With timings: mean milliseconds per frame of each GPU pass (over the frames after the
+  // first two, which include shader compilation, when there are more), and of the other
+  // threads' work (decode, flow, encode, over every frame), in order.
   std::vector<std::pair<std::string, double>> meanMs;
 };
 

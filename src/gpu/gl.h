@@ -110,6 +110,9 @@ class ComputeProgram {
   void set(const char* u, unsigned v) const { glProgramUniform1ui(id(), uniform(u), v); }
   void set(const char* u, float x, float y) const { glProgramUniform2f(id(), uniform(u), x, y); }
   void set(const char* u, int x, int y) const { glProgramUniform2i(id(), uniform(u), x, y); }
+  void set(const char* u, const std::vector<float>& v) const {
+    glProgramUniform1fv(id(), uniform(u), static_cast<GLsizei>(v.size()), v.data());
+  }
   // Dispatches enough 16x16 groups to cover width x height and inserts the barrier the
   // next pass needs (image and texture fetch).
   void dispatch2D(int width, int height) const;

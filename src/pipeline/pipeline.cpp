@@ -31,17 +31,56 @@ int channelsOf(GLenum fmt) {
   }
 }
 
+// exp(-i^2 / (2 sigma^2)) for i = 0 .. ceil(3 sigma), one half of a symmetric Gaussian
+// kernel: the passes take their weights from these instead of an exponential per tap.
+std::vector<float> gaussianHalf(float sigma) {
+  const int half = sigma > 0.0f ? static_cast<int>(std::ceil(3.0f * sigma)) : 0;
+  std::vector<float> w(static_cast<size_t>(half) + 1, 1.0f);
+  for (int i = 1; i <= half; ++i) w[static_cast<size_t>(i)] = std::exp(-0.5f * static_cast<float>(i * i) / (sigma * sigma));
+  return w;
+}
+
+// Normalised over the whole kernel, -half .. half.
+std::vector<float> normalisedHalf(std::vector<float> w) {
+  double sum = w[0];
+  for (size_t i = 1; i < w.size(); ++i) sum += 2.0 * w[i];
+  for (float& v : w) v = static_cast<float>(v / sum);
+  return w;
+}
+
 }  // namespace
 
 Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(sizeof(GLuint)) {
-  const std::string radius = "#define RADIUS " + std::to_string(params_.effectiveRadius()) + "\n";
-  for (const char* f : {"luminance.comp", "gauss_blur.comp", "etf_init.comp", "etf_smooth.comp",
-                        "fdog_dog.comp", "fdog_flow.comp", "features.comp", "mba_eval.comp",
-                        "jfa_init.comp", "jfa_step.comp", "grid_init.comp", "render.comp", "warp_prev.comp",
-                        "warm_merge.comp"})
-    programs_.push_back({f, gpu::ComputeProgram(f, gpu::shaderSource(f))});
-  for (const char* f : {"stripe_paper.comp", "stripe_rowavg.comp", "stripe_match.comp"})
-    programs_.push_back({f, gpu::ComputeProgram(f, gpu::shaderSource(f, radius))});
+  // Loop lengths are compile-time defines, so the driver unrolls the loops: on llvmpipe a
+  // loop bounded by a uniform cost a third more (measured on the ETF pass).
+  auto define = [](const char* name, int v) { return "#define " + std::string(name) + " " + std::to_string(v) + "\n"; };
+  auto halfOf = [](float sigma) { return static_cast<int>(gaussianHalf(sigma).size()) - 1; };
+  const std::string radius = define("RADIUS", params_.effectiveRadius()) + define("SPACING", params_.spacing);
+  const std::string etf = define("ETF_RADIUS", params_.etf.radius);
+  const std::pair<const char*, std::string> programs[] = {
+      {"luminance.comp", ""},
+      {"gauss_blur.comp", define("HALF", halfOf(params_.toneSigma))},
+      {"etf_init.comp", ""},
+      {"etf_smooth.comp", etf},
+      {"etf_smooth.comp#first", etf + "#define FIRST_PASS 1\n"},
+      {"fdog_dog.comp", define("HALF", halfOf(1.6f * params_.fdog.sigmaC))},
+      {"fdog_flow.comp", define("HALF", halfOf(params_.fdog.sigmaM))},
+      {"features.comp", ""},
+      {"mba_eval.comp", ""},
+      {"jfa_init.comp", ""},
+      {"jfa_step.comp", ""},
+      {"grid_init.comp", ""},
+      {"render.comp", ""},
+      {"warp_prev.comp", ""},
+      {"warm_merge.comp", ""},
+      {"stripe_paper.comp", radius},
+      {"stripe_rowavg.comp", radius},
+      {"stripe_match.comp", radius},
+  };
+  for (const auto& [key, defines] : programs) {
+    const std::string file = std::string(key).substr(0, std::string(key).find('#'));
+    programs_.push_back({key, gpu::ComputeProgram(key, gpu::shaderSource(file, defines))});
+  }
 }
 
 const gpu::ComputeProgram& Pipeline::program(const char* file) const {
@@ -83,7 +122,7 @@ const gpu::Texture& Pipeline::tex(Stage s) const {
     case Stage::Features: return features_;
     case Stage::Tensor: return tensor_;
     case Stage::Field: return field_;
-    case Stage::Seeds: return seeds_;
+    case Stage::Seeds: return seedScale_ > 1 ? coarseSeeds_ : seeds_;
     case Stage::Grid: return grid_;
     case Stage::Output: return output_;
   }
@@ -125,7 +164,8 @@ void Pipeline::tonePass() {
   lum.dispatch2D(width_, height_);
   // T: separable Gaussian, x then y.
   const auto& blur = program("gauss_blur.comp");
-  blur.set("uSigma", params_.toneSigma);
+  const std::vector<float> w = normalisedHalf(gaussianHalf(params_.toneSigma));
+  blur.set("uWeights", w);
   separable(blur, lum_, scratchR_, tone_);
 }
 
@@ -141,7 +181,7 @@ void Pipeline::separable(const gpu::ComputeProgram& prog, const gpu::Texture& sr
   prog.dispatch2D(width_, height_);
 }
 
-void Pipeline::etfPass() {
+void Pipeline::etfPass(int iterations) {
   ScopedPass pass(timer_, "etf");
   const GLuint zero = 0;
   maxMag_.upload(&zero, sizeof zero);
@@ -155,22 +195,44 @@ void Pipeline::etfPass() {
   gpu::bindImage(0, etf_, GL_WRITE_ONLY);
   init.dispatch2D(width_, height_);
   const auto& smooth = program("etf_smooth.comp");
-  smooth.set("uRadius", params_.etf.radius);
   smooth.set("uEta", params_.etf.eta);
-  for (int it = 0; it < params_.etf.iterations; ++it) separable(smooth, etf_, etfTmp_, etf_);
+  const auto& first = program("etf_smooth.comp#first");
+  first.set("uEta", params_.etf.eta);
+  if (iterations < 0) iterations = params_.etf.iterations;
+  for (int it = 0; it < iterations; ++it) {
+    // The x half of the first iteration computes each tap's magnitude weight and stores
+    // the pixel's factor for every half after it (etf_smooth.comp).
+    const auto& x = it == 0 ? first : smooth;
+    x.set("uDir", 1, 0);
+    gpu::bindSampler(0, etf_, false);
+    gpu::bindImage(0, etfTmp_, GL_WRITE_ONLY);
+    x.dispatch2D(width_, height_);
+    smooth.set("uDir", 0, 1);
+    gpu::bindSampler(0, etfTmp_, false);
+    gpu::bindImage(0, etf_, GL_WRITE_ONLY);
+    smooth.dispatch2D(width_, height_);
+  }
 }
 
 void Pipeline::lineMapPass() {
   ScopedPass pass(timer_, "fdog");
   const auto& dog = program("fdog_dog.comp");
-  dog.set("uSigmaC", params_.fdog.sigmaC);
-  dog.set("uRho", params_.fdog.rho);
+  // f = G_sc - rho G_ss over the taps of the wider one, ss = 1.6 sc (Kang et al. 2007,
+  // Eq. 7), each normalised over them.
+  const float sc = params_.fdog.sigmaC;
+  std::vector<float> k = normalisedHalf(gaussianHalf(1.6f * sc));
+  std::vector<float> gc(k.size());
+  for (size_t i = 0; i < gc.size(); ++i) gc[i] = std::exp(-0.5f * static_cast<float>(i * i) / (sc * sc));
+  gc = normalisedHalf(gc);
+  for (size_t i = 0; i < k.size(); ++i) k[i] = gc[i] - params_.fdog.rho * k[i];
+  dog.set("uKernel", k);
   gpu::bindSampler(0, lum_, true);
   gpu::bindSampler(1, etf_, false);
   gpu::bindImage(0, dog_, GL_WRITE_ONLY);
   dog.dispatch2D(width_, height_);
   const auto& flow = program("fdog_flow.comp");
-  flow.set("uSigmaM", params_.fdog.sigmaM);
+  const std::vector<float> gm = gaussianHalf(params_.fdog.sigmaM);
+  flow.set("uWeights", gm);
   flow.set("uTau", params_.fdog.tau);
   gpu::bindSampler(0, dog_, true);
   gpu::bindSampler(1, etf_, false);
@@ -236,29 +298,44 @@ void Pipeline::fieldPass() {
   eval.dispatch2D(width_, height_);
 }
 
-void Pipeline::jfaPass(int maxReach) {
+void Pipeline::jfaPass(int maxReach, int scale) {
   ScopedPass pass(timer_, "jfa");
+  scale = std::max(scale, 1);
+  seedScale_ = scale;
+  // Cells of scale x scale pixels: the full-resolution seeds_ for one-pixel cells (what
+  // Stage::Seeds shows), a smaller pair of textures otherwise.
+  gpu::Texture* seeds = &seeds_;
+  gpu::Texture* tmp = &seedsTmp_;
+  const int cw = (width_ + scale - 1) / scale, ch = (height_ + scale - 1) / scale;
+  if (scale > 1) {
+    gpu::ensureTexture(coarseSeeds_, cw, ch, GL_RG32F);
+    gpu::ensureTexture(coarseSeedsTmp_, cw, ch, GL_RG32F);
+    seeds = &coarseSeeds_;
+    tmp = &coarseSeedsTmp_;
+  }
   const auto& init = program("jfa_init.comp");
+  init.set("uScale", scale);
   gpu::bindSampler(0, features_, false);
-  gpu::bindImage(0, seeds_, GL_WRITE_ONLY);
-  init.dispatch2D(width_, height_);
+  gpu::bindImage(0, *seeds, GL_WRITE_ONLY);
+  init.dispatch2D(cw, ch);
   // 1+JFA+2 (Rong and Tan 2006): a first step of 1, the halving steps N/2 .. 1, then 2
   // and 1 again; together they remove nearly all of plain JFA's errors.
   int n = 1;
-  while (n < std::max(width_, height_)) n *= 2;
+  while (n < std::max(cw, ch)) n *= 2;
   if (maxReach > 0)
-    while (n > 2 && n / 2 >= maxReach) n /= 2;
+    while (n > 2 && n / 2 * scale >= maxReach) n /= 2;
   std::vector<int> steps{1};
   for (int k = n / 2; k >= 1; k /= 2) steps.push_back(k);
   steps.push_back(2);
   steps.push_back(1);
   const auto& step = program("jfa_step.comp");
+  step.set("uScale", scale);
   for (int k : steps) {
     step.set("uStep", k);
-    gpu::bindSampler(0, seeds_, false);
-    gpu::bindImage(0, seedsTmp_, GL_WRITE_ONLY);
-    step.dispatch2D(width_, height_);
-    std::swap(seeds_, seedsTmp_);
+    gpu::bindSampler(0, *seeds, false);
+    gpu::bindImage(0, *tmp, GL_WRITE_ONLY);
+    step.dispatch2D(cw, ch);
+    std::swap(*seeds, *tmp);
   }
 }
 
@@ -267,14 +344,15 @@ void Pipeline::gridInitPass() {
   const auto& init = program("grid_init.comp");
   init.set("uSpacing", static_cast<float>(params_.spacing));
   init.set("uSeed", params_.seed);
-  gpu::bindSampler(0, seeds_, false);
+  init.set("uSeedScale", seedScale_);
+  gpu::bindSampler(0, seedScale_ > 1 ? coarseSeeds_ : seeds_, false);
+  gpu::bindSampler(1, features_, false);
   gpu::bindImage(0, grid_, GL_WRITE_ONLY);
   init.dispatch2D(width_, height_);
 }
 
 void Pipeline::stripePass(int pattern, int iterations, bool restartFlat) {
   ScopedPass pass(timer_, pattern == 0 ? "stripe-t0" : "stripe-t1");
-  const float d = static_cast<float>(params_.spacing);
   for (int it = 0; it < iterations; ++it) {
     // Flat windows restart from the hash in the first half of the iterations only, so
     // the restarted pixels have the second half to organise (stripe_common.glsl).
@@ -284,7 +362,6 @@ void Pipeline::stripePass(int pattern, int iterations, bool restartFlat) {
     if (params_.window == StripeWindow::Paper) {
       const auto& p = program("stripe_paper.comp");
       p.set("uPattern", pattern);
-      p.set("uSpacing", d);
       p.set("uReseed", reseed);
       gpu::bindSampler(0, grid_, true);
       gpu::bindSampler(1, field_, false);
@@ -299,7 +376,6 @@ void Pipeline::stripePass(int pattern, int iterations, bool restartFlat) {
       rows.dispatch2D(width_, height_);
       const auto& match = program("stripe_match.comp");
       match.set("uPattern", pattern);
-      match.set("uSpacing", d);
       match.set("uReseed", reseed);
       gpu::bindSampler(0, rows_, true);
       gpu::bindSampler(1, field_, false);
@@ -369,14 +445,16 @@ cv::Mat Pipeline::runFrame(const cv::Mat& bgr, const Motion* motion) {
   upload(bgr);  // may drop the kept frame if the size changed
   const bool warm = motion && hasPrevious_;
   tonePass();
-  etfPass();
+  etfPass(warm ? params_.etf.warmIterations : params_.etf.iterations);
   lineMapPass();
   featurePass();
   fieldPass();
   // On warm frames the distance start only serves the disoccluded pixels, which border
-  // what was visible: a 64 px reach finds their nearest feature pixel, at 9 jump steps
-  // instead of 13 for a 720-pixel-wide frame.
-  jfaPass(warm ? 64 : 0);
+  // what was visible, and two iterations then refine it: a 64 px reach and 2 x 2 pixel
+  // cells do (each pixel's t0 is its exact distance to a feature pixel at most 2.9 px
+  // farther than the nearest, tests/gpu/test_jfa.cpp), at 8 jump steps over a quarter of
+  // the pixels instead of 9 over all of them (13 cold) for a 720-pixel-wide frame.
+  jfaPass(warm ? 64 : 0, warm ? 2 : 1);
   gridInitPass();
   if (warm) warmStartPass(*motion);
   const int n = warm ? params_.warmIterations : params_.iterations;

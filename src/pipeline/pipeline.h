@@ -34,7 +34,7 @@ enum class Stage {
   Features,   // RGBA: (tx, ty, kind, 0), kind 0 none / 1 line / 2 isophote
   Tensor,     // RGBA: interpolated (E, F, G, 0)
   Field,      // RG: unit tangent of the feature vector field
-  Seeds,      // RG: coordinates of the nearest feature pixel, -1 if none
+  Seeds,      // RG: coordinates of the nearest feature pixel, -1 if none (per cell of the last jfaPass)
   Grid,       // RG: (t0, t1)
   Output,     // R: the rendered frame in [0, 1]
 };
@@ -66,13 +66,18 @@ class Pipeline {
   // The passes one by one, in order (run() calls exactly these).
   void upload(const cv::Mat& bgr);
   void tonePass();
-  void etfPass();
+  // iterations < 0: the parameters' own (etf.iterations).
+  void etfPass(int iterations = -1);
   void lineMapPass();
   void featurePass();
   void fieldPass();      // the mba and field passes
   // maxReach > 0 starts the jump steps below it (video warm frames, where only disoccluded
-  // pixels use the result): exact for pixels whose nearest seed lies within it.
-  void jfaPass(int maxReach = 0);
+  // pixels use the result): exact for pixels whose nearest seed lies within it. scale > 1
+  // floods scale x scale pixel cells, each seeded by its first feature pixel, from the
+  // cells' centres: gridInitPass then measures every pixel's distance to its cell's seed,
+  // which is a feature pixel at most (2 sqrt(1/2) + sqrt(2)) (scale / 2) px farther than
+  // the nearest one (cell centre to pixel twice, plus the seed's offset in its cell).
+  void jfaPass(int maxReach = 0, int scale = 1);
   void gridInitPass();
   // restartFlat: let flat windows restart from the hash (cold starts; see stripe_common.glsl).
   void stripePass(int pattern, int iterations, bool restartFlat = true);
@@ -113,7 +118,8 @@ class Pipeline {
   gpu::Buffer maxMag_;
   gpu::Texture rgb_, lum_, tone_, scratchR_, etf_, etfTmp_, dog_, lines_, features_, tensor_, field_,
       seeds_, seedsTmp_, grid_, gridTmp_, rows_, output_, lattice_, prevGrid_, prevTensor_, warpedGrid_,
-      warpedTensor_, flow_, valid_;
+      warpedTensor_, flow_, valid_, coarseSeeds_, coarseSeedsTmp_;
+  int seedScale_ = 1;  // cell size of the last jfaPass
   bool hasPrevious_ = false;
   struct NamedProgram {
     const char* file;

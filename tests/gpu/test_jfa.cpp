@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -40,4 +41,44 @@ TEST(GpuJfa, EqualsBruteForceDistances) {
       }
     EXPECT_EQ(wrong, 0) << "density " << density;
   }
+}
+
+// Video warm frames flood 2 x 2 pixel cells: every pixel's distance to its cell's seed is
+// the distance to a real feature pixel, at most 2 sqrt(1/2) + sqrt(2) = 2.83 px farther
+// than the nearest one (Pipeline::jfaPass), and most pixels are far closer to exact.
+TEST(GpuJfa, CoarseCellsStayWithinTheirBound) {
+  const int w = 66, h = 47;  // odd height: the last cell row is half outside
+  std::mt19937 rng(7);
+  std::bernoulli_distribution seed(0.01);
+  cv::Mat feat(h, w, CV_32FC4, cv::Scalar(1, 0, 0, 0));
+  std::vector<cv::Point> seeds;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (seed(rng)) {
+        feat.at<cv::Vec4f>(y, x)[2] = 1.0f;
+        seeds.emplace_back(x, y);
+      }
+  ASSERT_FALSE(seeds.empty());
+  Pipeline p(PipelineParams{});
+  p.resize(w, h);
+  p.setStage(Stage::Features, feat);
+  p.jfaPass(0, 2);
+  const cv::Mat s = p.download(Stage::Seeds);
+  ASSERT_EQ(s.cols, (w + 1) / 2);
+  ASSERT_EQ(s.rows, (h + 1) / 2);
+  double worst = 0.0, sum = 0.0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double brute = 1e30;
+      for (const auto& q : seeds) brute = std::min(brute, std::hypot(double(q.x - x), double(q.y - y)));
+      const cv::Vec2f found = s.at<cv::Vec2f>(y / 2, x / 2);
+      ASSERT_GE(found[0], 0.0f) << "pixel without a seed at " << x << "," << y;
+      const cv::Point fp(static_cast<int>(found[0]), static_cast<int>(found[1]));
+      ASSERT_NE(std::find(seeds.begin(), seeds.end(), fp), seeds.end()) << "not a feature pixel: " << fp;
+      const double err = std::hypot(double(fp.x - x), double(fp.y - y)) - brute;
+      worst = std::max(worst, err);
+      sum += err;
+    }
+  EXPECT_LE(worst, 2.0 * std::sqrt(0.5) + std::sqrt(2.0) + 1e-4);
+  EXPECT_LT(sum / (w * h), 0.5) << "mean excess distance";
 }
