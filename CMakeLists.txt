@@ -55,6 +55,7 @@ add_library(hedcut_core STATIC
   src/gpu/shaders.cpp
   src/pipeline/pipeline.cpp
   src/pipeline/debug_views.cpp
+  src/pipeline/stripe_source.cpp
   src/io/image_io.cpp
   src/metrics/quality.cpp
   src/temporal/motion.cpp

@@ -7,18 +7,27 @@ layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uLum;
 layout(rgba32f, binding = 0) uniform writeonly image2D uEtf;  // (tx, ty, |g|, 0)
 layout(std430, binding = 0) buffer MaxMag { uint maxMagBits; };
+shared uint groupMax;
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uEtf);
-  if (p.x >= size.x || p.y >= size.y) return;
-  float v[9];
-  for (int j = -1; j <= 1; ++j)
-    for (int i = -1; i <= 1; ++i)
-      v[(j + 1) * 3 + (i + 1)] = texel(uLum, clamp(p + ivec2(i, j), ivec2(0), size - 1)).r;
-  float gx = (v[2] + 2.0 * v[5] + v[8]) - (v[0] + 2.0 * v[3] + v[6]);
-  float gy = (v[6] + 2.0 * v[7] + v[8]) - (v[0] + 2.0 * v[1] + v[2]);
-  float mag = length(vec2(gx, gy));
-  vec2 t = mag > 1e-6 ? vec2(-gy, gx) / mag : vec2(0.0);
-  imageStore(uEtf, p, vec4(t, mag, 0.0));
-  atomicMax(maxMagBits, floatBitsToUint(mag));
+  if (gl_LocalInvocationIndex == 0u) groupMax = 0u;
+  barrier();
+  // No early return before the barriers below: pixels outside the image add nothing.
+  if (p.x < size.x && p.y < size.y) {
+    float v[9];
+    for (int j = -1; j <= 1; ++j)
+      for (int i = -1; i <= 1; ++i)
+        v[(j + 1) * 3 + (i + 1)] = texel(uLum, clamp(p + ivec2(i, j), ivec2(0), size - 1)).r;
+    float gx = (v[2] + 2.0 * v[5] + v[8]) - (v[0] + 2.0 * v[3] + v[6]);
+    float gy = (v[6] + 2.0 * v[7] + v[8]) - (v[0] + 2.0 * v[1] + v[2]);
+    float mag = length(vec2(gx, gy));
+    vec2 t = mag > 1e-6 ? vec2(-gy, gx) / mag : vec2(0.0);
+    imageStore(uEtf, p, vec4(t, mag, 0.0));
+    atomicMax(groupMax, floatBitsToUint(mag));
+  }
+  // One image-wide atomic per workgroup instead of one per pixel: on llvmpipe the
+  // per-pixel atomics on one word took about two thirds of this pass.
+  barrier();
+  if (gl_LocalInvocationIndex == 0u) atomicMax(maxMagBits, groupMax);
 }

@@ -18,6 +18,10 @@ const int kTaps = 2 * RADIUS + 1;
 const float kSpacing = float(SPACING);
 
 float matchStripe(float w[kTaps]) {
+#ifdef UNROLLED_MATCH
+  // The same minimum with the branches as constants (src/pipeline/stripe_source.cpp).
+  return periodicS(bestShiftUnrolled(w), kSpacing);
+#endif
   const float d = kSpacing;
   const int subranges = 2 * SPACING;
   float bestCost = 1e30, bestX = 0.0;

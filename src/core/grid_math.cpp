@@ -21,6 +21,13 @@ float stripeCost(std::span<const float> w, float d, float x) {
   return e;
 }
 
+StripeBranch stripeBranch(float i, float xm, float d) {
+  const float wrap = std::floor((i + xm) / d);
+  const float fm = i + xm - wrap * d;
+  if (fm < 0.5f * d) return {1.0f, i - wrap * d};
+  return {-1.0f, (wrap + 1.0f) * d - i};
+}
+
 StripeMatch analyticMatch(std::span<const float> w, float d) {
   const int taps = static_cast<int>(w.size());
   const int r = taps / 2;
@@ -32,19 +39,9 @@ StripeMatch analyticMatch(std::span<const float> w, float d) {
     const float xm = lo + 0.25f;  // inside the subrange, away from the folds of S
     float A = 0.0f, C = 0.0f;
     for (int k = 0; k < taps; ++k) {
-      const float i = static_cast<float>(k - r);
-      const float wrap = std::floor((i + xm) / d);
-      const float fm = i + xm - wrap * d;
-      float sigma, a;
-      if (fm < 0.5f * d) {
-        sigma = 1.0f;
-        a = i - wrap * d;
-      } else {
-        sigma = -1.0f;
-        a = (wrap + 1.0f) * d - i;
-      }
-      const float e = w[static_cast<size_t>(k)] - a;
-      A += sigma * e;
+      const StripeBranch b = stripeBranch(static_cast<float>(k - r), xm, d);
+      const float e = w[static_cast<size_t>(k)] - b.a;
+      A += b.sigma * e;
       C += e * e;
     }
     const float x = std::clamp(A / n, lo, lo + 0.5f);

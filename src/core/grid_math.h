@@ -17,6 +17,14 @@ struct StripeMatch {
   float t;     // the updated value s_x[0] = S(x)
 };
 
+// On the half-pixel subrange around xm (§5.2), S(i + x) = a + sigma x for the tap at
+// offset i: which linear branch of S it lies on.
+struct StripeBranch {
+  float sigma;  // +1 or -1
+  float a;
+};
+StripeBranch stripeBranch(float i, float xm, float d);
+
 // The analytic minimiser of E(w, s_x) = sum_i (S(i + x) - w[i])^2 over the 2d half-pixel
 // subranges (§5.2). w has 2r + 1 entries, w[0] standing for i = -r.
 StripeMatch analyticMatch(std::span<const float> w, float d);

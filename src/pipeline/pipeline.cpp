@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 
 #include "core/mba.h"
 #include "gpu/shaders.h"
+#include "pipeline/stripe_source.h"
 
 namespace hedcut {
 namespace {
@@ -55,7 +57,8 @@ Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(size
   // loop bounded by a uniform cost a third more (measured on the ETF pass).
   auto define = [](const char* name, int v) { return "#define " + std::string(name) + " " + std::to_string(v) + "\n"; };
   auto halfOf = [](float sigma) { return static_cast<int>(gaussianHalf(sigma).size()) - 1; };
-  const std::string radius = define("RADIUS", params_.effectiveRadius()) + define("SPACING", params_.spacing);
+  const std::string radius = define("RADIUS", params_.effectiveRadius()) + define("SPACING", params_.spacing) +
+                             unrolledMatchSource(params_.spacing, params_.effectiveRadius());
   const std::string etf = define("ETF_RADIUS", params_.etf.radius);
   const std::pair<const char*, std::string> programs[] = {
       {"luminance.comp", ""},
@@ -253,7 +256,11 @@ void Pipeline::featurePass() {
 }
 
 void Pipeline::fieldPass() {
-  core::MbaLattice lattice;
+  fieldStart();
+  fieldFinish();
+}
+
+void Pipeline::fieldStart() {
   {
     // §4.2 on the CPU, as in the paper: structure tensors (tx^2, tx ty, ty^2) at the
     // feature pixels, scanned in raster order so the result is deterministic.
@@ -282,14 +289,25 @@ void Pipeline::fieldPass() {
       // No feature at all (a flat frame): a constant horizontal flow.
       pts.push_back({0.0f, 0.0f, {1.0f, 0.0f, 0.0f}});
     }
-    lattice = core::mbaApproximate(pts, width_, height_, params_.mbaFinestCell);
+    // The approximation itself runs on a worker thread while the GPU passes that do not
+    // need the field (jump flooding, grid start) go on; fieldFinish() takes the result.
+    mbaJob_ = std::async(std::launch::async, [pts = std::move(pts), w = width_, h = height_, cell = params_.mbaFinestCell] {
+      return core::mbaApproximate(pts, w, h, cell);
+    });
+  }
+}
+
+void Pipeline::fieldFinish() {
+  ScopedPass pass(timer_, "field");
+  if (!mbaJob_.valid()) throw gpu::GlError("fieldFinish without fieldStart");
+  const core::MbaLattice lattice = mbaJob_.get();
+  {
     std::vector<float> flat(static_cast<size_t>(lattice.cols) * lattice.rows * 4, 0.0f);
     for (size_t i = 0; i < lattice.phi.size(); ++i)
       for (int c = 0; c < 3; ++c) flat[i * 4 + static_cast<size_t>(c)] = lattice.phi[i][static_cast<size_t>(c)];
     gpu::ensureTexture(lattice_, lattice.cols, lattice.rows, GL_RGBA32F);
     lattice_.upload(flat.data(), 4);
   }
-  ScopedPass pass(timer_, "field");
   const auto& eval = program("mba_eval.comp");
   eval.set("uCell", lattice.cell);
   gpu::bindSampler(0, lattice_, false);
@@ -448,7 +466,7 @@ cv::Mat Pipeline::runFrame(const cv::Mat& bgr, const Motion* motion) {
   etfPass(warm ? params_.etf.warmIterations : params_.etf.iterations);
   lineMapPass();
   featurePass();
-  fieldPass();
+  fieldStart();
   // On warm frames the distance start only serves the disoccluded pixels, which border
   // what was visible, and two iterations then refine it: a 64 px reach and 2 x 2 pixel
   // cells do (each pixel's t0 is its exact distance to a feature pixel at most 2.9 px
@@ -456,6 +474,7 @@ cv::Mat Pipeline::runFrame(const cv::Mat& bgr, const Motion* motion) {
   // the pixels instead of 9 over all of them (13 cold) for a 720-pixel-wide frame.
   jfaPass(warm ? 64 : 0, warm ? 2 : 1);
   gridInitPass();
+  fieldFinish();
   if (warm) warmStartPass(*motion);
   const int n = warm ? params_.warmIterations : params_.iterations;
   stripePass(0, n, !warm);
@@ -471,9 +490,10 @@ cv::Mat Pipeline::run(const cv::Mat& bgr) {
   etfPass();
   lineMapPass();
   featurePass();
-  fieldPass();
+  fieldStart();
   jfaPass();
   gridInitPass();
+  fieldFinish();
   stripePass(0, params_.iterations);
   stripePass(1, params_.iterations);
   renderPass();

@@ -16,8 +16,10 @@
 //   render    dots, hatching, style mixing, lines on top (§6.1-6.3, §3)
 #include <opencv2/core.hpp>
 
+#include <future>
 #include <vector>
 
+#include "core/mba.h"
 #include "core/params.h"
 #include "gpu/gl.h"
 
@@ -70,7 +72,12 @@ class Pipeline {
   void etfPass(int iterations = -1);
   void lineMapPass();
   void featurePass();
-  void fieldPass();      // the mba and field passes
+  void fieldPass();      // the mba and field passes: fieldStart() then fieldFinish()
+  // Reads the feature pixels back and starts the MBA (CPU) on a worker thread; the passes
+  // up to gridInitPass do not need its result, so run() and runFrame() put them between.
+  void fieldStart();
+  // Waits for the MBA, uploads its lattice and evaluates the field on the GPU.
+  void fieldFinish();
   // maxReach > 0 starts the jump steps below it (video warm frames, where only disoccluded
   // pixels use the result): exact for pixels whose nearest seed lies within it. scale > 1
   // floods scale x scale pixel cells, each seeded by its first feature pixel, from the
@@ -120,6 +127,7 @@ class Pipeline {
       seeds_, seedsTmp_, grid_, gridTmp_, rows_, output_, lattice_, prevGrid_, prevTensor_, warpedGrid_,
       warpedTensor_, flow_, valid_, coarseSeeds_, coarseSeedsTmp_;
   int seedScale_ = 1;  // cell size of the last jfaPass
+  std::future<core::MbaLattice> mbaJob_;
   bool hasPrevious_ = false;
   struct NamedProgram {
     const char* file;
