@@ -125,6 +125,7 @@ ComputeProgram::ComputeProgram(const std::string& name, const std::string& sourc
     if (len > 1) glGetProgramInfoLog(prog, len, nullptr, plog.data());
     throw GlError("shader " + name + " failed to link: " + plog);
   }
+  glGetProgramiv(prog, GL_COMPUTE_WORK_GROUP_SIZE, groupSize_);
   checkGl(("program " + name).c_str());
 }
 
@@ -138,7 +139,8 @@ GLint ComputeProgram::uniform(const char* uname) const {
 
 void ComputeProgram::dispatch2D(int width, int height) const {
   use();
-  glDispatchCompute(static_cast<GLuint>((width + 15) / 16), static_cast<GLuint>((height + 15) / 16), 1);
+  const int gx = std::max(groupSize_[0], 1), gy = std::max(groupSize_[1], 1);
+  glDispatchCompute(static_cast<GLuint>((width + gx - 1) / gx), static_cast<GLuint>((height + gy - 1) / gy), 1);
   glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT |
                   GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
   checkGl(label_.c_str());

@@ -121,6 +121,7 @@ class ComputeProgram {
   GlName<detail::deleteProgram> name_;
   std::string label_;
   std::string warnings_;
+  GLint groupSize_[3] = {16, 16, 1};  // the shader's local size, for dispatch2D
   mutable std::vector<std::pair<std::string, GLint>> uniforms_;
 };
 
