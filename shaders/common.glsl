@@ -5,7 +5,9 @@
 // texelFetch(s, q, 0)'s, but on llvmpipe a lookup at normalised coordinates costs about
 // a third as much (measured at 720 x 528, 16 lookups a pixel: 3 ms against 6-10 ms for
 // texelFetch), and on a GPU both are one texture read.
-vec4 texel(sampler2D s, ivec2 q) { return textureLod(s, (vec2(q) + 0.5) / vec2(textureSize(s, 0)), 0.0); }
+// The reciprocal of the size is the same for every lookup of a texture, so the compiler
+// computes it once instead of dividing per lookup.
+vec4 texel(sampler2D s, ivec2 q) { return textureLod(s, (vec2(q) + 0.5) * (1.0 / vec2(textureSize(s, 0))), 0.0); }
 
 // Periodic reflection function, §5.2 Eq. (1): S(x) = S(x + d) = min(x, d - x), 0 <= x < d.
 float periodicS(float x, float d) {

@@ -32,16 +32,15 @@ void main() {
     ivec2 q = p + i * uDir;
     if (q.x < 0 || q.y < 0 || q.x >= size.x || q.y >= size.y) continue;
     vec4 o = texel(uSrc, q);
+    // phi w_d = sign(t(x).t(y)) |t(x).t(y)| = t(x).t(y).
     float dt = dot(c.xy, o.xy);
-    float phi = dt >= 0.0 ? 1.0 : -1.0;
 #ifdef FIRST_PASS
     float ey = exp(-2.0 * uEta * o.z * inv);
 #else
     float ey = o.w;
 #endif
     float wm = 1.0 / (1.0 + ey * ex);
-    float wd = abs(dt);
-    sum += phi * o.xy * wm * wd;
+    sum += o.xy * (dt * wm);
   }
   float n = length(sum);
   vec2 t = n > 1e-9 ? sum / n : c.xy;
