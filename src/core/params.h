@@ -19,8 +19,8 @@ enum class DotModel {
 struct EtfParams {
   int radius = 5;        // mu, the neighbourhood radius
   int iterations = 3;    // 2 to 3 in Kang et al.
-  int warmIterations = 2;  // video frames warm-started from the previous one, whose field
-                           // tensors are blended in anyway (docs/video.md)
+  int warmIterations = 1;  // video frames, which start from the previous frame's flow
+                           // blended in (shaders/etf_warm.comp, docs/video.md)
   float eta = 1.0f;      // magnitude-weight steepness
 };
 

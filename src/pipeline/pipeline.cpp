@@ -64,6 +64,7 @@ Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(size
       {"luminance.comp", ""},
       {"gauss_blur.comp", define("HALF", halfOf(params_.toneSigma))},
       {"etf_init.comp", ""},
+      {"etf_warm.comp", ""},
       {"etf_smooth.comp", etf},
       {"etf_smooth.comp#first", etf + "#define FIRST_PASS 1\n"},
       {"fdog_dog.comp", define("HALF", halfOf(1.6f * params_.fdog.sigmaC))},
@@ -100,7 +101,7 @@ void Pipeline::resize(int w, int h) {
   for (gpu::Texture* t : {&lum_, &tone_, &scratchR_, &dog_, &rows_, &output_}) gpu::ensureTexture(*t, w, h, GL_R32F);
   for (gpu::Texture* t : {&lines_, &field_, &seeds_, &seedsTmp_, &grid_, &gridTmp_, &prevGrid_, &warpedGrid_, &flow_})
     gpu::ensureTexture(*t, w, h, GL_RG32F);
-  for (gpu::Texture* t : {&etf_, &etfTmp_, &features_, &tensor_, &prevTensor_, &warpedTensor_})
+  for (gpu::Texture* t : {&etf_, &etfTmp_, &prevEtf_, &features_, &tensor_, &prevTensor_, &warpedTensor_})
     gpu::ensureTexture(*t, w, h, GL_RGBA32F);
   gpu::ensureTexture(valid_, w, h, GL_R32F);
   // The stripe windows reach up to r * sqrt(2) pixels past the border. Clamping there
@@ -184,7 +185,7 @@ void Pipeline::separable(const gpu::ComputeProgram& prog, const gpu::Texture& sr
   prog.dispatch2D(width_, height_);
 }
 
-void Pipeline::etfPass(int iterations) {
+void Pipeline::etfPass(int iterations, bool warm) {
   ScopedPass pass(timer_, "etf");
   const GLuint zero = 0;
   maxMag_.upload(&zero, sizeof zero);
@@ -197,6 +198,15 @@ void Pipeline::etfPass(int iterations) {
   gpu::bindSampler(0, tone_, false);
   gpu::bindImage(0, etf_, GL_WRITE_ONLY);
   init.dispatch2D(width_, height_);
+  if (warm) {
+    const auto& w = program("etf_warm.comp");
+    w.set("uBlend", params_.fieldBlend);
+    gpu::bindSampler(0, prevEtf_, false);
+    gpu::bindSampler(1, flow_, false);
+    gpu::bindSampler(2, valid_, false);
+    gpu::bindImage(0, etf_, GL_READ_WRITE);
+    w.dispatch2D(width_, height_);
+  }
   const auto& smooth = program("etf_smooth.comp");
   smooth.set("uEta", params_.etf.eta);
   const auto& first = program("etf_smooth.comp#first");
@@ -420,8 +430,7 @@ void Pipeline::renderPass() {
   r.dispatch2D(width_, height_);
 }
 
-void Pipeline::warmStartPass(const Motion& motion) {
-  ScopedPass pass(timer_, "warm-start");
+void Pipeline::uploadMotion(const Motion& motion) {
   cv::Mat flow = motion.backwardFlow.isContinuous() ? motion.backwardFlow : motion.backwardFlow.clone();
   cv::Mat valid = motion.valid.isContinuous() ? motion.valid : motion.valid.clone();
   if (flow.size() != cv::Size(width_, height_) || flow.type() != CV_32FC2 || valid.size() != flow.size() ||
@@ -429,6 +438,10 @@ void Pipeline::warmStartPass(const Motion& motion) {
     throw gpu::GlError("warm start: flow or mask does not match the frame");
   flow_.upload(flow.ptr<float>(), 2);
   valid_.upload(valid.ptr<float>(), 1);
+}
+
+void Pipeline::warmStartPass() {
+  ScopedPass pass(timer_, "warm-start");
   const auto& warp = program("warp_prev.comp");
   warp.set("uSpacing", static_cast<float>(params_.spacing));
   gpu::bindSampler(0, prevGrid_, false);
@@ -455,6 +468,7 @@ void Pipeline::keepForNextFrame() {
   glCopyImageSubData(grid_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, prevGrid_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, width_, height_, 1);
   glCopyImageSubData(tensor_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, prevTensor_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, width_,
                      height_, 1);
+  glCopyImageSubData(etf_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, prevEtf_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, width_, height_, 1);
   gpu::checkGl("keep for next frame");
   hasPrevious_ = true;
 }
@@ -462,8 +476,9 @@ void Pipeline::keepForNextFrame() {
 cv::Mat Pipeline::runFrame(const cv::Mat& bgr, const Motion* motion) {
   upload(bgr);  // may drop the kept frame if the size changed
   const bool warm = motion && hasPrevious_;
+  if (warm) uploadMotion(*motion);
   tonePass();
-  etfPass(warm ? params_.etf.warmIterations : params_.etf.iterations);
+  etfPass(warm ? params_.etf.warmIterations : params_.etf.iterations, warm);
   lineMapPass();
   featurePass();
   fieldStart();
@@ -475,7 +490,7 @@ cv::Mat Pipeline::runFrame(const cv::Mat& bgr, const Motion* motion) {
   jfaPass(warm ? 64 : 0, warm ? 2 : 1);
   gridInitPass();
   fieldFinish();
-  if (warm) warmStartPass(*motion);
+  if (warm) warmStartPass();
   const int n = warm ? params_.warmIterations : params_.iterations;
   stripePass(0, n, !warm);
   stripePass(1, n, !warm);

@@ -68,8 +68,10 @@ class Pipeline {
   // The passes one by one, in order (run() calls exactly these).
   void upload(const cv::Mat& bgr);
   void tonePass();
-  // iterations < 0: the parameters' own (etf.iterations).
-  void etfPass(int iterations = -1);
+  // iterations < 0: the parameters' own (etf.iterations). warm: start from this frame's
+  // gradient blended with the previous frame's flow (shaders/etf_warm.comp; needs
+  // uploadMotion and a kept frame).
+  void etfPass(int iterations = -1, bool warm = false);
   void lineMapPass();
   void featurePass();
   void fieldPass();      // the mba and field passes: fieldStart() then fieldFinish()
@@ -89,10 +91,12 @@ class Pipeline {
   // restartFlat: let flat windows restart from the hash (cold starts; see stripe_common.glsl).
   void stripePass(int pattern, int iterations, bool restartFlat = true);
   void renderPass();
-  // Video passes: the previous grid and tensors warped along the backward flow, then
-  // merged into this frame's cold start and field (shaders/warp_prev.comp,
-  // shaders/warm_merge.comp).
-  void warmStartPass(const Motion& motion);
+  // Video passes: uploadMotion puts the flow and mask on the GPU (first, as the ETF's
+  // warm start uses them too); warmStartPass warps the previous grid and tensors along
+  // the backward flow and merges them into this frame's cold start and field
+  // (shaders/warp_prev.comp, shaders/warm_merge.comp).
+  void uploadMotion(const Motion& motion);
+  void warmStartPass();
   void keepForNextFrame();
 
   // Allocates every image for a width x height frame (upload() does this too).
@@ -125,7 +129,7 @@ class Pipeline {
   gpu::Buffer maxMag_;
   gpu::Texture rgb_, lum_, tone_, scratchR_, etf_, etfTmp_, dog_, lines_, features_, tensor_, field_,
       seeds_, seedsTmp_, grid_, gridTmp_, rows_, output_, lattice_, prevGrid_, prevTensor_, warpedGrid_,
-      warpedTensor_, flow_, valid_, coarseSeeds_, coarseSeedsTmp_;
+      warpedTensor_, flow_, valid_, coarseSeeds_, coarseSeedsTmp_, prevEtf_;
   int seedScale_ = 1;  // cell size of the last jfaPass
   std::future<core::MbaLattice> mbaJob_;
   bool hasPrevious_ = false;

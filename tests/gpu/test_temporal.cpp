@@ -3,6 +3,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "gpu_test.h"
@@ -95,4 +97,49 @@ TEST(GpuTemporal, WarpErrorWarmIsAThirdOfCold) {
   std::printf("[ temporal ] E_warp raw: warm %.5f, cold %.5f (ratio %.3f); blurred: warm %.6f, cold %.6f\n", ew.raw(),
               ec.raw(), ew.raw() / ec.raw(), ew.blurred(), ec.blurred());
   EXPECT_LE(ew.raw(), ec.raw() / 3.0);
+}
+
+namespace {
+
+// Median angle in degrees between two tangent fields (sign-free), over pixels where
+// both are set.
+double medianAngleDeg(const cv::Mat& a, const cv::Mat& b) {
+  std::vector<double> d;
+  for (int y = 0; y < a.rows; ++y)
+    for (int x = 0; x < a.cols; ++x) {
+      const cv::Vec4f u = a.at<cv::Vec4f>(y, x), v = b.at<cv::Vec4f>(y, x);
+      const double nu = std::hypot(u[0], u[1]), nv = std::hypot(v[0], v[1]);
+      if (nu < 0.5 || nv < 0.5) continue;
+      const double c = std::min(1.0, std::abs(u[0] * v[0] + u[1] * v[1]) / (nu * nv));
+      d.push_back(std::acos(c) * 180.0 / CV_PI);
+    }
+  if (d.empty()) return 90.0;
+  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
+  return d[d.size() / 2];
+}
+
+}  // namespace
+
+// The ETF of a warm frame starts from the previous frame's smoothed flow (etf_warm.comp):
+// on a still scene one warm iteration lands near the three-iteration field, nearer than
+// one iteration from scratch does; a wrong warp or sign alignment (tangents cancelling)
+// would not.
+TEST(GpuTemporal, WarmEtfContinuesThePreviousFlow) {
+  const cv::Mat frame = pannedFrames(1)[0];
+  PipelineParams params;
+  Pipeline p(params);
+  p.runFrame(frame, nullptr);  // cold: 3 iterations, kept
+  const cv::Mat converged = p.download(Stage::Etf);
+  const Pipeline::Motion still{cv::Mat(frame.size(), CV_32FC2, cv::Scalar(0, 0)),
+                               cv::Mat(frame.size(), CV_32FC1, cv::Scalar(1))};
+  p.runFrame(frame, &still);  // warm: 1 iteration from the blend
+  const cv::Mat warm = p.download(Stage::Etf);
+  Pipeline scratch(PipelineParams{.etf = {.iterations = 1}});
+  scratch.run(frame);
+  const cv::Mat once = scratch.download(Stage::Etf);
+  const double warmErr = medianAngleDeg(warm, converged), onceErr = medianAngleDeg(once, converged);
+  std::printf("[ temporal ] ETF median angle to 3 iterations: warm start + 1: %.2f deg, 1 from scratch: %.2f deg\n",
+              warmErr, onceErr);
+  EXPECT_LT(warmErr, 0.6 * onceErr);
+  EXPECT_LT(warmErr, 3.0);
 }
