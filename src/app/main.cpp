@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
   hedcut::app::VideoJobOptions vopt;
   app.add_option("--warm-iterations", params.warmIterations, "video: stripe iterations from the warped previous grid")
       ->check(CLI::Range(0, 100))->capture_default_str();
-  app.add_option("--field-blend", params.fieldBlend, "video: weight of the warped previous field (0 = none)")
+  app.add_option("--field-blend", params.fieldBlend, "video: weight of the warped previous field tensors and edge flow (0 = none)")
       ->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
   app.add_flag("--cold", vopt.cold, "video: process every frame independently (no warm start)");
   app.add_option("--frames", vopt.maxFrames, "video: stop after N frames")->check(CLI::Range(int64_t{0}, int64_t{1} << 40));

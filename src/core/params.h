@@ -43,7 +43,7 @@ struct PipelineParams {
   std::uint32_t seed = 1;        // hash seed for the t1 start
   bool drawLines = true;         // feature lines on top (§3)
   int warmIterations = 2;        // video: stripe iterations per pattern from a warped grid
-  float fieldBlend = 0.5f;       // video: weight of the warped previous field tensor
+  float fieldBlend = 0.5f;       // video: weight of the warped previous field tensor and ETF
   StripeWindow window = StripeWindow::Split;
   DotModel dotModel = DotModel::AppendixB;
   EtfParams etf;
