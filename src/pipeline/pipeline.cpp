@@ -33,10 +33,14 @@ int channelsOf(GLenum fmt) {
   }
 }
 
-// exp(-i^2 / (2 sigma^2)) for i = 0 .. ceil(3 sigma), one half of a symmetric Gaussian
-// kernel: the passes take their weights from these instead of an exponential per tap.
-std::vector<float> gaussianHalf(float sigma) {
-  const int half = sigma > 0.0f ? static_cast<int>(std::ceil(3.0f * sigma)) : 0;
+// The half-width of a Gaussian's kernel, ceil(3 sigma); 0 for sigma <= 0 (a copy).
+int gaussianRadius(float sigma) { return sigma > 0.0f ? static_cast<int>(std::ceil(3.0f * sigma)) : 0; }
+
+// exp(-i^2 / (2 sigma^2)) for i = 0 .. half (by default gaussianRadius(sigma)), one half
+// of a symmetric Gaussian kernel: the passes take their weights from these instead of an
+// exponential per tap.
+std::vector<float> gaussianHalf(float sigma, int half = -1) {
+  if (half < 0) half = gaussianRadius(sigma);
   std::vector<float> w(static_cast<size_t>(half) + 1, 1.0f);
   for (int i = 1; i <= half; ++i) w[static_cast<size_t>(i)] = std::exp(-0.5f * static_cast<float>(i * i) / (sigma * sigma));
   return w;
@@ -56,19 +60,18 @@ Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(size
   // Loop lengths are compile-time defines, so the driver unrolls the loops: on llvmpipe a
   // loop bounded by a uniform cost a third more (measured on the ETF pass).
   auto define = [](const char* name, int v) { return "#define " + std::string(name) + " " + std::to_string(v) + "\n"; };
-  auto halfOf = [](float sigma) { return static_cast<int>(gaussianHalf(sigma).size()) - 1; };
   const std::string radius = define("RADIUS", params_.effectiveRadius()) + define("SPACING", params_.spacing) +
                              unrolledMatchSource(params_.spacing, params_.effectiveRadius());
   const std::string etf = define("ETF_RADIUS", params_.etf.radius);
   const std::pair<const char*, std::string> programs[] = {
       {"luminance.comp", ""},
-      {"gauss_blur.comp", define("HALF", halfOf(params_.toneSigma))},
+      {"gauss_blur.comp", define("HALF", gaussianRadius(params_.toneSigma))},
       {"etf_init.comp", ""},
       {"etf_warm.comp", ""},
       {"etf_smooth.comp", etf},
       {"etf_smooth.comp#first", etf + "#define FIRST_PASS 1\n"},
-      {"fdog_dog.comp", define("HALF", halfOf(1.6f * params_.fdog.sigmaC))},
-      {"fdog_flow.comp", define("HALF", halfOf(params_.fdog.sigmaM))},
+      {"fdog_dog.comp", define("HALF", gaussianRadius(1.6f * params_.fdog.sigmaC))},
+      {"fdog_flow.comp", define("HALF", gaussianRadius(params_.fdog.sigmaM))},
       {"features.comp", ""},
       {"mba_eval.comp", ""},
       {"jfa_init.comp", ""},
@@ -233,10 +236,9 @@ void Pipeline::lineMapPass() {
   // f = G_sc - rho G_ss over the taps of the wider one, ss = 1.6 sc (Kang et al. 2007,
   // Eq. 7), each normalised over them.
   const float sc = params_.fdog.sigmaC;
-  std::vector<float> k = normalisedHalf(gaussianHalf(1.6f * sc));
-  std::vector<float> gc(k.size());
-  for (size_t i = 0; i < gc.size(); ++i) gc[i] = std::exp(-0.5f * static_cast<float>(i * i) / (sc * sc));
-  gc = normalisedHalf(gc);
+  const int half = gaussianRadius(1.6f * sc);
+  std::vector<float> k = normalisedHalf(gaussianHalf(1.6f * sc, half));
+  const std::vector<float> gc = normalisedHalf(gaussianHalf(sc, half));
   for (size_t i = 0; i < k.size(); ++i) k[i] = gc[i] - params_.fdog.rho * k[i];
   dog.set("uKernel", k);
   gpu::bindSampler(0, lum_, true);
