@@ -173,19 +173,19 @@ void Pipeline::tonePass() {
   const auto& blur = program("gauss_blur.comp");
   const std::vector<float> w = normalisedHalf(gaussianHalf(params_.toneSigma));
   blur.set("uWeights", w);
-  separable(blur, lum_, scratchR_, tone_);
+  separable(blur, blur, lum_, scratchR_, tone_);
 }
 
-void Pipeline::separable(const gpu::ComputeProgram& prog, const gpu::Texture& src, const gpu::Texture& tmp,
-                         const gpu::Texture& dst) {
-  prog.set("uDir", 1, 0);
+void Pipeline::separable(const gpu::ComputeProgram& xProg, const gpu::ComputeProgram& yProg, const gpu::Texture& src,
+                         const gpu::Texture& tmp, const gpu::Texture& dst) {
+  xProg.set("uDir", 1, 0);
   gpu::bindSampler(0, src, false);
   gpu::bindImage(0, tmp, GL_WRITE_ONLY);
-  prog.dispatch2D(width_, height_);
-  prog.set("uDir", 0, 1);
+  xProg.dispatch2D(width_, height_);
+  yProg.set("uDir", 0, 1);
   gpu::bindSampler(0, tmp, false);
   gpu::bindImage(0, dst, GL_WRITE_ONLY);
-  prog.dispatch2D(width_, height_);
+  yProg.dispatch2D(width_, height_);
 }
 
 void Pipeline::etfPass(int iterations, bool warm) {
@@ -215,19 +215,9 @@ void Pipeline::etfPass(int iterations, bool warm) {
   const auto& first = program("etf_smooth.comp#first");
   first.set("uEta", params_.etf.eta);
   if (iterations < 0) iterations = params_.etf.iterations;
-  for (int it = 0; it < iterations; ++it) {
-    // The x half of the first iteration computes each tap's magnitude weight and stores
-    // the pixel's factor for every half after it (etf_smooth.comp).
-    const auto& x = it == 0 ? first : smooth;
-    x.set("uDir", 1, 0);
-    gpu::bindSampler(0, etf_, false);
-    gpu::bindImage(0, etfTmp_, GL_WRITE_ONLY);
-    x.dispatch2D(width_, height_);
-    smooth.set("uDir", 0, 1);
-    gpu::bindSampler(0, etfTmp_, false);
-    gpu::bindImage(0, etf_, GL_WRITE_ONLY);
-    smooth.dispatch2D(width_, height_);
-  }
+  // The x half of the first iteration computes each tap's magnitude weight and stores
+  // the pixel's factor for every half after it (etf_smooth.comp).
+  for (int it = 0; it < iterations; ++it) separable(it == 0 ? first : smooth, smooth, etf_, etfTmp_, etf_);
 }
 
 void Pipeline::lineMapPass() {

@@ -118,9 +118,10 @@ class Pipeline {
   gpu::Texture& tex(Stage s);
   const gpu::Texture& tex(Stage s) const;
   const gpu::ComputeProgram& program(const char* file) const;
-  // A separable pass: `prog` along x from src into tmp, then along y from tmp into dst.
-  void separable(const gpu::ComputeProgram& prog, const gpu::Texture& src, const gpu::Texture& tmp,
-                 const gpu::Texture& dst);
+  // A separable pass: `xProg` along x from src into tmp, then `yProg` along y from tmp
+  // into dst.
+  void separable(const gpu::ComputeProgram& xProg, const gpu::ComputeProgram& yProg, const gpu::Texture& src,
+                 const gpu::Texture& tmp, const gpu::Texture& dst);
 
   PipelineParams params_;
   int width_ = 0, height_ = 0;
