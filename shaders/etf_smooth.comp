@@ -6,9 +6,8 @@
 //   w_m = (1 + tanh(eta (g(y) - g(x)))) / 2, w_d = |t(x).t(y)|, phi = sign(t(x).t(y)).
 // (1 + tanh(z)) / 2 = 1 / (1 + exp(-2z)), and exp(-2 eta (g(y) - g(x))) =
 // exp(-2 eta g(y)) exp(2 eta g(x)): the first pass stores e(x) = exp(-2 eta g(x)) in .w,
-// so later passes take one exponential per pixel instead of one per tap (on llvmpipe
-// the exponentials were about a third of the pass). FIRST_PASS: the variant that has no
-// .w to read yet.
+// so later passes take one exponential per pixel instead of one per tap. FIRST_PASS:
+// the variant that has no .w to read yet.
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uSrc;   // (tx, ty, |g|, 0)
 layout(rgba32f, binding = 0) uniform writeonly image2D uDst;  // (tx, ty, |g|, e)
@@ -44,7 +43,7 @@ void main() {
   }
   float n = length(sum);
   vec2 t = n > 1e-9 ? sum / n : c.xy;
-  #ifdef FIRST_PASS
+#ifdef FIRST_PASS
   imageStore(uDst, p, vec4(t, c.z, 1.0 / ex));
 #else
   imageStore(uDst, p, vec4(t, c.z, c.w));

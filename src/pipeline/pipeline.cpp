@@ -57,8 +57,9 @@ std::vector<float> normalisedHalf(std::vector<float> w) {
 }  // namespace
 
 Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(sizeof(GLuint)) {
-  // Loop lengths are compile-time defines, so the driver unrolls the loops: on llvmpipe a
-  // loop bounded by a uniform cost a third more (measured on the ETF pass).
+  // Loop lengths are compile-time defines, so the driver unrolls the loops: on llvmpipe
+  // the ETF smoothing with its loop bounded by a uniform took about 1.4 times as long
+  // (12 against 8.6 ms at 720 x 528, measured on its own).
   auto define = [](const char* name, int v) { return "#define " + std::string(name) + " " + std::to_string(v) + "\n"; };
   const std::string radius = define("RADIUS", params_.effectiveRadius()) + define("SPACING", params_.spacing) +
                              unrolledMatchSource(params_.spacing, params_.effectiveRadius());
