@@ -458,10 +458,9 @@ void Pipeline::warmStartPass() {
 
 void Pipeline::keepForNextFrame() {
   ScopedPass pass(timer_, "keep");
-  glCopyImageSubData(grid_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, prevGrid_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, width_, height_, 1);
-  glCopyImageSubData(tensor_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, prevTensor_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, width_,
-                     height_, 1);
-  glCopyImageSubData(etf_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, prevEtf_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, width_, height_, 1);
+  // What the next frame's warm start warps: the grid, the field tensors and the ETF.
+  for (auto [from, to] : {std::pair{&grid_, &prevGrid_}, std::pair{&tensor_, &prevTensor_}, std::pair{&etf_, &prevEtf_}})
+    glCopyImageSubData(from->id(), GL_TEXTURE_2D, 0, 0, 0, 0, to->id(), GL_TEXTURE_2D, 0, 0, 0, 0, width_, height_, 1);
   gpu::checkGl("keep for next frame");
   hasPrevious_ = true;
 }

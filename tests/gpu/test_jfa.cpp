@@ -9,26 +9,43 @@
 
 using namespace hedcut;
 
+namespace {
+
+// A w x h feature map with each pixel a seed with probability `density` (seeded), the
+// seeds' coordinates, and the seeds jump-flooded at `scale` (Stage::Seeds read back).
+struct Flooded {
+  std::vector<cv::Point> seeds;
+  cv::Mat found;
+};
+Flooded floodRandomSeeds(int w, int h, double density, unsigned rngSeed, int scale) {
+  std::mt19937 rng(rngSeed);
+  std::bernoulli_distribution seed(density);
+  cv::Mat feat(h, w, CV_32FC4, cv::Scalar(1, 0, 0, 0));
+  Flooded f;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (seed(rng)) {
+        feat.at<cv::Vec4f>(y, x)[2] = 1.0f;
+        f.seeds.emplace_back(x, y);
+      }
+  Pipeline p(PipelineParams{});
+  p.resize(w, h);
+  p.setStage(Stage::Features, feat);
+  p.jfaPass(0, scale);
+  f.found = p.download(Stage::Seeds);
+  return f;
+}
+
+}  // namespace
+
 // Jump flooding (1+JFA+2) equals brute-force nearest-seed distances on random maps.
 TEST(GpuJfa, EqualsBruteForceDistances) {
   const int w = 64, h = 48;
   for (double density : {0.002, 0.02, 0.1}) {
-    std::mt19937 rng(static_cast<unsigned>(density * 1e4));
-    std::bernoulli_distribution seed(density);
-    cv::Mat feat(h, w, CV_32FC4, cv::Scalar(1, 0, 0, 0));
-    std::vector<cv::Point> seeds;
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x)
-        if (seed(rng)) {
-          feat.at<cv::Vec4f>(y, x)[2] = 1.0f;
-          seeds.emplace_back(x, y);
-        }
+    const Flooded f = floodRandomSeeds(w, h, density, static_cast<unsigned>(density * 1e4), 1);
+    const std::vector<cv::Point>& seeds = f.seeds;
+    const cv::Mat& s = f.found;
     ASSERT_FALSE(seeds.empty());
-    Pipeline p(PipelineParams{});
-    p.resize(w, h);
-    p.setStage(Stage::Features, feat);
-    p.jfaPass();
-    const cv::Mat s = p.download(Stage::Seeds);
     int wrong = 0;
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
@@ -48,22 +65,10 @@ TEST(GpuJfa, EqualsBruteForceDistances) {
 // than the nearest one (Pipeline::jfaPass), and most pixels are far closer to exact.
 TEST(GpuJfa, CoarseCellsStayWithinTheirBound) {
   const int w = 66, h = 47;  // odd height: the last cell row is half outside
-  std::mt19937 rng(7);
-  std::bernoulli_distribution seed(0.01);
-  cv::Mat feat(h, w, CV_32FC4, cv::Scalar(1, 0, 0, 0));
-  std::vector<cv::Point> seeds;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (seed(rng)) {
-        feat.at<cv::Vec4f>(y, x)[2] = 1.0f;
-        seeds.emplace_back(x, y);
-      }
+  const Flooded f = floodRandomSeeds(w, h, 0.01, 7, 2);
+  const std::vector<cv::Point>& seeds = f.seeds;
+  const cv::Mat& s = f.found;
   ASSERT_FALSE(seeds.empty());
-  Pipeline p(PipelineParams{});
-  p.resize(w, h);
-  p.setStage(Stage::Features, feat);
-  p.jfaPass(0, 2);
-  const cv::Mat s = p.download(Stage::Seeds);
   ASSERT_EQ(s.cols, (w + 1) / 2);
   ASSERT_EQ(s.rows, (h + 1) / 2);
   double worst = 0.0, sum = 0.0;
