@@ -10,6 +10,15 @@
 // computes it once instead of dividing per lookup.
 vec4 texel(sampler2D s, ivec2 q) { return textureLod(s, (vec2(q) + 0.5) * (1.0 / vec2(textureSize(s, 0))), 0.0); }
 
+// Video warm frames refine the warped grid in blocks of REFINE_BLOCK x REFINE_BLOCK
+// pixels (refine_flags.comp; Pipeline's kRefineBlock is the same number): flagged blocks
+// are synthesised again, blocks up to REFINE_MARGIN blocks from them move part of the way,
+// and rows are averaged up to REFINE_ROWS blocks away (as far as those pixels' windows
+// reach: r = d px along a direction, at most 2 blocks of 4 px past the margin).
+#define REFINE_BLOCK 4
+#define REFINE_MARGIN 1
+#define REFINE_ROWS 3
+
 // Periodic reflection function, §5.2 Eq. (1): S(x) = S(x + d) = min(x, d - x), 0 <= x < d.
 float periodicS(float x, float d) {
   float m = x - d * floor(x / d);

@@ -8,7 +8,7 @@
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uSeeds;
 layout(binding = 1) uniform sampler2D uFeatures;   // .z: kind
-layout(rg32f, binding = 0) uniform writeonly image2D uGrid;
+layout(rgba32f, binding = 0) uniform writeonly image2D uGrid;  // (t0, t1, x0, x1)
 uniform float uSpacing;
 uniform uint uSeed;
 uniform int uSeedScale;
@@ -21,5 +21,6 @@ void main() {
   float dist = texel(uFeatures, p).z > 0.5 ? 0.0 : length(s - vec2(p));
   float t0 = s.x < 0.0 ? half_d * hash01(p, uSeed * 2u + 1u) : periodicS(dist, uSpacing);
   float t1 = half_d * hash01(p, uSeed * 2u);
-  imageStore(uGrid, p, vec4(t0, t1, 0.0, 0.0));
+  // Phases: the start has no side of the grid line, so x = t (synthesis sets them).
+  imageStore(uGrid, p, vec4(t0, t1, t0, t1));
 }

@@ -2,29 +2,108 @@
 #include "common.glsl"
 // Primitive rendering (§6.1-6.3) and feature lines on top (§3). Per pixel, with tone
 // b = T(p): dot radius s from §6.1 / Appendix B; where s > s_max, hatching of width
-// h = d (1 - sqrt b) on the grid lines (§6.3 style mixing). Distances: d_s = |(t0, t1)|
-// to the nearest dot centre, d_h = min(t0, t1) to the nearest grid line; a line of width
-// h covers d_h < h / 2. Antialiasing band delta centred on each edge.
+// h = d (1 - sqrt b) on the grid lines (§6.3 style mixing).
+//
+// Ink is the exact share of the pixel's footprint, a uDelta x uDelta square (1 px by
+// default), that the primitive covers, not the paper's ramp on the distance to one
+// edge: a ramp is not a pixel's covered area (for a grid near the pixel axes a 0.5 px
+// move changed the local tone by up to 0.025 at b = 0.1), so primitives that the video
+// warm start moves by sub-pixel amounts shimmered in tone. The grid's phases (x0, x1)
+// place the primitives: the pixel lies u0 = x0 (wrapped to (-d/2, d/2]) past the
+// nearest t0 grid line along the normal n, and u1 past the nearest t1 line along the
+// tangent t, so the nearest dot centre is at -(u0 n + u1 t) and the hatching lines run
+// through it along t and n. A disc's area within the square is exact (signed quadrant
+// areas); a strip's is the trapezoid CDF of the square projected on the strip's normal.
+// uDelta = 0 samples the pixel centre (hard edges).
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uTone;
-layout(binding = 1) uniform sampler2D uGrid;
+layout(binding = 1) uniform sampler2D uGrid;    // (t0, t1, x0, x1)
 layout(binding = 2) uniform sampler2D uLines;
+layout(binding = 3) uniform sampler2D uField;   // unit tangent the phases count along
 layout(r32f, binding = 0) uniform writeonly image2D uOut;
 uniform float uSpacing;
 uniform float uSMax;
 uniform float uDelta;
 uniform int uDotModel;   // 0 Appendix B, 1 exact clipped-disc area
 uniform int uDrawLines;
+
+// Area of the disc of radius s about the origin within [0, x] x [0, y], x, y >= 0.
+float quadrantArea(float x, float y, float s) {
+  x = min(x, s);
+  y = min(y, s);
+  float xs = sqrt(max(s * s - y * y, 0.0));  // where the circle's height falls to y
+  float a = min(x, xs);
+  // P(u) = integral_0^u sqrt(s^2 - X^2) dX
+  float px = 0.5 * (x * sqrt(max(s * s - x * x, 0.0)) + s * s * asin(clamp(x / s, -1.0, 1.0)));
+  float pa = 0.5 * (a * sqrt(max(s * s - a * a, 0.0)) + s * s * asin(clamp(a / s, -1.0, 1.0)));
+  return y * a + px - pa;
+}
+float signedQuadrant(float x, float y, float s) { return sign(x) * sign(y) * quadrantArea(abs(x), abs(y), s); }
+
+// Share of the footprint square covered by the disc of radius s centred at c (relative
+// to the pixel centre).
+float discCoverage(vec2 c, float s) {
+  if (s <= 0.0) return 0.0;
+  if (uDelta <= 0.0) return length(c) < s ? 1.0 : 0.0;
+  vec2 lo = vec2(-0.5 * uDelta) - c, hi = vec2(0.5 * uDelta) - c;
+  float a = signedQuadrant(hi.x, hi.y, s) - signedQuadrant(lo.x, hi.y, s) - signedQuadrant(hi.x, lo.y, s) +
+            signedQuadrant(lo.x, lo.y, s);
+  return clamp(a / (uDelta * uDelta), 0.0, 1.0);
+}
+
+// P(z . n <= v) for z uniform on the footprint square: the CDF of a sum of two uniforms
+// of widths A >= B (a trapezoid density).
+float squareCdf(float v, vec2 n) {
+  float A = uDelta * max(abs(n.x), abs(n.y)), B = uDelta * min(abs(n.x), abs(n.y));
+  if (A <= 1e-6) return v >= 0.0 ? 1.0 : 0.0;
+  float av = abs(v), r;
+  if (B < 1e-4) r = clamp(av / A + 0.5, 0.0, 1.0);
+  else if (av <= 0.5 * (A - B)) r = av / A + 0.5;
+  else if (av >= 0.5 * (A + B)) r = 1.0;
+  else { float q = 0.5 * (A + B) - av; r = 1.0 - q * q / (2.0 * A * B); }
+  return v >= 0.0 ? r : 1.0 - r;
+}
+
+// Share of the footprint covered by the lines of half-width e with normal n, which lie
+// at m + k d along n (the nearest at m, the next one on the pixel's side).
+float stripCoverage(float m, float e, vec2 n) {
+  if (e <= 0.0) return 0.0;
+  float m2 = m - sign(m) * uSpacing;
+  if (m == 0.0) m2 = uSpacing;
+  float c = squareCdf(m + e, n) - squareCdf(m - e, n) + squareCdf(m2 + e, n) - squareCdf(m2 - e, n);
+  return clamp(c, 0.0, 1.0);
+}
+
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uOut);
   if (p.x >= size.x || p.y >= size.y) return;
   float b = clamp(texel(uTone, p).r, 0.0, 1.0);
-  vec2 g = texel(uGrid, p).xy;
-  float s = dotRadius(b, uSpacing, uDotModel);
+  vec4 g = texel(uGrid, p);
+  vec2 t = texel(uField, p).xy;
+  vec2 n = vec2(-t.y, t.x);
+  float d = uSpacing;
+  float u0 = g.z - d * floor(g.z / d + 0.5), u1 = g.w - d * floor(g.w / d + 0.5);
+  float s = dotRadius(b, d, uDotModel);
   float ink;
-  if (s > uSMax) ink = lineCoverage(min(g.x, g.y), 0.5 * hatchWidth(b, uSpacing), uDelta);
-  else ink = inkCoverage(length(g), s, uDelta);
+  if (s > uSMax) {
+    float e = 0.5 * hatchWidth(b, d);
+    float a0 = stripCoverage(-u0, e, n), a1 = stripCoverage(-u1, e, t);
+    ink = a0 + a1 - a0 * a1;  // the two families cross; their overlap counted once
+  } else {
+    vec2 c = -(u0 * n + u1 * t);
+    ink = discCoverage(c, s);
+    // Past d/2 - (half the footprint's diagonal) the neighbouring dots reach the pixel
+    // too: the three on its side of the nearest one.
+    if (s > 0.5 * d - 0.71 * uDelta) {
+      vec2 sn = (u0 >= 0.0 ? 1.0 : -1.0) * d * n, st = (u1 >= 0.0 ? 1.0 : -1.0) * d * t;
+      float keep = 1.0 - ink;
+      keep *= 1.0 - discCoverage(c + sn, s);
+      keep *= 1.0 - discCoverage(c + st, s);
+      keep *= 1.0 - discCoverage(c + sn + st, s);
+      ink = 1.0 - keep;
+    }
+  }
   float v = 1.0 - ink;
   if (uDrawLines != 0) v = min(v, texel(uLines, p).r);
   imageStore(uOut, p, vec4(v));

@@ -3,8 +3,11 @@
 // analytically. On each half-pixel subrange [m/2, m/2 + 1/2], m = 0..2d-1, every
 // S(i + x) is linear in x (a_i + sigma_i x, sigma_i = +-1), so E = n x^2 - 2 x A + C with
 // A = sum sigma_i (w_i - a_i) and C = sum (w_i - a_i)^2, minimised at x = A / n clamped to
-// the subrange. Returns t = s_x[0] = S(x) of the best x. CPU mirror:
-// core::analyticMatch in src/core/grid_math.cpp.
+// the subrange. Returns the best x itself, the pixel's *phase*: t = s_x[0] = S(x), and
+// the phase keeps what the fold loses, on which side of the nearest grid line the pixel
+// lies along the window's direction (the normal for t0, the tangent for t1). The grid
+// stores both (t0, t1, x0, x1): synthesis reads t, the video warp and the renderer the
+// phases. CPU mirror: core::analyticMatch in src/core/grid_math.cpp (which returns S(x)).
 // RADIUS (r) and SPACING (d) are compile-time defines (Pipeline::Pipeline), so both loops
 // unroll and every tap's branch of S and offset a_i fold to constants: the match then
 // costs two multiply-adds a tap and subrange.
@@ -17,10 +20,10 @@
 const int kTaps = 2 * RADIUS + 1;
 const float kSpacing = float(SPACING);
 
-float matchStripe(float w[kTaps]) {
+float matchPhase(float w[kTaps]) {
 #ifdef UNROLLED_MATCH
   // The same minimum with the branches as constants (src/pipeline/stripe_source.cpp).
-  return periodicS(bestShiftUnrolled(w), kSpacing);
+  return bestShiftUnrolled(w);
 #endif
   const float d = kSpacing;
   const int subranges = 2 * SPACING;
@@ -50,7 +53,7 @@ float matchStripe(float w[kTaps]) {
     float cost = n * x * x - 2.0 * x * A + C;
     if (cost < bestCost) { bestCost = cost; bestX = x; }
   }
-  return periodicS(bestX, d);
+  return bestX;
 }
 
 // A window whose row averages are all but equal carries no stripe: the update would
@@ -64,7 +67,32 @@ bool flatWindow(float w[kTaps]) {
   for (int k = 1; k < kTaps; ++k) { lo = min(lo, w[k]); hi = max(hi, w[k]); }
   return hi - lo < 0.02 * kSpacing;
 }
-float updateStripe(float w[kTaps], ivec2 p) {
+// The new phase of pixel p (in [0, d]).
+float updatePhase(float w[kTaps], ivec2 p) {
   if (uReseed != 0u && flatWindow(w)) return 0.5 * kSpacing * hash01(p, uReseed);
-  return matchStripe(w);
+  return matchPhase(w);
+}
+
+// Video warm frames update only the pixels near those whose warped grid the refine pass
+// flagged (shaders/refine_flags.comp): uRefine holds, per REFINE_BLOCK x REFINE_BLOCK
+// block, the Chebyshev distance in blocks to the nearest flagged block. Flagged blocks
+// take the match; the blocks around them (distance <= REFINE_MARGIN) move only part of
+// the way, so the kept grid around them pulls the new part into phase; the rest is kept.
+uniform int uMasked;
+layout(binding = 3) uniform sampler2D uRefine;
+float blockDistance(ivec2 p) { return uMasked != 0 ? texel(uRefine, p / REFINE_BLOCK).r : 0.0; }
+// Weight of the match at a pixel whose block lies `dist` blocks from a flagged one: 1 in
+// flagged blocks, falling linearly to 0 past the margin.
+float refineWeight(float dist) { return clamp(1.0 - dist / float(REFINE_MARGIN + 1), 0.0, 1.0); }
+
+// The grid texel (t0, t1, x0, x1) after pattern `pattern` moves from `old` towards the
+// matched phase by `alpha`, along the shorter way round the period.
+vec4 updatedTexel(vec4 old, int pattern, float phase, float alpha) {
+  float xo = pattern == 0 ? old.z : old.w;
+  float dx = phase - xo;
+  dx -= kSpacing * floor(dx / kSpacing + 0.5);
+  float x = xo + alpha * dx;
+  x -= kSpacing * floor(x / kSpacing);
+  float t = periodicS(x, kSpacing);
+  return pattern == 0 ? vec4(t, old.y, x, old.w) : vec4(old.x, t, old.z, x);
 }

@@ -7,19 +7,19 @@ layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uRows;   // bilinear
 layout(binding = 1) uniform sampler2D uField;  // nearest
 layout(binding = 2) uniform sampler2D uGrid;   // nearest: the other pattern is copied
-layout(rg32f, binding = 0) uniform writeonly image2D uDst;
+layout(rgba32f, binding = 0) uniform writeonly image2D uDst;
 uniform int uPattern;
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uDst);
   if (p.x >= size.x || p.y >= size.y) return;
+  float alpha = refineWeight(blockDistance(p));
+  if (alpha <= 0.0) return;  // kept: uDst already holds it (Pipeline::stripePass)
   vec2 t = texel(uField, p).xy;
   vec2 wDir = uPattern == 0 ? vec2(-t.y, t.x) : t;
   vec2 inv = 1.0 / vec2(size);
   vec2 pc = vec2(p) + 0.5;
   float w[kTaps];
   for (int k = 0; k < kTaps; ++k) w[k] = texture(uRows, (pc + float(k - RADIUS) * wDir) * inv).r;
-  vec2 old = texel(uGrid, p).xy;
-  float tNew = updateStripe(w, p);
-  imageStore(uDst, p, vec4(uPattern == 0 ? vec2(tNew, old.y) : vec2(old.x, tNew), 0.0, 0.0));
+  imageStore(uDst, p, updatedTexel(texel(uGrid, p), uPattern, updatePhase(w, p), alpha));
 }

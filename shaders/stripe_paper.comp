@@ -6,14 +6,16 @@
 // w[i], then matched against S. For t0 (pattern 0) the rows run along the tangent and w
 // along the normal; for t1 (pattern 1) the other way round.
 layout(local_size_x = 16, local_size_y = 16) in;
-layout(binding = 0) uniform sampler2D uGrid;   // bilinear, (t0, t1)
+layout(binding = 0) uniform sampler2D uGrid;   // bilinear, (t0, t1, x0, x1)
 layout(binding = 1) uniform sampler2D uField;  // nearest, unit tangent
-layout(rg32f, binding = 0) uniform writeonly image2D uDst;
+layout(rgba32f, binding = 0) uniform writeonly image2D uDst;
 uniform int uPattern;
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uDst);
   if (p.x >= size.x || p.y >= size.y) return;
+  float alpha = refineWeight(blockDistance(p));
+  if (alpha <= 0.0) return;  // kept: uDst already holds it (Pipeline::stripePass)
   vec2 t = texel(uField, p).xy;
   vec2 n = vec2(-t.y, t.x);
   vec2 wDir = uPattern == 0 ? n : t;
@@ -30,7 +32,6 @@ void main() {
     }
     w[k] = sum / float(kTaps);
   }
-  vec2 old = texelFetch(uGrid, p, 0).xy;  // bilinear-bound: an exact fetch
-  float tNew = updateStripe(w, p);
-  imageStore(uDst, p, vec4(uPattern == 0 ? vec2(tNew, old.y) : vec2(old.x, tNew), 0.0, 0.0));
+  vec4 old = texelFetch(uGrid, p, 0);  // bilinear-bound: an exact fetch
+  imageStore(uDst, p, updatedTexel(old, uPattern, updatePhase(w, p), alpha));
 }

@@ -15,6 +15,8 @@ void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uRows);
   if (p.x >= size.x || p.y >= size.y) return;
+  // Warm frames: only rows that an updated pixel's window reads.
+  if (blockDistance(p) > float(REFINE_ROWS)) return;
   vec2 t = texel(uField, p).xy;
   vec2 rowDir = uPattern == 0 ? t : vec2(-t.y, t.x);
   vec2 inv = 1.0 / vec2(size);

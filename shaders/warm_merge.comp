@@ -3,23 +3,40 @@
 // Warm start (video), after this frame's own field and cold grid start are in place:
 //  - the field tensor is blended with its warped predecessor where the flow is valid,
 //    so orientations do not flicker, and the field recomputed from the blend;
-//  - the grid takes the warped previous grid where the flow is valid, and keeps the cold
-//    start (S(distance), hash) at disoccluded pixels;
+//  - the grid takes the previous grid warped along the backward flow where the flow is
+//    valid, and keeps the cold start (S(distance), hash) at disoccluded pixels;
+//  - the reference error of refine_flags.comp moves with the grid (nearest);
 //  - t0 is re-anchored at this frame's FDoG line pixels: there it keeps the cold start,
 //    S(distance to a feature pixel) = 0, so a grid line runs under every feature line as
-//    in a cold start. Without it, lines that appear or move (a flickering line map) fall
-//    beside the primitives instead of over them and add ink: on clips/city.mp4 the warm
-//    output drifted to 80 of 255 against 86 cold (input 106); anchored, 87, with a lower
-//    warping error too (docs/video.md).
+//    in a cold start (docs/video.md).
+//
+// The grid is warped as *phases* x0, x1 (t = S(x)), not as the folded distances t: a
+// phase varies linearly across the stripes, so bilinear blending of four taps is exact
+// for a locally straight grid, where blending folded values goes wrong at every fold
+// (0.3 and 0.7 on either side of a grid line blend to 0.5 where the truth is 0.2) and
+// repeated resampling rounds the folds off frame after frame. A phase counts along its
+// pixel's own window direction (the normal for x0, the tangent for x1), whose sign the
+// structure tensor leaves open: each tap's phase is first turned to this pixel's new
+// direction (negated where its previous tangent points the other way), then the four
+// are unwrapped to the period nearest the tap closest to the sample point, blended and
+// wrapped back into [0, d).
 layout(local_size_x = 16, local_size_y = 16) in;
-layout(binding = 0) uniform sampler2D uWarpedGrid;
+layout(binding = 0) uniform sampler2D uPrevGrid;     // nearest: (t0, t1, x0, x1)
 layout(binding = 1) uniform sampler2D uWarpedTensor;
 layout(binding = 2) uniform sampler2D uValid;
+layout(binding = 3) uniform sampler2D uFeatures;     // .z: kind, 1 = FDoG line pixel
+layout(binding = 4) uniform sampler2D uFlow;         // backward flow, pixels
+layout(binding = 5) uniform sampler2D uPrevField;    // nearest: previous unit tangents
 layout(rgba32f, binding = 0) uniform image2D uTensor;  // read-write: this frame's
 layout(rg32f, binding = 1) uniform writeonly image2D uField;
-layout(rg32f, binding = 2) uniform image2D uGrid;      // read-write: the cold start
-layout(binding = 3) uniform sampler2D uFeatures;  // .z: kind, 1 = FDoG line pixel
+layout(rgba32f, binding = 2) uniform image2D uGrid;    // read-write: the cold start
+layout(binding = 6) uniform sampler2D uPrevRefErr;   // nearest: refine_ref.comp's reference
+layout(r32f, binding = 3) uniform writeonly image2D uRefErr;
 uniform float uFieldBlend;  // weight of the previous frame's tensor
+uniform float uSpacing;
+
+float unwrapNear(float x, float ref, float d) { return x - d * floor((x - ref) / d + 0.5); }
+
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uGrid);
@@ -27,9 +44,33 @@ void main() {
   if (texel(uValid, p).r < 0.5) return;
   vec4 tensor = mix(imageLoad(uTensor, p), texel(uWarpedTensor, p), uFieldBlend);
   imageStore(uTensor, p, tensor);
-  imageStore(uField, p, vec4(majorEigenvector(tensor.x, tensor.y, tensor.z), 0.0, 0.0));
-  vec2 g = texel(uWarpedGrid, p).xy;
+  vec2 tc = majorEigenvector(tensor.x, tensor.y, tensor.z);
+  imageStore(uField, p, vec4(tc, 0.0, 0.0));
+
+  float d = uSpacing;
+  vec2 q = vec2(p) + texel(uFlow, p).xy;
+  vec2 base = floor(q);
+  vec2 f = q - base;
+  ivec2 b = ivec2(base);
+  ivec2 taps[4] = ivec2[4](b, b + ivec2(1, 0), b + ivec2(0, 1), b + ivec2(1, 1));
+  vec2 ph[4];
+  for (int k = 0; k < 4; ++k) {
+    ivec2 c = clamp(taps[k], ivec2(0), size - 1);
+    vec2 x = texel(uPrevGrid, c).zw;
+    ph[k] = dot(texel(uPrevField, c).xy, tc) < 0.0 ? -x : x;
+  }
+  int ref = (f.x < 0.5 ? 0 : 1) + (f.y < 0.5 ? 0 : 2);
+  vec2 u[4];
+  for (int k = 0; k < 4; ++k)
+    u[k] = vec2(unwrapNear(ph[k].x, ph[ref].x, d), unwrapNear(ph[k].y, ph[ref].y, d));
+  vec2 x = mix(mix(u[0], u[1], f.x), mix(u[2], u[3], f.x), f.y);
+  x -= d * floor(x / d);
+  vec4 g = vec4(periodicS(x.x, d), periodicS(x.y, d), x);
   float kind = texel(uFeatures, p).z;
-  if (kind > 0.5 && kind < 1.5) g.x = imageLoad(uGrid, p).x;
-  imageStore(uGrid, p, vec4(g, 0.0, 0.0));
+  if (kind > 0.5 && kind < 1.5) {
+    g.x = imageLoad(uGrid, p).x;
+    g.z = g.x;
+  }
+  imageStore(uGrid, p, g);
+  imageStore(uRefErr, p, texel(uPrevRefErr, clamp(taps[ref], ivec2(0), size - 1)));
 }

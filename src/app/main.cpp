@@ -76,6 +76,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 100))->capture_default_str();
   app.add_option("--field-blend", params.fieldBlend, "video: weight of the warped previous field tensors and edge flow (0 = none)")
       ->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
+  app.add_option("--refine-threshold", params.refineThreshold,
+                 "video: re-synthesise the warped grid only where its phase gradient is off the field by more than "
+                 "this (phase per pixel); 0 = everywhere")
+      ->check(CLI::Range(0.0f, 10.0f))->capture_default_str();
+  app.add_option("--warm-flow", vopt.warmFlow,
+                 "video: the warm start's optical flow: DIS medium or fast at full resolution, or fast at half "
+                 "resolution from 640 px wide (fast-half)")
+      ->check(CLI::IsMember({"medium", "fast", "fast-half"}))->capture_default_str();
   app.add_flag("--cold", vopt.cold, "video: process every frame independently (no warm start)");
   app.add_option("--frames", vopt.maxFrames, "video: stop after N frames")->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
   app.add_option("--start", vopt.startSeconds, "video: begin at this time, seconds")->check(CLI::Range(0.0, 1e9));
@@ -136,6 +144,9 @@ int main(int argc, char** argv) {
                      r.seconds, r.seconds > 0 ? static_cast<double>(r.framesWritten) / r.seconds : 0.0,
                      vopt.cold ? ", cold" : (", " + std::to_string(r.sceneCuts) + " scene cut(s)").c_str());
       for (const auto& [name, ms] : r.meanMs) std::fprintf(stderr, "  %-16s %8.2f ms/frame\n", name.c_str(), ms);
+      if (r.warmFrames > 0)
+        std::fprintf(stderr, "  refined %.1f %% of the grid's blocks on %lld warm frames (the rest kept as warped)\n",
+                     100.0 * r.refinedShare, static_cast<long long>(r.warmFrames));
       if (r.interrupted) {
         std::fprintf(stderr, "hedcut: interrupted: wrote %lld of %s frames to %s\n", static_cast<long long>(r.framesWritten),
                      r.framesExpected > 0 ? std::to_string(r.framesExpected).c_str() : "?", output.c_str());

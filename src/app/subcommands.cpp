@@ -55,59 +55,122 @@ cv::Mat grayFloat(const cv::Mat& bgr) {
 }  // namespace
 
 std::function<int()> addMetricsCommand(CLI::App& app) {
-  auto* cmd = app.add_subcommand("metrics", "quality and temporal-coherence figures of a stylised still or clip, as JSON");
+  auto* cmd = app.add_subcommand(
+      "metrics",
+      "quality and temporal-coherence figures of stylised stills or clips against their input, as JSON; give\n"
+      "several stylised clips (warm and --cold runs, say) to compare them over the same frames and flow");
   struct Opts {
-    std::string input, output;
+    std::string input, plot, flow = "farneback";
+    std::vector<std::string> outputs, labels;
     int spacing = 6;
     int every = 10;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("input", o->input, "the original still or clip")->required();
-  cmd->add_option("stylised", o->output, "hedcut's output of it")->required();
+  cmd->add_option("stylised", o->outputs, "hedcut's output(s) of it")->required();
   cmd->add_option("-d,--spacing", o->spacing, "grid spacing the output was made with")->check(CLI::Range(2, 64))
       ->capture_default_str();
-  cmd->add_option("--every", o->every, "grid figures on every N-th frame")->check(CLI::Range(1, 100000))
+  cmd->add_option("--every", o->every, "grid figures on every N-th frame (from the first)")->check(CLI::Range(1, 100000))
       ->capture_default_str();
+  cmd->add_option("--flow", o->flow,
+                  "the yardstick's optical flow, computed on the input at full resolution, both ways: farneback (a "
+                  "method the warm start does not use), or dis-medium (the warm start's own by default: for comparison only)")
+      ->check(CLI::IsMember({"dis-medium", "farneback"}))->capture_default_str();
+  cmd->add_option("--labels", o->labels, "names of the stylised clips in the JSON and the plot")->delimiter(',');
+  cmd->add_option("--plot", o->plot, "write the per-frame warping-error curves as a PNG");
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
-    FrameSource in(o->input), out(o->output);
-    metrics::WarpError warp;
-    cv::Mat inBgr, outBgr, prevIn, prevOut;
-    double psnrSum = 0.0, alignSum = 0.0, cvSum = 0.0;
+    const size_t n = o->outputs.size();
+    std::vector<std::string> labels = o->labels;
+    for (size_t k = labels.size(); k < n; ++k) labels.push_back(n == 1 ? "output" : "output" + std::to_string(k + 1));
+    labels.resize(n);
+    FrameSource in(o->input);
+    std::vector<std::unique_ptr<FrameSource>> outs;
+    for (const auto& path : o->outputs) outs.push_back(std::make_unique<FrameSource>(path));
+    metrics::WarpError warp(o->flow == "farneback" ? temporal::FlowMethod::Farneback : temporal::FlowMethod::DisMedium,
+                            static_cast<int>(n));
+    struct PerOutput {
+      double psnrSum = 0.0, alignSum = 0.0, cvSum = 0.0;
+      nlohmann::json grid = nlohmann::json::array();
+    };
+    std::vector<PerOutput> per(n);
+    cv::Mat inBgr, prevIn;
+    std::vector<cv::Mat> prevOut(n), curOut(n);
     int frames = 0, gridFrames = 0;
-    // A shorter stylised clip (a --frames or interrupted run) is compared over its
-    // frames.
+    // Stylised clips shorter than the input (a --frames or interrupted run) are compared
+    // over the frames they all have.
     while (in.next(inBgr)) {
-      if (!out.next(outBgr)) break;
-      if (inBgr.size() != outBgr.size()) {
-        std::fprintf(stderr, "hedcut: error: %s: frame size differs from %s\n", o->output.c_str(), o->input.c_str());
-        return 1;
+      bool all = true;
+      for (size_t k = 0; k < n && all; ++k) {
+        cv::Mat outBgr;
+        if (!outs[k]->next(outBgr)) {
+          all = false;
+          break;
+        }
+        if (inBgr.size() != outBgr.size()) {
+          std::fprintf(stderr, "hedcut: error: %s: frame size differs from %s\n", o->outputs[k].c_str(), o->input.c_str());
+          return 1;
+        }
+        curOut[k] = grayFloat(outBgr);
       }
-      const cv::Mat o32 = grayFloat(outBgr);
-      psnrSum += metrics::blurredPsnr(o32, metrics::luminance(inBgr), 4.0);
-      if (frames % o->every == 0) {
-        const auto st = metrics::measureDots(o32, o->spacing);
-        alignSum += st.medianDeviationDeg;
-        cvSum += st.spacingCv;
-        ++gridFrames;
+      if (!all) break;
+      const cv::Mat lum = metrics::luminance(inBgr);
+      const bool grid = frames % o->every == 0;
+      for (size_t k = 0; k < n; ++k) {
+        per[k].psnrSum += metrics::blurredPsnr(curOut[k], lum, 4.0);
+        if (grid) {
+          const auto st = metrics::measureDots(curOut[k], o->spacing);
+          per[k].alignSum += st.medianDeviationDeg;
+          per[k].cvSum += st.spacingCv;
+          per[k].grid.push_back({{"frame", frames + 1}, {"alignment_median_deg", st.medianDeviationDeg},
+                                 {"spacing_cv", st.spacingCv}, {"dots_measured", st.measured}});
+        }
       }
+      if (grid) ++gridFrames;
       cv::Mat inGray;
       cv::cvtColor(inBgr, inGray, cv::COLOR_BGR2GRAY);
-      if (!prevIn.empty()) warp.add(prevIn, inGray, prevOut, o32);
+      if (!prevIn.empty()) warp.add(prevIn, inGray, prevOut, curOut);
       prevIn = inGray;
-      prevOut = o32;
+      for (size_t k = 0; k < n; ++k) prevOut[k] = curOut[k].clone();
       ++frames;
     }
+    auto figures = [](const metrics::WarpFigures& f) {
+      return nlohmann::json{{"mae_raw", f.maeRaw}, {"mse_raw", f.mseRaw}, {"mae_blurred_sigma3", f.maeBlurred},
+                            {"mse_blurred_sigma3", f.mseBlurred}};
+    };
+    const metrics::WarpFigures inputErr = warp.inputMean();
+    nlohmann::json outputs = nlohmann::json::array();
+    for (size_t k = 0; k < n; ++k) {
+      const metrics::WarpFigures e = warp.mean(static_cast<int>(k));
+      nlohmann::json perPair = nlohmann::json::array();
+      for (size_t i = 0; i < warp.perPair(static_cast<int>(k)).size(); ++i) {
+        const auto& f = warp.perPair(static_cast<int>(k))[i];
+        perPair.push_back({{"frame", warp.frameOf()[i] + 1}, {"mae_raw", f.maeRaw}, {"mae_blurred_sigma3", f.maeBlurred}});
+      }
+      outputs.push_back({{"stylised", o->outputs[k]},
+                         {"label", labels[k]},
+                         {"tone_psnr_db", frames ? per[k].psnrSum / frames : 0.0},
+                         {"alignment_median_deg", gridFrames ? per[k].alignSum / gridFrames : 0.0},
+                         {"spacing_cv", gridFrames ? per[k].cvSum / gridFrames : 0.0},
+                         {"grid", per[k].grid},
+                         {"e_warp", figures(e)},
+                         {"blurred_over_input", inputErr.maeBlurred > 0 ? e.maeBlurred / inputErr.maeBlurred : 0.0},
+                         {"raw_over_input", inputErr.maeRaw > 0 ? e.maeRaw / inputErr.maeRaw : 0.0},
+                         {"per_pair", perPair}});
+    }
     nlohmann::json j{{"input", o->input},
-                     {"stylised", o->output},
+                     {"flow", o->flow + ", full resolution, both ways"},
                      {"frames", frames},
-                     {"tone_psnr_db", frames ? psnrSum / frames : 0.0},
-                     {"alignment_median_deg", gridFrames ? alignSum / gridFrames : 0.0},
-                     {"spacing_cv", gridFrames ? cvSum / gridFrames : 0.0},
+                     {"frame_pairs", warp.pairs()},
+                     {"scene_cuts_skipped", warp.sceneCuts()},
                      {"grid_frames", gridFrames},
-                     {"e_warp_raw", warp.raw()},
-                     {"e_warp_blurred_sigma3", warp.blurred()},
-                     {"frame_pairs", warp.pairs()}};
+                     {"input_e_warp", figures(inputErr)},
+                     {"outputs", outputs}};
+    if (n >= 2) {
+      const double a = warp.mean(0).maeRaw, b = warp.mean(1).maeRaw;
+      j["raw_ratio_first_over_second"] = b > 0 ? a / b : 0.0;
+    }
+    if (!o->plot.empty()) io::writeImageAtomic(o->plot, metrics::plotWarpCurves(warp, labels));
     std::cout << j.dump(2) << "\n";
     return 0;
   };

@@ -91,9 +91,12 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         video::PacketPtr c(av_packet_clone(&p));
         if (c) up.push(AudioPacket{std::move(c)});
       });
-      // Frames 640 px wide or more get their flow at half resolution (a quarter of the
-      // work); the warm start's stripe passes absorb the sub-pixel difference.
-      temporal::MotionEstimator motion(info.width >= 640 ? 0.5 : 1.0);
+      // fast-half: frames 640 px wide or more get their flow at half resolution (a
+      // quarter of the work), at the cost of 0.5 px of false motion on static pixels,
+      // which moves a kept grid (docs/coherence.md).
+      temporal::MotionEstimator motion(opt.warmFlow == "fast-half" && info.width >= 640 ? 0.5 : 1.0,
+                                       opt.warmFlow == "medium" ? temporal::FlowMethod::DisMedium
+                                                                : temporal::FlowMethod::DisFast);
       using clk = std::chrono::steady_clock;
       cv::Mat prevGray;
       int64_t written = 0;
@@ -173,6 +176,10 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         m.valid = w.motion.valid;
       }
       const cv::Mat out = pipeline.runFrame(w.frame.bgr, w.warm ? &m : nullptr);
+      if (opt.timings && w.warm) {
+        result.refinedShare += pipeline.refinedShare();
+        ++result.warmFrames;
+      }
       // The first frame (cold) and the second (the first warm one) include the driver's
       // shader compilation, which llvmpipe does at a program's first dispatch and which
       // would inflate a short clip's means: they are left out when there are more.
@@ -199,6 +206,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
     }
     if (!opt.quiet && tty) std::fprintf(stderr, "\r%60s\r", "");
     result.framesWritten = done;
+    if (result.warmFrames > 0) result.refinedShare /= static_cast<double>(result.warmFrames);
     if (opt.timings && framesRun > 0)
       for (const auto& [name, ms] : passSum)
         result.meanMs.emplace_back(name, framesRun > 2 ? ms.second / static_cast<double>(framesRun - 2)

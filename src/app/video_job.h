@@ -26,6 +26,10 @@ struct VideoJobOptions {
   std::string preset = "fast";
   bool quiet = false;
   bool timings = false;        // glFinish between passes and report each pass's mean time
+  // The warm start's optical flow (docs/video.md): DIS at OpenCV's medium preset at full
+  // resolution, or the fast preset, at full resolution or (fast-half) at half resolution
+  // from 640 px wide.
+  std::string warmFlow = "medium";
 };
 
 struct VideoJobResult {
@@ -40,6 +44,10 @@ struct VideoJobResult {
   // first two, which include shader compilation, when there are more), and of the other
   // threads' work (decode, flow, encode, over every frame), in order.
   std::vector<std::pair<std::string, double>> meanMs;
+  // With timings: the mean share of refine blocks flagged on warm frames (the rest of the
+  // warped grid is kept as it is), and the number of warm frames.
+  double refinedShare = 0.0;
+  int64_t warmFrames = 0;
 };
 
 // Runs the job. `stop` is polled between frames (SIGINT/SIGTERM set it): the frame in

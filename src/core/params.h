@@ -42,8 +42,12 @@ struct PipelineParams {
   int mbaFinestCell = 32;        // finest MBA lattice spacing at most this, pixels (§4.2)
   std::uint32_t seed = 1;        // hash seed for the t1 start
   bool drawLines = true;         // feature lines on top (§3)
-  int warmIterations = 2;        // video: stripe iterations per pattern from a warped grid
+  int warmIterations = 4;        // video: stripe iterations per pattern on the refined part of a warped grid
   float fieldBlend = 0.5f;       // video: weight of the warped previous field tensor and ETF
+  // video: a warped grid pixel is synthesised again where its phase gradient is off the
+  // field's unit normal or tangent by more than this (phase per pixel); elsewhere the
+  // warped grid is kept as it is (shaders/refine_flags.comp). 0 refines everywhere.
+  float refineThreshold = 0.2f;
   StripeWindow window = StripeWindow::Split;
   DotModel dotModel = DotModel::AppendixB;
   EtfParams etf;

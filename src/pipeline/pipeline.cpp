@@ -13,6 +13,9 @@
 namespace hedcut {
 namespace {
 
+// Side of a refine block in pixels; REFINE_BLOCK in the shaders (stripe_common.glsl).
+constexpr int kRefineBlock = 4;
+
 // One pass: a name on the timer for as long as the scope lives.
 class ScopedPass {
  public:
@@ -81,6 +84,9 @@ Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(size
       {"render.comp", ""},
       {"warp_prev.comp", ""},
       {"warm_merge.comp", ""},
+      {"refine_flags.comp", ""},
+      {"refine_dist.comp", ""},
+      {"refine_ref.comp", ""},
       {"stripe_paper.comp", radius},
       {"stripe_rowavg.comp", radius},
       {"stripe_match.comp", radius},
@@ -103,11 +109,13 @@ void Pipeline::resize(int w, int h) {
   height_ = h;
   gpu::ensureTexture(rgb_, w, h, GL_RGBA8);
   for (gpu::Texture* t : {&lum_, &tone_, &scratchR_, &dog_, &rows_, &output_}) gpu::ensureTexture(*t, w, h, GL_R32F);
-  for (gpu::Texture* t : {&lines_, &field_, &seeds_, &seedsTmp_, &grid_, &gridTmp_, &prevGrid_, &warpedGrid_, &flow_})
-    gpu::ensureTexture(*t, w, h, GL_RG32F);
-  for (gpu::Texture* t : {&etf_, &etfTmp_, &prevEtf_, &features_, &tensor_, &prevTensor_, &warpedTensor_})
+  for (gpu::Texture* t : {&lines_, &field_, &prevField_, &seeds_, &seedsTmp_, &flow_}) gpu::ensureTexture(*t, w, h, GL_RG32F);
+  for (gpu::Texture* t :
+       {&etf_, &etfTmp_, &prevEtf_, &features_, &tensor_, &prevTensor_, &warpedTensor_, &grid_, &gridTmp_, &prevGrid_})
     gpu::ensureTexture(*t, w, h, GL_RGBA32F);
-  gpu::ensureTexture(valid_, w, h, GL_R32F);
+  for (gpu::Texture* t : {&refineFlags_, &refineDist_})
+    gpu::ensureTexture(*t, (w + kRefineBlock - 1) / kRefineBlock, (h + kRefineBlock - 1) / kRefineBlock, GL_R32F);
+  for (gpu::Texture* t : {&valid_, &refErr_, &prevRefErr_}) gpu::ensureTexture(*t, w, h, GL_R32F);
   // The stripe windows reach up to r * sqrt(2) pixels past the border. Clamping there
   // would give rows of one repeated value, which flattens the pattern until a uniform
   // t = d/4 region, a fixed point of the update, spreads from the border; mirroring
@@ -132,6 +140,8 @@ const gpu::Texture& Pipeline::tex(Stage s) const {
     case Stage::Field: return field_;
     case Stage::Seeds: return seedScale_ > 1 ? coarseSeeds_ : seeds_;
     case Stage::Grid: return grid_;
+    case Stage::GridPhase: return grid_;
+    case Stage::Refine: return refineDist_;
     case Stage::Output: return output_;
   }
   return output_;
@@ -139,7 +149,7 @@ const gpu::Texture& Pipeline::tex(Stage s) const {
 
 cv::Mat Pipeline::download(Stage stage) const {
   const gpu::Texture& t = tex(stage);
-  const int ch = channelsOf(t.format());
+  const int ch = stage == Stage::Grid ? 2 : channelsOf(t.format());
   std::vector<float> data = t.download(ch);
   cv::Mat m(t.height(), t.width(), CV_32FC(ch));
   std::copy(data.begin(), data.end(), m.ptr<float>());
@@ -147,6 +157,12 @@ cv::Mat Pipeline::download(Stage stage) const {
 }
 
 void Pipeline::setStage(Stage stage, const cv::Mat& values) {
+  if (stage == Stage::Grid && values.type() == CV_32FC2) {
+    // (t0, t1) with phases x = t: the side of the grid line is left to synthesis.
+    cv::Mat g4;
+    cv::merge(std::vector<cv::Mat>{values, values}, g4);
+    return setStage(Stage::GridPhase, g4);
+  }
   gpu::Texture& t = tex(stage);
   const int ch = channelsOf(t.format());
   if (values.cols != t.width() || values.rows != t.height() || values.type() != CV_32FC(ch))
@@ -372,8 +388,13 @@ void Pipeline::gridInitPass() {
   init.dispatch2D(width_, height_);
 }
 
-void Pipeline::stripePass(int pattern, int iterations, bool restartFlat) {
+void Pipeline::stripePass(int pattern, int iterations, bool restartFlat, bool masked) {
   ScopedPass pass(timer_, pattern == 0 ? "stripe-t0" : "stripe-t1");
+  // Masked updates leave the kept pixels unwritten, so both ping-pong textures must hold
+  // them: the target starts as a copy.
+  if (masked && iterations > 0)
+    glCopyImageSubData(grid_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, gridTmp_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, width_, height_, 1);
+  gpu::bindSampler(3, refineDist_, false);
   for (int it = 0; it < iterations; ++it) {
     // Flat windows restart from the hash in the first half of the iterations only, so
     // the restarted pixels have the second half to organise (stripe_common.glsl).
@@ -384,6 +405,7 @@ void Pipeline::stripePass(int pattern, int iterations, bool restartFlat) {
       const auto& p = program("stripe_paper.comp");
       p.set("uPattern", pattern);
       p.set("uReseed", reseed);
+      p.set("uMasked", masked ? 1 : 0);
       gpu::bindSampler(0, grid_, true);
       gpu::bindSampler(1, field_, false);
       gpu::bindImage(0, gridTmp_, GL_WRITE_ONLY);
@@ -391,6 +413,7 @@ void Pipeline::stripePass(int pattern, int iterations, bool restartFlat) {
     } else {
       const auto& rows = program("stripe_rowavg.comp");
       rows.set("uPattern", pattern);
+      rows.set("uMasked", masked ? 1 : 0);
       gpu::bindSampler(0, grid_, true);
       gpu::bindSampler(1, field_, false);
       gpu::bindImage(0, rows_, GL_WRITE_ONLY);
@@ -398,6 +421,7 @@ void Pipeline::stripePass(int pattern, int iterations, bool restartFlat) {
       const auto& match = program("stripe_match.comp");
       match.set("uPattern", pattern);
       match.set("uReseed", reseed);
+      match.set("uMasked", masked ? 1 : 0);
       gpu::bindSampler(0, rows_, true);
       gpu::bindSampler(1, field_, false);
       gpu::bindSampler(2, grid_, false);
@@ -419,6 +443,7 @@ void Pipeline::renderPass() {
   gpu::bindSampler(0, tone_, false);
   gpu::bindSampler(1, grid_, false);
   gpu::bindSampler(2, lines_, false);
+  gpu::bindSampler(3, field_, false);
   gpu::bindImage(0, output_, GL_WRITE_ONLY);
   r.dispatch2D(width_, height_);
 }
@@ -436,30 +461,70 @@ void Pipeline::uploadMotion(const Motion& motion) {
 void Pipeline::warmStartPass() {
   ScopedPass pass(timer_, "warm-start");
   const auto& warp = program("warp_prev.comp");
-  warp.set("uSpacing", static_cast<float>(params_.spacing));
-  gpu::bindSampler(0, prevGrid_, false);
   gpu::bindSampler(1, prevTensor_, true);
   gpu::bindSampler(2, flow_, false);
   gpu::bindSampler(3, valid_, false);
-  gpu::bindImage(0, warpedGrid_, GL_WRITE_ONLY);
   gpu::bindImage(1, warpedTensor_, GL_WRITE_ONLY);
   warp.dispatch2D(width_, height_);
   const auto& merge = program("warm_merge.comp");
   merge.set("uFieldBlend", params_.fieldBlend);
-  gpu::bindSampler(3, features_, false);
-  gpu::bindSampler(0, warpedGrid_, false);
+  merge.set("uSpacing", static_cast<float>(params_.spacing));
+  gpu::bindSampler(0, prevGrid_, false);
   gpu::bindSampler(1, warpedTensor_, false);
   gpu::bindSampler(2, valid_, false);
+  gpu::bindSampler(3, features_, false);
+  gpu::bindSampler(4, flow_, false);
+  gpu::bindSampler(5, prevField_, false);
   gpu::bindImage(0, tensor_, GL_READ_WRITE);
   gpu::bindImage(1, field_, GL_WRITE_ONLY);
   gpu::bindImage(2, grid_, GL_READ_WRITE);
+  gpu::bindSampler(6, prevRefErr_, false);
+  gpu::bindImage(3, refErr_, GL_WRITE_ONLY);
   merge.dispatch2D(width_, height_);
+}
+
+void Pipeline::refinePass() {
+  ScopedPass pass(timer_, "refine-mask");
+  const auto& flags = program("refine_flags.comp");
+  flags.set("uSpacing", static_cast<float>(params_.spacing));
+  flags.set("uThreshold", params_.refineThreshold);
+  gpu::bindSampler(0, grid_, false);
+  gpu::bindSampler(1, field_, false);
+  gpu::bindSampler(2, valid_, false);
+  gpu::bindSampler(3, refErr_, false);
+  gpu::bindImage(0, refineFlags_, GL_WRITE_ONLY);
+  flags.dispatch2D(refineFlags_.width(), refineFlags_.height());
+  const auto& dist = program("refine_dist.comp");
+  gpu::bindSampler(0, refineFlags_, false);
+  gpu::bindImage(0, refineDist_, GL_WRITE_ONLY);
+  dist.dispatch2D(refineDist_.width(), refineDist_.height());
+}
+
+void Pipeline::refineReferencePass(bool masked) {
+  ScopedPass pass(timer_, "refine-ref");
+  const auto& ref = program("refine_ref.comp");
+  ref.set("uSpacing", static_cast<float>(params_.spacing));
+  ref.set("uMasked", masked ? 1 : 0);
+  gpu::bindSampler(0, grid_, false);
+  gpu::bindSampler(1, field_, false);
+  gpu::bindSampler(2, refineDist_, false);
+  gpu::bindImage(0, refErr_, GL_READ_WRITE);
+  ref.dispatch2D(width_, height_);
+}
+
+double Pipeline::refinedShare() const {
+  const std::vector<float> d = refineDist_.download(1);
+  size_t flagged = 0;
+  for (float v : d) flagged += v < 0.5f;
+  return d.empty() ? 0.0 : static_cast<double>(flagged) / static_cast<double>(d.size());
 }
 
 void Pipeline::keepForNextFrame() {
   ScopedPass pass(timer_, "keep");
-  // What the next frame's warm start warps: the grid, the field tensors and the ETF.
-  for (auto [from, to] : {std::pair{&grid_, &prevGrid_}, std::pair{&tensor_, &prevTensor_}, std::pair{&etf_, &prevEtf_}})
+  // What the next frame's warm start warps: the grid, the field tensors and tangents (the
+  // grid's phases count along them) and the ETF.
+  for (auto [from, to] : {std::pair{&grid_, &prevGrid_}, std::pair{&tensor_, &prevTensor_}, std::pair{&etf_, &prevEtf_},
+                          std::pair{&field_, &prevField_}, std::pair{&refErr_, &prevRefErr_}})
     glCopyImageSubData(from->id(), GL_TEXTURE_2D, 0, 0, 0, 0, to->id(), GL_TEXTURE_2D, 0, 0, 0, 0, width_, height_, 1);
   gpu::checkGl("keep for next frame");
   hasPrevious_ = true;
@@ -482,10 +547,14 @@ cv::Mat Pipeline::runFrame(const cv::Mat& bgr, const Motion* motion) {
   jfaPass(warm ? 64 : 0, warm ? 2 : 1);
   gridInitPass();
   fieldFinish();
-  if (warm) warmStartPass();
+  if (warm) {
+    warmStartPass();
+    refinePass();
+  }
   const int n = warm ? params_.warmIterations : params_.iterations;
-  stripePass(0, n, !warm);
-  stripePass(1, n, !warm);
+  stripePass(0, n, !warm, warm);
+  stripePass(1, n, !warm, warm);
+  refineReferencePass(warm);
   renderPass();
   keepForNextFrame();
   return download(Stage::Output);

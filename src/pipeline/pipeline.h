@@ -37,7 +37,10 @@ enum class Stage {
   Tensor,     // RGBA: interpolated (E, F, G, 0)
   Field,      // RG: unit tangent of the feature vector field
   Seeds,      // RG: coordinates of the nearest feature pixel, -1 if none (per cell of the last jfaPass)
-  Grid,       // RG: (t0, t1)
+  Grid,       // RG: (t0, t1); set with 2 channels (phases = t) or 4 as GridPhase
+  GridPhase,  // RGBA: (t0, t1, x0, x1), the phases x with t = S(x) (stripe_common.glsl)
+  Refine,     // R, one texel per refine block: distance in blocks to a block flagged for
+              // refining on the last warm frame (refine_flags.comp)
   Output,     // R: the rendered frame in [0, 1]
 };
 
@@ -89,7 +92,8 @@ class Pipeline {
   void jfaPass(int maxReach = 0, int scale = 1);
   void gridInitPass();
   // restartFlat: let flat windows restart from the hash (cold starts; see stripe_common.glsl).
-  void stripePass(int pattern, int iterations, bool restartFlat = true);
+  // masked: update only the pixels near blocks refinePass flagged (video warm frames).
+  void stripePass(int pattern, int iterations, bool restartFlat = true, bool masked = false);
   void renderPass();
   // Video passes: uploadMotion puts the flow and mask on the GPU (first, as the ETF's
   // warm start uses them too); warmStartPass warps the previous grid and tensors along
@@ -97,6 +101,14 @@ class Pipeline {
   // (shaders/warp_prev.comp, shaders/warm_merge.comp).
   void uploadMotion(const Motion& motion);
   void warmStartPass();
+  // Flags the blocks of the warped grid that need synthesis again (refine_flags.comp)
+  // and the distance of every block to them (refine_dist.comp), for masked stripePass.
+  void refinePass();
+  // After the stripe passes: the grid error of every pixel they updated (all when not
+  // masked), the reference the next frame's refinePass measures against (refine_ref.comp).
+  void refineReferencePass(bool masked);
+  // The share of blocks the last refinePass flagged.
+  double refinedShare() const;
   void keepForNextFrame();
 
   // Allocates every image for a width x height frame (upload() does this too).
@@ -129,8 +141,9 @@ class Pipeline {
   gpu::PassTimer timer_;
   gpu::Buffer maxMag_;
   gpu::Texture rgb_, lum_, tone_, scratchR_, etf_, etfTmp_, dog_, lines_, features_, tensor_, field_,
-      seeds_, seedsTmp_, grid_, gridTmp_, rows_, output_, lattice_, prevGrid_, prevTensor_, warpedGrid_,
-      warpedTensor_, flow_, valid_, coarseSeeds_, coarseSeedsTmp_, prevEtf_;
+      seeds_, seedsTmp_, grid_, gridTmp_, rows_, output_, lattice_, prevGrid_, prevTensor_, prevField_,
+      warpedTensor_, flow_, valid_, coarseSeeds_, coarseSeedsTmp_, prevEtf_, refineFlags_, refineDist_,
+      refErr_, prevRefErr_;
   int seedScale_ = 1;  // cell size of the last jfaPass
   std::future<core::MbaLattice> mbaJob_;
   bool hasPrevious_ = false;

@@ -7,8 +7,11 @@
 
 namespace hedcut::temporal {
 
-MotionEstimator::MotionEstimator(double scale)
-    : dis_(cv::DISOpticalFlow::create(cv::DISOpticalFlow::PRESET_FAST)), scale_(scale) {}
+MotionEstimator::MotionEstimator(double scale, FlowMethod method) : scale_(scale), method_(method) {
+  if (method != FlowMethod::Farneback)
+    dis_ = cv::DISOpticalFlow::create(method == FlowMethod::DisMedium ? cv::DISOpticalFlow::PRESET_MEDIUM
+                                                                      : cv::DISOpticalFlow::PRESET_FAST);
+}
 MotionEstimator::~MotionEstimator() = default;
 
 cv::Mat warpBackward(const cv::Mat& image, const cv::Mat& backward, int interpolation) {
@@ -58,21 +61,27 @@ cv::Mat motionBoundaries(const cv::Mat& flow) {
   return out;
 }
 
+void MotionEstimator::calc(const cv::Mat& from, const cv::Mat& to, cv::Mat& flow) {
+  if (dis_) dis_->calc(from, to, flow);
+  // Farneback with a 5-level pyramid and a 15 px window: OpenCV's sample settings.
+  else cv::calcOpticalFlowFarneback(from, to, flow, 0.5, 5, 15, 3, 7, 1.5, 0);
+}
+
 MotionEstimate MotionEstimator::estimate(const cv::Mat& prevGray, const cv::Mat& curGray) {
   MotionEstimate m;
   if (scale_ < 1.0) {
     cv::Mat p, c, b, f;
     cv::resize(prevGray, p, cv::Size(), scale_, scale_, cv::INTER_AREA);
     cv::resize(curGray, c, cv::Size(), scale_, scale_, cv::INTER_AREA);
-    dis_->calc(c, p, b);
-    dis_->calc(p, c, f);
+    calc(c, p, b);
+    calc(p, c, f);
     cv::resize(b, m.backward, curGray.size(), 0, 0, cv::INTER_LINEAR);
     cv::resize(f, m.forward, curGray.size(), 0, 0, cv::INTER_LINEAR);
     m.backward *= 1.0 / scale_;
     m.forward *= 1.0 / scale_;
   } else {
-    dis_->calc(curGray, prevGray, m.backward);
-    dis_->calc(prevGray, curGray, m.forward);
+    calc(curGray, prevGray, m.backward);
+    calc(prevGray, curGray, m.forward);
   }
   m.valid = consistencyMask(m.backward, m.forward);
   m.validFraction = cv::mean(m.valid)[0];

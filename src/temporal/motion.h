@@ -29,18 +29,25 @@ cv::Mat motionBoundaries(const cv::Mat& flow);
 // Warps `image` (any type) of the previous frame into the current one along `backward`.
 cv::Mat warpBackward(const cv::Mat& image, const cv::Mat& backward, int interpolation);
 
+// DIS (Kroeger et al. 2016) at OpenCV's fast or medium preset, or Farneback (2003): the
+// warm start uses DIS; `hedcut metrics` a stronger or a different flow, so that its
+// yardstick does not share the warm start's errors.
+enum class FlowMethod { DisFast, DisMedium, Farneback };
+
 class MotionEstimator {
  public:
   // scale < 1 computes the flow on frames downscaled by it (INTER_AREA) and scales the
   // vectors back up: a quarter of the work at 0.5, for a flow that is smooth anyway.
-  explicit MotionEstimator(double scale = 1.0);
+  explicit MotionEstimator(double scale = 1.0, FlowMethod method = FlowMethod::DisFast);
   ~MotionEstimator();
   // Flow both ways between two 8-bit gray frames of the same size.
   MotionEstimate estimate(const cv::Mat& prevGray, const cv::Mat& curGray);
 
  private:
+  void calc(const cv::Mat& from, const cv::Mat& to, cv::Mat& flow);
   cv::Ptr<cv::DISOpticalFlow> dis_;
   double scale_ = 1.0;
+  FlowMethod method_ = FlowMethod::DisFast;
 };
 
 // A scene cut: the gray histograms differ by more than `histogramThreshold` (half the

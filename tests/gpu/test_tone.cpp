@@ -2,6 +2,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
+#include <cmath>
 
 #include "gpu_test.h"
 #include "pipeline/pipeline.h"
@@ -62,4 +64,95 @@ TEST(GpuTone, PureStipplingExactAreaReproducesTone) {
   const float appB = expectTone(PipelineParams{.sMax = 100.0f, .dotModel = DotModel::AppendixB},
                                 "pure stippling, Appendix B", 1.0f);
   EXPECT_LT(exact, appB);
+}
+
+namespace {
+
+// A straight structure grid at `angle` shifted by `offset` px along `dir`, as phases:
+// x0 counts along the normal, x1 along the tangent (stripe_common.glsl).
+cv::Mat shiftedGrid(int w, int h, float angle, cv::Point2f shift, float d) {
+  const cv::Point2f t(std::cos(angle), std::sin(angle)), n(-t.y, t.x);
+  cv::Mat g(h, w, CV_32FC4);
+  auto fold = [d](float x) { x -= d * std::floor(x / d); return x; };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const cv::Point2f q = cv::Point2f(static_cast<float>(x), static_cast<float>(y)) - shift;
+      const float x0 = fold(q.dot(n) + 0.37f), x1 = fold(q.dot(t) + 1.21f);
+      g.at<cv::Vec4f>(y, x) = {std::min(x0, d - x0), std::min(x1, d - x1), x0, x1};
+    }
+  return g;
+}
+
+// Gaussian-weighted mean (sigma 40 px about the centre): a fixed window's edges would
+// cut a moving periodic pattern and change its mean by themselves.
+double weightedMean(const cv::Mat& img) {
+  double s = 0, ws = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const double dx = x - img.cols / 2.0, dy = y - img.rows / 2.0, w = std::exp(-(dx * dx + dy * dy) / (2 * 40.0 * 40.0));
+      s += w * img.at<float>(y, x);
+      ws += w;
+    }
+  return s / ws;
+}
+
+// The spread (max - min) of the mean tone as the grid moves in 0.1 px steps over 1 px.
+// `ramp` renders on the CPU with the paper's band ramp on the folded distances instead,
+// the model the exact coverage replaced, to show that the yardstick tells them apart.
+double toneSpreadUnderShift(const PipelineParams& params, float b, float angle, bool ramp) {
+  const int w = 320, h = 320;
+  const float d = static_cast<float>(params.spacing);
+  Pipeline p(params);
+  p.resize(w, h);
+  p.setStage(Stage::Tone, cv::Mat(h, w, CV_32FC1, cv::Scalar(b)));
+  p.setStage(Stage::Lines, cv::Mat(h, w, CV_32FC2, cv::Scalar(1.0f, 0.0f)));
+  p.setStage(Stage::Field, test::constantField(w, h, angle));
+  const cv::Point2f dir(0.6f, 0.8f);
+  double lo = 1e9, hi = -1e9;
+  for (int k = 0; k <= 10; ++k) {
+    const cv::Mat g = shiftedGrid(w, h, angle, dir * (0.1f * static_cast<float>(k)), d);
+    cv::Mat out;
+    if (ramp) {
+      out.create(h, w, CV_32FC1);
+      const bool hatch = params.sMax < 1.0f;
+      const float s = d * std::sqrt((1.0f - b) / 3.14159265f), e = 0.5f * d * (1.0f - std::sqrt(b));
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const cv::Vec4f v = g.at<cv::Vec4f>(y, x);
+          const float dist = hatch ? std::min(v[0], v[1]) : std::hypot(v[0], v[1]), edge = hatch ? e : s;
+          out.at<float>(y, x) = 1.0f - std::clamp(edge + 0.5f - dist, 0.0f, 1.0f);
+        }
+    } else {
+      p.setStage(Stage::GridPhase, g);
+      p.renderPass();
+      out = p.download(Stage::Output);
+    }
+    const double m = weightedMean(out);
+    lo = std::min(lo, m);
+    hi = std::max(hi, m);
+  }
+  return hi - lo;
+}
+
+}  // namespace
+
+// Ink is the covered area of each pixel's square (render.comp), so a primitive moved by a
+// sub-pixel amount keeps its total ink: as a dot field and a hatch field move in 0.1 px
+// steps, the mean tone stays within 0.002. Grids along the pixel axes, where every primitive
+// has the same sub-pixel offset, were the worst case
+// of the paper's ramp, which the same measure shows failing.
+TEST(GpuTone, SubPixelMovesKeepTheTone) {
+  const PipelineParams dots{.sMax = 100.0f, .drawLines = false}, hatch{.sMax = 0.0f, .drawLines = false};
+  for (float angle : {0.0f, 0.4f}) {
+    for (float b : {0.9f, 0.75f, 0.5f}) {
+      const double sd = toneSpreadUnderShift(dots, b, angle, false), sh = toneSpreadUnderShift(hatch, b, angle, false);
+      std::printf("[ tone     ] angle %.2f, b %.2f: mean tone spread under 0.1 px moves: dots %.5f, hatching %.5f\n",
+                  angle, b, sd, sh);
+      EXPECT_LE(sd, 0.002) << "dots, b " << b << ", angle " << angle;
+      EXPECT_LE(sh, 0.002) << "hatching, b " << b << ", angle " << angle;
+    }
+  }
+  const double rampDots = toneSpreadUnderShift(dots, 0.9f, 0.0f, true), rampHatch = toneSpreadUnderShift(hatch, 0.5f, 0.0f, true);
+  std::printf("[ tone     ] the band ramp on the same moves: dots %.5f, hatching %.5f\n", rampDots, rampHatch);
+  EXPECT_GT(std::max(rampDots, rampHatch), 0.002);
 }

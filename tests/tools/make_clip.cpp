@@ -144,7 +144,7 @@ int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps
 int main(int argc, char** argv) {
   std::string image, out;
   int width = 320, height = 240, count = 30, fps = 25, crf = 18;
-  double dx = 2.0, dy = 0.0, zoom = 0.0, x0 = 0.0, y0 = 0.0;
+  double dx = 2.0, dy = 0.0, zoom = 0.0, x0 = 0.0, y0 = 0.0, fade = 0.0;
   bool audio = false, fromVideo = false, vfr = false, audioOnly = false, pcm = false;
   int skip = 0;
   CLI::App app{"hedcut-make-clip: a clip with known motion from a still", "hedcut-make-clip"};
@@ -166,7 +166,14 @@ int main(int argc, char** argv) {
   app.add_flag("--vfr", vfr, "variable frame rate: every third frame lasts twice as long");
   app.add_flag("--audio-only", audioOnly, "write only the audio track (a file without video)");
   app.add_flag("--pcm", pcm, "with --audio: 16-bit PCM instead of AAC (for Matroska)");
+  app.add_option("--fade", fade, "darken towards the last frame, which keeps 1 - FADE of the brightness (a fade to black)")
+      ->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
+  // A fade to black: frame i keeps 1 - fade * i / (n - 1) of its brightness.
+  const auto faded = [&](std::vector<cv::Mat>& fs) {
+    for (size_t i = 0; fade > 0 && fs.size() > 1 && i < fs.size(); ++i)
+      fs[i].convertTo(fs[i], -1, 1.0 - fade * static_cast<double>(i) / static_cast<double>(fs.size() - 1));
+  };
   av_log_set_level(AV_LOG_ERROR);
   std::vector<cv::Mat> frames;
   if (fromVideo) {
@@ -183,8 +190,9 @@ int main(int argc, char** argv) {
     for (int i = 0; !src.empty() && static_cast<int>(frames.size()) < count; ++i) {
       const int n = static_cast<int>(src.size()), period = n > 1 ? 2 * n - 2 : 1;
       const int k = i % period;
-      frames.push_back(src[static_cast<size_t>(k < n ? k : period - k)]);
+      frames.push_back(src[static_cast<size_t>(k < n ? k : period - k)].clone());
     }
+    faded(frames);
     return makeClip(out, frames, fps, audio, crf, vfr, audioOnly, pcm);
   }
   const cv::Mat src = cv::imread(image, cv::IMREAD_COLOR);
@@ -200,5 +208,6 @@ int main(int argc, char** argv) {
     cv::warpAffine(src, f, m, cv::Size(width, height), cv::INTER_CUBIC, cv::BORDER_REFLECT);
     frames.push_back(f);
   }
+  faded(frames);
   return makeClip(out, frames, fps, audio, crf, vfr, audioOnly, pcm);
 }

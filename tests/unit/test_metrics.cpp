@@ -6,6 +6,7 @@
 #include <random>
 
 #include "metrics/quality.h"
+#include "metrics/temporal_metrics.h"
 
 using hedcut::metrics::measureDots;
 
@@ -57,4 +58,51 @@ TEST(BlurredPsnr, IdenticalIsHighAndNoiseIsLower) {
   const double p = hedcut::metrics::blurredPsnr(a, b, 4.0);
   EXPECT_LT(p, 60.0);
   EXPECT_GT(p, 15.0);
+}
+
+namespace {
+// A smooth random texture, 8-bit gray.
+cv::Mat texture(cv::Size size, unsigned seed) {
+  cv::Mat n(size, CV_32FC1);
+  cv::RNG rng(seed);
+  rng.fill(n, cv::RNG::UNIFORM, 0.0, 255.0);
+  cv::GaussianBlur(n, n, cv::Size(0, 0), 3.0);
+  cv::normalize(n, n, 20, 235, cv::NORM_MINMAX);
+  cv::Mat g;
+  n.convertTo(g, CV_8U);
+  return g;
+}
+}  // namespace
+
+// The coherence yardstick: an output that moves with the input scores like the input
+// (near zero), one that changes on its own scores higher, and a scene cut is skipped and
+// counted instead of measured.
+TEST(WarpError, FollowsContentSkipsCutsAndReportsTheInputsOwnError) {
+  using hedcut::metrics::WarpError;
+  for (auto flow : {hedcut::temporal::FlowMethod::DisMedium, hedcut::temporal::FlowMethod::Farneback}) {
+    const cv::Mat big = texture({260, 200}, 3);
+    const cv::Mat a = big(cv::Rect(20, 20, 200, 150)).clone(), b = big(cv::Rect(22, 21, 200, 150)).clone();
+    cv::Mat fa, fb, noisy;
+    a.convertTo(fa, CV_32F, 1.0 / 255.0);
+    b.convertTo(fb, CV_32F, 1.0 / 255.0);
+    noisy = fb.clone();
+    cv::RNG rng(5);
+    cv::Mat n(noisy.size(), CV_32FC1);
+    rng.fill(n, cv::RNG::UNIFORM, -0.2, 0.2);
+    noisy += n;
+    WarpError e(flow, 2);
+    EXPECT_TRUE(e.add(a, b, std::vector<cv::Mat>{fa, fa}, std::vector<cv::Mat>{fb, noisy}));
+    EXPECT_LT(e.inputMean().maeRaw, 0.02);
+    EXPECT_LT(e.mean(0).maeRaw, 0.02);                  // moved with the content
+    EXPECT_GT(e.mean(1).maeRaw, 3 * e.mean(0).maeRaw);  // changed on its own
+    EXPECT_GT(e.mean(1).mseRaw, e.mean(0).mseRaw);
+    EXPECT_LT(e.mean(1).maeBlurred, e.mean(1).maeRaw);  // the noise blurs away
+    cv::Mat other = texture({200, 150}, 99) / 5;  // another, dark scene: the histograms differ
+    EXPECT_FALSE(e.add(b, other, std::vector<cv::Mat>{fb, fb}, std::vector<cv::Mat>{fb, fb}));
+    EXPECT_EQ(e.sceneCuts(), 1);
+    EXPECT_EQ(e.pairs(), 1);
+    const cv::Mat plot = hedcut::metrics::plotWarpCurves(e, {"a", "b"});
+    EXPECT_EQ(plot.type(), CV_8UC3);
+    EXPECT_GT(plot.total(), 0u);
+  }
 }

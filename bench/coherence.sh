@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# The coherence suite (docs/coherence.md): real clips from Debian packages, each
+# converted warm and --cold, measured by `hedcut metrics` with a flow the warm start does
+# not use (Farneback at full resolution; DIS medium, the warm start's own, beside it for
+# comparison with earlier figures), and a table of the
+# results written to docs/coherence.md, with the per-frame curves as PNGs in
+# docs/images/. Also the long-clip check: grid figures at frame 1 and frame 300.
+#   bench/coherence.sh [BUILD_DIR]
+# METRICS=path/to/hedcut measures with another build's `metrics` (to judge an older
+# build by the current yardstick); REUSE=1 keeps outputs already converted.
+# Needs network access to Debian's archive for `apt-get download` (once; the clips are
+# cached in BUILD_DIR/coherence/). Takes about 15 minutes on a 2-core CPU.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+B=${1:-build}
+ROOT=$PWD
+C="$ROOT/$B/coherence"
+mkdir -p "$C/pkg" "$C/clips" "$C/out"
+H="$ROOT/$B/hedcut"
+MK="$ROOT/$B/tests/hedcut-make-clip"
+M=${METRICS:-$H}
+
+# The sources: the Debian packages that ship them, and the files inside.
+fetch() {  # package file-inside
+  local pkg=$1 file=$2
+  if [ ! -f "$C/pkg/x/$file" ]; then
+    (cd "$C/pkg" && ls ${pkg}_*.deb >/dev/null 2>&1 || apt-get download "$pkg" >/dev/null)
+    dpkg -x "$(ls "$C/pkg/${pkg}"_*.deb | head -1)" "$C/pkg/x"
+  fi
+  echo "$C/pkg/x/$file"
+}
+COCKATOO=$(fetch python3-imageio usr/lib/python3/dist-packages/imageio/resources/images/cockatoo.mp4)
+OFFICE=$(fetch python3-imageio usr/lib/python3/dist-packages/imageio/resources/images/realshort.mp4)
+VTEST=$(fetch opencv-doc usr/share/doc/opencv-doc/examples/data/vtest.avi)
+DOG=$(fetch forensics-samples-files usr/share/forensics-samples/original-files/movie1/VID_20191220_170832.mp4)
+
+# name | source | make-clip arguments | what it covers
+CLIPS=(
+  "face|$COCKATOO|--width 640 --height 360 --frames 48 --fps 20|a close-up head turning and nodding (a cockatoo), handheld"
+  "pan|$OFFICE|--width 320 --height 240 --frames 36 --fps 30|a handheld camera pan over an office desk"
+  "street|$VTEST|--width 768 --height 576 --frames 48 --fps 10|a static camera, pedestrians walking (small movers)"
+  "night|$ROOT/clips/city.mp4|--width 320 --height 180 --frames 75 --fps 25|a night time-lapse with camera motion: low light, flickering lights"
+  "fade|$DOG|--width 640 --height 360 --frames 40 --fps 30 --fade 0.8|a dog's face, phone video, fading to 20 % brightness"
+)
+
+{
+  echo "| clip | frames | raw MAE warm / cold (Farneback) | raw, DIS medium | blurred MAE (Farneback): input, warm (÷ input), cold (÷ input) | blurred ÷ input, DIS medium, warm / cold | tone PSNR warm − cold | cuts skipped |"
+  echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
+} > "$C/table.md"
+for entry in "${CLIPS[@]}"; do
+  IFS='|' read -r name src args what <<<"$entry"
+  clip="$C/clips/$name.mkv"
+  # shellcheck disable=SC2086
+  [ -f "$clip" ] || "$MK" "$src" "$clip" --video --crf 18 $args >/dev/null
+  if [ "${REUSE:-0}" != 1 ] || [ ! -f "$C/out/$name-cold.mkv" ]; then
+    rm -f "$C/out/$name-warm.mkv" "$C/out/$name-cold.mkv"
+    "$H" "$clip" -o "$C/out/$name-warm.mkv" --quiet
+    "$H" "$clip" -o "$C/out/$name-cold.mkv" --quiet --cold
+  fi
+  "$M" metrics "$clip" "$C/out/$name-warm.mkv" "$C/out/$name-cold.mkv" --labels warm,cold \
+    --plot "$ROOT/docs/images/coherence-$name.png" --every 1000 > "$C/out/$name.json"
+  "$M" metrics "$clip" "$C/out/$name-warm.mkv" "$C/out/$name-cold.mkv" --labels warm,cold --flow dis-medium \
+    --every 1000 > "$C/out/$name-dis.json"
+  python3 - "$C/out/$name.json" "$C/out/$name-dis.json" "$name" "$what" >> "$C/table.md" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1])); f = json.load(open(sys.argv[2]))
+w, c = j["outputs"]
+fw, fc = f["outputs"]
+inp = j["input_e_warp"]["mae_blurred_sigma3"]
+ratio = w["e_warp"]["mae_raw"] / c["e_warp"]["mae_raw"]
+fratio = fw["e_warp"]["mae_raw"] / fc["e_warp"]["mae_raw"]
+print(f"| {sys.argv[3]}: {sys.argv[4]} | {j['frames']} | **{ratio:.2f}** ({w['e_warp']['mae_raw']:.4f} / {c['e_warp']['mae_raw']:.4f}) | {fratio:.2f} "
+      f"| {inp:.4f}, {w['e_warp']['mae_blurred_sigma3']:.4f} (**{w['blurred_over_input']:.1f}×**), {c['e_warp']['mae_blurred_sigma3']:.4f} ({c['blurred_over_input']:.1f}×) "
+      f"| {fw['blurred_over_input']:.1f}× / {fc['blurred_over_input']:.1f}× "
+      f"| {w['tone_psnr_db'] - c['tone_psnr_db']:+.2f} dB ({w['tone_psnr_db']:.1f} / {c['tone_psnr_db']:.1f}) | {j['scene_cuts_skipped']} |")
+PY
+  echo "== $name done" >&2
+done
+
+# The long clip: 320 frames of the static street camera, pure stippling, grid figures
+# at frame 1 and frame 300 (the kept grid must not drift into blobs or stretched cells).
+long="$C/clips/long.mkv"
+[ -f "$long" ] || "$MK" "$VTEST" "$long" --video --width 384 --height 288 --frames 320 --fps 10 --crf 18 >/dev/null
+if [ "${REUSE:-0}" != 1 ] || [ ! -f "$C/out/long-warm.mkv" ]; then
+  rm -f "$C/out/long-warm.mkv"
+  "$H" "$long" -o "$C/out/long-warm.mkv" --quiet --smax 100 --no-lines
+fi
+"$M" metrics "$long" "$C/out/long-warm.mkv" --every 299 > "$C/out/long.json"
+python3 - "$C/out/long.json" > "$C/long.md" <<'PY'
+import json, sys
+g = json.load(open(sys.argv[1]))["outputs"][0]["grid"]
+a, b = g[0], g[-1]
+print("| frame | alignment (median °) | spacing CV | dots measured |")
+print("| --- | --- | --- | --- |")
+for x in (a, b):
+    print(f"| {x['frame']} | {x['alignment_median_deg']:.2f} | {x['spacing_cv']:.3f} | {x['dots_measured']} |")
+print(f"\nChange from frame {a['frame']} to {b['frame']}: alignment {100*(b['alignment_median_deg']/a['alignment_median_deg']-1):+.1f} %, "
+      f"spacing CV {100*(b['spacing_cv']/a['spacing_cv']-1):+.1f} %.")
+PY
+cat "$C/table.md"; echo; cat "$C/long.md"

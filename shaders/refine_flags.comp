@@ -1,0 +1,43 @@
+#version 450
+#include "common.glsl"
+// Video warm frames: which parts of the warped grid to refine (docs/video.md). The stripe
+// update does not leave a good warped grid where it is (the warped grid is not one of its
+// fixed points, so every iteration re-phases it a little, frame after frame: jitter), so
+// the warped grid is kept wherever the warp has not spoilt it, and only the rest is
+// synthesised again. A synthesised grid is not perfect either (its dislocations, bent
+// stripes), and those are kept, moving with the picture: what counts is how much worse
+// each pixel's grid is now than when it was last synthesised. refine_ref.comp stores
+// that error (phase_common.glsl's gridError) for every pixel synthesis touched, and
+// warm_merge.comp warps it with the grid. A block is flagged where any of its pixels has
+// no valid flow (its grid is the cold start), or where the warp has stretched, sheared,
+// turned or folded its stripes: the block's mean rise of the error over that reference
+// exceeds uThreshold (phase per pixel). One invocation per REFINE_BLOCK x REFINE_BLOCK block.
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(binding = 0) uniform sampler2D uGrid;    // nearest: (t0, t1, x0, x1)
+layout(binding = 1) uniform sampler2D uField;   // nearest: unit tangent
+layout(binding = 2) uniform sampler2D uValid;   // nearest: 1 where the flow is consistent
+layout(binding = 3) uniform sampler2D uRefErr;  // nearest: the error when last synthesised
+layout(r32f, binding = 0) uniform writeonly image2D uFlags;
+uniform float uSpacing;
+uniform float uThreshold;
+#include "phase_common.glsl"
+
+void main() {
+  ivec2 blk = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 bsize = imageSize(uFlags);
+  if (blk.x >= bsize.x || blk.y >= bsize.y) return;
+  ivec2 size = textureSize(uGrid, 0);
+  bool invalid = false;
+  float rise = 0.0;
+  int n = 0;
+  for (int j = 0; j < REFINE_BLOCK; ++j)
+    for (int i = 0; i < REFINE_BLOCK; ++i) {
+      ivec2 p = blk * REFINE_BLOCK + ivec2(i, j);
+      if (p.x >= size.x || p.y >= size.y) continue;
+      if (texel(uValid, p).r < 0.5) invalid = true;
+      rise += max(gridError(p, size) - texel(uRefErr, p).r, 0.0);
+      ++n;
+    }
+  bool flag = invalid || rise > uThreshold * float(max(n, 1));
+  imageStore(uFlags, blk, vec4(flag ? 1.0 : 0.0));
+}
