@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The coherence suite (docs/coherence.md): real clips from Debian packages, each
 # converted warm and --cold, measured by `hedcut metrics` with a flow the warm start does
-# not use (Farneback at full resolution; DIS medium, the warm start's own, beside it for
-# comparison with earlier figures), and a table of the
+# not use and that is stronger than it (DIS past its medium preset, at full resolution;
+# Farneback beside it as a cross-check of another method), and a table of the
 # results written to docs/coherence.md, with the per-frame curves as PNGs in
 # docs/images/. Also the long-clip check: grid figures at frame 1 and frame 300.
 #   bench/coherence.sh [BUILD_DIR]
@@ -44,7 +44,7 @@ CLIPS=(
 )
 
 {
-  echo "| clip | frames | raw MAE warm / cold (Farneback) | raw, DIS medium | blurred MAE (Farneback): input, warm (÷ input), cold (÷ input) | blurred ÷ input, DIS medium, warm / cold | tone PSNR warm − cold | cuts skipped |"
+  echo "| clip | frames | raw MAE warm / cold | raw, Farneback | blurred MAE: input, warm (÷ input), cold (÷ input) | blurred ÷ input, Farneback, warm / cold | tone PSNR warm − cold | cuts skipped |"
   echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
 } > "$C/table.md"
 for entry in "${CLIPS[@]}"; do
@@ -59,9 +59,9 @@ for entry in "${CLIPS[@]}"; do
   fi
   "$M" metrics "$clip" "$C/out/$name-warm.mkv" "$C/out/$name-cold.mkv" --labels warm,cold \
     --plot "$ROOT/docs/images/coherence-$name.png" --every 1000 > "$C/out/$name.json"
-  "$M" metrics "$clip" "$C/out/$name-warm.mkv" "$C/out/$name-cold.mkv" --labels warm,cold --flow dis-medium \
-    --every 1000 > "$C/out/$name-dis.json"
-  python3 - "$C/out/$name.json" "$C/out/$name-dis.json" "$name" "$what" >> "$C/table.md" <<'PY'
+  "$M" metrics "$clip" "$C/out/$name-warm.mkv" "$C/out/$name-cold.mkv" --labels warm,cold --flow farneback \
+    --every 1000 > "$C/out/$name-farneback.json"
+  python3 - "$C/out/$name.json" "$C/out/$name-farneback.json" "$name" "$what" >> "$C/table.md" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1])); f = json.load(open(sys.argv[2]))
 w, c = j["outputs"]

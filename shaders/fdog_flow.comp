@@ -5,6 +5,11 @@
 // where it reverses), weighted by G_sm, then threshold: a line where H < 0 and
 // 1 + tanh(H) < tau. Output: 0 on lines, 1 elsewhere; .g keeps H for the debug view.
 // The weights G_sm(u) come from the CPU (Pipeline::lineMapPass).
+// Video warm frames threshold with hysteresis, so that a line whose response hovers at the
+// threshold does not flicker on and off with noise: a pixel that the previous frame's
+// line map (warped along the backward flow, nearest) had on a line stays one while H is
+// below (1 - uHysteresis) times the threshold's H, and a new line needs (1 + uHysteresis)
+// times it.
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uDog;   // bilinear
 layout(binding = 1) uniform sampler2D uEtf;   // nearest
@@ -15,6 +20,11 @@ layout(rg32f, binding = 0) uniform writeonly image2D uLines;
 #endif
 uniform float uWeights[HALF + 1];  // G_sm(u), u = 0 .. U, unnormalised
 uniform float uTau;
+layout(binding = 2) uniform sampler2D uPrevLines;  // nearest: the previous frame's map
+layout(binding = 3) uniform sampler2D uFlow;       // backward flow, pixels
+layout(binding = 4) uniform sampler2D uValid;      // 1 where the flow is consistent
+uniform int uWarm;
+uniform float uHysteresis;
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uLines);
@@ -38,6 +48,12 @@ void main() {
     }
   }
   float H = sum / wsum;
-  float line = (H < 0.0 && 1.0 + tanh(H) < uTau) ? 0.0 : 1.0;
+  // 1 + tanh(H) < tau, with tau < 1, is H < atanh(tau - 1) (< 0).
+  float hOn = atanh(clamp(uTau - 1.0, -0.999999, 0.0));
+  if (uWarm != 0 && texel(uValid, p).r > 0.5) {
+    ivec2 q = clamp(ivec2(floor(vec2(p) + texel(uFlow, p).xy + 0.5)), ivec2(0), size - 1);
+    hOn *= texel(uPrevLines, q).r < 0.5 ? 1.0 - uHysteresis : 1.0 + uHysteresis;
+  }
+  float line = (H < 0.0 && H < hOn) ? 0.0 : 1.0;
   imageStore(uLines, p, vec4(line, H, 0.0, 0.0));
 }

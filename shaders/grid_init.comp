@@ -12,11 +12,12 @@ layout(rgba32f, binding = 0) uniform writeonly image2D uGrid;  // (t0, t1, x0, x
 uniform float uSpacing;
 uniform uint uSeed;
 uniform int uSeedScale;
+uniform int uHashOnly;  // no distance start: t0 hashed too
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uGrid);
   if (p.x >= size.x || p.y >= size.y) return;
-  vec2 s = texel(uSeeds, p / uSeedScale).xy;
+  vec2 s = uHashOnly != 0 ? vec2(-1.0) : texel(uSeeds, p / uSeedScale).xy;
   float half_d = 0.5 * uSpacing;
   float dist = texel(uFeatures, p).z > 0.5 ? 0.0 : length(s - vec2(p));
   float t0 = s.x < 0.0 ? half_d * hash01(p, uSeed * 2u + 1u) : periodicS(dist, uSpacing);

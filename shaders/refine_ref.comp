@@ -11,9 +11,12 @@ layout(binding = 2) uniform sampler2D uRefine;  // nearest: block distances (ref
 layout(r32f, binding = 0) uniform image2D uRefErr;
 uniform float uSpacing;
 uniform int uMasked;
+// Masked: only the match's tiles (refine_tiles.comp), a group a tile.
+layout(std430, binding = 2) readonly buffer RefineTiles { uint tileGroups[4]; uvec2 tiles[]; };
 #include "phase_common.glsl"
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 p = uMasked == 0 ? ivec2(gl_GlobalInvocationID.xy)
+                         : ivec2(tiles[gl_WorkGroupID.x] * uvec2(REFINE_TILE)) + ivec2(gl_LocalInvocationID.xy);
   ivec2 size = imageSize(uRefErr);
   if (p.x >= size.x || p.y >= size.y) return;
   if (uMasked != 0 && texel(uRefine, p / REFINE_BLOCK).r > float(REFINE_MARGIN)) return;

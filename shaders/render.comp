@@ -15,11 +15,19 @@
 // through it along t and n. A disc's area within the square is exact (signed quadrant
 // areas); a strip's is the trapezoid CDF of the square projected on the strip's normal.
 // uDelta = 0 samples the pixel centre (hard edges).
+//
+// The feature lines drawn on top add ink of their own. Where a share W of the
+// neighbourhood is left white by them (uLineShade, the line map blurred), the primitives
+// render tone b / W, so that lines and primitives together keep the tone b where the two
+// fall independently of each other, as on the warm-started frames of a video, whose kept
+// grid does not follow each frame's lines (without it, the output darkened wherever
+// lines appeared: docs/video.md).
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uTone;
 layout(binding = 1) uniform sampler2D uGrid;    // (t0, t1, x0, x1)
 layout(binding = 2) uniform sampler2D uLines;
 layout(binding = 3) uniform sampler2D uField;   // unit tangent the phases count along
+layout(binding = 4) uniform sampler2D uLineShade;  // the line map blurred: local white share
 layout(r32f, binding = 0) uniform writeonly image2D uOut;
 uniform float uSpacing;
 uniform float uSMax;
@@ -79,6 +87,7 @@ void main() {
   ivec2 size = imageSize(uOut);
   if (p.x >= size.x || p.y >= size.y) return;
   float b = clamp(texel(uTone, p).r, 0.0, 1.0);
+  if (uDrawLines != 0) b = clamp(b / max(texel(uLineShade, p).r, 1e-3), 0.0, 1.0);
   vec4 g = texel(uGrid, p);
   vec2 t = texel(uField, p).xy;
   vec2 n = vec2(-t.y, t.x);

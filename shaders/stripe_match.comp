@@ -10,7 +10,7 @@ layout(binding = 2) uniform sampler2D uGrid;   // nearest: the other pattern is 
 layout(rgba32f, binding = 0) uniform writeonly image2D uDst;
 uniform int uPattern;
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 p = invocationPixel();
   ivec2 size = imageSize(uDst);
   if (p.x >= size.x || p.y >= size.y) return;
   float alpha = refineWeight(blockDistance(p));

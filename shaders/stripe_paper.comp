@@ -11,7 +11,7 @@ layout(binding = 1) uniform sampler2D uField;  // nearest, unit tangent
 layout(rgba32f, binding = 0) uniform writeonly image2D uDst;
 uniform int uPattern;
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 p = invocationPixel();
   ivec2 size = imageSize(uDst);
   if (p.x >= size.x || p.y >= size.y) return;
   float alpha = refineWeight(blockDistance(p));

@@ -12,7 +12,7 @@ layout(binding = 1) uniform sampler2D uField;  // nearest
 layout(r32f, binding = 0) uniform writeonly image2D uRows;
 uniform int uPattern;
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 p = invocationPixel();
   ivec2 size = imageSize(uRows);
   if (p.x >= size.x || p.y >= size.y) return;
   // Warm frames: only rows that an updated pixel's window reads.

@@ -6,9 +6,6 @@
 //  - the grid takes the previous grid warped along the backward flow where the flow is
 //    valid, and keeps the cold start (S(distance), hash) at disoccluded pixels;
 //  - the reference error of refine_flags.comp moves with the grid (nearest);
-//  - t0 is re-anchored at this frame's FDoG line pixels: there it keeps the cold start,
-//    S(distance to a feature pixel) = 0, so a grid line runs under every feature line as
-//    in a cold start (docs/video.md).
 //
 // The grid is warped as *phases* x0, x1 (t = S(x)), not as the folded distances t: a
 // phase varies linearly across the stripes, so bilinear blending of four taps is exact
@@ -24,7 +21,6 @@ layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uPrevGrid;     // nearest: (t0, t1, x0, x1)
 layout(binding = 1) uniform sampler2D uWarpedTensor;
 layout(binding = 2) uniform sampler2D uValid;
-layout(binding = 3) uniform sampler2D uFeatures;     // .z: kind, 1 = FDoG line pixel
 layout(binding = 4) uniform sampler2D uFlow;         // backward flow, pixels
 layout(binding = 5) uniform sampler2D uPrevField;    // nearest: previous unit tangents
 layout(rgba32f, binding = 0) uniform image2D uTensor;  // read-write: this frame's
@@ -66,11 +62,6 @@ void main() {
   vec2 x = mix(mix(u[0], u[1], f.x), mix(u[2], u[3], f.x), f.y);
   x -= d * floor(x / d);
   vec4 g = vec4(periodicS(x.x, d), periodicS(x.y, d), x);
-  float kind = texel(uFeatures, p).z;
-  if (kind > 0.5 && kind < 1.5) {
-    g.x = imageLoad(uGrid, p).x;
-    g.z = g.x;
-  }
   imageStore(uGrid, p, g);
   imageStore(uRefErr, p, texel(uPrevRefErr, clamp(taps[ref], ivec2(0), size - 1)));
 }

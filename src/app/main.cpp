@@ -80,6 +80,9 @@ int main(int argc, char** argv) {
                  "video: re-synthesise the warped grid only where its phase gradient is off the field by more than "
                  "this (phase per pixel); 0 = everywhere")
       ->check(CLI::Range(0.0f, 10.0f))->capture_default_str();
+  app.add_option("--refresh-period", params.refreshPeriod,
+                 "video: each block of the kept grid is synthesised again once in this many frames (0 = never)")
+      ->check(CLI::Range(0, 100000))->capture_default_str();
   app.add_option("--warm-flow", vopt.warmFlow,
                  "video: the warm start's optical flow: DIS medium or fast at full resolution, or fast at half "
                  "resolution from 640 px wide (fast-half)")

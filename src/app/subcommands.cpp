@@ -60,7 +60,7 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
       "quality and temporal-coherence figures of stylised stills or clips against their input, as JSON; give\n"
       "several stylised clips (warm and --cold runs, say) to compare them over the same frames and flow");
   struct Opts {
-    std::string input, plot, flow = "farneback";
+    std::string input, plot, flow = "dis-fine";
     std::vector<std::string> outputs, labels;
     int spacing = 6;
     int every = 10;
@@ -73,9 +73,10 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
   cmd->add_option("--every", o->every, "grid figures on every N-th frame (from the first)")->check(CLI::Range(1, 100000))
       ->capture_default_str();
   cmd->add_option("--flow", o->flow,
-                  "the yardstick's optical flow, computed on the input at full resolution, both ways: farneback (a "
-                  "method the warm start does not use), or dis-medium (the warm start's own by default: for comparison only)")
-      ->check(CLI::IsMember({"dis-medium", "farneback"}))->capture_default_str();
+                  "the yardstick's optical flow, computed on the input at full resolution, both ways: dis-fine (DIS past "
+                  "its medium preset: stronger than the warm start's DIS medium), farneback (another method, a "
+                  "cross-check), or dis-medium (the warm start's own: for comparison only, it cannot see that flow's errors)")
+      ->check(CLI::IsMember({"dis-fine", "dis-medium", "farneback"}))->capture_default_str();
   cmd->add_option("--labels", o->labels, "names of the stylised clips in the JSON and the plot")->delimiter(',');
   cmd->add_option("--plot", o->plot, "write the per-frame warping-error curves as a PNG");
   return [cmd, o]() -> int {
@@ -87,8 +88,10 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
     FrameSource in(o->input);
     std::vector<std::unique_ptr<FrameSource>> outs;
     for (const auto& path : o->outputs) outs.push_back(std::make_unique<FrameSource>(path));
-    metrics::WarpError warp(o->flow == "farneback" ? temporal::FlowMethod::Farneback : temporal::FlowMethod::DisMedium,
-                            static_cast<int>(n));
+    const temporal::FlowMethod method = o->flow == "farneback"  ? temporal::FlowMethod::Farneback
+                                        : o->flow == "dis-fine" ? temporal::FlowMethod::DisFine
+                                                                : temporal::FlowMethod::DisMedium;
+    metrics::WarpError warp(method, static_cast<int>(n));
     struct PerOutput {
       double psnrSum = 0.0, alignSum = 0.0, cvSum = 0.0;
       nlohmann::json grid = nlohmann::json::array();

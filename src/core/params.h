@@ -29,6 +29,8 @@ struct FdogParams {
   float rho = 0.99f;     // noise suppression
   float sigmaM = 3.0f;   // Gaussian along the flow
   float tau = 0.99f;     // threshold on 1 + tanh(H), with H on luminance in [0, 1]
+  float hysteresis = 0.5f;  // video: lines kept below (1 - this) x the threshold's H, new
+                            // ones need (1 + this) x (shaders/fdog_flow.comp)
 };
 
 struct PipelineParams {
@@ -48,6 +50,8 @@ struct PipelineParams {
   // field's unit normal or tangent by more than this (phase per pixel); elsewhere the
   // warped grid is kept as it is (shaders/refine_flags.comp). 0 refines everywhere.
   float refineThreshold = 0.2f;
+  int refreshPeriod = 128;       // video: each block of a kept grid is synthesised again once
+                                 // in this many warm frames (0: never; refine_flags.comp)
   StripeWindow window = StripeWindow::Split;
   DotModel dotModel = DotModel::AppendixB;
   EtfParams etf;

@@ -141,8 +141,19 @@ void ComputeProgram::dispatch2D(int width, int height) const {
   use();
   const int gx = std::max(groupSize_[0], 1), gy = std::max(groupSize_[1], 1);
   glDispatchCompute(static_cast<GLuint>((width + gx - 1) / gx), static_cast<GLuint>((height + gy - 1) / gy), 1);
+  // Command: a pass may write the group counts of a later dispatchIndirect.
   glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT |
-                  GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT);
+                  GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT | GL_COMMAND_BARRIER_BIT);
+  checkGl(label_.c_str());
+}
+
+void ComputeProgram::dispatchIndirect(const Buffer& args, GLintptr offset) const {
+  use();
+  glBindBuffer(GL_DISPATCH_INDIRECT_BUFFER, args.id());
+  glDispatchComputeIndirect(offset);
+  glBindBuffer(GL_DISPATCH_INDIRECT_BUFFER, 0);
+  glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT |
+                  GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT | GL_COMMAND_BARRIER_BIT);
   checkGl(label_.c_str());
 }
 

@@ -116,6 +116,9 @@ class ComputeProgram {
   // Dispatches enough 16x16 groups to cover width x height and inserts the barrier the
   // next pass needs (image and texture fetch).
   void dispatch2D(int width, int height) const;
+  // Dispatches the group counts that `args` holds at byte `offset` (x, y, z, as a pass
+  // on the GPU wrote them), with the same barrier.
+  void dispatchIndirect(const Buffer& args, GLintptr offset = 0) const;
 
  private:
   GlName<detail::deleteProgram> name_;

@@ -15,6 +15,11 @@ namespace {
 
 // Side of a refine block in pixels; REFINE_BLOCK in the shaders (stripe_common.glsl).
 constexpr int kRefineBlock = 4;
+// REFINE_TILE: the masked stripe passes' tiles, one 16 x 16 work group each.
+constexpr int kRefineTile = 16;
+// The feature lines' local share of ink is their line map blurred at this sigma (px): about
+// a third of the default spacing, the scale at which primitives share out the tone.
+constexpr float kLineShadeSigma = 2.0f;
 
 // One pass: a name on the timer for as long as the scope lives.
 class ScopedPass {
@@ -70,6 +75,7 @@ Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(size
   const std::pair<const char*, std::string> programs[] = {
       {"luminance.comp", ""},
       {"gauss_blur.comp", define("HALF", gaussianRadius(params_.toneSigma))},
+      {"gauss_blur.comp#lines", define("HALF", gaussianRadius(kLineShadeSigma))},
       {"etf_init.comp", ""},
       {"etf_warm.comp", ""},
       {"etf_smooth.comp", etf},
@@ -87,6 +93,7 @@ Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(size
       {"refine_flags.comp", ""},
       {"refine_dist.comp", ""},
       {"refine_ref.comp", ""},
+      {"refine_tiles.comp", ""},
       {"stripe_paper.comp", radius},
       {"stripe_rowavg.comp", radius},
       {"stripe_match.comp", radius},
@@ -108,13 +115,22 @@ void Pipeline::resize(int w, int h) {
   width_ = w;
   height_ = h;
   gpu::ensureTexture(rgb_, w, h, GL_RGBA8);
-  for (gpu::Texture* t : {&lum_, &tone_, &scratchR_, &dog_, &rows_, &output_}) gpu::ensureTexture(*t, w, h, GL_R32F);
-  for (gpu::Texture* t : {&lines_, &field_, &prevField_, &seeds_, &seedsTmp_, &flow_}) gpu::ensureTexture(*t, w, h, GL_RG32F);
+  for (gpu::Texture* t : {&lum_, &tone_, &scratchR_, &dog_, &rows_, &output_, &lineShade_}) gpu::ensureTexture(*t, w, h, GL_R32F);
+  for (gpu::Texture* t : {&lines_, &prevLines_, &field_, &prevField_, &seeds_, &seedsTmp_, &flow_})
+    gpu::ensureTexture(*t, w, h, GL_RG32F);
   for (gpu::Texture* t :
        {&etf_, &etfTmp_, &prevEtf_, &features_, &tensor_, &prevTensor_, &warpedTensor_, &grid_, &gridTmp_, &prevGrid_})
     gpu::ensureTexture(*t, w, h, GL_RGBA32F);
   for (gpu::Texture* t : {&refineFlags_, &refineDist_})
     gpu::ensureTexture(*t, (w + kRefineBlock - 1) / kRefineBlock, (h + kRefineBlock - 1) / kRefineBlock, GL_R32F);
+  const int tx = (w + kRefineTile - 1) / kRefineTile, ty = (h + kRefineTile - 1) / kRefineTile;
+  if (tx != tilesX_ || ty != tilesY_) {
+    tilesX_ = tx;
+    tilesY_ = ty;
+    const size_t bytes = 4 * sizeof(GLuint) + 2 * sizeof(GLuint) * static_cast<size_t>(tx) * static_cast<size_t>(ty);
+    rowTiles_ = gpu::Buffer(bytes);
+    matchTiles_ = gpu::Buffer(bytes);
+  }
   for (gpu::Texture* t : {&valid_, &refErr_, &prevRefErr_}) gpu::ensureTexture(*t, w, h, GL_R32F);
   // The stripe windows reach up to r * sqrt(2) pixels past the border. Clamping there
   // would give rows of one repeated value, which flattens the pattern until a uniform
@@ -237,7 +253,7 @@ void Pipeline::etfPass(int iterations, bool warm) {
   for (int it = 0; it < iterations; ++it) separable(it == 0 ? first : smooth, smooth, etf_, etfTmp_, etf_);
 }
 
-void Pipeline::lineMapPass() {
+void Pipeline::lineMapPass(bool warm) {
   ScopedPass pass(timer_, "fdog");
   const auto& dog = program("fdog_dog.comp");
   // f = G_sc - rho G_ss over the taps of the wider one, ss = 1.6 sc (Kang et al. 2007,
@@ -256,8 +272,13 @@ void Pipeline::lineMapPass() {
   const std::vector<float> gm = gaussianHalf(params_.fdog.sigmaM);
   flow.set("uWeights", gm);
   flow.set("uTau", params_.fdog.tau);
+  flow.set("uWarm", warm ? 1 : 0);
+  flow.set("uHysteresis", params_.fdog.hysteresis);
   gpu::bindSampler(0, dog_, true);
   gpu::bindSampler(1, etf_, false);
+  gpu::bindSampler(2, prevLines_, false);
+  gpu::bindSampler(3, flow_, false);
+  gpu::bindSampler(4, valid_, false);
   gpu::bindImage(0, lines_, GL_WRITE_ONLY);
   flow.dispatch2D(width_, height_);
 }
@@ -376,9 +397,10 @@ void Pipeline::jfaPass(int maxReach, int scale) {
   }
 }
 
-void Pipeline::gridInitPass() {
+void Pipeline::gridInitPass(bool distanceStart) {
   ScopedPass pass(timer_, "grid-init");
   const auto& init = program("grid_init.comp");
+  init.set("uHashOnly", distanceStart ? 0 : 1);
   init.set("uSpacing", static_cast<float>(params_.spacing));
   init.set("uSeed", params_.seed);
   init.set("uSeedScale", seedScale_);
@@ -386,6 +408,12 @@ void Pipeline::gridInitPass() {
   gpu::bindSampler(1, features_, false);
   gpu::bindImage(0, grid_, GL_WRITE_ONLY);
   init.dispatch2D(width_, height_);
+}
+
+void Pipeline::dispatchStripe(const gpu::ComputeProgram& prog, const gpu::Buffer& tiles, bool masked) {
+  if (!masked) return prog.dispatch2D(width_, height_);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, tiles.id());
+  prog.dispatchIndirect(tiles);
 }
 
 void Pipeline::stripePass(int pattern, int iterations, bool restartFlat, bool masked) {
@@ -409,7 +437,7 @@ void Pipeline::stripePass(int pattern, int iterations, bool restartFlat, bool ma
       gpu::bindSampler(0, grid_, true);
       gpu::bindSampler(1, field_, false);
       gpu::bindImage(0, gridTmp_, GL_WRITE_ONLY);
-      p.dispatch2D(width_, height_);
+      dispatchStripe(p, matchTiles_, masked);
     } else {
       const auto& rows = program("stripe_rowavg.comp");
       rows.set("uPattern", pattern);
@@ -417,7 +445,7 @@ void Pipeline::stripePass(int pattern, int iterations, bool restartFlat, bool ma
       gpu::bindSampler(0, grid_, true);
       gpu::bindSampler(1, field_, false);
       gpu::bindImage(0, rows_, GL_WRITE_ONLY);
-      rows.dispatch2D(width_, height_);
+      dispatchStripe(rows, rowTiles_, masked);
       const auto& match = program("stripe_match.comp");
       match.set("uPattern", pattern);
       match.set("uReseed", reseed);
@@ -426,7 +454,7 @@ void Pipeline::stripePass(int pattern, int iterations, bool restartFlat, bool ma
       gpu::bindSampler(1, field_, false);
       gpu::bindSampler(2, grid_, false);
       gpu::bindImage(0, gridTmp_, GL_WRITE_ONLY);
-      match.dispatch2D(width_, height_);
+      dispatchStripe(match, matchTiles_, masked);
     }
     std::swap(grid_, gridTmp_);
   }
@@ -434,6 +462,12 @@ void Pipeline::stripePass(int pattern, int iterations, bool restartFlat, bool ma
 
 void Pipeline::renderPass() {
   ScopedPass pass(timer_, "render");
+  if (params_.drawLines) {
+    // The lines' local white share, which the primitives' tone is divided by (render.comp).
+    const auto& blur = program("gauss_blur.comp#lines");
+    blur.set("uWeights", normalisedHalf(gaussianHalf(kLineShadeSigma)));
+    separable(blur, blur, lines_, scratchR_, lineShade_);
+  }
   const auto& r = program("render.comp");
   r.set("uSpacing", static_cast<float>(params_.spacing));
   r.set("uSMax", params_.sMax);
@@ -444,6 +478,7 @@ void Pipeline::renderPass() {
   gpu::bindSampler(1, grid_, false);
   gpu::bindSampler(2, lines_, false);
   gpu::bindSampler(3, field_, false);
+  gpu::bindSampler(4, lineShade_, false);
   gpu::bindImage(0, output_, GL_WRITE_ONLY);
   r.dispatch2D(width_, height_);
 }
@@ -472,7 +507,6 @@ void Pipeline::warmStartPass() {
   gpu::bindSampler(0, prevGrid_, false);
   gpu::bindSampler(1, warpedTensor_, false);
   gpu::bindSampler(2, valid_, false);
-  gpu::bindSampler(3, features_, false);
   gpu::bindSampler(4, flow_, false);
   gpu::bindSampler(5, prevField_, false);
   gpu::bindImage(0, tensor_, GL_READ_WRITE);
@@ -488,6 +522,8 @@ void Pipeline::refinePass() {
   const auto& flags = program("refine_flags.comp");
   flags.set("uSpacing", static_cast<float>(params_.spacing));
   flags.set("uThreshold", params_.refineThreshold);
+  flags.set("uRefreshPeriod", params_.refreshPeriod);
+  flags.set("uRefreshPhase", params_.refreshPeriod > 0 ? warmFrames_++ % params_.refreshPeriod : 0);
   gpu::bindSampler(0, grid_, false);
   gpu::bindSampler(1, field_, false);
   gpu::bindSampler(2, valid_, false);
@@ -498,6 +534,15 @@ void Pipeline::refinePass() {
   gpu::bindSampler(0, refineFlags_, false);
   gpu::bindImage(0, refineDist_, GL_WRITE_ONLY);
   dist.dispatch2D(refineDist_.width(), refineDist_.height());
+  const GLuint reset[4] = {0, 1, 1, 0};
+  rowTiles_.upload(reset, sizeof reset);
+  matchTiles_.upload(reset, sizeof reset);
+  const auto& tiles = program("refine_tiles.comp");
+  tiles.set("uTiles", tilesX_, tilesY_);
+  gpu::bindSampler(0, refineDist_, false);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, rowTiles_.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, matchTiles_.id());
+  tiles.dispatch2D(tilesX_, tilesY_);
 }
 
 void Pipeline::refineReferencePass(bool masked) {
@@ -509,7 +554,7 @@ void Pipeline::refineReferencePass(bool masked) {
   gpu::bindSampler(1, field_, false);
   gpu::bindSampler(2, refineDist_, false);
   gpu::bindImage(0, refErr_, GL_READ_WRITE);
-  ref.dispatch2D(width_, height_);
+  dispatchStripe(ref, matchTiles_, masked);
 }
 
 double Pipeline::refinedShare() const {
@@ -524,7 +569,8 @@ void Pipeline::keepForNextFrame() {
   // What the next frame's warm start warps: the grid, the field tensors and tangents (the
   // grid's phases count along them) and the ETF.
   for (auto [from, to] : {std::pair{&grid_, &prevGrid_}, std::pair{&tensor_, &prevTensor_}, std::pair{&etf_, &prevEtf_},
-                          std::pair{&field_, &prevField_}, std::pair{&refErr_, &prevRefErr_}})
+                          std::pair{&field_, &prevField_}, std::pair{&refErr_, &prevRefErr_},
+                          std::pair{&lines_, &prevLines_}})
     glCopyImageSubData(from->id(), GL_TEXTURE_2D, 0, 0, 0, 0, to->id(), GL_TEXTURE_2D, 0, 0, 0, 0, width_, height_, 1);
   gpu::checkGl("keep for next frame");
   hasPrevious_ = true;
@@ -536,16 +582,15 @@ cv::Mat Pipeline::runFrame(const cv::Mat& bgr, const Motion* motion) {
   if (warm) uploadMotion(*motion);
   tonePass();
   etfPass(warm ? params_.etf.warmIterations : params_.etf.iterations, warm);
-  lineMapPass();
+  lineMapPass(warm);
   featurePass();
   fieldStart();
-  // On warm frames the distance start only serves the disoccluded pixels, which border
-  // what was visible, and two iterations then refine it: a 64 px reach and 2 x 2 pixel
-  // cells do (each pixel's t0 is its exact distance to a feature pixel at most 2.9 px
-  // farther than the nearest, tests/gpu/test_jfa.cpp), at 8 jump steps over a quarter of
-  // the pixels instead of 9 over all of them (13 cold) for a 720-pixel-wide frame.
-  jfaPass(warm ? 64 : 0, warm ? 2 : 1);
-  gridInitPass();
+  // Warm frames keep the warped grid and refine its spoilt parts and disocclusions, which
+  // border kept grid that pulls their phase in: their start is hashed, no jump flooding
+  // (measured on the coherence suite: the same warping error, tone within 0.5 dB, 30 ms a
+  // frame less at 720 x 528; docs/video.md).
+  if (!warm) jfaPass();
+  gridInitPass(!warm);
   fieldFinish();
   if (warm) {
     warmStartPass();

@@ -75,7 +75,9 @@ class Pipeline {
   // gradient blended with the previous frame's flow (shaders/etf_warm.comp; needs
   // uploadMotion and a kept frame).
   void etfPass(int iterations = -1, bool warm = false);
-  void lineMapPass();
+  // warm: threshold with hysteresis against the previous frame's line map (needs
+  // uploadMotion and a kept frame).
+  void lineMapPass(bool warm = false);
   void featurePass();
   void fieldPass();      // the mba and field passes: fieldStart() then fieldFinish()
   // Reads the feature pixels back and starts the MBA (CPU) on a worker thread; the passes
@@ -90,7 +92,9 @@ class Pipeline {
   // which is a feature pixel at most (2 sqrt(1/2) + sqrt(2)) (scale / 2) px farther than
   // the nearest one (cell centre to pixel twice, plus the seed's offset in its cell).
   void jfaPass(int maxReach = 0, int scale = 1);
-  void gridInitPass();
+  // distanceStart false: t0 from the hash too (video warm frames, whose few cold pixels
+  // take their phase from the kept grid around them).
+  void gridInitPass(bool distanceStart = true);
   // restartFlat: let flat windows restart from the hash (cold starts; see stripe_common.glsl).
   // masked: update only the pixels near blocks refinePass flagged (video warm frames).
   void stripePass(int pattern, int iterations, bool restartFlat = true, bool masked = false);
@@ -132,6 +136,8 @@ class Pipeline {
   const gpu::ComputeProgram& program(const char* file) const;
   // A separable pass: `xProg` along x from src into tmp, then `yProg` along y from tmp
   // into dst.
+  // A stripe pass over the whole frame, or (masked) over the tiles listed in `tiles`.
+  void dispatchStripe(const gpu::ComputeProgram& prog, const gpu::Buffer& tiles, bool masked);
   void separable(const gpu::ComputeProgram& xProg, const gpu::ComputeProgram& yProg, const gpu::Texture& src,
                  const gpu::Texture& tmp, const gpu::Texture& dst);
 
@@ -140,10 +146,15 @@ class Pipeline {
   size_t featureCount_ = 0;
   gpu::PassTimer timer_;
   gpu::Buffer maxMag_;
+  // The tiles the masked stripe passes run (refine_tiles.comp): the row averages' and the
+  // match's, each (groups x, y, z, pad) then one (x, y) a tile.
+  gpu::Buffer rowTiles_, matchTiles_;
+  int tilesX_ = 0, tilesY_ = 0;
+  int warmFrames_ = 0;  // warm frames run, the refresh's phase
   gpu::Texture rgb_, lum_, tone_, scratchR_, etf_, etfTmp_, dog_, lines_, features_, tensor_, field_,
       seeds_, seedsTmp_, grid_, gridTmp_, rows_, output_, lattice_, prevGrid_, prevTensor_, prevField_,
       warpedTensor_, flow_, valid_, coarseSeeds_, coarseSeedsTmp_, prevEtf_, refineFlags_, refineDist_,
-      refErr_, prevRefErr_;
+      refErr_, prevRefErr_, lineShade_, prevLines_;
   int seedScale_ = 1;  // cell size of the last jfaPass
   std::future<core::MbaLattice> mbaJob_;
   bool hasPrevious_ = false;

@@ -9,8 +9,14 @@ namespace hedcut::temporal {
 
 MotionEstimator::MotionEstimator(double scale, FlowMethod method) : scale_(scale), method_(method) {
   if (method != FlowMethod::Farneback)
-    dis_ = cv::DISOpticalFlow::create(method == FlowMethod::DisMedium ? cv::DISOpticalFlow::PRESET_MEDIUM
-                                                                      : cv::DISOpticalFlow::PRESET_FAST);
+    dis_ = cv::DISOpticalFlow::create(method == FlowMethod::DisFast ? cv::DISOpticalFlow::PRESET_FAST
+                                                                    : cv::DISOpticalFlow::PRESET_MEDIUM);
+  if (method == FlowMethod::DisFine) {
+    dis_->setFinestScale(0);
+    dis_->setPatchStride(2);
+    dis_->setGradientDescentIterations(40);
+    dis_->setVariationalRefinementIterations(10);
+  }
 }
 MotionEstimator::~MotionEstimator() = default;
 

@@ -32,7 +32,9 @@ cv::Mat warpBackward(const cv::Mat& image, const cv::Mat& backward, int interpol
 // DIS (Kroeger et al. 2016) at OpenCV's fast or medium preset, or Farneback (2003): the
 // warm start uses DIS; `hedcut metrics` a stronger or a different flow, so that its
 // yardstick does not share the warm start's errors.
-enum class FlowMethod { DisFast, DisMedium, Farneback };
+// DisFine is DIS past the medium preset: patches down to full resolution, a denser patch
+// grid and more iterations; too slow for the frame loop, meant for the yardstick.
+enum class FlowMethod { DisFast, DisMedium, DisFine, Farneback };
 
 class MotionEstimator {
  public:

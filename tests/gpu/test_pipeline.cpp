@@ -45,9 +45,18 @@ TEST(GpuPipeline, DeterministicForSameSeedAndDifferentForAnother) {
 
 TEST(GpuPipeline, OptionsChangeTheRendering) {
   const cv::Mat img = halfChelsea();
-  const cv::Mat lines = Pipeline(PipelineParams{}).run(img);
+  Pipeline withLines(PipelineParams{});
+  const cv::Mat lines = withLines.run(img);
   const cv::Mat noLines = Pipeline(PipelineParams{.drawLines = false}).run(img);
-  EXPECT_GT(cv::mean(noLines)[0], cv::mean(lines)[0]) << "--no-lines must remove ink";
+  // The line pixels are black with lines; without them they show the primitives. (The
+  // mean tone stays about the same: the primitives lighten where lines add ink.)
+  std::vector<cv::Mat> map;
+  cv::split(withLines.download(Stage::Lines), map);
+  const cv::Mat onLines = map[0] < 0.5f;
+  ASSERT_GT(cv::countNonZero(onLines), 100);
+  EXPECT_LT(cv::mean(lines, onLines)[0], 0.01) << "lines are drawn on top";
+  EXPECT_GT(cv::mean(noLines, onLines)[0], 0.2) << "--no-lines must leave them out";
+  EXPECT_NEAR(cv::mean(noLines)[0], cv::mean(lines)[0], 0.05) << "lines and primitives share the tone (render.comp)";
   const cv::Mat hatch = Pipeline(PipelineParams{.sMax = 0.0f, .drawLines = false}).run(img);
   EXPECT_GT(cv::countNonZero(cv::abs(hatch - noLines) > 0.5), img.total() / 20);
 }

@@ -143,3 +143,101 @@ TEST(GpuTemporal, WarmEtfContinuesThePreviousFlow) {
   EXPECT_LT(warmErr, 0.6 * onceErr);
   EXPECT_LT(warmErr, 3.0);
 }
+
+namespace {
+
+// A straight grid at `angle`, as phases, whose content sits at `origin` (stripe_common.glsl:
+// x0 counts along the normal, x1 along the tangent).
+cv::Mat linearPhases(int w, int h, float angle, cv::Point2f origin, float d) {
+  const cv::Point2f t(std::cos(angle), std::sin(angle)), n(-t.y, t.x);
+  cv::Mat g(h, w, CV_32FC4);
+  auto fold = [d](float x) { return x - d * std::floor(x / d); };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const cv::Point2f q = cv::Point2f(static_cast<float>(x), static_cast<float>(y)) - origin;
+      const float x0 = fold(q.dot(n)), x1 = fold(q.dot(t));
+      g.at<cv::Vec4f>(y, x) = {std::min(x0, d - x0), std::min(x1, d - x1), x0, x1};
+    }
+  return g;
+}
+
+float wrapHalf(float v, float d) { return v - d * std::floor(v / d + 0.5f); }
+
+}  // namespace
+
+// The warm start warps the grid's phases (warm_merge.comp): on a straight grid moved by a
+// sub-pixel flow, the warped phases equal the moved grid's to 1e-3 px everywhere (the
+// period's wrap included), with the field's
+// tangent sign flipped on every other column (the structure tensor leaves it open, so the
+// phases there count the other way and must be turned before they are blended).
+TEST(GpuTemporal, PhasesWarpExactly) {
+  const int w = 96, h = 80;
+  const float d = 6.0f, angle = 0.6f;
+  Pipeline p(PipelineParams{});
+  p.resize(w, h);
+  cv::Mat field(h, w, CV_32FC2), tensor(h, w, CV_32FC4);
+  const cv::Vec2f t(std::cos(angle), std::sin(angle));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      field.at<cv::Vec2f>(y, x) = x % 2 ? -t : t;
+      tensor.at<cv::Vec4f>(y, x) = {t[0] * t[0], t[0] * t[1], t[1] * t[1], 0.0f};
+    }
+  cv::Mat prev = linearPhases(w, h, angle, {0.0f, 0.0f}, d);
+  for (int y = 0; y < h; ++y)  // the phases of the flipped columns count the other way
+    for (int x = 1; x < w; x += 2) {
+      cv::Vec4f& g = prev.at<cv::Vec4f>(y, x);
+      g[2] = std::fmod(d - g[2], d);
+      g[3] = std::fmod(d - g[3], d);
+    }
+  p.setStage(Stage::Field, field);
+  p.setStage(Stage::Tensor, tensor);
+  p.setStage(Stage::GridPhase, prev);
+  p.keepForNextFrame();
+  const cv::Point2f move(1.3f, -0.6f);  // content moves by this: p came from p - move
+  p.uploadMotion({cv::Mat(h, w, CV_32FC2, cv::Scalar(-move.x, -move.y)), cv::Mat(h, w, CV_32FC1, cv::Scalar(1.0f))});
+  p.warmStartPass();
+  const cv::Mat got = p.download(Stage::GridPhase), newField = p.download(Stage::Field);
+  const cv::Mat want = linearPhases(w, h, angle, move, d);
+  double worst = 0;
+  for (int y = 4; y < h - 4; ++y)
+    for (int x = 4; x < w - 4; ++x) {
+      const cv::Vec4f a = got.at<cv::Vec4f>(y, x), b = want.at<cv::Vec4f>(y, x);
+      const cv::Vec2f f = newField.at<cv::Vec2f>(y, x);
+      const float s = f.dot(t) < 0 ? -1.0f : 1.0f;  // the phase counts along this pixel's field
+      for (int k : {2, 3}) {
+        // Across the period's wrap too: the taps are unwrapped before they are blended.
+        worst = std::max(worst, static_cast<double>(std::abs(wrapHalf(s * a[k] - b[k], d))));
+      }
+    }
+  std::printf("[ temporal ] warped phases: worst error %.5f px\n", worst);
+  EXPECT_LT(worst, 1e-3);
+}
+
+// Warm frames keep the warped grid where the warp did not spoil it (refine_flags.comp):
+// on a still scene with valid zero flow nothing is refined and the grid stays bit for
+// bit; with the slow refresh on, only its share of blocks is, and the rest stays.
+TEST(GpuTemporal, StillSceneKeepsItsGrid) {
+  const cv::Mat frame = pannedFrames(1)[0];
+  const Pipeline::Motion still{cv::Mat(frame.size(), CV_32FC2, cv::Scalar(0, 0)),
+                               cv::Mat(frame.size(), CV_32FC1, cv::Scalar(1))};
+  for (int period : {0, 16}) {
+    Pipeline p(PipelineParams{.refreshPeriod = period});
+    p.runFrame(frame, nullptr);
+    const cv::Mat before = p.download(Stage::GridPhase);
+    p.runFrame(frame, &still);
+    const cv::Mat after = p.download(Stage::GridPhase), dist = p.download(Stage::Refine);
+    int changedKept = 0, kept = 0;
+    for (int y = 0; y < before.rows; ++y)
+      for (int x = 0; x < before.cols; ++x) {
+        if (dist.at<float>(y / 4, x / 4) <= 1.0f) continue;  // refined or its margin
+        ++kept;
+        if (before.at<cv::Vec4f>(y, x) != after.at<cv::Vec4f>(y, x)) ++changedKept;
+      }
+    std::printf("[ temporal ] still scene, refresh period %d: refined %.3f of the blocks, %d of %d kept pixels changed\n",
+                period, p.refinedShare(), changedKept, kept);
+    EXPECT_EQ(changedKept, 0);
+    if (period == 0) EXPECT_EQ(p.refinedShare(), 0.0);
+    else EXPECT_NEAR(p.refinedShare(), 1.0 / period, 0.03);
+    EXPECT_GT(kept, static_cast<int>(frame.total() / 2));
+  }
+}
