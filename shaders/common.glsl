@@ -85,19 +85,52 @@ float dotRadius(float b, float d, int model) {
 // Hatching line width for tone b (§6.2): b = (d - h)^2 / d^2.
 float hatchWidth(float b, float d) { return d * (1.0 - sqrt(clamp(b, 0.0, 1.0))); }
 
-// Ink of a pixel at distance dist from a primitive whose edge lies at `edge`, with an
-// antialiasing band of width delta centred on the edge (§6.1: the paper's band runs from
-// edge - delta to edge, which shrinks every primitive by delta/2).
-float inkCoverage(float dist, float edge, float delta) {
-  if (delta <= 0.0) return dist < edge ? 1.0 : 0.0;
-  return clamp((edge + 0.5 * delta - dist) / delta, 0.0, 1.0);
+// Exact pixel coverage (render.comp): the share of a pixel's footprint, a square of side
+// `delta` about its centre (delta 0: the centre alone), that a primitive covers.
+//
+// Area of the disc of radius s about the origin within [0, x] x [0, y], x, y >= 0:
+// y a + P(x) - P(a), with a = min(x, sqrt(s^2 - y^2)) and P(u) the integral of
+// sqrt(s^2 - X^2) from 0 to u.
+float quadrantArea(float x, float y, float s) {
+  x = min(x, s);
+  y = min(y, s);
+  float a = min(x, sqrt(max(s * s - y * y, 0.0)));
+  float px = 0.5 * (x * sqrt(max(s * s - x * x, 0.0)) + s * s * asin(clamp(x / s, -1.0, 1.0)));
+  float pa = 0.5 * (a * sqrt(max(s * s - a * a, 0.0)) + s * s * asin(clamp(a / s, -1.0, 1.0)));
+  return y * a + px - pa;
+}
+float signedQuadrant(float x, float y, float s) { return sign(x) * sign(y) * quadrantArea(abs(x), abs(y), s); }
+
+// Covered share of the footprint by the disc of radius s centred at c (relative to the
+// pixel centre): the signed quadrant areas at the square's four corners.
+float discCoverage(vec2 c, float s, float delta) {
+  if (s <= 0.0) return 0.0;
+  if (delta <= 0.0) return length(c) < s ? 1.0 : 0.0;
+  vec2 lo = vec2(-0.5 * delta) - c, hi = vec2(0.5 * delta) - c;
+  float a = signedQuadrant(hi.x, hi.y, s) - signedQuadrant(lo.x, hi.y, s) - signedQuadrant(hi.x, lo.y, s) +
+            signedQuadrant(lo.x, lo.y, s);
+  return clamp(a / (delta * delta), 0.0, 1.0);
 }
 
-// Ink of a pixel at distance dist from the centre line of a hatching line of half-width
-// e. Where e >= delta/2 this is inkCoverage, whose ramp keeps the line's area exactly;
-// a thinner line would get e + delta/2 - dist at its centre and twice its ink, so it is
-// drawn as a ramp of peak 2e/delta over the band instead, which keeps the area e.
-float lineCoverage(float dist, float e, float delta) {
-  if (delta <= 0.0 || e >= 0.5 * delta) return inkCoverage(dist, e, delta);
-  return (2.0 * e / delta) * clamp((delta - dist) / delta, 0.0, 1.0);
+// P(z . n <= v) for z uniform on the footprint and n a unit vector: the CDF of the sum of
+// two uniforms of widths A >= B, whose density is a trapezoid.
+float squareCdf(float v, vec2 n, float delta) {
+  float A = delta * max(abs(n.x), abs(n.y)), B = delta * min(abs(n.x), abs(n.y));
+  if (A <= 1e-6) return v >= 0.0 ? 1.0 : 0.0;
+  float av = abs(v), r;
+  if (B < 1e-4) r = clamp(av / A + 0.5, 0.0, 1.0);
+  else if (av <= 0.5 * (A - B)) r = av / A + 0.5;
+  else if (av >= 0.5 * (A + B)) r = 1.0;
+  else { float q = 0.5 * (A + B) - av; r = 1.0 - q * q / (2.0 * A * B); }
+  return v >= 0.0 ? r : 1.0 - r;
+}
+
+// Covered share of the footprint by the lines of half-width e (at most d/2) with unit
+// normal n that lie at m + k d along n: the nearest (m) and the next on the pixel's side.
+float stripCoverage(float m, float e, vec2 n, float d, float delta) {
+  if (e <= 0.0) return 0.0;
+  float m2 = m == 0.0 ? d : m - sign(m) * d;
+  float c = squareCdf(m + e, n, delta) - squareCdf(m - e, n, delta) + squareCdf(m2 + e, n, delta) -
+            squareCdf(m2 - e, n, delta);
+  return clamp(c, 0.0, 1.0);
 }

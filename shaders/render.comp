@@ -13,8 +13,8 @@
 // nearest t0 grid line along the normal n, and u1 past the nearest t1 line along the
 // tangent t, so the nearest dot centre is at -(u0 n + u1 t) and the hatching lines run
 // through it along t and n. A disc's area within the square is exact (signed quadrant
-// areas); a strip's is the trapezoid CDF of the square projected on the strip's normal.
-// uDelta = 0 samples the pixel centre (hard edges).
+// areas); a strip's is the trapezoid CDF of the square projected on the strip's normal
+// (common.glsl). uDelta = 0 samples the pixel centre (hard edges).
 //
 // The feature lines drawn on top add ink of their own. Where a share W of the
 // neighbourhood is left white by them (uLineShade, the line map blurred), the primitives
@@ -35,53 +35,6 @@ uniform float uDelta;
 uniform int uDotModel;   // 0 Appendix B, 1 exact clipped-disc area
 uniform int uDrawLines;
 
-// Area of the disc of radius s about the origin within [0, x] x [0, y], x, y >= 0.
-float quadrantArea(float x, float y, float s) {
-  x = min(x, s);
-  y = min(y, s);
-  float xs = sqrt(max(s * s - y * y, 0.0));  // where the circle's height falls to y
-  float a = min(x, xs);
-  // P(u) = integral_0^u sqrt(s^2 - X^2) dX
-  float px = 0.5 * (x * sqrt(max(s * s - x * x, 0.0)) + s * s * asin(clamp(x / s, -1.0, 1.0)));
-  float pa = 0.5 * (a * sqrt(max(s * s - a * a, 0.0)) + s * s * asin(clamp(a / s, -1.0, 1.0)));
-  return y * a + px - pa;
-}
-float signedQuadrant(float x, float y, float s) { return sign(x) * sign(y) * quadrantArea(abs(x), abs(y), s); }
-
-// Share of the footprint square covered by the disc of radius s centred at c (relative
-// to the pixel centre).
-float discCoverage(vec2 c, float s) {
-  if (s <= 0.0) return 0.0;
-  if (uDelta <= 0.0) return length(c) < s ? 1.0 : 0.0;
-  vec2 lo = vec2(-0.5 * uDelta) - c, hi = vec2(0.5 * uDelta) - c;
-  float a = signedQuadrant(hi.x, hi.y, s) - signedQuadrant(lo.x, hi.y, s) - signedQuadrant(hi.x, lo.y, s) +
-            signedQuadrant(lo.x, lo.y, s);
-  return clamp(a / (uDelta * uDelta), 0.0, 1.0);
-}
-
-// P(z . n <= v) for z uniform on the footprint square: the CDF of a sum of two uniforms
-// of widths A >= B (a trapezoid density).
-float squareCdf(float v, vec2 n) {
-  float A = uDelta * max(abs(n.x), abs(n.y)), B = uDelta * min(abs(n.x), abs(n.y));
-  if (A <= 1e-6) return v >= 0.0 ? 1.0 : 0.0;
-  float av = abs(v), r;
-  if (B < 1e-4) r = clamp(av / A + 0.5, 0.0, 1.0);
-  else if (av <= 0.5 * (A - B)) r = av / A + 0.5;
-  else if (av >= 0.5 * (A + B)) r = 1.0;
-  else { float q = 0.5 * (A + B) - av; r = 1.0 - q * q / (2.0 * A * B); }
-  return v >= 0.0 ? r : 1.0 - r;
-}
-
-// Share of the footprint covered by the lines of half-width e with normal n, which lie
-// at m + k d along n (the nearest at m, the next one on the pixel's side).
-float stripCoverage(float m, float e, vec2 n) {
-  if (e <= 0.0) return 0.0;
-  float m2 = m - sign(m) * uSpacing;
-  if (m == 0.0) m2 = uSpacing;
-  float c = squareCdf(m + e, n) - squareCdf(m - e, n) + squareCdf(m2 + e, n) - squareCdf(m2 - e, n);
-  return clamp(c, 0.0, 1.0);
-}
-
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uOut);
@@ -97,19 +50,19 @@ void main() {
   float ink;
   if (s > uSMax) {
     float e = 0.5 * hatchWidth(b, d);
-    float a0 = stripCoverage(-u0, e, n), a1 = stripCoverage(-u1, e, t);
+    float a0 = stripCoverage(-u0, e, n, d, uDelta), a1 = stripCoverage(-u1, e, t, d, uDelta);
     ink = a0 + a1 - a0 * a1;  // the two families cross; their overlap counted once
   } else {
     vec2 c = -(u0 * n + u1 * t);
-    ink = discCoverage(c, s);
+    ink = discCoverage(c, s, uDelta);
     // Past d/2 - (half the footprint's diagonal) the neighbouring dots reach the pixel
     // too: the three on its side of the nearest one.
     if (s > 0.5 * d - 0.71 * uDelta) {
       vec2 sn = (u0 >= 0.0 ? 1.0 : -1.0) * d * n, st = (u1 >= 0.0 ? 1.0 : -1.0) * d * t;
       float keep = 1.0 - ink;
-      keep *= 1.0 - discCoverage(c + sn, s);
-      keep *= 1.0 - discCoverage(c + st, s);
-      keep *= 1.0 - discCoverage(c + sn + st, s);
+      keep *= 1.0 - discCoverage(c + sn, s, uDelta);
+      keep *= 1.0 - discCoverage(c + st, s, uDelta);
+      keep *= 1.0 - discCoverage(c + sn + st, s, uDelta);
       ink = 1.0 - keep;
     }
   }

@@ -20,7 +20,7 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
       ->check(CLI::Range(0, 4))->capture_default_str();
   app.add_option("--smax", p.sMax, "hatch where the dot radius exceeds this; 0 = pure hatching")
       ->check(CLI::Range(0.0f, 1000.0f))->capture_default_str();
-  app.add_option("--delta", p.delta, "antialiasing band width in pixels")
+  app.add_option("--delta", p.delta, "antialiasing: ink is the covered share of a delta x delta px square about each pixel (0 = hard)")
       ->check(CLI::Range(0.0f, 8.0f))->capture_default_str();
   app.add_option("--tone-sigma", p.toneSigma, "Gaussian smoothing of the tone map, pixels")
       ->check(CLI::Range(0.0f, 20.0f))->capture_default_str();

@@ -84,14 +84,49 @@ float dotRadius(float b, float d, DotModel model) {
 
 float hatchWidth(float b, float d) { return d * (1.0f - std::sqrt(std::clamp(b, 0.0f, 1.0f))); }
 
-float inkCoverage(float dist, float edge, float delta) {
-  if (delta <= 0.0f) return dist < edge ? 1.0f : 0.0f;
-  return std::clamp((edge + 0.5f * delta - dist) / delta, 0.0f, 1.0f);
+namespace {
+
+float quadrantArea(float x, float y, float s) {
+  x = std::min(x, s);
+  y = std::min(y, s);
+  const float a = std::min(x, std::sqrt(std::max(s * s - y * y, 0.0f)));
+  auto P = [s](float u) { return 0.5f * (u * std::sqrt(std::max(s * s - u * u, 0.0f)) + s * s * std::asin(std::clamp(u / s, -1.0f, 1.0f))); };
+  return y * a + P(x) - P(a);
+}
+float sgn(float v) { return static_cast<float>((v > 0.0f) - (v < 0.0f)); }
+float signedQuadrant(float x, float y, float s) { return sgn(x) * sgn(y) * quadrantArea(std::abs(x), std::abs(y), s); }
+
+float squareCdf(float v, float nx, float ny, float delta) {
+  const float A = delta * std::max(std::abs(nx), std::abs(ny)), B = delta * std::min(std::abs(nx), std::abs(ny));
+  if (A <= 1e-6f) return v >= 0.0f ? 1.0f : 0.0f;
+  const float av = std::abs(v);
+  float r;
+  if (B < 1e-4f) r = std::clamp(av / A + 0.5f, 0.0f, 1.0f);
+  else if (av <= 0.5f * (A - B)) r = av / A + 0.5f;
+  else if (av >= 0.5f * (A + B)) r = 1.0f;
+  else {
+    const float q = 0.5f * (A + B) - av;
+    r = 1.0f - q * q / (2.0f * A * B);
+  }
+  return v >= 0.0f ? r : 1.0f - r;
 }
 
-float lineCoverage(float dist, float e, float delta) {
-  if (delta <= 0.0f || e >= 0.5f * delta) return inkCoverage(dist, e, delta);
-  return (2.0f * e / delta) * std::clamp((delta - dist) / delta, 0.0f, 1.0f);
+}  // namespace
+
+float discCoverage(float cx, float cy, float s, float delta) {
+  if (s <= 0.0f) return 0.0f;
+  if (delta <= 0.0f) return std::hypot(cx, cy) < s ? 1.0f : 0.0f;
+  const float lx = -0.5f * delta - cx, ly = -0.5f * delta - cy, hx = 0.5f * delta - cx, hy = 0.5f * delta - cy;
+  const float a = signedQuadrant(hx, hy, s) - signedQuadrant(lx, hy, s) - signedQuadrant(hx, ly, s) + signedQuadrant(lx, ly, s);
+  return std::clamp(a / (delta * delta), 0.0f, 1.0f);
+}
+
+float stripCoverage(float m, float e, float nx, float ny, float d, float delta) {
+  if (e <= 0.0f) return 0.0f;
+  const float m2 = m == 0.0f ? d : m - sgn(m) * d;
+  const float c = squareCdf(m + e, nx, ny, delta) - squareCdf(m - e, nx, ny, delta) + squareCdf(m2 + e, nx, ny, delta) -
+                  squareCdf(m2 - e, nx, ny, delta);
+  return std::clamp(c, 0.0f, 1.0f);
 }
 
 }  // namespace hedcut::core

@@ -37,10 +37,10 @@ float dotRadius(float b, float d, DotModel model);
 float clippedDiscArea(float s, float d);
 // Hatching width (§6.2): h = d (1 - sqrt b).
 float hatchWidth(float b, float d);
-// Ink in [0, 1] at distance `dist` from an edge at `edge`, band delta centred on it.
-float inkCoverage(float dist, float edge, float delta);
-// Ink at distance `dist` from the centre of a line of half-width e: inkCoverage, or for
-// lines thinner than the band a ramp of peak 2e/delta, so the line's area stays e.
-float lineCoverage(float dist, float e, float delta);
+// Exact pixel coverage (common.glsl, render.comp): the share of a delta x delta square
+// about the pixel centre covered by the disc of radius s centred at (cx, cy) relative to
+// it, and by the lines of half-width e with unit normal (nx, ny) at m + k d along it.
+float discCoverage(float cx, float cy, float s, float delta);
+float stripCoverage(float m, float e, float nx, float ny, float d, float delta);
 
 }  // namespace hedcut::core

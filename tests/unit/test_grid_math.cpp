@@ -120,23 +120,44 @@ TEST(HatchWidth, PreservesToneInCell) {
   }
 }
 
-TEST(InkCoverage, BandIsCentredOnTheEdge) {
-  EXPECT_FLOAT_EQ(inkCoverage(2.0f, 2.0f, 1.0f), 0.5f);
-  EXPECT_FLOAT_EQ(inkCoverage(1.5f, 2.0f, 1.0f), 1.0f);
-  EXPECT_FLOAT_EQ(inkCoverage(2.5f, 2.0f, 1.0f), 0.0f);
-  EXPECT_FLOAT_EQ(inkCoverage(1.9f, 2.0f, 0.0f), 1.0f);
-  EXPECT_FLOAT_EQ(inkCoverage(2.1f, 2.0f, 0.0f), 0.0f);
+// Exact coverage: summed over the pixels, a disc's coverage is its area wherever its
+// centre lies (a sub-pixel move keeps its ink), and the same for a strip of lines' width.
+TEST(DiscCoverage, SumsToTheDiscsAreaAtAnyOffset) {
+  for (float delta : {1.0f, 0.7f})
+    for (float s : {0.3f, 1.1f, 2.6f})
+      for (float ox : {0.0f, 0.13f, 0.5f, 0.77f})
+        for (float oy : {0.0f, 0.31f, 0.5f}) {
+          double sum = 0.0;
+          for (int y = -5; y <= 5; ++y)
+            for (int x = -5; x <= 5; ++x)
+              sum += discCoverage(ox - static_cast<float>(x) * delta, oy - static_cast<float>(y) * delta, s, delta);
+          EXPECT_NEAR(sum * delta * delta, 3.14159265 * s * s, 2e-4 * (1 + s * s)) << s << " " << ox << " " << oy;
+        }
+  // A disc inside the footprint covers its area; one over all of it, everything.
+  EXPECT_NEAR(discCoverage(0.1f, -0.05f, 0.3f, 1.0f), 3.14159265f * 0.09f, 1e-5f);
+  EXPECT_FLOAT_EQ(discCoverage(0.2f, 0.1f, 2.0f, 1.0f), 1.0f);
+  EXPECT_FLOAT_EQ(discCoverage(3.0f, 0.0f, 2.0f, 1.0f), 0.0f);
+  EXPECT_FLOAT_EQ(discCoverage(0.5f, 0.0f, 0.6f, 0.0f), 1.0f);  // delta 0: the centre alone
 }
 
-// The ink of a line across its width integrates to its half-width, thin or thick.
-TEST(LineCoverage, KeepsTheLinesArea) {
-  for (float delta : {0.5f, 1.0f, 2.0f})
-    for (float e : {0.05f, 0.2f, 0.49f, 0.5f, 0.8f, 1.7f}) {
-      double area = 0.0;
-      const double step = 1e-4;
-      for (double x = 0.5 * step; x < 6.0; x += step) area += lineCoverage(float(x), e, delta) * step;
-      EXPECT_NEAR(area, e, 2e-3) << "e=" << e << " delta=" << delta;
-    }
-  // Continuous where the two forms meet.
-  EXPECT_NEAR(lineCoverage(0.3f, 0.5f, 1.0f), lineCoverage(0.3f, 0.4999f, 1.0f), 1e-3f);
+TEST(StripCoverage, SumsToTheLinesWidthAtAnyAngleAndOffset) {
+  const float d = 6.0f;
+  for (float angle : {0.0f, 0.3f, 0.785398f})
+    for (float e : {0.1f, 0.45f, 1.2f, 2.9f})
+      for (float off : {0.0f, 0.21f, 0.5f}) {
+        // Pixels along one row across vertical-ish lines: the ink per unit length across
+        // the lines, over one period, is the line width 2e.
+        const float nx = std::cos(angle), ny = std::sin(angle);
+        double sum = 0.0;
+        const int n = 6000;
+        for (int k = 0; k < n; ++k) {
+          // Pixel centres spread uniformly over one period along the normal.
+          const float m = -3.0f + d * (static_cast<float>(k) + off) / n;
+          sum += stripCoverage(m, e, nx, ny, d, 1.0f);
+        }
+        EXPECT_NEAR(sum / n * d, 2.0f * e, 2e-3) << angle << " " << e << " " << off;
+      }
+  EXPECT_FLOAT_EQ(stripCoverage(0.0f, 1.0f, 1.0f, 0.0f, d, 1.0f), 1.0f);
+  EXPECT_FLOAT_EQ(stripCoverage(2.5f, 1.0f, 1.0f, 0.0f, d, 1.0f), 0.0f);
+  EXPECT_NEAR(stripCoverage(1.0f, 1.0f, 1.0f, 0.0f, d, 1.0f), 0.5f, 1e-6f);  // the edge through the centre
 }
