@@ -29,6 +29,18 @@ layout(binding = 2) uniform sampler2D uLines;
 layout(binding = 3) uniform sampler2D uField;   // unit tangent the phases count along
 layout(binding = 4) uniform sampler2D uLineShade;  // the line map blurred: local white share
 layout(r32f, binding = 0) uniform writeonly image2D uOut;
+// Video warm frames: the style (dots 0, hatching 1) switches with hysteresis, so that a
+// region whose dot radius hovers at s_max does not flip between dots and hatching with
+// noise: where the previous frame (warped along the backward flow, nearest) hatched, it
+// hatches while s > s_max - uStyleHysteresis, elsewhere once s > s_max. (The band lies
+// below s_max, not about it: dots past s_max = d/2 overlap, where Appendix B's tone is
+// least exact; on the fade clip a band about s_max cost 2.8 dB.)
+layout(r32f, binding = 1) uniform writeonly image2D uStyle;
+layout(binding = 5) uniform sampler2D uPrevStyle;
+layout(binding = 6) uniform sampler2D uFlow;
+layout(binding = 7) uniform sampler2D uValid;
+uniform int uWarm;
+uniform float uStyleHysteresis;
 uniform float uSpacing;
 uniform float uSMax;
 uniform float uDelta;
@@ -47,8 +59,15 @@ void main() {
   float d = uSpacing;
   float u0 = g.z - d * floor(g.z / d + 0.5), u1 = g.w - d * floor(g.w / d + 0.5);
   float s = dotRadius(b, d, uDotModel);
+  float sMax = uSMax;
+  if (uWarm != 0 && texel(uValid, p).r > 0.5) {
+    ivec2 q = clamp(ivec2(floor(vec2(p) + texel(uFlow, p).xy + 0.5)), ivec2(0), size - 1);
+    if (texel(uPrevStyle, q).r > 0.5) sMax -= uStyleHysteresis;
+  }
+  bool hatch = s > sMax;
+  imageStore(uStyle, p, vec4(hatch ? 1.0 : 0.0));
   float ink;
-  if (s > uSMax) {
+  if (hatch) {
     float e = 0.5 * hatchWidth(b, d);
     float a0 = stripCoverage(-u0, e, n, d, uDelta), a1 = stripCoverage(-u1, e, t, d, uDelta);
     ink = a0 + a1 - a0 * a1;  // the two families cross; their overlap counted once

@@ -39,6 +39,8 @@ struct PipelineParams {
   int iterations = 5;            // stripe-synthesis passes per pattern (§5.2, §7.2)
   int isophoteLevels = 3;        // q (§4.1), 0..4; 0 and 1 add no isophotes
   float sMax = 3.0f;             // hatching where the dot radius exceeds this (§6.3)
+  float styleHysteresis = 0.1f;  // video: s_max -/+ this (px) where the previous frame did /
+                                 // did not hatch (render.comp)
   float delta = 1.0f;            // antialiasing: the pixel footprint square side whose covered share is the ink (§6.1, render.comp)
   float toneSigma = 1.5f;        // Gaussian smoothing of the tone map T (§6)
   int mbaFinestCell = 32;        // finest MBA lattice spacing at most this, pixels (§4.2)

@@ -115,7 +115,8 @@ void Pipeline::resize(int w, int h) {
   width_ = w;
   height_ = h;
   gpu::ensureTexture(rgb_, w, h, GL_RGBA8);
-  for (gpu::Texture* t : {&lum_, &tone_, &scratchR_, &dog_, &rows_, &output_, &lineShade_}) gpu::ensureTexture(*t, w, h, GL_R32F);
+  for (gpu::Texture* t : {&lum_, &tone_, &scratchR_, &dog_, &rows_, &output_, &lineShade_, &style_, &prevStyle_})
+    gpu::ensureTexture(*t, w, h, GL_R32F);
   for (gpu::Texture* t : {&lines_, &prevLines_, &field_, &prevField_, &seeds_, &seedsTmp_, &flow_})
     gpu::ensureTexture(*t, w, h, GL_RG32F);
   for (gpu::Texture* t :
@@ -460,7 +461,7 @@ void Pipeline::stripePass(int pattern, int iterations, bool restartFlat, bool ma
   }
 }
 
-void Pipeline::renderPass() {
+void Pipeline::renderPass(bool warm) {
   ScopedPass pass(timer_, "render");
   if (params_.drawLines) {
     // The lines' local white share, which the primitives' tone is divided by (render.comp).
@@ -479,6 +480,12 @@ void Pipeline::renderPass() {
   gpu::bindSampler(2, lines_, false);
   gpu::bindSampler(3, field_, false);
   gpu::bindSampler(4, lineShade_, false);
+  gpu::bindSampler(5, prevStyle_, false);
+  gpu::bindSampler(6, flow_, false);
+  gpu::bindSampler(7, valid_, false);
+  r.set("uWarm", warm ? 1 : 0);
+  r.set("uStyleHysteresis", params_.styleHysteresis);
+  gpu::bindImage(1, style_, GL_WRITE_ONLY);
   gpu::bindImage(0, output_, GL_WRITE_ONLY);
   r.dispatch2D(width_, height_);
 }
@@ -570,7 +577,7 @@ void Pipeline::keepForNextFrame() {
   // grid's phases count along them) and the ETF.
   for (auto [from, to] : {std::pair{&grid_, &prevGrid_}, std::pair{&tensor_, &prevTensor_}, std::pair{&etf_, &prevEtf_},
                           std::pair{&field_, &prevField_}, std::pair{&refErr_, &prevRefErr_},
-                          std::pair{&lines_, &prevLines_}})
+                          std::pair{&lines_, &prevLines_}, std::pair{&style_, &prevStyle_}})
     glCopyImageSubData(from->id(), GL_TEXTURE_2D, 0, 0, 0, 0, to->id(), GL_TEXTURE_2D, 0, 0, 0, 0, width_, height_, 1);
   gpu::checkGl("keep for next frame");
   hasPrevious_ = true;
@@ -600,7 +607,7 @@ cv::Mat Pipeline::runFrame(const cv::Mat& bgr, const Motion* motion) {
   stripePass(0, n, !warm, warm);
   stripePass(1, n, !warm, warm);
   refineReferencePass(warm);
-  renderPass();
+  renderPass(warm);
   keepForNextFrame();
   return download(Stage::Output);
 }

@@ -98,7 +98,8 @@ class Pipeline {
   // restartFlat: let flat windows restart from the hash (cold starts; see stripe_common.glsl).
   // masked: update only the pixels near blocks refinePass flagged (video warm frames).
   void stripePass(int pattern, int iterations, bool restartFlat = true, bool masked = false);
-  void renderPass();
+  // warm: the dot/hatching switch with hysteresis against the previous frame's style.
+  void renderPass(bool warm = false);
   // Video passes: uploadMotion puts the flow and mask on the GPU (first, as the ETF's
   // warm start uses them too); warmStartPass warps the previous grid and tensors along
   // the backward flow and merges them into this frame's cold start and field
@@ -154,7 +155,8 @@ class Pipeline {
   gpu::Texture rgb_, lum_, tone_, scratchR_, etf_, etfTmp_, dog_, lines_, features_, tensor_, field_,
       seeds_, seedsTmp_, grid_, gridTmp_, rows_, output_, lattice_, prevGrid_, prevTensor_, prevField_,
       warpedTensor_, flow_, valid_, coarseSeeds_, coarseSeedsTmp_, prevEtf_, refineFlags_, refineDist_,
-      refErr_, prevRefErr_, lineShade_, prevLines_;
+      refErr_, prevRefErr_, lineShade_, prevLines_,
+      style_, prevStyle_;
   int seedScale_ = 1;  // cell size of the last jfaPass
   std::future<core::MbaLattice> mbaJob_;
   bool hasPrevious_ = false;

@@ -241,3 +241,42 @@ TEST(GpuTemporal, StillSceneKeepsItsGrid) {
     EXPECT_GT(kept, static_cast<int>(frame.total() / 2));
   }
 }
+
+// Dots and hatching switch with hysteresis on warm frames (render.comp): where the
+// previous frame hatched, a tone whose dot radius is just under s_max still hatches; a
+// cold frame draws dots there.
+TEST(GpuTemporal, StyleSwitchHasHysteresis) {
+  const int w = 64, h = 64;
+  const float d = 6.0f, s = 2.95f;  // just under s_max = 3
+  const float bMid = 1.0f - 3.14159265f * s * s / (d * d), bDark = 0.1f;
+  const PipelineParams params{.sMax = 3.0f, .drawLines = false};
+  Pipeline p(params);
+  p.resize(w, h);
+  p.setStage(Stage::Field, test::constantField(w, h, 0.3f));
+  p.setStage(Stage::GridPhase, linearPhases(w, h, 0.3f, {0.4f, 0.2f}, d));
+  p.setStage(Stage::Lines, cv::Mat(h, w, CV_32FC2, cv::Scalar(1.0f, 0.0f)));
+  p.setStage(Stage::Tone, cv::Mat(h, w, CV_32FC1, cv::Scalar(bDark)));
+  p.renderPass();  // hatches everywhere
+  p.keepForNextFrame();
+  p.uploadMotion({cv::Mat(h, w, CV_32FC2, cv::Scalar(0, 0)), cv::Mat(h, w, CV_32FC1, cv::Scalar(1.0f))});
+  p.setStage(Stage::Tone, cv::Mat(h, w, CV_32FC1, cv::Scalar(bMid)));
+  p.renderPass(true);
+  const cv::Mat warm = p.download(Stage::Output);
+  p.renderPass(false);
+  const cv::Mat cold = p.download(Stage::Output);
+  PipelineParams hatchOnly = params;
+  hatchOnly.sMax = 0.0f;
+  Pipeline q(hatchOnly);
+  q.resize(w, h);
+  q.setStage(Stage::Field, test::constantField(w, h, 0.3f));
+  q.setStage(Stage::GridPhase, linearPhases(w, h, 0.3f, {0.4f, 0.2f}, d));
+  q.setStage(Stage::Lines, cv::Mat(h, w, CV_32FC2, cv::Scalar(1.0f, 0.0f)));
+  q.setStage(Stage::Tone, cv::Mat(h, w, CV_32FC1, cv::Scalar(bMid)));
+  q.renderPass();
+  const cv::Mat hatched = q.download(Stage::Output);
+  double warmVsHatch = 0, coldVsHatch = 0;
+  cv::minMaxLoc(cv::abs(warm - hatched), nullptr, &warmVsHatch);
+  cv::minMaxLoc(cv::abs(cold - hatched), nullptr, &coldVsHatch);
+  EXPECT_LT(warmVsHatch, 1e-5) << "a hatched region keeps hatching just under s_max";
+  EXPECT_GT(coldVsHatch, 0.3) << "a cold frame draws dots there";
+}
