@@ -20,7 +20,7 @@ layout(binding = 3) uniform sampler2D uRefErr;  // nearest: the error when last 
 layout(r32f, binding = 0) uniform writeonly image2D uFlags;
 uniform float uSpacing;
 uniform float uThreshold;
-// A slow refresh: every warm frame also refines one block in uRefreshPeriod, a different
+// A slow refresh: every warm frame also refines one tile in uRefreshPeriod, a different
 // one each frame (none when 0), so that each block is synthesised again, pulled into phase
 // by the kept grid around it, once a period: the resampling of many warps otherwise wears
 // a kept lattice's regularity down over hundreds of frames.
@@ -44,7 +44,10 @@ void main() {
       rise += max(gridError(p, size) - texel(uRefErr, p).r, 0.0);
       ++n;
     }
-  bool refresh = uRefreshPeriod > 0 && (blk.x + 7 * blk.y + uRefreshPhase) % uRefreshPeriod == 0;
+  // Whole tiles at a time: isolated blocks would each pull their dilated rows region, and
+  // so nearly every tile, into the masked passes.
+  ivec2 tile = blk / (REFINE_TILE / REFINE_BLOCK);
+  bool refresh = uRefreshPeriod > 0 && (tile.x + 7 * tile.y + uRefreshPhase) % uRefreshPeriod == 0;
   bool flag = invalid || refresh || rise > uThreshold * float(max(n, 1));
   imageStore(uFlags, blk, vec4(flag ? 1.0 : 0.0));
 }

@@ -1,7 +1,8 @@
 #version 450
 #include "common.glsl"
-// Warm start (video), after this frame's own field and cold grid start are in place:
-//  - the field tensor is blended with its warped predecessor where the flow is valid,
+// Warm start (video), after this frame's own field and cold grid start are in place, at
+// each pixel p whose backward flow B is valid (p came from p + B in the previous frame):
+//  - the field tensor is blended with the previous one sampled at p + B (bilinear),
 //    so orientations do not flicker, and the field recomputed from the blend;
 //  - the grid takes the previous grid warped along the backward flow where the flow is
 //    valid, and keeps the cold start (S(distance), hash) at disoccluded pixels;
@@ -19,7 +20,7 @@
 // wrapped back into [0, d).
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uPrevGrid;     // nearest: (t0, t1, x0, x1)
-layout(binding = 1) uniform sampler2D uWarpedTensor;
+layout(binding = 1) uniform sampler2D uPrevTensor;   // bilinear: previous field tensors
 layout(binding = 2) uniform sampler2D uValid;
 layout(binding = 4) uniform sampler2D uFlow;         // backward flow, pixels
 layout(binding = 5) uniform sampler2D uPrevField;    // nearest: previous unit tangents
@@ -38,13 +39,14 @@ void main() {
   ivec2 size = imageSize(uGrid);
   if (p.x >= size.x || p.y >= size.y) return;
   if (texel(uValid, p).r < 0.5) return;
-  vec4 tensor = mix(imageLoad(uTensor, p), texel(uWarpedTensor, p), uFieldBlend);
+  vec2 q = vec2(p) + texel(uFlow, p).xy;  // source position, pixel-centre units
+  vec4 warpedTensor = texture(uPrevTensor, (q + 0.5) / vec2(size));
+  vec4 tensor = mix(imageLoad(uTensor, p), warpedTensor, uFieldBlend);
   imageStore(uTensor, p, tensor);
   vec2 tc = majorEigenvector(tensor.x, tensor.y, tensor.z);
   imageStore(uField, p, vec4(tc, 0.0, 0.0));
 
   float d = uSpacing;
-  vec2 q = vec2(p) + texel(uFlow, p).xy;
   vec2 base = floor(q);
   vec2 f = q - base;
   ivec2 b = ivec2(base);

@@ -88,7 +88,6 @@ Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(size
       {"jfa_step.comp", ""},
       {"grid_init.comp", ""},
       {"render.comp", ""},
-      {"warp_prev.comp", ""},
       {"warm_merge.comp", ""},
       {"refine_flags.comp", ""},
       {"refine_dist.comp", ""},
@@ -120,7 +119,7 @@ void Pipeline::resize(int w, int h) {
   for (gpu::Texture* t : {&lines_, &prevLines_, &field_, &prevField_, &seeds_, &seedsTmp_, &flow_})
     gpu::ensureTexture(*t, w, h, GL_RG32F);
   for (gpu::Texture* t :
-       {&etf_, &etfTmp_, &prevEtf_, &features_, &tensor_, &prevTensor_, &warpedTensor_, &grid_, &gridTmp_, &prevGrid_})
+       {&etf_, &etfTmp_, &prevEtf_, &features_, &tensor_, &prevTensor_, &grid_, &gridTmp_, &prevGrid_})
     gpu::ensureTexture(*t, w, h, GL_RGBA32F);
   for (gpu::Texture* t : {&refineFlags_, &refineDist_})
     gpu::ensureTexture(*t, (w + kRefineBlock - 1) / kRefineBlock, (h + kRefineBlock - 1) / kRefineBlock, GL_R32F);
@@ -502,17 +501,11 @@ void Pipeline::uploadMotion(const Motion& motion) {
 
 void Pipeline::warmStartPass() {
   ScopedPass pass(timer_, "warm-start");
-  const auto& warp = program("warp_prev.comp");
-  gpu::bindSampler(1, prevTensor_, true);
-  gpu::bindSampler(2, flow_, false);
-  gpu::bindSampler(3, valid_, false);
-  gpu::bindImage(1, warpedTensor_, GL_WRITE_ONLY);
-  warp.dispatch2D(width_, height_);
   const auto& merge = program("warm_merge.comp");
   merge.set("uFieldBlend", params_.fieldBlend);
   merge.set("uSpacing", static_cast<float>(params_.spacing));
   gpu::bindSampler(0, prevGrid_, false);
-  gpu::bindSampler(1, warpedTensor_, false);
+  gpu::bindSampler(1, prevTensor_, true);
   gpu::bindSampler(2, valid_, false);
   gpu::bindSampler(4, flow_, false);
   gpu::bindSampler(5, prevField_, false);

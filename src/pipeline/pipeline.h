@@ -103,7 +103,7 @@ class Pipeline {
   // Video passes: uploadMotion puts the flow and mask on the GPU (first, as the ETF's
   // warm start uses them too); warmStartPass warps the previous grid and tensors along
   // the backward flow and merges them into this frame's cold start and field
-  // (shaders/warp_prev.comp, shaders/warm_merge.comp).
+  // (shaders/warm_merge.comp).
   void uploadMotion(const Motion& motion);
   void warmStartPass();
   // Flags the blocks of the warped grid that need synthesis again (refine_flags.comp)
@@ -154,7 +154,7 @@ class Pipeline {
   int warmFrames_ = 0;  // warm frames run, the refresh's phase
   gpu::Texture rgb_, lum_, tone_, scratchR_, etf_, etfTmp_, dog_, lines_, features_, tensor_, field_,
       seeds_, seedsTmp_, grid_, gridTmp_, rows_, output_, lattice_, prevGrid_, prevTensor_, prevField_,
-      warpedTensor_, flow_, valid_, coarseSeeds_, coarseSeedsTmp_, prevEtf_, refineFlags_, refineDist_,
+      flow_, valid_, coarseSeeds_, coarseSeedsTmp_, prevEtf_, refineFlags_, refineDist_,
       refErr_, prevRefErr_, lineShade_, prevLines_,
       style_, prevStyle_;
   int seedScale_ = 1;  // cell size of the last jfaPass
