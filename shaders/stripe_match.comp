@@ -1,6 +1,7 @@
 #version 450
 #include "common.glsl"
 #include "stripe_common.glsl"
+#include "refine_common.glsl"
 // Split stripe window, second half: w[i] = row average at p + i * (w direction), then the
 // analytic match of §5.2.
 layout(local_size_x = 16, local_size_y = 16) in;

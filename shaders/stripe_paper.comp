@@ -1,6 +1,7 @@
 #version 450
 #include "common.glsl"
 #include "stripe_common.glsl"
+#include "refine_common.glsl"
 // One stripe-synthesis update with the paper's full oriented window (§5.2, Fig. 6): the
 // (2r+1) x (2r+1) window W centred on p, rows averaged along the row direction into
 // w[i], then matched against S. For t0 (pattern 0) the rows run along the tangent and w

@@ -1,6 +1,7 @@
 #version 450
 #include "common.glsl"
 #include "stripe_common.glsl"
+#include "refine_common.glsl"
 // Split stripe window, first half: at every pixel q, the average of 2r+1 bilinear samples
 // of the pattern along q's own row direction (the tangent for t0, the normal for t1).
 // stripe_match.comp then samples this across the flow. The split averages each row along

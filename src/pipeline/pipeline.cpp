@@ -552,7 +552,7 @@ void Pipeline::refineReferencePass(bool masked) {
   ref.set("uMasked", masked ? 1 : 0);
   gpu::bindSampler(0, grid_, false);
   gpu::bindSampler(1, field_, false);
-  gpu::bindSampler(2, refineDist_, false);
+  gpu::bindSampler(3, refineDist_, false);
   gpu::bindImage(0, refErr_, GL_READ_WRITE);
   dispatchStripe(ref, matchTiles_, masked);
 }

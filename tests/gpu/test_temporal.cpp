@@ -249,13 +249,16 @@ TEST(GpuTemporal, StyleSwitchHasHysteresis) {
   const int w = 64, h = 64;
   const float d = 6.0f, s = 2.95f;  // just under s_max = 3
   const float bMid = 1.0f - 3.14159265f * s * s / (d * d), bDark = 0.1f;
-  const PipelineParams params{.sMax = 3.0f, .drawLines = false};
-  Pipeline p(params);
-  p.resize(w, h);
-  p.setStage(Stage::Field, test::constantField(w, h, 0.3f));
-  p.setStage(Stage::GridPhase, linearPhases(w, h, 0.3f, {0.4f, 0.2f}, d));
-  p.setStage(Stage::Lines, cv::Mat(h, w, CV_32FC2, cv::Scalar(1.0f, 0.0f)));
-  p.setStage(Stage::Tone, cv::Mat(h, w, CV_32FC1, cv::Scalar(bDark)));
+  // A straight grid, no lines, flat tone b.
+  const auto scene = [&](Pipeline& pl, float b) {
+    pl.resize(w, h);
+    pl.setStage(Stage::Field, test::constantField(w, h, 0.3f));
+    pl.setStage(Stage::GridPhase, linearPhases(w, h, 0.3f, {0.4f, 0.2f}, d));
+    pl.setStage(Stage::Lines, cv::Mat(h, w, CV_32FC2, cv::Scalar(1.0f, 0.0f)));
+    pl.setStage(Stage::Tone, cv::Mat(h, w, CV_32FC1, cv::Scalar(b)));
+  };
+  Pipeline p(PipelineParams{.sMax = 3.0f, .drawLines = false});
+  scene(p, bDark);
   p.renderPass();  // hatches everywhere
   p.keepForNextFrame();
   p.uploadMotion({cv::Mat(h, w, CV_32FC2, cv::Scalar(0, 0)), cv::Mat(h, w, CV_32FC1, cv::Scalar(1.0f))});
@@ -264,14 +267,8 @@ TEST(GpuTemporal, StyleSwitchHasHysteresis) {
   const cv::Mat warm = p.download(Stage::Output);
   p.renderPass(false);
   const cv::Mat cold = p.download(Stage::Output);
-  PipelineParams hatchOnly = params;
-  hatchOnly.sMax = 0.0f;
-  Pipeline q(hatchOnly);
-  q.resize(w, h);
-  q.setStage(Stage::Field, test::constantField(w, h, 0.3f));
-  q.setStage(Stage::GridPhase, linearPhases(w, h, 0.3f, {0.4f, 0.2f}, d));
-  q.setStage(Stage::Lines, cv::Mat(h, w, CV_32FC2, cv::Scalar(1.0f, 0.0f)));
-  q.setStage(Stage::Tone, cv::Mat(h, w, CV_32FC1, cv::Scalar(bMid)));
+  Pipeline q(PipelineParams{.sMax = 0.0f, .drawLines = false});  // pure hatching
+  scene(q, bMid);
   q.renderPass();
   const cv::Mat hatched = q.download(Stage::Output);
   double warmVsHatch = 0, coldVsHatch = 0;
