@@ -92,8 +92,8 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         if (c) up.push(AudioPacket{std::move(c)});
       });
       // fast-half: frames 640 px wide or more get their flow at half resolution (a
-      // quarter of the work), at the cost of 0.5 px of false motion on static pixels,
-      // which moves a kept grid (docs/coherence.md).
+      // quarter of the work), but its errors move a kept grid with them, which is why
+      // the default is the medium preset at full resolution (docs/video.md).
       temporal::MotionEstimator motion(opt.warmFlow == "fast-half" && info.width >= 640 ? 0.5 : 1.0,
                                        opt.warmFlow == "medium" ? temporal::FlowMethod::DisMedium
                                                                 : temporal::FlowMethod::DisFast);

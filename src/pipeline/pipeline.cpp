@@ -13,7 +13,7 @@
 namespace hedcut {
 namespace {
 
-// Side of a refine block in pixels; REFINE_BLOCK in the shaders (stripe_common.glsl).
+// Side of a refine block in pixels; REFINE_BLOCK in the shaders (common.glsl).
 constexpr int kRefineBlock = 4;
 // REFINE_TILE: the masked stripe passes' tiles, one 16 x 16 work group each.
 constexpr int kRefineTile = 16;
