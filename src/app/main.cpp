@@ -77,8 +77,9 @@ int main(int argc, char** argv) {
   app.add_option("--field-blend", params.fieldBlend, "video: weight of the warped previous field tensors and edge flow (0 = none)")
       ->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
   app.add_option("--refine-threshold", params.refineThreshold,
-                 "video: re-synthesise the warped grid only where its phase gradient is off the field by more than "
-                 "this (phase per pixel); 0 = everywhere")
+                 "video: re-synthesise a 4 x 4 block of the warped grid only where its phase-gradient error rose by "
+                 "more than this (phase per pixel, block mean) since it was last synthesised, or its flow is not "
+                 "valid; the rest is kept as warped; 0 = everywhere")
       ->check(CLI::Range(0.0f, 10.0f))->capture_default_str();
   app.add_option("--refresh-period", params.refreshPeriod,
                  "video: each block of the kept grid is synthesised again once in this many frames (0 = never)")

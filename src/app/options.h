@@ -43,7 +43,7 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
       ->check(CLI::Range(0.0f, 2.0f))->capture_default_str();
   app.add_option("--style-hysteresis", p.styleHysteresis,
                  "video: where the previous frame hatched, hatching goes on while the dot radius exceeds s_max minus "
-                 "this (px); elsewhere it needs s_max plus this")
+                 "this (px); elsewhere it starts at s_max")
       ->check(CLI::Range(0.0f, 10.0f))->capture_default_str();
   app.add_option("--line-hysteresis", p.fdog.hysteresis,
                  "video: a line of the previous frame stays while H < (1 - this) x the threshold's H; a new one needs "
