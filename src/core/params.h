@@ -39,8 +39,8 @@ struct PipelineParams {
   int iterations = 5;            // stripe-synthesis passes per pattern (§5.2, §7.2)
   int isophoteLevels = 3;        // q (§4.1), 0..4; 0 and 1 add no isophotes
   float sMax = 3.0f;             // hatching where the dot radius exceeds this (§6.3)
-  float styleHysteresis = 0.1f;  // video: s_max -/+ this (px) where the previous frame did /
-                                 // did not hatch (render.comp)
+  float styleHysteresis = 0.1f;  // video: where the previous frame hatched, hatching goes on
+                                 // down to s_max - this (px) (render.comp)
   float delta = 1.0f;            // antialiasing: the pixel footprint square side whose covered share is the ink (§6.1, render.comp)
   float toneSigma = 1.5f;        // Gaussian smoothing of the tone map T (§6)
   int mbaFinestCell = 32;        // finest MBA lattice spacing at most this, pixels (§4.2)
@@ -48,9 +48,10 @@ struct PipelineParams {
   bool drawLines = true;         // feature lines on top (§3)
   int warmIterations = 4;        // video: stripe iterations per pattern on the refined part of a warped grid
   float fieldBlend = 0.5f;       // video: weight of the warped previous field tensor and ETF
-  // video: a warped grid pixel is synthesised again where its phase gradient is off the
-  // field's unit normal or tangent by more than this (phase per pixel); elsewhere the
-  // warped grid is kept as it is (shaders/refine_flags.comp). 0 refines everywhere.
+  // video: a 4 x 4 block of the warped grid is synthesised again where its phase-gradient
+  // error (off the field's unit normal and tangent) rose by more than this, in phase per
+  // pixel over the block, since it was last synthesised; elsewhere the warped grid is kept
+  // as it is (shaders/refine_flags.comp). 0 refines everywhere.
   float refineThreshold = 0.2f;
   int refreshPeriod = 128;       // video: each block of a kept grid is synthesised again once
                                  // in this many warm frames (0: never; refine_flags.comp)
