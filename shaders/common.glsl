@@ -29,6 +29,15 @@ float periodicS(float x, float d) {
   return min(m, d - m);
 }
 
+// v wrapped into [-d/2, d/2): a phase difference the shorter way round the period.
+float wrapHalf(float v, float d) { return v - d * floor(v / d + 0.5); }
+
+// The pixel of the previous frame that p came from, nearest, along the backward flow
+// (video warm frames), clamped to the frame.
+ivec2 sourcePixel(sampler2D flow, ivec2 p, ivec2 size) {
+  return clamp(ivec2(floor(vec2(p) + texel(flow, p).xy + 0.5)), ivec2(0), size - 1);
+}
+
 // Deterministic "random" value in [0, 1) from the pixel and a seed (PCG-style integer
 // hash), so the same input and seed give the same output on every machine.
 uint pcgHash(uint v) {

@@ -19,7 +19,7 @@ void main() {
   ivec2 size = imageSize(uEtf);
   if (p.x >= size.x || p.y >= size.y) return;
   if (texel(uValid, p).r < 0.5) return;
-  ivec2 q = clamp(ivec2(floor(vec2(p) + texel(uFlow, p).xy + 0.5)), ivec2(0), size - 1);
+  ivec2 q = sourcePixel(uFlow, p, size);
   vec2 prev = texel(uPrevEtf, q).xy;
   vec4 cur = imageLoad(uEtf, p);
   if (dot(prev, cur.xy) < 0.0) prev = -prev;

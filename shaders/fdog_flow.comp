@@ -51,7 +51,7 @@ void main() {
   // 1 + tanh(H) < tau, with tau < 1, is H < atanh(tau - 1) (< 0).
   float hOn = atanh(clamp(uTau - 1.0, -0.999999, 0.0));
   if (uWarm != 0 && texel(uValid, p).r > 0.5) {
-    ivec2 q = clamp(ivec2(floor(vec2(p) + texel(uFlow, p).xy + 0.5)), ivec2(0), size - 1);
+    ivec2 q = sourcePixel(uFlow, p, size);
     hOn *= texel(uPrevLines, q).r < 0.5 ? 1.0 - uHysteresis : 1.0 + uHysteresis;
   }
   float line = (H < 0.0 && H < hOn) ? 0.0 : 1.0;

@@ -6,8 +6,6 @@
 // pixel's direction (the tensor leaves a tangent's sign open) and unwrapped; the error is
 // the larger of |grad x0 - n| and |grad x1 - t|, in phase per pixel, capped at 1.5.
 // Needs uGrid (t0, t1, x0, x1) and uField (unit tangents), both nearest, and uSpacing.
-float wrapHalf(float v, float d) { return v - d * floor(v / d + 0.5); }
-
 vec2 phasesToward(ivec2 c, vec2 tc) {
   vec2 x = texel(uGrid, c).zw;
   return dot(texel(uField, c).xy, tc) < 0.0 ? -x : x;

@@ -2,7 +2,7 @@
 #include "common.glsl"
 // Video warm frames: per block, the Chebyshev distance in blocks to the nearest block
 // refine_flags.comp flagged, up to REFINE_ROWS + 1 (far). The stripe passes read it
-// (stripe_common.glsl): flagged blocks are synthesised again, the margin around them
+// (refine_common.glsl): flagged blocks are synthesised again, the margin around them
 // moves part of the way, and rows are averaged only as far as those pixels' windows read.
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(binding = 0) uniform sampler2D uFlags;  // nearest, 1 = flagged

@@ -57,11 +57,11 @@ void main() {
   vec2 t = texel(uField, p).xy;
   vec2 n = vec2(-t.y, t.x);
   float d = uSpacing;
-  float u0 = g.z - d * floor(g.z / d + 0.5), u1 = g.w - d * floor(g.w / d + 0.5);
+  float u0 = wrapHalf(g.z, d), u1 = wrapHalf(g.w, d);
   float s = dotRadius(b, d, uDotModel);
   float sMax = uSMax;
   if (uWarm != 0 && texel(uValid, p).r > 0.5) {
-    ivec2 q = clamp(ivec2(floor(vec2(p) + texel(uFlow, p).xy + 0.5)), ivec2(0), size - 1);
+    ivec2 q = sourcePixel(uFlow, p, size);
     if (texel(uPrevStyle, q).r > 0.5) sMax -= uStyleHysteresis;
   }
   bool hatch = s > sMax;

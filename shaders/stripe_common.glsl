@@ -77,9 +77,7 @@ float updatePhase(float w[kTaps], ivec2 p) {
 // matched phase by `alpha`, along the shorter way round the period.
 vec4 updatedTexel(vec4 old, int pattern, float phase, float alpha) {
   float xo = pattern == 0 ? old.z : old.w;
-  float dx = phase - xo;
-  dx -= kSpacing * floor(dx / kSpacing + 0.5);
-  float x = xo + alpha * dx;
+  float x = xo + alpha * wrapHalf(phase - xo, kSpacing);
   x -= kSpacing * floor(x / kSpacing);
   float t = periodicS(x, kSpacing);
   return pattern == 0 ? vec4(t, old.y, x, old.w) : vec4(old.x, t, old.z, x);

@@ -134,7 +134,7 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
       cv::cvtColor(inBgr, inGray, cv::COLOR_BGR2GRAY);
       if (!prevIn.empty()) warp.add(prevIn, inGray, prevOut, curOut);
       prevIn = inGray;
-      for (size_t k = 0; k < n; ++k) prevOut[k] = curOut[k].clone();
+      prevOut = curOut;  // grayFloat makes a new buffer each frame: no copy needed
       ++frames;
     }
     auto figures = [](const metrics::WarpFigures& f) {
