@@ -26,13 +26,31 @@ void main() {
   vec4 c = texel(uSrc, p);
   float gx = c.z * inv;
   float ex = exp(2.0 * uEta * gx);
+  // A pixel with no gradient of its own (the centre line of a symmetric dark or light
+  // line, where the two sides' gradients cancel) has no tangent for w_d and phi, and would
+  // keep none: every w_d is 0. It takes its strongest neighbour's tangent as the
+  // reference instead, so the neighbours' tangents, turned to agree with it, fill it in
+  // (without this, FDoG read such a line's centre along the line, found no line there,
+  // and drew a thin line as two).
+  vec2 ref = c.xy;
+  if (dot(ref, ref) < 0.25) {
+    float best = 0.0;
+    for (int i = -ETF_RADIUS; i <= ETF_RADIUS; ++i) {
+      ivec2 q = clamp(p + i * uDir, ivec2(0), size - 1);
+      vec4 o = texel(uSrc, q);
+      if (o.z > best && dot(o.xy, o.xy) > 0.25) {
+        best = o.z;
+        ref = o.xy;
+      }
+    }
+  }
   vec2 sum = vec2(0.0);
   for (int i = -ETF_RADIUS; i <= ETF_RADIUS; ++i) {
     ivec2 q = p + i * uDir;
     if (q.x < 0 || q.y < 0 || q.x >= size.x || q.y >= size.y) continue;
     vec4 o = texel(uSrc, q);
     // phi w_d = sign(t(x).t(y)) |t(x).t(y)| = t(x).t(y).
-    float dt = dot(c.xy, o.xy);
+    float dt = dot(ref, o.xy);
 #ifdef FIRST_PASS
     float ey = exp(-2.0 * uEta * o.z * inv);
 #else

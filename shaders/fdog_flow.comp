@@ -3,13 +3,15 @@
 // FDoG, second stage (Kang et al. 2007, Eq. 8-9): accumulate the DoG response along the
 // flow curve through x (unit steps following the ETF both ways, flipping the tangent
 // where it reverses), weighted by G_sm, then threshold: a line where H < 0 and
-// 1 + tanh(H) < tau. Output: 0 on lines, 1 elsewhere; .g keeps H for the debug view.
+// 1 + tanh(H) < tau.
 // The weights G_sm(u) come from the CPU (Pipeline::lineMapPass).
 // Video warm frames threshold with hysteresis, so that a line whose response hovers at the
 // threshold does not flicker on and off with noise: a pixel that the previous frame's
 // line map (warped along the backward flow, nearest) had on a line stays one while H is
 // below (1 - uHysteresis) times the threshold's H, and a new line needs (1 + uHysteresis)
 // times it.
+// Output: the margin m = H - (the pixel's threshold), negative on lines, and H; the line
+// map itself is antialiased from m by fdog_aa.comp.
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uDog;   // bilinear
 layout(binding = 1) uniform sampler2D uEtf;   // nearest
@@ -54,6 +56,5 @@ void main() {
     ivec2 q = sourcePixel(uFlow, p, size);
     hOn *= texel(uPrevLines, q).r < 0.5 ? 1.0 - uHysteresis : 1.0 + uHysteresis;
   }
-  float line = (H < 0.0 && H < hOn) ? 0.0 : 1.0;
-  imageStore(uLines, p, vec4(line, H, 0.0, 0.0));
+  imageStore(uLines, p, vec4(H - hOn, H, 0.0, 0.0));
 }

@@ -60,7 +60,7 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
       "quality and temporal-coherence figures of stylised stills or clips against their input, as JSON; give\n"
       "several stylised clips (warm and --cold runs, say) to compare them over the same frames and flow");
   struct Opts {
-    std::string input, plot, flow = "dis-fine";
+    std::string input, plot, flow = "dis-fine", errorMaps;
     std::vector<std::string> outputs, labels;
     int spacing = 6;
     int every = 10;
@@ -79,6 +79,10 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
       ->check(CLI::IsMember({"dis-fine", "dis-medium", "farneback"}))->capture_default_str();
   cmd->add_option("--labels", o->labels, "names of the stylised clips in the JSON and the plot")->delimiter(',');
   cmd->add_option("--plot", o->plot, "write the per-frame warping-error curves as a PNG");
+  cmd->add_option("--error-maps", o->errorMaps,
+                  "write, for every frame pair, DIR/NNNN.png: each stylised frame beside its blurred warping error "
+                  "(x 20, white = 0.05 or more), one row per clip")
+      ->check(CLI::ExistingDirectory);
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     const size_t n = o->outputs.size();
@@ -92,6 +96,7 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
                                         : o->flow == "dis-fine" ? temporal::FlowMethod::DisFine
                                                                 : temporal::FlowMethod::DisMedium;
     metrics::WarpError warp(method, static_cast<int>(n));
+    warp.keepMaps(!o->errorMaps.empty());
     struct PerOutput {
       double psnrSum = 0.0, alignSum = 0.0, cvSum = 0.0;
       nlohmann::json grid = nlohmann::json::array();
@@ -132,7 +137,20 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
       if (grid) ++gridFrames;
       cv::Mat inGray;
       cv::cvtColor(inBgr, inGray, cv::COLOR_BGR2GRAY);
-      if (!prevIn.empty()) warp.add(prevIn, inGray, prevOut, curOut);
+      if (!prevIn.empty() && warp.add(prevIn, inGray, prevOut, curOut) && !o->errorMaps.empty()) {
+        std::vector<cv::Mat> rows;
+        for (size_t k = 0; k < n; ++k) {
+          cv::Mat row;
+          cv::hconcat(curOut[k], cv::min(warp.lastBlurredError(static_cast<int>(k)) * 20.0, 1.0), row);
+          rows.push_back(row);
+        }
+        cv::Mat sheet, sheet8;
+        cv::vconcat(rows, sheet);
+        sheet.convertTo(sheet8, CV_8U, 255.0);
+        char name[32];
+        std::snprintf(name, sizeof name, "/%04d.png", frames + 1);
+        io::writeImageAtomic(o->errorMaps + name, sheet8);
+      }
       prevIn = inGray;
       prevOut = curOut;  // grayFloat makes a new buffer each frame: no copy needed
       ++frames;

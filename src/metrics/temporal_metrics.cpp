@@ -9,7 +9,7 @@ namespace hedcut::metrics {
 
 namespace {
 
-WarpFigures figures(const cv::Mat& cur, const cv::Mat& warped, const cv::Mat& mask) {
+WarpFigures figures(const cv::Mat& cur, const cv::Mat& warped, const cv::Mat& mask, cv::Mat* blurredDiff = nullptr) {
   WarpFigures f;
   const double m = cv::sum(mask)[0];
   if (m <= 0) return f;
@@ -23,6 +23,7 @@ WarpFigures figures(const cv::Mat& cur, const cv::Mat& warped, const cv::Mat& ma
   cv::GaussianBlur(cur, bc, cv::Size(0, 0), 3.0);
   cv::GaussianBlur(warped, bw, cv::Size(0, 0), 3.0);
   one(bc, bw, f.maeBlurred, f.mseBlurred);
+  if (blurredDiff) *blurredDiff = cv::abs(bc - bw).mul(mask);
   return f;
 }
 
@@ -45,8 +46,10 @@ bool WarpError::add(const cv::Mat& inPrevGray, const cv::Mat& inCurGray, const s
   inPrevGray.convertTo(p32, CV_32F, 1.0 / 255.0);
   inCurGray.convertTo(c32, CV_32F, 1.0 / 255.0);
   input_.push_back(figures(c32, temporal::warpBackward(p32, m.backward, cv::INTER_LINEAR), mask));
+  maps_.resize(out_.size());
   for (size_t k = 0; k < out_.size() && k < outPrev.size() && k < outCur.size(); ++k)
-    out_[k].push_back(figures(outCur[k], temporal::warpBackward(outPrev[k], m.backward, cv::INTER_LINEAR), mask));
+    out_[k].push_back(figures(outCur[k], temporal::warpBackward(outPrev[k], m.backward, cv::INTER_LINEAR), mask,
+                              keepMaps_ ? &maps_[k] : nullptr));
   frames_.push_back(seen_);
   return true;
 }

@@ -48,6 +48,11 @@ class WarpError {
   const std::vector<WarpFigures>& inputPerPair() const { return input_; }
   const std::vector<int>& frameOf() const { return frames_; }
 
+  // With keepMaps on, lastBlurredError(k) is the last pair's |blurred difference| of output
+  // k, zero off the mask: where the flicker is.
+  void keepMaps(bool on) { keepMaps_ = on; }
+  const cv::Mat& lastBlurredError(int output = 0) const { return maps_[static_cast<size_t>(output)]; }
+
   // Backwards-compatible means: squared error, raw and blurred.
   double raw() const { return mean().mseRaw; }
   double blurred() const { return mean().mseBlurred; }
@@ -58,6 +63,8 @@ class WarpError {
   std::vector<WarpFigures> input_;
   std::vector<std::vector<WarpFigures>> out_;
   std::vector<int> frames_;
+  bool keepMaps_ = false;
+  std::vector<cv::Mat> maps_;
   int cuts_ = 0, seen_ = 0;
 };
 

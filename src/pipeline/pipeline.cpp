@@ -82,6 +82,7 @@ Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(size
       {"etf_smooth.comp#first", etf + "#define FIRST_PASS 1\n"},
       {"fdog_dog.comp", define("HALF", gaussianRadius(1.6f * params_.fdog.sigmaC))},
       {"fdog_flow.comp", define("HALF", gaussianRadius(params_.fdog.sigmaM))},
+      {"fdog_aa.comp", ""},
       {"features.comp", ""},
       {"mba_eval.comp", ""},
       {"jfa_init.comp", ""},
@@ -116,7 +117,7 @@ void Pipeline::resize(int w, int h) {
   gpu::ensureTexture(rgb_, w, h, GL_RGBA8);
   for (gpu::Texture* t : {&lum_, &tone_, &scratchR_, &dog_, &rows_, &output_, &lineShade_, &style_, &prevStyle_})
     gpu::ensureTexture(*t, w, h, GL_R32F);
-  for (gpu::Texture* t : {&lines_, &prevLines_, &field_, &prevField_, &seeds_, &seedsTmp_, &flow_})
+  for (gpu::Texture* t : {&lines_, &prevLines_, &lineMargin_, &field_, &prevField_, &seeds_, &seedsTmp_, &flow_})
     gpu::ensureTexture(*t, w, h, GL_RG32F);
   for (gpu::Texture* t :
        {&etf_, &etfTmp_, &prevEtf_, &features_, &tensor_, &prevTensor_, &grid_, &gridTmp_, &prevGrid_})
@@ -279,8 +280,12 @@ void Pipeline::lineMapPass(bool warm) {
   gpu::bindSampler(2, prevLines_, false);
   gpu::bindSampler(3, flow_, false);
   gpu::bindSampler(4, valid_, false);
-  gpu::bindImage(0, lines_, GL_WRITE_ONLY);
+  gpu::bindImage(0, lineMargin_, GL_WRITE_ONLY);
   flow.dispatch2D(width_, height_);
+  const auto& aa = program("fdog_aa.comp");
+  gpu::bindSampler(0, lineMargin_, false);
+  gpu::bindImage(0, lines_, GL_WRITE_ONLY);
+  aa.dispatch2D(width_, height_);
 }
 
 void Pipeline::featurePass() {

@@ -156,7 +156,7 @@ class Pipeline {
       seeds_, seedsTmp_, grid_, gridTmp_, rows_, output_, lattice_, prevGrid_, prevTensor_, prevField_,
       flow_, valid_, coarseSeeds_, coarseSeedsTmp_, prevEtf_, refineFlags_, refineDist_,
       refErr_, prevRefErr_, lineShade_, prevLines_,
-      style_, prevStyle_;
+      style_, prevStyle_, lineMargin_;
   int seedScale_ = 1;  // cell size of the last jfaPass
   std::future<core::MbaLattice> mbaJob_;
   bool hasPrevious_ = false;

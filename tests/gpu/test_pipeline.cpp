@@ -3,6 +3,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 
@@ -52,13 +55,52 @@ TEST(GpuPipeline, OptionsChangeTheRendering) {
   // mean tone stays about the same: the primitives lighten where lines add ink.)
   std::vector<cv::Mat> map;
   cv::split(withLines.download(Stage::Lines), map);
-  const cv::Mat onLines = map[0] < 0.5f;
+  // The map is antialiased (fdog_aa.comp): its value is a pixel's white share.
+  const cv::Mat onLines = map[0] < 0.1f;
   ASSERT_GT(cv::countNonZero(onLines), 100);
   EXPECT_LT(cv::mean(lines, onLines)[0], 0.01) << "lines are drawn on top";
+  EXPECT_EQ(cv::countNonZero(lines > map[0] + 1e-5f), 0) << "no pixel is lighter than the line map";
+  EXPECT_GT(cv::countNonZero(map[0] > 0.1f & map[0] < 0.9f), 100) << "line edges are antialiased";
   EXPECT_GT(cv::mean(noLines, onLines)[0], 0.2) << "--no-lines must leave them out";
   EXPECT_NEAR(cv::mean(noLines)[0], cv::mean(lines)[0], 0.05) << "lines and primitives share the tone (render.comp)";
   const cv::Mat hatch = Pipeline(PipelineParams{.sMax = 0.0f, .drawLines = false}).run(img);
   EXPECT_GT(cv::countNonZero(cv::abs(hatch - noLines) > 0.5), img.total() / 20);
+}
+
+// The line map is antialiased (fdog_aa.comp): a dark line moved across the pixels in
+// 0.1 px steps keeps its ink, where a thresholded map gains or loses whole pixel columns
+// (which flickers on video). The ink is the sum of (1 - white share) over the line's
+// rows; the thresholded map's is its count of pixels under 0.5, measured beside it to
+// show the test tells the two apart.
+TEST(GpuPipeline, LinesKeepTheirInkUnderSubPixelMoves) {
+  const int w = 96, h = 96;
+  std::vector<double> ink, binary;
+  Pipeline p(PipelineParams{});
+  for (int step = 0; step <= 10; ++step) {
+    const double x0 = 47.0 + 0.1 * step;
+    cv::Mat img(h, w, CV_8UC3);
+    for (int x = 0; x < w; ++x) {
+      const double d = (x + 0.5 - x0) / 1.5;
+      const int v = static_cast<int>(std::lround(255.0 * (1.0 - 0.8 * std::exp(-0.5 * d * d))));
+      img.col(x).setTo(cv::Scalar(v, v, v));
+    }
+    p.run(img);
+    std::vector<cv::Mat> map;
+    cv::split(p.download(Stage::Lines), map);
+    const cv::Mat rows = map[0](cv::Rect(0, 24, w, h - 48));
+    ink.push_back(cv::sum(1.0 - rows)[0] / rows.rows);
+    binary.push_back(static_cast<double>(cv::countNonZero(rows < 0.5f)) / rows.rows);
+  }
+  auto spread = [](const std::vector<double>& v) {
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    return std::pair{*lo, *hi};
+  };
+  const auto [lo, hi] = spread(ink);
+  const auto [blo, bhi] = spread(binary);
+  std::printf("[ lines    ] ink per row %.3f .. %.3f px; thresholded %.3f .. %.3f px\n", lo, hi, blo, bhi);
+  ASSERT_GT(lo, 1.0) << "the line must be found";
+  EXPECT_LT(hi - lo, 0.05 * lo) << "a sub-pixel move must keep the line's ink";
+  EXPECT_GT(bhi - blo, 2.0 * (hi - lo)) << "the thresholded map jumps by whole pixels";
 }
 
 // Golden frame-diff on a bundled still. Thresholds:
