@@ -39,11 +39,16 @@ add_custom_command(
   COMMENT "Validating and embedding GLSL shaders"
   VERBATIM)
 
+# --- output files: temporary names, renamed into place (used by both layers below) ---
+add_library(hedcut_files STATIC src/io/temp_name.cpp)
+target_include_directories(hedcut_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_options(hedcut_files PRIVATE ${HEDCUT_WARNINGS})
+
 # --- video/: the libav layer, frames in and frames out, knowing nothing of stylization ---
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libswresample libavutil)
 add_library(hedcut_video STATIC video/av.cpp video/reader.cpp video/writer.cpp)
 target_include_directories(hedcut_video PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(hedcut_video PUBLIC PkgConfig::LIBAV OpenCVModules::OpenCV)
+target_link_libraries(hedcut_video PUBLIC PkgConfig::LIBAV OpenCVModules::OpenCV hedcut_files)
 target_compile_options(hedcut_video PRIVATE ${HEDCUT_WARNINGS})
 
 # --- the library ----------------------------------------------------------------------
@@ -63,7 +68,7 @@ add_library(hedcut_core STATIC
   ${HEDCUT_SHADER_CPP})
 target_include_directories(hedcut_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hedcut_core PUBLIC PkgConfig::EPOXY PkgConfig::EGL OpenCVModules::OpenCV
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json hedcut_files)
 target_compile_options(hedcut_core PRIVATE ${HEDCUT_WARNINGS})
 target_compile_definitions(hedcut_core PUBLIC HEDCUT_VERSION="${PROJECT_VERSION}")
 

@@ -12,11 +12,11 @@ trap 'rm -rf "$T"' EXIT
 "$B/tests/hedcut-make-clip" clips/city.mp4 "$T/c20.mkv" --video --width 720 --height 528 --frames 20 --crf 20
 "$B/hedcut" --gpu-info
 rss() { /usr/bin/time -f %M "$@" 2>&1 >/dev/null | tail -1; }
-echo "== warm, 80 frames"; "$B/hedcut" "$T/c80.mkv" -o "$T/w.mp4" --quiet 2>&1 | tail -1 || true
-"$B/hedcut" "$T/c80.mkv" -o "$T/w.mp4" 2>&1 | tail -1
-echo "== cold, 80 frames"; "$B/hedcut" "$T/c80.mkv" -o "$T/c.mp4" --cold 2>&1 | tail -1
-echo "== per pass (warm, synchronous timing)"; "$B/hedcut" "$T/c80.mkv" -o "$T/t.mp4" --timings --quiet 2>&1
-echo "== per pass (cold, synchronous timing)"; "$B/hedcut" "$T/c80.mkv" -o "$T/t.mp4" --timings --quiet --cold 2>&1
-r80=$(rss "$B/hedcut" "$T/c80.mkv" -o "$T/r80.mp4" --quiet)
-r20=$(rss "$B/hedcut" "$T/c20.mkv" -o "$T/r20.mp4" --quiet)
+echo "== warm, 80 frames"; "$B/hedcut" "$T/c80.mkv" -o "$T/w.mp4" -y --quiet 2>&1 | tail -1 || true
+"$B/hedcut" "$T/c80.mkv" -o "$T/w.mp4" -y 2>&1 | tail -1
+echo "== cold, 80 frames"; "$B/hedcut" "$T/c80.mkv" -o "$T/c.mp4" -y --cold 2>&1 | tail -1
+echo "== per pass (warm, synchronous timing)"; "$B/hedcut" "$T/c80.mkv" -o "$T/t.mp4" -y --timings --quiet 2>&1
+echo "== per pass (cold, synchronous timing)"; "$B/hedcut" "$T/c80.mkv" -o "$T/t.mp4" -y --timings --quiet --cold 2>&1
+r80=$(rss "$B/hedcut" "$T/c80.mkv" -o "$T/r80.mp4" -y --quiet)
+r20=$(rss "$B/hedcut" "$T/c20.mkv" -o "$T/r20.mp4" -y --quiet)
 echo "== peak RSS: 80 frames ${r80} KiB, 20 frames ${r20} KiB, ratio $(awk -v a="$r80" -v b="$r20" 'BEGIN { printf "%.3f", a / b }')"

@@ -54,8 +54,8 @@ for entry in "${CLIPS[@]}"; do
   [ -f "$clip" ] || "$MK" "$src" "$clip" --video --crf 18 $args >/dev/null
   if [ "${REUSE:-0}" != 1 ] || [ ! -f "$C/out/$name-cold.mkv" ]; then
     rm -f "$C/out/$name-warm.mkv" "$C/out/$name-cold.mkv"
-    "$H" "$clip" -o "$C/out/$name-warm.mkv" --quiet
-    "$H" "$clip" -o "$C/out/$name-cold.mkv" --quiet --cold
+    "$H" "$clip" -o "$C/out/$name-warm.mkv" -y --quiet
+    "$H" "$clip" -o "$C/out/$name-cold.mkv" -y --quiet --cold
   fi
   "$M" metrics "$clip" "$C/out/$name-warm.mkv" "$C/out/$name-cold.mkv" --labels warm,cold \
     --plot "$ROOT/docs/images/coherence-$name.png" --every 1000 > "$C/out/$name.json"
@@ -83,7 +83,7 @@ long="$C/clips/long.mkv"
 [ -f "$long" ] || "$MK" "$VTEST" "$long" --video --width 384 --height 288 --frames 320 --fps 10 --crf 18 >/dev/null
 if [ "${REUSE:-0}" != 1 ] || [ ! -f "$C/out/long-warm.mkv" ]; then
   rm -f "$C/out/long-warm.mkv"
-  "$H" "$long" -o "$C/out/long-warm.mkv" --quiet --smax 100 --no-lines
+  "$H" "$long" -o "$C/out/long-warm.mkv" -y --quiet --smax 100 --no-lines
 fi
 "$M" metrics "$long" "$C/out/long-warm.mkv" --every 299 > "$C/out/long.json"
 python3 - "$C/out/long.json" > "$C/long.md" <<'PY'

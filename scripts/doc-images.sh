@@ -6,8 +6,8 @@ out=docs/images
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$out"
-build/hedcut clips/chelsea.png -o "$out/chelsea-hedcut.png" --debug-dir "$tmp/chelsea"
-build/hedcut clips/coffee.png -o "$out/coffee-hedcut.png"
+build/hedcut clips/chelsea.png -o "$out/chelsea-hedcut.png" -y --debug-dir "$tmp/chelsea"
+build/hedcut clips/coffee.png -o "$out/coffee-hedcut.png" -y
 for f in 01-tone 02-lines 03-features 04-field-lic 05-stripes-t0 06-stripes-t1 07-grid; do
   cp "$tmp/chelsea/$f.png" "$out/chelsea-$f.png"
 done

@@ -8,6 +8,6 @@ scripts/install-deps.sh
 scripts/build.sh
 mkdir -p out
 build/hedcut --gpu-info
-build/hedcut clips/city.mp4 -o out/city-hedcut.mp4
-build/hedcut clips/chelsea.png -o out/chelsea-hedcut.png --debug-dir out/chelsea-stages --timings
+build/hedcut clips/city.mp4 -o out/city-hedcut.mp4 -y
+build/hedcut clips/chelsea.png -o out/chelsea-hedcut.png -y --debug-dir out/chelsea-stages --timings
 echo "wrote out/city-hedcut.mp4, out/chelsea-hedcut.png and out/chelsea-stages/"

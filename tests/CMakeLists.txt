@@ -43,3 +43,10 @@ add_test(NAME VideoCli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/video/test_video_cli.
          $<TARGET_FILE:hedcut-make-clip> $<TARGET_FILE:hedcut-probe> ${PROJECT_SOURCE_DIR}/clips
          ${CMAKE_CURRENT_SOURCE_DIR}/golden ${CMAKE_CURRENT_BINARY_DIR}/video-out)
 set_tests_properties(VideoCli PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# The run always ends, cleanly: write errors, missing folders, FIFOs, size changes,
+# signals, stale temporaries, odd sizes. Exit 77 without a GPU.
+add_test(NAME VideoReliability COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/video/test_reliability.sh $<TARGET_FILE:hedcut>
+         $<TARGET_FILE:hedcut-make-clip> $<TARGET_FILE:hedcut-probe> ${PROJECT_SOURCE_DIR}/clips
+         ${CMAKE_CURRENT_BINARY_DIR}/reliability-out)
+set_tests_properties(VideoReliability PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -60,32 +60,48 @@ VideoReader::VideoReader(const std::string& path, double startSeconds) : path_(p
   info_.codecName = codec->name;
   info_.imageSequence = std::strstr(fmt_->iformat->name, "image2") != nullptr;
 
-  if (startSeconds > 0.0) {
-    startPts_ = static_cast<int64_t>(std::llround(startSeconds / av_q2d(st->time_base)));
-    if (st->start_time != AV_NOPTS_VALUE) startPts_ += st->start_time;
-    r = av_seek_frame(fmt_.get(), videoStream_, startPts_, AVSEEK_FLAG_BACKWARD);
-    if (r < 0) throw VideoError(path, "cannot seek to " + std::to_string(startSeconds) + " s: " + averr(r));
-    if (info_.frameCountEstimate > 0)
-      info_.frameCountEstimate = std::max<int64_t>(
-          0, info_.frameCountEstimate - static_cast<int64_t>(std::llround(startSeconds * av_q2d(info_.frameRate))));
-  }
   frame_ = makeFrame();
   pkt_ = makePacket();
+  if (startSeconds > 0.0) seek(startSeconds);
+}
+
+void VideoReader::seek(double startSeconds) {
+  if (nextIndex_ > 0 || startPts_ != AV_NOPTS_VALUE) throw VideoError(path_, "seek after reading (internal error)");
+  if (startSeconds <= 0.0) return;
+  const AVStream* st = fmt_->streams[videoStream_];
+  startPts_ = static_cast<int64_t>(std::llround(startSeconds / av_q2d(st->time_base)));
+  if (st->start_time != AV_NOPTS_VALUE) startPts_ += st->start_time;
+  const int r = av_seek_frame(fmt_.get(), videoStream_, startPts_, AVSEEK_FLAG_BACKWARD);
+  if (r < 0) throw VideoError(path_, "cannot seek to " + std::to_string(startSeconds) + " s: " + averr(r));
+  if (info_.frameCountEstimate > 0)
+    info_.frameCountEstimate = std::max<int64_t>(
+        0, info_.frameCountEstimate - static_cast<int64_t>(std::llround(startSeconds * av_q2d(info_.frameRate))));
 }
 
 void VideoReader::convert(const AVFrame& f, DecodedFrame& out) {
+  // Every frame comes out at the stream's first size: a stream whose size changes midway
+  // (an image sequence of mixed sizes, a spliced broadcast) is scaled to it, so the
+  // frames that follow stay one clip for the flow, the warm start and the encoder.
+  if (f.width != info_.width || f.height != info_.height) ++resized_;
   if (!sws_ || swsW_ != f.width || swsH_ != f.height || swsFmt_ != f.format) {
-    sws_.reset(sws_getContext(f.width, f.height, static_cast<AVPixelFormat>(f.format), f.width, f.height,
+    sws_.reset(sws_getContext(f.width, f.height, static_cast<AVPixelFormat>(f.format), info_.width, info_.height,
                               AV_PIX_FMT_BGR24, SWS_BILINEAR, nullptr, nullptr, nullptr));
     if (!sws_) throw VideoError(path_, "cannot convert the decoded pixel format");
     swsW_ = f.width;
     swsH_ = f.height;
     swsFmt_ = f.format;
   }
-  out.bgr.create(f.height, f.width, CV_8UC3);
-  uint8_t* dst[1] = {out.bgr.data};
-  int dstStride[1] = {static_cast<int>(out.bgr.step)};
+  // swscale's SIMD paths write whole vectors past the end of a row: into a tight
+  // 3-bytes-a-pixel buffer that overran the heap (a 10 px wide clip crashed). It writes
+  // into rows padded to 64 bytes, with a spare row, and the frame is copied out.
+  const int stride = (info_.width * 3 + 63) / 64 * 64;
+  if (scratch_.rows != info_.height + 1 || static_cast<int>(scratch_.step) != stride)
+    scratch_.create(info_.height + 1, stride, CV_8UC1);
+  uint8_t* dst[1] = {scratch_.data};
+  int dstStride[1] = {stride};
   sws_scale(sws_.get(), f.data, f.linesize, 0, f.height, dst, dstStride);
+  out.bgr.create(info_.height, info_.width, CV_8UC3);
+  for (int y = 0; y < info_.height; ++y) std::memcpy(out.bgr.ptr(y), scratch_.ptr(y), static_cast<size_t>(info_.width) * 3);
 }
 
 bool VideoReader::receive(DecodedFrame& out) {

@@ -41,6 +41,9 @@ class VideoReader {
   // Opens `path`; when startSeconds > 0, seeks there (to the key frame before it) and
   // drops the frames before startSeconds.
   explicit VideoReader(const std::string& path, double startSeconds = 0.0);
+  // The same seek, once, before the first read(): so that an input that can be opened only
+  // once (a pipe or FIFO) is opened once, and its rate known before choosing the start.
+  void seek(double startSeconds);
 
   const VideoInfo& info() const { return info_; }
   const std::string& path() const { return path_; }
@@ -57,6 +60,8 @@ class VideoReader {
   // sequence where damaged data was skipped.
   int64_t corruptPackets() const { return corrupt_ + lost_; }
   bool truncated() const { return truncated_; }
+  // Frames decoded at another size than the stream's first, and scaled to it.
+  int64_t resizedFrames() const { return resized_; }
 
  private:
   bool receive(DecodedFrame& out);
@@ -66,6 +71,7 @@ class VideoReader {
   InputFormatPtr fmt_;
   CodecContextPtr dec_;
   SwsPtr sws_;
+  cv::Mat scratch_;  // swscale's padded destination (convert())
   FramePtr frame_;
   PacketPtr pkt_;
   int videoStream_ = -1;
@@ -74,6 +80,7 @@ class VideoReader {
   int64_t startPts_ = AV_NOPTS_VALUE;
   int64_t nextIndex_ = 0;
   int64_t corrupt_ = 0;
+  int64_t resized_ = 0;
   bool truncated_ = false;
   bool flushing_ = false;
   bool pending_ = false;  // pkt_ holds a video packet the decoder refused with EAGAIN

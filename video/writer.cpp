@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 extern "C" {
@@ -40,11 +41,24 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
                          std::function<void(const std::string&)> warn)
     : path_(path), config_(config), warn_(std::move(warn)) {
   imageSequence_ = path.find('%') != std::string::npos;
-  tmpPath_ = imageSequence_ ? path : io::temporarySibling(path);
+  if (imageSequence_) {
+    // The image2 muxer would only say "Input/output error" at the first frame.
+    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
+      throw VideoError(path, "folder " + dir.string() + " does not exist");
+    tmpPath_ = path;
+  } else {
+    tmp_ = io::TempFile(path);
+    tmpPath_ = tmp_.path();
+  }
   AVFormatContext* raw = nullptr;
   int r = avformat_alloc_output_context2(&raw, nullptr, nullptr, tmpPath_.c_str());
   if (r < 0 || !raw) throw VideoError(path, "unsupported output type (use .mp4, .mkv, or a pattern such as %04d.png)");
   fmt_.reset(raw);
+  if (!imageSequence_ && avformat_query_codec(fmt_->oformat, AV_CODEC_ID_H264, FF_COMPLIANCE_NORMAL) != 1)
+    throw VideoError(path, std::string("the ") + fmt_->oformat->name +
+                               " container cannot hold H.264 video (use .mp4, .mkv, .mov, or a pattern such as %04d.png)");
 
   // yuv420p needs even sizes: pad by one pixel (edge replicated).
   padW_ = config.width + (config.width % 2);
@@ -169,12 +183,8 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
   if (r < 0) throw VideoError(path, "frame buffer: " + averr(r));
 }
 
-VideoWriter::~VideoWriter() {
-  if (!finished_ && !imageSequence_) {
-    fmt_.reset();
-    std::remove(tmpPath_.c_str());
-  }
-}
+// fmt_ (closing the file) goes before tmp_, which removes it unless finish() renamed it.
+VideoWriter::~VideoWriter() = default;
 
 void VideoWriter::write(const cv::Mat& in, int64_t pts) {
   CV_Assert(in.cols == config_.width && in.rows == config_.height);
@@ -190,8 +200,14 @@ void VideoWriter::write(const cv::Mat& in, int64_t pts) {
   }
   int r = av_frame_make_writable(frame_.get());
   if (r < 0) throw VideoError(path_, "frame buffer: " + averr(r));
-  const uint8_t* srcData[1] = {img.data};
-  const int srcStride[1] = {static_cast<int>(img.step)};
+  // swscale's SIMD paths read whole vectors past a row's end: the rows go through a
+  // buffer padded to 64 bytes, with a spare row, so no read leaves it.
+  const int rowBytes = padW_ * static_cast<int>(img.elemSize());
+  const int stride = (rowBytes + 63) / 64 * 64;
+  if (src_.rows != padH_ + 1 || static_cast<int>(src_.step) != stride) src_ = cv::Mat::zeros(padH_ + 1, stride, CV_8UC1);
+  for (int y = 0; y < padH_; ++y) std::memcpy(src_.ptr(y), img.ptr(y), static_cast<size_t>(rowBytes));
+  const uint8_t* srcData[1] = {src_.data};
+  const int srcStride[1] = {stride};
   sws_scale(sws_.get(), srcData, srcStride, 0, padH_, frame_->data, frame_->linesize);
   int64_t p = pts - config_.ptsOffset;
   if (lastPts_ != AV_NOPTS_VALUE && p <= lastPts_) p = lastPts_ + 1;  // encoders need rising pts
@@ -311,6 +327,7 @@ void VideoWriter::writeOtherPacket(const AVPacket& in) {
 
 void VideoWriter::finish() {
   if (finished_) return;
+  if (frames_ == 0) throw VideoError(path_, "no frames were written");
   for (auto& t : transcodes_) {
     transcodePacket(*t, nullptr);   // drain the decoder
     resampleIntoFifo(*t, nullptr);  // and the resampler
@@ -327,8 +344,8 @@ void VideoWriter::finish() {
     if (fmt_->pb->error < 0) throw VideoError(path_, "write failed: " + averr(fmt_->pb->error));
     avio_closep(&fmt_->pb);
   }
-  if (!imageSequence_ && std::rename(tmpPath_.c_str(), path_.c_str()) != 0)
-    throw VideoError(path_, "cannot rename the finished file into place");
+  if (!imageSequence_ && !tmp_.commit())
+    throw VideoError(path_, std::string("cannot rename the finished file into place: ") + std::strerror(errno));
   finished_ = true;
 }
 

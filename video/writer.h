@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "av.h"
+#include "io/temp_name.h"
 
 namespace hedcut::video {
 
@@ -45,7 +46,8 @@ class VideoWriter {
   void write(const cv::Mat& frame, int64_t pts);
   // A packet of the source's other streams, as read; ignored if its stream is not mapped.
   void writeOtherPacket(const AVPacket& pkt);
-  // Drains the encoder, writes the trailer and renames the file into place.
+  // Drains the encoder, writes the trailer and renames the file into place. Throws,
+  // leaving any file already at the output's name as it was, when no frame was written.
   void finish();
 
   int64_t framesWritten() const { return frames_; }
@@ -55,11 +57,15 @@ class VideoWriter {
   void drain(bool flush);
 
   std::string path_, tmpPath_;
+  // Declared before the libav objects, so it is destroyed after them: the file is closed
+  // before it is removed, also when the constructor throws after opening it.
+  io::TempFile tmp_;
   WriterConfig config_;
   std::function<void(const std::string&)> warn_;
   OutputFormatPtr fmt_;
   CodecContextPtr enc_;
   SwsPtr sws_;
+  cv::Mat src_;  // swscale's padded source (write())
   FramePtr frame_;
   PacketPtr pkt_;
   AVStream* videoStream_ = nullptr;

@@ -3,10 +3,13 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include <atomic>
+#include <cctype>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <signal.h>
+#include <unistd.h>
 #include <string>
 
 #include "app/options.h"
@@ -17,20 +20,51 @@
 #include "gpu/context.h"
 #include "gpu/gl.h"
 #include "io/image_io.h"
+#include "io/temp_name.h"
 #include "pipeline/debug_views.h"
 #include "pipeline/pipeline.h"
 
 namespace {
 
-// Set by SIGINT/SIGTERM; the video loop polls it between frames. A signal handler can
-// only reach a global.
+// Set by the first SIGINT, SIGTERM or SIGHUP of a video run; the frame loop polls it
+// between frames and ends with a playable file of the frames done. A second signal, or
+// the first during a still, removes the temporary output and exits at once. A signal
+// handler can only reach globals.
 std::atomic<bool> gStop{false};
-extern "C" void onSignal(int) { gStop.store(true); }
+std::atomic<bool> gGraceful{false};
+std::atomic<int> gSignals{0};
+extern "C" void onSignal(int) {
+  if (gSignals.fetch_add(1) == 0 && gGraceful.load()) {
+    gStop.store(true);
+    return;
+  }
+  hedcut::io::removeAllTemporaries();
+  static const char msg[] = "hedcut: interrupted; the unfinished output removed\n";
+  [[maybe_unused]] const ssize_t n = ::write(2, msg, sizeof msg - 1);
+  ::_exit(130);
+}
 
+void installSignalHandlers() {
+  struct sigaction sa{};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
+  // A file-size limit (ulimit -f) would kill the process with SIGXFSZ mid-write and
+  // leave the temporary file; ignored, the write fails with EFBIG and is reported.
+  std::signal(SIGXFSZ, SIG_IGN);
+}
+
+// --loglevel: what reaches stderr.
+enum class LogLevel { Quiet, Error, Warning, Info };
+LogLevel gLog = LogLevel::Info;
 
 int fail(const std::string& what, const std::string& why, int code = 1) {
-  std::fprintf(stderr, "hedcut: error: %s: %s\n", what.c_str(), why.c_str());
+  if (gLog >= LogLevel::Error) std::fprintf(stderr, "hedcut: error: %s: %s\n", what.c_str(), why.c_str());
   return code;
+}
+
+void warnLine(const std::string& m) {
+  if (gLog >= LogLevel::Warning) std::fprintf(stderr, "hedcut: warning: %s\n", m.c_str());
 }
 
 // Runs `body`, turning what it throws into the one error line: a file's error names the
@@ -43,20 +77,36 @@ int guarded(const std::string& input, Body&& body) {
     return fail(e.path(), e.what());
   } catch (const hedcut::gpu::GlError& e) {
     return fail("GPU", e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(input, "out of memory");
   } catch (const std::exception& e) {
     return fail(input, e.what());
   }
+}
+
+// The first file an image-sequence pattern (frames/%04d.png) names, frame 1.
+std::string firstOfSequence(const std::string& pattern) {
+  const size_t pct = pattern.find('%');
+  size_t end = pct + 1;
+  while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end]))) ++end;
+  if (pct == std::string::npos || end >= pattern.size() || pattern[end] != 'd') return pattern;
+  const std::string width = pattern.substr(pct + 1, end - pct - 1);
+  std::string number = "1";
+  const size_t w = width.empty() ? 0 : static_cast<size_t>(std::stoul(width));
+  if (number.size() < w) number.insert(0, w - number.size(), '0');
+  return pattern.substr(0, pct) + number + pattern.substr(end + 1);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  installSignalHandlers();
 
   hedcut::PipelineParams params;
-  std::string input, output, debugDir;
+  std::string input, output, debugDir, logLevel = "info";
   std::uint64_t maxPixels = 40'000'000;
-  bool gpuInfo = false, timings = false;
+  bool gpuInfo = false, timings = false, overwrite = false, noOverwrite = false;
 
   CLI::App app{"hedcut: video clips and photographs to hedcut illustrations, after \"Structure grid for\n"
                "directional stippling\" (dots of fixed spacing and varying size along the feature flow, hatching\n"
@@ -66,21 +116,29 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("hedcut ") + HEDCUT_VERSION);
   app.add_option("input", input, "input image (PNG, JPEG, ...) or video (anything libav reads; image sequences as frames/%04d.png)");
   app.add_option("-o,--output", output, "output: .png/.jpg/.jpeg for an image; .mp4, .mkv or frames/%04d.png for a video");
+  auto* yes = app.add_flag("-y,--overwrite", overwrite,
+                           "replace an existing output. Without it an existing output is kept and hedcut exits 1: it "
+                           "cannot ask (it runs in scripts), and a rerun must not replace earlier work by accident");
+  app.add_flag("-n,--no-overwrite", noOverwrite, "never replace an existing output (the default, made explicit)")
+      ->excludes(yes);
   hedcut::app::addPipelineOptions(app, params);
-  app.add_option("--debug-dir", debugDir, "write every intermediate stage as a PNG into this folder");
-  app.add_option("--max-pixels", maxPixels, "refuse inputs with more pixels than this")
+  app.add_option("--debug-dir", debugDir, "stills: write every intermediate stage as a PNG into this folder");
+  app.add_option("--max-pixels", maxPixels, "refuse a still, or a video's frames, with more pixels than this (checked "
+                                            "from the file's header, before decoding)")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 32))->capture_default_str();
   app.add_flag("--timings", timings, "print each pass's time to stderr (per frame on average for video)");
+  app.add_option("--loglevel", logLevel, "what reaches stderr: quiet (nothing), error, warning (no progress), info")
+      ->check(CLI::IsMember({"quiet", "error", "warning", "info"}))->capture_default_str();
   hedcut::app::VideoJobOptions vopt;
   app.add_option("--warm-iterations", params.warmIterations, "video: stripe iterations from the warped previous grid")
       ->check(CLI::Range(0, 100))->capture_default_str();
   app.add_option("--field-blend", params.fieldBlend, "video: weight of the warped previous field tensors and edge flow (0 = none)")
-      ->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
+      ->check(hedcut::app::finite())->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
   app.add_option("--refine-threshold", params.refineThreshold,
                  "video: re-synthesise a 4 x 4 block of the warped grid only where its phase-gradient error rose by "
                  "more than this (phase per pixel, block mean) since it was last synthesised, or its flow is not "
                  "valid; the rest is kept as warped; 0 = everywhere")
-      ->check(CLI::Range(0.0f, 10.0f))->capture_default_str();
+      ->check(hedcut::app::finite())->check(CLI::Range(0.0f, 10.0f))->capture_default_str();
   app.add_option("--refresh-period", params.refreshPeriod,
                  "video: each block of the kept grid is synthesised again once in this many frames (0 = never)")
       ->check(CLI::Range(0, 100000))->capture_default_str();
@@ -89,14 +147,18 @@ int main(int argc, char** argv) {
                  "resolution from 640 px wide (fast-half)")
       ->check(CLI::IsMember({"medium", "fast", "fast-half"}))->capture_default_str();
   app.add_flag("--cold", vopt.cold, "video: process every frame independently (no warm start)");
-  app.add_option("--frames", vopt.maxFrames, "video: stop after N frames")->check(CLI::Range(int64_t{0}, int64_t{1} << 40));
-  app.add_option("--start", vopt.startSeconds, "video: begin at this time, seconds")->check(CLI::Range(0.0, 1e9));
+  app.add_option("--frames", vopt.maxFrames, "video: stop after N frames")->check(CLI::Range(int64_t{1}, int64_t{1} << 40));
+  app.add_option("--start", vopt.startSeconds, "video: begin at this time, seconds")
+      ->check(hedcut::app::finite())->check(CLI::Range(0.0, 1e9));
   app.add_option("--warmup", vopt.warmupFrames, "video: frames before --start stylised to prime the grid, not written")
       ->check(CLI::Range(0, 1000))->capture_default_str();
   app.add_option("--crf", vopt.crf, "video: libx264 quality (0 best .. 51 worst)")->check(CLI::Range(0, 51))
       ->capture_default_str();
-  app.add_option("--preset", vopt.preset, "video: libx264 preset")->capture_default_str();
-  app.add_flag("--quiet", vopt.quiet, "video: no progress display");
+  app.add_option("--preset", vopt.preset, "video: libx264 preset")
+      ->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower",
+                             "veryslow", "placebo"}))
+      ->capture_default_str();
+  app.add_flag("--quiet", vopt.quiet, "no progress display (--loglevel warning)");
   app.add_flag("--gpu-info", gpuInfo, "print the GPU platform, vendor and renderer, then exit");
 
   const auto metricsCommand = hedcut::app::addMetricsCommand(app);
@@ -112,37 +174,70 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hedcut: error: %s\n", e.what());
     return 2;
   }
+  gLog = logLevel == "quiet" ? LogLevel::Quiet : logLevel == "error" ? LogLevel::Error
+         : logLevel == "warning" ? LogLevel::Warning : LogLevel::Info;
+  if (vopt.quiet && gLog > LogLevel::Warning) gLog = LogLevel::Warning;
+  vopt.quiet = gLog < LogLevel::Info;
 
   for (const auto& cmd : {metricsCommand, diffCommand})
     if (const int rc = guarded(input, cmd); rc >= 0) return rc;
-  if (!gpuInfo) {
-    if (input.empty()) return fail("input", "missing (usage: hedcut INPUT -o OUTPUT [options]; see --help)", 2);
-    if (output.empty()) return fail("--output", "missing (usage: hedcut INPUT -o OUTPUT [options])", 2);
-  }
-
-  if (!gpuInfo) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(input, ec)) return fail(input, "is a folder, not an image or a video");
-  }
-  if (!gpuInfo && !hedcut::io::isStillImagePath(input)) {
-    // Video: frames streamed through libav (video/), warm-started frame to frame.
-    av_log_set_level(AV_LOG_QUIET);
-    if (hedcut::io::isStillImagePath(output)) return fail(output, "a video input needs a video output (.mp4, .mkv, or frames/%04d.png)", 2);
-    std::signal(SIGINT, onSignal);
-    std::signal(SIGTERM, onSignal);
-    vopt.input = input;
-    vopt.output = output;
-    vopt.timings = timings;
-    return guarded(input, [&]() -> int {
-      { hedcut::video::VideoReader check(input); }  // bad input is told before any GPU work
+  if (gpuInfo) return guarded(input, [&]() -> int {
       std::string why;
       auto ctx = hedcut::gpu::GpuContext::create(why);
       if (!ctx) return fail("GPU", why);
-      const auto warn = [](const std::string& m) { std::fprintf(stderr, "hedcut: warning: %s\n", m.c_str()); };
-      const auto r = hedcut::app::runVideoJob(vopt, params, gStop, warn);
+      const auto& i = ctx->info();
+      std::printf("platform: %s\nvendor:   %s\nrenderer: %s\nversion:  %s\nmax texture: %d px\n", i.platform.c_str(),
+                  i.vendor.c_str(), i.renderer.c_str(), i.version.c_str(), i.maxTextureSize);
+      return 0;
+    });
+  if (input.empty()) return fail("input", "missing (usage: hedcut INPUT -o OUTPUT [options]; see --help)", 2);
+  if (output.empty()) return fail("--output", "missing (usage: hedcut INPUT -o OUTPUT [options])", 2);
+
+  std::error_code ec;
+  if (std::filesystem::is_directory(input, ec)) return fail(input, "is a folder, not an image or a video");
+  const bool still = hedcut::io::isStillImagePath(input);
+  // Options of the other kind of input are refused rather than silently ignored.
+  for (const char* name : {"--crf", "--preset", "--start", "--frames", "--warmup", "--cold", "--warm-flow",
+                           "--warm-iterations", "--field-blend", "--refine-threshold", "--refresh-period",
+                           "--etf-warm-iterations", "--style-hysteresis", "--line-hysteresis"})
+    if (still && app.count(name) > 0) return fail(name, "applies to video only, and " + input + " is a still image", 2);
+  if (!still && !debugDir.empty()) return fail("--debug-dir", "applies to stills only, and " + input + " is a video", 2);
+
+  // Nothing lost: never the input, never an existing file without -y, and a killed
+  // run's temporary of this output cleared once its process is gone.
+  const bool sequenceOut = output.find('%') != std::string::npos;
+  const std::string firstOut = sequenceOut ? firstOfSequence(output) : output;
+  if (output == input || hedcut::io::sameFile(input, firstOut))
+    return fail(output, "is the input; choose another output name", 2);
+  if (std::filesystem::exists(firstOut, ec) && !overwrite)
+    return fail(firstOut, noOverwrite ? "exists, and -n never replaces it" : "exists (-y replaces it)");
+  if (!sequenceOut) hedcut::io::removeStaleTemporaries(output);
+
+  if (!still) {
+    // Video: frames streamed through libav (video/), warm-started frame to frame.
+    av_log_set_level(AV_LOG_QUIET);
+    if (hedcut::io::isStillImagePath(output)) return fail(output, "a video input needs a video output (.mp4, .mkv, or frames/%04d.png)", 2);
+    gGraceful.store(true);
+    vopt.input = input;
+    vopt.output = output;
+    vopt.timings = timings;
+    vopt.maxPixels = maxPixels;
+    return guarded(input, [&]() -> int {
+      hedcut::video::VideoReader reader(input);  // bad input is told before any GPU work
+      hedcut::app::checkVideoJob(vopt, reader.info());
+      std::string why;
+      auto ctx = hedcut::gpu::GpuContext::create(why);
+      if (!ctx) return fail("GPU", why);
+      vopt.maxTextureSize = ctx->info().maxTextureSize;
+      const auto r = hedcut::app::runVideoJob(vopt, params, reader, gStop, warnLine);
       if (r.corruptPackets > 0)
-        warn(input + ": " + std::to_string(r.corruptPackets) + " corrupt packet(s) or lost frame(s) skipped");
-      if (r.truncated) warn(input + ": the file ends early (truncated?); wrote the frames that decoded");
+        warnLine(input + ": " + std::to_string(r.corruptPackets) + " corrupt packet(s) or lost frame(s) skipped");
+      if (r.truncated) warnLine(input + ": the file ends early (truncated?); wrote the frames that decoded");
+      if (r.interrupted && r.framesWritten == 0) {
+        if (gLog >= LogLevel::Error)
+          std::fprintf(stderr, "hedcut: interrupted before the first frame; %s left as it was\n", output.c_str());
+        return 130;
+      }
       if (!vopt.quiet)
         std::fprintf(stderr, "hedcut: %lld frames in %.1f s (%.2f fps)%s\n", static_cast<long long>(r.framesWritten),
                      r.seconds, r.seconds > 0 ? static_cast<double>(r.framesWritten) / r.seconds : 0.0,
@@ -152,8 +247,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "  refined %.1f %% of the grid's blocks on %lld warm frames (the rest kept as warped)\n",
                      100.0 * r.refinedShare, static_cast<long long>(r.warmFrames));
       if (r.interrupted) {
-        std::fprintf(stderr, "hedcut: interrupted: wrote %lld of %s frames to %s\n", static_cast<long long>(r.framesWritten),
-                     r.framesExpected > 0 ? std::to_string(r.framesExpected).c_str() : "?", output.c_str());
+        if (gLog >= LogLevel::Error)
+          std::fprintf(stderr, "hedcut: interrupted: wrote %lld of %s frames to %s\n",
+                       static_cast<long long>(r.framesWritten),
+                       r.framesExpected > 0 ? std::to_string(r.framesExpected).c_str() : "?", output.c_str());
         return 130;
       }
       return 0;
@@ -161,26 +258,20 @@ int main(int argc, char** argv) {
   }
 
   return guarded(input, [&]() -> int {
-    cv::Mat bgr;
-    if (!gpuInfo) {
-      bgr = hedcut::io::loadImage(input, maxPixels);
-      hedcut::io::checkWritable(output);  // before the work, so a typo costs nothing
-      if (!debugDir.empty()) {
-        std::error_code ec;
-        std::filesystem::create_directories(debugDir, ec);
-        if (ec) return fail(debugDir, "cannot create folder: " + ec.message());
-      }
+    const cv::Mat bgr = hedcut::io::loadImage(input, maxPixels, warnLine);
+    hedcut::io::checkWritable(output);  // before the work, so a typo costs nothing
+    if (!debugDir.empty()) {
+      std::filesystem::create_directories(debugDir, ec);
+      if (ec) return fail(debugDir, "cannot create folder: " + ec.message());
     }
 
     std::string why;
     auto ctx = hedcut::gpu::GpuContext::create(why);
     if (!ctx) return fail("GPU", why);
-    if (gpuInfo) {
-      const auto& i = ctx->info();
-      std::printf("platform: %s\nvendor:   %s\nrenderer: %s\nversion:  %s\n", i.platform.c_str(), i.vendor.c_str(),
-                  i.renderer.c_str(), i.version.c_str());
-      return 0;
-    }
+    const int maxSide = ctx->info().maxTextureSize;
+    if (maxSide > 0 && std::max(bgr.cols, bgr.rows) > maxSide)
+      return fail(input, std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
+                             " is larger than this GPU's largest texture (" + std::to_string(maxSide) + " px a side)");
 
     hedcut::Pipeline pipeline(params);
     pipeline.setSynchronousTiming(timings);

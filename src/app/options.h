@@ -2,6 +2,8 @@
 // The command-line options shared by hedcut and hedcut-quality, bound to PipelineParams.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdlib>
 #include <map>
 #include <string>
 
@@ -9,21 +11,34 @@
 
 namespace hedcut::app {
 
+// NaN passes every range check (each comparison with it is false), and "inf" or 1e999
+// parse as infinities: every floating-point option carries this check as well.
+inline CLI::Validator finite() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(s.c_str(), &end);
+        if (end != s.c_str() && !std::isfinite(v)) return "not a finite number: " + s;
+        return {};
+      },
+      "");
+}
+
 inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
   app.add_option("-d,--spacing", p.spacing, "grid spacing d in pixels (paper: 6)")
       ->check(CLI::Range(2, 64))->capture_default_str();
   app.add_option("-r,--radius", p.radius, "stripe window radius r; 0 means r = d")
       ->check(CLI::Range(0, 64))->capture_default_str();
-  app.add_option("-n,--iterations", p.iterations, "stripe-synthesis iterations per pattern")
+  app.add_option("--iterations", p.iterations, "stripe-synthesis iterations per pattern")
       ->check(CLI::Range(0, 100))->capture_default_str();
   app.add_option("-q,--isophotes", p.isophoteLevels, "isophote quantisation levels q (0 = none)")
       ->check(CLI::Range(0, 4))->capture_default_str();
   app.add_option("--smax", p.sMax, "hatch where the dot radius exceeds this; 0 = pure hatching")
-      ->check(CLI::Range(0.0f, 1000.0f))->capture_default_str();
+      ->check(finite())->check(CLI::Range(0.0f, 1000.0f))->capture_default_str();
   app.add_option("--delta", p.delta, "antialiasing: ink is the covered share of a delta x delta px square about each pixel (0 = hard)")
-      ->check(CLI::Range(0.0f, 8.0f))->capture_default_str();
+      ->check(finite())->check(CLI::Range(0.0f, 8.0f))->capture_default_str();
   app.add_option("--tone-sigma", p.toneSigma, "Gaussian smoothing of the tone map, pixels")
-      ->check(CLI::Range(0.0f, 20.0f))->capture_default_str();
+      ->check(finite())->check(CLI::Range(0.0f, 20.0f))->capture_default_str();
   app.add_option("--seed", p.seed, "seed of the hashed t1 start")->capture_default_str();
   app.add_flag("!--no-lines", p.drawLines, "leave the feature lines out of the output");
   const std::map<std::string, StripeWindow> windows{{"split", StripeWindow::Split}, {"paper", StripeWindow::Paper}};
@@ -40,15 +55,15 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
                  "video: edge-tangent-flow iterations on frames warm-started from the previous one")
       ->check(CLI::Range(0, 10))->capture_default_str();
   app.add_option("--fdog-tau", p.fdog.tau, "FDoG threshold tau on 1 + tanh(H)")
-      ->check(CLI::Range(0.0f, 2.0f))->capture_default_str();
+      ->check(finite())->check(CLI::Range(0.0f, 2.0f))->capture_default_str();
   app.add_option("--style-hysteresis", p.styleHysteresis,
                  "video: where the previous frame hatched, hatching goes on while the dot radius exceeds s_max minus "
                  "this (px); elsewhere it starts at s_max")
-      ->check(CLI::Range(0.0f, 10.0f))->capture_default_str();
+      ->check(finite())->check(CLI::Range(0.0f, 10.0f))->capture_default_str();
   app.add_option("--line-hysteresis", p.fdog.hysteresis,
                  "video: a line of the previous frame stays while H < (1 - this) x the threshold's H; a new one needs "
                  "(1 + this) x it")
-      ->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
+      ->check(finite())->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
 }
 
 }  // namespace hedcut::app

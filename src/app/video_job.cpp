@@ -47,20 +47,43 @@ std::string clock(double s) {
 
 }  // namespace
 
-VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& params, const std::atomic<bool>& stop,
-                           const std::function<void(const std::string&)>& warn) {
+void checkVideoJob(const VideoJobOptions& opt, const video::VideoInfo& info) {
+  const std::string size = std::to_string(info.width) + "x" + std::to_string(info.height);
+  if (static_cast<std::uint64_t>(info.width) * static_cast<std::uint64_t>(info.height) > opt.maxPixels)
+    throw video::VideoError(opt.input, size + " exceeds the limit of " + std::to_string(opt.maxPixels) +
+                                           " pixels a frame (--max-pixels)");
+  if (opt.maxTextureSize > 0 && std::max(info.width, info.height) > opt.maxTextureSize)
+    throw video::VideoError(opt.input, size + " is larger than this GPU's largest texture (" +
+                                           std::to_string(opt.maxTextureSize) + " px a side)");
+  if (opt.startSeconds > 0.0 && info.durationSeconds > 0.0 && opt.startSeconds >= info.durationSeconds) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "--start %.3g s is past the end of the clip (duration %.3g s)", opt.startSeconds,
+                  info.durationSeconds);
+    throw video::VideoError(opt.input, buf);
+  }
+}
+
+VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& params, video::VideoReader& reader,
+                           const std::atomic<bool>& stop, const std::function<void(const std::string&)>& warn) {
   const auto t0 = std::chrono::steady_clock::now();
   VideoJobResult result;
+  const video::VideoInfo& info = reader.info();
+  const std::string size = std::to_string(info.width) + "x" + std::to_string(info.height);
+
+  checkVideoJob(opt, info);
+  // DIS needs a few patches' worth of pixels at its coarsest level; smaller frames
+  // would stop in an OpenCV assertion.
+  const bool tooSmallForFlow = std::min(info.width, info.height) < kMinFlowSide;
+  const bool cold = opt.cold || tooSmallForFlow;
+  if (tooSmallForFlow && !opt.cold)
+    warn(opt.input + ": " + size + " is too small for the optical flow (" + std::to_string(kMinFlowSide) +
+         " px a side or more); every frame runs cold");
 
   // Warm-up frames start that many frame durations before the segment.
   double readFrom = opt.startSeconds;
-  {
-    video::VideoReader probe(opt.input);
-    const double fps = av_q2d(probe.info().frameRate);
-    if (opt.warmupFrames > 0 && fps > 0) readFrom = std::max(0.0, opt.startSeconds - opt.warmupFrames / fps);
-  }
-  video::VideoReader reader(opt.input, readFrom);
-  const video::VideoInfo& info = reader.info();
+  const double rate = av_q2d(info.frameRate);
+  if (opt.warmupFrames > 0 && rate > 0) readFrom = std::max(0.0, opt.startSeconds - opt.warmupFrames / rate);
+  reader.seek(readFrom);
   result.framesExpected = info.frameCountEstimate;
   if (opt.maxFrames >= 0 && (result.framesExpected == 0 || opt.maxFrames < result.framesExpected))
     result.framesExpected = opt.maxFrames;
@@ -100,6 +123,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       using clk = std::chrono::steady_clock;
       cv::Mat prevGray;
       int64_t written = 0;
+      bool sizeChangeSaid = false;
       video::DecodedFrame f;
       for (;;) {
         if (stop.load()) break;
@@ -112,7 +136,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         if (w.write && opt.maxFrames >= 0 && written >= opt.maxFrames) break;
         cv::Mat gray;
         cv::cvtColor(f.bgr, gray, cv::COLOR_BGR2GRAY);
-        if (!opt.cold && !prevGray.empty()) {
+        if (!cold && !prevGray.empty()) {
           const auto f0 = clk::now();
           w.motion = motion.estimate(prevGray, gray);
           flowMs += std::chrono::duration<double, std::milli>(clk::now() - f0).count();
@@ -120,6 +144,11 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
           if (!w.warm) ++result.sceneCuts;
         }
         prevGray = gray;
+        if (reader.resizedFrames() > 0 && !sizeChangeSaid) {
+          sizeChangeSaid = true;
+          warn(opt.input + ": the frame size changes at frame " + std::to_string(f.index + 1) + "; scaled to the first, " +
+               size);
+        }
         w.frame = std::move(f);
         f = {};
         if (w.write) ++written;
@@ -145,11 +174,17 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         }
         else writer.writeOtherPacket(*std::get<AudioPacket>(*item).pkt);
       }
-      if (!failed.load()) writer.finish();
+      // Stopped before any frame: nothing is renamed, and an existing output stays as it
+      // was (the temporary is removed with the writer). With no frame and no stop,
+      // finish() reports the empty run as an error.
+      if (!failed.load() && !(stop.load() && writer.framesWritten() == 0)) writer.finish();
     } catch (...) {
       encodeError = std::current_exception();
-      down.close();
+      failed.store(true);
     }
+    // Whatever ended the loop, nothing more can be written: the GPU thread's next push
+    // fails, and it closes the decoder's queue in turn.
+    down.close();
   });
 
   // The GPU pipeline, on this thread.
@@ -214,8 +249,11 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   } catch (...) {
     gpuError = std::current_exception();
     failed.store(true);
-    up.close();
   }
+  // Every way out of the GPU loop (the end, an error here, the encoder gone) closes both
+  // queues, so a decoder blocked on a full queue and an encoder waiting on an empty one
+  // both wake and end: an encoder that failed used to leave the decoder waiting forever.
+  up.close();
   down.close();
   decoder.join();
   encoder.join();

@@ -14,6 +14,11 @@
 
 #include "core/params.h"
 
+namespace hedcut::video {
+class VideoReader;
+struct VideoInfo;
+}
+
 namespace hedcut::app {
 
 struct VideoJobOptions {
@@ -30,7 +35,12 @@ struct VideoJobOptions {
   // resolution, or the fast preset, at full resolution or (fast-half) at half resolution
   // from 640 px wide.
   std::string warmFlow = "medium";
+  std::uint64_t maxPixels = 40'000'000;  // --max-pixels, a frame's
+  int maxTextureSize = 0;               // the GPU's (GL_MAX_TEXTURE_SIZE); 0 = unchecked
 };
+
+// Frames smaller than this on either side run cold (too small for the optical flow).
+inline constexpr int kMinFlowSide = 16;
 
 struct VideoJobResult {
   int64_t framesWritten = 0;
@@ -53,7 +63,14 @@ struct VideoJobResult {
 // Runs the job. `stop` is polled between frames (SIGINT/SIGTERM set it): the frame in
 // hand is finished, the encoder flushed and the trailer written, so the output plays.
 // Throws video::VideoError or gpu::GlError; warnings go to `warn`.
-VideoJobResult runVideoJob(const VideoJobOptions& options, const PipelineParams& params,
+// The limits a job checks before it allocates anything for the frames: --max-pixels, the
+// GPU's texture size (when options.maxTextureSize is set), --start within the clip.
+// Throws video::VideoError naming the input.
+void checkVideoJob(const VideoJobOptions& options, const video::VideoInfo& info);
+
+// `reader` is the input, opened once by the caller (so that bad input is told before any
+// GPU work, and a pipe is read once) and not yet read; the job seeks it.
+VideoJobResult runVideoJob(const VideoJobOptions& options, const PipelineParams& params, video::VideoReader& reader,
                            const std::atomic<bool>& stop, const std::function<void(const std::string&)>& warn);
 
 }  // namespace hedcut::app

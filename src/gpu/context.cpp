@@ -99,7 +99,8 @@ std::optional<GpuContext> GpuContext::create(std::string& error) {
     GpuContext c;
     c.display_ = dpy;
     c.context_ = ctx;
-    c.info_ = {platform, glString(GL_VENDOR), glString(GL_RENDERER), glString(GL_VERSION)};
+    c.info_ = {platform, glString(GL_VENDOR), glString(GL_RENDERER), glString(GL_VERSION), 0};
+    glGetIntegerv(GL_MAX_TEXTURE_SIZE, &c.info_.maxTextureSize);
     return c;
   };
 

@@ -17,6 +17,7 @@ struct GpuInfo {
   std::string vendor;
   std::string renderer;
   std::string version;
+  int maxTextureSize = 0;  // GL_MAX_TEXTURE_SIZE: the largest frame side the pipeline takes
 };
 
 class GpuContext {

@@ -4,7 +4,10 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
+#include <climits>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -50,6 +53,66 @@ bool jpegSize(std::ifstream& f, int& w, int& h) {
     }
     f.seekg(len - 2, std::ios::cur);
   }
+  return false;
+}
+
+uint32_t le32(const unsigned char* p) { return uint32_t(p[0]) | (uint32_t(p[1]) << 8) | (uint32_t(p[2]) << 16) | (uint32_t(p[3]) << 24); }
+uint16_t le16(const unsigned char* p) { return static_cast<uint16_t>(p[0] | (p[1] << 8)); }
+
+// TIFF: the first IFD's ImageWidth (256) and ImageLength (257), SHORT or LONG.
+bool tiffSize(std::ifstream& f, const unsigned char* head, int& w, int& h) {
+  const bool le = head[0] == 'I';
+  auto u16 = [&](const unsigned char* p) { return le ? le16(p) : be16(p); };
+  auto u32 = [&](const unsigned char* p) { return le ? le32(p) : be32(p); };
+  f.seekg(u32(head + 4));
+  unsigned char n[2];
+  if (!f.read(reinterpret_cast<char*>(n), 2)) return false;
+  const int entries = u16(n);
+  for (int i = 0; i < entries && i < 4096; ++i) {
+    unsigned char e[12];
+    if (!f.read(reinterpret_cast<char*>(e), 12)) return false;
+    const int tag = u16(e), type = u16(e + 2);
+    const uint32_t v = type == 3 ? u16(e + 8) : type == 4 ? u32(e + 8) : 0;
+    if (tag == 256) w = static_cast<int>(std::min<uint32_t>(v, 1u << 30));
+    if (tag == 257) h = static_cast<int>(std::min<uint32_t>(v, 1u << 30));
+  }
+  return w > 0 && h > 0;
+}
+
+// PNM (P1 to P6): the ASCII width and height after the magic, comments skipped.
+bool pnmSize(std::ifstream& f, int& w, int& h) {
+  f.seekg(2);
+  long v[2] = {0, 0};
+  for (long& x : v) {
+    int c = f.get();
+    while (c != EOF && (std::isspace(c) || c == '#')) {
+      if (c == '#')
+        while (c != EOF && c != '\n') c = f.get();
+      c = f.get();
+    }
+    if (c == EOF || !std::isdigit(c)) return false;
+    while (c != EOF && std::isdigit(c) && x < (1L << 30)) {
+      x = x * 10 + (c - '0');
+      c = f.get();
+    }
+  }
+  w = static_cast<int>(v[0]);
+  h = static_cast<int>(v[1]);
+  return true;
+}
+
+// A JPEG's end-of-image marker (FF D9) within its last bytes: a truncated file lacks it.
+bool jpegHasEnd(const std::string& path) {
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
+  const std::streamoff size = f.tellg();
+  const std::streamoff n = std::min<std::streamoff>(size, 4096);
+  std::vector<char> tail(static_cast<size_t>(n));
+  f.seekg(size - n);
+  if (!f.read(tail.data(), n)) return true;  // unreadable: the decoder will say
+  for (std::streamoff i = n - 2; i >= 0; --i)
+    if (static_cast<unsigned char>(tail[static_cast<size_t>(i)]) == 0xFF &&
+        static_cast<unsigned char>(tail[static_cast<size_t>(i + 1)]) == 0xD9)
+      return true;
   return false;
 }
 
@@ -101,6 +164,41 @@ ImageHeader readImageHeader(const std::string& path) {
   } else if (got >= 3 && head[0] == 0xFF && head[1] == 0xD8 && head[2] == 0xFF) {
     h.format = "jpeg";
     if (!jpegSize(f, h.width, h.height)) throw IoError(path, "truncated or corrupt JPEG header");
+  } else if (got >= 26 && head[0] == 'B' && head[1] == 'M') {
+    h.format = "bmp";
+    const uint32_t dib = le32(head + 14);
+    if (dib == 12) {
+      h.width = le16(head + 18);
+      h.height = le16(head + 20);
+    } else if (dib >= 40) {
+      h.width = static_cast<int32_t>(le32(head + 18));
+      const int32_t height = static_cast<int32_t>(le32(head + 22));  // negative: top-down rows
+      h.height = height == INT32_MIN ? 0 : std::abs(height);
+    } else {
+      throw IoError(path, "truncated or corrupt BMP header");
+    }
+  } else if (got >= 30 && std::memcmp(head, "RIFF", 4) == 0 && std::memcmp(head + 8, "WEBP", 4) == 0) {
+    h.format = "webp";
+    if (std::memcmp(head + 12, "VP8 ", 4) == 0) {
+      h.width = le16(head + 26) & 0x3FFF;
+      h.height = le16(head + 28) & 0x3FFF;
+    } else if (std::memcmp(head + 12, "VP8L", 4) == 0) {
+      const uint32_t b = le32(head + 21);
+      h.width = static_cast<int>((b & 0x3FFF) + 1);
+      h.height = static_cast<int>(((b >> 14) & 0x3FFF) + 1);
+    } else if (std::memcmp(head + 12, "VP8X", 4) == 0) {
+      h.width = static_cast<int>((head[24] | (head[25] << 8) | (head[26] << 16)) + 1);
+      h.height = static_cast<int>((head[27] | (head[28] << 8) | (head[29] << 16)) + 1);
+    } else {
+      throw IoError(path, "truncated or corrupt WebP header");
+    }
+  } else if (got >= 8 && ((head[0] == 'I' && head[1] == 'I' && head[2] == 42 && head[3] == 0) ||
+                          (head[0] == 'M' && head[1] == 'M' && head[2] == 0 && head[3] == 42))) {
+    h.format = "tiff";
+    if (!tiffSize(f, head, h.width, h.height)) throw IoError(path, "truncated or corrupt TIFF header");
+  } else if (got >= 3 && head[0] == 'P' && head[1] >= '1' && head[1] <= '6' && std::isspace(head[2])) {
+    h.format = "pnm";
+    if (!pnmSize(f, h.width, h.height)) throw IoError(path, "truncated or corrupt PNM header");
   } else {
     if (!cv::haveImageReader(path)) throw IoError(path, "not an image (unrecognised format)");
     h.format = "other";
@@ -109,7 +207,7 @@ ImageHeader readImageHeader(const std::string& path) {
   return h;
 }
 
-cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels) {
+cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels, const std::function<void(const std::string&)>& warn) {
   const ImageHeader h = readImageHeader(path);
   if (h.format != "other") {
     const std::uint64_t px = std::uint64_t(h.width) * std::uint64_t(h.height);
@@ -129,6 +227,8 @@ cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels) {
     }
   }
   if (img.empty()) throw IoError(path, "cannot decode (corrupt or unsupported image)");
+  if (h.format == "jpeg" && warn && !jpegHasEnd(path))
+    warn(path + ": the JPEG ends early (truncated?); its missing part is filled with grey");
   if (std::uint64_t(img.cols) * std::uint64_t(img.rows) > maxPixels)
     throw IoError(path, std::to_string(img.cols) + "x" + std::to_string(img.rows) + " exceeds the limit of " +
                             std::to_string(maxPixels) + " pixels (--max-pixels)");
@@ -161,23 +261,17 @@ void writeImageAtomic(const std::string& path, const cv::Mat& image) {
   } catch (const cv::Exception& e) {
     throw IoError(path, "cannot encode image: " + std::string(e.err));
   }
-  const std::string tmp = temporarySibling(path);
-  FILE* f = std::fopen(tmp.c_str(), "wb");
+  TempFile tmp(path);
+  FILE* f = std::fopen(tmp.path().c_str(), "wb");
   if (!f) throw IoError(path, std::string("cannot write: ") + std::strerror(errno));
   const size_t n = std::fwrite(bytes.data(), 1, bytes.size(), f);
   const int flushErr = std::fflush(f);
   const int syncErr = ::fsync(fileno(f));
   const int err = errno;
   const int closeErr = std::fclose(f);
-  if (n != bytes.size() || flushErr != 0 || syncErr != 0 || closeErr != 0) {
-    std::remove(tmp.c_str());
+  if (n != bytes.size() || flushErr != 0 || syncErr != 0 || closeErr != 0)
     throw IoError(path, std::string("write failed: ") + std::strerror(err ? err : EIO));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int e = errno;
-    std::remove(tmp.c_str());
-    throw IoError(path, std::string("cannot rename into place: ") + std::strerror(e));
-  }
+  if (!tmp.commit()) throw IoError(path, std::string("cannot rename into place: ") + std::strerror(errno));
 }
 
 bool isStillImagePath(const std::string& path) {

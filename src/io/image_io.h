@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 
 #include "io/path_error.h"
@@ -18,7 +19,9 @@ namespace hedcut::io {
 using IoError = PathError;
 
 struct ImageHeader {
-  std::string format;  // "png", "jpeg", or "other" (decoded by OpenCV without a pre-check)
+  // "png", "jpeg", "bmp", "webp", "tiff", "pnm", or "other" (a format OpenCV reads whose
+  // size is known only after decoding: the pixel limit is then checked after it)
+  std::string format;
   int width = 0, height = 0;
 };
 
@@ -28,7 +31,10 @@ ImageHeader readImageHeader(const std::string& path);
 
 // Loads an image as 8-bit BGR. Throws IoError when the file fails readImageHeader, when
 // width * height exceeds maxPixels (checked before decoding), or when decoding fails.
-cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels);
+// A JPEG whose end-of-image marker is missing (a truncated file, which the decoder fills
+// with grey) decodes with a warning to `warn`.
+cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels,
+                  const std::function<void(const std::string&)>& warn = {});
 
 // Checks that `path` has an extension we can write (.png, .jpg, .jpeg) and that its folder
 // accepts a new file, by creating and removing the temporary file. Throws IoError.

@@ -1,22 +1,56 @@
 #pragma once
-// The temporary name an output is written under before it is renamed into place: a
-// hidden sibling, ".NAME.tmp-PID.EXT", keeping the extension last so that encoders and
-// muxers that choose their format by extension still see it.
-#include <filesystem>
+// Outputs are written under a temporary name beside them and renamed into place when
+// whole, so an output name only ever holds a whole file: ".NAME.tmp-PID.EXT", a hidden
+// sibling that keeps the extension last, so that encoders and muxers that choose their
+// format by extension still see it.
+//
+// TempFile owns one such name: its destructor removes the file unless commit() renamed
+// it into place. Every live TempFile is also listed where a signal handler can reach it
+// (removeAllTemporaries, async-signal-safe), so a second Ctrl-C that ends the process at
+// once leaves nothing behind; a run killed outright (SIGKILL) leaves its file, which
+// removeStaleTemporaries clears on a later run for the same output once that process is
+// gone.
 #include <string>
-
-#include <unistd.h>
 
 namespace hedcut::io {
 
-inline std::string temporarySibling(const std::string& path) {
-  const std::filesystem::path p(path);
-  std::string name = ".";
-  name += p.stem().string();
-  name += ".tmp-";
-  name += std::to_string(::getpid());
-  name += p.extension().string();
-  return (p.parent_path() / name).string();
-}
+std::string temporarySibling(const std::string& path);
+
+class TempFile {
+ public:
+  TempFile() = default;
+  // Names (and lists) the temporary sibling of `finalPath`; creates nothing.
+  explicit TempFile(const std::string& finalPath);
+  ~TempFile();
+  TempFile(TempFile&& other) noexcept;
+  TempFile& operator=(TempFile&& other) noexcept;
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+
+  const std::string& path() const { return tmp_; }
+  const std::string& finalPath() const { return final_; }
+  // Renames the file onto the final name; false (errno set) if that failed, and the
+  // temporary is then still owned and removed later.
+  bool commit();
+  // Removes the file now (if it exists) and forgets it.
+  void discard();
+
+ private:
+  void release();
+  std::string final_, tmp_;
+  int slot_ = -1;
+};
+
+// Unlinks every live TempFile's file. Only async-signal-safe calls: for a signal handler
+// that is about to _exit.
+void removeAllTemporaries() noexcept;
+
+// Removes ".NAME.tmp-PID.EXT" siblings of `finalPath` whose process no longer exists.
+// Returns how many were removed.
+int removeStaleTemporaries(const std::string& finalPath);
+
+// True when `a` and `b` name the same existing file (same device and inode, symlinks
+// followed).
+bool sameFile(const std::string& a, const std::string& b);
 
 }  // namespace hedcut::io

@@ -111,6 +111,11 @@ const gpu::ComputeProgram& Pipeline::program(const char* file) const {
 }
 
 void Pipeline::resize(int w, int h) {
+  GLint maxSide = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSide);
+  if (w <= 0 || h <= 0 || (maxSide > 0 && std::max(w, h) > maxSide))
+    throw gpu::GlError(std::to_string(w) + "x" + std::to_string(h) + " is larger than this GPU's largest texture (" +
+                       std::to_string(maxSide) + " px a side)");
   if (w != width_ || h != height_) hasPrevious_ = false;
   width_ = w;
   height_ = h;

@@ -52,6 +52,64 @@ expect 2 "^hedcut: error: .*--frobnicate" "$CLIPS/chelsea.png" -o "$OUT/out.png"
 expect 2 "^hedcut: error: --output: missing" "$CLIPS/chelsea.png"
 expect 2 "^hedcut: error: input: missing" -o "$OUT/out.png"
 
+# Non-finite numbers pass every range check unless refused (NaN compares false).
+expect 2 "^hedcut: error: --smax: not a finite number: nan" "$CLIPS/chelsea.png" -o "$OUT/out.png" --smax nan
+expect 2 "^hedcut: error: --delta: not a finite number: inf" "$CLIPS/chelsea.png" -o "$OUT/out.png" --delta inf
+expect 2 "^hedcut: error: --tone-sigma: not a finite number: 1e999" "$CLIPS/chelsea.png" -o "$OUT/out.png" --tone-sigma 1e999
+expect 2 "^hedcut: error: --start: not a finite number: nan" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --start nan
+expect 2 "^hedcut: error: --field-blend: not a finite number: -inf" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --field-blend -inf
+expect 2 "^hedcut: error: --frames: Value 0 not in range" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --frames 0
+expect 2 "^hedcut: error: --preset: .*nonsense" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --preset nonsense
+expect 2 "^hedcut: error: --loglevel: .*loud" "$CLIPS/chelsea.png" -o "$OUT/out.png" --loglevel loud
+# Options for the other kind of input are refused, not ignored.
+expect 2 "^hedcut: error: --crf: applies to video only, and $CLIPS/chelsea.png is a still image" "$CLIPS/chelsea.png" -o "$OUT/out.png" --crf 20
+expect 2 "^hedcut: error: --start: applies to video only" "$CLIPS/chelsea.png" -o "$OUT/out.png" --start 1
+expect 2 "^hedcut: error: --cold: applies to video only" "$CLIPS/chelsea.png" -o "$OUT/out.png" --cold
+expect 2 "^hedcut: error: --debug-dir: applies to stills only" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --debug-dir "$OUT/d"
+expect 2 "^hedcut: error: .*-y.*excludes|^hedcut: error: .*excludes" "$CLIPS/chelsea.png" -o "$OUT/out.png" -y -n
+# Video limits before any allocation or GPU work.
+expect 1 "^hedcut: error: $CLIPS/city.mp4: 320x180 exceeds the limit of 1000 pixels a frame \(--max-pixels\)" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --max-pixels 1000
+expect 1 "^hedcut: error: $CLIPS/city.mp4: --start 99 s is past the end of the clip \(duration [0-9.]+ s\)" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --start 99
+# Headers of every still format give the size before decoding.
+printf 'BM\0\0\0\0\0\0\0\0\x36\0\0\0\x28\0\0\0\0\0\1\0\0\0\1\0\1\0\x18\0\0\0\0\0' >"$OUT/huge.bmp"   # 65536 x 65536
+printf 'RIFF\0\0\0\0WEBPVP8X\x0a\0\0\0\0\0\0\0\xff\xff\0\xff\xff\0' >"$OUT/huge.webp"            # 65536 x 65536
+printf 'II*\0\x08\0\0\0\x02\0\0\1\4\0\1\0\0\0\0\0\1\0\1\1\4\0\1\0\0\0\0\0\1\0' >"$OUT/huge.tif"   # 65536 x 65536
+printf 'P6\n# a comment\n70000 70000\n255\n' >"$OUT/huge.ppm"
+expect 1 "^hedcut: error: $OUT/huge.bmp: 65536x65536 exceeds the limit" "$OUT/huge.bmp" -o "$OUT/out.png"
+expect 1 "^hedcut: error: $OUT/huge.webp: 65536x65536 exceeds the limit" "$OUT/huge.webp" -o "$OUT/out.png"
+expect 1 "^hedcut: error: $OUT/huge.tif: 65536x65536 exceeds the limit" "$OUT/huge.tif" -o "$OUT/out.png"
+expect 1 "^hedcut: error: $OUT/huge.ppm: 70000x70000 exceeds the limit" "$OUT/huge.ppm" -o "$OUT/out.png"
+
+# Nothing lost: the input is never the output, and an existing output is kept without -y.
+cp "$CLIPS/chelsea.png" "$OUT/in.png"
+ln -sf "$OUT/in.png" "$OUT/link.png"
+keeps() {  # keeps CODE PATTERN FILE ARGS...: exit CODE, one line, FILE unchanged
+  local code=$1 pattern=$2 file=$3; shift 3
+  local before; before=$(md5sum <"$file")
+  "$HEDCUT" "$@" >"$OUT/stdout" 2>"$OUT/stderr"
+  local rc=$?
+  if [ "$rc" -eq "$code" ] && [ "$(wc -l <"$OUT/stderr")" -eq 1 ] && grep -qE "$pattern" "$OUT/stderr" &&
+     [ "$(md5sum <"$file")" = "$before" ]; then
+    echo "ok:   hedcut $* -> exit $rc, $file kept: $(cat "$OUT/stderr")"; passes=$((passes + 1))
+  else
+    echo "FAIL: hedcut $* -> exit $rc:"; sed 's/^/    /' "$OUT/stderr"; fails=$((fails + 1))
+  fi
+}
+keeps 2 "^hedcut: error: $OUT/in.png: is the input" "$OUT/in.png" "$OUT/in.png" -o "$OUT/in.png" -y
+keeps 2 "^hedcut: error: $OUT/link.png: is the input" "$OUT/in.png" "$OUT/in.png" -o "$OUT/link.png" -y
+keeps 2 "^hedcut: error: $OUT/in.png: is the input" "$OUT/in.png" "$OUT/link.png" -o "$OUT/in.png" -y
+echo "an earlier result" >"$OUT/existing.png"
+keeps 1 "^hedcut: error: $OUT/existing.png: exists \(-y replaces it\)" "$OUT/existing.png" "$CLIPS/chelsea.png" -o "$OUT/existing.png"
+keeps 1 "^hedcut: error: $OUT/existing.png: exists, and -n never replaces it" "$OUT/existing.png" "$CLIPS/chelsea.png" -o "$OUT/existing.png" -n
+echo "an earlier clip" >"$OUT/existing.mp4"
+keeps 1 "^hedcut: error: $OUT/existing.mp4: exists \(-y replaces it\)" "$OUT/existing.mp4" "$CLIPS/city.mp4" -o "$OUT/existing.mp4"
+mkdir -p "$OUT/seq"; echo "frame one" >"$OUT/seq/0001.png"
+keeps 1 "^hedcut: error: $OUT/seq/0001.png: exists \(-y replaces it\)" "$OUT/seq/0001.png" "$CLIPS/city.mp4" -o "$OUT/seq/%04d.png"
+# --loglevel quiet says nothing, even the error; the exit code still tells.
+"$HEDCUT" "$OUT/missing.png" -o "$OUT/out.png" --loglevel quiet 2>"$OUT/stderr"; rc=$?
+if [ $rc -eq 1 ] && [ ! -s "$OUT/stderr" ]; then echo "ok:   --loglevel quiet: exit 1, silent"; passes=$((passes + 1))
+else echo "FAIL: --loglevel quiet: exit $rc"; fails=$((fails + 1)); fi
+
 # No GPU context (glvnd pointed at no vendor): one line naming each EGL platform tried.
 export __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/egl_vendor.json
 expect 1 "^hedcut: error: GPU: no OpenGL 4.5 context: EGL device: .*; EGL surfaceless: " "$CLIPS/chelsea.png" -o "$OUT/out.png"

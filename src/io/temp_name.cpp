@@ -1,0 +1,133 @@
+#include "io/temp_name.h"
+
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace hedcut::io {
+namespace {
+
+// The signal handler's view of the live temporaries: fixed storage, no allocation. A
+// slot is claimed by compare-exchange on its flag, filled, then published.
+constexpr int kSlots = 64;
+constexpr size_t kPathMax = 4096;
+struct Slot {
+  std::atomic<int> state{0};  // 0 free, 1 being filled, 2 live
+  char path[kPathMax];
+};
+std::array<Slot, kSlots> gSlots;
+
+int claim(const std::string& path) {
+  if (path.size() >= kPathMax) return -1;
+  for (int i = 0; i < kSlots; ++i) {
+    int expected = 0;
+    if (gSlots[i].state.compare_exchange_strong(expected, 1)) {
+      std::memcpy(gSlots[i].path, path.c_str(), path.size() + 1);
+      gSlots[i].state.store(2);
+      return i;
+    }
+  }
+  return -1;  // more than kSlots at once: still removed by the destructor
+}
+
+}  // namespace
+
+std::string temporarySibling(const std::string& path) {
+  const std::filesystem::path p(path);
+  std::string name = ".";
+  name += p.stem().string();
+  name += ".tmp-";
+  name += std::to_string(::getpid());
+  name += p.extension().string();
+  return (p.parent_path() / name).string();
+}
+
+TempFile::TempFile(const std::string& finalPath) : final_(finalPath), tmp_(temporarySibling(finalPath)) {
+  slot_ = claim(tmp_);
+}
+
+TempFile::~TempFile() { discard(); }
+
+TempFile::TempFile(TempFile&& o) noexcept : final_(std::move(o.final_)), tmp_(std::move(o.tmp_)), slot_(o.slot_) {
+  o.tmp_.clear();
+  o.slot_ = -1;
+}
+
+TempFile& TempFile::operator=(TempFile&& o) noexcept {
+  if (this != &o) {
+    discard();
+    final_ = std::move(o.final_);
+    tmp_ = std::move(o.tmp_);
+    slot_ = o.slot_;
+    o.tmp_.clear();
+    o.slot_ = -1;
+  }
+  return *this;
+}
+
+void TempFile::release() {
+  if (slot_ >= 0) gSlots[slot_].state.store(0);
+  slot_ = -1;
+  tmp_.clear();
+}
+
+bool TempFile::commit() {
+  if (tmp_.empty()) return false;
+  if (std::rename(tmp_.c_str(), final_.c_str()) != 0) return false;
+  release();
+  return true;
+}
+
+void TempFile::discard() {
+  if (tmp_.empty()) return;
+  ::unlink(tmp_.c_str());
+  release();
+}
+
+void removeAllTemporaries() noexcept {
+  for (auto& s : gSlots)
+    if (s.state.load() == 2) ::unlink(s.path);
+}
+
+int removeStaleTemporaries(const std::string& finalPath) {
+  namespace fs = std::filesystem;
+  const fs::path p(finalPath);
+  std::string prefix = ".";  // built by appending: GCC 12 warns falsely on "." + string
+  prefix += p.stem().string();
+  prefix += ".tmp-";
+  const std::string ext = p.extension().string();
+  const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
+  std::error_code ec;
+  int removed = 0;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= prefix.size() + ext.size() || name.compare(0, prefix.size(), prefix) != 0 ||
+        name.compare(name.size() - ext.size(), ext.size(), ext) != 0)
+      continue;
+    const std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - ext.size());
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+    const pid_t pid = static_cast<pid_t>(std::stol(digits));
+    if (pid == ::getpid()) continue;
+    // Another live run of the same output keeps its file; a gone one's is stale.
+    if (pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH) {
+      std::error_code rmEc;
+      if (fs::remove(it->path(), rmEc)) ++removed;
+    }
+  }
+  return removed;
+}
+
+bool sameFile(const std::string& a, const std::string& b) {
+  struct stat sa{}, sb{};
+  if (::stat(a.c_str(), &sa) != 0 || ::stat(b.c_str(), &sb) != 0) return false;
+  return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+}  // namespace hedcut::io

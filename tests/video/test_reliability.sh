@@ -1,0 +1,129 @@
+#!/usr/bin/env bash
+# The run ends, whatever happens to it: write errors mid-video, a missing folder, a FIFO,
+# frame sizes that change, signals (a second one stops at once; SIGHUP like SIGTERM), a
+# killed run's temporary file, containers whose header fails, frames too small for the
+# flow or too large for the GPU, a truncated JPEG. Each case ends within seconds (every
+# run is under `timeout`, which a hang would hit) with one clear line, and leaves no
+# temporary file and no half-written output behind. Exit 77 without a GPU.
+set -u
+HEDCUT=$1 MAKECLIP=$2 PROBE=$3 CLIPS=$4 OUT=$5
+rm -rf "$OUT"; mkdir -p "$OUT"
+if ! info=$("$HEDCUT" --gpu-info 2>&1); then echo "SKIP: $info"; exit 77; fi
+fails=0 passes=0
+ok() { echo "ok:   $1"; passes=$((passes + 1)); }
+bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
+check() { local what=$1; shift; if "$@"; then ok "$what"; else bad "$what"; fi; }
+fact() { "$PROBE" "$1" | awk -v k="$2" '$1 == k { $1 = ""; sub(/^ /, ""); print }'; }
+notmp() { ! ls -a "$1" | grep -q '\.tmp-'; }
+T=30  # seconds any single case may take; a hang hits it (then SIGKILL 5 s on) and exits 124
+
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/long.mkv" --width 160 --height 120 --frames 400 --dx 0.5
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/pan.mp4" --width 160 --height 120 --frames 24 --dx 2 --dy 1 --audio
+
+# A write error mid-video (a file-size limit: EFBIG) ends the run: every thread joins,
+# the temporary file goes, one line names the output. (This hung before: the encoder
+# stopped, the decoder waited on a full queue forever.)
+timeout -k 5 $T bash -c "ulimit -f 40; exec '$HEDCUT' '$OUT/long.mkv' -o '$OUT/big.mkv' --quiet" 2>"$OUT/efbig.err"; rc=$?
+check "write error mid-video: exit 1, not a hang (rc $rc)" test $rc = 1
+check "write error: one line naming the output" bash -c "[ \$(wc -l <'$OUT/efbig.err') = 1 ] && grep -q '^hedcut: error: $OUT/big.mkv: .*File too large' '$OUT/efbig.err'"
+check "write error: no output, no temporary" bash -c "[ ! -e '$OUT/big.mkv' ] && ! ls -a '$OUT' | grep -q 'big.tmp-'"
+
+# An image sequence into a folder that does not exist: said before any work.
+timeout -k 5 $T "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/nowhere/%04d.png" 2>"$OUT/nofolder.err"; rc=$?
+check "sequence into a missing folder: exit 1 (rc $rc)" test $rc = 1
+check "sequence into a missing folder: says so" grep -q "^hedcut: error: $OUT/nowhere/%04d.png: folder $OUT/nowhere does not exist" "$OUT/nofolder.err"
+
+# A container whose header cannot be written (GIF takes no H.264): no temporary left.
+timeout -k 5 $T "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/out.gif" 2>"$OUT/gif.err"; rc=$?
+check "unwritable container: exit 1, one line naming it (rc $rc)" bash -c "[ $rc = 1 ] && [ \$(wc -l <'$OUT/gif.err') = 1 ] && grep -q '^hedcut: error: $OUT/out.gif: the gif container cannot hold H.264' '$OUT/gif.err'"
+check "unwritable container: no temporary left" notmp "$OUT"
+
+# A FIFO is read once (it used to be opened two or three times, and hung).
+mkfifo "$OUT/fifo.mkv"
+cat "$OUT/pan.mp4" >"$OUT/fifo.mkv" &
+timeout -k 5 $T "$HEDCUT" "$OUT/fifo.mkv" -o "$OUT/fifo-out.mkv" --quiet 2>"$OUT/fifo.err"; rc=$?
+kill %1 2>/dev/null; wait 2>/dev/null
+check "FIFO input: exit 0 (rc $rc)" test $rc = 0
+check "FIFO input: all frames" test "$(fact "$OUT/fifo-out.mkv" video_frames)" = 24
+
+# The frame size changes midway (an image sequence of two sizes): scaled to the first,
+# said once, warm and --cold alike.
+mkdir -p "$OUT/mixed"
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/mixed/a%04d.png" --width 160 --height 120 --frames 4 --dx 1
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/mixed/b%04d.png" --width 120 --height 96 --frames 4 --dx 1
+for i in 1 2 3 4; do mv "$OUT/mixed/a000$i.png" "$OUT/mixed/000$i.png"; mv "$OUT/mixed/b000$i.png" "$OUT/mixed/000$((i + 4)).png"; done
+for mode in warm cold; do
+  extra=(); [ $mode = cold ] && extra=(--cold)
+  timeout -k 5 $T "$HEDCUT" "$OUT/mixed/%04d.png" -o "$OUT/mixed-$mode.mkv" --quiet "${extra[@]}" 2>"$OUT/mixed-$mode.err"; rc=$?
+  check "size change ($mode): exit 0 (rc $rc)" test $rc = 0
+  check "size change ($mode): every frame, at the first size" test "$(fact "$OUT/mixed-$mode.mkv" video_frames) $(fact "$OUT/mixed-$mode.mkv" size)" = "8 160x120"
+  check "size change ($mode): said once" test "$(grep -c 'the frame size changes at frame 5; scaled to the first, 160x120' "$OUT/mixed-$mode.err")" = 1
+done
+
+# Frames too small for the optical flow run cold, with a note.
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/tiny.mkv" --width 10 --height 10 --frames 6 --dx 1
+timeout -k 5 $T "$HEDCUT" "$OUT/tiny.mkv" -o "$OUT/tiny-out.mkv" --quiet 2>"$OUT/tiny.err"; rc=$?
+check "10x10 video: exit 0 (rc $rc)" test $rc = 0
+check "10x10 video: runs cold, said once" test "$(grep -c 'too small for the optical flow.*cold' "$OUT/tiny.err")" = 1
+check "10x10 video: every frame" test "$(fact "$OUT/tiny-out.mkv" video_frames)" = 6
+
+# Frames wider than the GPU's largest texture: named with the limit, before any work.
+max=$(sed -n 's/^max texture: \([0-9]*\) px$/\1/p' <<<"$info")
+if [ -n "$max" ] && [ "$max" -lt 30000 ]; then
+  w=$((max + 16))
+  mkdir -p "$OUT/wide"
+  "$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/wide/%04d.png" --width $w --height 8 --frames 2 --dx 1
+  timeout -k 5 $T "$HEDCUT" "$OUT/wide/%04d.png" -o "$OUT/wide.mkv" 2>"$OUT/wide.err"; rc=$?
+  check "video past the texture size: exit 1, named (rc $rc)" grep -q "^hedcut: error: $OUT/wide/%04d.png: ${w}x8 is larger than this GPU's largest texture ($max px a side)" "$OUT/wide.err"
+  timeout -k 5 $T "$HEDCUT" "$OUT/wide/0001.png" -o "$OUT/wide.png" 2>"$OUT/wide-still.err"; rc=$?
+  check "still past the texture size: exit 1, named (rc $rc)" bash -c "[ $rc = 1 ] && grep -q '^hedcut: error: $OUT/wide/0001.png: ${w}x8 is larger than this GPU' '$OUT/wide-still.err'"
+fi
+
+# A truncated JPEG decodes, with a warning.
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/whole.jpg" --loglevel error
+head -c $(($(stat -c %s "$OUT/whole.jpg") * 2 / 3)) "$OUT/whole.jpg" >"$OUT/cut.jpg"
+timeout -k 5 $T "$HEDCUT" "$OUT/cut.jpg" -o "$OUT/cut-out.png" 2>"$OUT/cut.err"; rc=$?
+check "truncated JPEG: exit 0, with a warning (rc $rc)" bash -c "[ $rc = 0 ] && grep -q '^hedcut: warning: $OUT/cut.jpg: the JPEG ends early' '$OUT/cut.err'"
+
+# A killed run's temporary (its process gone) is cleared by the next run of that output;
+# a live process's is left alone.
+dead=$(sh -c 'echo $$')
+touch "$OUT/.pan-out.tmp-$dead.mkv" "$OUT/.pan-out.tmp-$$.mkv"
+timeout -k 5 $T "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/pan-out.mkv" --quiet; rc=$?
+check "stale temporary of a gone process removed (rc $rc)" test ! -e "$OUT/.pan-out.tmp-$dead.mkv"
+check "a live process's temporary kept" test -e "$OUT/.pan-out.tmp-$$.mkv"
+rm -f "$OUT/.pan-out.tmp-$$.mkv"
+
+# Signals. Interrupted early, an existing output is either untouched (no frame yet) or a
+# playable file of the frames done, never a file without a stream.
+cp "$OUT/pan-out.mkv" "$OUT/keep.mkv"; before=$(md5sum <"$OUT/keep.mkv")
+"$HEDCUT" "$OUT/long.mkv" -o "$OUT/keep.mkv" -y --quiet 2>"$OUT/early.err" &
+pid=$!; sleep 0.3; kill -INT $pid; wait $pid; rc=$?
+if [ "$(md5sum <"$OUT/keep.mkv")" = "$before" ]; then
+  check "SIGINT at 0.3 s: exit 130, output kept as it was (rc $rc)" bash -c "[ $rc = 130 ] && grep -q 'left as it was' '$OUT/early.err'"
+else
+  n=$(fact "$OUT/keep.mkv" video_frames)
+  check "SIGINT at 0.3 s: exit 130, a playable output of $n frames (rc $rc)" test $rc = 130 -a "${n:-0}" -gt 0
+fi
+check "SIGINT at 0.3 s: no temporary left" notmp "$OUT"
+# SIGHUP is SIGTERM: the frame in hand is finished, the file plays.
+"$HEDCUT" "$OUT/long.mkv" -o "$OUT/hup.mkv" --quiet 2>"$OUT/hup.err" &
+pid=$!
+for _ in $(seq 1 100); do sleep 0.1; ls -a "$OUT" | grep -q 'hup.tmp-' && break; done
+sleep 1.5; kill -HUP $pid; wait $pid; rc=$?
+n=$(fact "$OUT/hup.mkv" video_frames)
+check "SIGHUP: exit 130, a playable file of $n frames (rc $rc)" test $rc = 130 -a "${n:-0}" -gt 0
+# A second signal stops at once and removes the temporary. (Larger frames, so that the
+# first signal's orderly stop is still finishing its frame when the second comes.)
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/big.mkv" --width 448 --height 296 --frames 60 --dx 0.5
+"$HEDCUT" "$OUT/big.mkv" -o "$OUT/twice.mkv" --quiet 2>"$OUT/twice.err" &
+pid=$!
+for _ in $(seq 1 100); do sleep 0.1; ls -a "$OUT" | grep -q 'twice.tmp-' && break; done
+# (Two signals sent back to back can merge into one pending signal: 0.2 s apart.)
+sleep 1; kill -TERM $pid; sleep 0.2; start=$(date +%s.%N); kill -TERM $pid; wait $pid; rc=$?
+took=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
+check "second signal: exit 130 within 2 s (rc $rc, ${took} s)" awk -v r=$rc -v t="$took" 'BEGIN { exit !(r == 130 && t < 2) }'
+check "second signal: no output, no temporary" bash -c "[ ! -e '$OUT/twice.mkv' ] && ! ls -a '$OUT' | grep -q 'twice.tmp-'"
+
+echo "$passes passed, $fails failed"
+[ "$fails" -eq 0 ]
