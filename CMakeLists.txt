@@ -39,9 +39,11 @@ add_custom_command(
   COMMENT "Validating and embedding GLSL shaders"
   VERBATIM)
 
-# --- output files: temporary names, renamed into place (used by both layers below) ---
-add_library(hedcut_files STATIC src/io/temp_name.cpp)
+# --- files: image headers and decoding, temporary names renamed into place (used by
+# both layers below, and by the fuzzers on their own) ---
+add_library(hedcut_files STATIC src/io/temp_name.cpp src/io/image_io.cpp)
 target_include_directories(hedcut_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(hedcut_files PUBLIC OpenCVModules::OpenCV)
 target_compile_options(hedcut_files PRIVATE ${HEDCUT_WARNINGS})
 
 # --- video/: the libav layer, frames in and frames out, knowing nothing of stylization ---
@@ -61,7 +63,6 @@ add_library(hedcut_core STATIC
   src/pipeline/pipeline.cpp
   src/pipeline/debug_views.cpp
   src/pipeline/stripe_source.cpp
-  src/io/image_io.cpp
   src/metrics/quality.cpp
   src/temporal/motion.cpp
   src/metrics/temporal_metrics.cpp
@@ -80,6 +81,29 @@ target_compile_options(hedcut PRIVATE ${HEDCUT_WARNINGS})
 add_executable(hedcut-quality src/app/quality_main.cpp)
 target_link_libraries(hedcut-quality PRIVATE hedcut_core CLI11::CLI11)
 target_compile_options(hedcut-quality PRIVATE ${HEDCUT_WARNINGS})
+
+# --- fuzzing (docs/fuzzing.md): libFuzzer harnesses for the image-header path, the video
+# reader and option parsing. With HEDCUT_FUZZ (clang, usually with ASan and UBSan in
+# CMAKE_CXX_FLAGS and -fsanitize=fuzzer-no-link for coverage) they are fuzzers; without,
+# each is a plain program that runs the seed corpus and the kept regression inputs once,
+# in the test suite (FuzzRegressions). ---
+option(HEDCUT_FUZZ "build the libFuzzer harnesses (needs clang)" OFF)
+set(HEDCUT_FUZZ_TARGETS)
+foreach(h image video options)
+  add_executable(hedcut-fuzz-${h} fuzz/fuzz_${h}.cpp)
+  if(HEDCUT_FUZZ)
+    target_compile_options(hedcut-fuzz-${h} PRIVATE -fsanitize=fuzzer)
+    target_link_options(hedcut-fuzz-${h} PRIVATE -fsanitize=fuzzer)
+  else()
+    target_compile_definitions(hedcut-fuzz-${h} PRIVATE HEDCUT_FUZZ_STANDALONE)
+  endif()
+  list(APPEND HEDCUT_FUZZ_TARGETS hedcut-fuzz-${h})
+endforeach()
+target_link_libraries(hedcut-fuzz-image PRIVATE hedcut_files)
+target_link_libraries(hedcut-fuzz-video PRIVATE hedcut_video)
+target_link_libraries(hedcut-fuzz-options PRIVATE hedcut_files CLI11::CLI11)
+target_compile_definitions(hedcut-fuzz-options PRIVATE HEDCUT_VERSION="${PROJECT_VERSION}")
+add_custom_target(fuzzers DEPENDS ${HEDCUT_FUZZ_TARGETS})
 
 if(HEDCUT_BUILD_TESTS)
   enable_testing()

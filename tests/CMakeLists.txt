@@ -50,3 +50,13 @@ add_test(NAME VideoReliability COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/video/test_re
          $<TARGET_FILE:hedcut-make-clip> $<TARGET_FILE:hedcut-probe> ${PROJECT_SOURCE_DIR}/clips
          ${CMAKE_CURRENT_BINARY_DIR}/reliability-out)
 set_tests_properties(VideoReliability PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# The fuzzers' seed corpus and every input a fuzzing run found (fuzz/regressions/), run
+# once through each harness built as a plain program (docs/fuzzing.md).
+if(NOT HEDCUT_FUZZ)
+  foreach(h image video options)
+    file(GLOB inputs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fuzz/corpus/${h}/* ${PROJECT_SOURCE_DIR}/fuzz/regressions/${h}/*)
+    add_test(NAME FuzzRegressions.${h} COMMAND hedcut-fuzz-${h} ${inputs})
+    set_tests_properties(FuzzRegressions.${h} PROPERTIES TIMEOUT 120)
+  endforeach()
+endif()

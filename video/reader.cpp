@@ -1,11 +1,15 @@
 #include "reader.h"
 
+#include <opencv2/core.hpp>
+
 #include <cerrno>
 #include <cmath>
+#include <utility>
 #include <cstring>
 #include <filesystem>
 
 extern "C" {
+#include <libavutil/display.h>
 #include <libavutil/imgutils.h>
 }
 
@@ -52,12 +56,36 @@ VideoReader::VideoReader(const std::string& path, double startSeconds) : path_(p
   info_.timeBase = st->time_base;
   info_.frameRate = av_guess_frame_rate(fmt_.get(), st, nullptr);
   if (info_.frameRate.num <= 0 || info_.frameRate.den <= 0) info_.frameRate = {25, 1};
-  if (st->duration > 0) info_.durationSeconds = static_cast<double>(st->duration) * av_q2d(st->time_base);
-  else if (fmt_->duration > 0) info_.durationSeconds = static_cast<double>(fmt_->duration) / AV_TIME_BASE;
+  const double streamStart = st->start_time != AV_NOPTS_VALUE ? static_cast<double>(st->start_time) * av_q2d(st->time_base) : 0.0;
+  if (st->duration > 0) {
+    info_.durationSeconds = static_cast<double>(st->duration) * av_q2d(st->time_base);
+    endSeconds_ = streamStart + info_.durationSeconds;
+  } else if (fmt_->duration > 0) {
+    // The container's duration counts from its earliest stream (audio may start first).
+    info_.durationSeconds = static_cast<double>(fmt_->duration) / AV_TIME_BASE;
+    endSeconds_ = (fmt_->start_time != AV_NOPTS_VALUE ? static_cast<double>(fmt_->start_time) / AV_TIME_BASE : 0.0) +
+                  info_.durationSeconds;
+  }
   exactFrameCount_ = st->nb_frames;
   info_.frameCountEstimate = st->nb_frames > 0 ? st->nb_frames
                                                : static_cast<int64_t>(std::llround(info_.durationSeconds * av_q2d(info_.frameRate)));
   info_.codecName = codec->name;
+  if (st->start_time != AV_NOPTS_VALUE) info_.startSeconds = static_cast<double>(st->start_time) * av_q2d(st->time_base);
+  info_.colorRange = st->codecpar->color_range;
+  info_.colorPrimaries = st->codecpar->color_primaries;
+  info_.colorTransfer = st->codecpar->color_trc;
+  info_.colorSpace = st->codecpar->color_space;
+  // The display matrix says how a player turns the stored frames; hedcut turns them
+  // itself, so that every output (PNG frames too) is upright and players agree. As in
+  // ffmpeg's autorotate: the clockwise angle is minus the matrix's rotation.
+  size_t matrixSize = 0;
+  if (const uint8_t* m = av_stream_get_side_data(st, AV_PKT_DATA_DISPLAYMATRIX, &matrixSize); m && matrixSize >= 36) {
+    const double theta = -av_display_rotation_get(reinterpret_cast<const int32_t*>(m));
+    if (std::isfinite(theta)) info_.rotation = ((static_cast<int>(std::lround(theta / 90.0)) % 4) + 4) % 4 * 90;
+  }
+  storedWidth_ = info_.width;
+  storedHeight_ = info_.height;
+  if (info_.rotation == 90 || info_.rotation == 270) std::swap(info_.width, info_.height);
   info_.imageSequence = std::strstr(fmt_->iformat->name, "image2") != nullptr;
 
   frame_ = makeFrame();
@@ -82,9 +110,9 @@ void VideoReader::convert(const AVFrame& f, DecodedFrame& out) {
   // Every frame comes out at the stream's first size: a stream whose size changes midway
   // (an image sequence of mixed sizes, a spliced broadcast) is scaled to it, so the
   // frames that follow stay one clip for the flow, the warm start and the encoder.
-  if (f.width != info_.width || f.height != info_.height) ++resized_;
+  if (f.width != storedWidth_ || f.height != storedHeight_) ++resized_;
   if (!sws_ || swsW_ != f.width || swsH_ != f.height || swsFmt_ != f.format) {
-    sws_.reset(sws_getContext(f.width, f.height, static_cast<AVPixelFormat>(f.format), info_.width, info_.height,
+    sws_.reset(sws_getContext(f.width, f.height, static_cast<AVPixelFormat>(f.format), storedWidth_, storedHeight_,
                               AV_PIX_FMT_BGR24, SWS_BILINEAR, nullptr, nullptr, nullptr));
     if (!sws_) throw VideoError(path_, "cannot convert the decoded pixel format");
     swsW_ = f.width;
@@ -94,14 +122,17 @@ void VideoReader::convert(const AVFrame& f, DecodedFrame& out) {
   // swscale's SIMD paths write whole vectors past the end of a row: into a tight
   // 3-bytes-a-pixel buffer that overran the heap (a 10 px wide clip crashed). It writes
   // into rows padded to 64 bytes, with a spare row, and the frame is copied out.
-  const int stride = (info_.width * 3 + 63) / 64 * 64;
-  if (scratch_.rows != info_.height + 1 || static_cast<int>(scratch_.step) != stride)
-    scratch_.create(info_.height + 1, stride, CV_8UC1);
+  const int stride = (storedWidth_ * 3 + 63) / 64 * 64;
+  if (scratch_.rows != storedHeight_ + 1 || static_cast<int>(scratch_.step) != stride)
+    scratch_.create(storedHeight_ + 1, stride, CV_8UC1);
   uint8_t* dst[1] = {scratch_.data};
   int dstStride[1] = {stride};
   sws_scale(sws_.get(), f.data, f.linesize, 0, f.height, dst, dstStride);
-  out.bgr.create(info_.height, info_.width, CV_8UC3);
-  for (int y = 0; y < info_.height; ++y) std::memcpy(out.bgr.ptr(y), scratch_.ptr(y), static_cast<size_t>(info_.width) * 3);
+  const cv::Mat stored(storedHeight_, storedWidth_, CV_8UC3, scratch_.data, static_cast<size_t>(stride));
+  if (info_.rotation == 90) cv::rotate(stored, out.bgr, cv::ROTATE_90_CLOCKWISE);
+  else if (info_.rotation == 180) cv::rotate(stored, out.bgr, cv::ROTATE_180);
+  else if (info_.rotation == 270) cv::rotate(stored, out.bgr, cv::ROTATE_90_COUNTERCLOCKWISE);
+  else stored.copyTo(out.bgr);
 }
 
 bool VideoReader::receive(DecodedFrame& out) {
@@ -135,11 +166,9 @@ bool VideoReader::receive(DecodedFrame& out) {
     lastPts_ = pts;
     convert(*frame_, out);
     out.pts = pts;
-    out.seconds = static_cast<double>(pts) * av_q2d(info_.timeBase);
+    out.seconds = static_cast<double>(pts) * av_q2d(info_.timeBase) - info_.startSeconds;
     out.index = nextIndex_++;
-    lastSeconds_ = out.seconds - (fmt_->streams[videoStream_]->start_time != AV_NOPTS_VALUE
-                                      ? static_cast<double>(fmt_->streams[videoStream_]->start_time) * av_q2d(info_.timeBase)
-                                      : 0.0);
+    lastSeconds_ = out.seconds;
     av_frame_unref(frame_.get());
     return true;
   }
@@ -153,7 +182,7 @@ bool VideoReader::read(DecodedFrame& out) {
       if (exactFrameCount_ > 0 && startPts_ == AV_NOPTS_VALUE && nextIndex_ < exactFrameCount_) truncated_ = true;
       // One that states its duration and whose frames stop well before it, likewise.
       const double frame = 1.0 / av_q2d(info_.frameRate);
-      if (info_.durationSeconds > 0 && nextIndex_ > 0 && lastSeconds_ + 3 * frame < info_.durationSeconds)
+      if (endSeconds_ > 0 && nextIndex_ > 0 && info_.startSeconds + lastSeconds_ + 3 * frame < endSeconds_)
         truncated_ = true;
       return false;
     }

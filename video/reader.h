@@ -27,12 +27,22 @@ struct VideoInfo {
   int64_t frameCountEstimate = 0;  // 0 if unknown
   std::string codecName;
   bool imageSequence = false;
+  // Clockwise degrees (0, 90, 180, 270) the frames are turned by to be upright, from the
+  // stream's display matrix (a phone clip's rotation); width and height above are the
+  // upright frames'. read() returns upright frames.
+  int rotation = 0;
+  double startSeconds = 0.0;  // the video stream's start time: frame times count from it
+  // Colour description of the input, kept in the output (AVCOL_* values).
+  AVColorRange colorRange = AVCOL_RANGE_UNSPECIFIED;
+  AVColorPrimaries colorPrimaries = AVCOL_PRI_UNSPECIFIED;
+  AVColorTransferCharacteristic colorTransfer = AVCOL_TRC_UNSPECIFIED;
+  AVColorSpace colorSpace = AVCOL_SPC_UNSPECIFIED;
 };
 
 struct DecodedFrame {
   cv::Mat bgr;          // CV_8UC3
-  int64_t pts = 0;      // in VideoInfo::timeBase
-  double seconds = 0.0;
+  int64_t pts = 0;      // in VideoInfo::timeBase, as stored in the file
+  double seconds = 0.0;  // from the stream's start (VideoInfo::startSeconds)
   int64_t index = 0;    // 0-based, in decode order of this reader
 };
 
@@ -81,12 +91,14 @@ class VideoReader {
   int64_t nextIndex_ = 0;
   int64_t corrupt_ = 0;
   int64_t resized_ = 0;
+  int storedWidth_ = 0, storedHeight_ = 0;  // the frames' size as stored, before the rotation
   bool truncated_ = false;
   bool flushing_ = false;
   bool pending_ = false;  // pkt_ holds a video packet the decoder refused with EAGAIN
   int64_t exactFrameCount_ = 0;
   int consecutiveErrors_ = 0;
   double lastSeconds_ = 0.0;
+  double endSeconds_ = 0.0;  // the stated end, absolute stream time (0: unknown)
   int64_t lastPts_ = AV_NOPTS_VALUE;
   int64_t lost_ = 0;
   bool done_ = false;

@@ -85,6 +85,16 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
   enc_->time_base = config.timeBase;
   enc_->framerate = config.frameRate;
   enc_->sample_aspect_ratio = {1, 1};
+  if (!imageSequence_) {
+    enc_->color_range = config.colorRange == AVCOL_RANGE_JPEG ? AVCOL_RANGE_JPEG : AVCOL_RANGE_MPEG;
+    const bool hd = config.height > 576;
+    enc_->colorspace = config.colorSpace != AVCOL_SPC_UNSPECIFIED ? config.colorSpace
+                                                                   : (hd ? AVCOL_SPC_BT709 : AVCOL_SPC_SMPTE170M);
+    enc_->color_primaries = config.colorPrimaries != AVCOL_PRI_UNSPECIFIED ? config.colorPrimaries
+                                                                           : (hd ? AVCOL_PRI_BT709 : AVCOL_PRI_SMPTE170M);
+    enc_->color_trc = config.colorTransfer != AVCOL_TRC_UNSPECIFIED ? config.colorTransfer
+                                                                    : (hd ? AVCOL_TRC_BT709 : AVCOL_TRC_SMPTE170M);
+  }
   if (fmt_->oformat->flags & AVFMT_GLOBALHEADER) enc_->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   AVDictionary* opts = nullptr;
   if (!imageSequence_) {
@@ -105,6 +115,17 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
   videoStream_->avg_frame_rate = config.frameRate;
   r = avcodec_parameters_from_context(videoStream_->codecpar, enc_.get());
   if (r < 0) throw VideoError(path, "encoder parameters: " + averr(r));
+  if (audioSource) {
+    // Title, creation time, language and the like stay with the clip. The source's
+    // rotation is not copied: the reader turned the frames upright.
+    const AVFormatContext* in = audioSource->format();
+    av_dict_copy(&fmt_->metadata, in->metadata, 0);
+    av_dict_copy(&videoStream_->metadata, in->streams[audioSource->videoStreamIndex()]->metadata, 0);
+    for (const char* key : {"rotate", "encoder", "handler_name", "vendor_id"}) {
+      av_dict_set(&videoStream_->metadata, key, nullptr, 0);
+      if (std::string(key) == "encoder") av_dict_set(&fmt_->metadata, key, nullptr, 0);
+    }
+  }
 
   if (audioSource && !imageSequence_) {
     const AVFormatContext* in = audioSource->format();
@@ -196,6 +217,14 @@ void VideoWriter::write(const cv::Mat& in, int64_t pts) {
     sws_.reset(sws_getContext(padW_, padH_, src, padW_, padH_, static_cast<AVPixelFormat>(frame_->format),
                               SWS_BILINEAR, nullptr, nullptr, nullptr));
     if (!sws_) throw VideoError(path_, "cannot convert frames for the encoder");
+    if (!imageSequence_) {  // the range the stream is tagged with
+      int* inv = nullptr;
+      int* table = nullptr;
+      int srcRange = 0, dstRange = 0, brightness = 0, contrast = 0, saturation = 0;
+      if (sws_getColorspaceDetails(sws_.get(), &inv, &srcRange, &table, &dstRange, &brightness, &contrast, &saturation) >= 0)
+        sws_setColorspaceDetails(sws_.get(), inv, 1, table, enc_->color_range == AVCOL_RANGE_JPEG ? 1 : 0, brightness,
+                                 contrast, saturation);
+    }
     swsFormat_ = src;
   }
   int r = av_frame_make_writable(frame_.get());
@@ -221,6 +250,9 @@ void VideoWriter::write(const cv::Mat& in, int64_t pts) {
   if (r < 0) throw VideoError(path_, "encoding failed: " + averr(r));
   drain(false);
   ++frames_;
+  const int64_t nominal = std::max<int64_t>(1, av_rescale_q(1, av_inv_q(config_.frameRate), config_.timeBase));
+  videoEnd_ = std::max(videoEnd_, static_cast<double>(p + nominal) * av_q2d(config_.timeBase));
+  releaseHeld(videoEnd_);
 }
 
 void VideoWriter::drain(bool flush) {
@@ -283,7 +315,7 @@ void VideoWriter::resampleIntoFifo(AudioTranscode& t, const AVFrame* in) {
 }
 
 int64_t VideoWriter::startIn(AVRational tb) const {
-  return static_cast<int64_t>(std::llround(config_.startSeconds / av_q2d(tb)));
+  return static_cast<int64_t>(std::llround((config_.originSeconds + config_.startSeconds) / av_q2d(tb)));
 }
 
 void VideoWriter::transcodePacket(AudioTranscode& t, const AVPacket* pkt) {
@@ -300,13 +332,39 @@ void VideoWriter::transcodePacket(AudioTranscode& t, const AVPacket* pkt) {
   }
 }
 
+double VideoWriter::packetSeconds(const AVPacket& p) const {
+  const int64_t t = p.pts != AV_NOPTS_VALUE ? p.pts : p.dts;
+  if (t == AV_NOPTS_VALUE) return 0.0;
+  return static_cast<double>(t) * av_q2d(inputTimeBases_[static_cast<size_t>(p.stream_index)]) - config_.originSeconds -
+         config_.startSeconds;
+}
+
 void VideoWriter::writeOtherPacket(const AVPacket& in) {
   if (in.stream_index < 0 || in.stream_index >= static_cast<int>(streamMap_.size())) return;
-  const AVRational itb = inputTimeBases_[static_cast<size_t>(in.stream_index)];
+  bool used = streamMap_[static_cast<size_t>(in.stream_index)] >= 0;
+  for (auto& t : transcodes_) used = used || t->input == in.stream_index;
+  if (!used) return;
   // With --start, audio before it is dropped and the rest shifted to begin at 0. Without,
-  // everything is kept: AAC's first packet has a negative pts (encoder priming).
-  const int64_t start = startIn(itb);
-  if (config_.startSeconds > 0.0 && in.pts != AV_NOPTS_VALUE && in.pts < start) return;
+  // everything before the video's start is kept (AAC's first packet has a negative pts:
+  // encoder priming; a .ts's audio may start before its video).
+  if (config_.startSeconds > 0.0 && packetSeconds(in) < 0.0) return;
+  PacketPtr p(av_packet_clone(&in));
+  if (!p) throw std::bad_alloc();
+  if (packetSeconds(*p) < videoEnd_) writeOtherNow(*p);
+  else held_.push_back(std::move(p));
+}
+
+void VideoWriter::releaseHeld(double seconds) {
+  while (!held_.empty() && packetSeconds(*held_.front()) < seconds) {
+    writeOtherNow(*held_.front());
+    held_.pop_front();
+  }
+}
+
+void VideoWriter::writeOtherNow(const AVPacket& in) {
+  const AVRational itb = inputTimeBases_[static_cast<size_t>(in.stream_index)];
+  // The one time origin: the source's video start, plus --start.
+  const int64_t start = static_cast<int64_t>(std::llround((config_.originSeconds + config_.startSeconds) / av_q2d(itb)));
   for (auto& t : transcodes_)
     if (t->input == in.stream_index) {
       transcodePacket(*t, &in);
@@ -328,6 +386,8 @@ void VideoWriter::writeOtherPacket(const AVPacket& in) {
 void VideoWriter::finish() {
   if (finished_) return;
   if (frames_ == 0) throw VideoError(path_, "no frames were written");
+  releaseHeld(videoEnd_);  // what starts after the last frame's end is cut
+  held_.clear();
   for (auto& t : transcodes_) {
     transcodePacket(*t, nullptr);   // drain the decoder
     resampleIntoFifo(*t, nullptr);  // and the resampler

@@ -11,6 +11,7 @@
 // naming the output.
 #include <opencv2/core.hpp>
 
+#include <deque>
 #include <functional>
 #include <memory>
 #include <string>
@@ -31,6 +32,16 @@ struct WriterConfig {
   std::string preset = "fast";     // libx264 preset
   int64_t ptsOffset = 0;           // subtracted from every pts (a --start offset)
   double startSeconds = 0.0;       // audio before this is dropped, the rest shifted
+  // The source's video start time: the one time origin of video, audio and --start, so
+  // that audio keeps its offset from the video (a .ts whose video starts at 0.08 s).
+  double originSeconds = 0.0;
+  // Colour description written with the video. The range is also encoded (full range
+  // gives Y = gray exactly); the others only tag (a gray picture has the same Y under
+  // every matrix). Unspecified: limited range, BT.601 up to 576 lines, BT.709 above.
+  AVColorRange colorRange = AVCOL_RANGE_UNSPECIFIED;
+  AVColorPrimaries colorPrimaries = AVCOL_PRI_UNSPECIFIED;
+  AVColorTransferCharacteristic colorTransfer = AVCOL_TRC_UNSPECIFIED;
+  AVColorSpace colorSpace = AVCOL_SPC_UNSPECIFIED;
 };
 
 class VideoWriter {
@@ -45,6 +56,8 @@ class VideoWriter {
   // An 8-bit gray (CV_8UC1) or BGR (CV_8UC3) frame of the configured size.
   void write(const cv::Mat& frame, int64_t pts);
   // A packet of the source's other streams, as read; ignored if its stream is not mapped.
+  // Audio is cut to the video's span: a packet is held until a frame ends after it
+  // starts, and those that start after the last frame's end are dropped at finish().
   void writeOtherPacket(const AVPacket& pkt);
   // Drains the encoder, writes the trailer and renames the file into place. Throws,
   // leaving any file already at the output's name as it was, when no frame was written.
@@ -55,6 +68,10 @@ class VideoWriter {
 
  private:
   void drain(bool flush);
+  void writeOtherNow(const AVPacket& pkt);
+  // Writes the held packets that start before `seconds` (output time).
+  void releaseHeld(double seconds);
+  double packetSeconds(const AVPacket& pkt) const;  // its start, output time
 
   std::string path_, tmpPath_;
   // Declared before the libav objects, so it is destroyed after them: the file is closed
@@ -74,7 +91,7 @@ class VideoWriter {
   void encodeAudio(AudioTranscode& t, bool flush);
   // Resamples `in` (nullptr: what the resampler still holds) into the frame FIFO.
   void resampleIntoFifo(AudioTranscode& t, const AVFrame* in);
-  // config_.startSeconds in time base tb.
+  // The time origin (config_.originSeconds + startSeconds) in time base tb.
   int64_t startIn(AVRational tb) const;
   std::vector<std::unique_ptr<AudioTranscode>> transcodes_;
   std::vector<int> streamMap_;                 // input stream -> output stream, -1 unmapped
@@ -83,6 +100,8 @@ class VideoWriter {
   int swsFormat_ = -1;
   int64_t frames_ = 0;
   int64_t lastPts_ = AV_NOPTS_VALUE;
+  double videoEnd_ = 0.0;  // end of the last frame written, output seconds
+  std::deque<PacketPtr> held_;
   bool finished_ = false;
   bool imageSequence_ = false;
 };

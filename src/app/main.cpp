@@ -12,7 +12,7 @@
 #include <unistd.h>
 #include <string>
 
-#include "app/options.h"
+#include "app/run_options.h"
 #include "app/subcommands.h"
 #include "app/video_job.h"
 #include "video/av.h"
@@ -103,63 +103,19 @@ int main(int argc, char** argv) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   installSignalHandlers();
 
-  hedcut::PipelineParams params;
-  std::string input, output, debugDir, logLevel = "info";
-  std::uint64_t maxPixels = 40'000'000;
-  bool gpuInfo = false, timings = false, overwrite = false, noOverwrite = false;
+  hedcut::app::RunOptions o;
+  auto& params = o.params;
+  auto& vopt = o.video;
+  std::string &input = o.input, &output = o.output, &debugDir = o.debugDir, &logLevel = o.logLevel;
+  const std::uint64_t& maxPixels = o.maxPixels;
+  const bool &gpuInfo = o.gpuInfo, &timings = o.timings, &overwrite = o.overwrite, &noOverwrite = o.noOverwrite;
 
   CLI::App app{"hedcut: video clips and photographs to hedcut illustrations, after \"Structure grid for\n"
                "directional stippling\" (dots of fixed spacing and varying size along the feature flow, hatching\n"
                "for dark tone, feature lines on top). Runs on the GPU through headless EGL + OpenGL 4.5; video\n"
                "frames are warm-started from the previous frame's grid warped by optical flow.",
                "hedcut"};
-  app.set_version_flag("--version", std::string("hedcut ") + HEDCUT_VERSION);
-  app.add_option("input", input, "input image (PNG, JPEG, ...) or video (anything libav reads; image sequences as frames/%04d.png)");
-  app.add_option("-o,--output", output, "output: .png/.jpg/.jpeg for an image; .mp4, .mkv or frames/%04d.png for a video");
-  auto* yes = app.add_flag("-y,--overwrite", overwrite,
-                           "replace an existing output. Without it an existing output is kept and hedcut exits 1: it "
-                           "cannot ask (it runs in scripts), and a rerun must not replace earlier work by accident");
-  app.add_flag("-n,--no-overwrite", noOverwrite, "never replace an existing output (the default, made explicit)")
-      ->excludes(yes);
-  hedcut::app::addPipelineOptions(app, params);
-  app.add_option("--debug-dir", debugDir, "stills: write every intermediate stage as a PNG into this folder");
-  app.add_option("--max-pixels", maxPixels, "refuse a still, or a video's frames, with more pixels than this (checked "
-                                            "from the file's header, before decoding)")
-      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 32))->capture_default_str();
-  app.add_flag("--timings", timings, "print each pass's time to stderr (per frame on average for video)");
-  app.add_option("--loglevel", logLevel, "what reaches stderr: quiet (nothing), error, warning (no progress), info")
-      ->check(CLI::IsMember({"quiet", "error", "warning", "info"}))->capture_default_str();
-  hedcut::app::VideoJobOptions vopt;
-  app.add_option("--warm-iterations", params.warmIterations, "video: stripe iterations from the warped previous grid")
-      ->check(CLI::Range(0, 100))->capture_default_str();
-  app.add_option("--field-blend", params.fieldBlend, "video: weight of the warped previous field tensors and edge flow (0 = none)")
-      ->check(hedcut::app::finite())->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
-  app.add_option("--refine-threshold", params.refineThreshold,
-                 "video: re-synthesise a 4 x 4 block of the warped grid only where its phase-gradient error rose by "
-                 "more than this (phase per pixel, block mean) since it was last synthesised, or its flow is not "
-                 "valid; the rest is kept as warped; 0 = everywhere")
-      ->check(hedcut::app::finite())->check(CLI::Range(0.0f, 10.0f))->capture_default_str();
-  app.add_option("--refresh-period", params.refreshPeriod,
-                 "video: each block of the kept grid is synthesised again once in this many frames (0 = never)")
-      ->check(CLI::Range(0, 100000))->capture_default_str();
-  app.add_option("--warm-flow", vopt.warmFlow,
-                 "video: the warm start's optical flow: DIS medium or fast at full resolution, or fast at half "
-                 "resolution from 640 px wide (fast-half)")
-      ->check(CLI::IsMember({"medium", "fast", "fast-half"}))->capture_default_str();
-  app.add_flag("--cold", vopt.cold, "video: process every frame independently (no warm start)");
-  app.add_option("--frames", vopt.maxFrames, "video: stop after N frames")->check(CLI::Range(int64_t{1}, int64_t{1} << 40));
-  app.add_option("--start", vopt.startSeconds, "video: begin at this time, seconds")
-      ->check(hedcut::app::finite())->check(CLI::Range(0.0, 1e9));
-  app.add_option("--warmup", vopt.warmupFrames, "video: frames before --start stylised to prime the grid, not written")
-      ->check(CLI::Range(0, 1000))->capture_default_str();
-  app.add_option("--crf", vopt.crf, "video: libx264 quality (0 best .. 51 worst)")->check(CLI::Range(0, 51))
-      ->capture_default_str();
-  app.add_option("--preset", vopt.preset, "video: libx264 preset")
-      ->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower",
-                             "veryslow", "placebo"}))
-      ->capture_default_str();
-  app.add_flag("--quiet", vopt.quiet, "no progress display (--loglevel warning)");
-  app.add_flag("--gpu-info", gpuInfo, "print the GPU platform, vendor and renderer, then exit");
+  hedcut::app::addRunOptions(app, o);
 
   const auto metricsCommand = hedcut::app::addMetricsCommand(app);
   const auto diffCommand = hedcut::app::addDiffCommand(app);

@@ -96,6 +96,11 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   wc.crf = opt.crf;
   wc.preset = opt.preset;
   wc.startSeconds = opt.startSeconds;
+  wc.originSeconds = info.startSeconds;
+  wc.colorRange = info.colorRange;
+  wc.colorPrimaries = info.colorPrimaries;
+  wc.colorTransfer = info.colorTransfer;
+  wc.colorSpace = info.colorSpace;
   wc.ptsOffset = static_cast<int64_t>(std::llround(opt.startSeconds / av_q2d(info.timeBase)));
   if (reader.format()->streams[reader.videoStreamIndex()]->start_time != AV_NOPTS_VALUE)
     wc.ptsOffset += reader.format()->streams[reader.videoStreamIndex()]->start_time;

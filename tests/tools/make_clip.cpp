@@ -17,6 +17,9 @@ extern "C" {
 #include <numbers>
 
 #include "video/av.h"
+extern "C" {
+#include <libavutil/display.h>
+}
 #include "video/reader.h"
 
 using namespace hedcut::video;
@@ -24,8 +27,16 @@ using namespace hedcut::video;
 namespace {
 
 // Writes video (BGR frames) and, if asked, a mono AAC sine into one file.
+// Metadata the clip carries, for the tests that check hedcut keeps it.
+struct Tags {
+  int rotate = 0;             // display matrix: a player turns the frames by this, clockwise
+  bool fullRange = false;     // tagged full range (and BT.709)
+  std::string title, language;
+  double videoDelay = 0.0;    // video timestamps start this many seconds after the audio's
+};
+
 int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps, bool audio, int crf, bool vfr,
-             bool audioOnly, bool pcm) {
+             bool audioOnly, bool pcm, const Tags& tags) {
   if (out.find('%') != std::string::npos) {  // an image sequence, any size
     for (size_t i = 0; i < frames.size(); ++i) {
       char name[4096];
@@ -46,6 +57,12 @@ int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps
   venc->time_base = {1, fps};
   venc->framerate = {fps, 1};
   venc->gop_size = fps;
+  if (tags.fullRange) {
+    venc->color_range = AVCOL_RANGE_JPEG;
+    venc->colorspace = AVCOL_SPC_BT709;
+    venc->color_primaries = AVCOL_PRI_BT709;
+    venc->color_trc = AVCOL_TRC_BT709;
+  }
   if (fmt->oformat->flags & AVFMT_GLOBALHEADER) venc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   AVDictionary* o = nullptr;
   av_dict_set(&o, "crf", std::to_string(crf).c_str(), 0);
@@ -57,6 +74,15 @@ int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps
     vs = avformat_new_stream(fmt.get(), nullptr);
     vs->time_base = venc->time_base;
     avcodec_parameters_from_context(vs->codecpar, venc.get());
+    if (tags.rotate != 0) {
+      auto* m = reinterpret_cast<int32_t*>(av_stream_new_side_data(vs, AV_PKT_DATA_DISPLAYMATRIX, 9 * sizeof(int32_t)));
+      if (m) av_display_rotation_set(m, tags.rotate);  // takes clockwise degrees
+    }
+    if (!tags.language.empty()) av_dict_set(&vs->metadata, "language", tags.language.c_str(), 0);
+  }
+  if (!tags.title.empty()) {
+    av_dict_set(&fmt->metadata, "title", tags.title.c_str(), 0);
+    av_dict_set(&fmt->metadata, "creation_time", "2026-12-14T12:00:00.000000Z", 0);
   }
 
   CodecContextPtr aenc;
@@ -83,6 +109,11 @@ int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps
     while (avcodec_receive_packet(enc, pkt.get()) == 0) {
       if (pkt->duration <= 0 && enc->codec_type == AVMEDIA_TYPE_VIDEO) pkt->duration = 1;  // keeps MP4's last frame
       av_packet_rescale_ts(pkt.get(), enc->time_base, st->time_base);
+      if (enc->codec_type == AVMEDIA_TYPE_VIDEO && tags.videoDelay > 0.0) {
+        const int64_t d = std::llround(tags.videoDelay / av_q2d(st->time_base));
+        if (pkt->pts != AV_NOPTS_VALUE) pkt->pts += d;
+        if (pkt->dts != AV_NOPTS_VALUE) pkt->dts += d;
+      }
       pkt->stream_index = st->index;
       av_interleaved_write_frame(fmt.get(), pkt.get());
     }
@@ -166,6 +197,12 @@ int main(int argc, char** argv) {
   app.add_flag("--vfr", vfr, "variable frame rate: every third frame lasts twice as long");
   app.add_flag("--audio-only", audioOnly, "write only the audio track (a file without video)");
   app.add_flag("--pcm", pcm, "with --audio: 16-bit PCM instead of AAC (for Matroska)");
+  Tags tags;
+  app.add_option("--rotate", tags.rotate, "display matrix: players turn the frames by this many degrees clockwise");
+  app.add_flag("--full-range", tags.fullRange, "tag the video full range, BT.709");
+  app.add_option("--title", tags.title, "container title (and a creation time)");
+  app.add_option("--language", tags.language, "the video stream's language tag");
+  app.add_option("--video-delay", tags.videoDelay, "video timestamps start this many seconds after the audio's");
   app.add_option("--fade", fade, "darken towards the last frame, which keeps 1 - FADE of the brightness (a fade to black)")
       ->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
@@ -193,7 +230,7 @@ int main(int argc, char** argv) {
       frames.push_back(src[static_cast<size_t>(k < n ? k : period - k)].clone());
     }
     faded(frames);
-    return makeClip(out, frames, fps, audio, crf, vfr, audioOnly, pcm);
+    return makeClip(out, frames, fps, audio, crf, vfr, audioOnly, pcm, tags);
   }
   const cv::Mat src = cv::imread(image, cv::IMREAD_COLOR);
   if (src.empty()) {
@@ -209,5 +246,5 @@ int main(int argc, char** argv) {
     frames.push_back(f);
   }
   faded(frames);
-  return makeClip(out, frames, fps, audio, crf, vfr, audioOnly, pcm);
+  return makeClip(out, frames, fps, audio, crf, vfr, audioOnly, pcm, tags);
 }

@@ -58,6 +58,30 @@ check "image sequence out" test "$(ls "$OUT/seq" | wc -l)" = 4
 check "image sequence in" "$HEDCUT" "$OUT/seq/%04d.png" -o "$OUT/seq.mkv" --quiet
 check "image sequence in: frames" test "$(fact "$OUT/seq.mkv" video_frames)" = 4
 
+# Metadata kept: rotation honoured (the frames turned upright, no matrix left for a
+# player to apply twice), colour range and space, title, language; one time origin for
+# video and audio; audio cut to the video's span.
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/rot.mp4" --width 160 --height 120 --frames 12 --dx 1 --rotate 90 --audio
+"$HEDCUT" "$OUT/rot.mp4" -o "$OUT/rot-out.mp4" --quiet
+check "rotation 90: upright output (120x160), no matrix" test "$(fact "$OUT/rot-out.mp4" size) $(fact "$OUT/rot-out.mp4" rotation)" = "120x160 0"
+mkdir -p "$OUT/rotseq"
+"$HEDCUT" "$OUT/rot.mp4" -o "$OUT/rotseq/%04d.png" --quiet --frames 1
+check "rotation 90: upright PNG frames too" test "$(od -An -tu1 -j16 -N8 "$OUT/rotseq/0001.png" | awk '{print $4 + 256 * $3 "x" $8 + 256 * $7}')" = "120x160"
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/tags.mkv" --width 160 --height 120 --frames 12 --dx 1 --full-range --title "A test clip" --language fra
+"$HEDCUT" "$OUT/tags.mkv" -o "$OUT/tags-out.mkv" --quiet
+check "full range and BT.709 kept" test "$(fact "$OUT/tags-out.mkv" color)" = "pc bt709"
+check "title kept" test "$(fact "$OUT/tags-out.mkv" title)" = "A test clip"
+check "language kept" test "$(fact "$OUT/tags-out.mkv" language)" = fra
+check "an untagged input gets limited range, BT.601 at this size" test "$(fact "$OUT/pan-out.mp4" color)" = "tv smpte170m"
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/delay.mkv" --width 160 --height 120 --frames 24 --dx 1 --audio --video-delay 0.08
+"$HEDCUT" "$OUT/delay.mkv" -o "$OUT/delay-out.mkv" --quiet 2>"$OUT/delay.err"
+gap() { echo $(($(fact "$1" video_start) - $(fact "$1" audio_start))); }
+check "video starting 80 ms after the audio: the offset kept ($(gap "$OUT/delay.mkv") ms -> $(gap "$OUT/delay-out.mkv") ms)" test "$(gap "$OUT/delay-out.mkv")" = "$(gap "$OUT/delay.mkv")"
+check "video starting late: no false truncation warning" test ! -s "$OUT/delay.err"
+"$HEDCUT" "$OUT/delay.mkv" -o "$OUT/delay12.mkv" --quiet --frames 12
+end=$(($(fact "$OUT/delay12.mkv" audio_end) - $(fact "$OUT/delay12.mkv" video_start)))
+check "--frames 12 (480 ms): audio cut to the video's span ($end ms, within one AAC packet)" test "$end" -ge 480 -a "$end" -le 504
+
 # Bad and odd input.
 sz=$(stat -c %s "$OUT/long.mkv")
 head -c $((sz * 6 / 10)) "$OUT/long.mkv" >"$OUT/truncated.mkv"

@@ -1,0 +1,41 @@
+// libFuzzer harness: the command line, parsed by the same options the program has
+// (app/run_options.h). The bytes are split at NUL into up to 24 arguments. A parse
+// error is the expected outcome; a parse that succeeds must leave every value in its
+// documented range, every float finite (NaN passes range checks unless refused).
+#include <cmath>
+
+#include "app/run_options.h"
+#include "fuzz_common.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  std::vector<std::string> args{"hedcut"};
+  std::string cur;
+  for (size_t i = 0; i < size && args.size() < 25; ++i) {
+    if (data[i] == 0) {
+      args.push_back(cur);
+      cur.clear();
+    } else {
+      cur.push_back(static_cast<char>(data[i]));
+    }
+  }
+  if (!cur.empty() && args.size() < 25) args.push_back(cur);
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  hedcut::app::RunOptions o;
+  CLI::App app{"fuzz", "hedcut"};
+  hedcut::app::addRunOptions(app, o);
+  try {
+    app.parse(static_cast<int>(argv.size()), argv.data());
+  } catch (const CLI::Error&) {
+    return 0;  // a usage error (or --help / --version): what bad arguments should give
+  }
+  const auto& p = o.params;
+  for (float v : {p.sMax, p.delta, p.toneSigma, p.fdog.tau, p.styleHysteresis, p.fdog.hysteresis, p.fieldBlend,
+                  p.refineThreshold})
+    if (!std::isfinite(v) || v < 0.0f) __builtin_trap();
+  if (!std::isfinite(o.video.startSeconds) || o.video.startSeconds < 0.0) __builtin_trap();
+  if (p.spacing < 2 || p.spacing > 64 || p.iterations < 0 || p.iterations > 100 || p.isophoteLevels < 0 ||
+      p.isophoteLevels > 4 || o.video.crf < 0 || o.video.crf > 51 || o.video.maxFrames == 0 || o.maxPixels == 0)
+    __builtin_trap();
+  return 0;
+}

@@ -1,0 +1,74 @@
+#pragma once
+// The main command's options (everything but the subcommands), bound to RunOptions: one
+// place for them, so that the option fuzzer (fuzz/fuzz_options.cpp) parses exactly what
+// the program does.
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <string>
+
+#include "app/options.h"
+#include "app/video_job.h"
+#include "core/params.h"
+
+namespace hedcut::app {
+
+struct RunOptions {
+  PipelineParams params;
+  std::string input, output, debugDir, logLevel = "info";
+  std::uint64_t maxPixels = 40'000'000;
+  bool gpuInfo = false, timings = false, overwrite = false, noOverwrite = false;
+  VideoJobOptions video;
+};
+
+inline void addRunOptions(CLI::App& app, RunOptions& o) {
+  app.set_version_flag("--version", std::string("hedcut ") + HEDCUT_VERSION);
+  app.add_option("input", o.input, "input image (PNG, JPEG, ...) or video (anything libav reads; image sequences as frames/%04d.png)");
+  app.add_option("-o,--output", o.output, "output: .png/.jpg/.jpeg for an image; .mp4, .mkv or frames/%04d.png for a video");
+  auto* yes = app.add_flag("-y,--overwrite", o.overwrite,
+                           "replace an existing output. Without it an existing output is kept and hedcut exits 1: it "
+                           "cannot ask (it runs in scripts), and a rerun must not replace earlier work by accident");
+  app.add_flag("-n,--no-overwrite", o.noOverwrite, "never replace an existing output (the default, made explicit)")
+      ->excludes(yes);
+  addPipelineOptions(app, o.params);
+  app.add_option("--debug-dir", o.debugDir, "stills: write every intermediate stage as a PNG into this folder");
+  app.add_option("--max-pixels", o.maxPixels, "refuse a still, or a video's frames, with more pixels than this (checked "
+                                            "from the file's header, before decoding)")
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 32))->capture_default_str();
+  app.add_flag("--timings", o.timings, "print each pass's time to stderr (per frame on average for video)");
+  app.add_option("--loglevel", o.logLevel, "what reaches stderr: quiet (nothing), error, warning (no progress), info")
+      ->check(CLI::IsMember({"quiet", "error", "warning", "info"}))->capture_default_str();
+  app.add_option("--warm-iterations", o.params.warmIterations, "video: stripe iterations from the warped previous grid")
+      ->check(CLI::Range(0, 100))->capture_default_str();
+  app.add_option("--field-blend", o.params.fieldBlend, "video: weight of the warped previous field tensors and edge flow (0 = none)")
+      ->check(finite())->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
+  app.add_option("--refine-threshold", o.params.refineThreshold,
+                 "video: re-synthesise a 4 x 4 block of the warped grid only where its phase-gradient error rose by "
+                 "more than this (phase per pixel, block mean) since it was last synthesised, or its flow is not "
+                 "valid; the rest is kept as warped; 0 = everywhere")
+      ->check(finite())->check(CLI::Range(0.0f, 10.0f))->capture_default_str();
+  app.add_option("--refresh-period", o.params.refreshPeriod,
+                 "video: each block of the kept grid is synthesised again once in this many frames (0 = never)")
+      ->check(CLI::Range(0, 100000))->capture_default_str();
+  app.add_option("--warm-flow", o.video.warmFlow,
+                 "video: the warm start's optical flow: DIS medium or fast at full resolution, or fast at half "
+                 "resolution from 640 px wide (fast-half)")
+      ->check(CLI::IsMember({"medium", "fast", "fast-half"}))->capture_default_str();
+  app.add_flag("--cold", o.video.cold, "video: process every frame independently (no warm start)");
+  app.add_option("--frames", o.video.maxFrames, "video: stop after N frames")->check(CLI::Range(int64_t{1}, int64_t{1} << 40));
+  app.add_option("--start", o.video.startSeconds, "video: begin at this time, seconds")
+      ->check(finite())->check(CLI::Range(0.0, 1e9));
+  app.add_option("--warmup", o.video.warmupFrames, "video: frames before --start stylised to prime the grid, not written")
+      ->check(CLI::Range(0, 1000))->capture_default_str();
+  app.add_option("--crf", o.video.crf, "video: libx264 quality (0 best .. 51 worst)")->check(CLI::Range(0, 51))
+      ->capture_default_str();
+  app.add_option("--preset", o.video.preset, "video: libx264 preset")
+      ->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower",
+                             "veryslow", "placebo"}))
+      ->capture_default_str();
+  app.add_flag("--quiet", o.video.quiet, "no progress display (--loglevel warning)");
+  app.add_flag("--gpu-info", o.gpuInfo, "print the GPU platform, vendor and renderer, then exit");
+
+}
+
+}  // namespace hedcut::app
