@@ -1,7 +1,13 @@
 // hedcut: turns a photograph into a hedcut illustration (the paper's §3-§6.3 on the GPU).
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utils/logger.hpp>
+#include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <optional>
+#include <vector>
 #include <atomic>
 #include <cctype>
 #include <csignal>
@@ -52,6 +58,9 @@ void installSignalHandlers() {
   // A file-size limit (ulimit -f) would kill the process with SIGXFSZ mid-write and
   // leave the temporary file; ignored, the write fails with EFBIG and is reported.
   std::signal(SIGXFSZ, SIG_IGN);
+  // A reader of `-o -` that goes away (| head) gives EPIPE on the write, reported, instead
+  // of a silent kill.
+  std::signal(SIGPIPE, SIG_IGN);
 }
 
 // --loglevel: what reaches stderr.
@@ -106,7 +115,9 @@ int main(int argc, char** argv) {
   hedcut::app::RunOptions o;
   auto& params = o.params;
   auto& vopt = o.video;
-  std::string &input = o.input, &output = o.output, &debugDir = o.debugDir, &logLevel = o.logLevel;
+  std::vector<std::string>& inputs = o.inputs;
+  const std::string input = "";  // the subcommands' error prefix
+  std::string &output = o.output, &debugDir = o.debugDir, &logLevel = o.logLevel;
   const std::uint64_t& maxPixels = o.maxPixels;
   const bool &gpuInfo = o.gpuInfo, &timings = o.timings, &overwrite = o.overwrite, &noOverwrite = o.noOverwrite;
 
@@ -146,93 +157,162 @@ int main(int argc, char** argv) {
                   i.vendor.c_str(), i.renderer.c_str(), i.version.c_str(), i.maxTextureSize);
       return 0;
     });
-  if (input.empty()) return fail("input", "missing (usage: hedcut INPUT -o OUTPUT [options]; see --help)", 2);
+  if (inputs.empty()) return fail("input", "missing (usage: hedcut INPUT... -o OUTPUT [options]; see --help)", 2);
   if (output.empty()) return fail("--output", "missing (usage: hedcut INPUT -o OUTPUT [options])", 2);
 
+  // The jobs: one input to one output, or a batch (several inputs, or a folder of them)
+  // into an output folder, each output named after its input.
   std::error_code ec;
-  if (std::filesystem::is_directory(input, ec)) return fail(input, "is a folder, not an image or a video");
-  const bool still = hedcut::io::isStillImagePath(input);
-  // Options of the other kind of input are refused rather than silently ignored.
+  auto isStill = [](const std::string& in) { return in == "-" || hedcut::io::isStillImagePath(in); };
+  std::vector<std::pair<std::string, std::string>> jobs;
+  const bool batch = inputs.size() > 1 || std::filesystem::is_directory(inputs[0], ec);
+  if (!batch) {
+    jobs.emplace_back(inputs[0], output);
+  } else {
+    if (output == "-") return fail("--output", "a batch cannot go to stdout; give a folder", 2);
+    if (!std::filesystem::is_directory(output, ec)) {
+      if (output.back() != '/')
+        return fail(output, std::string(inputs.size() > 1 ? "several inputs need" : "a folder of inputs needs") +
+                                " an output folder (end it with / to create it)", 2);
+      std::filesystem::create_directories(output, ec);
+      if (ec) return fail(output, "cannot create folder: " + ec.message());
+    }
+    std::vector<std::string> files;
+    for (const auto& in : inputs) {
+      if (!std::filesystem::is_directory(in, ec)) {
+        files.push_back(in);
+        continue;
+      }
+      std::vector<std::string> found;  // a folder's stills and clips, sorted, not recursive
+      for (const auto& e : std::filesystem::directory_iterator(in, ec))
+        if (e.is_regular_file() && (isStill(e.path().string()) || hedcut::app::isVideoPath(e.path().string())))
+          found.push_back(e.path().string());
+      std::sort(found.begin(), found.end());
+      if (found.empty()) warnLine(in + ": no stills or clips in this folder");
+      files.insert(files.end(), found.begin(), found.end());
+    }
+    for (const auto& in : files) {
+      const std::filesystem::path p(in);
+      jobs.emplace_back(in, (std::filesystem::path(output) / (p.stem().string() + (isStill(in) ? ".png" : ".mp4"))).string());
+    }
+    if (jobs.empty()) return fail(inputs[0], "no inputs to convert", 1);
+  }
+
+  // Options of the other kind of input are refused rather than silently ignored (in a
+  // batch: when no input is of the kind they apply to).
+  const bool anyVideo = std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) { return !isStill(j.first); });
+  const bool anyStill = std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) { return isStill(j.first); });
   for (const char* name : {"--crf", "--preset", "--start", "--frames", "--warmup", "--cold", "--warm-flow",
                            "--warm-iterations", "--field-blend", "--refine-threshold", "--refresh-period",
                            "--etf-warm-iterations", "--style-hysteresis", "--line-hysteresis"})
-    if (still && app.count(name) > 0) return fail(name, "applies to video only, and " + input + " is a still image", 2);
-  if (!still && !debugDir.empty()) return fail("--debug-dir", "applies to stills only, and " + input + " is a video", 2);
+    if (!anyVideo && app.count(name) > 0)
+      return fail(name, "applies to video only, and " + (batch ? std::string("every input") : inputs[0]) + " is a still image", 2);
+  if (!anyStill && !debugDir.empty())
+    return fail("--debug-dir", "applies to stills only, and " + (batch ? std::string("every input") : inputs[0]) + " is a video", 2);
+  if (batch && !debugDir.empty()) return fail("--debug-dir", "takes one still, not a batch", 2);
 
-  // Nothing lost: never the input, never an existing file without -y, and a killed
-  // run's temporary of this output cleared once its process is gone.
-  const bool sequenceOut = output.find('%') != std::string::npos;
-  const std::string firstOut = sequenceOut ? firstOfSequence(output) : output;
-  if (output == input || hedcut::io::sameFile(input, firstOut))
-    return fail(output, "is the input; choose another output name", 2);
-  if (std::filesystem::exists(firstOut, ec) && !overwrite)
-    return fail(firstOut, noOverwrite ? "exists, and -n never replaces it" : "exists (-y replaces it)");
-  if (!sequenceOut) hedcut::io::removeStaleTemporaries(output);
+  // One GPU context for every job, made at the first that needs it.
+  std::optional<hedcut::gpu::GpuContext> ctx;
+  std::string gpuWhy;
+  auto gpu = [&]() -> bool {
+    if (!ctx) ctx = hedcut::gpu::GpuContext::create(gpuWhy);
+    return ctx.has_value();
+  };
 
-  if (!still) {
+  auto runVideo = [&](const std::string& in, const std::string& out) -> int {
     // Video: frames streamed through libav (video/), warm-started frame to frame.
     av_log_set_level(AV_LOG_QUIET);
-    if (hedcut::io::isStillImagePath(output)) return fail(output, "a video input needs a video output (.mp4, .mkv, or frames/%04d.png)", 2);
+    if (hedcut::io::isStillImagePath(out) || out == "-")
+      return fail(out, "a video input needs a video output (.mp4, .mkv, or frames/%04d.png)", 2);
     gGraceful.store(true);
-    vopt.input = input;
-    vopt.output = output;
-    vopt.timings = timings;
-    vopt.maxPixels = maxPixels;
-    return guarded(input, [&]() -> int {
-      hedcut::video::VideoReader reader(input);  // bad input is told before any GPU work
-      hedcut::app::checkVideoJob(vopt, reader.info());
-      std::string why;
-      auto ctx = hedcut::gpu::GpuContext::create(why);
-      if (!ctx) return fail("GPU", why);
-      vopt.maxTextureSize = ctx->info().maxTextureSize;
-      const auto r = hedcut::app::runVideoJob(vopt, params, reader, gStop, warnLine);
-      if (r.corruptPackets > 0)
-        warnLine(input + ": " + std::to_string(r.corruptPackets) + " corrupt packet(s) or lost frame(s) skipped");
-      if (r.truncated) warnLine(input + ": the file ends early (truncated?); wrote the frames that decoded");
-      if (r.interrupted && r.framesWritten == 0) {
-        if (gLog >= LogLevel::Error)
-          std::fprintf(stderr, "hedcut: interrupted before the first frame; %s left as it was\n", output.c_str());
-        return 130;
-      }
-      if (!vopt.quiet)
-        std::fprintf(stderr, "hedcut: %lld frames in %.1f s (%.2f fps)%s\n", static_cast<long long>(r.framesWritten),
-                     r.seconds, r.seconds > 0 ? static_cast<double>(r.framesWritten) / r.seconds : 0.0,
-                     vopt.cold ? ", cold" : (", " + std::to_string(r.sceneCuts) + " scene cut(s)").c_str());
-      for (const auto& [name, ms] : r.meanMs) std::fprintf(stderr, "  %-16s %8.2f ms/frame\n", name.c_str(), ms);
-      if (r.warmFrames > 0)
-        std::fprintf(stderr, "  refined %.1f %% of the grid's blocks on %lld warm frames (the rest kept as warped)\n",
-                     100.0 * r.refinedShare, static_cast<long long>(r.warmFrames));
-      if (r.interrupted) {
-        if (gLog >= LogLevel::Error)
-          std::fprintf(stderr, "hedcut: interrupted: wrote %lld of %s frames to %s\n",
-                       static_cast<long long>(r.framesWritten),
-                       r.framesExpected > 0 ? std::to_string(r.framesExpected).c_str() : "?", output.c_str());
-        return 130;
-      }
-      return 0;
-    });
-  }
+    hedcut::app::VideoJobOptions job = vopt;
+    job.input = in;
+    job.output = out;
+    job.timings = timings;
+    job.maxPixels = maxPixels;
+    hedcut::video::VideoReader reader(in);  // bad input is told before any GPU work
+    hedcut::app::checkVideoJob(job, reader.info());
+    if (!gpu()) return fail("GPU", gpuWhy);
+    job.maxTextureSize = ctx->info().maxTextureSize;
+    const auto r = hedcut::app::runVideoJob(job, params, reader, gStop, warnLine);
+    gGraceful.store(false);
+    if (r.corruptPackets > 0)
+      warnLine(in + ": " + std::to_string(r.corruptPackets) + " corrupt packet(s) or lost frame(s) skipped");
+    if (r.truncated) warnLine(in + ": the file ends early (truncated?); wrote the frames that decoded");
+    if (r.interrupted && r.framesWritten == 0) {
+      if (gLog >= LogLevel::Error)
+        std::fprintf(stderr, "hedcut: interrupted before the first frame; %s left as it was\n", out.c_str());
+      return 130;
+    }
+    if (!job.quiet)
+      std::fprintf(stderr, "hedcut: %lld frames in %.1f s (%.2f fps)%s\n", static_cast<long long>(r.framesWritten),
+                   r.seconds, r.seconds > 0 ? static_cast<double>(r.framesWritten) / r.seconds : 0.0,
+                   job.cold ? ", cold" : (", " + std::to_string(r.sceneCuts) + " scene cut(s)").c_str());
+    for (const auto& [name, ms] : r.meanMs) std::fprintf(stderr, "  %-16s %8.2f ms/frame\n", name.c_str(), ms);
+    if (r.warmFrames > 0)
+      std::fprintf(stderr, "  refined %.1f %% of the grid's blocks on %lld warm frames (the rest kept as warped)\n",
+                   100.0 * r.refinedShare, static_cast<long long>(r.warmFrames));
+    if (r.interrupted) {
+      if (gLog >= LogLevel::Error)
+        std::fprintf(stderr, "hedcut: interrupted: wrote %lld of %s frames to %s\n", static_cast<long long>(r.framesWritten),
+                     r.framesExpected > 0 ? std::to_string(r.framesExpected).c_str() : "?", out.c_str());
+      return 130;
+    }
+    return 0;
+  };
 
-  return guarded(input, [&]() -> int {
-    const cv::Mat bgr = hedcut::io::loadImage(input, maxPixels, warnLine);
-    hedcut::io::checkWritable(output);  // before the work, so a typo costs nothing
+  auto runStill = [&](const std::string& in, const std::string& out) -> int {
+    // "-": the still comes on stdin, kept in a temporary file for the header checks.
+    hedcut::io::TempFile stdinCopy;
+    std::string path = in;
+    if (in == "-") {
+      stdinCopy = hedcut::io::TempFile((std::filesystem::temp_directory_path() / "hedcut-stdin.img").string());
+      path = stdinCopy.path();
+      FILE* f = std::fopen(path.c_str(), "wb");
+      if (!f) return fail("stdin", std::string("cannot buffer: ") + std::strerror(errno));
+      char buf[65536];
+      size_t n = 0, total = 0;
+      while ((n = std::fread(buf, 1, sizeof buf, stdin)) > 0 && total <= maxPixels * 16) {
+        total += n;
+        if (std::fwrite(buf, 1, n, f) != n) break;
+      }
+      if (std::fclose(f) != 0) return fail("stdin", "cannot buffer the input");
+    }
+    const cv::Mat bgr = hedcut::io::loadImage(path, maxPixels, [&](const std::string& m) {
+      warnLine(in == "-" ? "stdin" + m.substr(path.size()) : m);
+    });
+    if (out != "-") hedcut::io::checkWritable(out);  // before the work, so a typo costs nothing
     if (!debugDir.empty()) {
       std::filesystem::create_directories(debugDir, ec);
       if (ec) return fail(debugDir, "cannot create folder: " + ec.message());
     }
-
-    std::string why;
-    auto ctx = hedcut::gpu::GpuContext::create(why);
-    if (!ctx) return fail("GPU", why);
+    if (!gpu()) return fail("GPU", gpuWhy);
     const int maxSide = ctx->info().maxTextureSize;
     if (maxSide > 0 && std::max(bgr.cols, bgr.rows) > maxSide)
-      return fail(input, std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
-                             " is larger than this GPU's largest texture (" + std::to_string(maxSide) + " px a side)");
+      return fail(in, std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
+                          " is larger than this GPU's largest texture (" + std::to_string(maxSide) + " px a side)");
 
     hedcut::Pipeline pipeline(params);
     pipeline.setSynchronousTiming(timings);
-    const cv::Mat out = pipeline.run(bgr);
-    hedcut::io::writeImageAtomic(output, hedcut::io::toU8(out));
+    // A progress line once a still takes more than a second (a large scan), on a terminal.
+    const auto t0 = std::chrono::steady_clock::now();
+    bool progressShown = false;
+    if (gLog >= LogLevel::Info && ::isatty(2))
+      pipeline.setProgress([&](const std::string& pass) {
+        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (el < 1.0) return;
+        progressShown = true;
+        std::fprintf(stderr, "\rhedcut: %s: %-12s %5.1f s", in.c_str(), pass.c_str(), el);
+      });
+    const cv::Mat result = hedcut::io::toU8(pipeline.run(bgr));
+    if (progressShown) std::fprintf(stderr, "\r%*s\r", static_cast<int>(in.size()) + 32, "");
+    if (out == "-") {
+      const std::vector<uchar> png = hedcut::io::encodeImage("-", result);
+      if (std::fwrite(png.data(), 1, png.size(), stdout) != png.size() || std::fflush(stdout) != 0)
+        return fail("stdout", std::string("write failed: ") + std::strerror(errno));
+    } else {
+      hedcut::io::writeImageAtomic(out, result);
+    }
 
     if (!debugDir.empty())
       for (const auto& v : hedcut::debugViews(pipeline))
@@ -248,5 +328,34 @@ int main(int argc, char** argv) {
                    ctx->info().renderer.c_str());
     }
     return 0;
-  });
+  };
+
+  int failed = 0, last = 0;
+  for (const auto& [in, out] : jobs) {
+    if (batch && gLog >= LogLevel::Info) std::fprintf(stderr, "hedcut: %s -> %s\n", in.c_str(), out.c_str());
+    last = guarded(in, [&]() -> int {
+      if (in != "-" && std::filesystem::is_directory(in, ec)) return fail(in, "is a folder, not an image or a video");
+      // Nothing lost: never the input, never an existing file without -y, and a killed
+      // run's temporary of this output cleared once its process is gone.
+      if (out != "-") {
+        const bool sequenceOut = out.find('%') != std::string::npos;
+        const std::string firstOut = sequenceOut ? firstOfSequence(out) : out;
+        if (out == in || hedcut::io::sameFile(in, firstOut)) return fail(out, "is the input; choose another output name", 2);
+        if (std::filesystem::exists(firstOut, ec) && !overwrite)
+          return fail(firstOut, noOverwrite ? "exists, and -n never replaces it" : "exists (-y replaces it)");
+        if (!sequenceOut) hedcut::io::removeStaleTemporaries(out);
+      }
+      return isStill(in) ? runStill(in, out) : runVideo(in, out);
+    });
+    if (last == 130) return 130;  // interrupted: the batch stops too
+    if (last != 0) ++failed;
+  }
+  if (!batch) return last;
+  if (failed > 0) {
+    if (gLog >= LogLevel::Error)
+      std::fprintf(stderr, "hedcut: error: %d of %zu inputs failed\n", failed, jobs.size());
+    return 1;
+  }
+  if (gLog >= LogLevel::Info) std::fprintf(stderr, "hedcut: %zu inputs converted\n", jobs.size());
+  return 0;
 }

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "app/options.h"
 #include "app/video_job.h"
@@ -15,7 +16,8 @@ namespace hedcut::app {
 
 struct RunOptions {
   PipelineParams params;
-  std::string input, output, debugDir, logLevel = "info";
+  std::vector<std::string> inputs;
+  std::string output, debugDir, logLevel = "info";
   std::uint64_t maxPixels = 40'000'000;
   bool gpuInfo = false, timings = false, overwrite = false, noOverwrite = false;
   VideoJobOptions video;
@@ -23,8 +25,12 @@ struct RunOptions {
 
 inline void addRunOptions(CLI::App& app, RunOptions& o) {
   app.set_version_flag("--version", std::string("hedcut ") + HEDCUT_VERSION);
-  app.add_option("input", o.input, "input image (PNG, JPEG, ...) or video (anything libav reads; image sequences as frames/%04d.png)");
-  app.add_option("-o,--output", o.output, "output: .png/.jpg/.jpeg for an image; .mp4, .mkv or frames/%04d.png for a video");
+  app.add_option("input", o.inputs,
+                 "input image (PNG, JPEG, BMP, TIFF, WebP, PNM; - for stdin) or video (anything libav reads; image "
+                 "sequences as frames/%04d.png); several, or a folder, convert into the -o folder");
+  app.add_option("-o,--output", o.output,
+                 "output: .png/.jpg/.jpeg for an image (- for PNG on stdout); .mp4, .mkv or frames/%04d.png for a "
+                 "video; a folder (ending in / to create it) for several inputs, each named after its input");
   auto* yes = app.add_flag("-y,--overwrite", o.overwrite,
                            "replace an existing output. Without it an existing output is kept and hedcut exits 1: it "
                            "cannot ask (it runs in scripts), and a rerun must not replace earlier work by accident");

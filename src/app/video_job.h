@@ -6,6 +6,7 @@
 // A segment (start, count) with warm-up frames before it can run on its own: the
 // warm-up frames are decoded and stylised to prime the grid but not written.
 #include <atomic>
+#include <cctype>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -38,6 +39,18 @@ struct VideoJobOptions {
   std::uint64_t maxPixels = 40'000'000;  // --max-pixels, a frame's
   int maxTextureSize = 0;               // the GPU's (GL_MAX_TEXTURE_SIZE); 0 = unchecked
 };
+
+// A file a folder batch takes as a clip, by its extension.
+inline bool isVideoPath(const std::string& path) {
+  const auto dot = path.rfind('.');
+  if (dot == std::string::npos) return false;
+  std::string ext = path.substr(dot);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* e : {".mp4", ".mkv", ".mov", ".m4v", ".avi", ".webm", ".ts", ".mts", ".m2ts", ".mpg", ".mpeg", ".ogv",
+                        ".flv", ".wmv"})
+    if (ext == e) return true;
+  return false;
+}
 
 // Frames smaller than this on either side run cold (too small for the optical flow).
 inline constexpr int kMinFlowSide = 16;

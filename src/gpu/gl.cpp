@@ -175,6 +175,7 @@ double nowMs() {
 }  // namespace
 
 void PassTimer::begin(const std::string& name) {
+  if (onBegin_) onBegin_(name);
   Entry e;
   GLuint q[2];
   glGenQueries(2, q);

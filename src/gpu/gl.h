@@ -5,6 +5,7 @@
 #include <epoxy/gl.h>
 
 #include <stdexcept>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -146,6 +147,12 @@ struct PassTime {
 class PassTimer {
  public:
   void setSynchronous(bool sync) { sync_ = sync; }
+  // Called with each pass's name as it begins (a progress display); with it set, the
+  // passes are synchronous, so that a pass begins when the one before it has finished.
+  void setOnBegin(std::function<void(const std::string&)> f) {
+    onBegin_ = std::move(f);
+    if (onBegin_) sync_ = true;
+  }
   void begin(const std::string& name);
   void end();
   // Waits for the results; returns the times in pass order, merged by name.
@@ -158,6 +165,7 @@ class PassTimer {
     double wallMs = 0.0;
   };
   std::vector<Entry> entries_;
+  std::function<void(const std::string&)> onBegin_;
   bool sync_ = false;
   double wallStart_ = 0.0;
 };

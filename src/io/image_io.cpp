@@ -249,8 +249,8 @@ void checkWritable(const std::string& path) {
   std::filesystem::remove(tmp, ec);
 }
 
-void writeImageAtomic(const std::string& path, const cv::Mat& image) {
-  const std::string ext = lowerExtension(path);
+std::vector<uchar> encodeImage(const std::string& path, const cv::Mat& image) {
+  const std::string ext = path == "-" ? ".png" : lowerExtension(path);
   std::vector<uchar> bytes;
   std::vector<int> opts;
   if (ext == ".jpg" || ext == ".jpeg") opts = {cv::IMWRITE_JPEG_QUALITY, 95};
@@ -261,6 +261,11 @@ void writeImageAtomic(const std::string& path, const cv::Mat& image) {
   } catch (const cv::Exception& e) {
     throw IoError(path, "cannot encode image: " + std::string(e.err));
   }
+  return bytes;
+}
+
+void writeImageAtomic(const std::string& path, const cv::Mat& image) {
+  const std::vector<uchar> bytes = encodeImage(path, image);
   TempFile tmp(path);
   FILE* f = std::fopen(tmp.path().c_str(), "wb");
   if (!f) throw IoError(path, std::string("cannot write: ") + std::strerror(errno));

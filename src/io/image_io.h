@@ -13,6 +13,7 @@
 
 #include "io/path_error.h"
 #include <string>
+#include <vector>
 
 namespace hedcut::io {
 
@@ -39,6 +40,10 @@ cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels,
 // Checks that `path` has an extension we can write (.png, .jpg, .jpeg) and that its folder
 // accepts a new file, by creating and removing the temporary file. Throws IoError.
 void checkWritable(const std::string& path);
+
+// Encodes `image` (8-bit gray or BGR) by the extension of `path` ("-": PNG), as
+// writeImageAtomic writes it.
+std::vector<uchar> encodeImage(const std::string& path, const cv::Mat& image);
 
 // Encodes `image` (8-bit gray or BGR) by the extension of `path` and writes it to a
 // temporary name beside it, then renames. Nothing is left at `path` on failure.

@@ -16,6 +16,7 @@
 //   render    dots, hatching, style mixing, lines on top (§6.1-6.3, §3)
 #include <opencv2/core.hpp>
 
+#include <functional>
 #include <future>
 #include <vector>
 
@@ -128,6 +129,8 @@ class Pipeline {
   std::vector<gpu::PassTime> takeTimings() { return timer_.collect(); }
   // When on, glFinish around every pass so wall-clock times per pass are exact.
   void setSynchronousTiming(bool on) { timer_.setSynchronous(on); }
+  // Called with each pass's name as it begins (gpu::PassTimer::setOnBegin).
+  void setProgress(std::function<void(const std::string&)> f) { timer_.setOnBegin(std::move(f)); }
   // Number of feature pixels found by the last featurePass / fieldPass.
   size_t featureCount() const { return featureCount_; }
 

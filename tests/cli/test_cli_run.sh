@@ -27,5 +27,20 @@ check "--debug-dir output equals the output" cmp -s "$OUT/debug/08-output.png" "
 check "no temporary files left" bash -c "! ls -a '$OUT' '$OUT/debug' | grep -q 'tmp-'"
 check "--help tells the options" bash -c "'$HEDCUT' --help | grep -q -- '--spacing' && '$HEDCUT' --help | grep -q -- '--no-lines'"
 check "--version" bash -c "'$HEDCUT' --version | grep -q '^hedcut '"
+# Pipelines: - is stdin for a still and stdout for its PNG.
+check "-o - writes the PNG to stdout" bash -c "'$HEDCUT' '$CLIPS/chelsea.png' -o - >'$OUT/stdout.png' && cmp -s '$OUT/stdout.png' '$OUT/a.png'"
+check "- reads the still from stdin" bash -c "'$HEDCUT' - -o '$OUT/stdin.png' <'$CLIPS/chelsea.png' && cmp -s '$OUT/stdin.png' '$OUT/a.png'"
+check "in a shell pipeline" bash -c "cat '$CLIPS/chelsea.png' | '$HEDCUT' - -o - | cmp -s - '$OUT/a.png'"
+# Batches: several inputs or a folder into an output folder, past a bad file.
+mkdir -p "$OUT/batch-in"
+cp "$CLIPS/chelsea.png" "$CLIPS/coffee.png" "$OUT/batch-in/"
+head -c 2000 "$CLIPS/coffee.png" >"$OUT/batch-in/broken.png"
+"$HEDCUT" "$OUT/batch-in" -o "$OUT/batch-out/" 2>"$OUT/batch.err"; rc=$?
+check "a folder batch goes past a bad file: exit 1 (rc $rc)" test $rc = 1
+check "a folder batch: the good ones written" bash -c "cmp -s '$OUT/batch-out/chelsea.png' '$OUT/a.png' && [ -s '$OUT/batch-out/coffee.png' ] && [ ! -e '$OUT/batch-out/broken.png' ]"
+check "a folder batch: names the bad file and counts" bash -c "grep -q 'error: $OUT/batch-in/broken.png: cannot decode' '$OUT/batch.err' && grep -q '^hedcut: error: 1 of 3 inputs failed' '$OUT/batch.err'"
+check "several inputs into a folder: exit 0" "$HEDCUT" "$CLIPS/chelsea.png" "$CLIPS/coffee.png" -o "$OUT/batch2/" --loglevel warning
+check "several inputs: each named after its input" bash -c "cmp -s '$OUT/batch2/chelsea.png' '$OUT/a.png' && [ -s '$OUT/batch2/coffee.png' ]"
+check "a batch keeps existing outputs without -y" bash -c "! '$HEDCUT' '$CLIPS/chelsea.png' '$CLIPS/coffee.png' -o '$OUT/batch2/' 2>/dev/null"
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]
