@@ -21,7 +21,9 @@ for h in "${HARNESSES[@]}"; do
   mkdir -p "$B/corpus-$h" "$B/findings/$h"
   echo "== fuzz_$h for ${SECONDS_EACH} s"
   # The first corpus folder is the working one (grows); the others are read-only seeds.
-  if ! "$B/hedcut-fuzz-$h" "$B/corpus-$h" "fuzz/corpus/$h" "fuzz/regressions/$h" -max_total_time="$SECONDS_EACH" \
+  seeds=("fuzz/corpus/$h")
+  [ -d "fuzz/regressions/$h" ] && seeds+=("fuzz/regressions/$h")  # git keeps no empty folder
+  if ! "$B/hedcut-fuzz-$h" "$B/corpus-$h" "${seeds[@]}" -max_total_time="$SECONDS_EACH" \
        -timeout=10 -rss_limit_mb=3072 -max_len=65536 -print_final_stats=1 -artifact_prefix="$B/findings/$h/" \
        2>"$B/fuzz-$h.log"; then
     echo "FINDING in fuzz_$h: $(ls "$B/findings/$h" | head -5)"; tail -40 "$B/fuzz-$h.log"; status=1

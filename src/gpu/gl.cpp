@@ -163,6 +163,9 @@ void bindImage(GLuint unit, const Texture& tex, GLenum access) {
 
 void bindSampler(GLuint unit, const Texture& tex, bool linear) {
   glBindTextureUnit(unit, tex.id());
+  // A texture not allocated (a still's video-only state) leaves the unit empty: the
+  // shader reads it only on the video path.
+  if (tex.id() == 0) return;
   const GLint f = linear ? GL_LINEAR : GL_NEAREST;
   glTextureParameteri(tex.id(), GL_TEXTURE_MIN_FILTER, f);
   glTextureParameteri(tex.id(), GL_TEXTURE_MAG_FILTER, f);

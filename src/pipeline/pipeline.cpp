@@ -120,24 +120,28 @@ void Pipeline::resize(int w, int h) {
   width_ = w;
   height_ = h;
   gpu::ensureTexture(rgb_, w, h, GL_RGBA8);
-  for (gpu::Texture* t : {&lum_, &tone_, &scratchR_, &dog_, &rows_, &output_, &lineShade_, &style_, &prevStyle_})
+  for (gpu::Texture* t : {&lum_, &tone_, &scratchR_, &dog_, &rows_, &output_, &lineShade_, &style_})
     gpu::ensureTexture(*t, w, h, GL_R32F);
-  for (gpu::Texture* t : {&lines_, &prevLines_, &lineMargin_, &field_, &prevField_, &seeds_, &seedsTmp_, &flow_})
-    gpu::ensureTexture(*t, w, h, GL_RG32F);
-  for (gpu::Texture* t :
-       {&etf_, &etfTmp_, &prevEtf_, &features_, &tensor_, &prevTensor_, &grid_, &gridTmp_, &prevGrid_})
+  for (gpu::Texture* t : {&lines_, &lineMargin_, &field_, &seeds_, &seedsTmp_}) gpu::ensureTexture(*t, w, h, GL_RG32F);
+  for (gpu::Texture* t : {&etf_, &etfTmp_, &features_, &tensor_, &grid_, &gridTmp_})
     gpu::ensureTexture(*t, w, h, GL_RGBA32F);
-  for (gpu::Texture* t : {&refineFlags_, &refineDist_})
-    gpu::ensureTexture(*t, (w + kRefineBlock - 1) / kRefineBlock, (h + kRefineBlock - 1) / kRefineBlock, GL_R32F);
-  const int tx = (w + kRefineTile - 1) / kRefineTile, ty = (h + kRefineTile - 1) / kRefineTile;
-  if (tx != tilesX_ || ty != tilesY_) {
-    tilesX_ = tx;
-    tilesY_ = ty;
-    const size_t bytes = 4 * sizeof(GLuint) + 2 * sizeof(GLuint) * static_cast<size_t>(tx) * static_cast<size_t>(ty);
-    rowTiles_ = gpu::Buffer(bytes);
-    matchTiles_ = gpu::Buffer(bytes);
+  // What only video frames use (the previous frame's state, the flow, the refinement) is
+  // allocated once runFrame is called: a still needs none of it (84 bytes a pixel).
+  if (temporal_) {
+    for (gpu::Texture* t : {&prevStyle_, &valid_, &refErr_, &prevRefErr_}) gpu::ensureTexture(*t, w, h, GL_R32F);
+    for (gpu::Texture* t : {&prevLines_, &prevField_, &flow_}) gpu::ensureTexture(*t, w, h, GL_RG32F);
+    for (gpu::Texture* t : {&prevEtf_, &prevTensor_, &prevGrid_}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
+    for (gpu::Texture* t : {&refineFlags_, &refineDist_})
+      gpu::ensureTexture(*t, (w + kRefineBlock - 1) / kRefineBlock, (h + kRefineBlock - 1) / kRefineBlock, GL_R32F);
+    const int tx = (w + kRefineTile - 1) / kRefineTile, ty = (h + kRefineTile - 1) / kRefineTile;
+    if (tx != tilesX_ || ty != tilesY_) {
+      tilesX_ = tx;
+      tilesY_ = ty;
+      const size_t bytes = 4 * sizeof(GLuint) + 2 * sizeof(GLuint) * static_cast<size_t>(tx) * static_cast<size_t>(ty);
+      rowTiles_ = gpu::Buffer(bytes);
+      matchTiles_ = gpu::Buffer(bytes);
+    }
   }
-  for (gpu::Texture* t : {&valid_, &refErr_, &prevRefErr_}) gpu::ensureTexture(*t, w, h, GL_R32F);
   // The stripe windows reach up to r * sqrt(2) pixels past the border. Clamping there
   // would give rows of one repeated value, which flattens the pattern until a uniform
   // t = d/4 region, a fixed point of the update, spreads from the border; mirroring
@@ -500,6 +504,7 @@ void Pipeline::renderPass(bool warm) {
 }
 
 void Pipeline::uploadMotion(const Motion& motion) {
+  ensureTemporal();
   cv::Mat flow = motion.backwardFlow.isContinuous() ? motion.backwardFlow : motion.backwardFlow.clone();
   cv::Mat valid = motion.valid.isContinuous() ? motion.valid : motion.valid.clone();
   if (flow.size() != cv::Size(width_, height_) || flow.type() != CV_32FC2 || valid.size() != flow.size() ||
@@ -510,6 +515,7 @@ void Pipeline::uploadMotion(const Motion& motion) {
 }
 
 void Pipeline::warmStartPass() {
+  ensureTemporal();
   ScopedPass pass(timer_, "warm-start");
   const auto& merge = program("warm_merge.comp");
   merge.set("uFieldBlend", params_.fieldBlend);
@@ -528,6 +534,7 @@ void Pipeline::warmStartPass() {
 }
 
 void Pipeline::refinePass() {
+  ensureTemporal();
   ScopedPass pass(timer_, "refine-mask");
   const auto& flags = program("refine_flags.comp");
   flags.set("uSpacing", static_cast<float>(params_.spacing));
@@ -556,6 +563,7 @@ void Pipeline::refinePass() {
 }
 
 void Pipeline::refineReferencePass(bool masked) {
+  ensureTemporal();
   ScopedPass pass(timer_, "refine-ref");
   const auto& ref = program("refine_ref.comp");
   ref.set("uSpacing", static_cast<float>(params_.spacing));
@@ -575,6 +583,7 @@ double Pipeline::refinedShare() const {
 }
 
 void Pipeline::keepForNextFrame() {
+  ensureTemporal();
   ScopedPass pass(timer_, "keep");
   // What the next frame's warm start warps: the grid, the field tensors and tangents (the
   // grid's phases count along them) and the ETF.
@@ -586,7 +595,14 @@ void Pipeline::keepForNextFrame() {
   hasPrevious_ = true;
 }
 
+void Pipeline::ensureTemporal() {
+  if (temporal_) return;
+  temporal_ = true;
+  if (width_ > 0 && height_ > 0) resize(width_, height_);
+}
+
 cv::Mat Pipeline::runFrame(const cv::Mat& bgr, const Motion* motion) {
+  temporal_ = true;
   upload(bgr);  // may drop the kept frame if the size changed
   const bool warm = motion && hasPrevious_;
   if (warm) uploadMotion(*motion);

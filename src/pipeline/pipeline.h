@@ -138,6 +138,8 @@ class Pipeline {
   gpu::Texture& tex(Stage s);
   const gpu::Texture& tex(Stage s) const;
   const gpu::ComputeProgram& program(const char* file) const;
+  // Allocates the video-only textures (at the current size) on first use.
+  void ensureTemporal();
   // A separable pass: `xProg` along x from src into tmp, then `yProg` along y from tmp
   // into dst.
   // A stripe pass over the whole frame, or (masked) over the tiles listed in `tiles`.
@@ -163,6 +165,7 @@ class Pipeline {
   int seedScale_ = 1;  // cell size of the last jfaPass
   std::future<core::MbaLattice> mbaJob_;
   bool hasPrevious_ = false;
+  bool temporal_ = false;  // runFrame has run: the video-only textures are allocated
   struct NamedProgram {
     const char* file;
     gpu::ComputeProgram prog;
