@@ -36,6 +36,8 @@ check "sequence into a missing folder: says so" grep -q "^hedcut: error: $OUT/no
 # A container whose header cannot be written (GIF takes no H.264): no temporary left.
 timeout -k 5 $T "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/out.gif" 2>"$OUT/gif.err"; rc=$?
 check "unwritable container: exit 1, one line naming it (rc $rc)" bash -c "[ $rc = 1 ] && [ \$(wc -l <'$OUT/gif.err') = 1 ] && grep -q '^hedcut: error: $OUT/out.gif: the gif container cannot hold H.264' '$OUT/gif.err'"
+timeout -k 5 $T "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/out.wav" 2>"$OUT/wav.err"; rc=$?
+check "audio-only container (.wav): exit 1, named (rc $rc)" bash -c "[ $rc = 1 ] && grep -q '^hedcut: error: $OUT/out.wav: the wav container cannot hold H.264' '$OUT/wav.err'"
 check "unwritable container: no temporary left" notmp "$OUT"
 
 # A FIFO is read once (it used to be opened two or three times, and hung).
@@ -93,6 +95,15 @@ timeout -k 5 $T "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/pan-out.mkv" --quiet; rc=$?
 check "stale temporary of a gone process removed (rc $rc)" test ! -e "$OUT/.pan-out.tmp-$dead.mkv"
 check "a live process's temporary kept" test -e "$OUT/.pan-out.tmp-$$.mkv"
 rm -f "$OUT/.pan-out.tmp-$$.mkv"
+
+# A real SIGKILL leaves its temporary (nothing can catch it); the next run clears it.
+"$HEDCUT" "$OUT/long.mkv" -o "$OUT/killed.mkv" --quiet 2>/dev/null &
+pid=$!
+for _ in $(seq 1 100); do sleep 0.1; ls -a "$OUT" | grep -q "killed.tmp-$pid" && break; done
+kill -KILL $pid; wait $pid 2>/dev/null
+check "SIGKILL: its temporary is left" test -e "$OUT/.killed.tmp-$pid.mkv"
+timeout -k 5 $T "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/killed.mkv" --quiet; rc=$?
+check "SIGKILL: the next run of that output clears it (rc $rc)" test ! -e "$OUT/.killed.tmp-$pid.mkv"
 
 # Signals. Interrupted early, an existing output is either untouched (no frame yet) or a
 # playable file of the frames done, never a file without a stream.
