@@ -200,21 +200,23 @@ ImageHeader readImageHeader(const std::string& path) {
     h.format = "pnm";
     if (!pnmSize(f, h.width, h.height)) throw IoError(path, "truncated or corrupt PNM header");
   } else {
+    // Only formats whose header we read go to OpenCV, so the pixel limit holds before any
+    // decoding, and no bytes reach its other readers: the fuzzer found that OpenCV hands a
+    // file with "DICM" at offset 128 to GDCM, which aborts the process on a damaged one
+    // (fuzz/regressions/image/).
     if (!cv::haveImageReader(path)) throw IoError(path, "not an image (unrecognised format)");
-    h.format = "other";
+    throw IoError(path, "an image format hedcut does not read (it reads PNG, JPEG, BMP, TIFF, WebP and PNM)");
   }
-  if (h.format != "other" && (h.width <= 0 || h.height <= 0)) throw IoError(path, "image header gives a zero size");
+  if (h.width <= 0 || h.height <= 0) throw IoError(path, "image header gives a zero size");
   return h;
 }
 
 cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels, const std::function<void(const std::string&)>& warn) {
   const ImageHeader h = readImageHeader(path);
-  if (h.format != "other") {
-    const std::uint64_t px = std::uint64_t(h.width) * std::uint64_t(h.height);
-    if (px > maxPixels)
-      throw IoError(path, std::to_string(h.width) + "x" + std::to_string(h.height) + " exceeds the limit of " +
-                              std::to_string(maxPixels) + " pixels (--max-pixels)");
-  }
+  const std::uint64_t px = std::uint64_t(h.width) * std::uint64_t(h.height);
+  if (px > maxPixels)
+    throw IoError(path, std::to_string(h.width) + "x" + std::to_string(h.height) + " exceeds the limit of " +
+                            std::to_string(maxPixels) + " pixels (--max-pixels)");
   cv::Mat img;
   {
     // libpng and libjpeg print their own complaints on stderr before OpenCV returns an

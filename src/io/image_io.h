@@ -20,14 +20,15 @@ namespace hedcut::io {
 using IoError = PathError;
 
 struct ImageHeader {
-  // "png", "jpeg", "bmp", "webp", "tiff", "pnm", or "other" (a format OpenCV reads whose
-  // size is known only after decoding: the pixel limit is then checked after it)
+  // "png", "jpeg", "bmp", "webp", "tiff" or "pnm": the formats hedcut reads, each with
+  // its size from the header
   std::string format;
   int width = 0, height = 0;
 };
 
 // Reads just enough of the file to know its format and size. Throws IoError for a
-// missing, unreadable, empty or truncated file, or one that is not an image.
+// missing, unreadable, empty or truncated file, one that is not an image, or an image
+// in another format (OpenCV's other readers are not exposed to untrusted bytes).
 ImageHeader readImageHeader(const std::string& path);
 
 // Loads an image as 8-bit BGR. Throws IoError when the file fails readImageHeader, when

@@ -76,6 +76,10 @@ printf 'RIFF\0\0\0\0WEBPVP8X\x0a\0\0\0\0\0\0\0\xff\xff\0\xff\xff\0' >"$OUT/huge.
 printf 'II*\0\x08\0\0\0\x02\0\0\1\4\0\1\0\0\0\0\0\1\0\1\1\4\0\1\0\0\0\0\0\1\0' >"$OUT/huge.tif"   # 65536 x 65536
 printf 'P6\n# a comment\n70000 70000\n255\n' >"$OUT/huge.ppm"
 expect 1 "^hedcut: error: $OUT/huge.bmp: 65536x65536 exceeds the limit" "$OUT/huge.bmp" -o "$OUT/out.png"
+# Formats hedcut does not read never reach OpenCV's readers (GDCM aborted on a damaged
+# DICOM file: a fuzzer finding).
+{ head -c 128 /dev/zero; printf 'DICM'; head -c 64 /dev/zero; } >"$OUT/scan.png"
+expect 1 "^hedcut: error: $OUT/scan.png: an image format hedcut does not read" "$OUT/scan.png" -o "$OUT/out.png"
 expect 1 "^hedcut: error: $OUT/huge.webp: 65536x65536 exceeds the limit" "$OUT/huge.webp" -o "$OUT/out.png"
 expect 1 "^hedcut: error: $OUT/huge.tif: 65536x65536 exceeds the limit" "$OUT/huge.tif" -o "$OUT/out.png"
 expect 1 "^hedcut: error: $OUT/huge.ppm: 70000x70000 exceeds the limit" "$OUT/huge.ppm" -o "$OUT/out.png"

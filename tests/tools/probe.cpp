@@ -1,7 +1,7 @@
 // hedcut-probe: what the video tests need to know of a file, one fact a line:
 //   streams N / video_frames N / size WxH / pts P0 P1 ... (video, in seconds x 1000,
 //   rounded) / audio_packets N / audio_codec NAME / rotation DEG / color RANGE SPACE /
-//   title T / language L / video_start MS / audio_start MS / audio_end MS (absolute
+//   title T / creation_time T / language L / video_start MS / audio_start MS / audio_end MS (absolute
 //   stream times, ms)
 extern "C" {
 #include <libavformat/avformat.h>
@@ -62,6 +62,8 @@ int main(int argc, char** argv) {
   }
   const AVDictionaryEntry* title = av_dict_get(f->metadata, "title", nullptr, 0);
   std::printf("title %s\n", title ? title->value : "none");
+  const AVDictionaryEntry* created = av_dict_get(f->metadata, "creation_time", nullptr, 0);
+  std::printf("creation_time %s\n", created ? created->value : "none");
   if (audio > 0) std::printf("audio_start %lld\naudio_end %lld\n", std::llround(audioStart), std::llround(audioEnd));
   av_packet_free(&p);
   avformat_close_input(&f);

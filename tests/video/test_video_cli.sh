@@ -71,6 +71,7 @@ check "rotation 90: upright PNG frames too" test "$(od -An -tu1 -j16 -N8 "$OUT/r
 "$HEDCUT" "$OUT/tags.mkv" -o "$OUT/tags-out.mkv" --quiet
 check "full range and BT.709 kept" test "$(fact "$OUT/tags-out.mkv" color)" = "pc bt709"
 check "title kept" test "$(fact "$OUT/tags-out.mkv" title)" = "A test clip"
+check "creation time kept" test "$(fact "$OUT/tags-out.mkv" creation_time)" = "2026-12-14T12:00:00.000000Z"
 check "language kept" test "$(fact "$OUT/tags-out.mkv" language)" = fra
 check "an untagged input gets limited range, BT.601 at this size" test "$(fact "$OUT/pan-out.mp4" color)" = "tv smpte170m"
 "$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/delay.mkv" --width 160 --height 120 --frames 24 --dx 1 --audio --video-delay 0.08
