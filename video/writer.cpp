@@ -121,10 +121,8 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
     const AVFormatContext* in = audioSource->format();
     av_dict_copy(&fmt_->metadata, in->metadata, 0);
     av_dict_copy(&videoStream_->metadata, in->streams[audioSource->videoStreamIndex()]->metadata, 0);
-    for (const char* key : {"rotate", "encoder", "handler_name", "vendor_id"}) {
-      av_dict_set(&videoStream_->metadata, key, nullptr, 0);
-      if (std::string(key) == "encoder") av_dict_set(&fmt_->metadata, key, nullptr, 0);
-    }
+    for (const char* key : {"rotate", "encoder", "handler_name", "vendor_id"}) av_dict_set(&videoStream_->metadata, key, nullptr, 0);
+    av_dict_set(&fmt_->metadata, "encoder", nullptr, 0);  // the muxer writes its own
   }
 
   if (audioSource && !imageSequence_) {

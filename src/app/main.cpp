@@ -287,10 +287,9 @@ int main(int argc, char** argv) {
       if (ec) return fail(debugDir, "cannot create folder: " + ec.message());
     }
     if (!gpu()) return fail("GPU", gpuWhy);
-    const int maxSide = ctx->info().maxTextureSize;
-    if (maxSide > 0 && std::max(bgr.cols, bgr.rows) > maxSide)
-      return fail(in, std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
-                          " is larger than this GPU's largest texture (" + std::to_string(maxSide) + " px a side)");
+    if (const std::string why = hedcut::gpu::textureLimitReason(bgr.cols, bgr.rows, ctx->info().maxTextureSize);
+        !why.empty())
+      return fail(in, why);
 
     hedcut::Pipeline pipeline(params);
     pipeline.setSynchronousTiming(timings);
@@ -334,7 +333,6 @@ int main(int argc, char** argv) {
   for (const auto& [in, out] : jobs) {
     if (batch && gLog >= LogLevel::Info) std::fprintf(stderr, "hedcut: %s -> %s\n", in.c_str(), out.c_str());
     last = guarded(in, [&]() -> int {
-      if (in != "-" && std::filesystem::is_directory(in, ec)) return fail(in, "is a folder, not an image or a video");
       // Nothing lost: never the input, never an existing file without -y, and a killed
       // run's temporary of this output cleared once its process is gone.
       if (out != "-") {

@@ -12,6 +12,7 @@
 #include <variant>
 
 #include "app/bounded_queue.h"
+#include "gpu/context.h"
 #include "io/image_io.h"
 #include "pipeline/pipeline.h"
 #include "temporal/motion.h"
@@ -52,9 +53,8 @@ void checkVideoJob(const VideoJobOptions& opt, const video::VideoInfo& info) {
   if (static_cast<std::uint64_t>(info.width) * static_cast<std::uint64_t>(info.height) > opt.maxPixels)
     throw video::VideoError(opt.input, size + " exceeds the limit of " + std::to_string(opt.maxPixels) +
                                            " pixels a frame (--max-pixels)");
-  if (opt.maxTextureSize > 0 && std::max(info.width, info.height) > opt.maxTextureSize)
-    throw video::VideoError(opt.input, size + " is larger than this GPU's largest texture (" +
-                                           std::to_string(opt.maxTextureSize) + " px a side)");
+  if (const std::string why = gpu::textureLimitReason(info.width, info.height, opt.maxTextureSize); !why.empty())
+    throw video::VideoError(opt.input, why);
   if (opt.startSeconds > 0.0 && info.durationSeconds > 0.0 && opt.startSeconds >= info.durationSeconds) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "--start %.3g s is past the end of the clip (duration %.3g s)", opt.startSeconds,

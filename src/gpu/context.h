@@ -20,6 +20,15 @@ struct GpuInfo {
   int maxTextureSize = 0;  // GL_MAX_TEXTURE_SIZE: the largest frame side the pipeline takes
 };
 
+// Why a width x height frame does not fit this GPU's textures of at most maxSide pixels
+// a side, as "WxH is larger than ..."; empty when it fits or maxSide is 0 (unknown). One
+// wording for the still, the video header and the pipeline's own check.
+inline std::string textureLimitReason(int width, int height, int maxSide) {
+  if (maxSide <= 0 || (width <= maxSide && height <= maxSide)) return {};
+  return std::to_string(width) + "x" + std::to_string(height) + " is larger than this GPU's largest texture (" +
+         std::to_string(maxSide) + " px a side)";
+}
+
 class GpuContext {
  public:
   static std::optional<GpuContext> create(std::string& error);

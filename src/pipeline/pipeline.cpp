@@ -7,6 +7,7 @@
 #include <future>
 
 #include "core/mba.h"
+#include "gpu/context.h"
 #include "gpu/shaders.h"
 #include "pipeline/stripe_source.h"
 
@@ -65,6 +66,8 @@ std::vector<float> normalisedHalf(std::vector<float> w) {
 }  // namespace
 
 Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(sizeof(GLuint)) {
+  // Asked once: resize() checks every frame against it.
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxTextureSize_);
   // Loop lengths are compile-time defines, so the driver unrolls the loops: on llvmpipe
   // the ETF smoothing with its loop bounded by a uniform took about 1.4 times as long
   // (12 against 8.6 ms at 720 x 528, measured on its own).
@@ -111,11 +114,8 @@ const gpu::ComputeProgram& Pipeline::program(const char* file) const {
 }
 
 void Pipeline::resize(int w, int h) {
-  GLint maxSide = 0;
-  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSide);
-  if (w <= 0 || h <= 0 || (maxSide > 0 && std::max(w, h) > maxSide))
-    throw gpu::GlError(std::to_string(w) + "x" + std::to_string(h) + " is larger than this GPU's largest texture (" +
-                       std::to_string(maxSide) + " px a side)");
+  if (w <= 0 || h <= 0) throw gpu::GlError(std::to_string(w) + "x" + std::to_string(h) + " frame has no pixels");
+  if (const std::string why = gpu::textureLimitReason(w, h, maxTextureSize_); !why.empty()) throw gpu::GlError(why);
   if (w != width_ || h != height_) hasPrevious_ = false;
   width_ = w;
   height_ = h;

@@ -149,6 +149,7 @@ class Pipeline {
 
   PipelineParams params_;
   int width_ = 0, height_ = 0;
+  GLint maxTextureSize_ = 0;  // GL_MAX_TEXTURE_SIZE, asked once
   size_t featureCount_ = 0;
   gpu::PassTimer timer_;
   gpu::Buffer maxMag_;
