@@ -7,13 +7,8 @@
 # temporary file and no half-written output behind. Exit 77 without a GPU.
 set -u
 HEDCUT=$1 MAKECLIP=$2 PROBE=$3 CLIPS=$4 OUT=$5
-rm -rf "$OUT"; mkdir -p "$OUT"
-if ! info=$("$HEDCUT" --gpu-info 2>&1); then echo "SKIP: $info"; exit 77; fi
-fails=0 passes=0
-ok() { echo "ok:   $1"; passes=$((passes + 1)); }
-bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
-check() { local what=$1; shift; if "$@"; then ok "$what"; else bad "$what"; fi; }
-fact() { "$PROBE" "$1" | awk -v k="$2" '$1 == k { $1 = ""; sub(/^ /, ""); print }'; }
+# shellcheck source=common.sh
+source "$(dirname "$0")/common.sh"
 notmp() { ! ls -a "$1" | grep -q '\.tmp-'; }
 T=30  # seconds any single case may take; a hang hits it (then SIGKILL 5 s on) and exits 124
 

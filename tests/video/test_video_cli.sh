@@ -5,13 +5,8 @@
 # Goldens of the bundled clip are updated with HEDCUT_UPDATE_GOLDEN=1.
 set -u
 HEDCUT=$1 MAKECLIP=$2 PROBE=$3 CLIPS=$4 GOLDEN=$5 OUT=$6
-rm -rf "$OUT"; mkdir -p "$OUT"
-if ! info=$("$HEDCUT" --gpu-info 2>&1); then echo "SKIP: $info"; exit 77; fi
-fails=0 passes=0
-ok() { echo "ok:   $1"; passes=$((passes + 1)); }
-bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
-check() { local what=$1; shift; if "$@"; then ok "$what"; else bad "$what"; fi; }
-fact() { "$PROBE" "$1" | awk -v k="$2" '$1 == k { $1 = ""; sub(/^ /, ""); print }'; }
+# shellcheck source=common.sh
+source "$(dirname "$0")/common.sh"
 
 "$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/pan.mp4" --width 160 --height 120 --frames 24 --dx 2 --dy 1 --audio
 "$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/vfr.mkv" --width 160 --height 120 --frames 18 --dx 1 --vfr --audio
