@@ -73,9 +73,14 @@ target_link_libraries(hedcut_core PUBLIC PkgConfig::EPOXY PkgConfig::EGL OpenCVM
 target_compile_options(hedcut_core PRIVATE ${HEDCUT_WARNINGS})
 target_compile_definitions(hedcut_core PUBLIC HEDCUT_VERSION="${PROJECT_VERSION}")
 
-add_executable(hedcut src/app/main.cpp src/app/video_job.cpp src/app/subcommands.cpp)
+# --- job/: the video frame loop (decode, flow, GPU, encode on three threads), on both ---
 find_package(Threads REQUIRED)
-target_link_libraries(hedcut PRIVATE hedcut_core hedcut_video CLI11::CLI11 Threads::Threads)
+add_library(hedcut_job STATIC src/job/video_job.cpp)
+target_link_libraries(hedcut_job PUBLIC hedcut_core hedcut_video PRIVATE Threads::Threads)
+target_compile_options(hedcut_job PRIVATE ${HEDCUT_WARNINGS})
+
+add_executable(hedcut src/app/main.cpp src/app/subcommands.cpp)
+target_link_libraries(hedcut PRIVATE hedcut_job CLI11::CLI11 Threads::Threads)
 target_compile_options(hedcut PRIVATE ${HEDCUT_WARNINGS})
 
 add_executable(hedcut-quality src/app/quality_main.cpp)

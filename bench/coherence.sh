@@ -44,8 +44,8 @@ CLIPS=(
 )
 
 {
-  echo "| clip | frames | raw MAE warm / cold | raw, Farneback | blurred MAE: input, warm (÷ input), cold (÷ input) | blurred ÷ input, Farneback, warm / cold | tone PSNR warm − cold | cuts skipped |"
-  echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
+  echo "| clip | frames | raw MAE warm / cold | raw floor ÷ cold | raw, Farneback | blurred MAE: input, warm (÷ input), cold (÷ input) | blurred floor ÷ input | blurred ÷ input, Farneback, warm / cold | tone PSNR warm − cold | cuts skipped |"
+  echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
 } > "$C/table.md"
 for entry in "${CLIPS[@]}"; do
   IFS='|' read -r name src args what <<<"$entry"
@@ -69,8 +69,11 @@ fw, fc = f["outputs"]
 inp = j["input_e_warp"]["mae_blurred_sigma3"]
 ratio = w["e_warp"]["mae_raw"] / c["e_warp"]["mae_raw"]
 fratio = fw["e_warp"]["mae_raw"] / fc["e_warp"]["mae_raw"]
-print(f"| {sys.argv[3]}: {sys.argv[4]} | {j['frames']} | **{ratio:.2f}** ({w['e_warp']['mae_raw']:.4f} / {c['e_warp']['mae_raw']:.4f}) | {fratio:.2f} "
+floor = w["resampling_floor"]
+print(f"| {sys.argv[3]}: {sys.argv[4]} | {j['frames']} | **{ratio:.2f}** ({w['e_warp']['mae_raw']:.4f} / {c['e_warp']['mae_raw']:.4f}) "
+      f"| {floor['mae_raw'] / c['e_warp']['mae_raw']:.2f} | {fratio:.2f} "
       f"| {inp:.4f}, {w['e_warp']['mae_blurred_sigma3']:.4f} (**{w['blurred_over_input']:.1f}×**), {c['e_warp']['mae_blurred_sigma3']:.4f} ({c['blurred_over_input']:.1f}×) "
+      f"| {floor['mae_blurred_sigma3'] / inp:.1f}× "
       f"| {fw['blurred_over_input']:.1f}× / {fc['blurred_over_input']:.1f}× "
       f"| {w['tone_psnr_db'] - c['tone_psnr_db']:+.2f} dB ({w['tone_psnr_db']:.1f} / {c['tone_psnr_db']:.1f}) | {j['scene_cuts_skipped']} |")
 PY
@@ -97,4 +100,37 @@ for x in (a, b):
 print(f"\nChange from frame {a['frame']} to {b['frame']}: alignment {100*(b['alignment_median_deg']/a['alignment_median_deg']-1):+.1f} %, "
       f"spacing CV {100*(b['spacing_cv']/a['spacing_cv']-1):+.1f} %.")
 PY
-cat "$C/table.md"; echo; cat "$C/long.md"
+# The floor on a pure pan (docs/coherence.md): a still panned by a sub-pixel step, and
+# beside hedcut's warm and cold runs a perfect output, the hedcut of the still rendered
+# at 4 x the size (d = 24), panned by 4 x the step and area-averaged down to the clip's
+# size: dots that move exactly with the picture and are antialiased exactly. What the
+# yardstick charges it is what any output of this look is charged at best.
+F="$C/floor"
+mkdir -p "$F"
+STILL="$ROOT/clips/chelsea.png"
+PAN="--frames 30 --fps 25 --crf 0"
+[ -f "$C/clips/still-pan.mkv" ] || "$MK" "$STILL" "$C/clips/still-pan.mkv" --width 320 --height 240 --dx 0.37 --dy 0.21 $PAN >/dev/null
+if [ "${REUSE:-0}" != 1 ] || [ ! -f "$F/ideal.mkv" ]; then
+  "$MK" "$STILL" "$F/big%04d.png" --scale 4 --width 1804 --height 1200 --frames 1 --dx 0 >/dev/null
+  "$H" "$F/big0001.png" -o "$F/big-hedcut.png" -y --quiet -d 24 --smax 100 --no-lines
+  "$MK" "$F/big-hedcut.png" "$F/big.mkv" --width 1280 --height 960 --dx 1.48 --dy 0.84 $PAN >/dev/null
+  "$MK" "$F/big.mkv" "$F/ideal.mkv" --video --width 320 --height 240 $PAN >/dev/null
+  "$H" "$C/clips/still-pan.mkv" -o "$F/warm.mkv" -y --quiet --smax 100 --no-lines --crf 0
+  "$H" "$C/clips/still-pan.mkv" -o "$F/cold.mkv" -y --quiet --smax 100 --no-lines --crf 0 --cold
+fi
+"$M" metrics "$C/clips/still-pan.mkv" "$F/ideal.mkv" "$F/warm.mkv" "$F/cold.mkv" --labels ideal,warm,cold \
+  --every 1000 > "$F/floor.json"
+python3 - "$F/floor.json" > "$C/floor.md" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+inp = j["input_e_warp"]
+cold = j["outputs"][2]["e_warp"]["mae_raw"]
+print("| output | raw MAE (÷ cold) | blurred MAE (÷ input) | floor: raw (÷ cold), blurred (÷ input) | tone PSNR |")
+print("| --- | --- | --- | --- | --- |")
+print(f"| input | {inp['mae_raw']:.4f} | {inp['mae_blurred_sigma3']:.4f} | | |")
+for o in j["outputs"]:
+    e, f = o["e_warp"], o["resampling_floor"]
+    print(f"| {o['label']} | {e['mae_raw']:.4f} ({e['mae_raw'] / cold:.2f}) | {e['mae_blurred_sigma3']:.4f} ({o['blurred_over_input']:.1f}×) "
+          f"| {f['mae_raw']:.4f} ({f['mae_raw'] / cold:.2f}), {f['mae_blurred_sigma3']:.4f} ({f['mae_blurred_sigma3'] / inp['mae_blurred_sigma3']:.1f}×) | {o['tone_psnr_db']:.1f} dB |")
+PY
+cat "$C/table.md"; echo; cat "$C/long.md"; echo; cat "$C/floor.md"

@@ -12,6 +12,10 @@ ivec2 invocationPixel() {
   return ivec2(tiles[gl_WorkGroupID.x] * uvec2(REFINE_TILE)) + ivec2(gl_LocalInvocationID.xy);
 }
 float blockDistance(ivec2 p) { return uMasked != 0 ? texel(uRefine, p / REFINE_BLOCK).r : 0.0; }
+// Per block, the match's weight (refine_dist.comp): 1 where a disocclusion or the refresh
+// is near, less where only a rise of the error is.
+layout(binding = 4) uniform sampler2D uRefineStrength;
+float blockStrength(ivec2 p) { return uMasked != 0 ? texel(uRefineStrength, p / REFINE_BLOCK).r : 1.0; }
 // Weight of the match at a pixel whose block lies `dist` blocks from a flagged one: 1 in
 // flagged blocks, falling linearly to 0 past the margin.
 float refineWeight(float dist) { return clamp(1.0 - dist / float(REFINE_MARGIN + 1), 0.0, 1.0); }

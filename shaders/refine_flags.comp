@@ -20,6 +20,11 @@ layout(binding = 3) uniform sampler2D uRefErr;  // nearest: the error when last 
 layout(r32f, binding = 0) uniform writeonly image2D uFlags;
 uniform float uSpacing;
 uniform float uThreshold;
+// Blocks flagged only because their error rose (their flow is valid, the warped grid
+// roughly right) may be synthesised damped, at this weight of the match per iteration,
+// to ease back into a good grid over a few frames instead of popping in one
+// (docs/coherence.md has what it trades). Disocclusions and the refresh take the full match.
+uniform float uRiseWeight;
 // A slow refresh: every warm frame also refines one tile in uRefreshPeriod, a different
 // one each frame (none when 0), so that each block is synthesised again, pulled into phase
 // by the kept grid around it, once a period: the resampling of many warps otherwise wears
@@ -48,6 +53,6 @@ void main() {
   // so nearly every tile, into the masked passes.
   ivec2 tile = blk / (REFINE_TILE / REFINE_BLOCK);
   bool refresh = uRefreshPeriod > 0 && (tile.x + 7 * tile.y + uRefreshPhase) % uRefreshPeriod == 0;
-  bool flag = invalid || refresh || rise > uThreshold * float(max(n, 1));
-  imageStore(uFlags, blk, vec4(flag ? 1.0 : 0.0));
+  float flag = invalid || refresh ? 1.0 : rise > uThreshold * float(max(n, 1)) ? uRiseWeight : 0.0;
+  imageStore(uFlags, blk, vec4(flag));
 }

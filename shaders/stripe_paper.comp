@@ -15,7 +15,7 @@ void main() {
   ivec2 p = invocationPixel();
   ivec2 size = imageSize(uDst);
   if (p.x >= size.x || p.y >= size.y) return;
-  float alpha = refineWeight(blockDistance(p));
+  float alpha = refineWeight(blockDistance(p)) * blockStrength(p);
   if (alpha <= 0.0) return;  // kept: uDst already holds it (Pipeline::stripePass)
   vec2 t = texel(uField, p).xy;
   vec2 n = vec2(-t.y, t.x);

@@ -15,6 +15,8 @@ extern "C" {
 
 namespace hedcut::video {
 
+VideoReader::~VideoReader() = default;
+
 VideoReader::VideoReader(const std::string& path, double startSeconds) : path_(path) {
   std::error_code ec;
   const bool pattern = path.find('%') != std::string::npos;

@@ -51,6 +51,11 @@ class VideoReader {
   // Opens `path`; when startSeconds > 0, seeks there (to the key frame before it) and
   // drops the frames before startSeconds.
   explicit VideoReader(const std::string& path, double startSeconds = 0.0);
+  // Virtual so that a program (or a test) can stand in another frame source, or one that
+  // fails, for the frame loop (job/video_job.h).
+  virtual ~VideoReader();
+  VideoReader(const VideoReader&) = delete;
+  VideoReader& operator=(const VideoReader&) = delete;
   // The same seek, once, before the first read(): so that an input that can be opened only
   // once (a pipe or FIFO) is opened once, and its rate known before choosing the start.
   void seek(double startSeconds);
@@ -64,7 +69,7 @@ class VideoReader {
   void setOtherPacketSink(std::function<void(const AVPacket&)> sink) { sink_ = std::move(sink); }
 
   // The next frame; false at the end of the stream.
-  bool read(DecodedFrame& out);
+  virtual bool read(DecodedFrame& out);
 
   // Packets the demuxer or decoder rejected, plus frames missing from the timestamp
   // sequence where damaged data was skipped.

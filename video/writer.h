@@ -49,19 +49,21 @@ class VideoWriter {
   // `audioSource` may be null; its non-video streams are mapped for copy.
   VideoWriter(const std::string& path, const WriterConfig& config, const VideoReader* audioSource,
               std::function<void(const std::string&)> warn);
-  ~VideoWriter();
+  // The writing calls are virtual so that a program (or a test) can wrap or stand in for
+  // the encoder under the frame loop (job/video_job.h).
+  virtual ~VideoWriter();
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
 
   // An 8-bit gray (CV_8UC1) or BGR (CV_8UC3) frame of the configured size.
-  void write(const cv::Mat& frame, int64_t pts);
+  virtual void write(const cv::Mat& frame, int64_t pts);
   // A packet of the source's other streams, as read; ignored if its stream is not mapped.
   // Audio is cut to the video's span: a packet is held until a frame ends after it
   // starts, and those that start after the last frame's end are dropped at finish().
-  void writeOtherPacket(const AVPacket& pkt);
+  virtual void writeOtherPacket(const AVPacket& pkt);
   // Drains the encoder, writes the trailer and renames the file into place. Throws,
   // leaving any file already at the output's name as it was, when no frame was written.
-  void finish();
+  virtual void finish();
 
   int64_t framesWritten() const { return frames_; }
   bool padded() const { return padW_ != config_.width || padH_ != config_.height; }

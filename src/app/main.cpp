@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <optional>
 #include <vector>
@@ -20,7 +21,7 @@
 
 #include "app/run_options.h"
 #include "app/subcommands.h"
-#include "app/video_job.h"
+#include "job/video_job.h"
 #include "video/av.h"
 #include "video/reader.h"
 #include "gpu/context.h"
@@ -94,6 +95,15 @@ int guarded(const std::string& input, Body&& body) {
 }
 
 // The first file an image-sequence pattern (frames/%04d.png) names, frame 1.
+// m:ss, or --:-- while unknown (the progress line's ETA).
+std::string clockText(double s) {
+  if (!std::isfinite(s) || s < 0) return "--:--";
+  const int t = static_cast<int>(s + 0.5);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%d:%02d", t / 60, t % 60);
+  return buf;
+}
+
 std::string firstOfSequence(const std::string& pattern) {
   const size_t pct = pattern.find('%');
   size_t end = pct + 1;
@@ -185,7 +195,7 @@ int main(int argc, char** argv) {
       }
       std::vector<std::string> found;  // a folder's stills and clips, sorted, not recursive
       for (const auto& e : std::filesystem::directory_iterator(in, ec))
-        if (e.is_regular_file() && (isStill(e.path().string()) || hedcut::app::isVideoPath(e.path().string())))
+        if (e.is_regular_file() && (isStill(e.path().string()) || hedcut::job::isVideoPath(e.path().string())))
           found.push_back(e.path().string());
       std::sort(found.begin(), found.end());
       if (found.empty()) warnLine(in + ": no stills or clips in this folder");
@@ -225,16 +235,33 @@ int main(int argc, char** argv) {
     if (hedcut::io::isStillImagePath(out) || out == "-")
       return fail(out, "a video input needs a video output (.mp4, .mkv, or frames/%04d.png)", 2);
     gGraceful.store(true);
-    hedcut::app::VideoJobOptions job = vopt;
+    hedcut::job::VideoJobOptions job = vopt;
     job.input = in;
     job.output = out;
     job.timings = timings;
     job.maxPixels = maxPixels;
     hedcut::video::VideoReader reader(in);  // bad input is told before any GPU work
-    hedcut::app::checkVideoJob(job, reader.info());
+    hedcut::job::checkVideoJob(job, reader.info());
     if (!gpu()) return fail("GPU", gpuWhy);
     job.maxTextureSize = ctx->info().maxTextureSize;
-    const auto r = hedcut::app::runVideoJob(job, params, reader, gStop, warnLine);
+    // The progress line: a client of the job's callback, redrawn four times a second on a
+    // terminal, a line every five seconds into a log.
+    const bool tty = ::isatty(2);
+    double lastReport = -1e9;
+    hedcut::job::VideoJobCallbacks cb;
+    cb.warn = warnLine;
+    if (!job.quiet)
+      cb.progress = [&](const hedcut::job::VideoJobProgress& p) {
+        if (p.elapsedSeconds - lastReport < (tty ? 0.25 : 5.0)) return;
+        lastReport = p.elapsedSeconds;
+        const double fps = static_cast<double>(p.done) / std::max(p.elapsedSeconds, 1e-9);
+        const double eta = p.total > 0 ? static_cast<double>(p.total - p.done) / fps : NAN;
+        std::fprintf(stderr, "%sframe %lld/%s  %.2f fps  ETA %s%s", tty ? "\r" : "", static_cast<long long>(p.done),
+                     p.total > 0 ? std::to_string(p.total).c_str() : "?", fps, clockText(eta).c_str(),
+                     tty ? "   " : "\n");
+      };
+    const auto r = hedcut::job::runVideoJob(job, params, reader, gStop, cb);
+    if (!job.quiet && tty && lastReport > -1e9) std::fprintf(stderr, "\r%60s\r", "");
     gGraceful.store(false);
     if (r.corruptPackets > 0)
       warnLine(in + ": " + std::to_string(r.corruptPackets) + " corrupt packet(s) or lost frame(s) skipped");

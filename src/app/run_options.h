@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "app/options.h"
-#include "app/video_job.h"
+#include "job/video_job.h"
 #include "core/params.h"
 
 namespace hedcut::app {
@@ -20,7 +20,7 @@ struct RunOptions {
   std::string output, debugDir, logLevel = "info";
   std::uint64_t maxPixels = 40'000'000;
   bool gpuInfo = false, timings = false, overwrite = false, noOverwrite = false;
-  VideoJobOptions video;
+  job::VideoJobOptions video;
 };
 
 inline void addRunOptions(CLI::App& app, RunOptions& o) {
@@ -53,6 +53,11 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
                  "more than this (phase per pixel, block mean) since it was last synthesised, or its flow is not "
                  "valid; the rest is kept as warped; 0 = everywhere")
       ->check(finite())->check(CLI::Range(0.0f, 10.0f))->capture_default_str();
+  app.add_option("--refine-rise-weight", o.params.refineRiseWeight,
+                 "video: weight of the match per stripe iteration on blocks re-synthesised because their error rose "
+                 "(flow valid): below 1 they ease back into a good grid over a few frames instead of popping; "
+                 "disocclusions take the full match")
+      ->check(finite())->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
   app.add_option("--refresh-period", o.params.refreshPeriod,
                  "video: each block of the kept grid is synthesised again once in this many frames (0 = never)")
       ->check(CLI::Range(0, 100000))->capture_default_str();

@@ -177,6 +177,7 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
                          {"e_warp", figures(e)},
                          {"blurred_over_input", inputErr.maeBlurred > 0 ? e.maeBlurred / inputErr.maeBlurred : 0.0},
                          {"raw_over_input", inputErr.maeRaw > 0 ? e.maeRaw / inputErr.maeRaw : 0.0},
+                         {"resampling_floor", {{"mae_raw", e.floorMaeRaw}, {"mae_blurred_sigma3", e.floorMaeBlurred}}},
                          {"per_pair", perPair}});
     }
     nlohmann::json j{{"input", o->input},

@@ -53,6 +53,10 @@ struct PipelineParams {
   // pixel over the block, since it was last synthesised; elsewhere the warped grid is kept
   // as it is (shaders/refine_flags.comp). 0 refines everywhere.
   float refineThreshold = 0.2f;
+  // video: the match's weight per iteration on blocks flagged only by that rise (their
+  // flow valid): below 1 they ease back over a few frames instead of popping, which costs
+  // tone on fast motion (docs/coherence.md); 1 = the full match.
+  float refineRiseWeight = 0.5f;
   int refreshPeriod = 128;       // video: each block of a kept grid is synthesised again once
                                  // in this many warm frames (0: never; refine_flags.comp)
   StripeWindow window = StripeWindow::Split;

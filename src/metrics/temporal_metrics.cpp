@@ -47,9 +47,14 @@ bool WarpError::add(const cv::Mat& inPrevGray, const cv::Mat& inCurGray, const s
   inCurGray.convertTo(c32, CV_32F, 1.0 / 255.0);
   input_.push_back(figures(c32, temporal::warpBackward(p32, m.backward, cv::INTER_LINEAR), mask));
   maps_.resize(out_.size());
-  for (size_t k = 0; k < out_.size() && k < outPrev.size() && k < outCur.size(); ++k)
-    out_[k].push_back(figures(outCur[k], temporal::warpBackward(outPrev[k], m.backward, cv::INTER_LINEAR), mask,
-                              keepMaps_ ? &maps_[k] : nullptr));
+  for (size_t k = 0; k < out_.size() && k < outPrev.size() && k < outCur.size(); ++k) {
+    const cv::Mat warped = temporal::warpBackward(outPrev[k], m.backward, cv::INTER_LINEAR);
+    WarpFigures f = figures(outCur[k], warped, mask, keepMaps_ ? &maps_[k] : nullptr);
+    const WarpFigures floor = figures(temporal::warpBackward(outPrev[k], m.backward, cv::INTER_CUBIC), warped, mask);
+    f.floorMaeRaw = floor.maeRaw;
+    f.floorMaeBlurred = floor.maeBlurred;
+    out_[k].push_back(f);
+  }
   frames_.push_back(seen_);
   return true;
 }
@@ -61,6 +66,8 @@ WarpFigures WarpError::meanOf(const std::vector<WarpFigures>& v) {
     s.mseRaw += f.mseRaw;
     s.maeBlurred += f.maeBlurred;
     s.mseBlurred += f.mseBlurred;
+    s.floorMaeRaw += f.floorMaeRaw;
+    s.floorMaeBlurred += f.floorMaeBlurred;
   }
   if (!v.empty()) {
     const double n = static_cast<double>(v.size());
@@ -68,6 +75,8 @@ WarpFigures WarpError::meanOf(const std::vector<WarpFigures>& v) {
     s.mseRaw /= n;
     s.maeBlurred /= n;
     s.mseBlurred /= n;
+    s.floorMaeRaw /= n;
+    s.floorMaeBlurred /= n;
   }
   return s;
 }

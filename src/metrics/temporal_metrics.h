@@ -23,6 +23,12 @@ namespace hedcut::metrics {
 // One frame pair's (or a mean's) errors.
 struct WarpFigures {
   double maeRaw = 0.0, mseRaw = 0.0, maeBlurred = 0.0, mseBlurred = 0.0;
+  // The resampling floor: what the yardstick charges an output whose frame t is exactly
+  // its frame t - 1 moved along the yardstick's own flow (bicubic, sharper than the
+  // bilinear warp the yardstick compares against), so no flow error and no flicker at
+  // all. A sharp rendering loses detail under the bilinear warp, and that loss is scored
+  // as error: no output can score much below this (docs/coherence.md, "The floor").
+  double floorMaeRaw = 0.0, floorMaeBlurred = 0.0;
 };
 
 class WarpError {

@@ -131,7 +131,7 @@ void Pipeline::resize(int w, int h) {
     for (gpu::Texture* t : {&prevStyle_, &valid_, &refErr_, &prevRefErr_}) gpu::ensureTexture(*t, w, h, GL_R32F);
     for (gpu::Texture* t : {&prevLines_, &prevField_, &flow_}) gpu::ensureTexture(*t, w, h, GL_RG32F);
     for (gpu::Texture* t : {&prevEtf_, &prevTensor_, &prevGrid_}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
-    for (gpu::Texture* t : {&refineFlags_, &refineDist_})
+    for (gpu::Texture* t : {&refineFlags_, &refineDist_, &refineStrength_})
       gpu::ensureTexture(*t, (w + kRefineBlock - 1) / kRefineBlock, (h + kRefineBlock - 1) / kRefineBlock, GL_R32F);
     const int tx = (w + kRefineTile - 1) / kRefineTile, ty = (h + kRefineTile - 1) / kRefineTile;
     if (tx != tilesX_ || ty != tilesY_) {
@@ -437,6 +437,7 @@ void Pipeline::stripePass(int pattern, int iterations, bool restartFlat, bool ma
   if (masked && iterations > 0)
     glCopyImageSubData(grid_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, gridTmp_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, width_, height_, 1);
   gpu::bindSampler(3, refineDist_, false);
+  gpu::bindSampler(4, refineStrength_, false);
   for (int it = 0; it < iterations; ++it) {
     // Flat windows restart from the hash in the first half of the iterations only, so
     // the restarted pixels have the second half to organise (stripe_common.glsl).
@@ -539,6 +540,7 @@ void Pipeline::refinePass() {
   const auto& flags = program("refine_flags.comp");
   flags.set("uSpacing", static_cast<float>(params_.spacing));
   flags.set("uThreshold", params_.refineThreshold);
+  flags.set("uRiseWeight", params_.refineRiseWeight);
   flags.set("uRefreshPeriod", params_.refreshPeriod);
   flags.set("uRefreshPhase", params_.refreshPeriod > 0 ? warmFrames_++ % params_.refreshPeriod : 0);
   gpu::bindSampler(0, grid_, false);
@@ -550,6 +552,7 @@ void Pipeline::refinePass() {
   const auto& dist = program("refine_dist.comp");
   gpu::bindSampler(0, refineFlags_, false);
   gpu::bindImage(0, refineDist_, GL_WRITE_ONLY);
+  gpu::bindImage(1, refineStrength_, GL_WRITE_ONLY);
   dist.dispatch2D(refineDist_.width(), refineDist_.height());
   const GLuint reset[4] = {0, 1, 1, 0};
   rowTiles_.upload(reset, sizeof reset);

@@ -160,7 +160,7 @@ class Pipeline {
   int warmFrames_ = 0;  // warm frames run, the refresh's phase
   gpu::Texture rgb_, lum_, tone_, scratchR_, etf_, etfTmp_, dog_, lines_, features_, tensor_, field_,
       seeds_, seedsTmp_, grid_, gridTmp_, rows_, output_, lattice_, prevGrid_, prevTensor_, prevField_,
-      flow_, valid_, coarseSeeds_, coarseSeedsTmp_, prevEtf_, refineFlags_, refineDist_,
+      flow_, valid_, coarseSeeds_, coarseSeedsTmp_, prevEtf_, refineFlags_, refineDist_, refineStrength_,
       refErr_, prevRefErr_, lineShade_, prevLines_,
       style_, prevStyle_, lineMargin_;
   int seedScale_ = 1;  // cell size of the last jfaPass

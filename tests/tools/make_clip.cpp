@@ -175,7 +175,7 @@ int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps
 int main(int argc, char** argv) {
   std::string image, out;
   int width = 320, height = 240, count = 30, fps = 25, crf = 18;
-  double dx = 2.0, dy = 0.0, zoom = 0.0, x0 = 0.0, y0 = 0.0, fade = 0.0;
+  double dx = 2.0, dy = 0.0, zoom = 0.0, x0 = 0.0, y0 = 0.0, fade = 0.0, scale = 1.0;
   bool audio = false, fromVideo = false, vfr = false, audioOnly = false, pcm = false;
   int skip = 0;
   CLI::App app{"hedcut-make-clip: a clip with known motion from a still", "hedcut-make-clip"};
@@ -188,6 +188,8 @@ int main(int argc, char** argv) {
   app.add_option("--dx", dx, "pan per frame, pixels");
   app.add_option("--dy", dy);
   app.add_option("--zoom", zoom, "scale change per frame (0.01 = 1 %)");
+  app.add_option("--scale", scale, "magnify the still by this much (frame pixels per source pixel)")
+      ->check(CLI::Range(0.01, 100.0));
   app.add_option("--x0", x0);
   app.add_option("--y0", y0);
   app.add_option("--crf", crf);
@@ -239,7 +241,7 @@ int main(int argc, char** argv) {
   }
   for (int i = 0; i < count; ++i) {
     // Frame pixel (x, y) shows source pixel (x0 + i dx + x / s, y0 + i dy + y / s).
-    const double s = 1.0 + zoom * i;
+    const double s = (1.0 + zoom * i) * scale;
     cv::Mat m = (cv::Mat_<double>(2, 3) << s, 0, -s * (x0 + i * dx), 0, s, -s * (y0 + i * dy));
     cv::Mat f;
     cv::warpAffine(src, f, m, cv::Size(width, height), cv::INTER_CUBIC, cv::BORDER_REFLECT);

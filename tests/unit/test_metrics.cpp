@@ -106,3 +106,41 @@ TEST(WarpError, FollowsContentSkipsCutsAndReportsTheInputsOwnError) {
     EXPECT_GT(plot.total(), 0u);
   }
 }
+
+// The resampling floor: a sharp (binary) output that moves exactly with the content is
+// still charged by the yardstick's bilinear warp where the move is sub-pixel, and the
+// floor says how much; a smooth output, or a whole-pixel move, has almost none.
+TEST(WarpError, ReportsTheResamplingFloorOfSharpOutputs) {
+  using hedcut::metrics::WarpError;
+  const cv::Mat big = texture({260, 200}, 7);
+  auto shifted = [&](double dx, double dy) {
+    cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, -20 - dx, 0, 1, -20 - dy), out;
+    cv::warpAffine(big, out, m, {200, 150}, cv::INTER_CUBIC, cv::BORDER_REFLECT);
+    return out;
+  };
+  auto sharp = [](const cv::Mat& g) {
+    cv::Mat f;
+    cv::threshold(g, f, 128, 1.0, cv::THRESH_BINARY);
+    f.convertTo(f, CV_32F);
+    return f;
+  };
+  auto smooth = [](const cv::Mat& g) {
+    cv::Mat f;
+    g.convertTo(f, CV_32F, 1.0 / 255.0);
+    return f;
+  };
+  for (auto [dx, dy] : {std::pair{0.5, 0.25}, std::pair{2.0, 1.0}}) {
+    const cv::Mat a = shifted(0, 0), b = shifted(dx, dy);
+    WarpError e(hedcut::temporal::FlowMethod::DisMedium, 2);
+    ASSERT_TRUE(e.add(a, b, std::vector<cv::Mat>{sharp(a), smooth(a)}, std::vector<cv::Mat>{sharp(b), smooth(b)}));
+    const auto s = e.mean(0), m = e.mean(1);
+    EXPECT_LE(s.floorMaeRaw, s.maeRaw * 1.5 + 1e-3);  // a floor, not above the error itself
+    EXPECT_LT(m.floorMaeRaw, 0.005);                   // smooth outputs resample well
+    if (dx == 0.5) {
+      EXPECT_GT(s.floorMaeRaw, 0.01);
+      EXPECT_GT(s.floorMaeRaw, 4 * m.floorMaeRaw);
+    } else {
+      EXPECT_LT(s.floorMaeRaw, 0.01);  // whole pixels: both interpolations copy
+    }
+  }
+}

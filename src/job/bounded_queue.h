@@ -7,7 +7,7 @@
 #include <mutex>
 #include <optional>
 
-namespace hedcut::app {
+namespace hedcut::job {
 
 template <typename T>
 class BoundedQueue {
@@ -49,4 +49,4 @@ class BoundedQueue {
   bool closed_ = false;
 };
 
-}  // namespace hedcut::app
+}  // namespace hedcut::job

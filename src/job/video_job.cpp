@@ -1,4 +1,4 @@
-#include "app/video_job.h"
+#include "job/video_job.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -8,10 +8,9 @@
 #include <cstdio>
 #include <exception>
 #include <thread>
-#include <unistd.h>
 #include <variant>
 
-#include "app/bounded_queue.h"
+#include "job/bounded_queue.h"
 #include "gpu/context.h"
 #include "io/image_io.h"
 #include "pipeline/pipeline.h"
@@ -19,7 +18,7 @@
 #include "video/reader.h"
 #include "video/writer.h"
 
-namespace hedcut::app {
+namespace hedcut::job {
 namespace {
 
 struct FrameWork {
@@ -37,14 +36,6 @@ struct AudioPacket {
 };
 using Upstream = std::variant<FrameWork, AudioPacket>;
 using Downstream = std::variant<Rendered, AudioPacket>;
-
-std::string clock(double s) {
-  if (!std::isfinite(s) || s < 0) return "--:--";
-  const int t = static_cast<int>(s + 0.5);
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%d:%02d", t / 60, t % 60);
-  return buf;
-}
 
 }  // namespace
 
@@ -64,8 +55,9 @@ void checkVideoJob(const VideoJobOptions& opt, const video::VideoInfo& info) {
 }
 
 VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& params, video::VideoReader& reader,
-                           const std::atomic<bool>& stop, const std::function<void(const std::string&)>& warn) {
+                           const std::atomic<bool>& stop, const VideoJobCallbacks& callbacks) {
   const auto t0 = std::chrono::steady_clock::now();
+  const std::function<void(const std::string&)> warn = callbacks.warn ? callbacks.warn : [](const std::string&) {};
   VideoJobResult result;
   const video::VideoInfo& info = reader.info();
   const std::string size = std::to_string(info.width) + "x" + std::to_string(info.height);
@@ -104,7 +96,10 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   wc.ptsOffset = static_cast<int64_t>(std::llround(opt.startSeconds / av_q2d(info.timeBase)));
   if (reader.format()->streams[reader.videoStreamIndex()]->start_time != AV_NOPTS_VALUE)
     wc.ptsOffset += reader.format()->streams[reader.videoStreamIndex()]->start_time;
-  video::VideoWriter writer(opt.output, wc, &reader, warn);
+  const std::unique_ptr<video::VideoWriter> writerPtr =
+      callbacks.makeWriter ? callbacks.makeWriter(opt.output, wc, &reader, warn)
+                           : std::make_unique<video::VideoWriter>(opt.output, wc, &reader, warn);
+  video::VideoWriter& writer = *writerPtr;
 
   BoundedQueue<Upstream> up(3);
   BoundedQueue<Downstream> down(3);
@@ -200,8 +195,6 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
     // Per pass: milliseconds summed over the first two frames, and over the rest.
     std::vector<std::pair<std::string, std::pair<double, double>>> passSum;
     int64_t framesRun = 0;
-    const bool tty = ::isatty(2);
-    auto lastReport = std::chrono::steady_clock::now();
     int64_t done = 0;
     while (auto item = up.pop()) {
       if (auto* a = std::get_if<AudioPacket>(&*item)) {
@@ -233,18 +226,10 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       if (!w.write) continue;
       if (!down.push(Rendered{io::toU8(out), w.frame.pts})) break;
       ++done;
-      const auto now = std::chrono::steady_clock::now();
-      if (!opt.quiet && (std::chrono::duration<double>(now - lastReport).count() > (tty ? 0.25 : 5.0))) {
-        lastReport = now;
-        const double el = std::chrono::duration<double>(now - t0).count();
-        const double fps = static_cast<double>(done) / el;
-        const int64_t total = result.framesExpected;
-        const double eta = total > 0 ? static_cast<double>(total - done) / fps : NAN;
-        std::fprintf(stderr, "%sframe %lld/%s  %.2f fps  ETA %s%s", tty ? "\r" : "", static_cast<long long>(done),
-                     total > 0 ? std::to_string(total).c_str() : "?", fps, clock(eta).c_str(), tty ? "   " : "\n");
-      }
+      if (callbacks.progress)
+        callbacks.progress({done, result.framesExpected,
+                            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), w.warm});
     }
-    if (!opt.quiet && tty) std::fprintf(stderr, "\r%60s\r", "");
     result.framesWritten = done;
     if (result.warmFrames > 0) result.refinedShare /= static_cast<double>(result.warmFrames);
     if (opt.timings && framesRun > 0)
@@ -276,4 +261,4 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   return result;
 }
 
-}  // namespace hedcut::app
+}  // namespace hedcut::job

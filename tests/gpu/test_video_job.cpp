@@ -1,0 +1,245 @@
+// The frame loop as a library part (job/video_job.h): it runs a clip end to end through
+// the callbacks, and whatever stage fails (a writer that fails on frame N, a reader that
+// fails), it ends promptly, joins its threads, leaves no temporary behind and passes the
+// one error up.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+#include <string>
+#include <vector>
+
+#include "gpu_test.h"
+#include "job/video_job.h"
+#include "video/av.h"
+#include "video/reader.h"
+#include "video/writer.h"
+
+using namespace hedcut;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A small clip of a textured square moving over a gradient, written once per test run
+// with the library's own writer.
+std::string testClip(int frames) {
+  av_log_set_level(AV_LOG_QUIET);
+  const fs::path dir = fs::path(HEDCUT_TEST_OUT_DIR) / "video-job";
+  fs::create_directories(dir);
+  const std::string path = (dir / ("clip-" + std::to_string(frames) + ".mkv")).string();
+  if (fs::exists(path)) return path;
+  video::WriterConfig wc;
+  wc.width = 96;
+  wc.height = 64;
+  wc.timeBase = {1, 25};
+  wc.frameRate = {25, 1};
+  video::VideoWriter w(path, wc, nullptr, [](const std::string&) {});
+  for (int k = 0; k < frames; ++k) {
+    cv::Mat f(wc.height, wc.width, CV_8UC3);
+    for (int y = 0; y < f.rows; ++y)
+      for (int x = 0; x < f.cols; ++x) f.at<cv::Vec3b>(y, x) = cv::Vec3b::all(static_cast<uchar>(40 + 2 * x));
+    cv::rectangle(f, cv::Rect(10 + 2 * k, 16 + k / 2, 28, 24), cv::Scalar(230, 230, 230), cv::FILLED);
+    cv::circle(f, {24 + 2 * k, 28 + k / 2}, 6, cv::Scalar(20, 20, 20), cv::FILLED);
+    w.write(f, k);
+  }
+  w.finish();
+  return path;
+}
+
+// What the output's folder holds besides the input clips: any leftover temporary shows.
+std::vector<std::string> leftovers(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().rfind("clip-", 0) != 0) names.push_back(e.path().filename().string());
+  return names;
+}
+
+// Runs the job here (this thread holds the GL context) under a watchdog: a loop that
+// hangs fails the test by aborting, since a stuck thread cannot be joined, instead of
+// hanging CTest.
+template <typename F>
+void runWithin(std::chrono::seconds limit, F f) {
+  std::mutex m;
+  std::condition_variable cv;
+  bool done = false;
+  std::thread watchdog([&] {
+    std::unique_lock lock(m);
+    if (!cv.wait_for(lock, limit, [&] { return done; })) {
+      std::fprintf(stderr, "the frame loop did not end within %lld s\n", static_cast<long long>(limit.count()));
+      std::abort();
+    }
+  });
+  f();
+  {
+    std::lock_guard lock(m);
+    done = true;
+  }
+  cv.notify_one();
+  watchdog.join();
+}
+
+class FailingWriter : public video::VideoWriter {
+ public:
+  FailingWriter(const std::string& path, const video::WriterConfig& wc, const video::VideoReader* src,
+                std::function<void(const std::string&)> warn, int failAt)
+      : VideoWriter(path, wc, src, std::move(warn)), failAt_(failAt) {}
+  void write(const cv::Mat& frame, int64_t pts) override {
+    if (++n_ == failAt_) throw video::VideoError("out.mkv", "disk full (a test writer that fails)");
+    VideoWriter::write(frame, pts);
+  }
+
+ private:
+  int failAt_, n_ = 0;
+};
+
+class FailingReader : public video::VideoReader {
+ public:
+  FailingReader(const std::string& path, int failAt) : VideoReader(path), failAt_(failAt) {}
+  bool read(video::DecodedFrame& f) override {
+    if (++n_ == failAt_) throw video::VideoError(path(), "read error (a test reader that fails)");
+    return VideoReader::read(f);
+  }
+
+ private:
+  int failAt_, n_ = 0;
+};
+
+job::VideoJobOptions options(const std::string& in, const std::string& out) {
+  job::VideoJobOptions o;
+  o.input = in;
+  o.output = out;
+  o.preset = "ultrafast";
+  return o;
+}
+
+PipelineParams smallParams() { return PipelineParams{.iterations = 2, .warmIterations = 1}; }
+
+}  // namespace
+
+// A clean run through the library: every frame written, progress reported per frame,
+// warm frames after the first, and the output in place with no temporary beside it.
+TEST(VideoJob, RunsAClipThroughTheCallbacks) {
+  (void)test::context();
+  const std::string in = testClip(12);
+  const fs::path dir = fs::path(in).parent_path() / "ok";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string out = (dir / "out.mkv").string();
+  std::vector<job::VideoJobProgress> seen;
+  std::atomic<bool> stop{false};
+  job::VideoJobResult r;
+  video::VideoReader reader(in);
+  job::VideoJobCallbacks cb;
+  cb.progress = [&](const job::VideoJobProgress& p) { seen.push_back(p); };
+  runWithin(std::chrono::seconds(120), [&] { r = job::runVideoJob(options(in, out), smallParams(), reader, stop, cb); });
+  EXPECT_EQ(r.framesWritten, 12);
+  ASSERT_EQ(seen.size(), 12u);
+  EXPECT_EQ(seen.back().done, 12);
+  EXPECT_FALSE(seen.front().warm);
+  EXPECT_TRUE(seen.back().warm);
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_EQ(leftovers(dir), std::vector<std::string>{"out.mkv"});
+  video::VideoReader check(out);
+  video::DecodedFrame f;
+  int frames = 0;
+  while (check.read(f)) ++frames;
+  EXPECT_EQ(frames, 12);
+}
+
+// The encoder fails on frame N while the decoder, ahead of it, fills its queue: the loop
+// must close every queue (the decoder used to wait forever on a full one), join, remove
+// the temporary and throw the writer's error, once.
+TEST(VideoJob, AWriterThatFailsEndsTheRunCleanly) {
+  (void)test::context();
+  const std::string in = testClip(40);
+  for (int failAt : {1, 4}) {
+    const fs::path dir = fs::path(in).parent_path() / ("writer-fails-" + std::to_string(failAt));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string out = (dir / "out.mkv").string();
+    std::atomic<bool> stop{false};
+    video::VideoReader reader(in);
+    job::VideoJobCallbacks cb;
+    std::vector<std::string> warnings;
+    cb.warn = [&](const std::string& w) { warnings.push_back(w); };
+    cb.makeWriter = [&](const std::string& path, const video::WriterConfig& wc, const video::VideoReader* src,
+                        std::function<void(const std::string&)> warn) -> std::unique_ptr<video::VideoWriter> {
+      return std::make_unique<FailingWriter>(path, wc, src, std::move(warn), failAt);
+    };
+    std::string error;
+    const auto t0 = std::chrono::steady_clock::now();
+    runWithin(std::chrono::seconds(60), [&] {
+      try {
+        job::runVideoJob(options(in, out), smallParams(), reader, stop, cb);
+      } catch (const video::VideoError& e) {
+        error = e.what();
+      }
+    });
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("[ job ] writer fails on frame %d: ended in %.2f s with \"%s\"\n", failAt, s, error.c_str());
+    EXPECT_EQ(error, "disk full (a test writer that fails)");
+    EXPECT_TRUE(warnings.empty());
+    EXPECT_TRUE(leftovers(dir).empty()) << "left behind: " << (leftovers(dir).empty() ? "" : leftovers(dir)[0]);
+  }
+}
+
+// The reader fails part way: the GPU thread and the encoder, waiting on it, end; nothing
+// is renamed into place and no temporary is left; the reader's error comes up.
+TEST(VideoJob, AReaderThatFailsEndsTheRunCleanly) {
+  (void)test::context();
+  const std::string in = testClip(40);
+  for (int failAt : {1, 6}) {
+    const fs::path dir = fs::path(in).parent_path() / ("reader-fails-" + std::to_string(failAt));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const std::string out = (dir / "out.mkv").string();
+    std::atomic<bool> stop{false};
+    FailingReader reader(in, failAt);
+    std::string error;
+    runWithin(std::chrono::seconds(60), [&] {
+      try {
+        job::runVideoJob(options(in, out), smallParams(), reader, stop, {});
+      } catch (const video::VideoError& e) {
+        error = e.what();
+      }
+    });
+    EXPECT_EQ(error, "read error (a test reader that fails)");
+    EXPECT_TRUE(leftovers(dir).empty()) << "left behind: " << (leftovers(dir).empty() ? "" : leftovers(dir)[0]);
+  }
+}
+
+// A stop request (the CLI's SIGINT) between frames: the frames done so far are written
+// and the file is whole and playable.
+TEST(VideoJob, AStopRequestLeavesAPlayableFile) {
+  (void)test::context();
+  const std::string in = testClip(40);
+  const fs::path dir = fs::path(in).parent_path() / "stopped";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string out = (dir / "out.mkv").string();
+  std::atomic<bool> stop{false};
+  video::VideoReader reader(in);
+  job::VideoJobCallbacks cb;
+  cb.progress = [&](const job::VideoJobProgress& p) {
+    if (p.done == 5) stop.store(true);
+  };
+  job::VideoJobResult r;
+  runWithin(std::chrono::seconds(60), [&] { r = job::runVideoJob(options(in, out), smallParams(), reader, stop, cb); });
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_GE(r.framesWritten, 5);
+  EXPECT_LT(r.framesWritten, 40);
+  EXPECT_EQ(leftovers(dir), std::vector<std::string>{"out.mkv"});
+  video::VideoReader check(out);
+  video::DecodedFrame f;
+  int64_t frames = 0;
+  while (check.read(f)) ++frames;
+  EXPECT_EQ(frames, r.framesWritten);
+}
