@@ -245,20 +245,23 @@ int main(int argc, char** argv) {
     if (!gpu()) return fail("GPU", gpuWhy);
     job.maxTextureSize = ctx->info().maxTextureSize;
     // The progress line: a client of the job's callback, redrawn four times a second on a
-    // terminal, a line every five seconds into a log.
-    const bool tty = ::isatty(2);
+    // terminal, a line every five seconds into a log, or (--progress frames) a line for
+    // every frame, which a program (or a test) can follow.
+    const bool perFrame = o.progress == "frames";
+    const bool tty = !perFrame && ::isatty(2);
     double lastReport = -1e9;
     hedcut::job::VideoJobCallbacks cb;
     cb.warn = warnLine;
     if (!job.quiet)
       cb.progress = [&](const hedcut::job::VideoJobProgress& p) {
-        if (p.elapsedSeconds - lastReport < (tty ? 0.25 : 5.0)) return;
+        if (!perFrame && p.elapsedSeconds - lastReport < (tty ? 0.25 : 5.0)) return;
         lastReport = p.elapsedSeconds;
         const double fps = static_cast<double>(p.done) / std::max(p.elapsedSeconds, 1e-9);
         const double eta = p.total > 0 ? static_cast<double>(p.total - p.done) / fps : NAN;
         std::fprintf(stderr, "%sframe %lld/%s  %.2f fps  ETA %s%s", tty ? "\r" : "", static_cast<long long>(p.done),
                      p.total > 0 ? std::to_string(p.total).c_str() : "?", fps, clockText(eta).c_str(),
                      tty ? "   " : "\n");
+        if (perFrame) std::fflush(stderr);
       };
     const auto r = hedcut::job::runVideoJob(job, params, reader, gStop, cb);
     if (!job.quiet && tty && lastReport > -1e9) std::fprintf(stderr, "\r%60s\r", "");

@@ -17,7 +17,7 @@ namespace hedcut::app {
 struct RunOptions {
   PipelineParams params;
   std::vector<std::string> inputs;
-  std::string output, debugDir, logLevel = "info";
+  std::string output, debugDir, logLevel = "info", progress = "auto";
   std::uint64_t maxPixels = 40'000'000;
   bool gpuInfo = false, timings = false, overwrite = false, noOverwrite = false;
   job::VideoJobOptions video;
@@ -78,6 +78,10 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
                              "veryslow", "placebo"}))
       ->capture_default_str();
   app.add_flag("--quiet", o.video.quiet, "no progress display (--loglevel warning)");
+  app.add_option("--progress", o.progress,
+                 "video: the progress display: auto (a line redrawn on a terminal, a line every 5 s into a file or "
+                 "pipe), frames (a line \"frame N/M\" for every frame written, for a program reading stderr)")
+      ->check(CLI::IsMember({"auto", "frames"}))->capture_default_str();
   app.add_flag("--gpu-info", o.gpuInfo, "print the GPU platform, vendor and renderer, then exit");
 
 }

@@ -19,7 +19,7 @@ struct DotSample {
 
 struct DotStats {
   size_t dots = 0;              // dots detected
-  size_t measured = 0;          // dots whose four neighbours all lie within 1.5 d
+  size_t measured = 0;          // dots with a complete neighbourhood (analyzeGrid below)
   double medianDeviationDeg = 0.0;
   double spacingMean = 0.0;
   double spacingCv = 0.0;

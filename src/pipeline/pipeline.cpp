@@ -126,7 +126,8 @@ void Pipeline::resize(int w, int h) {
   for (gpu::Texture* t : {&etf_, &etfTmp_, &features_, &tensor_, &grid_, &gridTmp_})
     gpu::ensureTexture(*t, w, h, GL_RGBA32F);
   // What only video frames use (the previous frame's state, the flow, the refinement) is
-  // allocated once runFrame is called: a still needs none of it (84 bytes a pixel).
+  // allocated once runFrame is called: a still needs none of it (docs/benchmarks.md has
+  // what that saves).
   if (temporal_) {
     for (gpu::Texture* t : {&prevStyle_, &valid_, &refErr_, &prevRefErr_}) gpu::ensureTexture(*t, w, h, GL_R32F);
     for (gpu::Texture* t : {&prevLines_, &prevField_, &flow_}) gpu::ensureTexture(*t, w, h, GL_RG32F);

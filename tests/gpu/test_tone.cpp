@@ -57,12 +57,13 @@ TEST(GpuTone, PureHatchingReproducesTone) { expectTone(PipelineParams{.sMax = 0.
 // Pure stippling: the dark end overlaps dots, where the synthesized grid's flattened
 // peaks (a period a little over d leaves t at d/2 over a plateau) widen the white
 // corners; 0.04 is what the exact dot area reaches there. Appendix B's approximation
-// does worse (docs/method.md gives both figures), which this checks too.
+// does worse (docs/method.md gives both figures; 0.065 at worst on this ramp), which this
+// checks too, with a bound of its own so that it cannot drift unseen.
 TEST(GpuTone, PureStipplingExactAreaReproducesTone) {
   const float exact = expectTone(PipelineParams{.sMax = 100.0f, .dotModel = DotModel::Exact},
                                  "pure stippling, exact dot area", 0.04f);
   const float appB = expectTone(PipelineParams{.sMax = 100.0f, .dotModel = DotModel::AppendixB},
-                                "pure stippling, Appendix B", 1.0f);
+                                "pure stippling, Appendix B", 0.08f);
   EXPECT_LT(exact, appB);
 }
 

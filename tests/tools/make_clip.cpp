@@ -1,6 +1,8 @@
 // hedcut-make-clip: makes a test clip with known motion from a still: a window of
 // WIDTH x HEIGHT panned over the image by (dx, dy) pixels a frame (and optionally
-// zoomed), encoded through hedcut's own libav writer, with an optional AAC sine track.
+// zoomed), encoded with libx264 by its own small libav muxing code (not hedcut's
+// VideoWriter, so that a writer bug cannot hide in the clips that test it), with an
+// optional AAC sine track.
 // The tests make their clips with it at test time; clips/ holds one made by it too.
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>

@@ -6,4 +6,16 @@ fails=0 passes=0
 ok() { echo "ok:   $1"; passes=$((passes + 1)); }
 bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
 check() { local what=$1; shift; if "$@"; then ok "$what"; else bad "$what"; fi; }
+# Waits (up to 10 s) until process $1 has its SIGINT handler in place: a background job
+# of a script starts with SIGINT ignored, so a signal sent before hedcut installs its
+# handler would be lost, and the run would go on to the end.
+catching() {
+  local pid=$1 mask
+  for _ in $(seq 1 100); do
+    mask=$(awk '/^SigCgt:/ { print $2 }' "/proc/$pid/status" 2>/dev/null) || return 1
+    [ -n "$mask" ] && [ $((0x$mask & 2)) != 0 ] && return 0
+    sleep 0.1
+  done
+  return 1
+}
 fact() { "$PROBE" "$1" | awk -v k="$2" '$1 == k { $1 = ""; sub(/^ /, ""); print }'; }

@@ -104,7 +104,7 @@ check "SIGKILL: the next run of that output clears it (rc $rc)" test ! -e "$OUT/
 # playable file of the frames done, never a file without a stream.
 cp "$OUT/pan-out.mkv" "$OUT/keep.mkv"; before=$(md5sum <"$OUT/keep.mkv")
 "$HEDCUT" "$OUT/long.mkv" -o "$OUT/keep.mkv" -y --quiet 2>"$OUT/early.err" &
-pid=$!; sleep 0.3; kill -INT $pid; wait $pid; rc=$?
+pid=$!; catching $pid; sleep 0.3; kill -INT $pid; wait $pid; rc=$?
 if [ "$(md5sum <"$OUT/keep.mkv")" = "$before" ]; then
   check "SIGINT at 0.3 s: exit 130, output kept as it was (rc $rc)" bash -c "[ $rc = 130 ] && grep -q 'left as it was' '$OUT/early.err'"
 else
@@ -113,20 +113,22 @@ else
 fi
 check "SIGINT at 0.3 s: no temporary left" notmp "$OUT"
 # SIGHUP is SIGTERM: the frame in hand is finished, the file plays.
-"$HEDCUT" "$OUT/long.mkv" -o "$OUT/hup.mkv" --quiet 2>"$OUT/hup.err" &
+# (Signalled after frame 3 is written, as --progress frames tells, not after a sleep that
+# a fast GPU would win.)
+"$HEDCUT" "$OUT/long.mkv" -o "$OUT/hup.mkv" --progress frames 2>"$OUT/hup.err" &
 pid=$!
-for _ in $(seq 1 100); do sleep 0.1; ls -a "$OUT" | grep -q 'hup.tmp-' && break; done
-sleep 1.5; kill -HUP $pid; wait $pid; rc=$?
+for _ in $(seq 1 600); do grep -q '^frame 3/' "$OUT/hup.err" && break; sleep 0.1; done
+kill -HUP $pid; wait $pid; rc=$?
 n=$(fact "$OUT/hup.mkv" video_frames)
 check "SIGHUP: exit 130, a playable file of $n frames (rc $rc)" test $rc = 130 -a "${n:-0}" -gt 0
 # A second signal stops at once and removes the temporary. (Larger frames, so that the
 # first signal's orderly stop is still finishing its frame when the second comes.)
 "$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/big.mkv" --width 448 --height 296 --frames 60 --dx 0.5
-"$HEDCUT" "$OUT/big.mkv" -o "$OUT/twice.mkv" --quiet 2>"$OUT/twice.err" &
+"$HEDCUT" "$OUT/big.mkv" -o "$OUT/twice.mkv" --progress frames 2>"$OUT/twice.err" &
 pid=$!
-for _ in $(seq 1 100); do sleep 0.1; ls -a "$OUT" | grep -q 'twice.tmp-' && break; done
+for _ in $(seq 1 600); do grep -q '^frame 2/' "$OUT/twice.err" && break; sleep 0.1; done
 # (Two signals sent back to back can merge into one pending signal: 0.2 s apart.)
-sleep 1; kill -TERM $pid; sleep 0.2; start=$(date +%s.%N); kill -TERM $pid; wait $pid; rc=$?
+kill -TERM $pid; sleep 0.2; start=$(date +%s.%N); kill -TERM $pid; wait $pid; rc=$?
 took=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
 check "second signal: exit 130 within 2 s (rc $rc, ${took} s)" awk -v r=$rc -v t="$took" 'BEGIN { exit !(r == 130 && t < 2) }'
 check "second signal: no output, no temporary" bash -c "[ ! -e '$OUT/twice.mkv' ] && ! ls -a '$OUT' | grep -q 'twice.tmp-'"

@@ -99,11 +99,13 @@ echo "garbage" >"$OUT/garbage.mp4"
 "$HEDCUT" "$OUT/garbage.mp4" -o "$OUT/y.mp4" 2>"$OUT/garbage.err"; rc=$?
 check "not a video: exit 1, one line naming the file" test $rc = 1 -a "$(grep -c "^hedcut: error: $OUT/garbage.mp4: " "$OUT/garbage.err")" = 1
 
-# SIGINT finishes the frame in hand, writes the trailer: the output plays.
-"$HEDCUT" "$OUT/long.mkv" -o "$OUT/interrupted.mp4" --quiet 2>"$OUT/int.err" &
+# SIGINT finishes the frame in hand, writes the trailer: the output plays. The signal
+# goes after frame 5 is written (--progress frames says so on stderr), not after a
+# sleep, which a fast GPU would win.
+"$HEDCUT" "$OUT/long.mkv" -o "$OUT/interrupted.mp4" --progress frames 2>"$OUT/int.err" &
 pid=$!
-for _ in $(seq 1 100); do sleep 0.1; ls -a "$OUT" | grep -q 'interrupted.tmp-' && break; done
-sleep 2
+for _ in $(seq 1 600); do grep -q '^frame 5/' "$OUT/int.err" && break; sleep 0.1; done
+check "progress frames: a line per frame" grep -q '^frame 5/400 ' "$OUT/int.err"
 kill -INT $pid; wait $pid; rc=$?
 check "interrupted: exit 130" test $rc = 130
 check "interrupted: says N of M frames" grep -qE "interrupted: wrote [0-9]+ of 400 frames" "$OUT/int.err"
