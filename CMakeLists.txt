@@ -42,14 +42,16 @@ add_custom_command(
 # --- files: image headers and decoding, temporary names renamed into place (used by
 # both layers below, and by the fuzzers on their own) ---
 add_library(hedcut_files STATIC src/io/temp_name.cpp src/io/image_io.cpp)
-target_include_directories(hedcut_files PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(hedcut_files PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
 target_link_libraries(hedcut_files PUBLIC OpenCVModules::OpenCV)
 target_compile_options(hedcut_files PRIVATE ${HEDCUT_WARNINGS})
 
 # --- video/: the libav layer, frames in and frames out, knowing nothing of stylization ---
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libswresample libavutil)
 add_library(hedcut_video STATIC video/av.cpp video/reader.cpp video/writer.cpp)
-target_include_directories(hedcut_video PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_include_directories(hedcut_video PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                           $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(hedcut_video PUBLIC PkgConfig::LIBAV OpenCVModules::OpenCV hedcut_files)
 target_compile_options(hedcut_video PRIVATE ${HEDCUT_WARNINGS})
 
@@ -66,8 +68,12 @@ add_library(hedcut_core STATIC
   src/metrics/quality.cpp
   src/temporal/motion.cpp
   src/metrics/temporal_metrics.cpp
+  src/api/stylizer.cpp
   ${HEDCUT_SHADER_CPP})
-target_include_directories(hedcut_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# include/hedcut/ is the public API (installed); src/ the parts inside, for this build's
+# programs and tests only.
+target_include_directories(hedcut_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
 target_link_libraries(hedcut_core PUBLIC PkgConfig::EPOXY PkgConfig::EGL OpenCVModules::OpenCV
                       nlohmann_json::nlohmann_json hedcut_files)
 target_compile_options(hedcut_core PRIVATE ${HEDCUT_WARNINGS})
@@ -79,6 +85,29 @@ add_library(hedcut_job STATIC src/job/video_job.cpp)
 target_link_libraries(hedcut_job PUBLIC hedcut_core hedcut_video PRIVATE Threads::Threads)
 target_compile_options(hedcut_job PRIVATE ${HEDCUT_WARNINGS})
 
+# --- the installed package: find_package(hedcut) gives hedcut::hedcut (stills,
+# include/hedcut/stylizer.h) and hedcut::video (clips, include/hedcut/video.h); also a
+# pkg-config file. Static libraries, so the config finds their dependencies again. ---
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set_target_properties(hedcut_core PROPERTIES EXPORT_NAME hedcut)
+set_target_properties(hedcut_job PROPERTIES EXPORT_NAME video)
+set_target_properties(hedcut_video PROPERTIES EXPORT_NAME libav)
+set_target_properties(hedcut_files PROPERTIES EXPORT_NAME files)
+install(TARGETS hedcut_files hedcut_core hedcut_video hedcut_job EXPORT hedcutTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/hedcut DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(HEDCUT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hedcut)
+install(EXPORT hedcutTargets NAMESPACE hedcut:: DESTINATION ${HEDCUT_CMAKE_DIR})
+configure_package_config_file(cmake/hedcutConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/hedcutConfig.cmake
+                              INSTALL_DESTINATION ${HEDCUT_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/hedcutConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hedcutConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/hedcutConfigVersion.cmake
+              cmake/FindOpenCVModules.cmake DESTINATION ${HEDCUT_CMAKE_DIR})
+configure_file(cmake/hedcut.pc.in ${CMAKE_CURRENT_BINARY_DIR}/hedcut.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hedcut.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
 add_executable(hedcut src/app/main.cpp src/app/subcommands.cpp)
 target_link_libraries(hedcut PRIVATE hedcut_job CLI11::CLI11 Threads::Threads)
 target_compile_options(hedcut PRIVATE ${HEDCUT_WARNINGS})
@@ -86,6 +115,7 @@ target_compile_options(hedcut PRIVATE ${HEDCUT_WARNINGS})
 add_executable(hedcut-quality src/app/quality_main.cpp)
 target_link_libraries(hedcut-quality PRIVATE hedcut_core CLI11::CLI11)
 target_compile_options(hedcut-quality PRIVATE ${HEDCUT_WARNINGS})
+install(TARGETS hedcut hedcut-quality RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # --- fuzzing (docs/fuzzing.md): libFuzzer harnesses for the image-header path, the video
 # reader and option parsing. With HEDCUT_FUZZ (clang, usually with ASan and UBSan in

@@ -31,6 +31,12 @@ add_test(NAME CliRun COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_run.sh $<T
          ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/cli-run)
 set_tests_properties(CliRun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# The installed package: install into a temporary prefix, build examples/convert
+# against it, run it. Exit 77 without a GPU.
+add_test(NAME InstalledPackage COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR}
+         ${PROJECT_SOURCE_DIR} $<TARGET_FILE:hedcut> ${CMAKE_CURRENT_BINARY_DIR}/install-out)
+set_tests_properties(InstalledPackage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # Makes clips with known motion for the video tests.
 add_executable(hedcut-make-clip tools/make_clip.cpp)
 target_link_libraries(hedcut-make-clip PRIVATE hedcut_video CLI11::CLI11)

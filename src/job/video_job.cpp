@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <optional>
+#include <stdexcept>
 #include <thread>
 #include <variant>
 
@@ -259,6 +261,26 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   result.interrupted = stop.load();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
+}
+
+}  // namespace hedcut::job
+
+namespace hedcut::job {
+
+VideoJobResult convertVideo(const VideoJobOptions& options, const PipelineParams& params,
+                            const std::atomic<bool>& stop, const VideoJobCallbacks& callbacks) {
+  video::VideoReader reader(options.input);  // bad input is told before any GPU work
+  checkVideoJob(options, reader.info());
+  std::string why;
+  std::optional<gpu::GpuContext> ctx = gpu::GpuContext::create(why);
+  if (!ctx) throw GpuUnavailable("no GPU context: " + why);
+  VideoJobOptions o = options;
+  o.maxTextureSize = ctx->info().maxTextureSize;
+  try {
+    return runVideoJob(o, params, reader, stop, callbacks);
+  } catch (const gpu::GlError& e) {
+    throw GpuUnavailable(e.what());
+  }
 }
 
 }  // namespace hedcut::job

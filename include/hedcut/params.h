@@ -1,0 +1,70 @@
+#pragma once
+// Every parameter of the per-frame pipeline, with the paper's defaults (§7.2: d = r = 6,
+// five iterations, s_max = 3, q = 3 isophote levels, delta = 1 px) and Kang et al.'s for
+// the line drawing. Filled with designated initialisers; never global.
+#include <cstdint>
+
+namespace hedcut {
+
+enum class StripeWindow {
+  Split,  // row averages along the local flow, then samples across it: 2(2r+1) samples
+  Paper,  // the paper's (2r+1) x (2r+1) oriented window centred on each pixel
+};
+
+enum class DotModel {
+  AppendixB,  // §6.1 up to s = d/2, the Appendix B approximation above it
+  Exact,      // the exact area of a disc clipped by the d x d window, inverted
+};
+
+struct EtfParams {
+  int radius = 5;        // mu, the neighbourhood radius
+  int iterations = 3;    // 2 to 3 in Kang et al.
+  int warmIterations = 1;  // video frames, which start from the previous frame's flow
+                           // blended in (shaders/etf_warm.comp, docs/video.md)
+  float eta = 1.0f;      // magnitude-weight steepness
+};
+
+struct FdogParams {
+  float sigmaC = 1.0f;   // DoG across the flow, sigma_s = 1.6 sigma_c
+  float rho = 0.99f;     // noise suppression
+  float sigmaM = 3.0f;   // Gaussian along the flow
+  float tau = 0.99f;     // threshold on 1 + tanh(H), with H on luminance in [0, 1]
+  float hysteresis = 0.5f;  // video: lines kept below (1 - this) x the threshold's H, new
+                            // ones need (1 + this) x (shaders/fdog_flow.comp)
+};
+
+struct PipelineParams {
+  int spacing = 6;               // d, grid spacing in pixels (§5.1)
+  int radius = 0;                // r, stripe window radius; 0 means r = d (§5.2)
+  int iterations = 5;            // stripe-synthesis passes per pattern (§5.2, §7.2)
+  int isophoteLevels = 3;        // q (§4.1), 0..4; 0 and 1 add no isophotes
+  float sMax = 3.0f;             // hatching where the dot radius exceeds this (§6.3)
+  float styleHysteresis = 0.1f;  // video: where the previous frame hatched, hatching goes on
+                                 // down to s_max - this (px) (render.comp)
+  float delta = 1.0f;            // antialiasing: the pixel footprint square side whose covered share is the ink (§6.1, render.comp)
+  float toneSigma = 1.5f;        // Gaussian smoothing of the tone map T (§6)
+  int mbaFinestCell = 32;        // finest MBA lattice spacing at most this, pixels (§4.2)
+  std::uint32_t seed = 1;        // hash seed for the t1 start
+  bool drawLines = true;         // feature lines on top (§3)
+  int warmIterations = 4;        // video: stripe iterations per pattern on the refined part of a warped grid
+  float fieldBlend = 0.5f;       // video: weight of the warped previous field tensor and ETF
+  // video: a 4 x 4 block of the warped grid is synthesised again where its phase-gradient
+  // error (off the field's unit normal and tangent) rose by more than this, in phase per
+  // pixel over the block, since it was last synthesised; elsewhere the warped grid is kept
+  // as it is (shaders/refine_flags.comp). 0 refines everywhere.
+  float refineThreshold = 0.2f;
+  // video: the match's weight per iteration on blocks flagged only by that rise (their
+  // flow valid): below 1 they ease back over a few frames instead of popping, which costs
+  // tone on fast motion (docs/coherence.md); 1 = the full match.
+  float refineRiseWeight = 0.5f;
+  int refreshPeriod = 128;       // video: each block of a kept grid is synthesised again once
+                                 // in this many warm frames (0: never; refine_flags.comp)
+  StripeWindow window = StripeWindow::Split;
+  DotModel dotModel = DotModel::AppendixB;
+  EtfParams etf;
+  FdogParams fdog;
+
+  int effectiveRadius() const { return radius > 0 ? radius : spacing; }
+};
+
+}  // namespace hedcut

@@ -1,0 +1,110 @@
+#pragma once
+// hedcut's public API for clips (the CMake target hedcut::video): the video frame loop,
+// decode -> optical flow -> GPU pipeline -> encode on three threads through bounded
+// queues, each frame's stripe synthesis warm-started from the previous frame's grid.
+// Progress and warnings reach the caller through VideoJobCallbacks, never stderr; the
+// stop request is the caller's flag. Whatever stage fails, every queue is closed, every
+// thread joins, the temporary output is removed and that one error is thrown.
+//
+//   hedcut::job::VideoJobOptions o{.input = "in.mp4", .output = "out.mp4"};
+//   std::atomic<bool> stop{false};
+//   hedcut::job::convertVideo(o, hedcut::PipelineParams{}, stop);
+#include <atomic>
+#include <cctype>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hedcut/errors.h"
+#include "hedcut/params.h"
+
+namespace hedcut::video {
+class VideoReader;
+class VideoWriter;
+struct WriterConfig;
+}
+
+namespace hedcut::job {
+
+struct VideoJobOptions {
+  std::string input, output;
+  double startSeconds = 0.0;   // --start
+  int64_t maxFrames = -1;      // --frames; -1 = all
+  int warmupFrames = 0;        // decoded and stylised before the start, not written
+  bool cold = false;           // --cold: every frame independent
+  int crf = 18;
+  std::string preset = "fast";
+  bool quiet = false;           // the CLI prints no progress line or summary (the job prints nothing)
+  bool timings = false;        // glFinish between passes and report each pass's mean time
+  // The warm start's optical flow (docs/video.md): DIS at OpenCV's medium preset at full
+  // resolution, or the fast preset, at full resolution or (fast-half) at half resolution
+  // from 640 px wide.
+  std::string warmFlow = "medium";
+  std::uint64_t maxPixels = 40'000'000;  // --max-pixels, a frame's
+  int maxTextureSize = 0;               // the GPU's (GL_MAX_TEXTURE_SIZE); 0 = unchecked
+};
+
+// A file a folder batch takes as a clip, by its extension.
+inline bool isVideoPath(const std::string& path) {
+  const auto dot = path.rfind('.');
+  if (dot == std::string::npos) return false;
+  std::string ext = path.substr(dot);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* e : {".mp4", ".mkv", ".mov", ".m4v", ".avi", ".webm", ".ts", ".mts", ".m2ts", ".mpg", ".mpeg", ".ogv",
+                        ".flv", ".wmv"})
+    if (ext == e) return true;
+  return false;
+}
+
+// Frames smaller than this on either side run cold (too small for the optical flow).
+inline constexpr int kMinFlowSide = 16;
+
+struct VideoJobResult {
+  int64_t framesWritten = 0;
+  int64_t framesExpected = 0;  // 0 if unknown
+  int64_t corruptPackets = 0;
+  int64_t sceneCuts = 0;
+  bool truncated = false;
+  bool interrupted = false;
+  double seconds = 0.0;
+  // With timings: mean milliseconds per frame of each GPU pass (over the frames after the
+  // first two, which include shader compilation, when there are more), and of the other
+  // threads' work (decode, flow, encode, over every frame), in order.
+  std::vector<std::pair<std::string, double>> meanMs;
+  // With timings: the mean share of refine blocks flagged on warm frames (the rest of the
+  // warped grid is kept as it is), and the number of warm frames.
+  double refinedShare = 0.0;
+  int64_t warmFrames = 0;
+};
+
+// After each written frame: how far the job is.
+struct VideoJobProgress {
+  int64_t done = 0;         // frames written
+  int64_t total = 0;        // frames expected, 0 if unknown
+  double elapsedSeconds = 0.0;
+  bool warm = false;        // the last frame was warm-started
+};
+
+struct VideoJobCallbacks {
+  std::function<void(const std::string&)> warn;           // one line, no newline
+  std::function<void(const VideoJobProgress&)> progress;  // called on the GPU thread
+  // Makes the encoder for the output (default: a video::VideoWriter at options.output):
+  // a program can wrap it or stand in another sink, a test can make one that fails.
+  std::function<std::unique_ptr<video::VideoWriter>(const std::string& path, const video::WriterConfig&,
+                                                    const video::VideoReader*,
+                                                    std::function<void(const std::string&)> warn)>
+      makeWriter;
+};
+
+// Opens options.input, checks it (size limits, --start), makes a headless GPU context on
+// this thread and runs the loop (its GPU work on this thread). Throws hedcut::PathError
+// (path() names the file) for bad input or output, and hedcut::GpuUnavailable when no GPU
+// context can be made or the GPU fails (hedcut/errors.h).
+VideoJobResult convertVideo(const VideoJobOptions& options, const PipelineParams& params,
+                            const std::atomic<bool>& stop, const VideoJobCallbacks& callbacks = {});
+
+}  // namespace hedcut::job

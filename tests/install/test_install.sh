@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# The installed package: `cmake --install` of this build into a temporary prefix, then
+# examples/convert configured with find_package(hedcut) against that prefix only, built,
+# and run on a still and a clip. The still must match the CLI's output exactly (the
+# same pipeline, the same defaults). Exit 77 (SKIP) when the example finds no GPU.
+#   test_install.sh BUILD_DIR SOURCE_DIR HEDCUT OUT_DIR
+set -u
+BUILD=$1 SRC=$2 HEDCUT=$3 OUT=$4
+rm -rf "$OUT"; mkdir -p "$OUT"
+passes=0 fails=0
+ok() { echo "ok:   $1"; passes=$((passes + 1)); }
+bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
+check() { local what=$1; shift; if "$@"; then ok "$what"; else bad "$what"; fi; }
+
+cmake --install "$BUILD" --prefix "$OUT/prefix" >"$OUT/install.log" 2>&1
+check "cmake --install into a temporary prefix" test $? = 0
+check "the public headers are installed" test -f "$OUT/prefix/include/hedcut/stylizer.h" -a -f "$OUT/prefix/include/hedcut/video.h"
+check "no internal header is installed" bash -c "! ls '$OUT/prefix/include/hedcut' | grep -qv -e '^stylizer.h$' -e '^video.h$' -e '^params.h$' -e '^errors.h$'"
+check "the CMake package and the pkg-config file are installed" test -f "$OUT/prefix/lib/cmake/hedcut/hedcutConfig.cmake" -a -f "$OUT/prefix/lib/pkgconfig/hedcut.pc"
+check "pkg-config finds it" env PKG_CONFIG_PATH="$OUT/prefix/lib/pkgconfig" pkg-config --exists hedcut
+
+# Configured against the prefix alone: the source tree's include/ and src/ are not seen.
+cmake -S "$SRC/examples/convert" -B "$OUT/example" -G Ninja -DCMAKE_PREFIX_PATH="$OUT/prefix" \
+  -DCMAKE_BUILD_TYPE=Release >"$OUT/configure.log" 2>&1
+check "the example configures with find_package(hedcut)" test $? = 0
+cmake --build "$OUT/example" >"$OUT/build.log" 2>&1
+check "the example builds against the installed package" test $? = 0
+if ! grep -q -e "-I$OUT/prefix/include" -e "isystem $OUT/prefix/include" "$OUT/example/build.ninja" 2>/dev/null; then
+  bad "the example's include path is the prefix's"
+else ok "the example's include path is the prefix's"; fi
+EX="$OUT/example/hedcut-convert-example"
+# The same program through the pkg-config file.
+PC="env PKG_CONFIG_PATH=$OUT/prefix/lib/pkgconfig pkg-config"
+c++ -std=c++20 -O1 "$SRC/examples/convert/main.cpp" -o "$OUT/example-pc" $($PC --cflags hedcut) $($PC --libs hedcut) \
+  >"$OUT/pc-build.log" 2>&1
+check "the example builds through pkg-config" test $? = 0 -a -x "$OUT/example-pc"
+
+"$EX" "$SRC/clips/chelsea.png" "$OUT/example.png" >"$OUT/still.log" 2>&1; rc=$?
+if [ $rc = 3 ]; then echo "SKIP: the example found no GPU: $(cat "$OUT/still.log")"; exit 77; fi
+check "the example stylises a still (rc $rc)" test $rc = 0 -a -s "$OUT/example.png"
+"$HEDCUT" "$SRC/clips/chelsea.png" -o "$OUT/cli.png" --quiet
+check "the still matches the CLI's exactly" "$HEDCUT" diff "$OUT/cli.png" "$OUT/example.png" --max 0 --mean 0
+"$OUT/example-pc" "$SRC/clips/chelsea.png" "$OUT/example-pc.png" >/dev/null 2>&1
+check "the pkg-config build gives the same still" "$HEDCUT" diff "$OUT/cli.png" "$OUT/example-pc.png" --max 0 --mean 0
+"$EX" "$SRC/clips/city.mp4" "$OUT/example.mkv" >"$OUT/clip.log" 2>"$OUT/clip.err"; rc=$?
+check "the example converts a clip (rc $rc)" test $rc = 0 -a -s "$OUT/example.mkv"
+check "the example's clip: 10 frames, progress through the callback, warm after the first" \
+  bash -c "grep -q '^10 frames written' '$OUT/clip.log' && grep -q '^frame 1$' '$OUT/clip.err' && grep -q '^frame 10 (warm)$' '$OUT/clip.err'"
+
+echo "$passes passed, $fails failed"
+[ "$fails" = 0 ]
