@@ -115,7 +115,13 @@ target_compile_options(hedcut PRIVATE ${HEDCUT_WARNINGS})
 add_executable(hedcut-quality src/app/quality_main.cpp)
 target_link_libraries(hedcut-quality PRIVATE hedcut_core CLI11::CLI11)
 target_compile_options(hedcut-quality PRIVATE ${HEDCUT_WARNINGS})
-install(TARGETS hedcut hedcut-quality RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# hedcut-preview: a GLFW window on the same library (src/preview).
+find_package(glfw3 REQUIRED)
+add_executable(hedcut-preview src/preview/preview_main.cpp)
+target_link_libraries(hedcut-preview PRIVATE hedcut_core glfw CLI11::CLI11)
+target_compile_options(hedcut-preview PRIVATE ${HEDCUT_WARNINGS})
+install(TARGETS hedcut hedcut-quality hedcut-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # --- fuzzing (docs/fuzzing.md): libFuzzer harnesses for the image-header path, the video
 # reader and option parsing. With HEDCUT_FUZZ (clang, usually with ASan and UBSan in

@@ -14,5 +14,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   glslang-tools \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libavformat-dev libavcodec-dev libswscale-dev libswresample-dev libavutil-dev \
-  libglfw3-dev \
+  libglfw3-dev xvfb xauth \
   clang libclang-rt-14-dev

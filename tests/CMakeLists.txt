@@ -37,6 +37,12 @@ add_test(NAME InstalledPackage COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_
          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:hedcut> ${CMAKE_CURRENT_BINARY_DIR}/install-out)
 set_tests_properties(InstalledPackage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# hedcut-preview under an Xvfb server the test starts: its screenshot against the CLI's
+# output. Exit 77 without Xvfb or a GL context for a window.
+add_test(NAME Preview COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/preview/test_preview.sh $<TARGET_FILE:hedcut-preview>
+         $<TARGET_FILE:hedcut> ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/preview-out)
+set_tests_properties(Preview PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 # Makes clips with known motion for the video tests.
 add_executable(hedcut-make-clip tools/make_clip.cpp)
 target_link_libraries(hedcut-make-clip PRIVATE hedcut_video CLI11::CLI11)

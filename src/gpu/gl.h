@@ -52,7 +52,22 @@ inline void deleteTexture(GLuint id) { glDeleteTextures(1, &id); }
 inline void deleteBuffer(GLuint id) { glDeleteBuffers(1, &id); }
 inline void deleteProgram(GLuint id) { glDeleteProgram(id); }
 inline void deleteQuery(GLuint id) { glDeleteQueries(1, &id); }
+inline void deleteFramebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
 }  // namespace detail
+
+// A framebuffer object (the preview blits a view texture to its window through one).
+class Framebuffer {
+ public:
+  Framebuffer() {
+    GLuint id = 0;
+    glCreateFramebuffers(1, &id);
+    name_ = GlName<detail::deleteFramebuffer>(id);
+  }
+  GLuint id() const { return name_.id(); }
+
+ private:
+  GlName<detail::deleteFramebuffer> name_;
+};
 
 // An immutable-storage 2D texture of one internal format (R32F, RG32F, RGBA32F, RG32I...).
 class Texture {

@@ -50,6 +50,9 @@ class Pipeline {
   explicit Pipeline(const PipelineParams& params);
 
   const PipelineParams& params() const { return params_; }
+  // A stage's texture on the GPU, for a program that shows it without a read-back (the
+  // preview); valid until the next resize.
+  const gpu::Texture& texture(Stage s) const { return tex(s); }
 
   // All passes on one frame (CV_8UC3, BGR as OpenCV reads it). Returns the rendered frame,
   // CV_32FC1 in [0, 1], the input's size.

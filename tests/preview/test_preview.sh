@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# hedcut-preview: without a display it says so in one line and exits 1; under an Xvfb
+# server that the test starts itself, --screenshot saves the window's contents, which
+# must match the headless CLI's output of the same input and settings (tolerance: at
+# most 1 level anywhere, mean at most 0.01; the blit copies the view texture, so they are
+# equal in practice). Exit 77 (SKIP) without Xvfb or a GL 4.5 context for a window.
+#   test_preview.sh PREVIEW HEDCUT CLIPS OUT
+set -u
+PREVIEW=$1 HEDCUT=$2 CLIPS=$3 OUT=$4
+rm -rf "$OUT"; mkdir -p "$OUT"
+passes=0 fails=0
+ok() { echo "ok:   $1"; passes=$((passes + 1)); }
+bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
+check() { local what=$1; shift; if "$@"; then ok "$what"; else bad "$what"; fi; }
+
+env -u DISPLAY -u WAYLAND_DISPLAY "$PREVIEW" "$CLIPS/chelsea.png" 2>"$OUT/nodisplay.err"; rc=$?
+check "no display: exit 1, one line saying so (rc $rc)" \
+  bash -c "[ $rc = 1 ] && [ \$(wc -l <'$OUT/nodisplay.err') = 1 ] && grep -q 'no display' '$OUT/nodisplay.err'"
+
+command -v Xvfb >/dev/null || { echo "SKIP: no Xvfb"; exit 77; }
+# A free display number, and the server gone when the test ends.
+for n in $(seq 90 120); do [ -e "/tmp/.X$n-lock" ] || break; done
+Xvfb ":$n" -screen 0 1280x1024x24 -nolisten tcp >"$OUT/xvfb.log" 2>&1 &
+xpid=$!
+trap 'kill $xpid 2>/dev/null; wait $xpid 2>/dev/null' EXIT
+for _ in $(seq 1 50); do [ -e "/tmp/.X11-unix/X$n" ] && break; sleep 0.1; done
+export DISPLAY=":$n"
+
+shot() {  # name, preview options...
+  local name=$1; shift
+  timeout 120 "$PREVIEW" "$CLIPS/chelsea.png" --screenshot "$OUT/$name.png" "$@" 2>"$OUT/$name.err"
+}
+shot default; rc=$?
+if [ $rc != 0 ] && grep -q "no OpenGL 4.5" "$OUT/default.err"; then echo "SKIP: $(cat "$OUT/default.err")"; exit 77; fi
+check "screenshot written (rc $rc)" test $rc = 0 -a -s "$OUT/default.png"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/cli.png" --quiet
+check "the screenshot matches the headless output" "$HEDCUT" diff "$OUT/cli.png" "$OUT/default.png" --max 1 --mean 0.01
+shot d8 -d 8 --smax 4 --no-lines
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/cli-d8.png" --quiet -d 8 --smax 4 --no-lines
+check "with options, the same as the CLI with them" "$HEDCUT" diff "$OUT/cli-d8.png" "$OUT/d8.png" --max 1 --mean 0.01
+check "and unlike the default" bash -c "! '$HEDCUT' diff '$OUT/cli.png' '$OUT/d8.png' --max 1 --mean 0.01 >/dev/null 2>&1"
+shot field --view 4
+check "the field view is another picture" bash -c "! '$HEDCUT' diff '$OUT/cli.png' '$OUT/field.png' --max 64 --mean 20 >/dev/null 2>&1"
+"$PREVIEW" "$OUT/missing.png" --screenshot "$OUT/x.png" 2>"$OUT/missing.err"; rc=$?
+check "a missing input: exit 1, naming it" bash -c "[ $rc = 1 ] && grep -q 'missing.png' '$OUT/missing.err'"
+
+echo "$passes passed, $fails failed"
+[ "$fails" = 0 ]
