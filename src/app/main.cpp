@@ -148,7 +148,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "hedcut: error: %s\n", e.what());
+    std::fprintf(stderr, "hedcut: error: %s\n", hedcut::app::presetErrorText(e.what()).c_str());
     return 2;
   }
   gLog = logLevel == "quiet" ? LogLevel::Quiet : logLevel == "error" ? LogLevel::Error
@@ -212,7 +212,7 @@ int main(int argc, char** argv) {
   // batch: when no input is of the kind they apply to).
   const bool anyVideo = std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) { return !isStill(j.first); });
   const bool anyStill = std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) { return isStill(j.first); });
-  for (const char* name : {"--crf", "--preset", "--start", "--frames", "--warmup", "--cold", "--warm-flow",
+  for (const char* name : {"--crf", "--x264-preset", "--start", "--frames", "--warmup", "--cold", "--warm-flow",
                            "--warm-iterations", "--field-blend", "--refine-threshold", "--refresh-period",
                            "--etf-warm-iterations", "--style-hysteresis", "--line-hysteresis"})
     if (!anyVideo && app.count(name) > 0)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/options.h"
+#include "app/preset.h"
 #include "job/video_job.h"
 #include "core/params.h"
 
@@ -37,6 +38,7 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
   app.add_flag("-n,--no-overwrite", o.noOverwrite, "never replace an existing output (the default, made explicit)")
       ->excludes(yes);
   addPipelineOptions(app, o.params);
+  addPresetOption(app);
   app.add_option("--debug-dir", o.debugDir, "stills: write every intermediate stage as a PNG into this folder");
   app.add_option("--max-pixels", o.maxPixels, "refuse a still, or a video's frames, with more pixels than this (checked "
                                             "from the file's header, before decoding)")
@@ -73,7 +75,7 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
       ->check(CLI::Range(0, 1000))->capture_default_str();
   app.add_option("--crf", o.video.crf, "video: libx264 quality (0 best .. 51 worst)")->check(CLI::Range(0, 51))
       ->capture_default_str();
-  app.add_option("--preset", o.video.preset, "video: libx264 preset")
+  app.add_option("--x264-preset", o.video.preset, "video: libx264 preset (speed against size)")
       ->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower",
                              "veryslow", "placebo"}))
       ->capture_default_str();

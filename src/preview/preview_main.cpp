@@ -14,13 +14,16 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <string>
 
 #include "app/options.h"
+#include "app/preset.h"
 #include "gpu/gl.h"
 #include "gpu/shaders.h"
 #include "io/image_io.h"
+#include "io/temp_name.h"
 #include "pipeline/pipeline.h"
 
 using namespace hedcut;
@@ -44,7 +47,19 @@ struct State {
   PipelineParams params;
   int view = 7;
   bool dirty = true;
+  bool savePreset = false;
 };
+
+// The settings as a JSON preset (app/preset.h), written whole or not at all.
+bool writePreset(const std::string& path, const PipelineParams& p) {
+  io::TempFile tmp(path);
+  {
+    std::ofstream f(tmp.path());
+    f << app::presetJson(p).dump(2) << "\n";
+    if (!f) return false;
+  }
+  return tmp.commit();
+}
 
 void onKey(GLFWwindow* w, int key, int, int action, int mods) {
   if (action != GLFW_PRESS && action != GLFW_REPEAT) return;
@@ -63,6 +78,10 @@ void onKey(GLFWwindow* w, int key, int, int action, int mods) {
   else if (key == GLFW_KEY_T) p.iterations = std::clamp(p.iterations + (shift ? -1 : 1), 1, 30);
   else if (key == GLFW_KEY_F) p.etf.iterations = std::clamp(p.etf.iterations + (shift ? -1 : 1), 0, 10);
   else if (key == GLFW_KEY_L) p.drawLines = !p.drawLines;
+  else if (key == GLFW_KEY_P) {
+    s->savePreset = true;
+    changed = false;
+  }
   else if (key == GLFW_KEY_ESCAPE || key == GLFW_KEY_Q) {
     glfwSetWindowShouldClose(w, GLFW_TRUE);
     changed = false;
@@ -82,7 +101,7 @@ std::string title(const State& s, double ms) {
 const char* kHelp =
     "keys: 1 input, 2 tone, 3 line map, 4 field, 5 stripes t0, 6 stripes t1, 7 grid, 8 output; "
     "+/- spacing d; ] / [ s_max; i / I isophote levels; t / T stripe iterations; f / F ETF iterations "
-    "(field smoothness); l lines on/off; q or Esc quits";
+    "(field smoothness); l lines on/off; p saves the settings as a JSON preset; q or Esc quits";
 
 }  // namespace
 
@@ -95,8 +114,22 @@ int main(int argc, char** argv) {
   app.add_option("--screenshot", screenshot, "render, save the window's contents as this PNG and exit");
   int view = 8;
   app.add_option("--view", view, "the view to show first (1 input ... 8 output)")->check(CLI::Range(1, 8));
+  std::string presetOut = "hedcut-preset.json";
+  app.add_option("--save-preset", presetOut,
+                 "where the p key saves the settings as a JSON preset (hedcut --preset FILE loads it); with "
+                 "--screenshot, given explicitly, the starting settings are saved there too")
+      ->capture_default_str();
   app::addPipelineOptions(app, params);
-  CLI11_PARSE(app, argc, argv);
+  app::addPresetOption(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "hedcut-preview: error: %s\n", app::presetErrorText(e.what()).c_str());
+    return 2;
+  }
+  const bool presetAsked = app.count("--save-preset") > 0;
 
   cv::Mat bgr;
   try {
@@ -163,6 +196,11 @@ int main(int argc, char** argv) {
         ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         state.dirty = false;
         shownView = -1;
+      }
+      if (state.savePreset || (!screenshot.empty() && presetAsked)) {
+        state.savePreset = false;
+        if (writePreset(presetOut, state.params)) std::fprintf(stderr, "hedcut-preview: saved the settings to %s\n", presetOut.c_str());
+        else std::fprintf(stderr, "hedcut-preview: error: %s: cannot write the preset\n", presetOut.c_str());
       }
       if (shownView != state.view) {
         const View& v = kViews[state.view];

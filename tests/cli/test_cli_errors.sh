@@ -59,7 +59,14 @@ expect 2 "^hedcut: error: --tone-sigma: not a finite number: 1e999" "$CLIPS/chel
 expect 2 "^hedcut: error: --start: not a finite number: nan" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --start nan
 expect 2 "^hedcut: error: --field-blend: not a finite number: -inf" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --field-blend -inf
 expect 2 "^hedcut: error: --frames: Value 0 not in range" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --frames 0
-expect 2 "^hedcut: error: --preset: .*nonsense" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --preset nonsense
+echo '{"spacng": 8}' >"$OUT/misspelt.json"
+expect 2 '^hedcut: error: --preset: "spacng" is not an option' "$CLIPS/chelsea.png" -o "$OUT/out.png" --preset "$OUT/misspelt.json"
+echo '{"spacing": 8' >"$OUT/cut.json"
+expect 2 "^hedcut: error: --preset: not valid JSON" "$CLIPS/chelsea.png" -o "$OUT/out.png" --preset "$OUT/cut.json"
+echo '{"spacing": 99}' >"$OUT/range.json"
+expect 2 "^hedcut: error: --spacing: .*99" "$CLIPS/chelsea.png" -o "$OUT/out.png" --preset "$OUT/range.json"
+expect 2 "^hedcut: error: .*nowhere.json" "$CLIPS/chelsea.png" -o "$OUT/out.png" --preset "$OUT/nowhere.json"
+expect 2 "^hedcut: error: --x264-preset: .*nonsense" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --x264-preset nonsense
 expect 2 "^hedcut: error: --loglevel: .*loud" "$CLIPS/chelsea.png" -o "$OUT/out.png" --loglevel loud
 # Options for the other kind of input are refused, not ignored.
 expect 2 "^hedcut: error: --crf: applies to video only, and $CLIPS/chelsea.png is a still image" "$CLIPS/chelsea.png" -o "$OUT/out.png" --crf 20

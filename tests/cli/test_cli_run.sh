@@ -42,5 +42,13 @@ check "a folder batch: names the bad file and counts" bash -c "grep -q 'error: $
 check "several inputs into a folder: exit 0" "$HEDCUT" "$CLIPS/chelsea.png" "$CLIPS/coffee.png" -o "$OUT/batch2/" --loglevel warning
 check "several inputs: each named after its input" bash -c "cmp -s '$OUT/batch2/chelsea.png' '$OUT/a.png' && [ -s '$OUT/batch2/coffee.png' ]"
 check "a batch keeps existing outputs without -y" bash -c "! '$HEDCUT' '$CLIPS/chelsea.png' '$CLIPS/coffee.png' -o '$OUT/batch2/' 2>/dev/null"
+# JSON presets: keys are the long option names; the command line overrides them.
+echo '{"spacing": 8, "smax": 4}' >"$OUT/p.json"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/preset.png" --preset "$OUT/p.json" --loglevel warning
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/options.png" --spacing 8 --smax 4 --loglevel warning
+check "a preset gives the same bytes as its options" cmp -s "$OUT/preset.png" "$OUT/options.png"
+check "a preset changes the output" bash -c "! cmp -s '$OUT/preset.png' '$OUT/a.png'"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/override.png" --preset "$OUT/p.json" -d 6 --smax 3 --loglevel warning
+check "options on the command line override the preset" cmp -s "$OUT/override.png" "$OUT/a.png"
 echo "$passes passed, $fails failed"
 [ "$fails" -eq 0 ]

@@ -39,6 +39,13 @@ shot d8 -d 8 --smax 4 --no-lines
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/cli-d8.png" --quiet -d 8 --smax 4 --no-lines
 check "with options, the same as the CLI with them" "$HEDCUT" diff "$OUT/cli-d8.png" "$OUT/d8.png" --max 1 --mean 0.01
 check "and unlike the default" bash -c "! '$HEDCUT' diff '$OUT/cli.png' '$OUT/d8.png' --max 1 --mean 0.01 >/dev/null 2>&1"
+# A preset round trip: the preview saves its settings, hedcut loads them: the same bytes.
+shot saved -d 8 --smax 4 --no-lines --save-preset "$OUT/saved.json"
+check "the preview saves a preset" test -s "$OUT/saved.json"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/from-preset.png" --quiet --preset "$OUT/saved.json"
+check "the saved preset gives the CLI the same bytes as the options" cmp -s "$OUT/from-preset.png" "$OUT/cli-d8.png"
+shot loaded --preset "$OUT/saved.json"
+check "the preview loads a preset" "$HEDCUT" diff "$OUT/cli-d8.png" "$OUT/loaded.png" --max 1 --mean 0.01
 shot field --view 4
 check "the field view is another picture" bash -c "! '$HEDCUT' diff '$OUT/cli.png' '$OUT/field.png' --max 64 --mean 20 >/dev/null 2>&1"
 "$PREVIEW" "$OUT/missing.png" --screenshot "$OUT/x.png" 2>"$OUT/missing.err"; rc=$?

@@ -1,0 +1,85 @@
+#pragma once
+// JSON presets: {"spacing": 8, "smax": 4, "no-lines": true}, keys the long option names
+// without their dashes. `hedcut --preset FILE` and hedcut-preview load one through
+// CLI11's config mechanism (so options given on the command line override it, and an
+// unknown key is an error naming it); hedcut-preview writes one (presetJson).
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <charconv>
+#include <istream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hedcut/params.h"
+
+namespace hedcut::app {
+
+class JsonPreset : public CLI::Config {
+ public:
+  std::string to_config(const CLI::App*, bool, bool, std::string) const override {
+    throw CLI::ConfigError("presets are written by hedcut-preview, not from the command line");
+  }
+  std::vector<CLI::ConfigItem> from_config(std::istream& in) const override {
+    nlohmann::json j;
+    try {
+      in >> j;
+    } catch (const nlohmann::json::exception& e) {
+      throw CLI::ConfigError(std::string("--preset: not valid JSON (") + e.what() + ")");
+    }
+    if (!j.is_object()) throw CLI::ConfigError("--preset: a preset is a JSON object of option names and values");
+    std::vector<CLI::ConfigItem> out;
+    for (const auto& [key, value] : j.items()) {
+      CLI::ConfigItem item;
+      item.name = key;
+      auto text = [&](const nlohmann::json& v) -> std::string {
+        if (v.is_string()) return v.get<std::string>();
+        if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+        if (v.is_number()) return v.dump();
+        throw CLI::ConfigError("--preset: \"" + key + "\": a value is a number, a string or true/false");
+      };
+      if (value.is_array())
+        for (const auto& v : value) item.inputs.push_back(text(v));
+      else item.inputs.push_back(text(value));
+      out.push_back(std::move(item));
+    }
+    return out;
+  }
+};
+
+// The settings hedcut-preview changes, as a preset that `hedcut --preset` reads back to
+// the same parameters.
+// A float as the shortest decimal that reads back to it (0.99, not 0.9900000095367432).
+inline double shortest(float v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::stod(std::string(buf, r.ptr));
+}
+
+inline nlohmann::json presetJson(const PipelineParams& p) {
+  return {{"spacing", p.spacing},          {"radius", p.radius},
+          {"iterations", p.iterations},    {"isophotes", p.isophoteLevels},
+          {"smax", shortest(p.sMax)},                {"delta", shortest(p.delta)},
+          {"tone-sigma", shortest(p.toneSigma)},     {"seed", p.seed},
+          {"no-lines", !p.drawLines},      {"etf-iterations", p.etf.iterations},
+          {"fdog-tau", shortest(p.fdog.tau)},        {"mba-cell", p.mbaFinestCell}};
+}
+
+// CLI11 words a preset key that names no option as an INI error; says it as ours.
+inline std::string presetErrorText(const std::string& what) {
+  const std::string ini = "INI was not able to parse ";
+  if (what.rfind(ini, 0) == 0) return "--preset: \"" + what.substr(ini.size()) + "\" is not an option";
+  return what;
+}
+
+// Adds --preset FILE to `app`.
+inline void addPresetOption(CLI::App& app) {
+  app.set_config("--preset", "",
+                 "load settings from a JSON preset ({\"spacing\": 8, \"smax\": 4}: keys are the long option names; "
+                 "hedcut-preview saves them); options given here override it");
+  app.config_formatter(std::make_shared<JsonPreset>());
+  app.allow_config_extras(false);  // a misspelt key is an error, not ignored
+}
+
+}  // namespace hedcut::app
