@@ -119,7 +119,7 @@ target_compile_options(hedcut-quality PRIVATE ${HEDCUT_WARNINGS})
 # hedcut-preview: a GLFW window on the same library (src/preview).
 find_package(glfw3 REQUIRED)
 add_executable(hedcut-preview src/preview/preview_main.cpp)
-target_link_libraries(hedcut-preview PRIVATE hedcut_core glfw CLI11::CLI11)
+target_link_libraries(hedcut-preview PRIVATE hedcut_job glfw CLI11::CLI11)
 target_compile_options(hedcut-preview PRIVATE ${HEDCUT_WARNINGS})
 install(TARGETS hedcut hedcut-quality hedcut-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

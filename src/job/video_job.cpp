@@ -57,7 +57,8 @@ void checkVideoJob(const VideoJobOptions& opt, const video::VideoInfo& info) {
 }
 
 VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& params, video::VideoReader& reader,
-                           const std::atomic<bool>& stop, const VideoJobCallbacks& callbacks) {
+                           const std::atomic<bool>& stop, const VideoJobCallbacks& callbacks,
+                           const std::function<void(const Pipeline&, const VideoJobProgress&)>& onFrame) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::function<void(const std::string&)> warn = callbacks.warn ? callbacks.warn : [](const std::string&) {};
   VideoJobResult result;
@@ -228,9 +229,11 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       if (!w.write) continue;
       if (!down.push(Rendered{io::toU8(out), w.frame.pts})) break;
       ++done;
-      if (callbacks.progress)
-        callbacks.progress({done, result.framesExpected,
-                            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), w.warm});
+      const VideoJobProgress progress{done, result.framesExpected,
+                                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                                      w.warm};
+      if (callbacks.progress) callbacks.progress(progress);
+      if (onFrame) onFrame(pipeline, progress);
     }
     result.framesWritten = done;
     if (result.warmFrames > 0) result.refinedShare /= static_cast<double>(result.warmFrames);

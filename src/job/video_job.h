@@ -15,6 +15,9 @@
 
 #include "hedcut/video.h"
 
+namespace hedcut {
+class Pipeline;
+}
 namespace hedcut::video {
 struct VideoInfo;
 }
@@ -31,7 +34,10 @@ void checkVideoJob(const VideoJobOptions& options, const video::VideoInfo& info)
 // `stop` is polled between frames (SIGINT/SIGTERM set it in the CLI): the frame in hand
 // is finished, the encoder flushed and the trailer written, so the output plays.
 // Throws video::VideoError or gpu::GlError, or whatever a stage threw, once.
+// `onFrame`, for programs inside the project (hedcut-preview), is called on the GPU
+// thread after each written frame with the pipeline, whose textures then hold that frame.
 VideoJobResult runVideoJob(const VideoJobOptions& options, const PipelineParams& params, video::VideoReader& reader,
-                           const std::atomic<bool>& stop, const VideoJobCallbacks& callbacks = {});
+                           const std::atomic<bool>& stop, const VideoJobCallbacks& callbacks = {},
+                           const std::function<void(const Pipeline&, const VideoJobProgress&)>& onFrame = {});
 
 }  // namespace hedcut::job

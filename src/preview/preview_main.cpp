@@ -14,6 +14,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <unistd.h>
+#include <atomic>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -24,6 +26,9 @@
 #include "gpu/shaders.h"
 #include "io/image_io.h"
 #include "io/temp_name.h"
+#include "job/video_job.h"
+#include "video/av.h"
+#include "video/reader.h"
 #include "pipeline/pipeline.h"
 
 using namespace hedcut;
@@ -48,6 +53,8 @@ struct State {
   int view = 7;
   bool dirty = true;
   bool savePreset = false;
+  // Clips: paused, and a single step asked for.
+  bool paused = false, step = false;
 };
 
 // The settings as a JSON preset (app/preset.h), written whole or not at all.
@@ -78,7 +85,13 @@ void onKey(GLFWwindow* w, int key, int, int action, int mods) {
   else if (key == GLFW_KEY_T) p.iterations = std::clamp(p.iterations + (shift ? -1 : 1), 1, 30);
   else if (key == GLFW_KEY_F) p.etf.iterations = std::clamp(p.etf.iterations + (shift ? -1 : 1), 0, 10);
   else if (key == GLFW_KEY_L) p.drawLines = !p.drawLines;
-  else if (key == GLFW_KEY_P) {
+  else if (key == GLFW_KEY_SPACE) {
+    s->paused = !s->paused;
+    changed = false;
+  } else if (key == GLFW_KEY_N) {
+    s->step = true;
+    changed = false;
+  } else if (key == GLFW_KEY_P) {
     s->savePreset = true;
     changed = false;
   }
@@ -101,7 +114,51 @@ std::string title(const State& s, double ms) {
 const char* kHelp =
     "keys: 1 input, 2 tone, 3 line map, 4 field, 5 stripes t0, 6 stripes t1, 7 grid, 8 output; "
     "+/- spacing d; ] / [ s_max; i / I isophote levels; t / T stripe iterations; f / F ETF iterations "
-    "(field smoothness); l lines on/off; p saves the settings as a JSON preset; q or Esc quits";
+    "(field smoothness); l lines on/off; p saves the settings as a JSON preset; on a clip, space pauses "
+    "and n steps one frame (settings are fixed while a clip runs); q or Esc quits";
+
+// The window's view of one stage, on the GPU: the stage into an RGBA8 texture, then a blit.
+struct Screen {
+  GLFWwindow* window;
+  const gpu::ComputeProgram& program;
+  const gpu::Texture& view;
+  const gpu::Framebuffer& fbo;
+
+  void render(const Pipeline& pipeline, const View& v, int spacing) const {
+    program.set("uMode", v.mode);
+    program.set("uChannel", v.channel);
+    program.set("uSpacing", static_cast<float>(spacing));
+    gpu::bindSampler(0, pipeline.texture(v.stage), false);
+    gpu::bindImage(0, view, GL_WRITE_ONLY);
+    program.dispatch2D(view.width(), view.height());
+    glMemoryBarrier(GL_FRAMEBUFFER_BARRIER_BIT);
+  }
+  void blit() const {
+    int fw = 0, fh = 0;
+    glfwGetFramebufferSize(window, &fw, &fh);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo.id());
+    // Row 0 of a texture is the picture's top, the window's origin is bottom left.
+    glBlitFramebuffer(0, 0, view.width(), view.height(), 0, fh, fw, 0, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    gpu::checkGl("preview: show the view");
+  }
+  // The window's back buffer as a PNG.
+  void save(const std::string& path) const {
+    int fw = 0, fh = 0;
+    glfwGetFramebufferSize(window, &fw, &fh);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    glReadBuffer(GL_BACK);
+    cv::Mat rgba(fh, fw, CV_8UC4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, fw, fh, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data);
+    gpu::checkGl("preview: read the window");
+    cv::Mat flipped, bgrOut;
+    cv::flip(rgba, flipped, 0);
+    cv::cvtColor(flipped, bgrOut, cv::COLOR_RGBA2BGR);
+    io::writeImageAtomic(path, bgrOut);
+    std::fprintf(stderr, "hedcut-preview: wrote %s (%d x %d)\n", path.c_str(), fw, fh);
+  }
+};
 
 }  // namespace
 
@@ -110,7 +167,9 @@ int main(int argc, char** argv) {
                            "settings change. ") + kHelp};
   std::string input, screenshot;
   PipelineParams params;
-  app.add_option("input", input, "input image")->required();
+  app.add_option("input", input, "input image, or a clip (played as it converts)")->required();
+  std::string clipOut;
+  app.add_option("-o,--output", clipOut, "clips: where the conversion is written (default: a temporary file, removed)");
   app.add_option("--screenshot", screenshot, "render, save the window's contents as this PNG and exit");
   int view = 8;
   app.add_option("--view", view, "the view to show first (1 input ... 8 output)")->check(CLI::Range(1, 8));
@@ -132,8 +191,20 @@ int main(int argc, char** argv) {
   const bool presetAsked = app.count("--save-preset") > 0;
 
   cv::Mat bgr;
+  std::unique_ptr<video::VideoReader> reader;
+  const bool clip = job::isVideoPath(input);
+  int width = 0, height = 0;
   try {
-    bgr = io::loadImage(input, 40'000'000);
+    if (clip) {
+      av_log_set_level(AV_LOG_QUIET);
+      reader = std::make_unique<video::VideoReader>(input);
+      width = reader->info().width;
+      height = reader->info().height;
+    } else {
+      bgr = io::loadImage(input, 40'000'000);
+      width = bgr.cols;
+      height = bgr.rows;
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hedcut-preview: error: %s: %s\n", input.c_str(), e.what());
     return 1;
@@ -155,11 +226,11 @@ int main(int argc, char** argv) {
   glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
   // The CLI's context type first (EGL), the window system's own if that fails.
   glfwWindowHint(GLFW_CONTEXT_CREATION_API, GLFW_EGL_CONTEXT_API);
-  GLFWwindow* window = glfwCreateWindow(bgr.cols, bgr.rows, "hedcut-preview", nullptr, nullptr);
+  GLFWwindow* window = glfwCreateWindow(width, height, "hedcut-preview", nullptr, nullptr);
   const char* api = "EGL";
   if (!window) {
     glfwWindowHint(GLFW_CONTEXT_CREATION_API, GLFW_NATIVE_CONTEXT_API);
-    window = glfwCreateWindow(bgr.cols, bgr.rows, "hedcut-preview", nullptr, nullptr);
+    window = glfwCreateWindow(width, height, "hedcut-preview", nullptr, nullptr);
     api = "native";
   }
   if (!window) {
@@ -179,64 +250,97 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hedcut-preview: %s (%s context)\n%s\n", reinterpret_cast<const char*>(glGetString(GL_RENDERER)),
                  api, kHelp);
     const gpu::ComputeProgram viewProgram("preview_view.comp", gpu::shaderSource("preview_view.comp"));
-    gpu::Texture viewTex(bgr.cols, bgr.rows, GL_RGBA8);
+    gpu::Texture viewTex(width, height, GL_RGBA8);
     gpu::Framebuffer fbo;
     glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo.id());
     glFramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, viewTex.id(), 0);
-    std::unique_ptr<Pipeline> pipeline;
-    double ms = 0.0;
-    int shownView = -1;
-    while (!glfwWindowShouldClose(window)) {
-      if (state.dirty) {
-        // Spacing and radius are compile-time defines of the stripe programs: a new
-        // pipeline for every change keeps one path for all of them.
-        const auto t0 = std::chrono::steady_clock::now();
-        pipeline = std::make_unique<Pipeline>(state.params);
-        pipeline->run(bgr);
-        ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        state.dirty = false;
-        shownView = -1;
+    const Screen screen{window, viewProgram, viewTex, fbo};
+    if (clip) {
+      // The conversion plays as it runs: the frame loop calls back on this thread after
+      // every frame, with the pipeline whose textures hold it.
+      std::atomic<bool> stop{false};
+      std::string tmpDir;
+      if (clipOut.empty()) {
+        char dir[] = "/tmp/hedcut-preview-XXXXXX";
+        if (!mkdtemp(dir)) throw std::runtime_error("cannot make a temporary folder for the conversion");
+        tmpDir = dir;
+        clipOut = tmpDir + "/preview.mkv";
       }
-      if (state.savePreset || (!screenshot.empty() && presetAsked)) {
-        state.savePreset = false;
-        if (writePreset(presetOut, state.params)) std::fprintf(stderr, "hedcut-preview: saved the settings to %s\n", presetOut.c_str());
-        else std::fprintf(stderr, "hedcut-preview: error: %s: cannot write the preset\n", presetOut.c_str());
+      job::VideoJobOptions o;
+      o.input = input;
+      o.output = clipOut;
+      o.maxTextureSize = 0;
+      job::checkVideoJob(o, reader->info());
+      job::VideoJobCallbacks cb;
+      cb.warn = [](const std::string& w) { std::fprintf(stderr, "hedcut-preview: warning: %s\n", w.c_str()); };
+      auto onFrame = [&](const Pipeline& pipeline, const job::VideoJobProgress& p) {
+        char buf[200];
+        for (;;) {
+          screen.render(pipeline, kViews[state.view], state.params.spacing);
+          const double fps = static_cast<double>(p.done) / std::max(p.elapsedSeconds, 1e-9);
+          std::snprintf(buf, sizeof buf, "hedcut-preview: %s | frame %lld/%s %s | %.2f fps%s", kViews[state.view].name,
+                        static_cast<long long>(p.done), p.total > 0 ? std::to_string(p.total).c_str() : "?",
+                        p.warm ? "warm" : "cold", fps, state.paused ? " | paused (space, n)" : "");
+          glfwSetWindowTitle(window, buf);
+          screen.blit();
+          glfwSwapBuffers(window);
+          const int shown = state.view;
+          if (!state.paused || glfwWindowShouldClose(window)) glfwPollEvents();
+          else glfwWaitEventsTimeout(0.25);
+          if (glfwWindowShouldClose(window)) stop.store(true);
+          if (state.step) {
+            state.step = false;
+            break;
+          }
+          if (!state.paused || stop.load()) break;
+          if (state.view == shown) continue;  // paused: show another view of this frame
+        }
+      };
+      const job::VideoJobResult r = job::runVideoJob(o, state.params, *reader, stop, cb, onFrame);
+      std::fprintf(stderr, "hedcut-preview: %lld frames%s\n", static_cast<long long>(r.framesWritten),
+                   tmpDir.empty() ? (" written to " + clipOut).c_str() : "");
+      if (!screenshot.empty()) {  // the last frame's view is still in viewTex
+        screen.blit();
+        screen.save(screenshot);
       }
-      if (shownView != state.view) {
-        const View& v = kViews[state.view];
-        viewProgram.set("uMode", v.mode);
-        viewProgram.set("uChannel", v.channel);
-        viewProgram.set("uSpacing", static_cast<float>(state.params.spacing));
-        gpu::bindSampler(0, pipeline->texture(v.stage), false);
-        gpu::bindImage(0, viewTex, GL_WRITE_ONLY);
-        viewProgram.dispatch2D(bgr.cols, bgr.rows);
-        glMemoryBarrier(GL_FRAMEBUFFER_BARRIER_BIT);
-        glfwSetWindowTitle(window, title(state, ms).c_str());
-        shownView = state.view;
+      if (!tmpDir.empty()) {
+        std::remove(clipOut.c_str());
+        rmdir(tmpDir.c_str());
       }
-      int fw = 0, fh = 0;
-      glfwGetFramebufferSize(window, &fw, &fh);
-      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo.id());
-      // Row 0 of a texture is the picture's top, the window's origin is bottom left.
-      glBlitFramebuffer(0, 0, bgr.cols, bgr.rows, 0, fh, fw, 0, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-      gpu::checkGl("preview: show the view");
-      if (!screenshot.empty()) {
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-        glReadBuffer(GL_BACK);
-        cv::Mat rgba(fh, fw, CV_8UC4);
-        glPixelStorei(GL_PACK_ALIGNMENT, 1);
-        glReadPixels(0, 0, fw, fh, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data);
-        gpu::checkGl("preview: read the window");
-        cv::Mat flipped, bgrOut;
-        cv::flip(rgba, flipped, 0);
-        cv::cvtColor(flipped, bgrOut, cv::COLOR_RGBA2BGR);
-        io::writeImageAtomic(screenshot, bgrOut);
-        std::fprintf(stderr, "hedcut-preview: wrote %s (%d x %d)\n", screenshot.c_str(), fw, fh);
-        break;
+    } else {
+      std::unique_ptr<Pipeline> pipeline;
+      double ms = 0.0;
+      int shownView = -1;
+      while (!glfwWindowShouldClose(window)) {
+        if (state.dirty) {
+          // Spacing and radius are compile-time defines of the stripe programs: a new
+          // pipeline for every change keeps one path for all of them.
+          const auto t0 = std::chrono::steady_clock::now();
+          pipeline = std::make_unique<Pipeline>(state.params);
+          pipeline->run(bgr);
+          ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+          state.dirty = false;
+          shownView = -1;
+        }
+        if (state.savePreset || (!screenshot.empty() && presetAsked)) {
+          state.savePreset = false;
+          if (writePreset(presetOut, state.params))
+            std::fprintf(stderr, "hedcut-preview: saved the settings to %s\n", presetOut.c_str());
+          else std::fprintf(stderr, "hedcut-preview: error: %s: cannot write the preset\n", presetOut.c_str());
+        }
+        if (shownView != state.view) {
+          screen.render(*pipeline, kViews[state.view], state.params.spacing);
+          glfwSetWindowTitle(window, title(state, ms).c_str());
+          shownView = state.view;
+        }
+        screen.blit();
+        if (!screenshot.empty()) {
+          screen.save(screenshot);
+          break;
+        }
+        glfwSwapBuffers(window);
+        glfwWaitEventsTimeout(0.5);
       }
-      glfwSwapBuffers(window);
-      glfwWaitEventsTimeout(0.5);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hedcut-preview: error: %s\n", e.what());

@@ -46,6 +46,12 @@ check "the preview saves a preset" test -s "$OUT/saved.json"
 check "the saved preset gives the CLI the same bytes as the options" cmp -s "$OUT/from-preset.png" "$OUT/cli-d8.png"
 shot loaded --preset "$OUT/saved.json"
 check "the preview loads a preset" "$HEDCUT" diff "$OUT/cli-d8.png" "$OUT/loaded.png" --max 1 --mean 0.01
+# A clip plays as it converts; its screenshot is the last frame, as the CLI writes it.
+timeout 120 "$PREVIEW" "$CLIPS/city.mp4" --screenshot "$OUT/clip.png" -o "$OUT/clip.mkv" 2>"$OUT/clip.err"; rc=$?
+check "a clip: converted while shown (rc $rc)" bash -c "[ $rc = 0 ] && grep -q '75 frames written' '$OUT/clip.err' && [ -s '$OUT/clip.mkv' ]"
+mkdir -p "$OUT/seq"
+"$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/seq/%04d.png" --quiet
+check "a clip: the screenshot is the CLI's last frame" "$HEDCUT" diff "$OUT/seq/0075.png" "$OUT/clip.png" --max 1 --mean 0.01
 shot field --view 4
 check "the field view is another picture" bash -c "! '$HEDCUT' diff '$OUT/cli.png' '$OUT/field.png' --max 64 --mean 20 >/dev/null 2>&1"
 "$PREVIEW" "$OUT/missing.png" --screenshot "$OUT/x.png" 2>"$OUT/missing.err"; rc=$?
