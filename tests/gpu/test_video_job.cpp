@@ -112,6 +112,14 @@ class FailingReader : public video::VideoReader {
   int failAt_, n_ = 0;
 };
 
+// An empty folder for one case beside the test clips, and the output path in it.
+std::string freshOutput(const std::string& clip, const std::string& name) {
+  const fs::path dir = fs::path(clip).parent_path() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return (dir / "out.mkv").string();
+}
+
 job::VideoJobOptions options(const std::string& in, const std::string& out) {
   job::VideoJobOptions o;
   o.input = in;
@@ -129,10 +137,8 @@ PipelineParams smallParams() { return PipelineParams{.iterations = 2, .warmItera
 TEST(VideoJob, RunsAClipThroughTheCallbacks) {
   (void)test::context();
   const std::string in = testClip(12);
-  const fs::path dir = fs::path(in).parent_path() / "ok";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string out = (dir / "out.mkv").string();
+  const std::string out = freshOutput(in, "ok");
+  const fs::path dir = fs::path(out).parent_path();
   std::vector<job::VideoJobProgress> seen;
   std::atomic<bool> stop{false};
   job::VideoJobResult r;
@@ -161,10 +167,8 @@ TEST(VideoJob, AWriterThatFailsEndsTheRunCleanly) {
   (void)test::context();
   const std::string in = testClip(40);
   for (int failAt : {1, 4}) {
-    const fs::path dir = fs::path(in).parent_path() / ("writer-fails-" + std::to_string(failAt));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    const std::string out = (dir / "out.mkv").string();
+    const std::string out = freshOutput(in, ("writer-fails-" + std::to_string(failAt)));
+    const fs::path dir = fs::path(out).parent_path();
     std::atomic<bool> stop{false};
     video::VideoReader reader(in);
     job::VideoJobCallbacks cb;
@@ -197,10 +201,8 @@ TEST(VideoJob, AReaderThatFailsEndsTheRunCleanly) {
   (void)test::context();
   const std::string in = testClip(40);
   for (int failAt : {1, 6}) {
-    const fs::path dir = fs::path(in).parent_path() / ("reader-fails-" + std::to_string(failAt));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    const std::string out = (dir / "out.mkv").string();
+    const std::string out = freshOutput(in, ("reader-fails-" + std::to_string(failAt)));
+    const fs::path dir = fs::path(out).parent_path();
     std::atomic<bool> stop{false};
     FailingReader reader(in, failAt);
     std::string error;
@@ -221,10 +223,8 @@ TEST(VideoJob, AReaderThatFailsEndsTheRunCleanly) {
 TEST(VideoJob, AStopRequestLeavesAPlayableFile) {
   (void)test::context();
   const std::string in = testClip(40);
-  const fs::path dir = fs::path(in).parent_path() / "stopped";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string out = (dir / "out.mkv").string();
+  const std::string out = freshOutput(in, "stopped");
+  const fs::path dir = fs::path(out).parent_path();
   std::atomic<bool> stop{false};
   video::VideoReader reader(in);
   job::VideoJobCallbacks cb;

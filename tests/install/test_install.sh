@@ -7,10 +7,7 @@
 set -u
 BUILD=$1 SRC=$2 HEDCUT=$3 OUT=$4
 rm -rf "$OUT"; mkdir -p "$OUT"
-passes=0 fails=0
-ok() { echo "ok:   $1"; passes=$((passes + 1)); }
-bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
-check() { local what=$1; shift; if "$@"; then ok "$what"; else bad "$what"; fi; }
+. "$(dirname "$0")/../checks.sh"
 
 cmake --install "$BUILD" --prefix "$OUT/prefix" >"$OUT/install.log" 2>&1
 check "cmake --install into a temporary prefix" test $? = 0
@@ -47,5 +44,4 @@ check "the example converts a clip (rc $rc)" test $rc = 0 -a -s "$OUT/example.mk
 check "the example's clip: 10 frames, progress through the callback, warm after the first" \
   bash -c "grep -q '^10 frames written' '$OUT/clip.log' && grep -q '^frame 1$' '$OUT/clip.err' && grep -q '^frame 10 (warm)$' '$OUT/clip.err'"
 
-echo "$passes passed, $fails failed"
-[ "$fails" = 0 ]
+summary

@@ -8,10 +8,7 @@
 set -u
 PREVIEW=$1 HEDCUT=$2 CLIPS=$3 OUT=$4
 rm -rf "$OUT"; mkdir -p "$OUT"
-passes=0 fails=0
-ok() { echo "ok:   $1"; passes=$((passes + 1)); }
-bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
-check() { local what=$1; shift; if "$@"; then ok "$what"; else bad "$what"; fi; }
+. "$(dirname "$0")/../checks.sh"
 
 env -u DISPLAY -u WAYLAND_DISPLAY "$PREVIEW" "$CLIPS/chelsea.png" 2>"$OUT/nodisplay.err"; rc=$?
 check "no display: exit 1, one line saying so (rc $rc)" \
@@ -57,5 +54,4 @@ check "the field view is another picture" bash -c "! '$HEDCUT' diff '$OUT/cli.pn
 "$PREVIEW" "$OUT/missing.png" --screenshot "$OUT/x.png" 2>"$OUT/missing.err"; rc=$?
 check "a missing input: exit 1, naming it" bash -c "[ $rc = 1 ] && grep -q 'missing.png' '$OUT/missing.err'"
 
-echo "$passes passed, $fails failed"
-[ "$fails" = 0 ]
+summary

@@ -2,10 +2,7 @@
 #   PROBE must be set; OUT is emptied and made. Exits 77 (CTest SKIP) without a GPU.
 rm -rf "$OUT"; mkdir -p "$OUT"
 if ! info=$("$HEDCUT" --gpu-info 2>&1); then echo "SKIP: $info"; exit 77; fi
-fails=0 passes=0
-ok() { echo "ok:   $1"; passes=$((passes + 1)); }
-bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
-check() { local what=$1; shift; if "$@"; then ok "$what"; else bad "$what"; fi; }
+. "$(dirname "${BASH_SOURCE[0]}")/../checks.sh"
 # Waits (up to 10 s) until process $1 has its SIGINT handler in place: a background job
 # of a script starts with SIGINT ignored, so a signal sent before hedcut installs its
 # handler would be lost, and the run would go on to the end.
