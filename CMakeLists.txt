@@ -79,6 +79,24 @@ target_link_libraries(hedcut_core PUBLIC PkgConfig::EPOXY PkgConfig::EGL OpenCVM
 target_compile_options(hedcut_core PRIVATE ${HEDCUT_WARNINGS})
 target_compile_definitions(hedcut_core PUBLIC HEDCUT_VERSION="${PROJECT_VERSION}")
 
+# --- the shader variants the pipeline really compiles (its generated defines and the
+# unrolled stripe match in place), for several spacings, validated at build time: the
+# embedding step above checks each file in its default form only. ---
+add_executable(hedcut-shader-variants src/tools/shader_variants.cpp)
+target_link_libraries(hedcut-shader-variants PRIVATE hedcut_core)
+target_compile_options(hedcut-shader-variants PRIVATE ${HEDCUT_WARNINGS})
+set(HEDCUT_VARIANTS_STAMP ${CMAKE_CURRENT_BINARY_DIR}/generated/variants.validated)
+add_custom_command(
+  OUTPUT ${HEDCUT_VARIANTS_STAMP}
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${CMAKE_CURRENT_BINARY_DIR}/generated/variants
+  COMMAND hedcut-shader-variants ${CMAKE_CURRENT_BINARY_DIR}/generated/variants
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_BINARY_DIR}/generated/variants -DVALIDATOR=${GLSLANG_VALIDATOR}
+          -DSTAMP=${HEDCUT_VARIANTS_STAMP} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ValidateShaders.cmake
+  DEPENDS hedcut-shader-variants ${CMAKE_CURRENT_SOURCE_DIR}/cmake/ValidateShaders.cmake
+  COMMENT "Validating the shader variants the pipeline compiles"
+  VERBATIM)
+add_custom_target(shader-variants ALL DEPENDS ${HEDCUT_VARIANTS_STAMP})
+
 # --- job/: the video frame loop (decode, flow, GPU, encode on three threads), on both ---
 find_package(Threads REQUIRED)
 add_library(hedcut_job STATIC src/job/video_job.cpp)

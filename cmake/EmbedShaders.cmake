@@ -18,10 +18,14 @@ foreach(path ${comps})
     string(REPLACE "${inc}" "// ---- begin ${incname}\n${inctext}// ---- end ${incname}" text "${text}")
   endforeach()
   file(WRITE ${OUT_DIR}/shaders/${name} "${text}")
-  execute_process(COMMAND ${VALIDATOR} -S comp ${OUT_DIR}/shaders/${name}
-                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "shader ${name} failed validation:\n${out}${err}")
+  # Shaders that call generated code (the unrolled stripe match) cannot stand alone: they
+  # are validated with it, as the program variants (hedcut-shader-variants, CMakeLists).
+  if(NOT text MATCHES "hedcut: needs generated code")
+    execute_process(COMMAND ${VALIDATOR} -S comp ${OUT_DIR}/shaders/${name}
+                    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "shader ${name} failed validation:\n${out}${err}")
+    endif()
   endif()
   if(text MATCHES "\\)GLSL\"")
     message(FATAL_ERROR "shader ${name} contains the raw-string delimiter )GLSL\"")

@@ -8,53 +8,17 @@
 // lies along the window's direction (the normal for t0, the tangent for t1). The grid
 // stores both (t0, t1, x0, x1): synthesis reads t, the video warp and the renderer the
 // phases. CPU mirror: core::analyticMatch in src/core/grid_math.cpp (which returns S(x)).
-// RADIUS (r) and SPACING (d) are compile-time defines (Pipeline::Pipeline), so both loops
-// unroll and every tap's branch of S and offset a_i fold to constants: the match then
-// costs two multiply-adds a tap and subrange.
-#ifndef RADIUS
-#define RADIUS 6
-#endif
-#ifndef SPACING
-#define SPACING 6
-#endif
+// RADIUS (r) and SPACING (d) are compile-time defines, always given with the generated
+// match (pipeline.cpp: programVariants), so every loop unrolls and every tap's branch of S
+// and offset a_i is a constant: the match costs two multiply-adds a tap and subrange.
 const int kTaps = 2 * RADIUS + 1;
 const float kSpacing = float(SPACING);
 
-float matchPhase(float w[kTaps]) {
-#ifdef UNROLLED_MATCH
-  // The same minimum with the branches as constants (src/pipeline/stripe_source.cpp).
-  return bestShiftUnrolled(w);
-#endif
-  const float d = kSpacing;
-  const int subranges = 2 * SPACING;
-  float bestCost = 1e30, bestX = 0.0;
-  float halfD = 0.5 * d;
-  for (int m = 0; m < subranges; ++m) {
-    float lo = 0.5 * float(m);
-    float xm = lo + 0.25;
-    float A = 0.0, C = 0.0;
-    // u = i + xm walks up by 1 per tap; track its wrap count instead of a floor per tap.
-    float u = float(-RADIUS) + xm;
-    float wrap = floor(u / d);
-    float fm = u - wrap * d;
-    for (int k = 0; k < kTaps; ++k) {
-      float i = float(k - RADIUS);
-      float sigma, a;
-      if (fm < halfD) { sigma = 1.0; a = i - wrap * d; }
-      else { sigma = -1.0; a = (wrap + 1.0) * d - i; }
-      float e = w[k] - a;
-      A += sigma * e;
-      C += e * e;
-      fm += 1.0;
-      if (fm >= d) { fm -= d; wrap += 1.0; }
-    }
-    float n = float(kTaps);
-    float x = clamp(A / n, lo, lo + 0.5);
-    float cost = n * x * x - 2.0 * x * A + C;
-    if (cost < bestCost) { bestCost = cost; bestX = x; }
-  }
-  return bestX;
-}
+// The match itself is generated for the spacing and radius, with every tap's branch a
+// constant (src/pipeline/stripe_source.cpp, mirrored on the CPU by core::analyticMatch):
+// the loop form it replaced cost about a third more on llvmpipe and never ran since.
+// hedcut: needs generated code (validated as variants by hedcut-shader-variants)
+float matchPhase(float w[kTaps]) { return bestShiftUnrolled(w); }
 
 // A window whose row averages are all but equal carries no stripe: the update would
 // pick the flattest template (t = d/4) and, its neighbours doing the same, a uniform

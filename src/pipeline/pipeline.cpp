@@ -65,26 +65,24 @@ std::vector<float> normalisedHalf(std::vector<float> w) {
 
 }  // namespace
 
-Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(sizeof(GLuint)) {
-  // Asked once: resize() checks every frame against it.
-  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxTextureSize_);
+std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   // Loop lengths are compile-time defines, so the driver unrolls the loops: on llvmpipe
   // the ETF smoothing with its loop bounded by a uniform took about 1.4 times as long
   // (12 against 8.6 ms at 720 x 528, measured on its own).
   auto define = [](const char* name, int v) { return "#define " + std::string(name) + " " + std::to_string(v) + "\n"; };
-  const std::string radius = define("RADIUS", params_.effectiveRadius()) + define("SPACING", params_.spacing) +
-                             unrolledMatchSource(params_.spacing, params_.effectiveRadius());
-  const std::string etf = define("ETF_RADIUS", params_.etf.radius);
+  const std::string radius = define("RADIUS", params.effectiveRadius()) + define("SPACING", params.spacing) +
+                             unrolledMatchSource(params.spacing, params.effectiveRadius());
+  const std::string etf = define("ETF_RADIUS", params.etf.radius);
   const std::pair<const char*, std::string> programs[] = {
       {"luminance.comp", ""},
-      {"gauss_blur.comp", define("HALF", gaussianRadius(params_.toneSigma))},
+      {"gauss_blur.comp", define("HALF", gaussianRadius(params.toneSigma))},
       {"gauss_blur.comp#lines", define("HALF", gaussianRadius(kLineShadeSigma))},
       {"etf_init.comp", ""},
       {"etf_warm.comp", ""},
       {"etf_smooth.comp", etf},
       {"etf_smooth.comp#first", etf + "#define FIRST_PASS 1\n"},
-      {"fdog_dog.comp", define("HALF", gaussianRadius(1.6f * params_.fdog.sigmaC))},
-      {"fdog_flow.comp", define("HALF", gaussianRadius(params_.fdog.sigmaM))},
+      {"fdog_dog.comp", define("HALF", gaussianRadius(1.6f * params.fdog.sigmaC))},
+      {"fdog_flow.comp", define("HALF", gaussianRadius(params.fdog.sigmaM))},
       {"fdog_aa.comp", ""},
       {"features.comp", ""},
       {"mba_eval.comp", ""},
@@ -101,10 +99,19 @@ Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(size
       {"stripe_rowavg.comp", radius},
       {"stripe_match.comp", radius},
   };
+  std::vector<ProgramVariant> out;
   for (const auto& [key, defines] : programs) {
     const std::string file = std::string(key).substr(0, std::string(key).find('#'));
-    programs_.push_back({key, gpu::ComputeProgram(key, gpu::shaderSource(file, defines))});
+    out.push_back({key, gpu::shaderSource(file, defines)});
   }
+  return out;
+}
+
+Pipeline::Pipeline(const PipelineParams& params) : params_(params), maxMag_(sizeof(GLuint)) {
+  // Asked once: resize() checks every frame against it.
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxTextureSize_);
+  for (const ProgramVariant& v : programVariants(params_))
+    programs_.push_back({v.key, gpu::ComputeProgram(v.key, v.source)});
 }
 
 const gpu::ComputeProgram& Pipeline::program(const char* file) const {

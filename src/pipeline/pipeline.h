@@ -45,6 +45,16 @@ enum class Stage {
   Output,     // R: the rendered frame in [0, 1]
 };
 
+// Every compute program the pipeline compiles for `params`, with its generated defines
+// (loop lengths, the unrolled stripe match) in place: the sources the driver really
+// gets. Pipeline compiles these; hedcut-shader-variants writes them out at build time
+// for glslangValidator.
+struct ProgramVariant {
+  const char* key;     // "file.comp" or "file.comp#variant"
+  std::string source;
+};
+std::vector<ProgramVariant> programVariants(const PipelineParams& params);
+
 class Pipeline {
  public:
   explicit Pipeline(const PipelineParams& params);

@@ -23,8 +23,7 @@ std::string unrolledMatchSource(int spacing, int radius) {
   const int taps = 2 * radius + 1;
   const float d = static_cast<float>(spacing);
   std::ostringstream o;
-  o << "#define UNROLLED_MATCH 1\n"
-    << "float bestShiftUnrolled(float w[" << taps << "]) {\n"
+  o << "float bestShiftUnrolled(float w[" << taps << "]) {\n"
     << "  float bestCost = 1e30, bestX = 0.0, A, C, x, cost;\n";
   for (int m = 0; m < 2 * spacing; ++m) {
     const double lo = 0.5 * m;

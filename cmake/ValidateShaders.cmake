@@ -1,0 +1,15 @@
+# Run with cmake -P: glslangValidator on every DIR/*.comp (the program variants that
+# hedcut-shader-variants wrote); any failure fails the build. Touches STAMP when all pass.
+file(GLOB comps ${DIR}/*.comp)
+list(LENGTH comps n)
+if(n EQUAL 0)
+  message(FATAL_ERROR "no shader variants in ${DIR}")
+endif()
+foreach(path ${comps})
+  execute_process(COMMAND ${VALIDATOR} -S comp ${path} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "shader variant ${path} failed validation:\n${out}${err}")
+  endif()
+endforeach()
+message(STATUS "${n} shader variants validated")
+file(TOUCH ${STAMP})
