@@ -42,8 +42,12 @@ struct VideoJobOptions {
   bool timings = false;        // glFinish between passes and report each pass's mean time
   // The warm start's optical flow (docs/video.md): DIS at OpenCV's medium preset at full
   // resolution, or the fast preset, at full resolution or (fast-half) at half resolution
-  // from 640 px wide.
+  // for frames at least halfFlowFromWidth wide.
   std::string warmFlow = "medium";
+  int halfFlowFromWidth = 640;
+  // Frames (and audio packets) in flight between the decoder and the GPU, and between
+  // the GPU and the encoder: what keeps memory flat however long the clip.
+  int queueDepth = 3;
   std::uint64_t maxPixels = 40'000'000;  // --max-pixels, a frame's
   int maxTextureSize = 0;               // the GPU's (GL_MAX_TEXTURE_SIZE); 0 = unchecked
 };

@@ -104,8 +104,9 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
                            : std::make_unique<video::VideoWriter>(opt.output, wc, &reader, warn);
   video::VideoWriter& writer = *writerPtr;
 
-  BoundedQueue<Upstream> up(3);
-  BoundedQueue<Downstream> down(3);
+  const size_t depth = static_cast<size_t>(std::max(opt.queueDepth, 1));
+  BoundedQueue<Upstream> up(depth);
+  BoundedQueue<Downstream> down(depth);
   std::exception_ptr decodeError, encodeError;
   double decodeMs = 0.0, flowMs = 0.0, encodeMs = 0.0;
   std::atomic<bool> failed{false};  // no rename into place after an error
@@ -117,10 +118,10 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         video::PacketPtr c(av_packet_clone(&p));
         if (c) up.push(AudioPacket{std::move(c)});
       });
-      // fast-half: frames 640 px wide or more get their flow at half resolution (a
-      // quarter of the work), but its errors move a kept grid with them, which is why
-      // the default is the medium preset at full resolution (docs/video.md).
-      temporal::MotionEstimator motion(opt.warmFlow == "fast-half" && info.width >= 640 ? 0.5 : 1.0,
+      // fast-half: frames halfFlowFromWidth wide or more get their flow at half
+      // resolution (a quarter of the work), but its errors move a kept grid with them,
+      // which is why the default is the medium preset at full resolution (docs/video.md).
+      temporal::MotionEstimator motion(opt.warmFlow == "fast-half" && info.width >= opt.halfFlowFromWidth ? 0.5 : 1.0,
                                        opt.warmFlow == "medium" ? temporal::FlowMethod::DisMedium
                                                                 : temporal::FlowMethod::DisFast);
       using clk = std::chrono::steady_clock;
