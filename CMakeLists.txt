@@ -18,6 +18,7 @@ pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
 find_package(OpenCVModules REQUIRED)   # cmake/FindOpenCVModules.cmake
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(glm REQUIRED)             # GLSL-shaped vectors for the host-side mirrors of the shaders
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 # Our own code builds clean with these on.
@@ -75,7 +76,9 @@ add_library(hedcut_core STATIC
 target_include_directories(hedcut_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                            $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
 target_link_libraries(hedcut_core PUBLIC PkgConfig::EPOXY PkgConfig::EGL OpenCVModules::OpenCV
-                      nlohmann_json::nlohmann_json hedcut_files)
+                      nlohmann_json::nlohmann_json hedcut_files
+                      # the internal headers use it; the public ones do not
+                      $<BUILD_INTERFACE:glm::glm>)
 target_compile_options(hedcut_core PRIVATE ${HEDCUT_WARNINGS})
 target_compile_definitions(hedcut_core PUBLIC HEDCUT_VERSION="${PROJECT_VERSION}")
 

@@ -1,5 +1,8 @@
 #include "core/grid_math.h"
 
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -96,8 +99,9 @@ float quadrantArea(float x, float y, float s) {
 float sgn(float v) { return static_cast<float>((v > 0.0f) - (v < 0.0f)); }
 float signedQuadrant(float x, float y, float s) { return sgn(x) * sgn(y) * quadrantArea(std::abs(x), std::abs(y), s); }
 
-float squareCdf(float v, float nx, float ny, float delta) {
-  const float A = delta * std::max(std::abs(nx), std::abs(ny)), B = delta * std::min(std::abs(nx), std::abs(ny));
+float squareCdf(float v, glm::vec2 n, float delta) {
+  const glm::vec2 an = glm::abs(n);
+  const float A = delta * std::max(an.x, an.y), B = delta * std::min(an.x, an.y);
   if (A <= 1e-6f) return v >= 0.0f ? 1.0f : 0.0f;
   const float av = std::abs(v);
   float r;
@@ -113,19 +117,20 @@ float squareCdf(float v, float nx, float ny, float delta) {
 
 }  // namespace
 
-float discCoverage(float cx, float cy, float s, float delta) {
+float discCoverage(glm::vec2 c, float s, float delta) {
   if (s <= 0.0f) return 0.0f;
-  if (delta <= 0.0f) return std::hypot(cx, cy) < s ? 1.0f : 0.0f;
-  const float lx = -0.5f * delta - cx, ly = -0.5f * delta - cy, hx = 0.5f * delta - cx, hy = 0.5f * delta - cy;
-  const float a = signedQuadrant(hx, hy, s) - signedQuadrant(lx, hy, s) - signedQuadrant(hx, ly, s) + signedQuadrant(lx, ly, s);
+  if (delta <= 0.0f) return glm::length(c) < s ? 1.0f : 0.0f;
+  const glm::vec2 lo = glm::vec2(-0.5f * delta) - c, hi = glm::vec2(0.5f * delta) - c;
+  const float a = signedQuadrant(hi.x, hi.y, s) - signedQuadrant(lo.x, hi.y, s) - signedQuadrant(hi.x, lo.y, s) +
+                  signedQuadrant(lo.x, lo.y, s);
   return std::clamp(a / (delta * delta), 0.0f, 1.0f);
 }
 
-float stripCoverage(float m, float e, float nx, float ny, float d, float delta) {
+float stripCoverage(float m, float e, glm::vec2 n, float d, float delta) {
   if (e <= 0.0f) return 0.0f;
   const float m2 = m == 0.0f ? d : m - sgn(m) * d;
-  const float c = squareCdf(m + e, nx, ny, delta) - squareCdf(m - e, nx, ny, delta) + squareCdf(m2 + e, nx, ny, delta) -
-                  squareCdf(m2 - e, nx, ny, delta);
+  const float c = squareCdf(m + e, n, delta) - squareCdf(m - e, n, delta) + squareCdf(m2 + e, n, delta) -
+                  squareCdf(m2 - e, n, delta);
   return std::clamp(c, 0.0f, 1.0f);
 }
 

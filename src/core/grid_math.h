@@ -1,7 +1,10 @@
 #pragma once
 // CPU forms of the per-pixel formulas of §5.2 and §6 (mirrored in shaders/common.glsl and
 // shaders/stripe_common.glsl): the unit tests check these, and the GPU tests check the
-// shaders against them.
+// shaders against them. Vectors are GLM's, shaped as in GLSL, so that a formula reads
+// the same on both sides.
+#include <glm/vec2.hpp>
+
 #include <span>
 
 #include "core/params.h"
@@ -38,9 +41,9 @@ float clippedDiscArea(float s, float d);
 // Hatching width (§6.2): h = d (1 - sqrt b).
 float hatchWidth(float b, float d);
 // Exact pixel coverage (common.glsl, render.comp): the share of a delta x delta square
-// about the pixel centre covered by the disc of radius s centred at (cx, cy) relative to
-// it, and by the lines of half-width e with unit normal (nx, ny) at m + k d along it.
-float discCoverage(float cx, float cy, float s, float delta);
-float stripCoverage(float m, float e, float nx, float ny, float d, float delta);
+// about the pixel centre covered by the disc of radius s centred at c relative to it,
+// and by the lines of half-width e with unit normal n at m + k d along it.
+float discCoverage(glm::vec2 c, float s, float delta);
+float stripCoverage(float m, float e, glm::vec2 n, float d, float delta);
 
 }  // namespace hedcut::core

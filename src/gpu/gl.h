@@ -3,6 +3,7 @@
 // Every function that can fail throws hedcut::gpu::GlError with the step named; the
 // pipeline catches it and reports it to its caller.
 #include <epoxy/gl.h>
+#include <glm/vec2.hpp>
 
 #include <stdexcept>
 #include <functional>
@@ -124,8 +125,8 @@ class ComputeProgram {
   void set(const char* u, float v) const { glProgramUniform1f(id(), uniform(u), v); }
   void set(const char* u, int v) const { glProgramUniform1i(id(), uniform(u), v); }
   void set(const char* u, unsigned v) const { glProgramUniform1ui(id(), uniform(u), v); }
-  void set(const char* u, float x, float y) const { glProgramUniform2f(id(), uniform(u), x, y); }
-  void set(const char* u, int x, int y) const { glProgramUniform2i(id(), uniform(u), x, y); }
+  void set(const char* u, glm::vec2 v) const { glProgramUniform2f(id(), uniform(u), v.x, v.y); }
+  void set(const char* u, glm::ivec2 v) const { glProgramUniform2i(id(), uniform(u), v.x, v.y); }
   void set(const char* u, const std::vector<float>& v) const {
     glProgramUniform1fv(id(), uniform(u), static_cast<GLsizei>(v.size()), v.data());
   }

@@ -229,11 +229,11 @@ void Pipeline::tonePass() {
 
 void Pipeline::separable(const gpu::ComputeProgram& xProg, const gpu::ComputeProgram& yProg, const gpu::Texture& src,
                          const gpu::Texture& tmp, const gpu::Texture& dst) {
-  xProg.set("uDir", 1, 0);
+  xProg.set("uDir", glm::ivec2(1, 0));
   gpu::bindSampler(0, src, false);
   gpu::bindImage(0, tmp, GL_WRITE_ONLY);
   xProg.dispatch2D(width_, height_);
-  yProg.set("uDir", 0, 1);
+  yProg.set("uDir", glm::ivec2(0, 1));
   gpu::bindSampler(0, tmp, false);
   gpu::bindImage(0, dst, GL_WRITE_ONLY);
   yProg.dispatch2D(width_, height_);
@@ -566,7 +566,7 @@ void Pipeline::refinePass() {
   rowTiles_.upload(reset, sizeof reset);
   matchTiles_.upload(reset, sizeof reset);
   const auto& tiles = program("refine_tiles.comp");
-  tiles.set("uTiles", tilesX_, tilesY_);
+  tiles.set("uTiles", glm::ivec2(tilesX_, tilesY_));
   gpu::bindSampler(0, refineDist_, false);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, rowTiles_.id());
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, matchTiles_.id());

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <glm/vec2.hpp>
+
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -130,14 +132,14 @@ TEST(DiscCoverage, SumsToTheDiscsAreaAtAnyOffset) {
           double sum = 0.0;
           for (int y = -5; y <= 5; ++y)
             for (int x = -5; x <= 5; ++x)
-              sum += discCoverage(ox - static_cast<float>(x) * delta, oy - static_cast<float>(y) * delta, s, delta);
+              sum += discCoverage(glm::vec2(ox, oy) - glm::vec2(x, y) * delta, s, delta);
           EXPECT_NEAR(sum * delta * delta, 3.14159265 * s * s, 2e-4 * (1 + s * s)) << s << " " << ox << " " << oy;
         }
   // A disc inside the footprint covers its area; one over all of it, everything.
-  EXPECT_NEAR(discCoverage(0.1f, -0.05f, 0.3f, 1.0f), 3.14159265f * 0.09f, 1e-5f);
-  EXPECT_FLOAT_EQ(discCoverage(0.2f, 0.1f, 2.0f, 1.0f), 1.0f);
-  EXPECT_FLOAT_EQ(discCoverage(3.0f, 0.0f, 2.0f, 1.0f), 0.0f);
-  EXPECT_FLOAT_EQ(discCoverage(0.5f, 0.0f, 0.6f, 0.0f), 1.0f);  // delta 0: the centre alone
+  EXPECT_NEAR(discCoverage({0.1f, -0.05f}, 0.3f, 1.0f), 3.14159265f * 0.09f, 1e-5f);
+  EXPECT_FLOAT_EQ(discCoverage({0.2f, 0.1f}, 2.0f, 1.0f), 1.0f);
+  EXPECT_FLOAT_EQ(discCoverage({3.0f, 0.0f}, 2.0f, 1.0f), 0.0f);
+  EXPECT_FLOAT_EQ(discCoverage({0.5f, 0.0f}, 0.6f, 0.0f), 1.0f);  // delta 0: the centre alone
 }
 
 TEST(StripCoverage, SumsToTheLinesWidthAtAnyAngleAndOffset) {
@@ -147,17 +149,17 @@ TEST(StripCoverage, SumsToTheLinesWidthAtAnyAngleAndOffset) {
       for (float off : {0.0f, 0.21f, 0.5f}) {
         // Pixels along one row across vertical-ish lines: the ink per unit length across
         // the lines, over one period, is the line width 2e.
-        const float nx = std::cos(angle), ny = std::sin(angle);
+        const glm::vec2 normal(std::cos(angle), std::sin(angle));
         double sum = 0.0;
         const int n = 6000;
         for (int k = 0; k < n; ++k) {
           // Pixel centres spread uniformly over one period along the normal.
           const float m = -3.0f + d * (static_cast<float>(k) + off) / n;
-          sum += stripCoverage(m, e, nx, ny, d, 1.0f);
+          sum += stripCoverage(m, e, normal, d, 1.0f);
         }
         EXPECT_NEAR(sum / n * d, 2.0f * e, 2e-3) << angle << " " << e << " " << off;
       }
-  EXPECT_FLOAT_EQ(stripCoverage(0.0f, 1.0f, 1.0f, 0.0f, d, 1.0f), 1.0f);
-  EXPECT_FLOAT_EQ(stripCoverage(2.5f, 1.0f, 1.0f, 0.0f, d, 1.0f), 0.0f);
-  EXPECT_NEAR(stripCoverage(1.0f, 1.0f, 1.0f, 0.0f, d, 1.0f), 0.5f, 1e-6f);  // the edge through the centre
+  EXPECT_FLOAT_EQ(stripCoverage(0.0f, 1.0f, {1.0f, 0.0f}, d, 1.0f), 1.0f);
+  EXPECT_FLOAT_EQ(stripCoverage(2.5f, 1.0f, {1.0f, 0.0f}, d, 1.0f), 0.0f);
+  EXPECT_NEAR(stripCoverage(1.0f, 1.0f, {1.0f, 0.0f}, d, 1.0f), 0.5f, 1e-6f);  // the edge through the centre
 }
