@@ -16,9 +16,13 @@ check "no internal header is installed" bash -c "! ls '$OUT/prefix/include/hedcu
 check "the CMake package and the pkg-config file are installed" test -f "$OUT/prefix/lib/cmake/hedcut/hedcutConfig.cmake" -a -f "$OUT/prefix/lib/pkgconfig/hedcut.pc"
 check "pkg-config finds it" env PKG_CONFIG_PATH="$OUT/prefix/lib/pkgconfig" pkg-config --exists hedcut
 
+# The build's own compiler and link flags (the sanitizer build's libraries need theirs).
+cache() { sed -n "s/^$1:[A-Z]*=//p" "$BUILD/CMakeCache.txt"; }
+CXXFLAGS_BUILD=$(cache CMAKE_CXX_FLAGS) LDFLAGS_BUILD=$(cache CMAKE_EXE_LINKER_FLAGS)
 # Configured against the prefix alone: the source tree's include/ and src/ are not seen.
 cmake -S "$SRC/examples/convert" -B "$OUT/example" -G Ninja -DCMAKE_PREFIX_PATH="$OUT/prefix" \
-  -DCMAKE_BUILD_TYPE=Release >"$OUT/configure.log" 2>&1
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="$CXXFLAGS_BUILD" -DCMAKE_EXE_LINKER_FLAGS="$LDFLAGS_BUILD" \
+  >"$OUT/configure.log" 2>&1
 check "the example configures with find_package(hedcut)" test $? = 0
 cmake --build "$OUT/example" >"$OUT/build.log" 2>&1
 check "the example builds against the installed package" test $? = 0
@@ -28,7 +32,9 @@ else ok "the example's include path is the prefix's"; fi
 EX="$OUT/example/hedcut-convert-example"
 # The same program through the pkg-config file.
 PC="env PKG_CONFIG_PATH=$OUT/prefix/lib/pkgconfig pkg-config"
-c++ -std=c++20 -O1 "$SRC/examples/convert/main.cpp" -o "$OUT/example-pc" $($PC --cflags hedcut) $($PC --libs hedcut) \
+# shellcheck disable=SC2086
+c++ -std=c++20 -O1 $CXXFLAGS_BUILD "$SRC/examples/convert/main.cpp" -o "$OUT/example-pc" $($PC --cflags hedcut) \
+  $($PC --libs hedcut) $LDFLAGS_BUILD \
   >"$OUT/pc-build.log" 2>&1
 check "the example builds through pkg-config" test $? = 0 -a -x "$OUT/example-pc"
 
