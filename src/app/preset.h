@@ -30,7 +30,10 @@ class JsonPreset : public CLI::Config {
     }
     if (!j.is_object()) throw CLI::ConfigError("--preset: a preset is a JSON object of option names and values");
     std::vector<CLI::ConfigItem> out;
-    for (const auto& [key, value] : j.items()) {
+    for (const auto& entry : j.items()) {
+      // (Not a structured binding: clang 14 cannot capture one in the lambda below.)
+      const std::string key = entry.key();
+      const nlohmann::json& value = entry.value();
       CLI::ConfigItem item;
       item.name = key;
       auto text = [&](const nlohmann::json& v) -> std::string {
