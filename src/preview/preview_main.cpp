@@ -53,19 +53,22 @@ struct State {
   int view = 7;
   bool dirty = true;
   bool savePreset = false;
-  // Clips: paused, and a single step asked for.
+  // Clips: the settings are fixed while one runs; paused, and a single step asked for.
+  bool clip = false;
   bool paused = false, step = false;
 };
 
-// The settings as a JSON preset (app/preset.h), written whole or not at all.
-bool writePreset(const std::string& path, const PipelineParams& p) {
+// The settings as a JSON preset (app/preset.h), written whole or not at all, and said.
+void writePreset(const std::string& path, const PipelineParams& p) {
   io::TempFile tmp(path);
+  bool ok;
   {
     std::ofstream f(tmp.path());
     f << app::presetJson(p).dump(2) << "\n";
-    if (!f) return false;
+    ok = static_cast<bool>(f);
   }
-  return tmp.commit();
+  if (ok && tmp.commit()) std::fprintf(stderr, "hedcut-preview: saved the settings to %s\n", path.c_str());
+  else std::fprintf(stderr, "hedcut-preview: error: %s: cannot write the preset\n", path.c_str());
 }
 
 void onKey(GLFWwindow* w, int key, int, int action, int mods) {
@@ -77,6 +80,9 @@ void onKey(GLFWwindow* w, int key, int, int action, int mods) {
   if (key >= GLFW_KEY_1 && key <= GLFW_KEY_8) {
     s->view = key - GLFW_KEY_1;
     changed = false;
+  } else if (s->clip && key != GLFW_KEY_SPACE && key != GLFW_KEY_N && key != GLFW_KEY_P && key != GLFW_KEY_ESCAPE &&
+             key != GLFW_KEY_Q) {
+    changed = false;  // a running clip keeps the settings it started with
   } else if (key == GLFW_KEY_EQUAL || key == GLFW_KEY_KP_ADD) p.spacing = std::min(p.spacing + 1, 64);
   else if (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) p.spacing = std::max(p.spacing - 1, 2);
   else if (key == GLFW_KEY_RIGHT_BRACKET) p.sMax = std::min(p.sMax + 0.25f, 100.0f);
@@ -245,6 +251,7 @@ int main(int argc, char** argv) {
     State state;
     state.params = params;
     state.view = view - 1;
+    state.clip = clip;
     glfwSetWindowUserPointer(window, &state);
     glfwSetKeyCallback(window, onKey);
     std::fprintf(stderr, "hedcut-preview: %s (%s context)\n%s\n", reinterpret_cast<const char*>(glGetString(GL_RENDERER)),
@@ -269,14 +276,20 @@ int main(int argc, char** argv) {
       job::VideoJobOptions o;
       o.input = input;
       o.output = clipOut;
-      o.maxTextureSize = 0;
-      job::checkVideoJob(o, reader->info());
       job::VideoJobCallbacks cb;
       cb.warn = [](const std::string& w) { std::fprintf(stderr, "hedcut-preview: warning: %s\n", w.c_str()); };
       auto onFrame = [&](const Pipeline& pipeline, const job::VideoJobProgress& p) {
         char buf[200];
-        for (;;) {
-          screen.render(pipeline, kViews[state.view], state.params.spacing);
+        // While paused the frame stays; it is rendered again only for another view.
+        for (int shown = -1;;) {
+          if (shown != state.view) {
+            screen.render(pipeline, kViews[state.view], state.params.spacing);
+            shown = state.view;
+          }
+          if (state.savePreset) {
+            state.savePreset = false;
+            writePreset(presetOut, state.params);
+          }
           const double fps = static_cast<double>(p.done) / std::max(p.elapsedSeconds, 1e-9);
           std::snprintf(buf, sizeof buf, "hedcut-preview: %s | frame %lld/%s %s | %.2f fps%s", kViews[state.view].name,
                         static_cast<long long>(p.done), p.total > 0 ? std::to_string(p.total).c_str() : "?",
@@ -284,7 +297,6 @@ int main(int argc, char** argv) {
           glfwSetWindowTitle(window, buf);
           screen.blit();
           glfwSwapBuffers(window);
-          const int shown = state.view;
           if (!state.paused || glfwWindowShouldClose(window)) glfwPollEvents();
           else glfwWaitEventsTimeout(0.25);
           if (glfwWindowShouldClose(window)) stop.store(true);
@@ -293,7 +305,6 @@ int main(int argc, char** argv) {
             break;
           }
           if (!state.paused || stop.load()) break;
-          if (state.view == shown) continue;  // paused: show another view of this frame
         }
       };
       const job::VideoJobResult r = job::runVideoJob(o, state.params, *reader, stop, cb, onFrame);
@@ -324,9 +335,7 @@ int main(int argc, char** argv) {
         }
         if (state.savePreset || (!screenshot.empty() && presetAsked)) {
           state.savePreset = false;
-          if (writePreset(presetOut, state.params))
-            std::fprintf(stderr, "hedcut-preview: saved the settings to %s\n", presetOut.c_str());
-          else std::fprintf(stderr, "hedcut-preview: error: %s: cannot write the preset\n", presetOut.c_str());
+          writePreset(presetOut, state.params);
         }
         if (shownView != state.view) {
           screen.render(*pipeline, kViews[state.view], state.params.spacing);

@@ -7,11 +7,7 @@ HEDCUT=$1 CLIPS=$2 OUT=$3
 rm -rf "$OUT"; mkdir -p "$OUT"
 if ! info=$("$HEDCUT" --gpu-info 2>&1); then echo "SKIP: $info"; exit 77; fi
 echo "$info"
-fails=0 passes=0
-check() {  # check DESCRIPTION COMMAND...
-  local what=$1; shift
-  if "$@"; then echo "ok:   $what"; passes=$((passes + 1)); else echo "FAIL: $what"; fails=$((fails + 1)); fi
-}
+. "$(dirname "$0")/../checks.sh"
 pngsize() { od -An -tu1 -j16 -N8 "$1" | awk '{printf "%d %d", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8}'; }
 
 check "--gpu-info names a renderer" grep -q "renderer:" <<<"$info"
@@ -50,5 +46,4 @@ check "a preset gives the same bytes as its options" cmp -s "$OUT/preset.png" "$
 check "a preset changes the output" bash -c "! cmp -s '$OUT/preset.png' '$OUT/a.png'"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/override.png" --preset "$OUT/p.json" -d 6 --smax 3 --loglevel warning
 check "options on the command line override the preset" cmp -s "$OUT/override.png" "$OUT/a.png"
-echo "$passes passed, $fails failed"
-[ "$fails" -eq 0 ]
+summary

@@ -14,6 +14,7 @@
 #include <condition_variable>
 #include <mutex>
 #include <thread>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -214,6 +215,33 @@ TEST(VideoJob, AReaderThatFailsEndsTheRunCleanly) {
       }
     });
     EXPECT_EQ(error, "read error (a test reader that fails)");
+    EXPECT_TRUE(leftovers(dir).empty()) << "left behind: " << (leftovers(dir).empty() ? "" : leftovers(dir)[0]);
+  }
+}
+
+// The GPU thread fails part way (the per-frame hook runs on it, inside the same guard as
+// the passes): the decoder, blocked on a full queue, and the encoder both end; the
+// temporary is removed and the GPU thread's error comes up.
+TEST(VideoJob, AGpuStageThatFailsEndsTheRunCleanly) {
+  (void)test::context();
+  const std::string in = testClip(40);
+  for (int failAt : {1, 5}) {
+    const std::string out = freshOutput(in, ("gpu-fails-" + std::to_string(failAt)));
+    const fs::path dir = fs::path(out).parent_path();
+    std::atomic<bool> stop{false};
+    video::VideoReader reader(in);
+    std::string error;
+    auto failing = [&](const Pipeline&, const job::VideoJobProgress& p) {
+      if (p.done == failAt) throw std::runtime_error("GPU lost (a test stage that fails)");
+    };
+    runWithin(std::chrono::seconds(60), [&] {
+      try {
+        job::runVideoJob(options(in, out), smallParams(), reader, stop, {}, failing);
+      } catch (const std::runtime_error& e) {
+        error = e.what();
+      }
+    });
+    EXPECT_EQ(error, "GPU lost (a test stage that fails)");
     EXPECT_TRUE(leftovers(dir).empty()) << "left behind: " << (leftovers(dir).empty() ? "" : leftovers(dir)[0]);
   }
 }

@@ -133,5 +133,4 @@ took=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
 check "second signal: exit 130 within 2 s (rc $rc, ${took} s)" awk -v r=$rc -v t="$took" 'BEGIN { exit !(r == 130 && t < 2) }'
 check "second signal: no output, no temporary" bash -c "[ ! -e '$OUT/twice.mkv' ] && ! ls -a '$OUT' | grep -q 'twice.tmp-'"
 
-echo "$passes passed, $fails failed"
-[ "$fails" -eq 0 ]
+summary

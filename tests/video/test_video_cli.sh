@@ -127,5 +127,4 @@ done
 # And the diff tool can fail.
 check "diff tells different frames apart" bash -c "! '$HEDCUT' diff '$OUT/city/0001.png' '$OUT/city/$(printf '%04d' "$frames").png' >/dev/null"
 
-echo "$passes passed, $fails failed"
-[ "$fails" -eq 0 ]
+summary
