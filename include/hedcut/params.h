@@ -37,6 +37,10 @@ struct PipelineParams {
   int spacing = 6;               // d, grid spacing in pixels (§5.1)
   int radius = 0;                // r, stripe window radius; 0 means r = d (§5.2)
   int iterations = 5;            // stripe-synthesis passes per pattern (§5.2, §7.2)
+  // After synthesis, passes of a phase-preserving 3 x 3 mean of the phases, which removes
+  // the match's pixel-scale noise and keeps straight stripes where they are (not in the
+  // paper; docs/method.md §6, shaders/phase_smooth.comp). 0: off.
+  int phaseSmoothing = 1;
   int isophoteLevels = 3;        // q (§4.1), 0..4; 0 and 1 add no isophotes
   float sMax = 3.0f;             // hatching where the dot radius exceeds this (§6.3)
   float styleHysteresis = 0.1f;  // video: where the previous frame hatched, hatching goes on

@@ -31,6 +31,10 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
       ->check(CLI::Range(0, 64))->capture_default_str();
   app.add_option("--iterations", p.iterations, "stripe-synthesis iterations per pattern")
       ->check(CLI::Range(0, 100))->capture_default_str();
+  app.add_option("--phase-smoothing", p.phaseSmoothing,
+                 "passes of a phase-preserving 3 x 3 mean of the grid's phases after synthesis: rounder dots, truer "
+                 "tone, steadier video (not in the paper; 0 = off)")
+      ->check(CLI::Range(0, 8))->capture_default_str();
   app.add_option("-q,--isophotes", p.isophoteLevels, "isophote quantisation levels q (0 = none)")
       ->check(CLI::Range(0, 4))->capture_default_str();
   app.add_option("--smax", p.sMax, "hatch where the dot radius exceeds this; 0 = pure hatching")

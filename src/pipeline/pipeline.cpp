@@ -95,6 +95,7 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
       {"refine_dist.comp", ""},
       {"refine_ref.comp", ""},
       {"refine_tiles.comp", ""},
+      {"phase_smooth.comp", ""},
       {"stripe_paper.comp", radius},
       {"stripe_rowavg.comp", radius},
       {"stripe_match.comp", radius},
@@ -483,6 +484,25 @@ void Pipeline::stripePass(int pattern, int iterations, bool restartFlat, bool ma
   }
 }
 
+void Pipeline::phaseSmoothPass(bool masked) {
+  if (params_.phaseSmoothing <= 0) return;
+  ScopedPass pass(timer_, "phase-smooth");
+  const auto& sm = program("phase_smooth.comp");
+  sm.set("uSpacing", static_cast<float>(params_.spacing));
+  sm.set("uMasked", masked ? 1 : 0);
+  if (masked) gpu::bindSampler(3, refineDist_, false);
+  for (int it = 0; it < params_.phaseSmoothing; ++it) {
+    // Masked, the kept pixels are left unwritten: the target starts as a copy.
+    if (masked)
+      glCopyImageSubData(grid_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, gridTmp_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, width_, height_, 1);
+    gpu::bindSampler(0, grid_, false);
+    gpu::bindSampler(1, field_, false);
+    gpu::bindImage(0, gridTmp_, GL_WRITE_ONLY);
+    dispatchStripe(sm, matchTiles_, masked);
+    std::swap(grid_, gridTmp_);
+  }
+}
+
 void Pipeline::renderPass(bool warm) {
   ScopedPass pass(timer_, "render");
   if (params_.drawLines) {
@@ -636,6 +656,7 @@ cv::Mat Pipeline::runFrame(const cv::Mat& bgr, const Motion* motion) {
   const int n = warm ? params_.warmIterations : params_.iterations;
   stripePass(0, n, !warm, warm);
   stripePass(1, n, !warm, warm);
+  phaseSmoothPass(warm);
   refineReferencePass(warm);
   renderPass(warm);
   keepForNextFrame();
@@ -654,6 +675,7 @@ cv::Mat Pipeline::run(const cv::Mat& bgr) {
   fieldFinish();
   stripePass(0, params_.iterations);
   stripePass(1, params_.iterations);
+  phaseSmoothPass();
   renderPass();
   return download(Stage::Output);
 }

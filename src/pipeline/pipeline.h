@@ -13,6 +13,7 @@
 //   jfa       jump flooding distance to the nearest feature pixel (§5.2)
 //   grid-init t0 = S(distance), t1 = hash (§5.2)
 //   stripe-t0, stripe-t1  stripe synthesis iterations (§5.2)
+//   phase-smooth  phase-preserving smoothing of the synthesised phases (docs/method.md §6)
 //   render    dots, hatching, style mixing, lines on top (§6.1-6.3, §3)
 #include <opencv2/core.hpp>
 
@@ -112,6 +113,9 @@ class Pipeline {
   // restartFlat: let flat windows restart from the hash (cold starts; see stripe_common.glsl).
   // masked: update only the pixels near blocks refinePass flagged (video warm frames).
   void stripePass(int pattern, int iterations, bool restartFlat = true, bool masked = false);
+  // params.phaseSmoothing passes of the phase-preserving 3 x 3 mean
+  // (shaders/phase_smooth.comp); masked: only the pixels the masked stripePass updated.
+  void phaseSmoothPass(bool masked = false);
   // warm: the dot/hatching switch with hysteresis against the previous frame's style.
   void renderPass(bool warm = false);
   // Video passes: uploadMotion puts the flow and mask on the GPU (first, as the ETF's

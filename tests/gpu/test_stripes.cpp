@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <vector>
 
+#include <glm/glm.hpp>
+
 #include "core/grid_math.h"
 #include "gpu_test.h"
 #include "pipeline/pipeline.h"
@@ -191,5 +193,78 @@ TEST(GpuStripes, OneUpdateEqualsCpuReference) {
         }
       EXPECT_GE(agree, static_cast<int>(0.99 * w * h)) << "window " << int(window) << " pattern " << pattern;
       EXPECT_LT(sumDiff / (w * h), 2e-3) << "window " << int(window) << " pattern " << pattern;
+    }
+}
+
+// The phase smoothing after synthesis (shaders/phase_smooth.comp) is a mean of unwrapped
+// phases, exact on a linear phase: straight stripes stay where they are to 1e-4 px, also
+// across wrap seams and where the tangent's sign flips (every other column here, which
+// negates the stored phases). On top of that straight grid, pixel-scale noise of
+// +-0.5 px is cut to under half its RMS.
+TEST(GpuStripes, PhaseSmoothingKeepsStraightStripesAndRemovesNoise) {
+  const int w = 48, h = 40;
+  const float angle = 0.4f, d = 6.0f;
+  const glm::vec2 t(std::cos(angle), std::sin(angle)), n(-t.y, t.x);
+  cv::Mat field(h, w, CV_32FC2);
+  cv::Mat truth(h, w, CV_32FC2);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float sign = x % 2 ? -1.0f : 1.0f;  // the stored tangent, and what the phases count along
+      field.at<cv::Vec2f>(y, x) = {sign * t.x, sign * t.y};
+      const glm::vec2 p(static_cast<float>(x), static_cast<float>(y));
+      truth.at<cv::Vec2f>(y, x) = {sign * (glm::dot(p, n) + 1.3f), sign * (glm::dot(p, t) - 0.7f)};
+    }
+  auto wrap = [d](float v) { return v - d * std::floor(v / d); };
+  auto gridOf = [&](float noise) {
+    cv::Mat g(h, w, CV_32FC4);
+    cv::RNG rng(7);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const cv::Vec2f tr = truth.at<cv::Vec2f>(y, x);
+        const float x0 = wrap(tr[0] + noise * static_cast<float>(rng.uniform(-1.0, 1.0)));
+        const float x1 = wrap(tr[1] + noise * static_cast<float>(rng.uniform(-1.0, 1.0)));
+        g.at<cv::Vec4f>(y, x) = {core::periodicS(x0, d), core::periodicS(x1, d), x0, x1};
+      }
+    return g;
+  };
+  // RMS distance of the interior phases to the truth, wrapped, and the worst one.
+  auto errors = [&](const cv::Mat& g, double& rms, double& worst) {
+    double sum = 0.0;
+    int count = 0;
+    worst = 0.0;
+    for (int y = 1; y < h - 1; ++y)
+      for (int x = 1; x < w - 1; ++x)
+        for (int c = 0; c < 2; ++c) {
+          float e = g.at<cv::Vec4f>(y, x)[2 + c] - truth.at<cv::Vec2f>(y, x)[c];
+          e -= d * std::floor(e / d + 0.5f);
+          sum += double(e) * e;
+          worst = std::max(worst, double(std::fabs(e)));
+          ++count;
+        }
+    rms = std::sqrt(sum / count);
+  };
+  Pipeline p(PipelineParams{.spacing = 6, .phaseSmoothing = 1});
+  p.resize(w, h);
+  p.setStage(Stage::Field, field);
+  p.setStage(Stage::GridPhase, gridOf(0.0f));
+  p.phaseSmoothPass();
+  double rms, worst;
+  errors(p.download(Stage::GridPhase), rms, worst);
+  EXPECT_LT(worst, 1e-4) << "the smoothing moved straight stripes";
+  const cv::Mat noisy = gridOf(0.5f);
+  double rmsBefore, worstBefore;
+  errors(noisy, rmsBefore, worstBefore);
+  p.setStage(Stage::GridPhase, noisy);
+  p.phaseSmoothPass();
+  errors(p.download(Stage::GridPhase), rms, worst);
+  std::printf("[ smooth   ] phase noise RMS %.3f -> %.3f px\n", rmsBefore, rms);
+  EXPECT_LT(rms, 0.5 * rmsBefore);
+  // t follows the smoothed phase.
+  const cv::Mat g = p.download(Stage::GridPhase);
+  for (int y = 0; y < h; y += 7)
+    for (int x = 0; x < w; x += 5) {
+      const cv::Vec4f v = g.at<cv::Vec4f>(y, x);
+      EXPECT_NEAR(v[0], core::periodicS(v[2], d), 1e-5);
+      EXPECT_NEAR(v[1], core::periodicS(v[3], d), 1e-5);
     }
 }
