@@ -64,6 +64,13 @@ add_library(hedcut_core STATIC
   src/gpu/gl.cpp
   src/gpu/shaders.cpp
   src/pipeline/pipeline.cpp
+  src/pipeline/pass_util.cpp
+  src/pipeline/tone_stage.cpp
+  src/pipeline/line_stage.cpp
+  src/pipeline/field_stage.cpp
+  src/pipeline/grid_stage.cpp
+  src/pipeline/warm_stage.cpp
+  src/pipeline/render_stage.cpp
   src/pipeline/debug_views.cpp
   src/pipeline/stripe_source.cpp
   src/metrics/quality.cpp

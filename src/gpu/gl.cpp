@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cctype>
 #include <cstring>
+#include <string_view>
 
 namespace hedcut::gpu {
 
@@ -126,7 +128,81 @@ ComputeProgram::ComputeProgram(const std::string& name, const std::string& sourc
     throw GlError("shader " + name + " failed to link: " + plog);
   }
   glGetProgramiv(prog, GL_COMPUTE_WORK_GROUP_SIZE, groupSize_);
+  source_ = source;
+  // The units of the samplers and images (their uniform's value, which layout(binding)
+  // sets) and of the storage blocks.
+  auto resourceName = [prog](GLenum iface, GLuint i) {
+    GLint nameLen = 0;
+    const GLenum prop = GL_NAME_LENGTH;
+    glGetProgramResourceiv(prog, iface, i, 1, &prop, 1, nullptr, &nameLen);
+    std::string n(static_cast<size_t>(std::max(nameLen, 1)), '\0');
+    glGetProgramResourceName(prog, iface, i, nameLen, nullptr, n.data());
+    n.resize(std::strlen(n.c_str()));
+    return n;
+  };
+  GLint count = 0;
+  glGetProgramInterfaceiv(prog, GL_UNIFORM, GL_ACTIVE_RESOURCES, &count);
+  for (GLuint i = 0; i < static_cast<GLuint>(count); ++i) {
+    const GLenum props[2] = {GL_TYPE, GL_LOCATION};
+    GLint v[2] = {0, -1};
+    glGetProgramResourceiv(prog, GL_UNIFORM, i, 2, props, 2, nullptr, v);
+    switch (v[0]) {
+      case GL_SAMPLER_2D: case GL_INT_SAMPLER_2D: case GL_UNSIGNED_INT_SAMPLER_2D:
+      case GL_IMAGE_2D: case GL_INT_IMAGE_2D: case GL_UNSIGNED_INT_IMAGE_2D: {
+        GLint unit = 0;
+        glGetUniformiv(prog, v[1], &unit);
+        units_.emplace_back(resourceName(GL_UNIFORM, i), unit);
+        break;
+      }
+      default: break;
+    }
+  }
+  glGetProgramInterfaceiv(prog, GL_SHADER_STORAGE_BLOCK, GL_ACTIVE_RESOURCES, &count);
+  for (GLuint i = 0; i < static_cast<GLuint>(count); ++i) {
+    const GLenum prop = GL_BUFFER_BINDING;
+    GLint unit = 0;
+    glGetProgramResourceiv(prog, GL_SHADER_STORAGE_BLOCK, i, 1, &prop, 1, nullptr, &unit);
+    units_.emplace_back(resourceName(GL_SHADER_STORAGE_BLOCK, i), unit);
+  }
   checkGl(("program " + name).c_str());
+}
+
+GLint ComputeProgram::unitOf(const char* name) const {
+  for (const auto& [n, unit] : units_)
+    if (n == name) return unit;
+  // Not active: declared but unused in this variant (nothing to bind), or not declared.
+  const std::string_view src(source_), want(name);
+  for (size_t at = src.find(want); at != std::string_view::npos; at = src.find(want, at + 1)) {
+    auto ident = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+    const bool startOk = at == 0 || !ident(src[at - 1]);
+    const bool endOk = at + want.size() >= src.size() || !ident(src[at + want.size()]);
+    if (startOk && endOk) return -1;
+  }
+  throw GlError("program " + label_ + " declares no sampler, image or buffer named " + name);
+}
+
+void ComputeProgram::sample(const char* name, const Texture& tex, Filter filter) const {
+  const GLint unit = unitOf(name);
+  if (unit < 0) return;
+  glBindTextureUnit(static_cast<GLuint>(unit), tex.id());
+  // A texture not allocated (a still's video-only state) leaves the unit empty: the
+  // shader reads it only on the video path.
+  if (tex.id() == 0) return;
+  const GLint f = filter == Filter::Linear ? GL_LINEAR : GL_NEAREST;
+  glTextureParameteri(tex.id(), GL_TEXTURE_MIN_FILTER, f);
+  glTextureParameteri(tex.id(), GL_TEXTURE_MAG_FILTER, f);
+}
+
+void ComputeProgram::image(const char* name, const Texture& tex, GLenum access) const {
+  const GLint unit = unitOf(name);
+  if (unit < 0) return;
+  glBindImageTexture(static_cast<GLuint>(unit), tex.id(), 0, GL_FALSE, 0, access, tex.format());
+}
+
+void ComputeProgram::storage(const char* block, const Buffer& buf) const {
+  const GLint unit = unitOf(block);
+  if (unit < 0) return;
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, static_cast<GLuint>(unit), buf.id());
 }
 
 GLint ComputeProgram::uniform(const char* uname) const {
@@ -155,20 +231,6 @@ void ComputeProgram::dispatchIndirect(const Buffer& args, GLintptr offset) const
   glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT |
                   GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT | GL_COMMAND_BARRIER_BIT);
   checkGl(label_.c_str());
-}
-
-void bindImage(GLuint unit, const Texture& tex, GLenum access) {
-  glBindImageTexture(unit, tex.id(), 0, GL_FALSE, 0, access, tex.format());
-}
-
-void bindSampler(GLuint unit, const Texture& tex, bool linear) {
-  glBindTextureUnit(unit, tex.id());
-  // A texture not allocated (a still's video-only state) leaves the unit empty: the
-  // shader reads it only on the video path.
-  if (tex.id() == 0) return;
-  const GLint f = linear ? GL_LINEAR : GL_NEAREST;
-  glTextureParameteri(tex.id(), GL_TEXTURE_MIN_FILTER, f);
-  glTextureParameteri(tex.id(), GL_TEXTURE_MAG_FILTER, f);
 }
 
 namespace {

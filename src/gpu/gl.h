@@ -110,7 +110,14 @@ class Buffer {
   size_t bytes_ = 0;
 };
 
+enum class Filter { Nearest, Linear };
+
 // A linked compute program with its uniform locations cached by name.
+//
+// Textures and buffers are bound by the names the GLSL declares, to the units its
+// layout(binding = N) gives: the binding numbers live in the shader alone, read back
+// from the linked program at construction, so C++ and GLSL cannot disagree on them, and
+// a name the shader does not declare throws (a typo, or a shader that changed).
 class ComputeProgram {
  public:
   ComputeProgram() = default;
@@ -130,6 +137,17 @@ class ComputeProgram {
   void set(const char* u, const std::vector<float>& v) const {
     glProgramUniform1fv(id(), uniform(u), static_cast<GLsizei>(v.size()), v.data());
   }
+  // `tex` for sampling through the sampler uniform `name`, with nearest or bilinear
+  // filtering (set on the texture; the pipeline's textures keep their addressing).
+  void sample(const char* name, const Texture& tex, Filter filter = Filter::Nearest) const;
+  // `tex` on the image uniform `name`, with the access given (GL_READ_ONLY, ...).
+  void image(const char* name, const Texture& tex, GLenum access) const;
+  // `buf` on the shader storage block `block`.
+  void storage(const char* block, const Buffer& buf) const;
+  // The unit of a sampler, image or storage block by name; -1 if the shader declares it
+  // but the driver dropped it as unused; throws if the shader does not declare it.
+  GLint unitOf(const char* name) const;
+
   // Dispatches enough 16x16 groups to cover width x height and inserts the barrier the
   // next pass needs (image and texture fetch).
   void dispatch2D(int width, int height) const;
@@ -143,13 +161,10 @@ class ComputeProgram {
   std::string warnings_;
   GLint groupSize_[3] = {16, 16, 1};  // the shader's local size, for dispatch2D
   mutable std::vector<std::pair<std::string, GLint>> uniforms_;
+  std::string source_;  // to tell a dropped binding from one never declared
+  std::vector<std::pair<std::string, GLint>> units_;  // samplers, images and storage blocks
 };
 
-// Binds `tex` as image unit `unit` (read/write access as given).
-void bindImage(GLuint unit, const Texture& tex, GLenum access);
-// Binds `tex` for sampling on texture unit `unit` with bilinear (or nearest) filtering
-// and clamp-to-edge addressing.
-void bindSampler(GLuint unit, const Texture& tex, bool linear);
 
 struct PassTime {
   std::string name;

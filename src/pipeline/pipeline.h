@@ -21,9 +21,9 @@
 #include <future>
 #include <vector>
 
-#include "core/mba.h"
 #include "core/params.h"
 #include "gpu/gl.h"
+#include "pipeline/stages.h"
 
 namespace hedcut {
 
@@ -59,6 +59,9 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params);
 class Pipeline {
  public:
   explicit Pipeline(const PipelineParams& params);
+  // The stages hold references into the pipeline's parameters and programs.
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
 
   const PipelineParams& params() const { return params_; }
   // A stage's texture on the GPU, for a program that shows it without a read-back (the
@@ -149,46 +152,32 @@ class Pipeline {
   // Called with each pass's name as it begins (gpu::PassTimer::setOnBegin).
   void setProgress(std::function<void(const std::string&)> f) { timer_.setOnBegin(std::move(f)); }
   // Number of feature pixels found by the last featurePass / fieldPass.
-  size_t featureCount() const { return featureCount_; }
+  size_t featureCount() const { return field_.featureCount(); }
 
  private:
   gpu::Texture& tex(Stage s);
   const gpu::Texture& tex(Stage s) const;
-  const gpu::ComputeProgram& program(const char* file) const;
   // Allocates the video-only textures (at the current size) on first use.
   void ensureTemporal();
-  // A separable pass: `xProg` along x from src into tmp, then `yProg` along y from tmp
-  // into dst.
-  // A stripe pass over the whole frame, or (masked) over the tiles listed in `tiles`.
-  void dispatchStripe(const gpu::ComputeProgram& prog, const gpu::Buffer& tiles, bool masked);
-  void separable(const gpu::ComputeProgram& xProg, const gpu::ComputeProgram& yProg, const gpu::Texture& src,
-                 const gpu::Texture& tmp, const gpu::Texture& dst);
+  // The one stage list, for stills (video false: no video state is made or kept) and for
+  // video frames (warm when `motion` is given and a frame was kept).
+  cv::Mat process(const cv::Mat& bgr, const Motion* motion, bool video);
+  detail::FrameMotion frameMotion() const { return warm_.motion(); }
+  detail::RefineMask refineMask() const { return warm_.mask(); }
 
   PipelineParams params_;
   int width_ = 0, height_ = 0;
   GLint maxTextureSize_ = 0;  // GL_MAX_TEXTURE_SIZE, asked once
-  size_t featureCount_ = 0;
   gpu::PassTimer timer_;
-  gpu::Buffer maxMag_;
-  // The tiles the masked stripe passes run (refine_tiles.comp): the row averages' and the
-  // match's, each (groups x, y, z, pad) then one (x, y) a tile.
-  gpu::Buffer rowTiles_, matchTiles_;
-  int tilesX_ = 0, tilesY_ = 0;
-  int warmFrames_ = 0;  // warm frames run, the refresh's phase
-  gpu::Texture rgb_, lum_, tone_, scratchR_, etf_, etfTmp_, dog_, lines_, features_, tensor_, field_,
-      seeds_, seedsTmp_, grid_, gridTmp_, rows_, output_, lattice_, prevGrid_, prevTensor_, prevField_,
-      flow_, valid_, coarseSeeds_, coarseSeedsTmp_, prevEtf_, refineFlags_, refineDist_, refineStrength_,
-      refErr_, prevRefErr_, lineShade_, prevLines_,
-      style_, prevStyle_, lineMargin_;
-  int seedScale_ = 1;  // cell size of the last jfaPass
-  std::future<core::MbaLattice> mbaJob_;
+  detail::Programs programs_;
+  detail::ToneStage tone_;
+  detail::LineStage lines_;
+  detail::FieldStage field_;
+  detail::GridStage grid_;
+  detail::WarmStage warm_;
+  detail::RenderStage render_;
   bool hasPrevious_ = false;
   bool temporal_ = false;  // runFrame has run: the video-only textures are allocated
-  struct NamedProgram {
-    const char* file;
-    gpu::ComputeProgram prog;
-  };
-  std::vector<NamedProgram> programs_;
 };
 
 }  // namespace hedcut

@@ -134,8 +134,8 @@ struct Screen {
     program.set("uMode", v.mode);
     program.set("uChannel", v.channel);
     program.set("uSpacing", static_cast<float>(spacing));
-    gpu::bindSampler(0, pipeline.texture(v.stage), false);
-    gpu::bindImage(0, view, GL_WRITE_ONLY);
+    program.sample("uSource", pipeline.texture(v.stage));
+    program.image("uView", view, GL_WRITE_ONLY);
     program.dispatch2D(view.width(), view.height());
     glMemoryBarrier(GL_FRAMEBUFFER_BARRIER_BIT);
   }

@@ -1,0 +1,83 @@
+#include "pipeline/stages.h"
+
+namespace hedcut::detail {
+
+FieldStage::FieldStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer)
+    : params_(params), timer_(timer), features_(programs["features.comp"]), eval_(programs["mba_eval.comp"]) {}
+
+void FieldStage::resize(int w, int h, bool temporal) {
+  w_ = w;
+  h_ = h;
+  gpu::ensureTexture(field, w, h, GL_RG32F);
+  for (gpu::Texture* t : {&featureMap, &tensor}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
+  if (!temporal) return;
+  gpu::ensureTexture(prevField, w, h, GL_RG32F);
+  gpu::ensureTexture(prevTensor, w, h, GL_RGBA32F);
+}
+
+void FieldStage::features(const gpu::Texture& lines, const gpu::Texture& tone, const gpu::Texture& etf) {
+  ScopedPass pass(timer_, "features");
+  features_.set("uLevels", params_.isophoteLevels);
+  features_.set("uUseLines", 1);
+  features_.sample("uLines", lines);
+  features_.sample("uTone", tone);
+  features_.sample("uEtf", etf);
+  features_.image("uFeatures", featureMap, GL_WRITE_ONLY);
+  features_.dispatch2D(w_, h_);
+}
+
+void FieldStage::start() {
+  // §4.2 on the CPU, as in the paper: structure tensors (tx^2, tx ty, ty^2) at the
+  // feature pixels, scanned in raster order so the result is deterministic.
+  ScopedPass pass(timer_, "mba");
+  // One point per 2 x 2 pixel block (the first feature pixel in raster order): the
+  // approximation's finest lattice is far coarser (28 px on a 450-px image), so the
+  // field hardly changes, and the CPU work falls to about a third (80 000 feature pixels
+  // at 720 x 528 took 49 ms); every line keeps points, being at least a pixel wide.
+  const std::vector<float> feat = featureMap.download(4);
+  std::vector<core::MbaPoint> pts;
+  pts.reserve(feat.size() / 16);
+  const int bw = (w_ + 1) / 2;
+  std::vector<unsigned char> taken(static_cast<size_t>(bw) * ((h_ + 1) / 2), 0);
+  featureCount_ = 0;
+  for (int y = 0; y < h_; ++y)
+    for (int x = 0; x < w_; ++x) {
+      const float* f = &feat[(static_cast<size_t>(y) * w_ + x) * 4];
+      if (f[2] < 0.5f) continue;
+      ++featureCount_;
+      unsigned char& block = taken[static_cast<size_t>(y / 2) * bw + x / 2];
+      if (block) continue;
+      block = 1;
+      pts.push_back({static_cast<float>(x), static_cast<float>(y), {f[0] * f[0], f[0] * f[1], f[1] * f[1]}});
+    }
+  // No feature at all (a flat frame): a constant horizontal flow.
+  if (pts.empty()) pts.push_back({0.0f, 0.0f, {1.0f, 0.0f, 0.0f}});
+  // The approximation itself runs on a worker thread while the GPU passes that do not
+  // need the field (jump flooding, grid start) go on; finish() takes the result.
+  mbaJob_ = std::async(std::launch::async, [pts = std::move(pts), w = w_, h = h_, cell = params_.mbaFinestCell] {
+    return core::mbaApproximate(pts, w, h, cell);
+  });
+}
+
+void FieldStage::finish() {
+  ScopedPass pass(timer_, "field");
+  if (!mbaJob_.valid()) throw gpu::GlError("field: finish without start");
+  const core::MbaLattice m = mbaJob_.get();
+  std::vector<float> flat(static_cast<size_t>(m.cols) * m.rows * 4, 0.0f);
+  for (size_t i = 0; i < m.phi.size(); ++i)
+    for (int c = 0; c < 3; ++c) flat[i * 4 + static_cast<size_t>(c)] = m.phi[i][static_cast<size_t>(c)];
+  gpu::ensureTexture(lattice, m.cols, m.rows, GL_RGBA32F);
+  lattice.upload(flat.data(), 4);
+  eval_.set("uCell", m.cell);
+  eval_.sample("uLattice", lattice);
+  eval_.image("uTensor", tensor, GL_WRITE_ONLY);
+  eval_.image("uField", field, GL_WRITE_ONLY);
+  eval_.dispatch2D(w_, h_);
+}
+
+void FieldStage::keep() {
+  for (auto [from, to] : {std::pair{&tensor, &prevTensor}, std::pair{&field, &prevField}})
+    glCopyImageSubData(from->id(), GL_TEXTURE_2D, 0, 0, 0, 0, to->id(), GL_TEXTURE_2D, 0, 0, 0, 0, w_, h_, 1);
+}
+
+}  // namespace hedcut::detail

@@ -1,0 +1,159 @@
+#include "pipeline/stages.h"
+
+#include <algorithm>
+
+namespace hedcut::detail {
+
+GridStage::GridStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer)
+    : params_(params),
+      timer_(timer),
+      jfaInit_(programs["jfa_init.comp"]),
+      jfaStep_(programs["jfa_step.comp"]),
+      init_(programs["grid_init.comp"]),
+      paper_(programs["stripe_paper.comp"]),
+      rowAvg_(programs["stripe_rowavg.comp"]),
+      match_(programs["stripe_match.comp"]),
+      smooth_(programs["phase_smooth.comp"]) {}
+
+void GridStage::resize(int w, int h, bool temporal) {
+  w_ = w;
+  h_ = h;
+  gpu::ensureTexture(rows, w, h, GL_R32F);
+  for (gpu::Texture* t : {&seeds, &seedsTmp}) gpu::ensureTexture(*t, w, h, GL_RG32F);
+  for (gpu::Texture* t : {&grid, &gridTmp}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
+  if (temporal) gpu::ensureTexture(prevGrid, w, h, GL_RGBA32F);
+  // The stripe windows reach up to r * sqrt(2) pixels past the border. Clamping there
+  // would give rows of one repeated value, which flattens the pattern until a uniform
+  // t = d/4 region, a fixed point of the update, spreads from the border; mirroring
+  // continues the stripes instead.
+  for (gpu::Texture* t : {&grid, &gridTmp, &rows}) {
+    glTextureParameteri(t->id(), GL_TEXTURE_WRAP_S, GL_MIRRORED_REPEAT);
+    glTextureParameteri(t->id(), GL_TEXTURE_WRAP_T, GL_MIRRORED_REPEAT);
+  }
+}
+
+void GridStage::jfa(const gpu::Texture& features, int maxReach, int scale) {
+  ScopedPass pass(timer_, "jfa");
+  scale = std::max(scale, 1);
+  seedScale_ = scale;
+  // Cells of scale x scale pixels: the full-resolution seeds for one-pixel cells (what
+  // Stage::Seeds shows), a smaller pair of textures otherwise.
+  gpu::Texture* s = &seeds;
+  gpu::Texture* tmp = &seedsTmp;
+  const int cw = (w_ + scale - 1) / scale, ch = (h_ + scale - 1) / scale;
+  if (scale > 1) {
+    gpu::ensureTexture(coarseSeeds, cw, ch, GL_RG32F);
+    gpu::ensureTexture(coarseSeedsTmp, cw, ch, GL_RG32F);
+    s = &coarseSeeds;
+    tmp = &coarseSeedsTmp;
+  }
+  jfaInit_.set("uScale", scale);
+  jfaInit_.sample("uFeatures", features);
+  jfaInit_.image("uSeeds", *s, GL_WRITE_ONLY);
+  jfaInit_.dispatch2D(cw, ch);
+  // 1+JFA+2 (Rong and Tan 2006): a first step of 1, the halving steps N/2 .. 1, then 2
+  // and 1 again; together they remove nearly all of plain JFA's errors.
+  int n = 1;
+  while (n < std::max(cw, ch)) n *= 2;
+  if (maxReach > 0)
+    while (n > 2 && n / 2 * scale >= maxReach) n /= 2;
+  std::vector<int> steps{1};
+  for (int k = n / 2; k >= 1; k /= 2) steps.push_back(k);
+  steps.push_back(2);
+  steps.push_back(1);
+  jfaStep_.set("uScale", scale);
+  for (int k : steps) {
+    jfaStep_.set("uStep", k);
+    jfaStep_.sample("uSrc", *s);
+    jfaStep_.image("uDst", *tmp, GL_WRITE_ONLY);
+    jfaStep_.dispatch2D(cw, ch);
+    std::swap(*s, *tmp);
+  }
+}
+
+void GridStage::init(const gpu::Texture& features, bool distanceStart) {
+  ScopedPass pass(timer_, "grid-init");
+  init_.set("uHashOnly", distanceStart ? 0 : 1);
+  init_.set("uSpacing", static_cast<float>(params_.spacing));
+  init_.set("uSeed", params_.seed);
+  init_.set("uSeedScale", seedScale_);
+  init_.sample("uSeeds", seedMap());
+  init_.sample("uFeatures", features);
+  init_.image("uGrid", grid, GL_WRITE_ONLY);
+  init_.dispatch2D(w_, h_);
+}
+
+void GridStage::dispatch(const gpu::ComputeProgram& prog, const gpu::Buffer* tiles) const {
+  if (!tiles) return prog.dispatch2D(w_, h_);
+  prog.storage("RefineTiles", *tiles);
+  prog.dispatchIndirect(*tiles);
+}
+
+void GridStage::copyGridToTmp() const {
+  glCopyImageSubData(grid.id(), GL_TEXTURE_2D, 0, 0, 0, 0, gridTmp.id(), GL_TEXTURE_2D, 0, 0, 0, 0, w_, h_, 1);
+}
+
+// The masked passes read the refinement through refine_common.glsl's uRefine and
+// uRefineStrength; unmasked they never do.
+void GridStage::stripes(int pattern, int iterations, const gpu::Texture& field, bool restartFlat,
+                        const RefineMask* mask) {
+  ScopedPass pass(timer_, pattern == 0 ? "stripe-t0" : "stripe-t1");
+  if (mask && iterations > 0) copyGridToTmp();
+  const bool paper = params_.window == StripeWindow::Paper;
+  for (const gpu::ComputeProgram* p : {paper ? &paper_ : &rowAvg_, paper ? &paper_ : &match_}) {
+    p->set("uPattern", pattern);
+    p->set("uMasked", mask ? 1 : 0);
+    if (mask) {
+      p->sample("uRefine", mask->dist);
+      p->sample("uRefineStrength", mask->strength);
+    }
+  }
+  for (int it = 0; it < iterations; ++it) {
+    // Flat windows restart from the hash in the first half of the iterations only, so
+    // the restarted pixels have the second half to organise (stripe_common.glsl).
+    const unsigned reseed = restartFlat && 2 * it < iterations - 1
+        ? (params_.seed * 7919u + static_cast<unsigned>(pattern) * 131u + static_cast<unsigned>(it)) | 1u
+        : 0u;
+    if (paper) {
+      paper_.set("uReseed", reseed);
+      paper_.sample("uGrid", grid, gpu::Filter::Linear);
+      paper_.sample("uField", field);
+      paper_.image("uDst", gridTmp, GL_WRITE_ONLY);
+      dispatch(paper_, mask ? &mask->matchTiles : nullptr);
+    } else {
+      rowAvg_.sample("uGrid", grid, gpu::Filter::Linear);
+      rowAvg_.sample("uField", field);
+      rowAvg_.image("uRows", rows, GL_WRITE_ONLY);
+      dispatch(rowAvg_, mask ? &mask->rowTiles : nullptr);
+      match_.set("uReseed", reseed);
+      match_.sample("uRows", rows, gpu::Filter::Linear);
+      match_.sample("uField", field);
+      match_.sample("uGrid", grid);
+      match_.image("uDst", gridTmp, GL_WRITE_ONLY);
+      dispatch(match_, mask ? &mask->matchTiles : nullptr);
+    }
+    std::swap(grid, gridTmp);
+  }
+}
+
+void GridStage::phaseSmooth(const gpu::Texture& field, const RefineMask* mask) {
+  if (params_.phaseSmoothing <= 0) return;
+  ScopedPass pass(timer_, "phase-smooth");
+  smooth_.set("uSpacing", static_cast<float>(params_.spacing));
+  smooth_.set("uMasked", mask ? 1 : 0);
+  if (mask) smooth_.sample("uRefine", mask->dist);
+  for (int it = 0; it < params_.phaseSmoothing; ++it) {
+    if (mask) copyGridToTmp();
+    smooth_.sample("uGrid", grid);
+    smooth_.sample("uField", field);
+    smooth_.image("uDst", gridTmp, GL_WRITE_ONLY);
+    dispatch(smooth_, mask ? &mask->matchTiles : nullptr);
+    std::swap(grid, gridTmp);
+  }
+}
+
+void GridStage::keep() {
+  glCopyImageSubData(grid.id(), GL_TEXTURE_2D, 0, 0, 0, 0, prevGrid.id(), GL_TEXTURE_2D, 0, 0, 0, 0, w_, h_, 1);
+}
+
+}  // namespace hedcut::detail

@@ -1,0 +1,47 @@
+#include "pipeline/pass_util.h"
+
+#include <cmath>
+
+#include "pipeline/pipeline.h"
+
+namespace hedcut::detail {
+
+Programs::Programs(const PipelineParams& params) {
+  for (ProgramVariant& v : programVariants(params)) list_.emplace_back(v.key, gpu::ComputeProgram(v.key, v.source));
+}
+
+const gpu::ComputeProgram& Programs::operator[](std::string_view key) const {
+  for (const auto& [k, prog] : list_)
+    if (k == key) return prog;
+  throw gpu::GlError("no program " + std::string(key));
+}
+
+int gaussianRadius(float sigma) { return sigma > 0.0f ? static_cast<int>(std::ceil(3.0f * sigma)) : 0; }
+
+std::vector<float> gaussianHalf(float sigma, int half) {
+  if (half < 0) half = gaussianRadius(sigma);
+  std::vector<float> w(static_cast<size_t>(half) + 1, 1.0f);
+  for (int i = 1; i <= half; ++i) w[static_cast<size_t>(i)] = std::exp(-0.5f * static_cast<float>(i * i) / (sigma * sigma));
+  return w;
+}
+
+std::vector<float> normalisedHalf(std::vector<float> w) {
+  double sum = w[0];
+  for (size_t i = 1; i < w.size(); ++i) sum += 2.0 * w[i];
+  for (float& v : w) v = static_cast<float>(v / sum);
+  return w;
+}
+
+void separable(const gpu::ComputeProgram& xProg, const gpu::ComputeProgram& yProg, const gpu::Texture& src,
+               const gpu::Texture& tmp, const gpu::Texture& dst, int width, int height) {
+  xProg.set("uDir", glm::ivec2(1, 0));
+  xProg.sample("uSrc", src);
+  xProg.image("uDst", tmp, GL_WRITE_ONLY);
+  xProg.dispatch2D(width, height);
+  yProg.set("uDir", glm::ivec2(0, 1));
+  yProg.sample("uSrc", tmp);
+  yProg.image("uDst", dst, GL_WRITE_ONLY);
+  yProg.dispatch2D(width, height);
+}
+
+}  // namespace hedcut::detail

@@ -1,0 +1,62 @@
+#pragma once
+// What the pipeline's stages share (internal to src/pipeline/): the compiled programs,
+// the timed-pass scope, Gaussian kernels and the separable two-pass dispatch.
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "core/params.h"
+#include "gpu/gl.h"
+
+namespace hedcut::detail {
+
+// Side of a refine block in pixels; REFINE_BLOCK in the shaders (common.glsl).
+constexpr int kRefineBlock = 4;
+// REFINE_TILE: the masked stripe passes' tiles, one 16 x 16 work group each.
+constexpr int kRefineTile = 16;
+// The feature lines' local share of ink is their line map blurred at this sigma (px): about
+// a third of the default spacing, the scale at which primitives share out the tone.
+constexpr float kLineShadeSigma = 2.0f;
+
+// Every program of programVariants(params), compiled once. Stages look theirs up by key
+// when they are made, never per pass.
+class Programs {
+ public:
+  explicit Programs(const PipelineParams& params);
+  Programs(const Programs&) = delete;
+  Programs& operator=(const Programs&) = delete;
+  // Throws gpu::GlError for a key programVariants does not list.
+  const gpu::ComputeProgram& operator[](std::string_view key) const;
+
+ private:
+  std::vector<std::pair<std::string, gpu::ComputeProgram>> list_;
+};
+
+// One pass: a name on the timer for as long as the scope lives.
+class ScopedPass {
+ public:
+  ScopedPass(gpu::PassTimer& t, const char* name) : t_(t) { t_.begin(name); }
+  ~ScopedPass() { t_.end(); }
+  ScopedPass(const ScopedPass&) = delete;
+  ScopedPass& operator=(const ScopedPass&) = delete;
+
+ private:
+  gpu::PassTimer& t_;
+};
+
+// The half-width of a Gaussian's kernel, ceil(3 sigma); 0 for sigma <= 0 (a copy).
+int gaussianRadius(float sigma);
+// exp(-i^2 / (2 sigma^2)) for i = 0 .. half (by default gaussianRadius(sigma)), one half
+// of a symmetric Gaussian kernel: the passes take their weights from these instead of an
+// exponential per tap.
+std::vector<float> gaussianHalf(float sigma, int half = -1);
+// Normalised over the whole kernel, -half .. half.
+std::vector<float> normalisedHalf(std::vector<float> w);
+
+// A separable pass over a width x height frame: `xProg` along x from src into tmp, then
+// `yProg` along y from tmp into dst (each samples uSrc and writes uDst).
+void separable(const gpu::ComputeProgram& xProg, const gpu::ComputeProgram& yProg, const gpu::Texture& src,
+               const gpu::Texture& tmp, const gpu::Texture& dst, int width, int height);
+
+}  // namespace hedcut::detail

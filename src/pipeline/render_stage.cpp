@@ -1,0 +1,49 @@
+#include "pipeline/stages.h"
+
+namespace hedcut::detail {
+
+RenderStage::RenderStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer)
+    : params_(params), timer_(timer), blur_(programs["gauss_blur.comp#lines"]), render_(programs["render.comp"]) {}
+
+void RenderStage::resize(int w, int h, bool temporal) {
+  w_ = w;
+  h_ = h;
+  for (gpu::Texture* t : {&output, &lineShade, &style}) gpu::ensureTexture(*t, w, h, GL_R32F);
+  if (temporal) gpu::ensureTexture(prevStyle, w, h, GL_R32F);
+}
+
+void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
+                      const gpu::Texture& field, const gpu::Texture& scratch, const FrameMotion* warm) {
+  ScopedPass pass(timer_, "render");
+  if (params_.drawLines) {
+    // The lines' local white share, which the primitives' tone is divided by (render.comp).
+    blur_.set("uWeights", normalisedHalf(gaussianHalf(kLineShadeSigma)));
+    separable(blur_, blur_, lines, scratch, lineShade, w_, h_);
+  }
+  render_.set("uSpacing", static_cast<float>(params_.spacing));
+  render_.set("uSMax", params_.sMax);
+  render_.set("uDelta", params_.delta);
+  render_.set("uDotModel", params_.dotModel == DotModel::Exact ? 1 : 0);
+  render_.set("uDrawLines", params_.drawLines ? 1 : 0);
+  render_.sample("uTone", tone);
+  render_.sample("uGrid", grid);
+  render_.sample("uLines", lines);
+  render_.sample("uField", field);
+  render_.sample("uLineShade", lineShade);
+  if (warm) {
+    render_.sample("uPrevStyle", prevStyle);
+    render_.sample("uFlow", warm->flow);
+    render_.sample("uValid", warm->valid);
+  }
+  render_.set("uWarm", warm ? 1 : 0);
+  render_.set("uStyleHysteresis", params_.styleHysteresis);
+  render_.image("uStyle", style, GL_WRITE_ONLY);
+  render_.image("uOut", output, GL_WRITE_ONLY);
+  render_.dispatch2D(w_, h_);
+}
+
+void RenderStage::keep() {
+  glCopyImageSubData(style.id(), GL_TEXTURE_2D, 0, 0, 0, 0, prevStyle.id(), GL_TEXTURE_2D, 0, 0, 0, 0, w_, h_, 1);
+}
+
+}  // namespace hedcut::detail

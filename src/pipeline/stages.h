@@ -1,0 +1,182 @@
+#pragma once
+// The pipeline's stages (internal to src/pipeline/; Pipeline composes them). Each owns
+// its programs, looked up once, and its textures, and takes what it reads from other
+// stages as arguments, so a pass's inputs are visible where it is called. A stage's
+// video-only state (the previous frame's images, the flow, the refinement) is allocated
+// only when `temporal` is asked for.
+//
+//   ToneStage    upload, luminance, tone map T (§6)
+//   LineStage    edge tangent flow and the FDoG line map (Kang et al. 2007; §3, §4.1)
+//   FieldStage   feature pixels, MBA and the feature vector field (§4.1, §4.2)
+//   GridStage    jump flooding, grid start, stripe synthesis, phase smoothing (§5)
+//   WarmStage    video: flow, warped merge, refinement mask and its reference
+//   RenderStage  dots, hatching, style mixing, lines on top (§6.1-6.3, §3)
+#include <opencv2/core.hpp>
+
+#include <future>
+
+#include "core/mba.h"
+#include "pipeline/pass_util.h"
+
+namespace hedcut::detail {
+
+// The motion a warm frame reads: the backward flow (pixels) and where it is valid.
+struct FrameMotion {
+  const gpu::Texture& flow;
+  const gpu::Texture& valid;
+};
+
+// Which pixels a masked (warm-frame) pass updates: block distances to the flagged
+// blocks and their match weights (refine_dist.comp), and the tiles to dispatch
+// (refine_tiles.comp).
+struct RefineMask {
+  const gpu::Texture& dist;
+  const gpu::Texture& strength;
+  const gpu::Buffer& rowTiles;
+  const gpu::Buffer& matchTiles;
+};
+
+class ToneStage {
+ public:
+  ToneStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer);
+  void resize(int w, int h);
+  void upload(const cv::Mat& bgr);
+  void run();
+
+  gpu::Texture rgb, lum, tone;
+  gpu::Texture scratch;  // one channel, a temporary of separable passes
+
+ private:
+  const PipelineParams& params_;
+  gpu::PassTimer& timer_;
+  const gpu::ComputeProgram &luminance_, &blur_;
+  int w_ = 0, h_ = 0;
+};
+
+class LineStage {
+ public:
+  LineStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer);
+  void resize(int w, int h, bool temporal);
+  // warm: start from this frame's gradient blended with the previous frame's flow.
+  void etf(const gpu::Texture& tone, int iterations, const FrameMotion* warm);
+  // warm: threshold with hysteresis against the previous frame's line map.
+  void lineMap(const gpu::Texture& lum, const FrameMotion* warm);
+  void keep();
+
+  gpu::Texture etfMap, etfTmp, dog, lineMargin, lines;
+  gpu::Texture prevEtf, prevLines;  // video
+
+ private:
+  const PipelineParams& params_;
+  gpu::PassTimer& timer_;
+  const gpu::ComputeProgram &etfInit_, &etfWarm_, &etfSmooth_, &etfSmoothFirst_, &dog_, &flow_, &aa_;
+  gpu::Buffer maxMag_;
+  int w_ = 0, h_ = 0;
+};
+
+class FieldStage {
+ public:
+  FieldStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer);
+  void resize(int w, int h, bool temporal);
+  void features(const gpu::Texture& lines, const gpu::Texture& tone, const gpu::Texture& etf);
+  // Reads the feature pixels back and starts the MBA on a worker thread; finish() waits
+  // for it and evaluates the field on the GPU.
+  void start();
+  void finish();
+  void keep();
+  size_t featureCount() const { return featureCount_; }
+
+  gpu::Texture featureMap, tensor, field, lattice;
+  gpu::Texture prevTensor, prevField;  // video
+
+ private:
+  const PipelineParams& params_;
+  gpu::PassTimer& timer_;
+  const gpu::ComputeProgram &features_, &eval_;
+  std::future<core::MbaLattice> mbaJob_;
+  size_t featureCount_ = 0;
+  int w_ = 0, h_ = 0;
+};
+
+class GridStage {
+ public:
+  GridStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer);
+  void resize(int w, int h, bool temporal);
+  void jfa(const gpu::Texture& features, int maxReach, int scale);
+  void init(const gpu::Texture& features, bool distanceStart);
+  // mask: update only the pixels near flagged blocks (video warm frames).
+  void stripes(int pattern, int iterations, const gpu::Texture& field, bool restartFlat, const RefineMask* mask);
+  void phaseSmooth(const gpu::Texture& field, const RefineMask* mask);
+  void keep();
+  // The seeds of the last jfa: per pixel, or per cell when it flooded cells.
+  const gpu::Texture& seedMap() const { return seedScale_ > 1 ? coarseSeeds : seeds; }
+
+  gpu::Texture seeds, seedsTmp, coarseSeeds, coarseSeedsTmp, grid, gridTmp, rows;
+  gpu::Texture prevGrid;  // video
+
+ private:
+  // Over the whole frame, or (masked) over the tiles listed in `tiles`.
+  void dispatch(const gpu::ComputeProgram& prog, const gpu::Buffer* tiles) const;
+  // Masked updates leave the kept pixels unwritten, so both ping-pong textures must hold
+  // them: the target starts as a copy.
+  void copyGridToTmp() const;
+
+  const PipelineParams& params_;
+  gpu::PassTimer& timer_;
+  const gpu::ComputeProgram &jfaInit_, &jfaStep_, &init_, &paper_, &rowAvg_, &match_, &smooth_;
+  int seedScale_ = 1;
+  int w_ = 0, h_ = 0;
+};
+
+class WarmStage {
+ public:
+  WarmStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer);
+  void resize(int w, int h);  // video only: allocates everything
+  void uploadMotion(const cv::Mat& backwardFlow, const cv::Mat& valid);
+  // Warps the previous grid and tensors along the backward flow and merges them into
+  // this frame's cold start and field (warm_merge.comp).
+  void merge(const gpu::Texture& prevGrid, const gpu::Texture& prevTensor, const gpu::Texture& prevField,
+             const gpu::Texture& tensor, const gpu::Texture& field, const gpu::Texture& grid);
+  // Flags the blocks that need synthesis again and the distance of every block to them.
+  void flag(const gpu::Texture& grid, const gpu::Texture& field);
+  // The grid error of every pixel synthesis updated (all when not masked).
+  void reference(const gpu::Texture& grid, const gpu::Texture& field, bool masked);
+  double refinedShare() const;
+  void keep();
+  FrameMotion motion() const { return {flow, valid}; }
+  RefineMask mask() const { return {refineDist, refineStrength, rowTiles_, matchTiles_}; }
+
+  gpu::Texture flow, valid, refineFlags, refineDist, refineStrength, refErr, prevRefErr;
+
+ private:
+  const PipelineParams& params_;
+  gpu::PassTimer& timer_;
+  const gpu::ComputeProgram &merge_, &flags_, &dist_, &tiles_, &ref_;
+  // The tiles the masked stripe passes run (refine_tiles.comp): the row averages' and the
+  // match's, each (groups x, y, z, pad) then one (x, y) a tile.
+  gpu::Buffer rowTiles_, matchTiles_;
+  int tilesX_ = 0, tilesY_ = 0;
+  int warmFrames_ = 0;  // warm frames run, the refresh's phase
+  int w_ = 0, h_ = 0;
+};
+
+class RenderStage {
+ public:
+  RenderStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer);
+  void resize(int w, int h, bool temporal);
+  // warm: the dot/hatching switch with hysteresis against the previous frame's style.
+  void run(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines, const gpu::Texture& field,
+           const gpu::Texture& scratch, const FrameMotion* warm);
+  void keep();
+
+  gpu::Texture output, lineShade, style;
+  gpu::Texture prevStyle;  // video
+
+ private:
+  const PipelineParams& params_;
+  gpu::PassTimer& timer_;
+  const gpu::ComputeProgram &blur_, &render_;
+  int w_ = 0, h_ = 0;
+};
+
+}  // namespace hedcut::detail

@@ -1,0 +1,109 @@
+#include "pipeline/stages.h"
+
+namespace hedcut::detail {
+
+WarmStage::WarmStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer)
+    : params_(params),
+      timer_(timer),
+      merge_(programs["warm_merge.comp"]),
+      flags_(programs["refine_flags.comp"]),
+      dist_(programs["refine_dist.comp"]),
+      tiles_(programs["refine_tiles.comp"]),
+      ref_(programs["refine_ref.comp"]) {}
+
+void WarmStage::resize(int w, int h) {
+  w_ = w;
+  h_ = h;
+  for (gpu::Texture* t : {&valid, &refErr, &prevRefErr}) gpu::ensureTexture(*t, w, h, GL_R32F);
+  gpu::ensureTexture(flow, w, h, GL_RG32F);
+  for (gpu::Texture* t : {&refineFlags, &refineDist, &refineStrength})
+    gpu::ensureTexture(*t, (w + kRefineBlock - 1) / kRefineBlock, (h + kRefineBlock - 1) / kRefineBlock, GL_R32F);
+  const int tx = (w + kRefineTile - 1) / kRefineTile, ty = (h + kRefineTile - 1) / kRefineTile;
+  if (tx != tilesX_ || ty != tilesY_) {
+    tilesX_ = tx;
+    tilesY_ = ty;
+    const size_t bytes = 4 * sizeof(GLuint) + 2 * sizeof(GLuint) * static_cast<size_t>(tx) * static_cast<size_t>(ty);
+    rowTiles_ = gpu::Buffer(bytes);
+    matchTiles_ = gpu::Buffer(bytes);
+  }
+}
+
+void WarmStage::uploadMotion(const cv::Mat& backwardFlow, const cv::Mat& validMask) {
+  cv::Mat f = backwardFlow.isContinuous() ? backwardFlow : backwardFlow.clone();
+  cv::Mat v = validMask.isContinuous() ? validMask : validMask.clone();
+  if (f.size() != cv::Size(w_, h_) || f.type() != CV_32FC2 || v.size() != f.size() || v.type() != CV_32FC1)
+    throw gpu::GlError("warm start: flow or mask does not match the frame");
+  flow.upload(f.ptr<float>(), 2);
+  valid.upload(v.ptr<float>(), 1);
+}
+
+void WarmStage::merge(const gpu::Texture& prevGrid, const gpu::Texture& prevTensor, const gpu::Texture& prevField,
+                      const gpu::Texture& tensor, const gpu::Texture& field, const gpu::Texture& grid) {
+  ScopedPass pass(timer_, "warm-start");
+  merge_.set("uFieldBlend", params_.fieldBlend);
+  merge_.set("uSpacing", static_cast<float>(params_.spacing));
+  merge_.sample("uPrevGrid", prevGrid);
+  merge_.sample("uPrevTensor", prevTensor, gpu::Filter::Linear);
+  merge_.sample("uValid", valid);
+  merge_.sample("uFlow", flow);
+  merge_.sample("uPrevField", prevField);
+  merge_.image("uTensor", tensor, GL_READ_WRITE);
+  merge_.image("uField", field, GL_WRITE_ONLY);
+  merge_.image("uGrid", grid, GL_READ_WRITE);
+  merge_.sample("uPrevRefErr", prevRefErr);
+  merge_.image("uRefErr", refErr, GL_WRITE_ONLY);
+  merge_.dispatch2D(w_, h_);
+}
+
+void WarmStage::flag(const gpu::Texture& grid, const gpu::Texture& field) {
+  ScopedPass pass(timer_, "refine-mask");
+  flags_.set("uSpacing", static_cast<float>(params_.spacing));
+  flags_.set("uThreshold", params_.refineThreshold);
+  flags_.set("uRiseWeight", params_.refineRiseWeight);
+  flags_.set("uRefreshPeriod", params_.refreshPeriod);
+  flags_.set("uRefreshPhase", params_.refreshPeriod > 0 ? warmFrames_++ % params_.refreshPeriod : 0);
+  flags_.sample("uGrid", grid);
+  flags_.sample("uField", field);
+  flags_.sample("uValid", valid);
+  flags_.sample("uRefErr", refErr);
+  flags_.image("uFlags", refineFlags, GL_WRITE_ONLY);
+  flags_.dispatch2D(refineFlags.width(), refineFlags.height());
+  dist_.sample("uFlags", refineFlags);
+  dist_.image("uDist", refineDist, GL_WRITE_ONLY);
+  dist_.image("uStrength", refineStrength, GL_WRITE_ONLY);
+  dist_.dispatch2D(refineDist.width(), refineDist.height());
+  const GLuint reset[4] = {0, 1, 1, 0};
+  rowTiles_.upload(reset, sizeof reset);
+  matchTiles_.upload(reset, sizeof reset);
+  tiles_.set("uTiles", glm::ivec2(tilesX_, tilesY_));
+  tiles_.sample("uRefine", refineDist);
+  tiles_.storage("RowTiles", rowTiles_);
+  tiles_.storage("MatchTiles", matchTiles_);
+  tiles_.dispatch2D(tilesX_, tilesY_);
+}
+
+void WarmStage::reference(const gpu::Texture& grid, const gpu::Texture& field, bool masked) {
+  ScopedPass pass(timer_, "refine-ref");
+  ref_.set("uSpacing", static_cast<float>(params_.spacing));
+  ref_.set("uMasked", masked ? 1 : 0);
+  ref_.sample("uGrid", grid);
+  ref_.sample("uField", field);
+  ref_.sample("uRefine", refineDist);
+  ref_.image("uRefErr", refErr, GL_READ_WRITE);
+  if (!masked) return ref_.dispatch2D(w_, h_);
+  ref_.storage("RefineTiles", matchTiles_);
+  ref_.dispatchIndirect(matchTiles_);
+}
+
+double WarmStage::refinedShare() const {
+  const std::vector<float> d = refineDist.download(1);
+  size_t flagged = 0;
+  for (float v : d) flagged += v < 0.5f;
+  return d.empty() ? 0.0 : static_cast<double>(flagged) / static_cast<double>(d.size());
+}
+
+void WarmStage::keep() {
+  glCopyImageSubData(refErr.id(), GL_TEXTURE_2D, 0, 0, 0, 0, prevRefErr.id(), GL_TEXTURE_2D, 0, 0, 0, 0, w_, h_, 1);
+}
+
+}  // namespace hedcut::detail
