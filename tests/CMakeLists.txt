@@ -18,7 +18,7 @@ add_executable(hedcut-gpu-tests gpu/gpu_main.cpp gpu/test_stripes.cpp gpu/test_j
   gpu/test_pipeline.cpp gpu/test_quality.cpp gpu/test_temporal.cpp gpu/test_video_job.cpp)
 target_link_libraries(hedcut-gpu-tests PRIVATE hedcut_job GTest::gtest)
 target_compile_definitions(hedcut-gpu-tests PRIVATE ${HEDCUT_TEST_DATA_DEFS})
-foreach(suite GpuStripes GpuJfa GpuTone GpuPipeline GpuGolden GpuQuality GpuTemporal VideoJob)
+foreach(suite GpuStripes GpuJfa GpuTone GpuPipeline GpuProgram GpuGolden GpuQuality GpuTemporal VideoJob)
   add_test(NAME ${suite} COMMAND hedcut-gpu-tests --gtest_filter=${suite}.*)
   set_tests_properties(${suite} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endforeach()

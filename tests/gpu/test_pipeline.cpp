@@ -144,3 +144,43 @@ TEST(GpuGolden, ChelseaHalfSize) {
   }
   std::printf("[ golden   ] mean %.3f levels, blurred max %.1f levels\n", mean, maxBlurred);
 }
+
+// Textures and buffers are bound by the names the shader declares, to the units its
+// layout(binding = N) gives (gpu::ComputeProgram::unitOf): a declared name the driver
+// dropped as unused binds nothing, an undeclared one throws, and a bound texture is what
+// the shader reads.
+TEST(GpuProgram, BindsByTheShadersNames) {
+  const gpu::ComputeProgram prog("names.comp", R"(#version 450
+layout(local_size_x = 16, local_size_y = 16) in;
+layout(binding = 3) uniform sampler2D uSrc;
+layout(binding = 5) uniform sampler2D uUnused;
+layout(r32f, binding = 2) uniform writeonly image2D uDst;
+layout(std430, binding = 4) buffer Scale { float scale; };
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  imageStore(uDst, p, vec4(scale * texelFetch(uSrc, p, 0).r));
+}
+)");
+  EXPECT_EQ(prog.unitOf("uSrc"), 3);
+  EXPECT_EQ(prog.unitOf("uDst"), 2);
+  EXPECT_EQ(prog.unitOf("Scale"), 4);
+  const GLint unused = prog.unitOf("uUnused");
+  EXPECT_TRUE(unused == -1 || unused == 5) << unused;
+  EXPECT_THROW(prog.unitOf("uSource"), gpu::GlError);
+  EXPECT_THROW(prog.sample("uSr", gpu::Texture(4, 4, GL_R32F)), gpu::GlError);
+
+  gpu::Texture src(8, 8, GL_R32F), dst(8, 8, GL_R32F);
+  std::vector<float> values(64);
+  for (size_t i = 0; i < values.size(); ++i) values[i] = static_cast<float>(i);
+  src.upload(values.data(), 1);
+  const float scale = 0.5f;
+  gpu::Buffer buf(sizeof scale, &scale);
+  // Something else on unit 0, where a by-hand binding of "the first sampler" would go.
+  glBindTextureUnit(0, dst.id());
+  prog.sample("uSrc", src);
+  prog.image("uDst", dst, GL_WRITE_ONLY);
+  prog.storage("Scale", buf);
+  prog.dispatch2D(8, 8);
+  const std::vector<float> out = dst.download(1);
+  for (size_t i = 0; i < out.size(); ++i) ASSERT_FLOAT_EQ(out[i], 0.5f * static_cast<float>(i)) << i;
+}
