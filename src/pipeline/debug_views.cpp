@@ -1,5 +1,6 @@
 #include "pipeline/debug_views.h"
 
+#include <glm/glm.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
@@ -20,14 +21,18 @@ cv::Mat lineIntegralConvolution(const cv::Mat& field, int halfLength) {
       float sum = noise.at<float>(y, x);
       int count = 1;
       for (int dir = -1; dir <= 1; dir += 2) {
-        cv::Point2f p(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
-        cv::Vec2f prev = field.at<cv::Vec2f>(y, x) * static_cast<float>(dir);
+        auto at = [&field](int yy, int xx) {
+          const cv::Vec2f v = field.at<cv::Vec2f>(yy, xx);
+          return glm::vec2(v[0], v[1]);
+        };
+        glm::vec2 p = glm::vec2(x, y) + 0.5f;
+        glm::vec2 prev = at(y, x) * static_cast<float>(dir);
         for (int s = 0; s < halfLength; ++s) {
           const int ix = static_cast<int>(std::floor(p.x)), iy = static_cast<int>(std::floor(p.y));
           if (ix < 0 || iy < 0 || ix >= w || iy >= h) break;
-          cv::Vec2f t = field.at<cv::Vec2f>(iy, ix);
-          if (t.dot(prev) < 0.0f) t = -t;
-          p += cv::Point2f(t[0], t[1]);
+          glm::vec2 t = at(iy, ix);
+          if (glm::dot(t, prev) < 0.0f) t = -t;
+          p += t;
           const int jx = static_cast<int>(std::floor(p.x)), jy = static_cast<int>(std::floor(p.y));
           if (jx < 0 || jy < 0 || jx >= w || jy >= h) break;
           sum += noise.at<float>(jy, jx);

@@ -39,36 +39,41 @@ float bilinear(const cv::Mat& m, int ch, float x, float y) {
 // CPU reference of one stripe update (shaders/stripe_*.comp), both window forms.
 cv::Mat cpuStripeUpdate(const cv::Mat& grid, const cv::Mat& field, int pattern, int r, float d, StripeWindow window) {
   const int w = grid.cols, h = grid.rows;
-  auto dirs = [&](int x, int y, cv::Point2f& wDir, cv::Point2f& rowDir) {
-    const cv::Vec2f t = field.at<cv::Vec2f>(y, x);
-    const cv::Point2f tt(t[0], t[1]), n(-t[1], t[0]);
-    wDir = pattern == 0 ? n : tt;
-    rowDir = pattern == 0 ? tt : n;
+  auto dirs = [&](int x, int y, glm::vec2& wDir, glm::vec2& rowDir) {
+    const glm::vec2 t = test::vec2At(field, y, x), n = test::normalOf(t);
+    wDir = pattern == 0 ? n : t;
+    rowDir = pattern == 0 ? t : n;
   };
   cv::Mat rows(h, w, CV_32FC1);
   if (window == StripeWindow::Split)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
-        cv::Point2f wDir, rowDir;
+        glm::vec2 wDir, rowDir;
         dirs(x, y, wDir, rowDir);
+        const glm::vec2 c = glm::vec2(x, y) + 0.5f;
         float sum = 0;
-        for (int j = -r; j <= r; ++j)
-          sum += bilinear(grid, pattern, x + 0.5f + j * rowDir.x, y + 0.5f + j * rowDir.y);
+        for (int j = -r; j <= r; ++j) {
+          const glm::vec2 q = c + static_cast<float>(j) * rowDir;
+          sum += bilinear(grid, pattern, q.x, q.y);
+        }
         rows.at<float>(y, x) = sum / float(2 * r + 1);
       }
   cv::Mat out = grid.clone();
   std::vector<float> win(static_cast<size_t>(2 * r + 1));
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      cv::Point2f wDir, rowDir;
+      glm::vec2 wDir, rowDir;
       dirs(x, y, wDir, rowDir);
       for (int k = -r; k <= r; ++k) {
-        const float cx = x + 0.5f + k * wDir.x, cy = y + 0.5f + k * wDir.y;
+        const glm::vec2 c = glm::vec2(x, y) + 0.5f + static_cast<float>(k) * wDir;
         float v = 0;
         if (window == StripeWindow::Split) {
-          v = bilinear(rows, 0, cx, cy);
+          v = bilinear(rows, 0, c.x, c.y);
         } else {
-          for (int j = -r; j <= r; ++j) v += bilinear(grid, pattern, cx + j * rowDir.x, cy + j * rowDir.y);
+          for (int j = -r; j <= r; ++j) {
+            const glm::vec2 q = c + static_cast<float>(j) * rowDir;
+            v += bilinear(grid, pattern, q.x, q.y);
+          }
           v /= float(2 * r + 1);
         }
         win[static_cast<size_t>(k + r)] = v;
@@ -95,7 +100,7 @@ void stripeOrientation(const cv::Mat& grid, int ch, int margin, double& angle, d
 
 // The period of the pattern along `dir`: the period P in [3, 10] whose Fourier component
 // along dir is strongest over the interior.
-double stripePeriod(const cv::Mat& grid, int ch, cv::Point2f dir, int margin) {
+double stripePeriod(const cv::Mat& grid, int ch, glm::vec2 dir, int margin) {
   double mean = 0;
   int n = 0;
   for (int y = margin; y < grid.rows - margin; ++y)
@@ -136,9 +141,9 @@ TEST(GpuStripes, ConstantFieldGivesStraightStripesOfPeriodD) {
     p.stripePass(0, 30);
     p.stripePass(1, 30);
     const cv::Mat g = p.download(Stage::Grid);
-    const cv::Point2f t(std::cos(angle), std::sin(angle)), n(-std::sin(angle), std::cos(angle));
+    const glm::vec2 t = test::tangentAt(angle), n = test::normalOf(t);
     for (int ch : {0, 1}) {
-      const cv::Point2f across = ch == 0 ? n : t;  // the direction the values change in
+      const glm::vec2 across = ch == 0 ? n : t;  // the direction the values change in
       double ang, coh;
       stripeOrientation(g, ch, 8, ang, coh);
       const double period = stripePeriod(g, ch, across, 8);
@@ -204,7 +209,7 @@ TEST(GpuStripes, OneUpdateEqualsCpuReference) {
 TEST(GpuStripes, PhaseSmoothingKeepsStraightStripesAndRemovesNoise) {
   const int w = 48, h = 40;
   const float angle = 0.4f, d = 6.0f;
-  const glm::vec2 t(std::cos(angle), std::sin(angle)), n(-t.y, t.x);
+  const glm::vec2 t = test::tangentAt(angle), n = test::normalOf(t);
   cv::Mat field(h, w, CV_32FC2);
   cv::Mat truth(h, w, CV_32FC2);
   for (int y = 0; y < h; ++y)

@@ -148,14 +148,14 @@ namespace {
 
 // A straight grid at `angle`, as phases, whose content sits at `origin` (stripe_common.glsl:
 // x0 counts along the normal, x1 along the tangent).
-cv::Mat linearPhases(int w, int h, float angle, cv::Point2f origin, float d) {
-  const cv::Point2f t(std::cos(angle), std::sin(angle)), n(-t.y, t.x);
+cv::Mat linearPhases(int w, int h, float angle, glm::vec2 origin, float d) {
+  const glm::vec2 t = test::tangentAt(angle), n = test::normalOf(t);
   cv::Mat g(h, w, CV_32FC4);
   auto fold = [d](float x) { return x - d * std::floor(x / d); };
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const cv::Point2f q = cv::Point2f(static_cast<float>(x), static_cast<float>(y)) - origin;
-      const float x0 = fold(q.dot(n)), x1 = fold(q.dot(t));
+      const glm::vec2 q = glm::vec2(x, y) - origin;
+      const float x0 = fold(glm::dot(q, n)), x1 = fold(glm::dot(q, t));
       g.at<cv::Vec4f>(y, x) = {std::min(x0, d - x0), std::min(x1, d - x1), x0, x1};
     }
   return g;
@@ -176,11 +176,12 @@ TEST(GpuTemporal, PhasesWarpExactly) {
   Pipeline p(PipelineParams{});
   p.resize(w, h);
   cv::Mat field(h, w, CV_32FC2), tensor(h, w, CV_32FC4);
-  const cv::Vec2f t(std::cos(angle), std::sin(angle));
+  const glm::vec2 t = test::tangentAt(angle);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      field.at<cv::Vec2f>(y, x) = x % 2 ? -t : t;
-      tensor.at<cv::Vec4f>(y, x) = {t[0] * t[0], t[0] * t[1], t[1] * t[1], 0.0f};
+      const glm::vec2 f = x % 2 ? -t : t;
+      field.at<cv::Vec2f>(y, x) = {f.x, f.y};
+      tensor.at<cv::Vec4f>(y, x) = {t.x * t.x, t.x * t.y, t.y * t.y, 0.0f};
     }
   cv::Mat prev = linearPhases(w, h, angle, {0.0f, 0.0f}, d);
   for (int y = 0; y < h; ++y)  // the phases of the flipped columns count the other way
@@ -193,7 +194,7 @@ TEST(GpuTemporal, PhasesWarpExactly) {
   p.setStage(Stage::Tensor, tensor);
   p.setStage(Stage::GridPhase, prev);
   p.keepForNextFrame();
-  const cv::Point2f move(1.3f, -0.6f);  // content moves by this: p came from p - move
+  const glm::vec2 move(1.3f, -0.6f);  // content moves by this: p came from p - move
   p.uploadMotion({cv::Mat(h, w, CV_32FC2, cv::Scalar(-move.x, -move.y)), cv::Mat(h, w, CV_32FC1, cv::Scalar(1.0f))});
   p.warmStartPass();
   const cv::Mat got = p.download(Stage::GridPhase), newField = p.download(Stage::Field);
@@ -202,8 +203,7 @@ TEST(GpuTemporal, PhasesWarpExactly) {
   for (int y = 4; y < h - 4; ++y)
     for (int x = 4; x < w - 4; ++x) {
       const cv::Vec4f a = got.at<cv::Vec4f>(y, x), b = want.at<cv::Vec4f>(y, x);
-      const cv::Vec2f f = newField.at<cv::Vec2f>(y, x);
-      const float s = f.dot(t) < 0 ? -1.0f : 1.0f;  // the phase counts along this pixel's field
+      const float s = glm::dot(test::vec2At(newField, y, x), t) < 0 ? -1.0f : 1.0f;  // the phase counts along this pixel's field
       for (int k : {2, 3}) {
         // Across the period's wrap too: the taps are unwrapped before they are blended.
         worst = std::max(worst, static_cast<double>(std::abs(wrapHalf(s * a[k] - b[k], d))));

@@ -71,14 +71,14 @@ namespace {
 
 // A straight structure grid at `angle` shifted by `offset` px along `dir`, as phases:
 // x0 counts along the normal, x1 along the tangent (stripe_common.glsl).
-cv::Mat shiftedGrid(int w, int h, float angle, cv::Point2f shift, float d) {
-  const cv::Point2f t(std::cos(angle), std::sin(angle)), n(-t.y, t.x);
+cv::Mat shiftedGrid(int w, int h, float angle, glm::vec2 shift, float d) {
+  const glm::vec2 t = test::tangentAt(angle), n = test::normalOf(t);
   cv::Mat g(h, w, CV_32FC4);
   auto fold = [d](float x) { x -= d * std::floor(x / d); return x; };
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const cv::Point2f q = cv::Point2f(static_cast<float>(x), static_cast<float>(y)) - shift;
-      const float x0 = fold(q.dot(n) + 0.37f), x1 = fold(q.dot(t) + 1.21f);
+      const glm::vec2 q = glm::vec2(x, y) - shift;
+      const float x0 = fold(glm::dot(q, n) + 0.37f), x1 = fold(glm::dot(q, t) + 1.21f);
       g.at<cv::Vec4f>(y, x) = {std::min(x0, d - x0), std::min(x1, d - x1), x0, x1};
     }
   return g;
@@ -108,7 +108,7 @@ double toneSpreadUnderShift(const PipelineParams& params, float b, float angle, 
   p.setStage(Stage::Tone, cv::Mat(h, w, CV_32FC1, cv::Scalar(b)));
   p.setStage(Stage::Lines, cv::Mat(h, w, CV_32FC2, cv::Scalar(1.0f, 0.0f)));
   p.setStage(Stage::Field, test::constantField(w, h, angle));
-  const cv::Point2f dir(0.6f, 0.8f);
+  const glm::vec2 dir(0.6f, 0.8f);
   double lo = 1e9, hi = -1e9;
   for (int k = 0; k <= 10; ++k) {
     const cv::Mat g = shiftedGrid(w, h, angle, dir * (0.1f * static_cast<float>(k)), d);
