@@ -82,10 +82,11 @@ add_library(hedcut_core STATIC
 # programs and tests only.
 target_include_directories(hedcut_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                            $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
-target_link_libraries(hedcut_core PUBLIC PkgConfig::EPOXY PkgConfig::EGL OpenCVModules::OpenCV
-                      nlohmann_json::nlohmann_json hedcut_files
-                      # the internal headers use it; the public ones do not
-                      $<BUILD_INTERFACE:glm::glm>)
+# The public headers use OpenCV's Mat and nothing else: the GL loader, EGL, JSON and GLM
+# are the library's own business (a static library's private dependencies still reach the
+# link line, as $<LINK_ONLY:...>).
+target_link_libraries(hedcut_core PUBLIC OpenCVModules::OpenCV hedcut_files
+                      PRIVATE PkgConfig::EPOXY PkgConfig::EGL nlohmann_json::nlohmann_json $<BUILD_INTERFACE:glm::glm>)
 target_compile_options(hedcut_core PRIVATE ${HEDCUT_WARNINGS})
 target_compile_definitions(hedcut_core PUBLIC HEDCUT_VERSION="${PROJECT_VERSION}")
 
@@ -93,7 +94,7 @@ target_compile_definitions(hedcut_core PUBLIC HEDCUT_VERSION="${PROJECT_VERSION}
 # unrolled stripe match in place), for several spacings, validated at build time: the
 # embedding step above checks each file in its default form only. ---
 add_executable(hedcut-shader-variants src/tools/shader_variants.cpp)
-target_link_libraries(hedcut-shader-variants PRIVATE hedcut_core)
+target_link_libraries(hedcut-shader-variants PRIVATE hedcut_core PkgConfig::EPOXY glm::glm)
 target_compile_options(hedcut-shader-variants PRIVATE ${HEDCUT_WARNINGS})
 set(HEDCUT_VARIANTS_STAMP ${CMAKE_CURRENT_BINARY_DIR}/generated/variants.validated)
 add_custom_command(
@@ -110,8 +111,15 @@ add_custom_target(shader-variants ALL DEPENDS ${HEDCUT_VARIANTS_STAMP})
 # --- job/: the video frame loop (decode, flow, GPU, encode on three threads), on both ---
 find_package(Threads REQUIRED)
 add_library(hedcut_job STATIC src/job/video_job.cpp)
-target_link_libraries(hedcut_job PUBLIC hedcut_core hedcut_video PRIVATE Threads::Threads)
+target_link_libraries(hedcut_job PUBLIC hedcut_core
+                      PRIVATE hedcut_video PkgConfig::EPOXY $<BUILD_INTERFACE:glm::glm> Threads::Threads)
 target_compile_options(hedcut_job PRIVATE ${HEDCUT_WARNINGS})
+
+# This build's own programs and tests reach inside (src/, video/): they get what the
+# internal headers include. Not installed.
+add_library(hedcut_internal INTERFACE)
+target_link_libraries(hedcut_internal INTERFACE hedcut_job hedcut_video PkgConfig::EPOXY PkgConfig::EGL
+                      nlohmann_json::nlohmann_json glm::glm)
 
 # --- the installed package: find_package(hedcut) gives hedcut::hedcut (stills,
 # include/hedcut/stylizer.h) and hedcut::video (clips, include/hedcut/video.h); also a
@@ -137,17 +145,17 @@ configure_file(cmake/hedcut.pc.in ${CMAKE_CURRENT_BINARY_DIR}/hedcut.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hedcut.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 add_executable(hedcut src/app/main.cpp src/app/subcommands.cpp)
-target_link_libraries(hedcut PRIVATE hedcut_job CLI11::CLI11 Threads::Threads)
+target_link_libraries(hedcut PRIVATE hedcut_internal CLI11::CLI11 Threads::Threads)
 target_compile_options(hedcut PRIVATE ${HEDCUT_WARNINGS})
 
 add_executable(hedcut-quality src/app/quality_main.cpp)
-target_link_libraries(hedcut-quality PRIVATE hedcut_core CLI11::CLI11)
+target_link_libraries(hedcut-quality PRIVATE hedcut_internal CLI11::CLI11)
 target_compile_options(hedcut-quality PRIVATE ${HEDCUT_WARNINGS})
 
 # hedcut-preview: a GLFW window on the same library (src/preview).
 find_package(glfw3 REQUIRED)
 add_executable(hedcut-preview src/preview/preview_main.cpp)
-target_link_libraries(hedcut-preview PRIVATE hedcut_job glfw CLI11::CLI11)
+target_link_libraries(hedcut-preview PRIVATE hedcut_internal glfw CLI11::CLI11)
 target_compile_options(hedcut-preview PRIVATE ${HEDCUT_WARNINGS})
 install(TARGETS hedcut hedcut-quality hedcut-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -181,7 +189,7 @@ endif()
 if(HEDCUT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(hedcut-bench bench/bench_pipeline.cpp)
-  target_link_libraries(hedcut-bench PRIVATE hedcut_core benchmark::benchmark)
+  target_link_libraries(hedcut-bench PRIVATE hedcut_internal benchmark::benchmark)
   target_compile_options(hedcut-bench PRIVATE ${HEDCUT_WARNINGS})
   target_compile_definitions(hedcut-bench PRIVATE HEDCUT_CLIPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/clips")
 endif()

@@ -9,14 +9,14 @@ set(HEDCUT_TEST_DATA_DEFS
 # Unit tests: no GL needed.
 add_executable(hedcut-unit-tests
   unit/test_grid_math.cpp unit/test_mba.cpp unit/test_image_io.cpp unit/test_metrics.cpp)
-target_link_libraries(hedcut-unit-tests PRIVATE hedcut_core GTest::gtest_main)
+target_link_libraries(hedcut-unit-tests PRIVATE hedcut_internal GTest::gtest_main)
 target_compile_definitions(hedcut-unit-tests PRIVATE ${HEDCUT_TEST_DATA_DEFS})
 gtest_discover_tests(hedcut-unit-tests DISCOVERY_TIMEOUT 60)
 
 # GPU tests: need an EGL context; each reports SKIP (exit 77) when none can be made.
 add_executable(hedcut-gpu-tests gpu/gpu_main.cpp gpu/test_stripes.cpp gpu/test_jfa.cpp gpu/test_tone.cpp
   gpu/test_pipeline.cpp gpu/test_quality.cpp gpu/test_temporal.cpp gpu/test_video_job.cpp)
-target_link_libraries(hedcut-gpu-tests PRIVATE hedcut_job GTest::gtest)
+target_link_libraries(hedcut-gpu-tests PRIVATE hedcut_internal GTest::gtest)
 target_compile_definitions(hedcut-gpu-tests PRIVATE ${HEDCUT_TEST_DATA_DEFS})
 foreach(suite GpuStripes GpuJfa GpuTone GpuPipeline GpuProgram GpuGolden GpuQuality GpuTemporal VideoJob)
   add_test(NAME ${suite} COMMAND hedcut-gpu-tests --gtest_filter=${suite}.*)

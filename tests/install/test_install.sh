@@ -15,6 +15,11 @@ check "the public headers are installed" test -f "$OUT/prefix/include/hedcut/sty
 check "no internal header is installed" bash -c "! ls '$OUT/prefix/include/hedcut' | grep -qv -e '^stylizer.h$' -e '^video.h$' -e '^params.h$' -e '^errors.h$'"
 check "the CMake package and the pkg-config file are installed" test -f "$OUT/prefix/lib/cmake/hedcut/hedcutConfig.cmake" -a -f "$OUT/prefix/lib/pkgconfig/hedcut.pc"
 check "pkg-config finds it" env PKG_CONFIG_PATH="$OUT/prefix/lib/pkgconfig" pkg-config --exists hedcut
+# The GL loader, EGL and JSON are the library's own: callers link them (static
+# libraries) but do not compile against them.
+TARGETS="$OUT/prefix/lib/cmake/hedcut/hedcutTargets.cmake"
+check "callers get the GL loader, EGL and JSON as link-only dependencies" \
+  bash -c "grep -q 'LINK_ONLY:PkgConfig::EPOXY' '$TARGETS' && ! grep -E '(\"|;)(PkgConfig::EPOXY|PkgConfig::EGL|nlohmann_json::nlohmann_json)' '$TARGETS'"
 
 # The build's own compiler and link flags (the sanitizer build's libraries need theirs).
 cache() { sed -n "s/^$1:[A-Z]*=//p" "$BUILD/CMakeCache.txt"; }
