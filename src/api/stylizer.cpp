@@ -35,13 +35,12 @@ cv::Mat Stylizer::stylize(const cv::Mat& picture) {
   if (picture.empty()) throw std::invalid_argument("hedcut::Stylizer: an empty picture");
   if (picture.depth() != CV_8U || (picture.channels() != 1 && picture.channels() != 3))
     throw std::invalid_argument("hedcut::Stylizer: the picture must be 8-bit gray or BGR");
-  if (const std::string why = gpu::textureLimitReason(picture.cols, picture.rows, impl_->context.info().maxTextureSize);
-      !why.empty())
-    throw std::invalid_argument("hedcut::Stylizer: " + why);
   cv::Mat bgr = picture;
   if (picture.channels() == 1) cv::cvtColor(picture, bgr, cv::COLOR_GRAY2BGR);
   try {
     return io::toU8(impl_->pipeline.run(bgr));
+  } catch (const gpu::FrameSizeError& e) {
+    throw std::invalid_argument(std::string("hedcut::Stylizer: ") + e.what());
   } catch (const gpu::GlError& e) {
     throw GpuUnavailable(e.what());
   }

@@ -16,6 +16,11 @@ namespace hedcut::gpu {
 struct GlError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// A frame the GPU cannot hold (no pixels, or a side past GL_MAX_TEXTURE_SIZE): the
+// caller's input is at fault, not the GPU.
+struct FrameSizeError : GlError {
+  using GlError::GlError;
+};
 
 // Drains glGetError; throws naming `where` if anything was pending.
 void checkGl(const char* where);

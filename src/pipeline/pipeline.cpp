@@ -78,8 +78,9 @@ Pipeline::Pipeline(const PipelineParams& params)
 }
 
 void Pipeline::resize(int w, int h) {
-  if (w <= 0 || h <= 0) throw gpu::GlError(std::to_string(w) + "x" + std::to_string(h) + " frame has no pixels");
-  if (const std::string why = gpu::textureLimitReason(w, h, maxTextureSize_); !why.empty()) throw gpu::GlError(why);
+  if (w <= 0 || h <= 0) throw gpu::FrameSizeError(std::to_string(w) + "x" + std::to_string(h) + " frame has no pixels");
+  if (const std::string why = gpu::textureLimitReason(w, h, maxTextureSize_); !why.empty())
+    throw gpu::FrameSizeError(why);
   if (w != width_ || h != height_) hasPrevious_ = false;
   width_ = w;
   height_ = h;

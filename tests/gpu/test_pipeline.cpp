@@ -184,3 +184,14 @@ void main() {
   const std::vector<float> out = dst.download(1);
   for (size_t i = 0; i < out.size(); ++i) ASSERT_FLOAT_EQ(out[i], 0.5f * static_cast<float>(i)) << i;
 }
+
+// A frame the GPU cannot hold is the input's fault, told apart from a GPU failure
+// (Stylizer turns it into std::invalid_argument, the CLI into a line naming the file).
+TEST(GpuPipeline, FramesTheGpuCannotHoldAreASizeError) {
+  Pipeline p(PipelineParams{});
+  GLint maxSide = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxSide);
+  EXPECT_THROW(p.resize(maxSide + 1, 4), gpu::FrameSizeError);
+  EXPECT_THROW(p.resize(0, 4), gpu::FrameSizeError);
+  EXPECT_NO_THROW(p.resize(16, 8));
+}
