@@ -30,9 +30,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;  // a usage error (or --help / --version): what bad arguments should give
   }
   const auto& p = o.params;
-  for (float v : {p.sMax, p.delta, p.toneSigma, p.fdog.tau, p.styleHysteresis, p.fdog.hysteresis, p.fieldBlend,
-                  p.refineThreshold})
+  for (float v : {p.sMaxRelative, p.lineScale, p.delta, p.toneSigma, p.fdog.tau, p.styleHysteresis, p.fdog.hysteresis,
+                  p.fieldBlend, p.refineThreshold})
     if (!std::isfinite(v) || v < 0.0f) __builtin_trap();
+  // s_max: unset (-1, the relative form applies) or a finite absolute size.
+  if (!std::isfinite(p.sMax) || (p.sMax < 0.0f && p.sMax != -1.0f) || !(p.effectiveSMax() >= 0.0f)) __builtin_trap();
+  if (o.dotsAcross < 0 || o.dotsAcross == 1) __builtin_trap();
   if (!std::isfinite(o.video.startSeconds) || o.video.startSeconds < 0.0) __builtin_trap();
   if (p.spacing < 2 || p.spacing > 64 || p.iterations < 0 || p.iterations > 100 || p.isophoteLevels < 0 ||
       p.isophoteLevels > 4 || o.video.crf < 0 || o.video.crf > 51 || o.video.maxFrames == 0 || o.maxPixels == 0)

@@ -42,7 +42,15 @@ struct PipelineParams {
   // paper; docs/method.md §6, shaders/phase_smooth.comp). 0: off.
   int phaseSmoothing = 1;
   int isophoteLevels = 3;        // q (§4.1), 0..4; 0 and 1 add no isophotes
-  float sMax = 3.0f;             // hatching where the dot radius exceeds this (§6.3)
+  // Hatching where the dot radius exceeds s_max (§6.3). Given relative to the spacing by
+  // default, so one setting looks the same at every d: s_max = sMaxRelative x d, the
+  // paper's 3 px at d = 6. An absolute sMax (px, >= 0) wins over it.
+  float sMax = -1.0f;
+  float sMaxRelative = 0.5f;
+  // Width of the feature lines: FDoG's sigma_c and sigma_m are multiplied by this; 0 (the
+  // default) follows the spacing, d / 6, so lines keep their weight against the grid at
+  // every d (Kang et al.'s sigmas at d = 6).
+  float lineScale = 0.0f;
   float styleHysteresis = 0.1f;  // video: where the previous frame hatched, hatching goes on
                                  // down to s_max - this (px) (render.comp)
   float delta = 1.0f;            // antialiasing: the pixel footprint square side whose covered share is the ink (§6.1, render.comp)
@@ -69,6 +77,20 @@ struct PipelineParams {
   FdogParams fdog;
 
   int effectiveRadius() const { return radius > 0 ? radius : spacing; }
+  float effectiveSMax() const { return sMax >= 0.0f ? sMax : sMaxRelative * static_cast<float>(spacing); }
+  float effectiveLineScale() const { return lineScale > 0.0f ? lineScale : static_cast<float>(spacing) / 6.0f; }
+  // The feature lines' local share of ink is their line map blurred at this sigma (px):
+  // a third of the spacing, the scale at which primitives share out the tone (render.comp).
+  float lineShadeSigma() const { return static_cast<float>(spacing) / 3.0f; }
 };
+
+// The spacing that puts `dotsAcross` dots across the shorter side of a width x height
+// picture, within the spacings the pipeline takes (2 to 64 px): a 200-px thumbnail and a
+// 2048-px scan then both read as hedcuts instead of a few blobs or a photo halftone.
+inline int spacingForDotsAcross(int width, int height, int dotsAcross) {
+  const int side = width < height ? width : height;
+  const int d = static_cast<int>(static_cast<double>(side) / static_cast<double>(dotsAcross) + 0.5);
+  return d < 2 ? 2 : (d > 64 ? 64 : d);
+}
 
 }  // namespace hedcut

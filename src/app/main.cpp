@@ -263,7 +263,10 @@ int main(int argc, char** argv) {
                      tty ? "   " : "\n");
         if (perFrame) std::fflush(stderr);
       };
-    const auto r = hedcut::job::runVideoJob(job, params, reader, gStop, cb);
+    hedcut::PipelineParams videoParams = params;
+    if (o.dotsAcross > 0)
+      videoParams.spacing = hedcut::spacingForDotsAcross(reader.info().width, reader.info().height, o.dotsAcross);
+    const auto r = hedcut::job::runVideoJob(job, videoParams, reader, gStop, cb);
     if (!job.quiet && tty && lastReport > -1e9) std::fprintf(stderr, "\r%60s\r", "");
     gGraceful.store(false);
     if (r.corruptPackets > 0)
@@ -321,7 +324,9 @@ int main(int argc, char** argv) {
         !why.empty())
       return fail(in, why);
 
-    hedcut::Pipeline pipeline(params);
+    hedcut::PipelineParams stillParams = params;
+    if (o.dotsAcross > 0) stillParams.spacing = hedcut::spacingForDotsAcross(bgr.cols, bgr.rows, o.dotsAcross);
+    hedcut::Pipeline pipeline(stillParams);
     pipeline.setSynchronousTiming(timings);
     // A progress line once a still takes more than a second (a large scan), on a terminal.
     const auto t0 = std::chrono::steady_clock::now();

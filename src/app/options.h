@@ -37,8 +37,16 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
       ->check(CLI::Range(0, 8))->capture_default_str();
   app.add_option("-q,--isophotes", p.isophoteLevels, "isophote quantisation levels q (0 = none)")
       ->check(CLI::Range(0, 4))->capture_default_str();
-  app.add_option("--smax", p.sMax, "hatch where the dot radius exceeds this; 0 = pure hatching")
-      ->check(finite())->check(CLI::Range(0.0f, 1000.0f))->capture_default_str();
+  app.add_option("--smax", p.sMax,
+                 "hatch where the dot radius exceeds this many pixels; 0 = pure hatching. Given, it wins over "
+                 "--smax-rel (default: --smax-rel x d)")
+      ->check(finite())->check(CLI::Range(0.0f, 1000.0f));
+  app.add_option("--smax-rel", p.sMaxRelative,
+                 "s_max as a share of the spacing d, the same look at every d (the paper's 3 px at d = 6)")
+      ->check(finite())->check(CLI::Range(0.0f, 100.0f))->capture_default_str();
+  app.add_option("--line-scale", p.lineScale,
+                 "feature-line width: a factor on FDoG's sigmas; 0 = d / 6, lines that keep their weight at every d")
+      ->check(finite())->check(CLI::Range(0.0f, 16.0f))->capture_default_str();
   app.add_option("--delta", p.delta, "antialiasing: ink is the covered share of a delta x delta px square about each pixel (0 = hard)")
       ->check(finite())->check(CLI::Range(0.0f, 8.0f))->capture_default_str();
   app.add_option("--tone-sigma", p.toneSigma, "Gaussian smoothing of the tone map, pixels")

@@ -61,12 +61,15 @@ inline double shortest(float v) {
 }
 
 inline nlohmann::json presetJson(const PipelineParams& p) {
-  return {{"spacing", p.spacing},          {"radius", p.radius},
-          {"iterations", p.iterations},    {"isophotes", p.isophoteLevels},
-          {"smax", shortest(p.sMax)},                {"delta", shortest(p.delta)},
-          {"tone-sigma", shortest(p.toneSigma)},     {"seed", p.seed},
-          {"no-lines", !p.drawLines},      {"etf-iterations", p.etf.iterations},
-          {"fdog-tau", shortest(p.fdog.tau)},        {"mba-cell", p.mbaFinestCell}};
+  nlohmann::json j = {{"spacing", p.spacing},          {"radius", p.radius},
+                      {"iterations", p.iterations},    {"isophotes", p.isophoteLevels},
+                      {"smax-rel", shortest(p.sMaxRelative)},    {"delta", shortest(p.delta)},
+                      {"tone-sigma", shortest(p.toneSigma)},     {"seed", p.seed},
+                      {"no-lines", !p.drawLines},      {"etf-iterations", p.etf.iterations},
+                      {"fdog-tau", shortest(p.fdog.tau)},        {"mba-cell", p.mbaFinestCell},
+                      {"line-scale", shortest(p.lineScale)}};
+  if (p.sMax >= 0.0f) j["smax"] = shortest(p.sMax);  // an absolute s_max, when one was set
+  return j;
 }
 
 // CLI11 words a preset key that names no option as an INI error; says it as ours.

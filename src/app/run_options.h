@@ -20,6 +20,7 @@ struct RunOptions {
   std::vector<std::string> inputs;
   std::string output, debugDir, logLevel = "info", progress = "auto";
   std::uint64_t maxPixels = 40'000'000;
+  int dotsAcross = 0;  // > 0: the spacing from each input's size (spacingForDotsAcross)
   bool gpuInfo = false, timings = false, overwrite = false, noOverwrite = false;
   job::VideoJobOptions video;
 };
@@ -38,6 +39,11 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
   app.add_flag("-n,--no-overwrite", o.noOverwrite, "never replace an existing output (the default, made explicit)")
       ->excludes(yes);
   addPipelineOptions(app, o.params);
+  app.add_option("--dots-across", o.dotsAcross,
+                 "choose the spacing d for each input so that its shorter side is N dots across (d = side / N, "
+                 "2 to 64 px): a thumbnail and a large scan both come out as hedcuts; excludes -d")
+      ->check(CLI::Range(2, 100000))
+      ->excludes(app.get_option("--spacing"));
   addPresetOption(app);
   app.add_option("--debug-dir", o.debugDir, "stills: write every intermediate stage as a PNG into this folder");
   app.add_option("--max-pixels", o.maxPixels, "refuse a still, or a video's frames, with more pixels than this (checked "

@@ -57,7 +57,8 @@ void LineStage::lineMap(const gpu::Texture& lum, const FrameMotion* warm) {
   ScopedPass pass(timer_, "fdog");
   // f = G_sc - rho G_ss over the taps of the wider one, ss = 1.6 sc (Kang et al. 2007,
   // Eq. 7), each normalised over them.
-  const float sc = params_.fdog.sigmaC;
+  // Kang et al.'s sigmas at d = 6, scaled so that lines keep their weight at any spacing.
+  const float sc = params_.fdog.sigmaC * params_.effectiveLineScale();
   const int half = gaussianRadius(1.6f * sc);
   std::vector<float> k = normalisedHalf(gaussianHalf(1.6f * sc, half));
   const std::vector<float> gc = normalisedHalf(gaussianHalf(sc, half));
@@ -67,7 +68,7 @@ void LineStage::lineMap(const gpu::Texture& lum, const FrameMotion* warm) {
   dog_.sample("uEtf", etfMap);
   dog_.image("uDog", dog, GL_WRITE_ONLY);
   dog_.dispatch2D(w_, h_);
-  flow_.set("uWeights", gaussianHalf(params_.fdog.sigmaM));
+  flow_.set("uWeights", gaussianHalf(params_.fdog.sigmaM * params_.effectiveLineScale()));
   flow_.set("uTau", params_.fdog.tau);
   flow_.set("uWarm", warm ? 1 : 0);
   flow_.set("uHysteresis", params_.fdog.hysteresis);

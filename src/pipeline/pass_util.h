@@ -15,9 +15,6 @@ namespace hedcut::detail {
 constexpr int kRefineBlock = 4;
 // REFINE_TILE: the masked stripe passes' tiles, one 16 x 16 work group each.
 constexpr int kRefineTile = 16;
-// The feature lines' local share of ink is their line map blurred at this sigma (px): about
-// a third of the default spacing, the scale at which primitives share out the tone.
-constexpr float kLineShadeSigma = 2.0f;
 
 // Every program of programVariants(params), compiled once. Stages look theirs up by key
 // when they are made, never per pass.

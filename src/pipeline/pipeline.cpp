@@ -32,13 +32,13 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   const std::pair<const char*, std::string> programs[] = {
       {"luminance.comp", ""},
       {"gauss_blur.comp", define("HALF", detail::gaussianRadius(params.toneSigma))},
-      {"gauss_blur.comp#lines", define("HALF", detail::gaussianRadius(detail::kLineShadeSigma))},
+      {"gauss_blur.comp#lines", define("HALF", detail::gaussianRadius(params.lineShadeSigma()))},
       {"etf_init.comp", ""},
       {"etf_warm.comp", ""},
       {"etf_smooth.comp", etf},
       {"etf_smooth.comp#first", etf + "#define FIRST_PASS 1\n"},
-      {"fdog_dog.comp", define("HALF", detail::gaussianRadius(1.6f * params.fdog.sigmaC))},
-      {"fdog_flow.comp", define("HALF", detail::gaussianRadius(params.fdog.sigmaM))},
+      {"fdog_dog.comp", define("HALF", detail::gaussianRadius(1.6f * params.fdog.sigmaC * params.effectiveLineScale()))},
+      {"fdog_flow.comp", define("HALF", detail::gaussianRadius(params.fdog.sigmaM * params.effectiveLineScale()))},
       {"fdog_aa.comp", ""},
       {"features.comp", ""},
       {"mba_eval.comp", ""},
@@ -112,6 +112,7 @@ const gpu::Texture& Pipeline::tex(Stage s) const {
     case Stage::GridPhase: return grid_.grid;
     case Stage::Refine: return warm_.refineDist;
     case Stage::Output: return render_.output;
+    case Stage::Style: return render_.style;
   }
   return render_.output;
 }

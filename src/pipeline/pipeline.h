@@ -44,6 +44,7 @@ enum class Stage {
   Refine,     // R, one texel per refine block: distance in blocks to a block flagged for
               // refining on the last warm frame (refine_flags.comp)
   Output,     // R: the rendered frame in [0, 1]
+  Style,      // R: 1 where the last render hatched, 0 where it drew dots (§6.3)
 };
 
 // Every compute program the pipeline compiles for `params`, with its generated defines

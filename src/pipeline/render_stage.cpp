@@ -17,11 +17,11 @@ void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const 
   ScopedPass pass(timer_, "render");
   if (params_.drawLines) {
     // The lines' local white share, which the primitives' tone is divided by (render.comp).
-    blur_.set("uWeights", normalisedHalf(gaussianHalf(kLineShadeSigma)));
+    blur_.set("uWeights", normalisedHalf(gaussianHalf(params_.lineShadeSigma())));
     separable(blur_, blur_, lines, scratch, lineShade, w_, h_);
   }
   render_.set("uSpacing", static_cast<float>(params_.spacing));
-  render_.set("uSMax", params_.sMax);
+  render_.set("uSMax", params_.effectiveSMax());
   render_.set("uDelta", params_.delta);
   render_.set("uDotModel", params_.dotModel == DotModel::Exact ? 1 : 0);
   render_.set("uDrawLines", params_.drawLines ? 1 : 0);

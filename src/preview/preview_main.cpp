@@ -85,8 +85,12 @@ void onKey(GLFWwindow* w, int key, int, int action, int mods) {
     changed = false;  // a running clip keeps the settings it started with
   } else if (key == GLFW_KEY_EQUAL || key == GLFW_KEY_KP_ADD) p.spacing = std::min(p.spacing + 1, 64);
   else if (key == GLFW_KEY_MINUS || key == GLFW_KEY_KP_SUBTRACT) p.spacing = std::max(p.spacing - 1, 2);
-  else if (key == GLFW_KEY_RIGHT_BRACKET) p.sMax = std::min(p.sMax + 0.25f, 100.0f);
-  else if (key == GLFW_KEY_LEFT_BRACKET) p.sMax = std::max(p.sMax - 0.25f, 0.0f);
+  // s_max keys change the relative form, so the look holds when the spacing keys follow;
+  // an absolute s_max (--smax) is changed as such.
+  else if (key == GLFW_KEY_RIGHT_BRACKET && p.sMax >= 0.0f) p.sMax = std::min(p.sMax + 0.25f, 100.0f);
+  else if (key == GLFW_KEY_LEFT_BRACKET && p.sMax >= 0.0f) p.sMax = std::max(p.sMax - 0.25f, 0.0f);
+  else if (key == GLFW_KEY_RIGHT_BRACKET) p.sMaxRelative = std::min(p.sMaxRelative + 1.0f / 24.0f, 16.0f);
+  else if (key == GLFW_KEY_LEFT_BRACKET) p.sMaxRelative = std::max(p.sMaxRelative - 1.0f / 24.0f, 0.0f);
   else if (key == GLFW_KEY_I) p.isophoteLevels = (p.isophoteLevels + (shift ? 4 : 1)) % 5;
   else if (key == GLFW_KEY_T) p.iterations = std::clamp(p.iterations + (shift ? -1 : 1), 1, 30);
   else if (key == GLFW_KEY_F) p.etf.iterations = std::clamp(p.etf.iterations + (shift ? -1 : 1), 0, 10);
@@ -112,7 +116,7 @@ std::string title(const State& s, double ms) {
   char buf[256];
   std::snprintf(buf, sizeof buf,
                 "hedcut-preview: %s | d %d  s_max %.2f  isophotes %d  iterations %d  ETF %d  lines %s | %.0f ms",
-                kViews[s.view].name, s.params.spacing, static_cast<double>(s.params.sMax), s.params.isophoteLevels,
+                kViews[s.view].name, s.params.spacing, static_cast<double>(s.params.effectiveSMax()), s.params.isophoteLevels,
                 s.params.iterations, s.params.etf.iterations, s.params.drawLines ? "on" : "off", ms);
   return buf;
 }

@@ -46,4 +46,14 @@ check "a preset gives the same bytes as its options" cmp -s "$OUT/preset.png" "$
 check "a preset changes the output" bash -c "! cmp -s '$OUT/preset.png' '$OUT/a.png'"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/override.png" --preset "$OUT/p.json" -d 6 --smax 3 --loglevel warning
 check "options on the command line override the preset" cmp -s "$OUT/override.png" "$OUT/a.png"
+# --dots-across: the spacing from the input's size (chelsea is 300 px on its shorter side).
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/across50.png" --dots-across 50 --loglevel warning
+check "--dots-across 50 on a 300-px side is -d 6" cmp -s "$OUT/across50.png" "$OUT/a.png"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/across25.png" --dots-across 25 --loglevel warning
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/d12.png" -d 12 --loglevel warning
+check "--dots-across 25 on a 300-px side is -d 12" cmp -s "$OUT/across25.png" "$OUT/d12.png"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/d12abs.png" -d 12 --smax 3 --loglevel warning
+check "an absolute --smax wins over the relative default" bash -c "! cmp -s '$OUT/d12abs.png' '$OUT/d12.png'"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/d12rel.png" -d 12 --smax 6 --loglevel warning
+check "--smax 6 at d 12 is the relative default" cmp -s "$OUT/d12rel.png" "$OUT/d12.png"
 summary

@@ -195,3 +195,55 @@ TEST(GpuPipeline, FramesTheGpuCannotHoldAreASizeError) {
   EXPECT_THROW(p.resize(0, 4), gpu::FrameSizeError);
   EXPECT_NO_THROW(p.resize(16, 8));
 }
+
+namespace {
+// A horizontal tone ramp from black to white, w x h, as BGR.
+cv::Mat toneRamp(int w, int h) {
+  cv::Mat img(h, w, CV_8UC3);
+  for (int x = 0; x < w; ++x) img.col(x).setTo(cv::Scalar::all(std::round(255.0 * x / (w - 1))));
+  return img;
+}
+double hatchShare(const PipelineParams& params, const cv::Mat& img) {
+  Pipeline p(params);
+  p.run(img);
+  return cv::mean(p.download(Stage::Style))[0];
+}
+// The share of line pixels (line map below 0.5) on a black disc of radius r on white.
+double lineShare(const PipelineParams& params, int size, int r) {
+  cv::Mat img(size, size, CV_8UC3, cv::Scalar::all(255));
+  cv::circle(img, {size / 2, size / 2}, r, cv::Scalar::all(0), cv::FILLED, cv::LINE_AA);
+  Pipeline p(params);
+  p.run(img);
+  cv::Mat lines = p.download(Stage::Lines), ch;
+  cv::extractChannel(lines, ch, 0);
+  return cv::mean(ch < 0.5f)[0] / 255.0;
+}
+}  // namespace
+
+// s_max relative to the spacing (the default, s_max = d / 2): the same picture at twice
+// the size and twice the spacing hatches the same share of a tone ramp, within 0.02; an
+// absolute s_max of 3 px at d = 12 hatches far more (what made a portrait at -d 12 turn
+// to cross-hatching), so the check can tell.
+TEST(GpuPipeline, RelativeStyleHatchesTheSameShareAtEverySpacing) {
+  const double at6 = hatchShare(PipelineParams{.spacing = 6, .drawLines = false}, toneRamp(360, 96));
+  const double at12 = hatchShare(PipelineParams{.spacing = 12, .drawLines = false}, toneRamp(720, 192));
+  const double absolute12 = hatchShare(PipelineParams{.spacing = 12, .sMax = 3.0f, .drawLines = false}, toneRamp(720, 192));
+  std::printf("[ style    ] hatched share of a tone ramp: d 6 %.3f, d 12 %.3f; d 12 with s_max 3 px %.3f\n", at6, at12,
+              absolute12);
+  EXPECT_GT(at6, 0.1);
+  EXPECT_NEAR(at12, at6, 0.02);
+  EXPECT_GT(absolute12, at6 + 0.2);
+}
+
+// Feature lines follow the spacing (lineScale 0: FDoG's sigmas x d / 6): a disc at twice
+// the size and twice the spacing has the same share of line pixels within 25 %; with the
+// sigmas fixed (lineScale 1) the lines stay thin and the share halves.
+TEST(GpuPipeline, LinesKeepTheirWeightAtEverySpacing) {
+  const double at6 = lineShare(PipelineParams{.spacing = 6}, 200, 50);
+  const double at12 = lineShare(PipelineParams{.spacing = 12}, 400, 100);
+  const double fixed12 = lineShare(PipelineParams{.spacing = 12, .lineScale = 1.0f}, 400, 100);
+  std::printf("[ lines    ] line pixels: d 6 %.4f, d 12 %.4f, d 12 with fixed sigmas %.4f\n", at6, at12, fixed12);
+  EXPECT_GT(at6, 0.005);
+  EXPECT_NEAR(at12 / at6, 1.0, 0.25);
+  EXPECT_LT(fixed12 / at6, 0.75);
+}
