@@ -67,7 +67,7 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
   AVPixelFormat pixFmt = AV_PIX_FMT_YUV420P;
   if (imageSequence_) {
     codec = avcodec_find_encoder(AV_CODEC_ID_PNG);
-    pixFmt = AV_PIX_FMT_GRAY8;
+    pixFmt = config.colour ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_GRAY8;
     padW_ = config.width;
     padH_ = config.height;
   } else {
@@ -219,9 +219,13 @@ void VideoWriter::write(const cv::Mat& in, int64_t pts) {
       int* inv = nullptr;
       int* table = nullptr;
       int srcRange = 0, dstRange = 0, brightness = 0, contrast = 0, saturation = 0;
-      if (sws_getColorspaceDetails(sws_.get(), &inv, &srcRange, &table, &dstRange, &brightness, &contrast, &saturation) >= 0)
-        sws_setColorspaceDetails(sws_.get(), inv, 1, table, enc_->color_range == AVCOL_RANGE_JPEG ? 1 : 0, brightness,
+      if (sws_getColorspaceDetails(sws_.get(), &inv, &srcRange, &table, &dstRange, &brightness, &contrast, &saturation) >= 0) {
+        // Colour frames (--ink, --paper) go through the matrix the stream is tagged with
+        // (gray ones have the same Y under every matrix).
+        const int* matrix = sws_getCoefficients(enc_->colorspace == AVCOL_SPC_BT709 ? SWS_CS_ITU709 : SWS_CS_ITU601);
+        sws_setColorspaceDetails(sws_.get(), inv, 1, matrix, enc_->color_range == AVCOL_RANGE_JPEG ? 1 : 0, brightness,
                                  contrast, saturation);
+      }
     }
     swsFormat_ = src;
   }

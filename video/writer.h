@@ -42,6 +42,9 @@ struct WriterConfig {
   AVColorPrimaries colorPrimaries = AVCOL_PRI_UNSPECIFIED;
   AVColorTransferCharacteristic colorTransfer = AVCOL_TRC_UNSPECIFIED;
   AVColorSpace colorSpace = AVCOL_SPC_UNSPECIFIED;
+  // The frames are colour (BGR): image sequences are written as RGB PNGs instead of gray
+  // ones (H.264 is yuv420p either way).
+  bool colour = false;
 };
 
 class VideoWriter {

@@ -2,6 +2,7 @@
 // Every parameter of the per-frame pipeline, with the paper's defaults (§7.2: d = r = 6,
 // five iterations, s_max = 3, q = 3 isophote levels, delta = 1 px) and Kang et al.'s for
 // the line drawing. Filled with designated initialisers; never global.
+#include <array>
 #include <cstdint>
 
 namespace hedcut {
@@ -71,11 +72,16 @@ struct PipelineParams {
   float refineRiseWeight = 0.5f;
   int refreshPeriod = 128;       // video: each block of a kept grid is synthesised again once
                                  // in this many warm frames (0: never; refine_flags.comp)
+  // Output colours, 8-bit RGB: the ink and the paper. Black on white gives 8-bit gray
+  // output; any other pair gives colour (stills and video).
+  std::array<std::uint8_t, 3> ink{0, 0, 0};
+  std::array<std::uint8_t, 3> paper{255, 255, 255};
   StripeWindow window = StripeWindow::Split;
   DotModel dotModel = DotModel::AppendixB;
   EtfParams etf;
   FdogParams fdog;
 
+  bool grayOutput() const { return ink == std::array<std::uint8_t, 3>{0, 0, 0} && paper == std::array<std::uint8_t, 3>{255, 255, 255}; }
   int effectiveRadius() const { return radius > 0 ? radius : spacing; }
   float effectiveSMax() const { return sMax >= 0.0f ? sMax : sMaxRelative * static_cast<float>(spacing); }
   float effectiveLineScale() const { return lineScale > 0.0f ? lineScale : static_cast<float>(spacing) / 6.0f; }

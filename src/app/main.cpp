@@ -338,7 +338,7 @@ int main(int argc, char** argv) {
         progressShown = true;
         std::fprintf(stderr, "\rhedcut: %s: %-12s %5.1f s", in.c_str(), pass.c_str(), el);
       });
-    const cv::Mat result = hedcut::io::toU8(pipeline.run(bgr));
+    const cv::Mat result = hedcut::io::toOutput(pipeline.run(bgr), stillParams.ink, stillParams.paper);
     if (progressShown) std::fprintf(stderr, "\r%*s\r", static_cast<int>(in.size()) + 32, "");
     if (out == "-") {
       const std::vector<uchar> png = hedcut::io::encodeImage("-", result);

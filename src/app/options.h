@@ -4,7 +4,12 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <array>
+#include <cctype>
+#include <cstdint>
+#include <cstdio>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "core/params.h"
@@ -22,6 +27,38 @@ inline CLI::Validator finite() {
         return {};
       },
       "");
+}
+
+// A colour: #rrggbb, #rgb (hex, the # optional) or one of a few names. Empty on a bad one.
+inline std::optional<std::array<std::uint8_t, 3>> parseColour(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  static const std::map<std::string, std::string> names{
+      {"black", "000000"}, {"white", "ffffff"}, {"cream", "f5ecd7"}, {"sepia", "704214"},
+      {"navy", "1f2a44"},  {"red", "b3261e"},   {"blue", "1d4e89"},  {"green", "2e6b3a"}};
+  if (auto it = names.find(s); it != names.end()) s = it->second;
+  if (!s.empty() && s[0] == '#') s.erase(0, 1);
+  if (s.size() == 3) s = {s[0], s[0], s[1], s[1], s[2], s[2]};
+  if (s.size() != 6 || s.find_first_not_of("0123456789abcdef") != std::string::npos) return std::nullopt;
+  std::array<std::uint8_t, 3> rgb{};
+  for (size_t i = 0; i < 3; ++i) rgb[i] = static_cast<std::uint8_t>(std::stoi(s.substr(2 * i, 2), nullptr, 16));
+  return rgb;
+}
+
+inline std::string colourText(const std::array<std::uint8_t, 3>& rgb) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", rgb[0], rgb[1], rgb[2]);
+  return buf;
+}
+
+inline void addColourOption(CLI::App& app, const char* name, std::array<std::uint8_t, 3>& target, const char* help) {
+  app.add_option_function<std::string>(name, [&target](const std::string& v) { target = *parseColour(v); }, help)
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            return parseColour(v) ? std::string() : "not a colour (#rrggbb, #rgb, or black, white, cream, sepia, navy, "
+                                                     "red, blue, green): " + v;
+          },
+          "COLOUR"))
+      ->default_str(colourText(target));
 }
 
 inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
@@ -53,6 +90,8 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
       ->check(finite())->check(CLI::Range(0.0f, 20.0f))->capture_default_str();
   app.add_option("--seed", p.seed, "seed of the hashed t1 start")->capture_default_str();
   app.add_flag("!--no-lines", p.drawLines, "leave the feature lines out of the output");
+  addColourOption(app, "--ink", p.ink, "ink colour; with anything but black ink on white paper the output is colour");
+  addColourOption(app, "--paper", p.paper, "paper colour");
   const std::map<std::string, StripeWindow> windows{{"split", StripeWindow::Split}, {"paper", StripeWindow::Paper}};
   app.add_option("--window", p.window, "stripe window: split (fast) or paper (full oriented window)")
       ->transform(CLI::CheckedTransformer(windows, CLI::ignore_case))->capture_default_str();

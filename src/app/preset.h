@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "app/options.h"
 #include "hedcut/params.h"
 
 namespace hedcut::app {
@@ -69,6 +70,10 @@ inline nlohmann::json presetJson(const PipelineParams& p) {
                       {"fdog-tau", shortest(p.fdog.tau)},        {"mba-cell", p.mbaFinestCell},
                       {"line-scale", shortest(p.lineScale)}};
   if (p.sMax >= 0.0f) j["smax"] = shortest(p.sMax);  // an absolute s_max, when one was set
+  if (!p.grayOutput()) {
+    j["ink"] = colourText(p.ink);
+    j["paper"] = colourText(p.paper);
+  }
   return j;
 }
 

@@ -295,4 +295,22 @@ cv::Mat toU8(const cv::Mat& f) {
   return out;
 }
 
+cv::Mat toOutput(const cv::Mat& f, const std::array<std::uint8_t, 3>& inkRgb, const std::array<std::uint8_t, 3>& paperRgb) {
+  if (inkRgb == std::array<std::uint8_t, 3>{0, 0, 0} && paperRgb == std::array<std::uint8_t, 3>{255, 255, 255}) return toU8(f);
+  CV_Assert(f.type() == CV_32FC1);
+  cv::Mat out(f.size(), CV_8UC3);
+  for (int y = 0; y < f.rows; ++y) {
+    const float* v = f.ptr<float>(y);
+    cv::Vec3b* o = out.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < f.cols; ++x) {
+      const float paperShare = std::clamp(v[x], 0.0f, 1.0f);
+      for (int c = 0; c < 3; ++c) {  // BGR out of RGB colours
+        const float ink = inkRgb[static_cast<size_t>(2 - c)], paper = paperRgb[static_cast<size_t>(2 - c)];
+        o[x][c] = cv::saturate_cast<uchar>(ink + (paper - ink) * paperShare);
+      }
+    }
+  }
+  return out;
+}
+
 }  // namespace hedcut::io

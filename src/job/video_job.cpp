@@ -96,6 +96,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   wc.colorPrimaries = info.colorPrimaries;
   wc.colorTransfer = info.colorTransfer;
   wc.colorSpace = info.colorSpace;
+  wc.colour = !params.grayOutput();
   wc.ptsOffset = static_cast<int64_t>(std::llround(opt.startSeconds / av_q2d(info.timeBase)));
   if (reader.format()->streams[reader.videoStreamIndex()]->start_time != AV_NOPTS_VALUE)
     wc.ptsOffset += reader.format()->streams[reader.videoStreamIndex()]->start_time;
@@ -228,7 +229,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         (compiles ? it->second.first : it->second.second) += t.wallMs;
       }
       if (!w.write) continue;
-      if (!down.push(Rendered{io::toU8(out), w.frame.pts})) break;
+      if (!down.push(Rendered{io::toOutput(out, params.ink, params.paper), w.frame.pts})) break;
       ++done;
       const VideoJobProgress progress{done, result.framesExpected,
                                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),

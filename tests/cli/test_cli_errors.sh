@@ -76,6 +76,8 @@ expect 2 "^hedcut: error: --debug-dir: applies to stills only" "$CLIPS/city.mp4"
 expect 2 "^hedcut: error: .*-y.*excludes|^hedcut: error: .*excludes" "$CLIPS/chelsea.png" -o "$OUT/out.png" -y -n
 expect 2 "^hedcut: error: --spacing excludes --dots-across" "$CLIPS/chelsea.png" -o "$OUT/out.png" -d 8 --dots-across 40
 expect 2 "^hedcut: error: --dots-across: Value 1 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --dots-across 1
+expect 2 "^hedcut: error: --ink: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out.png" --ink '#12345g'
+expect 2 "^hedcut: error: --paper: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out.png" --paper purple-ish
 # Video limits before any allocation or GPU work.
 expect 1 "^hedcut: error: $CLIPS/city.mp4: 320x180 exceeds the limit of 1000 pixels a frame \(--max-pixels\)" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --max-pixels 1000
 expect 1 "^hedcut: error: $CLIPS/city.mp4: --start 99 s is past the end of the clip \(duration [0-9.]+ s\)" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --start 99

@@ -56,4 +56,16 @@ check "--dots-across 25 on a 300-px side is -d 12" cmp -s "$OUT/across25.png" "$
 check "an absolute --smax wins over the relative default" bash -c "! cmp -s '$OUT/d12abs.png' '$OUT/d12.png'"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/d12rel.png" -d 12 --smax 6 --loglevel warning
 check "--smax 6 at d 12 is the relative default" cmp -s "$OUT/d12rel.png" "$OUT/d12.png"
+# Ink and paper colours: black on white is the gray output; others give an RGB PNG (IHDR
+# colour type, byte 25: 0 gray, 2 RGB).
+pngType() { od -An -tu1 -j25 -N1 "$1" | tr -d ' '; }
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/bw.png" --ink '#000' --paper white --loglevel warning
+check "--ink #000 --paper white is the default gray output" cmp -s "$OUT/bw.png" "$OUT/a.png"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/navy.png" --ink navy --paper '#f5ecd7' --loglevel warning
+check "other colours give an RGB PNG" test "$(pngType "$OUT/navy.png")" = 2
+check "the gray output is a gray PNG" test "$(pngType "$OUT/a.png")" = 0
+echo '{"ink": "sepia", "paper": "cream"}' >"$OUT/colours.json"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/sepia-preset.png" --preset "$OUT/colours.json" --loglevel warning
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/sepia.png" --ink sepia --paper cream --loglevel warning
+check "colours in a preset are the options' bytes" cmp -s "$OUT/sepia-preset.png" "$OUT/sepia.png"
 summary

@@ -124,6 +124,15 @@ for i in 1 $(((frames + 1) / 2)) $frames; do
   check "golden city frame $i (raw mean)" "$HEDCUT" diff "$GOLDEN/city_$f" "$OUT/city/$f" --max 255 --mean 1.5 --diff-dir "$OUT/golden-diff"
   check "golden city frame $i (blurred max)" "$HEDCUT" diff "$GOLDEN/city_$f" "$OUT/city/$f" --blur 1.5 --max 64 --mean 255 --diff-dir "$OUT/golden-diff"
 done
+# Ink and paper colours in video: frames of a colour clip are RGB and differ from the
+# gray ones; an encoded colour clip keeps its chroma (the frames read back as colour).
+mkdir -p "$OUT/colour"
+"$HEDCUT" "$OUT/pan.mp4" -o "$OUT/colour/%04d.png" --quiet --frames 3 --ink navy --paper cream
+check "colour video frames are RGB PNGs" test "$(od -An -tu1 -j25 -N1 "$OUT/colour/0002.png" | tr -d ' ')" = 2
+"$HEDCUT" "$OUT/pan.mp4" -o "$OUT/colour.mkv" --quiet --frames 3 --ink navy --paper cream --crf 0
+mkdir -p "$OUT/colour-back"
+"$MAKECLIP" "$OUT/colour.mkv" "$OUT/colour-back/%04d.png" --video --width 160 --height 120 --frames 3 >/dev/null 2>&1
+check "an encoded colour clip decodes to colour frames" test "$(od -An -tu1 -j25 -N1 "$OUT/colour-back/0002.png" | tr -d ' ')" = 2
 # And the diff tool can fail.
 check "diff tells different frames apart" bash -c "! '$HEDCUT' diff '$OUT/city/0001.png' '$OUT/city/$(printf '%04d' "$frames").png' >/dev/null"
 
