@@ -60,6 +60,7 @@ target_compile_options(hedcut_video PRIVATE ${HEDCUT_WARNINGS})
 add_library(hedcut_core STATIC
   src/core/grid_math.cpp
   src/core/mba.cpp
+  src/core/levels.cpp
   src/gpu/context.cpp
   src/gpu/gl.cpp
   src/gpu/shaders.cpp

@@ -30,7 +30,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;  // a usage error (or --help / --version): what bad arguments should give
   }
   const auto& p = o.params;
-  for (float v : {p.sMaxRelative, p.lineScale, p.delta, p.toneSigma, p.fdog.tau, p.styleHysteresis, p.fdog.hysteresis,
+  if (!(p.tone.gamma > 0.0f) || !std::isfinite(p.tone.gamma)) __builtin_trap();
+  for (float v : {p.tone.contrast, p.sMaxRelative, p.lineScale, p.delta, p.toneSigma, p.fdog.tau, p.styleHysteresis, p.fdog.hysteresis,
                   p.fieldBlend, p.refineThreshold})
     if (!std::isfinite(v) || v < 0.0f) __builtin_trap();
   // s_max: unset (-1, the relative form applies) or a finite absolute size.

@@ -12,6 +12,23 @@ enum class StripeWindow {
   Paper,  // the paper's (2r+1) x (2r+1) oriented window centred on each pixel
 };
 
+// What flat or near-white regions become (§6 tone, before the primitives).
+enum class Background {
+  Keep,   // rendered like the rest: a flat grey background is a field of dots
+  Paper,  // left white paper, as a hedcut artist leaves it; features inside are still drawn
+};
+
+// Tone controls, applied to the luminance before the pipeline.
+struct ToneParams {
+  float contrast = 1.0f;   // l' = 0.5 + contrast (l - 0.5)
+  float gamma = 1.0f;      // l' = l^(1 / gamma): above 1 lightens the mid-tones
+  // Stretch the luminance between its 0.5 % and 99.5 % points and move the mid-tones
+  // toward 0.45 (for low-key footage); in video smoothed over the frames since the last
+  // cold start, so it does not flicker.
+  bool autoLevels = false;
+  Background background = Background::Keep;
+};
+
 enum class DotModel {
   AppendixB,  // §6.1 up to s = d/2, the Appendix B approximation above it
   Exact,      // the exact area of a disc clipped by the d x d window, inverted
@@ -80,6 +97,7 @@ struct PipelineParams {
   DotModel dotModel = DotModel::AppendixB;
   EtfParams etf;
   FdogParams fdog;
+  ToneParams tone;
 
   bool grayOutput() const { return ink == std::array<std::uint8_t, 3>{0, 0, 0} && paper == std::array<std::uint8_t, 3>{255, 255, 255}; }
   int effectiveRadius() const { return radius > 0 ? radius : spacing; }

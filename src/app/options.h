@@ -90,6 +90,18 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
       ->check(finite())->check(CLI::Range(0.0f, 20.0f))->capture_default_str();
   app.add_option("--seed", p.seed, "seed of the hashed t1 start")->capture_default_str();
   app.add_flag("!--no-lines", p.drawLines, "leave the feature lines out of the output");
+  app.add_option("--contrast", p.tone.contrast, "tone control before the pipeline: contrast about mid-grey (1 = as is)")
+      ->check(finite())->check(CLI::Range(0.0f, 10.0f))->capture_default_str();
+  app.add_option("--gamma", p.tone.gamma, "tone control: luminance^(1/gamma); above 1 lightens the mid-tones")
+      ->check(finite())->check(CLI::Range(0.05f, 20.0f))->capture_default_str();
+  app.add_flag("--auto-levels", p.tone.autoLevels,
+               "stretch the luminance between its 0.5 % and 99.5 % points and lift or lower the mid-tones to 0.45, "
+               "for low-key footage (video: smoothed over frames, reset at scene cuts)");
+  const std::map<std::string, Background> backgrounds{{"keep", Background::Keep}, {"paper", Background::Paper}};
+  app.add_option("--background", p.tone.background,
+                 "paper: leave flat or near-white regions white paper (features inside are still drawn); keep: "
+                 "render them like the rest")
+      ->transform(CLI::CheckedTransformer(backgrounds, CLI::ignore_case))->capture_default_str();
   addColourOption(app, "--ink", p.ink, "ink colour; with anything but black ink on white paper the output is colour");
   addColourOption(app, "--paper", p.paper, "paper colour");
   const std::map<std::string, StripeWindow> windows{{"split", StripeWindow::Split}, {"paper", StripeWindow::Paper}};

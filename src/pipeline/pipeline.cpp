@@ -11,6 +11,9 @@
 namespace hedcut {
 namespace {
 
+// --auto-levels on video: the weight of each frame's own levels against those so far.
+constexpr float kLevelsFollow = 0.1f;
+
 int channelsOf(GLenum fmt) {
   switch (fmt) {
     case GL_R32F: return 1;
@@ -32,6 +35,9 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   const std::pair<const char*, std::string> programs[] = {
       {"luminance.comp", ""},
       {"gauss_blur.comp", define("HALF", detail::gaussianRadius(params.toneSigma))},
+      {"background_stats.comp#first", define("HALF", detail::gaussianRadius(static_cast<float>(params.spacing))) + "#define FIRST 1\n"},
+      {"background_stats.comp", define("HALF", detail::gaussianRadius(static_cast<float>(params.spacing)))},
+      {"background.comp", ""},
       {"gauss_blur.comp#lines", define("HALF", detail::gaussianRadius(params.lineShadeSigma()))},
       {"etf_init.comp", ""},
       {"etf_warm.comp", ""},
@@ -147,7 +153,7 @@ void Pipeline::upload(const cv::Mat& bgr) {
   tone_.upload(bgr);
 }
 
-void Pipeline::tonePass() { tone_.run(); }
+void Pipeline::tonePass() { tone_.run(levels_); }
 
 void Pipeline::etfPass(int iterations, bool warm) {
   const detail::FrameMotion m = frameMotion();
@@ -243,6 +249,12 @@ cv::Mat Pipeline::process(const cv::Mat& bgr, const Motion* motion, bool video) 
   upload(bgr);  // may drop the kept frame if the size changed
   const bool warm = video && motion && hasPrevious_;
   if (warm) uploadMotion(*motion);
+  if (params_.tone.autoLevels) {
+    // On video the levels follow the frames slowly since the last cold start (a cut
+    // resets them), so the automatic choice does not flicker.
+    const core::Levels now = core::autoLevels(bgr);
+    levels_ = warm ? core::blend(levels_, now, kLevelsFollow) : now;
+  }
   tonePass();
   etfPass(warm ? params_.etf.warmIterations : params_.etf.iterations, warm);
   lineMapPass(warm);
@@ -264,6 +276,7 @@ cv::Mat Pipeline::process(const cv::Mat& bgr, const Motion* motion, bool video) 
   stripePass(1, n, !warm, warm);
   phaseSmoothPass(warm);
   if (video) refineReferencePass(warm);
+  tone_.background();
   renderPass(warm);
   if (video) keepForNextFrame();
   return download(Stage::Output);

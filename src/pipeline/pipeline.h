@@ -177,6 +177,7 @@ class Pipeline {
   detail::GridStage grid_;
   detail::WarmStage warm_;
   detail::RenderStage render_;
+  core::Levels levels_;  // --auto-levels: the frame's, smoothed over a clip
   bool hasPrevious_ = false;
   bool temporal_ = false;  // runFrame has run: the video-only textures are allocated
 };

@@ -15,6 +15,7 @@
 
 #include <future>
 
+#include "core/levels.h"
 #include "core/mba.h"
 #include "pipeline/pass_util.h"
 
@@ -41,15 +42,19 @@ class ToneStage {
   ToneStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer);
   void resize(int w, int h);
   void upload(const cv::Mat& bgr);
-  void run();
+  // Luminance with the tone controls (`levels` from --auto-levels, or the identity), then T.
+  void run(const core::Levels& levels);
+  // --background paper: flat or near-white regions of T become white (background.comp).
+  void background();
 
   gpu::Texture rgb, lum, tone;
   gpu::Texture scratch;  // one channel, a temporary of separable passes
+  gpu::Texture bgStats, bgTmp;  // --background paper: local mean and mean square
 
  private:
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
-  const gpu::ComputeProgram &luminance_, &blur_;
+  const gpu::ComputeProgram &luminance_, &blur_, &statsFirst_, &stats_, &background_;
   int w_ = 0, h_ = 0;
 };
 

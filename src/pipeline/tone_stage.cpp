@@ -3,13 +3,21 @@
 namespace hedcut::detail {
 
 ToneStage::ToneStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer)
-    : params_(params), timer_(timer), luminance_(programs["luminance.comp"]), blur_(programs["gauss_blur.comp"]) {}
+    : params_(params),
+      timer_(timer),
+      luminance_(programs["luminance.comp"]),
+      blur_(programs["gauss_blur.comp"]),
+      statsFirst_(programs["background_stats.comp#first"]),
+      stats_(programs["background_stats.comp"]),
+      background_(programs["background.comp"]) {}
 
 void ToneStage::resize(int w, int h) {
   w_ = w;
   h_ = h;
   gpu::ensureTexture(rgb, w, h, GL_RGBA8);
   for (gpu::Texture* t : {&lum, &tone, &scratch}) gpu::ensureTexture(*t, w, h, GL_R32F);
+  if (params_.tone.background == Background::Paper)
+    for (gpu::Texture* t : {&bgStats, &bgTmp}) gpu::ensureTexture(*t, w, h, GL_RG32F);
 }
 
 void ToneStage::upload(const cv::Mat& bgr) {
@@ -19,14 +27,40 @@ void ToneStage::upload(const cv::Mat& bgr) {
   gpu::checkGl("upload frame");
 }
 
-void ToneStage::run() {
+void ToneStage::run(const core::Levels& levels) {
   ScopedPass pass(timer_, "tone");
+  const ToneParams& tp = params_.tone;
+  const float exponent = levels.exponent / tp.gamma;
+  luminance_.set("uAdjust", levels.identity() && tp.gamma == 1.0f && tp.contrast == 1.0f ? 0 : 1);
+  luminance_.set("uBlack", levels.black);
+  luminance_.set("uWhite", levels.white);
+  luminance_.set("uExponent", exponent);
+  luminance_.set("uContrast", tp.contrast);
   luminance_.sample("uRgb", rgb);
   luminance_.image("uLum", lum, GL_WRITE_ONLY);
   luminance_.dispatch2D(w_, h_);
   // T: separable Gaussian, x then y.
   blur_.set("uWeights", normalisedHalf(gaussianHalf(params_.toneSigma)));
   separable(blur_, blur_, lum, scratch, tone, w_, h_);
+}
+
+void ToneStage::background() {
+  if (params_.tone.background != Background::Paper) return;
+  ScopedPass pass(timer_, "background");
+  const std::vector<float> wts = normalisedHalf(gaussianHalf(static_cast<float>(params_.spacing)));
+  statsFirst_.set("uWeights", wts);
+  statsFirst_.set("uDir", glm::ivec2(1, 0));
+  statsFirst_.sample("uSrc", lum);
+  statsFirst_.image("uDst", bgTmp, GL_WRITE_ONLY);
+  statsFirst_.dispatch2D(w_, h_);
+  stats_.set("uWeights", wts);
+  stats_.set("uDir", glm::ivec2(0, 1));
+  stats_.sample("uSrc", bgTmp);
+  stats_.image("uDst", bgStats, GL_WRITE_ONLY);
+  stats_.dispatch2D(w_, h_);
+  background_.sample("uStats", bgStats);
+  background_.image("uTone", tone, GL_READ_WRITE);
+  background_.dispatch2D(w_, h_);
 }
 
 }  // namespace hedcut::detail

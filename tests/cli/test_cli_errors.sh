@@ -78,6 +78,8 @@ expect 2 "^hedcut: error: --spacing excludes --dots-across" "$CLIPS/chelsea.png"
 expect 2 "^hedcut: error: --dots-across: Value 1 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --dots-across 1
 expect 2 "^hedcut: error: --ink: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out.png" --ink '#12345g'
 expect 2 "^hedcut: error: --paper: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out.png" --paper purple-ish
+expect 2 "^hedcut: error: --gamma: Value 0 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gamma 0
+expect 2 "^hedcut: error: --background: " "$CLIPS/chelsea.png" -o "$OUT/out.png" --background grey
 # Video limits before any allocation or GPU work.
 expect 1 "^hedcut: error: $CLIPS/city.mp4: 320x180 exceeds the limit of 1000 pixels a frame \(--max-pixels\)" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --max-pixels 1000
 expect 1 "^hedcut: error: $CLIPS/city.mp4: --start 99 s is past the end of the clip \(duration [0-9.]+ s\)" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --start 99

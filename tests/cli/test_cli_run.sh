@@ -68,4 +68,12 @@ echo '{"ink": "sepia", "paper": "cream"}' >"$OUT/colours.json"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/sepia-preset.png" --preset "$OUT/colours.json" --loglevel warning
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/sepia.png" --ink sepia --paper cream --loglevel warning
 check "colours in a preset are the options' bytes" cmp -s "$OUT/sepia-preset.png" "$OUT/sepia.png"
+# Tone controls: identity settings are the default bytes; each control changes the output.
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/tone-id.png" --contrast 1 --gamma 1 --background keep --loglevel warning
+check "--contrast 1 --gamma 1 --background keep is the default output" cmp -s "$OUT/tone-id.png" "$OUT/a.png"
+for opt in "--contrast 1.5" "--gamma 1.8" "--auto-levels" "--background paper"; do
+  # shellcheck disable=SC2086
+  "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/tone.png" $opt -y --loglevel warning
+  check "$opt changes the output" bash -c "! cmp -s '$OUT/tone.png' '$OUT/a.png'"
+done
 summary

@@ -247,3 +247,30 @@ TEST(GpuPipeline, LinesKeepTheirWeightAtEverySpacing) {
   EXPECT_NEAR(at12 / at6, 1.0, 0.25);
   EXPECT_LT(fixed12 / at6, 0.75);
 }
+
+// --background paper: a flat grey region becomes white paper, while a dark disc inside
+// it keeps its ink and its outline (the feature lines) is still drawn; with keep, the
+// same region is a field of dots.
+TEST(GpuPipeline, PaperBackgroundLeavesFlatRegionsWhite) {
+  cv::Mat img(240, 240, CV_8UC3, cv::Scalar::all(150));
+  cv::circle(img, {120, 120}, 40, cv::Scalar::all(20), cv::FILLED, cv::LINE_AA);
+  PipelineParams paper;
+  paper.tone.background = Background::Paper;
+  const cv::Mat outPaper = Pipeline(paper).run(img), outKeep = Pipeline(PipelineParams{}).run(img);
+  const cv::Rect corner(10, 10, 50, 50), inside(105, 105, 30, 30);
+  const double cornerPaper = cv::mean(outPaper(corner))[0], cornerKeep = cv::mean(outKeep(corner))[0];
+  const double insidePaper = cv::mean(outPaper(inside))[0];
+  // The outline: the darkest output on a ring just inside the disc's edge.
+  double ringMin = 1.0;
+  for (int a = 0; a < 360; a += 5) {
+    const double r = 38.0, t = a * 3.14159265358979 / 180.0;
+    ringMin = std::min(ringMin, static_cast<double>(outPaper.at<float>(static_cast<int>(120 + r * std::sin(t)),
+                                                                        static_cast<int>(120 + r * std::cos(t)))));
+  }
+  std::printf("[ paper    ] flat region %.3f (keep: %.3f), dark disc %.3f, darkest on its outline %.3f\n", cornerPaper,
+              cornerKeep, insidePaper, ringMin);
+  EXPECT_GT(cornerPaper, 0.99);
+  EXPECT_LT(cornerKeep, 0.8);
+  EXPECT_LT(insidePaper, 0.3);
+  EXPECT_LT(ringMin, 0.2);
+}

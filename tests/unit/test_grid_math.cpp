@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/grid_math.h"
+#include "core/levels.h"
 
 using namespace hedcut;
 using namespace hedcut::core;
@@ -162,4 +163,31 @@ TEST(StripCoverage, SumsToTheLinesWidthAtAnyAngleAndOffset) {
   EXPECT_FLOAT_EQ(stripCoverage(0.0f, 1.0f, {1.0f, 0.0f}, d, 1.0f), 1.0f);
   EXPECT_FLOAT_EQ(stripCoverage(2.5f, 1.0f, {1.0f, 0.0f}, d, 1.0f), 0.0f);
   EXPECT_NEAR(stripCoverage(1.0f, 1.0f, {1.0f, 0.0f}, d, 1.0f), 0.5f, 1e-6f);  // the edge through the centre
+}
+
+// --auto-levels: the black and white points are the luminance's 0.5 % and 99.5 % points,
+// and a low-key frame (most pixels dark, a few highlights) has its mid-tones lifted, to
+// the exponent's floor of 0.4 here; blend mixes two settings field by field.
+TEST(AutoLevels, StretchesALowKeyFrameAndLiftsItsMidTones) {
+  cv::Mat img(100, 100, CV_8UC3);
+  cv::RNG rng(3);
+  for (int y = 0; y < 100; ++y)
+    for (int x = 0; x < 100; ++x) {
+      const int v = y < 95 ? rng.uniform(8, 40) : 210;  // 5 % highlights
+      img.at<cv::Vec3b>(y, x) = cv::Vec3b::all(static_cast<uchar>(v));
+    }
+  const hedcut::core::Levels lv = hedcut::core::autoLevels(img);
+  EXPECT_NEAR(lv.black, 8.0f / 255.0f, 1.5f / 255.0f);
+  EXPECT_NEAR(lv.white, 210.0f / 255.0f, 1.5f / 255.0f);
+  EXPECT_FLOAT_EQ(lv.exponent, 0.4f);
+  // A frame already spread over the range is left nearly as it is.
+  cv::Mat ramp(1, 256, CV_8UC3);
+  for (int x = 0; x < 256; ++x) ramp.at<cv::Vec3b>(0, x) = cv::Vec3b::all(static_cast<uchar>(x));
+  const hedcut::core::Levels full = hedcut::core::autoLevels(ramp);
+  EXPECT_LT(full.black, 0.01f);
+  EXPECT_GT(full.white, 0.99f);
+  EXPECT_NEAR(full.exponent, 1.15f, 0.05f);  // the median 0.5 taken to 0.45
+  const hedcut::core::Levels mid = hedcut::core::blend(full, lv, 0.5f);
+  EXPECT_NEAR(mid.exponent, 0.5f * (full.exponent + 0.4f), 1e-6);
+  EXPECT_NEAR(mid.white, 0.5f * (full.white + lv.white), 1e-6);
 }
