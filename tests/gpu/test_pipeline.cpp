@@ -227,11 +227,13 @@ double lineShare(const PipelineParams& params, int size, int r) {
 TEST(GpuPipeline, RelativeStyleHatchesTheSameShareAtEverySpacing) {
   const double at6 = hatchShare(PipelineParams{.spacing = 6, .drawLines = false}, toneRamp(360, 96));
   const double at12 = hatchShare(PipelineParams{.spacing = 12, .drawLines = false}, toneRamp(720, 192));
+  const double at16 = hatchShare(PipelineParams{.spacing = 16, .drawLines = false}, toneRamp(960, 256));
   const double absolute12 = hatchShare(PipelineParams{.spacing = 12, .sMax = 3.0f, .drawLines = false}, toneRamp(720, 192));
-  std::printf("[ style    ] hatched share of a tone ramp: d 6 %.3f, d 12 %.3f; d 12 with s_max 3 px %.3f\n", at6, at12,
-              absolute12);
+  std::printf("[ style    ] hatched share of a tone ramp: d 6 %.3f, d 12 %.3f, d 16 %.3f; d 12 with s_max 3 px %.3f\n",
+              at6, at12, at16, absolute12);
   EXPECT_GT(at6, 0.1);
   EXPECT_NEAR(at12, at6, 0.02);
+  EXPECT_NEAR(at16, at6, 0.02);
   EXPECT_GT(absolute12, at6 + 0.2);
 }
 

@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# The gallery (docs/gallery.md): every style and the effect of the main parameters on
+# crops of the bundled stills, made by this build, so the pictures stay true to the code.
+#   scripts/gallery.sh [BUILD_DIR]
+# Writes docs/images/gallery/*.png and docs/gallery.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+B=${1:-build}
+H="$B/hedcut"
+MK="$B/tests/hedcut-make-clip"
+G=docs/images/gallery
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+rm -rf "$G"
+mkdir -p "$G"
+
+# The inputs: the cat's eyes at the still's own scale, the coffee cup at half size.
+"$MK" clips/chelsea.png "$T/eyes%04d.png" --width 240 --height 160 --x0 110 --y0 50 --frames 1 --dx 0 >/dev/null
+"$MK" clips/coffee.png "$T/cup%04d.png" --width 240 --height 200 --scale 0.5 --frames 1 --dx 0 >/dev/null
+
+rows=()
+# render NAME INPUT CAPTION OPTIONS...
+render() {
+  local name=$1 in=$2 caption=$3
+  shift 3
+  "$H" "$T/${in}0001.png" -o "$G/$name.png" -y --quiet "$@"
+  rows+=("$name|$caption|$*")
+}
+
+render default eyes "the paper's defaults: dots, hatching where dark, feature lines"
+render stipple eyes "pure stippling" --smax 100
+render hatch eyes "pure hatching" --smax 0
+render nolines eyes "no feature lines" --no-lines
+render d4 eyes "spacing d = 4" -d 4
+render d8 eyes "spacing d = 8" -d 8
+render d12 eyes "spacing d = 12 (s_max and line width follow d)" -d 12
+render d12abs eyes "d = 12 with the old absolute s_max of 3 px" -d 12 --smax 3
+render smax03 eyes "less hatching: s_max = 0.3 d" --smax-rel 0.3
+render smax045 eyes "more hatching: s_max = 0.45 d" --smax-rel 0.45
+render q0 eyes "no isophotes in the feature map (q = 0): the field follows the lines only" -q 0
+render q4 eyes "four isophote levels (q = 4)" -q 4
+render nosmooth eyes "without the phase smoothing after synthesis" --phase-smoothing 0
+render paperwin eyes "the paper's full stripe window" --window paper
+render contrast eyes "contrast 1.6" --contrast 1.6
+render gamma eyes "gamma 1.8 (lighter mid-tones)" --gamma 1.8
+render navy eyes "navy ink on cream paper" --ink navy --paper cream
+render sepia eyes "sepia ink on cream paper" --ink sepia --paper cream
+render cup cup "the cup, defaults"
+render cuppaper cup "the cup, --background paper: the flat, light table left white" --background paper
+render cuplevels cup "the cup, --auto-levels" --auto-levels
+render cupacross cup "the cup, --dots-across 25 (d from the picture's size)" --dots-across 25
+
+{
+  echo "# Gallery"
+  echo
+  echo "Every style and the main parameters, on two crops of the bundled stills: the eyes of"
+  echo "[clips/chelsea.png](../clips/chelsea.png) (240 × 160 from (110, 50), the still's own"
+  echo "scale) and [clips/coffee.png](../clips/coffee.png) at half size. Made by"
+  echo "\`scripts/gallery.sh\` with this build; each picture's options are the command line"
+  echo "\`hedcut INPUT -o OUTPUT OPTIONS\`. The parameters are described in the README and"
+  echo "docs/method.md."
+  echo
+  echo "| picture | what | options |"
+  echo "| --- | --- | --- |"
+  for r in "${rows[@]}"; do
+    IFS='|' read -r name caption opts <<<"$r"
+    echo "| ![$name](images/gallery/$name.png) | $caption | \`${opts:-(none)}\` |"
+  done
+  echo
+  echo "Not built yet, so not shown (issue 10): dot-shape enhancement (§6.4), tone-adaptive"
+  echo "spacing (§5.2, §7.2) and tile mosaics (§7.3)."
+} >docs/gallery.md
+echo "wrote docs/gallery.md and $(ls "$G" | wc -l) pictures in $G"
