@@ -72,6 +72,7 @@ add_library(hedcut_core STATIC
   src/pipeline/grid_stage.cpp
   src/pipeline/warm_stage.cpp
   src/pipeline/render_stage.cpp
+  src/pipeline/mosaic_stage.cpp
   src/pipeline/debug_views.cpp
   src/pipeline/stripe_source.cpp
   src/metrics/quality.cpp

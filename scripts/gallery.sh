@@ -44,7 +44,7 @@ render paperwin eyes "the paper's full stripe window" --window paper
 render contrast eyes "contrast 1.6" --contrast 1.6
 render gamma eyes "gamma 1.8 (lighter mid-tones)" --gamma 1.8
 render navy eyes "navy ink on cream paper" --ink navy --paper cream
-render sepia eyes "sepia ink on cream paper" --ink sepia --paper cream
+render mosaic eyes "tile mosaics (§7.3): a square per grid cell in the input's colour" --style mosaic
 render cup cup "the cup, defaults"
 render cuppaper cup "the cup, --background paper: the flat, light table left white" --background paper
 render cuplevels cup "the cup, --auto-levels" --auto-levels
@@ -67,7 +67,7 @@ render cupacross cup "the cup, --dots-across 25 (d from the picture's size)" --d
     echo "| ![$name](images/gallery/$name.png) | $caption | \`${opts:-(none)}\` |"
   done
   echo
-  echo "Not built yet, so not shown (issue 10): dot-shape enhancement (§6.4), tone-adaptive"
-  echo "spacing (§5.2, §7.2) and tile mosaics (§7.3)."
+  echo "Not built yet, so not shown (issue 10): dot-shape enhancement (§6.4) and tone-adaptive"
+  echo "spacing (§5.2, §7.2)."
 } >docs/gallery.md
 echo "wrote docs/gallery.md and $(ls "$G" | wc -l) pictures in $G"

@@ -12,6 +12,12 @@ enum class StripeWindow {
   Paper,  // the paper's (2r+1) x (2r+1) oriented window centred on each pixel
 };
 
+// What the structure grid is rendered as.
+enum class Style {
+  Hedcut,  // dots, hatching and feature lines (§6, §3): gray, or ink on paper
+  Mosaic,  // tile mosaics (§7.3): a square per grid cell in the input's colour
+};
+
 // What flat or near-white regions become (§6 tone, before the primitives).
 enum class Background {
   Keep,   // rendered like the rest: a flat grey background is a field of dots
@@ -93,6 +99,8 @@ struct PipelineParams {
   // output; any other pair gives colour (stills and video).
   std::array<std::uint8_t, 3> ink{0, 0, 0};
   std::array<std::uint8_t, 3> paper{255, 255, 255};
+  Style style = Style::Hedcut;
+  float tileGap = 1.0f;  // mosaic: s, the gap between neighbouring tiles (px); side sqrt(N) - s
   StripeWindow window = StripeWindow::Split;
   DotModel dotModel = DotModel::AppendixB;
   EtfParams etf;
@@ -100,6 +108,7 @@ struct PipelineParams {
   ToneParams tone;
 
   bool grayOutput() const { return ink == std::array<std::uint8_t, 3>{0, 0, 0} && paper == std::array<std::uint8_t, 3>{255, 255, 255}; }
+  bool colourOutput() const { return style == Style::Mosaic || !grayOutput(); }
   int effectiveRadius() const { return radius > 0 ? radius : spacing; }
   float effectiveSMax() const { return sMax >= 0.0f ? sMax : sMaxRelative * static_cast<float>(spacing); }
   float effectiveLineScale() const { return lineScale > 0.0f ? lineScale : static_cast<float>(spacing) / 6.0f; }

@@ -102,6 +102,13 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
                  "paper: leave flat or near-white regions white paper (features inside are still drawn); keep: "
                  "render them like the rest")
       ->transform(CLI::CheckedTransformer(backgrounds, CLI::ignore_case))->capture_default_str();
+  const std::map<std::string, Style> styles{{"hedcut", Style::Hedcut}, {"mosaic", Style::Mosaic}};
+  app.add_option("--style", p.style,
+                 "hedcut: dots, hatching and lines; mosaic: the paper's tile mosaics, a square per grid cell in the "
+                 "input's colour (colour output)")
+      ->transform(CLI::CheckedTransformer(styles, CLI::ignore_case))->capture_default_str();
+  app.add_option("--tile-gap", p.tileGap, "mosaic: the gap s between neighbouring tiles, px (side sqrt(N) - s)")
+      ->check(finite())->check(CLI::Range(0.0f, 64.0f))->capture_default_str();
   addColourOption(app, "--ink", p.ink, "ink colour; with anything but black ink on white paper the output is colour");
   addColourOption(app, "--paper", p.paper, "paper colour");
   const std::map<std::string, StripeWindow> windows{{"split", StripeWindow::Split}, {"paper", StripeWindow::Paper}};

@@ -70,6 +70,10 @@ inline nlohmann::json presetJson(const PipelineParams& p) {
                       {"fdog-tau", shortest(p.fdog.tau)},        {"mba-cell", p.mbaFinestCell},
                       {"line-scale", shortest(p.lineScale)}};
   if (p.sMax >= 0.0f) j["smax"] = shortest(p.sMax);  // an absolute s_max, when one was set
+  if (p.style == Style::Mosaic) {
+    j["style"] = "mosaic";
+    j["tile-gap"] = shortest(p.tileGap);
+  }
   if (p.tone.contrast != 1.0f) j["contrast"] = shortest(p.tone.contrast);
   if (p.tone.gamma != 1.0f) j["gamma"] = shortest(p.tone.gamma);
   if (p.tone.autoLevels) j["auto-levels"] = true;

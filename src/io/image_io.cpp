@@ -296,6 +296,7 @@ cv::Mat toU8(const cv::Mat& f) {
 }
 
 cv::Mat toOutput(const cv::Mat& f, const std::array<std::uint8_t, 3>& inkRgb, const std::array<std::uint8_t, 3>& paperRgb) {
+  if (f.type() == CV_32FC3) return toU8(f);  // already in colour (the mosaic style)
   if (inkRgb == std::array<std::uint8_t, 3>{0, 0, 0} && paperRgb == std::array<std::uint8_t, 3>{255, 255, 255}) return toU8(f);
   CV_Assert(f.type() == CV_32FC1);
   cv::Mat out(f.size(), CV_8UC3);

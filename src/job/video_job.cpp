@@ -96,7 +96,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   wc.colorPrimaries = info.colorPrimaries;
   wc.colorTransfer = info.colorTransfer;
   wc.colorSpace = info.colorSpace;
-  wc.colour = !params.grayOutput();
+  wc.colour = params.colourOutput();
   wc.ptsOffset = static_cast<int64_t>(std::llround(opt.startSeconds / av_q2d(info.timeBase)));
   if (reader.format()->streams[reader.videoStreamIndex()]->start_time != AV_NOPTS_VALUE)
     wc.ptsOffset += reader.format()->streams[reader.videoStreamIndex()]->start_time;

@@ -58,6 +58,9 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
       {"refine_ref.comp", ""},
       {"refine_tiles.comp", ""},
       {"phase_smooth.comp", ""},
+      {"intersections.comp", ""},
+      {"cell_stats.comp", ""},
+      {"mosaic.comp", ""},
       {"stripe_paper.comp", radius},
       {"stripe_rowavg.comp", radius},
       {"stripe_match.comp", radius},
@@ -78,7 +81,8 @@ Pipeline::Pipeline(const PipelineParams& params)
       field_(programs_, params_, timer_),
       grid_(programs_, params_, timer_),
       warm_(programs_, params_, timer_),
-      render_(programs_, params_, timer_) {
+      render_(programs_, params_, timer_),
+      mosaic_(programs_, params_, timer_) {
   // Asked once: resize() checks every frame against it.
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxTextureSize_);
 }
@@ -99,6 +103,7 @@ void Pipeline::resize(int w, int h) {
   grid_.resize(w, h, temporal_);
   if (temporal_) warm_.resize(w, h);
   render_.resize(w, h, temporal_);
+  if (params_.style == Style::Mosaic) mosaic_.resize(w, h);
 }
 
 gpu::Texture& Pipeline::tex(Stage s) { return const_cast<gpu::Texture&>(std::as_const(*this).tex(s)); }
@@ -119,6 +124,7 @@ const gpu::Texture& Pipeline::tex(Stage s) const {
     case Stage::Refine: return warm_.refineDist;
     case Stage::Output: return render_.output;
     case Stage::Style: return render_.style;
+    case Stage::Mosaic: return mosaic_.colour;
   }
   return render_.output;
 }
@@ -277,9 +283,21 @@ cv::Mat Pipeline::process(const cv::Mat& bgr, const Motion* motion, bool video) 
   phaseSmoothPass(warm);
   if (video) refineReferencePass(warm);
   tone_.background();
-  renderPass(warm);
+  renderPass(warm);  // also the style and hystereses the next frame compares against
   if (video) keepForNextFrame();
+  if (params_.style == Style::Mosaic) return mosaicPass();
   return download(Stage::Output);
+}
+
+cv::Mat Pipeline::mosaicPass() {
+  // The Voronoi cells of the grid's intersections by jump flooding (§6.4), over the
+  // seeds texture the grid start is done with.
+  mosaic_.intersections(grid_.grid);
+  grid_.jfa(mosaic_.marks, 0, 1);
+  mosaic_.render(grid_.seedMap(), tone_.rgb, field_.field);
+  cv::Mat rgb = download(Stage::Mosaic), bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGBA2BGR);
+  return bgr;
 }
 
 }  // namespace hedcut

@@ -45,6 +45,7 @@ enum class Stage {
               // refining on the last warm frame (refine_flags.comp)
   Output,     // R: the rendered frame in [0, 1]
   Style,      // R: 1 where the last render hatched, 0 where it drew dots (§6.3)
+  Mosaic,     // RGBA: the tile mosaic, RGB in [0, 1] (mosaic style only, §7.3)
 };
 
 // Every compute program the pipeline compiles for `params`, with its generated defines
@@ -70,7 +71,8 @@ class Pipeline {
   const gpu::Texture& texture(Stage s) const { return tex(s); }
 
   // All passes on one frame (CV_8UC3, BGR as OpenCV reads it). Returns the rendered frame,
-  // CV_32FC1 in [0, 1], the input's size.
+  // the input's size: CV_32FC1 in [0, 1] (0 ink, 1 paper), or for the mosaic style
+  // CV_32FC3, BGR in [0, 1].
   cv::Mat run(const cv::Mat& bgr);
 
   // Video: one frame, warm-started from the previous frame's grid and field when
@@ -163,6 +165,8 @@ class Pipeline {
   // The one stage list, for stills (video false: no video state is made or kept) and for
   // video frames (warm when `motion` is given and a frame was kept).
   cv::Mat process(const cv::Mat& bgr, const Motion* motion, bool video);
+  // The mosaic style's last passes: intersections, their Voronoi cells, the tiles (BGR).
+  cv::Mat mosaicPass();
   detail::FrameMotion frameMotion() const { return warm_.motion(); }
   detail::RefineMask refineMask() const { return warm_.mask(); }
 
@@ -177,6 +181,7 @@ class Pipeline {
   detail::GridStage grid_;
   detail::WarmStage warm_;
   detail::RenderStage render_;
+  detail::MosaicStage mosaic_;
   core::Levels levels_;  // --auto-levels: the frame's, smoothed over a clip
   bool hasPrevious_ = false;
   bool temporal_ = false;  // runFrame has run: the video-only textures are allocated

@@ -184,4 +184,26 @@ class RenderStage {
   int w_ = 0, h_ = 0;
 };
 
+// Tile mosaics (§7.3): the Voronoi cells of the grid's intersections (found here, flooded
+// by GridStage::jfa), each cell's pixel count and mean colour, and a square per cell.
+class MosaicStage {
+ public:
+  MosaicStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer);
+  void resize(int w, int h);  // mosaic style only
+  // The intersections of `grid` as a feature map (.z = 1) for the flooding.
+  void intersections(const gpu::Texture& grid);
+  // After the flooding: the tiles, from the seeds (each pixel's nearest intersection).
+  void render(const gpu::Texture& seeds, const gpu::Texture& rgb, const gpu::Texture& field);
+
+  gpu::Texture marks, colour;  // colour: RGB in [0, 1]
+
+ private:
+  const PipelineParams& params_;
+  gpu::PassTimer& timer_;
+  const gpu::ComputeProgram &intersections_, &stats_, &mosaic_;
+  gpu::Buffer cells_;      // (N, sum r, sum g, sum b) per pixel that may be a seed
+  gpu::Buffer inscribed_;  // per seed: the largest half-side of a tile inside its cell
+  int w_ = 0, h_ = 0;
+};
+
 }  // namespace hedcut::detail

@@ -68,6 +68,14 @@ echo '{"ink": "sepia", "paper": "cream"}' >"$OUT/colours.json"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/sepia-preset.png" --preset "$OUT/colours.json" --loglevel warning
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/sepia.png" --ink sepia --paper cream --loglevel warning
 check "colours in a preset are the options' bytes" cmp -s "$OUT/sepia-preset.png" "$OUT/sepia.png"
+# Tile mosaics: colour output, also in video.
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/mosaic.png" --style mosaic --loglevel warning
+check "--style mosaic writes an RGB PNG" test "$(pngType "$OUT/mosaic.png")" = 2
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/mosaic2.png" --style mosaic --tile-gap 2 --loglevel warning
+check "--tile-gap changes the mosaic" bash -c "! cmp -s '$OUT/mosaic.png' '$OUT/mosaic2.png'"
+mkdir -p "$OUT/mosaic-clip"
+"$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/mosaic-clip/%04d.png" --style mosaic --frames 3 --loglevel warning
+check "a mosaic clip's frames are RGB" test "$(pngType "$OUT/mosaic-clip/0003.png")" = 2
 # Tone controls: identity settings are the default bytes; each control changes the output.
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/tone-id.png" --contrast 1 --gamma 1 --background keep --loglevel warning
 check "--contrast 1 --gamma 1 --background keep is the default output" cmp -s "$OUT/tone-id.png" "$OUT/a.png"

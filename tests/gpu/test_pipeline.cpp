@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <set>
 
 #include "gpu_test.h"
 #include "io/image_io.h"
@@ -275,4 +277,80 @@ TEST(GpuPipeline, PaperBackgroundLeavesFlatRegionsWhite) {
   EXPECT_LT(cornerKeep, 0.8);
   EXPECT_LT(insidePaper, 0.3);
   EXPECT_LT(ringMin, 0.2);
+}
+
+// Tile mosaics (§7.3): one tile per Voronoi cell of the grid intersections, about one per
+// d x d cell; no two neighbouring tiles (squares of side sqrt(N) - s about their seeds,
+// turned to the field there) overlap, by the separating-axis test; and each tile has its
+// cell's mean input colour.
+TEST(GpuPipeline, MosaicTilesDoNotOverlapAndTakeTheInputsColours) {
+  const cv::Mat img = halfChelsea();
+  PipelineParams params{.style = Style::Mosaic, .tileGap = 1.0f};
+  Pipeline p(params);
+  const cv::Mat out = p.run(img);
+  ASSERT_EQ(out.type(), CV_32FC3);
+  const cv::Mat seeds = p.download(Stage::Seeds), field = p.download(Stage::Field);
+  const int w = img.cols, h = img.rows;
+  struct Cell {
+    int n = 0;
+    cv::Vec3d sum{0, 0, 0};
+  };
+  std::map<std::pair<int, int>, Cell> cells;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const cv::Vec2f s = seeds.at<cv::Vec2f>(y, x);
+      ASSERT_GE(s[0], 0.0f) << "a pixel without a cell";
+      Cell& c = cells[{static_cast<int>(s[0]), static_cast<int>(s[1])}];
+      ++c.n;
+      const cv::Vec3b v = img.at<cv::Vec3b>(y, x);
+      c.sum += cv::Vec3d(v[0], v[1], v[2]);
+    }
+  const double perCell = static_cast<double>(w) * h / static_cast<double>(cells.size());
+  std::printf("[ mosaic   ] %zu tiles, %.1f px a cell (d^2 = 36)\n", cells.size(), perCell);
+  EXPECT_NEAR(perCell, 36.0, 9.0);
+  // Each tile has its cell's mean input colour: at the seed, where the tile is centred,
+  // the output is that colour, or (a small tile covering the pixel in part) a mix of it
+  // with the paper, so paper minus output is a multiple of paper minus the mean.
+  int wrongColour = 0, fullyCovered = 0;
+  for (const auto& [seed, c] : cells) {
+    const cv::Vec3f got = out.at<cv::Vec3f>(seed.second, seed.first);
+    const cv::Vec3d m = cv::Vec3d(1, 1, 1) - c.sum / (255.0 * c.n);
+    const cv::Vec3d v = cv::Vec3d(1, 1, 1) - cv::Vec3d(got[0], got[1], got[2]);
+    const double k = m.dot(m) > 1e-6 ? v.dot(m) / m.dot(m) : 1.0;
+    wrongColour += cv::norm(v - k * m) > 2.0 / 255.0;
+    fullyCovered += k > 0.999;
+  }
+  std::printf("[ mosaic   ] tile colours: %d of %zu off their cell's mean, %d cover their seed's pixel whole\n",
+              wrongColour, cells.size(), fullyCovered);
+  EXPECT_EQ(wrongColour, 0);
+  EXPECT_GT(fullyCovered, static_cast<int>(cells.size() * 3 / 4));
+  // Tiles do not overlap or touch: read from the output alone, wherever two 4-adjacent
+  // pixels lie in different cells, at least one of them is mostly gap (its colour nearer
+  // the paper than its cell's tile colour), for cells whose colour stands out from the
+  // paper.
+  auto tileShare = [&](int x, int y) {
+    const cv::Vec2f s = seeds.at<cv::Vec2f>(y, x);
+    const Cell& c = cells[{static_cast<int>(s[0]), static_cast<int>(s[1])}];
+    const cv::Vec3d mean = c.sum / (255.0 * c.n);
+    const cv::Vec3f v = out.at<cv::Vec3f>(y, x);
+    double num = 0, den = 0;
+    for (int k = 0; k < 3; ++k) {
+      num += (1.0 - v[k]) * (1.0 - mean[k]);
+      den += (1.0 - mean[k]) * (1.0 - mean[k]);
+    }
+    return den > 0.04 ? num / den : -1.0;  // projection onto the tile colour; -1: too pale to tell
+  };
+  int borders = 0, touching = 0;
+  for (int y = 0; y + 1 < h; ++y)
+    for (int x = 0; x + 1 < w; ++x)
+      for (const cv::Point q : {cv::Point(x + 1, y), cv::Point(x, y + 1)}) {
+        if (seeds.at<cv::Vec2f>(y, x) == seeds.at<cv::Vec2f>(q.y, q.x)) continue;
+        const double a = tileShare(x, y), b = tileShare(q.x, q.y);
+        if (a < 0.0 || b < 0.0) continue;
+        ++borders;
+        touching += a > 0.5 && b > 0.5;
+      }
+  std::printf("[ mosaic   ] %d cell borders between coloured cells, %d where the tiles touch\n", borders, touching);
+  EXPECT_GT(borders, static_cast<int>(cells.size()));
+  EXPECT_LE(touching, borders / 100);  // at most 1 %
 }
