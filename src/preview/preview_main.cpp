@@ -134,7 +134,9 @@ struct Screen {
   const gpu::Texture& view;
   const gpu::Framebuffer& fbo;
 
-  void render(const Pipeline& pipeline, const View& v, int spacing) const {
+  void render(const Pipeline& pipeline, View v, int spacing) const {
+    // The output of the mosaic style is its colour picture.
+    if (v.stage == Stage::Output && pipeline.params().style == Style::Mosaic) v = {v.name, Stage::Mosaic, 5, 0};
     program.set("uMode", v.mode);
     program.set("uChannel", v.channel);
     program.set("uSpacing", static_cast<float>(spacing));

@@ -36,6 +36,11 @@ shot d8 -d 8 --smax 4 --no-lines
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/cli-d8.png" --quiet -d 8 --smax 4 --no-lines
 check "with options, the same as the CLI with them" "$HEDCUT" diff "$OUT/cli-d8.png" "$OUT/d8.png" --max 1 --mean 0.01
 check "and unlike the default" bash -c "! '$HEDCUT' diff '$OUT/cli.png' '$OUT/d8.png' --max 1 --mean 0.01 >/dev/null 2>&1"
+# The mosaic style's output view is its colour picture, as the CLI writes it.
+shot mosaic --style mosaic
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/cli-mosaic.png" --quiet --style mosaic
+check "the mosaic's screenshot is the CLI's mosaic" "$HEDCUT" diff "$OUT/cli-mosaic.png" "$OUT/mosaic.png" --max 1 --mean 0.01
+check "and unlike the hedcut" bash -c "! '$HEDCUT' diff '$OUT/cli.png' '$OUT/mosaic.png' --max 1 --mean 0.01 >/dev/null 2>&1"
 # A preset round trip: the preview saves its settings, hedcut loads them: the same bytes.
 shot saved -d 8 --smax 4 --no-lines --save-preset "$OUT/saved.json"
 check "the preview saves a preset" test -s "$OUT/saved.json"
