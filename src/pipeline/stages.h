@@ -11,6 +11,7 @@
 //   GridStage    jump flooding, grid start, stripe synthesis, phase smoothing (§5)
 //   WarmStage    video: flow, warped merge, refinement mask and its reference
 //   RenderStage  dots, hatching, style mixing, lines on top (§6.1-6.3, §3)
+//   MosaicStage  tile mosaics: intersections, their Voronoi cells, the tiles (§7.3)
 #include <opencv2/core.hpp>
 
 #include <future>
