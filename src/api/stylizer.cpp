@@ -38,7 +38,7 @@ cv::Mat Stylizer::stylize(const cv::Mat& picture) {
   cv::Mat bgr = picture;
   if (picture.channels() == 1) cv::cvtColor(picture, bgr, cv::COLOR_GRAY2BGR);
   try {
-    return io::toOutput(impl_->pipeline.run(bgr), impl_->pipeline.params().ink, impl_->pipeline.params().paper);
+    return io::toOutput(impl_->pipeline.run(bgr), impl_->pipeline.params());
   } catch (const gpu::FrameSizeError& e) {
     throw std::invalid_argument(std::string("hedcut::Stylizer: ") + e.what());
   } catch (const gpu::GlError& e) {

@@ -229,6 +229,13 @@ int main(int argc, char** argv) {
     return ctx.has_value();
   };
 
+  // The parameters for an input of this size: --dots-across sets its spacing.
+  auto paramsFor = [&](int width, int height) {
+    hedcut::PipelineParams p = params;
+    if (o.dotsAcross > 0) p.spacing = hedcut::spacingForDotsAcross(width, height, o.dotsAcross);
+    return p;
+  };
+
   auto runVideo = [&](const std::string& in, const std::string& out) -> int {
     // Video: frames streamed through libav (video/), warm-started frame to frame.
     av_log_set_level(AV_LOG_QUIET);
@@ -263,10 +270,7 @@ int main(int argc, char** argv) {
                      tty ? "   " : "\n");
         if (perFrame) std::fflush(stderr);
       };
-    hedcut::PipelineParams videoParams = params;
-    if (o.dotsAcross > 0)
-      videoParams.spacing = hedcut::spacingForDotsAcross(reader.info().width, reader.info().height, o.dotsAcross);
-    const auto r = hedcut::job::runVideoJob(job, videoParams, reader, gStop, cb);
+    const auto r = hedcut::job::runVideoJob(job, paramsFor(reader.info().width, reader.info().height), reader, gStop, cb);
     if (!job.quiet && tty && lastReport > -1e9) std::fprintf(stderr, "\r%60s\r", "");
     gGraceful.store(false);
     if (r.corruptPackets > 0)
@@ -324,8 +328,7 @@ int main(int argc, char** argv) {
         !why.empty())
       return fail(in, why);
 
-    hedcut::PipelineParams stillParams = params;
-    if (o.dotsAcross > 0) stillParams.spacing = hedcut::spacingForDotsAcross(bgr.cols, bgr.rows, o.dotsAcross);
+    const hedcut::PipelineParams stillParams = paramsFor(bgr.cols, bgr.rows);
     hedcut::Pipeline pipeline(stillParams);
     pipeline.setSynchronousTiming(timings);
     // A progress line once a still takes more than a second (a large scan), on a terminal.
@@ -338,7 +341,7 @@ int main(int argc, char** argv) {
         progressShown = true;
         std::fprintf(stderr, "\rhedcut: %s: %-12s %5.1f s", in.c_str(), pass.c_str(), el);
       });
-    const cv::Mat result = hedcut::io::toOutput(pipeline.run(bgr), stillParams.ink, stillParams.paper);
+    const cv::Mat result = hedcut::io::toOutput(pipeline.run(bgr), stillParams);
     if (progressShown) std::fprintf(stderr, "\r%*s\r", static_cast<int>(in.size()) + 32, "");
     if (out == "-") {
       const std::vector<uchar> png = hedcut::io::encodeImage("-", result);

@@ -295,10 +295,10 @@ cv::Mat toU8(const cv::Mat& f) {
   return out;
 }
 
-cv::Mat toOutput(const cv::Mat& f, const std::array<std::uint8_t, 3>& inkRgb, const std::array<std::uint8_t, 3>& paperRgb) {
-  if (f.type() == CV_32FC3) return toU8(f);  // already in colour (the mosaic style)
-  if (inkRgb == std::array<std::uint8_t, 3>{0, 0, 0} && paperRgb == std::array<std::uint8_t, 3>{255, 255, 255}) return toU8(f);
+cv::Mat toOutput(const cv::Mat& f, const PipelineParams& params) {
+  if (f.type() == CV_32FC3 || params.grayOutput()) return toU8(f);  // the mosaic is colour already
   CV_Assert(f.type() == CV_32FC1);
+  const std::array<std::uint8_t, 3>&inkRgb = params.ink, &paperRgb = params.paper;
   cv::Mat out(f.size(), CV_8UC3);
   for (int y = 0; y < f.rows; ++y) {
     const float* v = f.ptr<float>(y);

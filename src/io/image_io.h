@@ -11,9 +11,8 @@
 #include <functional>
 #include <stdexcept>
 
+#include "hedcut/params.h"
 #include "io/path_error.h"
-#include <array>
-#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -59,8 +58,8 @@ bool isStillImagePath(const std::string& path);
 // Converts a float image in [0, 1] to 8 bits with rounding.
 cv::Mat toU8(const cv::Mat& f);
 // A rendering (float, 0 ink .. 1 paper) as the output picture: 8-bit gray for black ink
-// on white paper (exactly toU8), else 8-bit BGR mixed between the two RGB colours. A
+// on white paper (exactly toU8), else 8-bit BGR mixed between params' two RGB colours. A
 // float BGR rendering (the mosaic style) is converted as it is.
-cv::Mat toOutput(const cv::Mat& f, const std::array<std::uint8_t, 3>& inkRgb, const std::array<std::uint8_t, 3>& paperRgb);
+cv::Mat toOutput(const cv::Mat& f, const PipelineParams& params);
 
 }  // namespace hedcut::io

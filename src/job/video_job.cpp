@@ -229,7 +229,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         (compiles ? it->second.first : it->second.second) += t.wallMs;
       }
       if (!w.write) continue;
-      if (!down.push(Rendered{io::toOutput(out, params.ink, params.paper), w.frame.pts})) break;
+      if (!down.push(Rendered{io::toOutput(out, params), w.frame.pts})) break;
       ++done;
       const VideoJobProgress progress{done, result.framesExpected,
                                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),

@@ -42,7 +42,7 @@ void MosaicStage::render(const gpu::Texture& seeds, const gpu::Texture& rgb, con
   mosaic_.set("uGap", params_.tileGap);
   mosaic_.set("uDelta", params_.delta);
   const auto& pp = params_.paper;
-  glProgramUniform3f(mosaic_.id(), mosaic_.uniform("uPaper"), pp[0] / 255.0f, pp[1] / 255.0f, pp[2] / 255.0f);
+  mosaic_.set("uPaper", glm::vec3(pp[0], pp[1], pp[2]) / 255.0f);
   mosaic_.sample("uSeeds", seeds);
   mosaic_.sample("uField", field);
   mosaic_.storage("Cells", cells_);

@@ -35,9 +35,6 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   const std::pair<const char*, std::string> programs[] = {
       {"luminance.comp", ""},
       {"gauss_blur.comp", define("HALF", detail::gaussianRadius(params.toneSigma))},
-      {"background_stats.comp#first", define("HALF", detail::gaussianRadius(static_cast<float>(params.spacing))) + "#define FIRST 1\n"},
-      {"background_stats.comp", define("HALF", detail::gaussianRadius(static_cast<float>(params.spacing)))},
-      {"background.comp", ""},
       {"gauss_blur.comp#lines", define("HALF", detail::gaussianRadius(params.lineShadeSigma()))},
       {"etf_init.comp", ""},
       {"etf_warm.comp", ""},
@@ -58,18 +55,26 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
       {"refine_ref.comp", ""},
       {"refine_tiles.comp", ""},
       {"phase_smooth.comp", ""},
-      {"intersections.comp", ""},
-      {"cell_stats.comp", ""},
-      {"mosaic.comp", ""},
       {"stripe_paper.comp", radius},
       {"stripe_rowavg.comp", radius},
       {"stripe_match.comp", radius},
   };
   std::vector<ProgramVariant> out;
-  for (const auto& [key, defines] : programs) {
+  auto add = [&out](const char* key, const std::string& defines) {
     const std::string file = std::string(key).substr(0, std::string(key).find('#'));
     out.push_back({key, gpu::shaderSource(file, defines)});
+  };
+  for (const auto& [key, defines] : programs) add(key, defines);
+  // What only some settings run is compiled only for them (each program costs start-up
+  // time on every run): --background paper and the mosaic style.
+  if (params.tone.background == Background::Paper) {
+    const std::string half = define("HALF", detail::gaussianRadius(static_cast<float>(params.spacing)));
+    add("background_stats.comp#first", half + "#define FIRST 1\n");
+    add("background_stats.comp", half);
+    add("background.comp", "");
   }
+  if (params.style == Style::Mosaic)
+    for (const char* key : {"intersections.comp", "cell_stats.comp", "mosaic.comp"}) add(key, "");
   return out;
 }
 
@@ -81,8 +86,8 @@ Pipeline::Pipeline(const PipelineParams& params)
       field_(programs_, params_, timer_),
       grid_(programs_, params_, timer_),
       warm_(programs_, params_, timer_),
-      render_(programs_, params_, timer_),
-      mosaic_(programs_, params_, timer_) {
+      render_(programs_, params_, timer_) {
+  if (params_.style == Style::Mosaic) mosaic_.emplace(programs_, params_, timer_);
   // Asked once: resize() checks every frame against it.
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxTextureSize_);
 }
@@ -103,7 +108,7 @@ void Pipeline::resize(int w, int h) {
   grid_.resize(w, h, temporal_);
   if (temporal_) warm_.resize(w, h);
   render_.resize(w, h, temporal_);
-  if (params_.style == Style::Mosaic) mosaic_.resize(w, h);
+  if (mosaic_) mosaic_->resize(w, h);
 }
 
 gpu::Texture& Pipeline::tex(Stage s) { return const_cast<gpu::Texture&>(std::as_const(*this).tex(s)); }
@@ -124,7 +129,9 @@ const gpu::Texture& Pipeline::tex(Stage s) const {
     case Stage::Refine: return warm_.refineDist;
     case Stage::Output: return render_.output;
     case Stage::Style: return render_.style;
-    case Stage::Mosaic: return mosaic_.colour;
+    case Stage::Mosaic:
+      if (!mosaic_) throw gpu::GlError("Stage::Mosaic: not the mosaic style");
+      return mosaic_->colour;
   }
   return render_.output;
 }
@@ -282,19 +289,25 @@ cv::Mat Pipeline::process(const cv::Mat& bgr, const Motion* motion, bool video) 
   stripePass(1, n, !warm, warm);
   phaseSmoothPass(warm);
   if (video) refineReferencePass(warm);
+  if (mosaic_) {
+    // The tiles take the input's colours: neither the tone's background nor the hedcut
+    // render has a part in them.
+    cv::Mat picture = mosaicPass();
+    if (video) keepForNextFrame();
+    return picture;
+  }
   tone_.background();
-  renderPass(warm);  // also the style and hystereses the next frame compares against
+  renderPass(warm);  // also the style the next frame's hysteresis compares against
   if (video) keepForNextFrame();
-  if (params_.style == Style::Mosaic) return mosaicPass();
   return download(Stage::Output);
 }
 
 cv::Mat Pipeline::mosaicPass() {
   // The Voronoi cells of the grid's intersections by jump flooding (§6.4), over the
   // seeds texture the grid start is done with.
-  mosaic_.intersections(grid_.grid);
-  grid_.jfa(mosaic_.marks, 0, 1);
-  mosaic_.render(grid_.seedMap(), tone_.rgb, field_.field);
+  mosaic_->intersections(grid_.grid);
+  grid_.jfa(mosaic_->marks, 0, 1);
+  mosaic_->render(grid_.seedMap(), tone_.rgb, field_.field);
   cv::Mat rgb = download(Stage::Mosaic), bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGBA2BGR);
   return bgr;

@@ -19,6 +19,7 @@
 
 #include <functional>
 #include <future>
+#include <optional>
 #include <vector>
 
 #include "core/params.h"
@@ -181,7 +182,7 @@ class Pipeline {
   detail::GridStage grid_;
   detail::WarmStage warm_;
   detail::RenderStage render_;
-  detail::MosaicStage mosaic_;
+  std::optional<detail::MosaicStage> mosaic_;  // the mosaic style only
   core::Levels levels_;  // --auto-levels: the frame's, smoothed over a clip
   bool hasPrevious_ = false;
   bool temporal_ = false;  // runFrame has run: the video-only textures are allocated

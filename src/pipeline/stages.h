@@ -55,7 +55,9 @@ class ToneStage {
  private:
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
-  const gpu::ComputeProgram &luminance_, &blur_, &statsFirst_, &stats_, &background_;
+  const gpu::ComputeProgram &luminance_, &blur_;
+  // --background paper only (null otherwise: programVariants compiles them for it alone).
+  const gpu::ComputeProgram *statsFirst_ = nullptr, *stats_ = nullptr, *background_ = nullptr;
   int w_ = 0, h_ = 0;
 };
 

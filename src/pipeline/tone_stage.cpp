@@ -6,10 +6,12 @@ ToneStage::ToneStage(const Programs& programs, const PipelineParams& params, gpu
     : params_(params),
       timer_(timer),
       luminance_(programs["luminance.comp"]),
-      blur_(programs["gauss_blur.comp"]),
-      statsFirst_(programs["background_stats.comp#first"]),
-      stats_(programs["background_stats.comp"]),
-      background_(programs["background.comp"]) {}
+      blur_(programs["gauss_blur.comp"]) {
+  if (params.tone.background != Background::Paper) return;
+  statsFirst_ = &programs["background_stats.comp#first"];
+  stats_ = &programs["background_stats.comp"];
+  background_ = &programs["background.comp"];
+}
 
 void ToneStage::resize(int w, int h) {
   w_ = w;
@@ -47,20 +49,14 @@ void ToneStage::run(const core::Levels& levels) {
 void ToneStage::background() {
   if (params_.tone.background != Background::Paper) return;
   ScopedPass pass(timer_, "background");
+  // Local mean and mean square at sigma = d: the x pass squares, the y pass blurs both.
   const std::vector<float> wts = normalisedHalf(gaussianHalf(static_cast<float>(params_.spacing)));
-  statsFirst_.set("uWeights", wts);
-  statsFirst_.set("uDir", glm::ivec2(1, 0));
-  statsFirst_.sample("uSrc", lum);
-  statsFirst_.image("uDst", bgTmp, GL_WRITE_ONLY);
-  statsFirst_.dispatch2D(w_, h_);
-  stats_.set("uWeights", wts);
-  stats_.set("uDir", glm::ivec2(0, 1));
-  stats_.sample("uSrc", bgTmp);
-  stats_.image("uDst", bgStats, GL_WRITE_ONLY);
-  stats_.dispatch2D(w_, h_);
-  background_.sample("uStats", bgStats);
-  background_.image("uTone", tone, GL_READ_WRITE);
-  background_.dispatch2D(w_, h_);
+  statsFirst_->set("uWeights", wts);
+  stats_->set("uWeights", wts);
+  separable(*statsFirst_, *stats_, lum, bgTmp, bgStats, w_, h_);
+  background_->sample("uStats", bgStats);
+  background_->image("uTone", tone, GL_READ_WRITE);
+  background_->dispatch2D(w_, h_);
 }
 
 }  // namespace hedcut::detail

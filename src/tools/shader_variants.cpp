@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
     hedcut::PipelineParams p;
     p.spacing = d;
     p.radius = r;
+    // With every optional program in (a pipeline compiles those only for these settings).
+    p.style = hedcut::Style::Mosaic;
+    p.tone.background = hedcut::Background::Paper;
     for (const hedcut::ProgramVariant& v : hedcut::programVariants(p)) {
       std::string name = v.key;
       for (char& c : name)

@@ -88,10 +88,10 @@ TEST(ImageIo, OutputColoursMixInkAndPaper) {
   f.at<float>(0, 0) = 0.0f;
   f.at<float>(0, 1) = 0.5f;
   f.at<float>(0, 2) = 1.0f;
-  const cv::Mat gray = hedcut::io::toOutput(f, {0, 0, 0}, {255, 255, 255});
+  const cv::Mat gray = hedcut::io::toOutput(f, hedcut::PipelineParams{});
   ASSERT_EQ(gray.type(), CV_8UC1);
   EXPECT_EQ(cv::norm(gray, hedcut::io::toU8(f), cv::NORM_INF), 0.0);
-  const cv::Mat c = hedcut::io::toOutput(f, {31, 42, 68}, {245, 236, 215});  // navy on cream, RGB
+  const cv::Mat c = hedcut::io::toOutput(f, hedcut::PipelineParams{.ink = {31, 42, 68}, .paper = {245, 236, 215}});  // navy on cream, RGB
   ASSERT_EQ(c.type(), CV_8UC3);
   EXPECT_EQ(c.at<cv::Vec3b>(0, 0), cv::Vec3b(68, 42, 31));     // BGR
   EXPECT_EQ(c.at<cv::Vec3b>(0, 2), cv::Vec3b(215, 236, 245));
