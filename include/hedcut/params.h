@@ -65,6 +65,17 @@ struct PipelineParams {
   // the match's pixel-scale noise and keeps straight stripes where they are (not in the
   // paper; docs/method.md §6, shaders/phase_smooth.comp). 0: off.
   int phaseSmoothing = 1;
+  // Dot-shape enhancement (§6.4), an option in the paper too: each pixel's phases are
+  // measured again from the centre of its Voronoi cell of grid intersections (G'), the
+  // stripe synthesis is run on them for this many passes per pattern (G''), and the two
+  // are blended by the distance from the cell centre (shaders/enhance_*.comp): G' has
+  // weight 1 at the centre, falling linearly to 0 at enhanceReach x d from it. The paper
+  // leaves the reach open; d/4 keeps G' to the dot cores, since G' renders every cell as
+  // a d x d square, which a deformed lattice's cells are not: at d/2 the holes between
+  // dark, overlapping dots closed up (docs/quality.md has the figures).
+  bool enhanceDots = false;
+  int enhanceIterations = 2;
+  float enhanceReach = 0.25f;
   int isophoteLevels = 3;        // q (§4.1), 0..4; 0 and 1 add no isophotes
   // Hatching where the dot radius exceeds s_max (§6.3). Given relative to the spacing by
   // default, so one setting looks the same at every d: s_max = sMaxRelative x d, the

@@ -72,6 +72,16 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
                  "passes of a phase-preserving 3 x 3 mean of the grid's phases after synthesis: rounder dots, truer "
                  "tone, steadier video (not in the paper; 0 = off)")
       ->check(CLI::Range(0, 8))->capture_default_str();
+  app.add_flag("--enhance-dots", p.enhanceDots,
+               "dot-shape enhancement (paper 6.4): dots re-centred in the Voronoi cells of the grid's intersections, "
+               "rounder and more evenly spaced where the grid is deformed, as near the flow's singularities");
+  app.add_option("--enhance-iterations", p.enhanceIterations,
+                 "dot-shape enhancement: stripe-synthesis passes per pattern that join the re-centred cells")
+      ->check(CLI::Range(0, 20))->capture_default_str();
+  app.add_option("--enhance-reach", p.enhanceReach,
+                 "dot-shape enhancement: the re-centred phases weigh 1 at a cell's centre, falling to 0 at this share "
+                 "of d from it")
+      ->check(finite())->check(CLI::Range(0.0f, 2.0f))->capture_default_str();
   app.add_option("-q,--isophotes", p.isophoteLevels, "isophote quantisation levels q (0 = none)")
       ->check(CLI::Range(0, 4))->capture_default_str();
   app.add_option("--smax", p.sMax,

@@ -1,5 +1,6 @@
 // hedcut-quality: the quality figures of a hedcut rendering of one image, as JSON.
 //   alignment and spacing: on a --no-lines --smax 100 rendering (pure stippling)
+//   the same two within 3 d of the flow field's singular points (index +-1/2)
 //   tone: PSNR of the rendering with the given options, blurred at sigma = 4, against the
 //         blurred input luminance
 #include <CLI/CLI.hpp>
@@ -15,6 +16,11 @@
 #include "io/image_io.h"
 #include "metrics/quality.h"
 #include "pipeline/pipeline.h"
+
+namespace {
+// "Near a singularity": within this many grid spacings of one, the first rings of dots.
+constexpr double kNearSingular = 3.0;
+}  // namespace
 
 int main(int argc, char** argv) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
@@ -53,6 +59,10 @@ int main(int argc, char** argv) {
       hedcut::Pipeline dots(dotsOnly);
       const cv::Mat dotRender = dots.run(bgr);
       const auto st = hedcut::metrics::measureDots(dotRender, params.spacing);
+      // Near the field's singularities, where §6.4 says the grid deforms most: the dots
+      // within kNearSingular spacings of one.
+      const auto singular = hedcut::metrics::fieldSingularities(dots.download(hedcut::Stage::Field));
+      const auto near = hedcut::metrics::dotsNear(st, singular, kNearSingular * params.spacing);
       if (!dotMapDir.empty())
         hedcut::io::writeImageAtomic(
             (std::filesystem::path(dotMapDir) / (std::filesystem::path(in).stem().string() + "-dots.png")).string(),
@@ -68,6 +78,12 @@ int main(int argc, char** argv) {
                         {"alignment_median_all_dots_deg", st.medianDeviationAllDeg},
                         {"spacing_mean_px", st.spacingMean},
                         {"spacing_cv", st.spacingCv},
+                        {"field_singularities", singular.size()},
+                        {"near_singularities",
+                         {{"within_px", kNearSingular * params.spacing},
+                          {"dots_measured", near.measured},
+                          {"alignment_median_deg", near.medianDeviationDeg},
+                          {"spacing_cv", near.spacingCv}}},
                         {"renderer", ctx->info().renderer}});
     }
     std::cout << report.dump(2) << "\n";

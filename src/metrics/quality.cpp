@@ -26,6 +26,31 @@ std::vector<cv::Point2d> detectDots(const cv::Mat& render, double spacing) {
   return dots;
 }
 
+namespace {
+
+double median(std::vector<double> v) {
+  auto mid = v.begin() + static_cast<long>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// The figures over the measured dots' deviations and nearest-neighbour distances.
+void summarise(DotStats& out, const std::vector<double>& deviations, const std::vector<double>& nearest) {
+  out.measured = deviations.size();
+  if (deviations.empty()) return;
+  out.medianDeviationDeg = median(deviations);
+  double sum = 0.0, sum2 = 0.0;
+  for (double v : nearest) {
+    sum += v;
+    sum2 += v * v;
+  }
+  const double mean = sum / static_cast<double>(nearest.size());
+  out.spacingMean = mean;
+  out.spacingCv = std::sqrt(std::max(0.0, sum2 / static_cast<double>(nearest.size()) - mean * mean)) / mean;
+}
+
+}  // namespace
+
 DotStats measureDots(const cv::Mat& render, double spacing) {
   const std::vector<cv::Point2d> dots = detectDots(render, spacing);
   DotStats out;
@@ -73,25 +98,46 @@ DotStats measureDots(const cv::Mat& render, double spacing) {
     if (cand[3].first > reach) continue;
     deviations.push_back(dev / 4.0);
     nearest.push_back(cand[0].first);
-    out.samples.push_back({p.x, p.y, dev / 4.0});
+    out.samples.push_back({p.x, p.y, dev / 4.0, cand[0].first});
   }
-  out.measured = deviations.size();
-  if (deviations.empty()) return out;
-  auto median = [](std::vector<double> v) {
-    auto mid = v.begin() + static_cast<long>(v.size() / 2);
-    std::nth_element(v.begin(), mid, v.end());
-    return *mid;
-  };
-  out.medianDeviationDeg = median(deviations);
-  out.medianDeviationAllDeg = median(all);
-  double sum = 0.0, sum2 = 0.0;
-  for (double v : nearest) {
-    sum += v;
-    sum2 += v * v;
+  if (!all.empty()) out.medianDeviationAllDeg = median(all);
+  summarise(out, deviations, nearest);
+  return out;
+}
+
+std::vector<cv::Point2d> fieldSingularities(const cv::Mat& tangents) {
+  CV_Assert(tangents.type() == CV_32FC2);
+  std::vector<cv::Point2d> out;
+  cv::Mat angle2(tangents.size(), CV_64F);  // the doubled angle: free of the tangent's sign
+  for (int y = 0; y < tangents.rows; ++y)
+    for (int x = 0; x < tangents.cols; ++x) {
+      const cv::Vec2f t = tangents.at<cv::Vec2f>(y, x);
+      angle2.at<double>(y, x) = 2.0 * std::atan2(static_cast<double>(t[1]), static_cast<double>(t[0]));
+    }
+  auto turn = [](double a, double b) { return std::remainder(b - a, 2.0 * std::numbers::pi); };  // in [-pi, pi]
+  for (int y = 0; y + 1 < tangents.rows; ++y)
+    for (int x = 0; x + 1 < tangents.cols; ++x) {
+      const double a = angle2.at<double>(y, x), b = angle2.at<double>(y, x + 1), c = angle2.at<double>(y + 1, x + 1),
+                   d = angle2.at<double>(y + 1, x);
+      const double winding = turn(a, b) + turn(b, c) + turn(c, d) + turn(d, a);
+      if (std::abs(winding) > std::numbers::pi) out.emplace_back(x + 1.0, y + 1.0);
+    }
+  return out;
+}
+
+DotStats dotsNear(const DotStats& stats, const std::vector<cv::Point2d>& points, double radius) {
+  DotStats out;
+  std::vector<double> deviations, nearest;
+  for (const DotSample& s : stats.samples) {
+    const bool near = std::any_of(points.begin(), points.end(), [&](const cv::Point2d& q) {
+      return (s.x - q.x) * (s.x - q.x) + (s.y - q.y) * (s.y - q.y) <= radius * radius;
+    });
+    if (!near) continue;
+    deviations.push_back(s.deviationDeg);
+    nearest.push_back(s.nearestPx);
+    out.samples.push_back(s);
   }
-  const double mean = sum / static_cast<double>(nearest.size());
-  out.spacingMean = mean;
-  out.spacingCv = std::sqrt(std::max(0.0, sum2 / static_cast<double>(nearest.size()) - mean * mean)) / mean;
+  summarise(out, deviations, nearest);
   return out;
 }
 

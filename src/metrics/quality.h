@@ -15,6 +15,7 @@ namespace hedcut::metrics {
 struct DotSample {
   double x, y;          // centroid, pixels
   double deviationDeg;  // mean |gap - 90| over its four neighbour gaps
+  double nearestPx;     // distance to its nearest neighbour
 };
 
 struct DotStats {
@@ -38,6 +39,16 @@ std::vector<cv::Point2d> detectDots(const cv::Mat& render, double spacing);
 // and the diagonals at 1.41 d); a dot without one borders merged dark ink or blank paper,
 // where its nearest four would include diagonals. medianDeviationAllDeg keeps them in.
 DotStats measureDots(const cv::Mat& render, double spacing);
+
+// The singular points of a line field (CV_32FC2 unit tangents, their sign free, as the
+// structure tensor leaves it): the centres of the 2 x 2 pixel loops around which the
+// doubled angle turns by a whole turn, so the field by half a turn (index +-1/2, where
+// the flow's lines fork or end: the places §6.4 says deform the grid most).
+std::vector<cv::Point2d> fieldSingularities(const cv::Mat& tangents);
+
+// `stats` restricted to its measured dots within `radius` of any of `points`: measured,
+// medianDeviationDeg, spacingMean and spacingCv over those, the rest left zero.
+DotStats dotsNear(const DotStats& stats, const std::vector<cv::Point2d>& points, double radius);
 
 // The measured dots drawn over the rendering: green under 8 deg, orange under 20 deg,
 // red above.

@@ -13,7 +13,13 @@ GridStage::GridStage(const Programs& programs, const PipelineParams& params, gpu
       paper_(programs["stripe_paper.comp"]),
       rowAvg_(programs["stripe_rowavg.comp"]),
       match_(programs["stripe_match.comp"]),
-      smooth_(programs["phase_smooth.comp"]) {}
+      smooth_(programs["phase_smooth.comp"]) {
+  if (params.style == Style::Mosaic || params.enhanceDots) intersections_ = &programs["intersections.comp"];
+  if (params.enhanceDots) {
+    enhancePrime_ = &programs["enhance_prime.comp"];
+    enhanceBlend_ = &programs["enhance_blend.comp"];
+  }
+}
 
 void GridStage::resize(int w, int h, bool temporal) {
   w_ = w;
@@ -22,11 +28,16 @@ void GridStage::resize(int w, int h, bool temporal) {
   for (gpu::Texture* t : {&seeds, &seedsTmp}) gpu::ensureTexture(*t, w, h, GL_RG32F);
   for (gpu::Texture* t : {&grid, &gridTmp}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
   if (temporal) gpu::ensureTexture(prevGrid, w, h, GL_RGBA32F);
+  if (intersections_) gpu::ensureTexture(marks, w, h, GL_RGBA32F);
+  if (enhancePrime_)
+    for (gpu::Texture* t : {&prime, &enhanced, &saved}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
   // The stripe windows reach up to r * sqrt(2) pixels past the border. Clamping there
   // would give rows of one repeated value, which flattens the pattern until a uniform
   // t = d/4 region, a fixed point of the update, spreads from the border; mirroring
   // continues the stripes instead.
-  for (gpu::Texture* t : {&grid, &gridTmp, &rows}) {
+  // (`saved` takes the grid's place while the enhancement synthesises on G'.)
+  for (gpu::Texture* t : {&grid, &gridTmp, &rows, &saved}) {
+    if (t->id() == 0) continue;
     glTextureParameteri(t->id(), GL_TEXTURE_WRAP_S, GL_MIRRORED_REPEAT);
     glTextureParameteri(t->id(), GL_TEXTURE_WRAP_T, GL_MIRRORED_REPEAT);
   }
@@ -150,6 +161,53 @@ void GridStage::phaseSmooth(const gpu::Texture& field, const RefineMask* mask) {
     dispatch(smooth_, mask ? &mask->matchTiles : nullptr);
     std::swap(grid, gridTmp);
   }
+}
+
+void GridStage::intersections(const gpu::Texture& field) {
+  if (!intersections_) throw gpu::GlError("GridStage::intersections: not compiled for these settings");
+  ScopedPass pass(timer_, "intersections");
+  intersections_->set("uSpacing", static_cast<float>(params_.spacing));
+  intersections_->sample("uGrid", grid);
+  intersections_->sample("uField", field);
+  intersections_->image("uMarks", marks, GL_WRITE_ONLY);
+  intersections_->dispatch2D(w_, h_);
+}
+
+void GridStage::enhance(const gpu::Texture& field) {
+  if (!enhancePrime_) throw gpu::GlError("GridStage::enhance: not compiled for these settings");
+  // The Voronoi cells of the intersections, over the per-pixel seeds (the grid start,
+  // which floods the feature pixels into the same texture, has run by now).
+  intersections(field);
+  jfa(marks, 0, 1);
+  const float d = static_cast<float>(params_.spacing);
+  {
+    ScopedPass pass(timer_, "enhance-prime");
+    enhancePrime_->set("uSpacing", d);
+    enhancePrime_->sample("uGrid", grid);
+    enhancePrime_->sample("uField", field);
+    enhancePrime_->sample("uSeeds", seeds);
+    enhancePrime_->sample("uMarks", marks);
+    enhancePrime_->image("uDst", prime, GL_WRITE_ONLY);
+    enhancePrime_->dispatch2D(w_, h_);
+  }
+  // G'': the synthesis run on G' in the grid's place, the grid itself set aside.
+  std::swap(grid, saved);
+  glCopyImageSubData(prime.id(), GL_TEXTURE_2D, 0, 0, 0, 0, grid.id(), GL_TEXTURE_2D, 0, 0, 0, 0, w_, h_, 1);
+  stripes(0, params_.enhanceIterations, field, false, nullptr);
+  stripes(1, params_.enhanceIterations, field, false, nullptr);
+  phaseSmooth(field, nullptr);
+  {
+    ScopedPass pass(timer_, "enhance-blend");
+    enhanceBlend_->set("uSpacing", d);
+    enhanceBlend_->set("uReach", params_.enhanceReach * d);
+    enhanceBlend_->sample("uGrid", grid);
+    enhanceBlend_->sample("uPrime", prime);
+    enhanceBlend_->sample("uSeeds", seeds);
+    enhanceBlend_->sample("uMarks", marks);
+    enhanceBlend_->image("uDst", enhanced, GL_WRITE_ONLY);
+    enhanceBlend_->dispatch2D(w_, h_);
+  }
+  std::swap(grid, saved);
 }
 
 void GridStage::keep() {

@@ -5,26 +5,17 @@ namespace hedcut::detail {
 MosaicStage::MosaicStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer)
     : params_(params),
       timer_(timer),
-      intersections_(programs["intersections.comp"]),
       stats_(programs["cell_stats.comp"]),
       mosaic_(programs["mosaic.comp"]) {}
 
 void MosaicStage::resize(int w, int h) {
-  for (gpu::Texture* t : {&marks, &colour}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
+  gpu::ensureTexture(colour, w, h, GL_RGBA32F);
   if (w != w_ || h != h_) {
     cells_ = gpu::Buffer(4 * sizeof(GLuint) * static_cast<size_t>(w) * static_cast<size_t>(h));
     inscribed_ = gpu::Buffer(sizeof(GLuint) * static_cast<size_t>(w) * static_cast<size_t>(h));
   }
   w_ = w;
   h_ = h;
-}
-
-void MosaicStage::intersections(const gpu::Texture& grid) {
-  ScopedPass pass(timer_, "intersections");
-  intersections_.set("uSpacing", static_cast<float>(params_.spacing));
-  intersections_.sample("uGrid", grid);
-  intersections_.image("uMarks", marks, GL_WRITE_ONLY);
-  intersections_.dispatch2D(w_, h_);
 }
 
 void MosaicStage::render(const gpu::Texture& seeds, const gpu::Texture& rgb, const gpu::Texture& field) {

@@ -73,8 +73,11 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
     add("background_stats.comp", half);
     add("background.comp", "");
   }
+  if (params.style == Style::Mosaic || params.enhanceDots) add("intersections.comp", "");
   if (params.style == Style::Mosaic)
-    for (const char* key : {"intersections.comp", "cell_stats.comp", "mosaic.comp"}) add(key, "");
+    for (const char* key : {"cell_stats.comp", "mosaic.comp"}) add(key, "");
+  if (params.enhanceDots)
+    for (const char* key : {"enhance_prime.comp", "enhance_blend.comp"}) add(key, "");
   return out;
 }
 
@@ -203,9 +206,13 @@ void Pipeline::phaseSmoothPass(bool masked) {
   grid_.phaseSmooth(field_.field, masked ? &m : nullptr);
 }
 
+void Pipeline::enhancePass() { grid_.enhance(field_.field); }
+
+const gpu::Texture& Pipeline::renderGrid() const { return params_.enhanceDots ? grid_.enhanced : grid_.grid; }
+
 void Pipeline::renderPass(bool warm) {
   const detail::FrameMotion m = frameMotion();
-  render_.run(tone_.tone, grid_.grid, lines_.lines, field_.field, tone_.scratch, warm ? &m : nullptr);
+  render_.run(tone_.tone, renderGrid(), lines_.lines, field_.field, tone_.scratch, warm ? &m : nullptr);
 }
 
 void Pipeline::uploadMotion(const Motion& motion) {
@@ -289,6 +296,7 @@ cv::Mat Pipeline::process(const cv::Mat& bgr, const Motion* motion, bool video) 
   stripePass(1, n, !warm, warm);
   phaseSmoothPass(warm);
   if (video) refineReferencePass(warm);
+  if (params_.enhanceDots) enhancePass();
   if (mosaic_) {
     // The tiles take the input's colours: neither the tone's background nor the hedcut
     // render has a part in them.
@@ -304,9 +312,12 @@ cv::Mat Pipeline::process(const cv::Mat& bgr, const Motion* motion, bool video) 
 
 cv::Mat Pipeline::mosaicPass() {
   // The Voronoi cells of the grid's intersections by jump flooding (§6.4), over the
-  // seeds texture the grid start is done with.
-  mosaic_->intersections(grid_.grid);
-  grid_.jfa(mosaic_->marks, 0, 1);
+  // seeds texture the grid start is done with; with the enhancement those are its cells
+  // already (§7.3: "the Voronoi diagram used in the dot shape enhancement").
+  if (!params_.enhanceDots) {
+    grid_.intersections(field_.field);
+    grid_.jfa(grid_.marks, 0, 1);
+  }
   mosaic_->render(grid_.seedMap(), tone_.rgb, field_.field);
   cv::Mat rgb = download(Stage::Mosaic), bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGBA2BGR);

@@ -123,6 +123,9 @@ class Pipeline {
   // params.phaseSmoothing passes of the phase-preserving 3 x 3 mean
   // (shaders/phase_smooth.comp); masked: only the pixels the masked stripePass updated.
   void phaseSmoothPass(bool masked = false);
+  // Dot-shape enhancement (§6.4) when params.enhanceDots: the grid to render, from the
+  // grid's intersections; the grid itself (what video warps) is left as synthesised.
+  void enhancePass();
   // warm: the dot/hatching switch with hysteresis against the previous frame's style.
   void renderPass(bool warm = false);
   // Video passes: uploadMotion puts the flow and mask on the GPU (first, as the ETF's
@@ -168,6 +171,8 @@ class Pipeline {
   cv::Mat process(const cv::Mat& bgr, const Motion* motion, bool video);
   // The mosaic style's last passes: intersections, their Voronoi cells, the tiles (BGR).
   cv::Mat mosaicPass();
+  // The grid the primitives are drawn from: the enhanced one when enhancing.
+  const gpu::Texture& renderGrid() const;
   detail::FrameMotion frameMotion() const { return warm_.motion(); }
   detail::RefineMask refineMask() const { return warm_.mask(); }
 

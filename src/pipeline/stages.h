@@ -8,7 +8,8 @@
 //   ToneStage    upload, luminance, tone map T (§6)
 //   LineStage    edge tangent flow and the FDoG line map (Kang et al. 2007; §3, §4.1)
 //   FieldStage   feature pixels, MBA and the feature vector field (§4.1, §4.2)
-//   GridStage    jump flooding, grid start, stripe synthesis, phase smoothing (§5)
+//   GridStage    jump flooding, grid start, stripe synthesis, phase smoothing (§5), the
+//                grid's intersections and the dot-shape enhancement (§6.4)
 //   WarmStage    video: flow, warped merge, refinement mask and its reference
 //   RenderStage  dots, hatching, style mixing, lines on top (§6.1-6.3, §3)
 //   MosaicStage  tile mosaics: intersections, their Voronoi cells, the tiles (§7.3)
@@ -115,12 +116,20 @@ class GridStage {
   // mask: update only the pixels near flagged blocks (video warm frames).
   void stripes(int pattern, int iterations, const gpu::Texture& field, bool restartFlat, const RefineMask* mask);
   void phaseSmooth(const gpu::Texture& field, const RefineMask* mask);
+  // The grid's intersections as a feature map (.z = 1) for the flooding, with their
+  // sub-pixel places in .xy (intersections.comp): the mosaic and the enhancement only.
+  void intersections(const gpu::Texture& field);
+  // Dot-shape enhancement (§6.4) into `enhanced`; `grid` is left as it was, since the
+  // next video frame warps the grid as synthesised, not as enhanced for rendering.
+  void enhance(const gpu::Texture& field);
   void keep();
   // The seeds of the last jfa: per pixel, or per cell when it flooded cells.
   const gpu::Texture& seedMap() const { return seedScale_ > 1 ? coarseSeeds : seeds; }
 
   gpu::Texture seeds, seedsTmp, coarseSeeds, coarseSeedsTmp, grid, gridTmp, rows;
   gpu::Texture prevGrid;  // video
+  gpu::Texture marks;                    // intersections (mosaic, enhancement)
+  gpu::Texture prime, enhanced, saved;   // enhancement: G', the result, G set aside
 
  private:
   // Over the whole frame, or (masked) over the tiles listed in `tiles`.
@@ -132,6 +141,9 @@ class GridStage {
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
   const gpu::ComputeProgram &jfaInit_, &jfaStep_, &init_, &paper_, &rowAvg_, &match_, &smooth_;
+  // Compiled only for the settings that run them (null otherwise): the mosaic and the
+  // enhancement.
+  const gpu::ComputeProgram *intersections_ = nullptr, *enhancePrime_ = nullptr, *enhanceBlend_ = nullptr;
   int seedScale_ = 1;
   int w_ = 0, h_ = 0;
 };
@@ -187,23 +199,21 @@ class RenderStage {
   int w_ = 0, h_ = 0;
 };
 
-// Tile mosaics (§7.3): the Voronoi cells of the grid's intersections (found here, flooded
-// by GridStage::jfa), each cell's pixel count and mean colour, and a square per cell.
+// Tile mosaics (§7.3): over the Voronoi cells of the grid's intersections (found and
+// flooded by GridStage), each cell's pixel count and mean colour, and a square per cell.
 class MosaicStage {
  public:
   MosaicStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer);
   void resize(int w, int h);  // mosaic style only
-  // The intersections of `grid` as a feature map (.z = 1) for the flooding.
-  void intersections(const gpu::Texture& grid);
   // After the flooding: the tiles, from the seeds (each pixel's nearest intersection).
   void render(const gpu::Texture& seeds, const gpu::Texture& rgb, const gpu::Texture& field);
 
-  gpu::Texture marks, colour;  // colour: RGB in [0, 1]
+  gpu::Texture colour;  // RGB in [0, 1]
 
  private:
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
-  const gpu::ComputeProgram &intersections_, &stats_, &mosaic_;
+  const gpu::ComputeProgram &stats_, &mosaic_;
   gpu::Buffer cells_;      // (N, sum r, sum g, sum b) per pixel that may be a seed
   gpu::Buffer inscribed_;  // per seed: the largest half-side of a tile inside its cell
   int w_ = 0, h_ = 0;

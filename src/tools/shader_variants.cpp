@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
     // With every optional program in (a pipeline compiles those only for these settings).
     p.style = hedcut::Style::Mosaic;
     p.tone.background = hedcut::Background::Paper;
+    p.enhanceDots = true;
     for (const hedcut::ProgramVariant& v : hedcut::programVariants(p)) {
       std::string name = v.key;
       for (char& c : name)

@@ -76,6 +76,12 @@ check "--tile-gap changes the mosaic" bash -c "! cmp -s '$OUT/mosaic.png' '$OUT/
 mkdir -p "$OUT/mosaic-clip"
 "$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/mosaic-clip/%04d.png" --style mosaic --frames 3 --loglevel warning
 check "a mosaic clip's frames are RGB" test "$(pngType "$OUT/mosaic-clip/0003.png")" = 2
+# Dot-shape enhancement: a different still; on video the warm start runs with it.
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/enhance.png" --enhance-dots --loglevel warning
+check "--enhance-dots changes the output" bash -c "! cmp -s '$OUT/enhance.png' '$OUT/a.png'"
+mkdir -p "$OUT/enhance-clip"
+"$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/enhance-clip/%04d.png" --enhance-dots --frames 3 --loglevel warning
+check "an enhanced clip writes its frames" test -s "$OUT/enhance-clip/0003.png"
 # Tone controls: identity settings are the default bytes; each control changes the output.
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/tone-id.png" --contrast 1 --gamma 1 --background keep --loglevel warning
 check "--contrast 1 --gamma 1 --background keep is the default output" cmp -s "$OUT/tone-id.png" "$OUT/a.png"

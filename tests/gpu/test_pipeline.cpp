@@ -12,6 +12,7 @@
 
 #include "gpu_test.h"
 #include "io/image_io.h"
+#include "metrics/quality.h"
 #include "pipeline/pipeline.h"
 
 using namespace hedcut;
@@ -249,6 +250,39 @@ TEST(GpuPipeline, LinesKeepTheirWeightAtEverySpacing) {
   EXPECT_GT(at6, 0.005);
   EXPECT_NEAR(at12 / at6, 1.0, 0.25);
   EXPECT_LT(fixed12 / at6, 0.75);
+}
+
+// Dot-shape enhancement (§6.4) on concentric rings, whose flow circles a singular point at
+// the centre: over the picture the dots' spacing CV and alignment are kept or improved
+// (the test; the figures near the singularity are printed beside them), and the
+// grid a video frame keeps for the next is the synthesised one, not the enhanced one.
+TEST(GpuPipeline, DotEnhancementKeepsTheSpacingWithASingularity) {
+  cv::Mat img(192, 192, CV_8UC3);
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const double r = std::hypot(x - 96.0, y - 96.0);
+      img.at<cv::Vec3b>(y, x) = cv::Vec3b::all(cv::saturate_cast<uchar>(255.0 * (0.55 + 0.25 * std::cos(2.0 * CV_PI * r / 24.0))));
+    }
+  const PipelineParams plainParams{.sMax = 100.0f, .drawLines = false};
+  PipelineParams enhancedParams = plainParams;
+  enhancedParams.enhanceDots = true;
+  Pipeline plain(plainParams), enhanced(enhancedParams);
+  const cv::Mat a = plain.run(img), b = enhanced.run(img);
+  const auto sa = metrics::measureDots(a, 6.0), sb = metrics::measureDots(b, 6.0);
+  const auto singular = metrics::fieldSingularities(plain.download(Stage::Field));
+  const auto na = metrics::dotsNear(sa, singular, 18.0), nb = metrics::dotsNear(sb, singular, 18.0);
+  std::printf("[ enhance  ] spacing CV %.4f -> %.4f, alignment %.2f -> %.2f deg (%zu, %zu dots); within 3 d of %zu "
+              "singular points: CV %.4f -> %.4f, alignment %.2f -> %.2f deg (%zu, %zu dots)\n",
+              sa.spacingCv, sb.spacingCv, sa.medianDeviationDeg, sb.medianDeviationDeg, sa.measured, sb.measured,
+              singular.size(), na.spacingCv, nb.spacingCv, na.medianDeviationDeg, nb.medianDeviationDeg, na.measured,
+              nb.measured);
+  EXPECT_FALSE(singular.empty());
+  EXPECT_GT(sb.measured, 200u);
+  EXPECT_LE(sb.spacingCv, sa.spacingCv + 0.002);
+  EXPECT_LE(sb.medianDeviationDeg, sa.medianDeviationDeg + 0.2);
+  EXPECT_GT(cv::norm(a, b, cv::NORM_L1) / a.total(), 0.01);  // it did something
+  const cv::Mat ga = plain.download(Stage::GridPhase), gb = enhanced.download(Stage::GridPhase);
+  EXPECT_EQ(cv::norm(ga, gb, cv::NORM_INF), 0.0);
 }
 
 // --background paper: a flat grey region becomes white paper, while a dark disc inside

@@ -52,6 +52,11 @@ float expectTone(const PipelineParams& params, const char* what, float tolerance
 // §6: the ink reproduces the tone within +-0.03 for b in [0.1, 0.95].
 TEST(GpuTone, DefaultStyleMixingReproducesTone) { expectTone(PipelineParams{}, "default (s_max = 3, Appendix B)", 0.03f); }
 
+// §6.4's dot-shape enhancement re-centres the dots in their cells; the tone holds.
+TEST(GpuTone, DotEnhancementReproducesTone) {
+  expectTone(PipelineParams{.enhanceDots = true}, "with dot-shape enhancement", 0.03f);
+}
+
 TEST(GpuTone, PureHatchingReproducesTone) { expectTone(PipelineParams{.sMax = 0.0f}, "pure hatching (s_max = 0)", 0.03f); }
 
 // Pure stippling: the dark end overlaps dots, where the synthesized grid's flattened

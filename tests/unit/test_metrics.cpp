@@ -144,3 +144,38 @@ TEST(WarpError, ReportsTheResamplingFloorOfSharpOutputs) {
     }
   }
 }
+
+// Singular points of a line field: none in a uniform or a gently turning field; one
+// where the tangent turns by half a turn around a point (index 1/2, a fork of the flow
+// lines), found within a pixel of it; and the sign of the tangent does not matter.
+TEST(FieldSingularities, FindsHalfTurnsAndNothingElse) {
+  cv::Mat uniform(40, 50, CV_32FC2, cv::Scalar(0.6f, 0.8f));
+  EXPECT_TRUE(hedcut::metrics::fieldSingularities(uniform).empty());
+  cv::Mat turning(40, 50, CV_32FC2), fork(40, 50, CV_32FC2);
+  const double cx = 20.5, cy = 15.5;
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 50; ++x) {
+      const double a = 0.05 * x + 0.02 * y;
+      turning.at<cv::Vec2f>(y, x) = {static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a))};
+      const double phi = 0.5 * std::atan2(y - cy, x - cx);
+      const float sign = (x + y) % 2 ? 1.0f : -1.0f;  // tangents' signs are free
+      fork.at<cv::Vec2f>(y, x) = {sign * static_cast<float>(std::cos(phi)), sign * static_cast<float>(std::sin(phi))};
+    }
+  EXPECT_TRUE(hedcut::metrics::fieldSingularities(turning).empty());
+  const auto s = hedcut::metrics::fieldSingularities(fork);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_NEAR(s[0].x, cx, 1.0);
+  EXPECT_NEAR(s[0].y, cy, 1.0);
+}
+
+// dotsNear keeps only the measured dots within the radius, and its figures are theirs.
+TEST(FieldSingularities, DotsNearKeepsTheDotsWithinTheRadius) {
+  hedcut::metrics::DotStats all;
+  all.samples = {{10, 10, 2.0, 6.0}, {12, 10, 4.0, 5.0}, {40, 40, 30.0, 9.0}};
+  const auto near = hedcut::metrics::dotsNear(all, {{11, 11}}, 5.0);
+  EXPECT_EQ(near.measured, 2u);
+  EXPECT_NEAR(near.spacingMean, 5.5, 1e-9);
+  EXPECT_NEAR(near.spacingCv, 0.5 / 5.5, 1e-9);
+  EXPECT_LE(near.medianDeviationDeg, 4.0);
+  EXPECT_EQ(hedcut::metrics::dotsNear(all, {}, 5.0).measured, 0u);
+}
