@@ -40,6 +40,10 @@ render smax045 eyes "more hatching: s_max = 0.45 d" --smax-rel 0.45
 render q0 eyes "no isophotes in the feature map (q = 0): the field follows the lines only" -q 0
 render q4 eyes "four isophote levels (q = 4)" -q 4
 render nosmooth eyes "without the phase smoothing after synthesis" --phase-smoothing 0
+render enhance eyes "dot-shape enhancement (§6.4): dots re-centred in their Voronoi cells" --enhance-dots
+render enhancestip eyes "pure stippling with dot-shape enhancement (compare: pure stippling)" --smax 100 --enhance-dots
+render adaptive eyes "tone-adaptive spacing (§5.2, §7.2): a denser grid in dark tone" --adaptive-spacing 0.5,1
+render adaptive2 eyes "tone-adaptive spacing from 0.35 d at black" --adaptive-spacing 0.35,1
 render paperwin eyes "the paper's full stripe window" --window paper
 render contrast eyes "contrast 1.6" --contrast 1.6
 render gamma eyes "gamma 1.8 (lighter mid-tones)" --gamma 1.8
@@ -66,8 +70,5 @@ render cupacross cup "the cup, --dots-across 25 (d from the picture's size)" --d
     IFS='|' read -r name caption opts <<<"$r"
     echo "| ![$name](images/gallery/$name.png) | $caption | \`${opts:-(none)}\` |"
   done
-  echo
-  echo "Not built yet, so not shown (issue 10): dot-shape enhancement (§6.4) and tone-adaptive"
-  echo "spacing (§5.2, §7.2)."
 } >docs/gallery.md
 echo "wrote docs/gallery.md and $(ls "$G" | wc -l) pictures in $G"

@@ -16,6 +16,7 @@ layout(rgba32f, binding = 0) uniform writeonly image2D uDst;
 uniform float uSpacing;
 uniform float uReach;
 #include "enhance_common.glsl"
+#include "scale_common.glsl"
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uDst);
@@ -26,7 +27,7 @@ void main() {
     imageStore(uDst, p, g2);
     return;
   }
-  float w = clamp(1.0 - length(v) / uReach, 0.0, 1.0);
+  float w = clamp(1.0 - length(v) / (uReach * windowScale(p)), 0.0, 1.0);
   float d = uSpacing;
   vec2 x1 = texel(uPrime, p).zw;
   vec2 x = g2.zw + w * vec2(wrapHalf(x1.x - g2.z, d), wrapHalf(x1.y - g2.w, d));

@@ -15,6 +15,7 @@ layout(binding = 3) uniform sampler2D uMarks;  // nearest: .xy the intersection'
 layout(rgba32f, binding = 0) uniform writeonly image2D uDst;
 uniform float uSpacing;
 #include "enhance_common.glsl"
+#include "scale_common.glsl"
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uDst);
@@ -26,7 +27,7 @@ void main() {
   }
   vec2 t = texel(uField, p).xy, n = vec2(-t.y, t.x);
   float d = uSpacing;
-  vec2 x = vec2(dot(v, n), dot(v, t));
+  vec2 x = vec2(dot(v, n), dot(v, t)) / windowScale(p);  // pixels to phase units
   x -= d * floor(x / d);
   imageStore(uDst, p, vec4(periodicS(x.x, d), periodicS(x.y, d), x));
 }

@@ -1,5 +1,6 @@
 #version 450
 #include "common.glsl"
+#include "scale_common.glsl"
 // Structure grid start (§5.2): t0 = S(distance to the nearest feature pixel), by jump
 // flooding; t1 from a seeded hash in [0, d/2]. Without any feature pixel, t0 is hashed
 // too. The seeds may be per uSeedScale x uSeedScale block (video warm frames): the
@@ -19,7 +20,7 @@ void main() {
   if (p.x >= size.x || p.y >= size.y) return;
   vec2 s = uHashOnly != 0 ? vec2(-1.0) : texel(uSeeds, p / uSeedScale).xy;
   float half_d = 0.5 * uSpacing;
-  float dist = texel(uFeatures, p).z > 0.5 ? 0.0 : length(s - vec2(p));
+  float dist = texel(uFeatures, p).z > 0.5 ? 0.0 : length(s - vec2(p)) / windowScale(p);  // in phase units
   float t0 = s.x < 0.0 ? half_d * hash01(p, uSeed * 2u + 1u) : periodicS(dist, uSpacing);
   float t1 = half_d * hash01(p, uSeed * 2u);
   // Phases: the start has no side of the grid line, so x = t (synthesis sets them).

@@ -1,5 +1,6 @@
 #version 450
 #include "common.glsl"
+#include "scale_common.glsl"
 // Grid intersections (§6.4, §7.3): the local minima of sqrt(t0^2 + t1^2) over the 3 x 3
 // neighbourhood (ties go to the pixel first in raster order, so a flat minimum gives one
 // seed), and below d/4, where both patterns cross near the pixel. Written as a feature
@@ -30,6 +31,6 @@ void main() {
     }
   vec4 g = texel(uGrid, p);
   vec2 t = texel(uField, p).xy, n = vec2(-t.y, t.x);
-  vec2 offset = -(wrapHalf(g.z, uSpacing) * n + wrapHalf(g.w, uSpacing) * t);
+  vec2 offset = -(wrapHalf(g.z, uSpacing) * n + wrapHalf(g.w, uSpacing) * t) * windowScale(p);
   imageStore(uMarks, p, vec4(minimum ? offset : vec2(0.0), minimum ? 1.0 : 0.0, 0.0));
 }

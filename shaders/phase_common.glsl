@@ -6,6 +6,8 @@
 // pixel's direction (the tensor leaves a tangent's sign open) and unwrapped; the error is
 // the larger of |grad x0 - n| and |grad x1 - t|, in phase per pixel, capped at 1.5.
 // Needs uGrid (t0, t1, x0, x1) and uField (unit tangents), both nearest, and uSpacing.
+// With adaptive spacing the phase grows by 1/scale per pixel: the including shader
+// includes scale_common.glsl before this file (includes are one level deep).
 vec2 phasesToward(ivec2 c, vec2 tc) {
   vec2 x = texel(uGrid, c).zw;
   return dot(texel(uField, c).xy, tc) < 0.0 ? -x : x;
@@ -29,5 +31,6 @@ float gridError(ivec2 p, ivec2 size) {
   vec2 dx = phaseDerivative(p, ivec2(1, 0), xp, tc, size);  // (dx0/dx, dx1/dx)
   vec2 dy = phaseDerivative(p, ivec2(0, 1), xp, tc, size);
   vec2 n = vec2(-tc.y, tc.x);
-  return min(max(length(vec2(dx.x, dy.x) - n), length(vec2(dx.y, dy.y) - tc)), 1.5);
+  float rate = 1.0 / windowScale(p);
+  return min(max(length(vec2(dx.x, dy.x) - rate * n), length(vec2(dx.y, dy.y) - rate * tc)), 1.5);
 }

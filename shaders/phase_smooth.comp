@@ -19,6 +19,7 @@ layout(binding = 0) uniform sampler2D uGrid;    // nearest: (t0, t1, x0, x1)
 layout(binding = 1) uniform sampler2D uField;   // nearest: unit tangent
 layout(rgba32f, binding = 0) uniform writeonly image2D uDst;
 uniform float uSpacing;
+#include "scale_common.glsl"
 #include "phase_common.glsl"
 #include "refine_common.glsl"
 void main() {

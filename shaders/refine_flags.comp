@@ -31,6 +31,7 @@ uniform float uRiseWeight;
 // a kept lattice's regularity down over hundreds of frames.
 uniform int uRefreshPeriod;
 uniform int uRefreshPhase;
+#include "scale_common.glsl"
 #include "phase_common.glsl"
 
 void main() {

@@ -9,6 +9,7 @@ layout(binding = 0) uniform sampler2D uGrid;    // nearest: (t0, t1, x0, x1)
 layout(binding = 1) uniform sampler2D uField;   // nearest: unit tangent
 layout(r32f, binding = 0) uniform image2D uRefErr;
 uniform float uSpacing;
+#include "scale_common.glsl"
 #include "phase_common.glsl"
 // Masked: the match's tiles only (refine_tiles.comp), a group a tile.
 #include "refine_common.glsl"

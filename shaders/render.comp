@@ -46,6 +46,8 @@ uniform float uSMax;
 uniform float uDelta;
 uniform int uDotModel;   // 0 Appendix B, 1 exact clipped-disc area
 uniform int uDrawLines;
+uniform int uSMaxFollowsSpacing;  // s_max given relative to d: it follows the local spacing
+#include "scale_common.glsl"
 
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
@@ -56,10 +58,13 @@ void main() {
   vec4 g = texel(uGrid, p);
   vec2 t = texel(uField, p).xy;
   vec2 n = vec2(-t.y, t.x);
-  float d = uSpacing;
-  float u0 = wrapHalf(g.z, d), u1 = wrapHalf(g.w, d);
+  // With adaptive spacing the local spacing is scale x d, and the phases (period d) are
+  // in the window's units: pixel distances are the phases times the scale.
+  float scale = windowScale(p);
+  float d = uSpacing * scale;
+  float u0 = wrapHalf(g.z, uSpacing) * scale, u1 = wrapHalf(g.w, uSpacing) * scale;
   float s = dotRadius(b, d, uDotModel);
-  float sMax = uSMax;
+  float sMax = uSMaxFollowsSpacing != 0 ? uSMax * scale : uSMax;
   if (uWarm != 0 && texel(uValid, p).r > 0.5) {
     ivec2 q = sourcePixel(uFlow, p, size);
     if (texel(uPrevStyle, q).r > 0.5) sMax -= uStyleHysteresis;

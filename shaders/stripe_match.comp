@@ -2,6 +2,7 @@
 #include "common.glsl"
 #include "stripe_common.glsl"
 #include "refine_common.glsl"
+#include "scale_common.glsl"
 // Split stripe window, second half: w[i] = row average at p + i * (w direction), then the
 // analytic match of §5.2.
 layout(local_size_x = 16, local_size_y = 16) in;
@@ -17,7 +18,7 @@ void main() {
   float alpha = refineWeight(blockDistance(p)) * blockStrength(p);
   if (alpha <= 0.0) return;  // kept: uDst already holds it (Pipeline::stripePass)
   vec2 t = texel(uField, p).xy;
-  vec2 wDir = uPattern == 0 ? vec2(-t.y, t.x) : t;
+  vec2 wDir = (uPattern == 0 ? vec2(-t.y, t.x) : t) * windowScale(p);
   vec2 inv = 1.0 / vec2(size);
   vec2 pc = vec2(p) + 0.5;
   float w[kTaps];

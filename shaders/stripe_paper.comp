@@ -2,6 +2,7 @@
 #include "common.glsl"
 #include "stripe_common.glsl"
 #include "refine_common.glsl"
+#include "scale_common.glsl"
 // One stripe-synthesis update with the paper's full oriented window (§5.2, Fig. 6): the
 // (2r+1) x (2r+1) window W centred on p, rows averaged along the row direction into
 // w[i], then matched against S. For t0 (pattern 0) the rows run along the tangent and w
@@ -19,8 +20,9 @@ void main() {
   if (alpha <= 0.0) return;  // kept: uDst already holds it (Pipeline::stripePass)
   vec2 t = texel(uField, p).xy;
   vec2 n = vec2(-t.y, t.x);
-  vec2 wDir = uPattern == 0 ? n : t;
-  vec2 rowDir = uPattern == 0 ? t : n;
+  float scale = windowScale(p);  // the window's coverage (end of §5.2)
+  vec2 wDir = (uPattern == 0 ? n : t) * scale;
+  vec2 rowDir = (uPattern == 0 ? t : n) * scale;
   vec2 inv = 1.0 / vec2(size);
   vec2 pc = vec2(p) + 0.5;
   float w[kTaps];

@@ -2,6 +2,7 @@
 #include "common.glsl"
 #include "stripe_common.glsl"
 #include "refine_common.glsl"
+#include "scale_common.glsl"
 // Split stripe window, first half: at every pixel q, the average of 2r+1 bilinear samples
 // of the pattern along q's own row direction (the tangent for t0, the normal for t1).
 // stripe_match.comp then samples this across the flow. The split averages each row along
@@ -19,7 +20,8 @@ void main() {
   // Warm frames: only rows that an updated pixel's window reads.
   if (blockDistance(p) > float(REFINE_ROWS)) return;
   vec2 t = texel(uField, p).xy;
-  vec2 rowDir = uPattern == 0 ? t : vec2(-t.y, t.x);
+  // The window's scale factor sets the sample step, and so the stripes' period in pixels.
+  vec2 rowDir = (uPattern == 0 ? t : vec2(-t.y, t.x)) * windowScale(p);
   vec2 inv = 1.0 / vec2(size);
   vec2 pc = vec2(p) + 0.5;
   float sum = 0.0;

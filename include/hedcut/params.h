@@ -57,6 +57,17 @@ struct FdogParams {
                             // ones need (1 + this) x (shaders/fdog_flow.comp)
 };
 
+// Tone-adaptive spacing (end of §5.2, §7.2): the stripe window's scale factor follows the
+// tone, so darker regions get a denser grid of primitives. The scale is
+// min + (max - min) T_d, with T_d the tone map blurred at sigma = d so the spacing changes
+// smoothly; the local spacing is scale x d. Both in [0.25, 1]: a scale above 1 would reach
+// past the margins the video's masked passes are sized for (refine_common.glsl).
+struct AdaptiveSpacing {
+  bool enabled = false;
+  float minScale = 0.5f;  // at black
+  float maxScale = 1.0f;  // at white
+};
+
 struct PipelineParams {
   int spacing = 6;               // d, grid spacing in pixels (§5.1)
   int radius = 0;                // r, stripe window radius; 0 means r = d (§5.2)
@@ -76,6 +87,7 @@ struct PipelineParams {
   bool enhanceDots = false;
   int enhanceIterations = 2;
   float enhanceReach = 0.25f;
+  AdaptiveSpacing adaptive;
   int isophoteLevels = 3;        // q (§4.1), 0..4; 0 and 1 add no isophotes
   // Hatching where the dot radius exceeds s_max (§6.3). Given relative to the spacing by
   // default, so one setting looks the same at every d: s_max = sMaxRelative x d, the

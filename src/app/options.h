@@ -61,6 +61,22 @@ inline void addColourOption(CLI::App& app, const char* name, std::array<std::uin
       ->default_str(colourText(target));
 }
 
+// "MIN,MAX" of --adaptive-spacing, each in [0.25, 1] and MIN <= MAX; empty: the defaults.
+inline std::optional<std::pair<float, float>> parseScaleRange(const std::string& v) {
+  if (v.empty()) return std::pair{AdaptiveSpacing{}.minScale, AdaptiveSpacing{}.maxScale};
+  const size_t comma = v.find(',');
+  if (comma == std::string::npos) return std::nullopt;
+  try {
+    size_t a = 0, b = 0;
+    const float lo = std::stof(v.substr(0, comma), &a), hi = std::stof(v.substr(comma + 1), &b);
+    if (a != comma || b != v.size() - comma - 1) return std::nullopt;
+    if (!(lo >= 0.25f && hi <= 1.0f && lo <= hi)) return std::nullopt;
+    return std::pair{lo, hi};
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
 inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
   app.add_option("-d,--spacing", p.spacing, "grid spacing d in pixels (paper: 6)")
       ->check(CLI::Range(2, 64))->capture_default_str();
@@ -82,6 +98,23 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
                  "dot-shape enhancement: the re-centred phases weigh 1 at a cell's centre, falling to 0 at this share "
                  "of d from it")
       ->check(finite())->check(CLI::Range(0.0f, 2.0f))->capture_default_str();
+  app.add_option_function<std::string>(
+         "--adaptive-spacing",
+         [&p](const std::string& v) {
+           const auto r = *parseScaleRange(v);
+           p.adaptive = {.enabled = true, .minScale = r.first, .maxScale = r.second};
+         },
+         "tone-adaptive spacing (paper 5.2, 7.2): the grid's local spacing is d times a scale from MIN at black to "
+         "MAX at white, so dark tone gets denser, smaller primitives; MIN,MAX in [0.25, 1] (default 0.5,1)")
+      ->expected(0, 1)
+      ->type_name("[MIN,MAX]")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            return parseScaleRange(v) ? std::string()
+                                      : "not MIN,MAX with 0.25 <= MIN <= MAX <= 1: " + v +
+                                            " (to use the default range, put the inputs before the option)";
+          },
+          "MIN,MAX"));
   app.add_option("-q,--isophotes", p.isophoteLevels, "isophote quantisation levels q (0 = none)")
       ->check(CLI::Range(0, 4))->capture_default_str();
   app.add_option("--smax", p.sMax,

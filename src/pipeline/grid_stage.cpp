@@ -4,9 +4,11 @@
 
 namespace hedcut::detail {
 
-GridStage::GridStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer)
+GridStage::GridStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer,
+                     const gpu::Texture& scale)
     : params_(params),
       timer_(timer),
+      scale_(scale),
       jfaInit_(programs["jfa_init.comp"]),
       jfaStep_(programs["jfa_step.comp"]),
       init_(programs["grid_init.comp"]),
@@ -90,6 +92,7 @@ void GridStage::init(const gpu::Texture& features, bool distanceStart) {
   init_.set("uSeedScale", seedScale_);
   init_.sample("uSeeds", seedMap());
   init_.sample("uFeatures", features);
+  bindWindowScale(init_, params_, scale_);
   init_.image("uGrid", grid, GL_WRITE_ONLY);
   init_.dispatch2D(w_, h_);
 }
@@ -114,6 +117,7 @@ void GridStage::stripes(int pattern, int iterations, const gpu::Texture& field, 
   for (const gpu::ComputeProgram* p : {paper ? &paper_ : &rowAvg_, paper ? &paper_ : &match_}) {
     p->set("uPattern", pattern);
     p->set("uMasked", mask ? 1 : 0);
+    bindWindowScale(*p, params_, scale_);
     if (mask) {
       p->sample("uRefine", mask->dist);
       p->sample("uRefineStrength", mask->strength);
@@ -152,6 +156,7 @@ void GridStage::phaseSmooth(const gpu::Texture& field, const RefineMask* mask) {
   ScopedPass pass(timer_, "phase-smooth");
   smooth_.set("uSpacing", static_cast<float>(params_.spacing));
   smooth_.set("uMasked", mask ? 1 : 0);
+  bindWindowScale(smooth_, params_, scale_);
   if (mask) smooth_.sample("uRefine", mask->dist);
   for (int it = 0; it < params_.phaseSmoothing; ++it) {
     if (mask) copyGridToTmp();
@@ -169,6 +174,7 @@ void GridStage::intersections(const gpu::Texture& field) {
   intersections_->set("uSpacing", static_cast<float>(params_.spacing));
   intersections_->sample("uGrid", grid);
   intersections_->sample("uField", field);
+  bindWindowScale(*intersections_, params_, scale_);
   intersections_->image("uMarks", marks, GL_WRITE_ONLY);
   intersections_->dispatch2D(w_, h_);
 }
@@ -187,6 +193,7 @@ void GridStage::enhance(const gpu::Texture& field) {
     enhancePrime_->sample("uField", field);
     enhancePrime_->sample("uSeeds", seeds);
     enhancePrime_->sample("uMarks", marks);
+    bindWindowScale(*enhancePrime_, params_, scale_);
     enhancePrime_->image("uDst", prime, GL_WRITE_ONLY);
     enhancePrime_->dispatch2D(w_, h_);
   }
@@ -204,6 +211,7 @@ void GridStage::enhance(const gpu::Texture& field) {
     enhanceBlend_->sample("uPrime", prime);
     enhanceBlend_->sample("uSeeds", seeds);
     enhanceBlend_->sample("uMarks", marks);
+    bindWindowScale(*enhanceBlend_, params_, scale_);
     enhanceBlend_->image("uDst", enhanced, GL_WRITE_ONLY);
     enhanceBlend_->dispatch2D(w_, h_);
   }

@@ -44,4 +44,10 @@ void separable(const gpu::ComputeProgram& xProg, const gpu::ComputeProgram& yPro
   yProg.dispatch2D(width, height);
 }
 
+void bindWindowScale(const gpu::ComputeProgram& prog, const PipelineParams& params, const gpu::Texture& scaleTone) {
+  if (!params.adaptive.enabled) return;
+  prog.sample("uScaleTone", scaleTone);
+  prog.set("uScaleRange", glm::vec2(params.adaptive.minScale, params.adaptive.maxScale));
+}
+
 }  // namespace hedcut::detail

@@ -56,4 +56,9 @@ std::vector<float> normalisedHalf(std::vector<float> w);
 void separable(const gpu::ComputeProgram& xProg, const gpu::ComputeProgram& yProg, const gpu::Texture& src,
                const gpu::Texture& tmp, const gpu::Texture& dst, int width, int height);
 
+// Tone-adaptive spacing (scale_common.glsl): the window-scale map and its range, bound
+// where `prog` reads them; nothing when the spacing is fixed (the shaders then have no
+// such inputs).
+void bindWindowScale(const gpu::ComputeProgram& prog, const PipelineParams& params, const gpu::Texture& scaleTone);
+
 }  // namespace hedcut::detail

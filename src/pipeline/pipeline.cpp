@@ -32,6 +32,9 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   const std::string radius = define("RADIUS", params.effectiveRadius()) + define("SPACING", params.spacing) +
                              unrolledMatchSource(params.spacing, params.effectiveRadius());
   const std::string etf = define("ETF_RADIUS", params.etf.radius);
+  // Tone-adaptive spacing is compiled in only when asked for: the fixed spacing's
+  // programs stay as they were, to the bit.
+  const std::string ad = params.adaptive.enabled ? define("ADAPTIVE_SPACING", 1) : "";
   const std::pair<const char*, std::string> programs[] = {
       {"luminance.comp", ""},
       {"gauss_blur.comp", define("HALF", detail::gaussianRadius(params.toneSigma))},
@@ -47,17 +50,17 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
       {"mba_eval.comp", ""},
       {"jfa_init.comp", ""},
       {"jfa_step.comp", ""},
-      {"grid_init.comp", ""},
-      {"render.comp", ""},
+      {"grid_init.comp", ad},
+      {"render.comp", ad},
       {"warm_merge.comp", ""},
-      {"refine_flags.comp", ""},
+      {"refine_flags.comp", ad},
       {"refine_dist.comp", ""},
-      {"refine_ref.comp", ""},
+      {"refine_ref.comp", ad},
       {"refine_tiles.comp", ""},
-      {"phase_smooth.comp", ""},
-      {"stripe_paper.comp", radius},
-      {"stripe_rowavg.comp", radius},
-      {"stripe_match.comp", radius},
+      {"phase_smooth.comp", ad},
+      {"stripe_paper.comp", radius + ad},
+      {"stripe_rowavg.comp", radius + ad},
+      {"stripe_match.comp", radius + ad},
   };
   std::vector<ProgramVariant> out;
   auto add = [&out](const char* key, const std::string& defines) {
@@ -73,11 +76,13 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
     add("background_stats.comp", half);
     add("background.comp", "");
   }
-  if (params.style == Style::Mosaic || params.enhanceDots) add("intersections.comp", "");
+  if (params.adaptive.enabled)
+    add("gauss_blur.comp#spacing", define("HALF", detail::gaussianRadius(static_cast<float>(params.spacing))));
+  if (params.style == Style::Mosaic || params.enhanceDots) add("intersections.comp", ad);
   if (params.style == Style::Mosaic)
     for (const char* key : {"cell_stats.comp", "mosaic.comp"}) add(key, "");
   if (params.enhanceDots)
-    for (const char* key : {"enhance_prime.comp", "enhance_blend.comp"}) add(key, "");
+    for (const char* key : {"enhance_prime.comp", "enhance_blend.comp"}) add(key, ad);
   return out;
 }
 
@@ -87,9 +92,9 @@ Pipeline::Pipeline(const PipelineParams& params)
       tone_(programs_, params_, timer_),
       lines_(programs_, params_, timer_),
       field_(programs_, params_, timer_),
-      grid_(programs_, params_, timer_),
-      warm_(programs_, params_, timer_),
-      render_(programs_, params_, timer_) {
+      grid_(programs_, params_, timer_, tone_.spacing),
+      warm_(programs_, params_, timer_, tone_.spacing),
+      render_(programs_, params_, timer_, tone_.spacing) {
   if (params_.style == Style::Mosaic) mosaic_.emplace(programs_, params_, timer_);
   // Asked once: resize() checks every frame against it.
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxTextureSize_);

@@ -2,8 +2,9 @@
 
 namespace hedcut::detail {
 
-RenderStage::RenderStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer)
-    : params_(params), timer_(timer), blur_(programs["gauss_blur.comp#lines"]), render_(programs["render.comp"]) {}
+RenderStage::RenderStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer,
+                         const gpu::Texture& scale)
+    : params_(params), timer_(timer), scale_(scale), blur_(programs["gauss_blur.comp#lines"]), render_(programs["render.comp"]) {}
 
 void RenderStage::resize(int w, int h, bool temporal) {
   w_ = w;
@@ -22,6 +23,8 @@ void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const 
   }
   render_.set("uSpacing", static_cast<float>(params_.spacing));
   render_.set("uSMax", params_.effectiveSMax());
+  render_.set("uSMaxFollowsSpacing", params_.sMax < 0.0f ? 1 : 0);
+  bindWindowScale(render_, params_, scale_);
   render_.set("uDelta", params_.delta);
   render_.set("uDotModel", params_.dotModel == DotModel::Exact ? 1 : 0);
   render_.set("uDrawLines", params_.drawLines ? 1 : 0);

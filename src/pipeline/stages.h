@@ -50,6 +50,9 @@ class ToneStage {
   void background();
 
   gpu::Texture rgb, lum, tone;
+  // --adaptive-spacing: T blurred at sigma = d, which the window's scale follows
+  // (scale_common.glsl); the stages that place or read the grid take it at construction.
+  gpu::Texture spacing;
   gpu::Texture scratch;  // one channel, a temporary of separable passes
   gpu::Texture bgStats, bgTmp;  // --background paper: local mean and mean square
 
@@ -59,6 +62,7 @@ class ToneStage {
   const gpu::ComputeProgram &luminance_, &blur_;
   // --background paper only (null otherwise: programVariants compiles them for it alone).
   const gpu::ComputeProgram *statsFirst_ = nullptr, *stats_ = nullptr, *background_ = nullptr;
+  const gpu::ComputeProgram* spacingBlur_ = nullptr;  // --adaptive-spacing only
   int w_ = 0, h_ = 0;
 };
 
@@ -109,7 +113,8 @@ class FieldStage {
 
 class GridStage {
  public:
-  GridStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer);
+  // scale: ToneStage::spacing, read with --adaptive-spacing only.
+  GridStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer, const gpu::Texture& scale);
   void resize(int w, int h, bool temporal);
   void jfa(const gpu::Texture& features, int maxReach, int scale);
   void init(const gpu::Texture& features, bool distanceStart);
@@ -140,6 +145,7 @@ class GridStage {
 
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
+  const gpu::Texture& scale_;
   const gpu::ComputeProgram &jfaInit_, &jfaStep_, &init_, &paper_, &rowAvg_, &match_, &smooth_;
   // Compiled only for the settings that run them (null otherwise): the mosaic and the
   // enhancement.
@@ -150,7 +156,7 @@ class GridStage {
 
 class WarmStage {
  public:
-  WarmStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer);
+  WarmStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer, const gpu::Texture& scale);
   void resize(int w, int h);  // video only: allocates everything
   void uploadMotion(const cv::Mat& backwardFlow, const cv::Mat& valid);
   // Warps the previous grid and tensors along the backward flow and merges them into
@@ -171,6 +177,7 @@ class WarmStage {
  private:
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
+  const gpu::Texture& scale_;
   const gpu::ComputeProgram &merge_, &flags_, &dist_, &tiles_, &ref_;
   // The tiles the masked stripe passes run (refine_tiles.comp): the row averages' and the
   // match's, each (groups x, y, z, pad) then one (x, y) a tile.
@@ -182,7 +189,7 @@ class WarmStage {
 
 class RenderStage {
  public:
-  RenderStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer);
+  RenderStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer, const gpu::Texture& scale);
   void resize(int w, int h, bool temporal);
   // warm: the dot/hatching switch with hysteresis against the previous frame's style.
   void run(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines, const gpu::Texture& field,
@@ -195,6 +202,7 @@ class RenderStage {
  private:
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
+  const gpu::Texture& scale_;
   const gpu::ComputeProgram &blur_, &render_;
   int w_ = 0, h_ = 0;
 };

@@ -7,6 +7,7 @@ ToneStage::ToneStage(const Programs& programs, const PipelineParams& params, gpu
       timer_(timer),
       luminance_(programs["luminance.comp"]),
       blur_(programs["gauss_blur.comp"]) {
+  if (params.adaptive.enabled) spacingBlur_ = &programs["gauss_blur.comp#spacing"];
   if (params.tone.background != Background::Paper) return;
   statsFirst_ = &programs["background_stats.comp#first"];
   stats_ = &programs["background_stats.comp"];
@@ -18,6 +19,7 @@ void ToneStage::resize(int w, int h) {
   h_ = h;
   gpu::ensureTexture(rgb, w, h, GL_RGBA8);
   for (gpu::Texture* t : {&lum, &tone, &scratch}) gpu::ensureTexture(*t, w, h, GL_R32F);
+  if (spacingBlur_) gpu::ensureTexture(spacing, w, h, GL_R32F);
   if (params_.tone.background == Background::Paper)
     for (gpu::Texture* t : {&bgStats, &bgTmp}) gpu::ensureTexture(*t, w, h, GL_RG32F);
 }
@@ -44,6 +46,12 @@ void ToneStage::run(const core::Levels& levels) {
   // T: separable Gaussian, x then y.
   blur_.set("uWeights", normalisedHalf(gaussianHalf(params_.toneSigma)));
   separable(blur_, blur_, lum, scratch, tone, w_, h_);
+  if (spacingBlur_) {
+    // The tone the window's scale follows, smooth at the scale of the grid (sigma = d),
+    // so the spacing changes over several cells instead of from pixel to pixel.
+    spacingBlur_->set("uWeights", normalisedHalf(gaussianHalf(static_cast<float>(params_.spacing))));
+    separable(*spacingBlur_, *spacingBlur_, tone, scratch, spacing, w_, h_);
+  }
 }
 
 void ToneStage::background() {

@@ -2,9 +2,11 @@
 
 namespace hedcut::detail {
 
-WarmStage::WarmStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer)
+WarmStage::WarmStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer,
+                     const gpu::Texture& scale)
     : params_(params),
       timer_(timer),
+      scale_(scale),
       merge_(programs["warm_merge.comp"]),
       flags_(programs["refine_flags.comp"]),
       dist_(programs["refine_dist.comp"]),
@@ -63,6 +65,7 @@ void WarmStage::flag(const gpu::Texture& grid, const gpu::Texture& field) {
   flags_.set("uRefreshPeriod", params_.refreshPeriod);
   flags_.set("uRefreshPhase", params_.refreshPeriod > 0 ? warmFrames_++ % params_.refreshPeriod : 0);
   flags_.sample("uGrid", grid);
+  bindWindowScale(flags_, params_, scale_);
   flags_.sample("uField", field);
   flags_.sample("uValid", valid);
   flags_.sample("uRefErr", refErr);
@@ -87,6 +90,7 @@ void WarmStage::reference(const gpu::Texture& grid, const gpu::Texture& field, b
   ref_.set("uSpacing", static_cast<float>(params_.spacing));
   ref_.set("uMasked", masked ? 1 : 0);
   ref_.sample("uGrid", grid);
+  bindWindowScale(ref_, params_, scale_);
   ref_.sample("uField", field);
   ref_.sample("uRefine", refineDist);
   ref_.image("uRefErr", refErr, GL_READ_WRITE);

@@ -21,26 +21,31 @@ int main(int argc, char** argv) {
   // The paper's d = r = 6, small and large spacings, and a radius apart from d.
   const std::pair<int, int> cases[] = {{6, 0}, {2, 0}, {4, 0}, {12, 0}, {16, 0}, {6, 3}, {8, 12}};
   for (const auto& [d, r] : cases) {
-    hedcut::PipelineParams p;
-    p.spacing = d;
-    p.radius = r;
-    // With every optional program in (a pipeline compiles those only for these settings).
-    p.style = hedcut::Style::Mosaic;
-    p.tone.background = hedcut::Background::Paper;
-    p.enhanceDots = true;
-    for (const hedcut::ProgramVariant& v : hedcut::programVariants(p)) {
-      std::string name = v.key;
-      for (char& c : name)
-        if (c == '#') c = '-';
-      const std::string base = name.substr(0, name.find(".comp")) + name.substr(name.find(".comp") + 5);
-      const std::filesystem::path out = dir / (base + "-d" + std::to_string(d) + "-r" + std::to_string(r) + ".comp");
-      std::ofstream f(out);
-      f << v.source;
-      if (!f) {
-        std::fprintf(stderr, "hedcut-shader-variants: error: %s: cannot write\n", out.c_str());
-        return 1;
+    for (const bool adaptive : {false, true}) {
+      hedcut::PipelineParams p;
+      p.spacing = d;
+      p.radius = r;
+      // With every optional program in (a pipeline compiles those only for these settings),
+      // and the programs both with and without tone-adaptive spacing, a define.
+      p.style = hedcut::Style::Mosaic;
+      p.tone.background = hedcut::Background::Paper;
+      p.enhanceDots = true;
+      p.adaptive.enabled = adaptive;
+      for (const hedcut::ProgramVariant& v : hedcut::programVariants(p)) {
+        std::string name = v.key;
+        for (char& c : name)
+          if (c == '#') c = '-';
+        const std::string base = name.substr(0, name.find(".comp")) + name.substr(name.find(".comp") + 5);
+        const std::filesystem::path out =
+            dir / (base + "-d" + std::to_string(d) + "-r" + std::to_string(r) + (adaptive ? "-adaptive" : "") + ".comp");
+        std::ofstream f(out);
+        f << v.source;
+        if (!f) {
+          std::fprintf(stderr, "hedcut-shader-variants: error: %s: cannot write\n", out.c_str());
+          return 1;
+        }
+        ++written;
       }
-      ++written;
     }
   }
   std::printf("%d program sources in %s\n", written, dir.c_str());

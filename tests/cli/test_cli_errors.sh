@@ -76,6 +76,10 @@ expect 2 "^hedcut: error: --debug-dir: applies to stills only" "$CLIPS/city.mp4"
 expect 2 "^hedcut: error: .*-y.*excludes|^hedcut: error: .*excludes" "$CLIPS/chelsea.png" -o "$OUT/out.png" -y -n
 expect 2 "^hedcut: error: --spacing excludes --dots-across" "$CLIPS/chelsea.png" -o "$OUT/out.png" -d 8 --dots-across 40
 expect 2 "^hedcut: error: --dots-across: Value 1 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --dots-across 1
+expect 2 "^hedcut: error: --adaptive-spacing: not MIN,MAX with 0.25 <= MIN <= MAX <= 1: 0.1,1" "$CLIPS/chelsea.png" -o "$OUT/out.png" --adaptive-spacing 0.1,1
+expect 2 "^hedcut: error: --adaptive-spacing: not MIN,MAX .*: 0.9,0.5" "$CLIPS/chelsea.png" -o "$OUT/out.png" --adaptive-spacing 0.9,0.5
+expect 2 "^hedcut: error: --adaptive-spacing: not MIN,MAX .*: 0.5" "$CLIPS/chelsea.png" -o "$OUT/out.png" --adaptive-spacing 0.5
+expect 2 "^hedcut: error: --enhance-iterations: Value 21 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --enhance-dots --enhance-iterations 21
 expect 2 "^hedcut: error: --ink: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out.png" --ink '#12345g'
 expect 2 "^hedcut: error: --paper: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out.png" --paper purple-ish
 expect 2 "^hedcut: error: --gamma: Value 0 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gamma 0

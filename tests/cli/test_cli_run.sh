@@ -82,6 +82,17 @@ check "--enhance-dots changes the output" bash -c "! cmp -s '$OUT/enhance.png' '
 mkdir -p "$OUT/enhance-clip"
 "$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/enhance-clip/%04d.png" --enhance-dots --frames 3 --loglevel warning
 check "an enhanced clip writes its frames" test -s "$OUT/enhance-clip/0003.png"
+# Tone-adaptive spacing: a range of 1,1 is the fixed spacing, to the byte; the default
+# range (the option alone, after the input) differs from it, and from 0.35,1.
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/adapt11.png" --adaptive-spacing 1,1 --loglevel warning
+check "--adaptive-spacing 1,1 is the default output" cmp -s "$OUT/adapt11.png" "$OUT/a.png"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/adapt.png" --adaptive-spacing --loglevel warning
+check "--adaptive-spacing changes the output" bash -c "! cmp -s '$OUT/adapt.png' '$OUT/a.png'"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/adapt35.png" --adaptive-spacing 0.35,1 --loglevel warning
+check "--adaptive-spacing 0.35,1 differs from 0.5,1" bash -c "! cmp -s '$OUT/adapt35.png' '$OUT/adapt.png'"
+mkdir -p "$OUT/adapt-clip"
+"$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/adapt-clip/%04d.png" --adaptive-spacing --frames 3 --loglevel warning
+check "an adaptive-spacing clip writes its frames" test -s "$OUT/adapt-clip/0003.png"
 # Tone controls: identity settings are the default bytes; each control changes the output.
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/tone-id.png" --contrast 1 --gamma 1 --background keep --loglevel warning
 check "--contrast 1 --gamma 1 --background keep is the default output" cmp -s "$OUT/tone-id.png" "$OUT/a.png"

@@ -285,6 +285,31 @@ TEST(GpuPipeline, DotEnhancementKeepsTheSpacingWithASingularity) {
   EXPECT_EQ(cv::norm(ga, gb, cv::NORM_INF), 0.0);
 }
 
+// Tone-adaptive spacing: two flat patches, dark and light, get grids of the spacing
+// d x (min + (max - min) b), measured from the dots' nearest-neighbour distances, within
+// 10 %; with the fixed spacing both are d.
+TEST(GpuPipeline, AdaptiveSpacingFollowsTheTone) {
+  const int side = 144;
+  cv::Mat img(side, 2 * side, CV_8UC3);
+  const double dark = 0.3, light = 0.9;
+  img(cv::Rect(0, 0, side, side)).setTo(cv::Scalar::all(std::lround(dark * 255)));
+  img(cv::Rect(side, 0, side, side)).setTo(cv::Scalar::all(std::lround(light * 255)));
+  auto spacings = [&](const PipelineParams& p) {
+    const cv::Mat out = Pipeline(p).run(img);
+    const cv::Rect inner(36, 36, side - 72, side - 72);
+    auto at = [&](int x0, double b) {
+      const double expect = p.adaptive.enabled ? 6.0 * (p.adaptive.minScale + (p.adaptive.maxScale - p.adaptive.minScale) * b) : 6.0;
+      return metrics::measureDots(out(inner + cv::Point(x0, 0)).clone(), expect).spacingMean / expect;
+    };
+    return std::pair{at(0, dark), at(side, light)};
+  };
+  const auto fixed = spacings(PipelineParams{.sMax = 100.0f, .drawLines = false});
+  const auto adaptive = spacings(PipelineParams{.adaptive = {.enabled = true}, .sMax = 100.0f, .drawLines = false});
+  std::printf("[ adaptive ] measured / expected spacing: dark %.3f, light %.3f (fixed spacing: %.3f, %.3f)\n",
+              adaptive.first, adaptive.second, fixed.first, fixed.second);
+  for (double r : {fixed.first, fixed.second, adaptive.first, adaptive.second}) EXPECT_NEAR(r, 1.0, 0.1);
+}
+
 // --background paper: a flat grey region becomes white paper, while a dark disc inside
 // it keeps its ink and its outline (the feature lines) is still drawn; with keep, the
 // same region is a field of dots.

@@ -57,6 +57,14 @@ TEST(GpuTone, DotEnhancementReproducesTone) {
   expectTone(PipelineParams{.enhanceDots = true}, "with dot-shape enhancement", 0.03f);
 }
 
+// Tone-adaptive spacing (end of §5.2, §7.2): a denser grid in dark tone, with primitives
+// sized for the local spacing; the tone holds as with the fixed one.
+TEST(GpuTone, AdaptiveSpacingReproducesTone) {
+  expectTone(PipelineParams{.adaptive = {.enabled = true}}, "with adaptive spacing 0.5,1", 0.03f);
+  expectTone(PipelineParams{.enhanceDots = true, .adaptive = {.enabled = true, .minScale = 0.4f, .maxScale = 0.8f}},
+             "adaptive 0.4,0.8 with enhancement", 0.03f);
+}
+
 TEST(GpuTone, PureHatchingReproducesTone) { expectTone(PipelineParams{.sMax = 0.0f}, "pure hatching (s_max = 0)", 0.03f); }
 
 // Pure stippling: the dark end overlaps dots, where the synthesized grid's flattened
