@@ -76,6 +76,7 @@ add_library(hedcut_core STATIC
   src/pipeline/debug_views.cpp
   src/pipeline/stripe_source.cpp
   src/metrics/quality.cpp
+  src/vector/svg.cpp
   src/temporal/motion.cpp
   src/metrics/temporal_metrics.cpp
   src/api/stylizer.cpp

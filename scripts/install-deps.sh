@@ -15,4 +15,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libavformat-dev libavcodec-dev libswscale-dev libswresample-dev libavutil-dev \
   libglfw3-dev xvfb xauth \
+  librsvg2-bin \
   clang libclang-rt-14-dev

@@ -27,6 +27,7 @@
 #include "gpu/context.h"
 #include "gpu/gl.h"
 #include "io/image_io.h"
+#include "vector/svg.h"
 #include "io/temp_name.h"
 #include "pipeline/debug_views.h"
 #include "pipeline/pipeline.h"
@@ -241,6 +242,13 @@ int main(int argc, char** argv) {
     av_log_set_level(AV_LOG_QUIET);
     if (hedcut::io::isStillImagePath(out) || out == "-")
       return fail(out, "a video input needs a video output (.mp4, .mkv, or frames/%04d.png)", 2);
+    {
+      std::string ext = std::filesystem::path(out).extension().string();
+      for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      // (The image2 muxer would write PNG data under any name.)
+      if (ext == ".svg")
+        return fail(out, "SVG output is written for stills only so far; write a clip's frames as frames/%04d.png", 2);
+    }
     gGraceful.store(true);
     hedcut::job::VideoJobOptions job = vopt;
     job.input = in;
@@ -319,6 +327,11 @@ int main(int argc, char** argv) {
       warnLine(in == "-" ? "stdin" + m.substr(path.size()) : m);
     });
     if (out != "-") hedcut::io::checkWritable(out);  // before the work, so a typo costs nothing
+    std::string ext = std::filesystem::path(out).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool svg = ext == ".svg";
+    if (svg && params.style == hedcut::Style::Mosaic)
+      return fail(out, "SVG output draws the hedcut style only, not --style mosaic", 2);
     if (!debugDir.empty()) {
       std::filesystem::create_directories(debugDir, ec);
       if (ec) return fail(debugDir, "cannot create folder: " + ec.message());
@@ -343,7 +356,12 @@ int main(int argc, char** argv) {
       });
     const cv::Mat result = hedcut::io::toOutput(pipeline.run(bgr), stillParams);
     if (progressShown) std::fprintf(stderr, "\r%*s\r", static_cast<int>(in.size()) + 32, "");
-    if (out == "-") {
+    if (svg) {
+      // The primitives as shapes, from the grid and tone the raster was drawn from.
+      const auto scene = hedcut::vector::extractScene(hedcut::vector::sceneInputs(pipeline, stillParams), stillParams);
+      const std::string doc = hedcut::vector::toSvg(scene, stillParams);
+      hedcut::io::writeBytesAtomic(out, doc.data(), doc.size());
+    } else if (out == "-") {
       const std::vector<uchar> png = hedcut::io::encodeImage("-", result);
       if (std::fwrite(png.data(), 1, png.size(), stdout) != png.size() || std::fflush(stdout) != 0)
         return fail("stdout", std::string("write failed: ") + std::strerror(errno));

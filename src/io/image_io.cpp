@@ -240,8 +240,8 @@ cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels, const std::f
 
 void checkWritable(const std::string& path) {
   const std::string ext = lowerExtension(path);
-  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg")
-    throw IoError(path, "unsupported output type '" + ext + "' (use .png, .jpg or .jpeg)");
+  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".svg")
+    throw IoError(path, "unsupported output type '" + ext + "' (use .png, .jpg, .jpeg or .svg)");
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a folder");
   const std::string tmp = temporarySibling(path);
@@ -268,15 +268,19 @@ std::vector<uchar> encodeImage(const std::string& path, const cv::Mat& image) {
 
 void writeImageAtomic(const std::string& path, const cv::Mat& image) {
   const std::vector<uchar> bytes = encodeImage(path, image);
+  writeBytesAtomic(path, bytes.data(), bytes.size());
+}
+
+void writeBytesAtomic(const std::string& path, const void* data, size_t size) {
   TempFile tmp(path);
   FILE* f = std::fopen(tmp.path().c_str(), "wb");
   if (!f) throw IoError(path, std::string("cannot write: ") + std::strerror(errno));
-  const size_t n = std::fwrite(bytes.data(), 1, bytes.size(), f);
+  const size_t n = std::fwrite(data, 1, size, f);
   const int flushErr = std::fflush(f);
   const int syncErr = ::fsync(fileno(f));
   const int err = errno;
   const int closeErr = std::fclose(f);
-  if (n != bytes.size() || flushErr != 0 || syncErr != 0 || closeErr != 0)
+  if (n != size || flushErr != 0 || syncErr != 0 || closeErr != 0)
     throw IoError(path, std::string("write failed: ") + std::strerror(err ? err : EIO));
   if (!tmp.commit()) throw IoError(path, std::string("cannot rename into place: ") + std::strerror(errno));
 }

@@ -39,7 +39,7 @@ ImageHeader readImageHeader(const std::string& path);
 cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels,
                   const std::function<void(const std::string&)>& warn = {});
 
-// Checks that `path` has an extension we can write (.png, .jpg, .jpeg) and that its folder
+// Checks that `path` has an extension we can write (.png, .jpg, .jpeg, .svg) and that its folder
 // accepts a new file, by creating and removing the temporary file. Throws IoError.
 void checkWritable(const std::string& path);
 
@@ -50,6 +50,8 @@ std::vector<uchar> encodeImage(const std::string& path, const cv::Mat& image);
 // Encodes `image` (8-bit gray or BGR) by the extension of `path` and writes it to a
 // temporary name beside it, then renames. Nothing is left at `path` on failure.
 void writeImageAtomic(const std::string& path, const cv::Mat& image);
+// The same for bytes already encoded (an SVG document, say).
+void writeBytesAtomic(const std::string& path, const void* data, size_t size);
 
 // True for a path hedcut treats as a still image by its extension (.png, .jpg, .bmp,
 // .tif, .webp, .pnm family); a name with %d is an image sequence, so a clip.

@@ -140,6 +140,11 @@ const gpu::Texture& Pipeline::tex(Stage s) const {
     case Stage::Mosaic:
       if (!mosaic_) throw gpu::GlError("Stage::Mosaic: not the mosaic style");
       return mosaic_->colour;
+    case Stage::RenderGrid: return renderGrid();
+    case Stage::LineShade: return render_.lineShade;
+    case Stage::SpacingTone:
+      if (!params_.adaptive.enabled) throw gpu::GlError("Stage::SpacingTone: not --adaptive-spacing");
+      return tone_.spacing;
   }
   return render_.output;
 }

@@ -47,6 +47,9 @@ enum class Stage {
   Output,     // R: the rendered frame in [0, 1]
   Style,      // R: 1 where the last render hatched, 0 where it drew dots (§6.3)
   Mosaic,     // RGBA: the tile mosaic, RGB in [0, 1] (mosaic style only, §7.3)
+  RenderGrid,   // RGBA: the grid the primitives are drawn from (the enhanced one with --enhance-dots)
+  LineShade,    // R: the lines' local white share the primitives' tone is divided by
+  SpacingTone,  // R: T blurred at sigma = d, the window scale's tone (--adaptive-spacing only)
 };
 
 // Every compute program the pipeline compiles for `params`, with its generated defines

@@ -79,6 +79,8 @@ expect 2 "^hedcut: error: --dots-across: Value 1 not in range" "$CLIPS/chelsea.p
 expect 2 "^hedcut: error: --adaptive-spacing: not MIN,MAX with 0.25 <= MIN <= MAX <= 1: 0.1,1" "$CLIPS/chelsea.png" -o "$OUT/out.png" --adaptive-spacing 0.1,1
 expect 2 "^hedcut: error: --adaptive-spacing: not MIN,MAX .*: 0.9,0.5" "$CLIPS/chelsea.png" -o "$OUT/out.png" --adaptive-spacing 0.9,0.5
 expect 2 "^hedcut: error: --adaptive-spacing: not MIN,MAX .*: 0.5" "$CLIPS/chelsea.png" -o "$OUT/out.png" --adaptive-spacing 0.5
+expect 2 "^hedcut: error: .*x.svg: SVG output draws the hedcut style only" "$CLIPS/chelsea.png" -o "$OUT/x.svg" --style mosaic
+expect 2 "^hedcut: error: .*: SVG output is written for stills only" "$CLIPS/city.mp4" -o "$OUT/%04d.svg"
 expect 2 "^hedcut: error: --enhance-iterations: Value 21 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --enhance-dots --enhance-iterations 21
 expect 2 "^hedcut: error: --ink: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out.png" --ink '#12345g'
 expect 2 "^hedcut: error: --paper: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out.png" --paper purple-ish

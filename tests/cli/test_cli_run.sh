@@ -93,6 +93,13 @@ check "--adaptive-spacing 0.35,1 differs from 0.5,1" bash -c "! cmp -s '$OUT/ada
 mkdir -p "$OUT/adapt-clip"
 "$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/adapt-clip/%04d.png" --adaptive-spacing --frames 3 --loglevel warning
 check "an adaptive-spacing clip writes its frames" test -s "$OUT/adapt-clip/0003.png"
+# SVG output: a document with the three groups, written whole under its name.
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/vector.svg" --loglevel warning
+check "an .svg output is an SVG document" grep -q '^<svg xmlns="http://www.w3.org/2000/svg"' "$OUT/vector.svg"
+for g in hatching dots lines; do
+  check "the SVG has the $g group" grep -q "<g id=\"$g\"" "$OUT/vector.svg"
+done
+check "the SVG ends" grep -q '^</svg>$' "$OUT/vector.svg"
 # Tone controls: identity settings are the default bytes; each control changes the output.
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/tone-id.png" --contrast 1 --gamma 1 --background keep --loglevel warning
 check "--contrast 1 --gamma 1 --background keep is the default output" cmp -s "$OUT/tone-id.png" "$OUT/a.png"

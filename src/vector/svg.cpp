@@ -1,0 +1,404 @@
+#include "vector/svg.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <unordered_map>
+
+#include "core/grid_math.h"
+#include "pipeline/pipeline.h"
+
+namespace hedcut::vector {
+namespace {
+
+float wrapHalf(float v, float d) { return v - d * std::floor(v / d + 0.5f); }
+
+// Marching squares over the cells of pixel centres: `cell(x, y, v)` fills the values at
+// (x, y), (x + 1, y), (x + 1, y + 1), (x, y + 1) and returns false to skip the cell. The
+// segments are chained through their shared end points.
+using CellValues = std::function<bool(int, int, float*)>;
+
+std::vector<std::vector<cv::Point2f>> trace(int w, int h, float level, const CellValues& cell) {
+  std::vector<std::pair<cv::Point2f, cv::Point2f>> segs;
+  const cv::Point2f corner[4] = {{0.5f, 0.5f}, {1.5f, 0.5f}, {1.5f, 1.5f}, {0.5f, 1.5f}};
+  float v[4];
+  for (int y = 0; y + 1 < h; ++y)
+    for (int x = 0; x + 1 < w; ++x) {
+      if (!cell(x, y, v)) continue;
+      int mask = 0;
+      for (int k = 0; k < 4; ++k)
+        if (v[k] > level) mask |= 1 << k;
+      if (mask == 0 || mask == 15) continue;
+      const cv::Point2f o(static_cast<float>(x), static_cast<float>(y));
+      auto at = [&](int e) {  // the crossing on edge e, from corner e to corner e + 1
+        const int a = e, b = (e + 1) % 4;
+        const float t = (level - v[a]) / (v[b] - v[a]);
+        return o + corner[a] + t * (corner[b] - corner[a]);
+      };
+      std::vector<int> edges;
+      for (int e = 0; e < 4; ++e)
+        if (((mask >> e) & 1) != ((mask >> ((e + 1) % 4)) & 1)) edges.push_back(e);
+      if (edges.size() == 2) {
+        segs.emplace_back(at(edges[0]), at(edges[1]));
+      } else {  // a saddle: the mean decides which corners join
+        const bool centreAbove = (v[0] + v[1] + v[2] + v[3]) * 0.25f > level;
+        const bool c0Above = v[0] > level;
+        if (centreAbove == c0Above) {
+          segs.emplace_back(at(0), at(1));
+          segs.emplace_back(at(2), at(3));
+        } else {
+          segs.emplace_back(at(3), at(0));
+          segs.emplace_back(at(1), at(2));
+        }
+      }
+    }
+  // Chain: end points meet exactly where two cells share an edge (both interpolate the
+  // same two values), up to rounding.
+  auto key = [](cv::Point2f p) {
+    return (static_cast<long long>(std::lround(p.x * 1024.0f)) << 32) ^ static_cast<long long>(std::lround(p.y * 1024.0f));
+  };
+  std::unordered_multimap<long long, size_t> ends;
+  for (size_t i = 0; i < segs.size(); ++i) {
+    ends.emplace(key(segs[i].first), i);
+    ends.emplace(key(segs[i].second), i);
+  }
+  std::vector<char> used(segs.size(), 0);
+  auto next = [&](cv::Point2f p, size_t from) -> long {
+    auto [lo, hi] = ends.equal_range(key(p));
+    for (auto it = lo; it != hi; ++it)
+      if (it->second != from && !used[it->second]) return static_cast<long>(it->second);
+    return -1;
+  };
+  std::vector<std::vector<cv::Point2f>> out;
+  for (size_t i = 0; i < segs.size(); ++i) {
+    if (used[i]) continue;
+    used[i] = 1;
+    std::vector<cv::Point2f> line{segs[i].first, segs[i].second};
+    for (int dir = 0; dir < 2; ++dir) {  // grow from the back, then from the front
+      size_t cur = i;
+      for (;;) {
+        const cv::Point2f tip = line.back();
+        const long j = next(tip, cur);
+        if (j < 0) break;
+        used[static_cast<size_t>(j)] = 1;
+        const auto& s = segs[static_cast<size_t>(j)];
+        line.push_back(key(s.first) == key(tip) ? s.second : s.first);
+        cur = static_cast<size_t>(j);
+      }
+      std::reverse(line.begin(), line.end());
+    }
+    out.push_back(std::move(line));
+  }
+  return out;
+}
+
+float bilinear(const cv::Mat& m, cv::Point2f p) {
+  const float x = std::clamp(p.x - 0.5f, 0.0f, static_cast<float>(m.cols - 1));
+  const float y = std::clamp(p.y - 0.5f, 0.0f, static_cast<float>(m.rows - 1));
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const int x1 = std::min(x0 + 1, m.cols - 1), y1 = std::min(y0 + 1, m.rows - 1);
+  const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
+  return (1 - fy) * ((1 - fx) * m.at<float>(y0, x0) + fx * m.at<float>(y0, x1)) +
+         fy * ((1 - fx) * m.at<float>(y1, x0) + fx * m.at<float>(y1, x1));
+}
+
+}  // namespace
+
+std::vector<std::vector<cv::Point2f>> isolines(const cv::Mat& f, float level) {
+  CV_Assert(f.type() == CV_32FC1);
+  return trace(f.cols, f.rows, level, [&](int x, int y, float* v) {
+    v[0] = f.at<float>(y, x);
+    v[1] = f.at<float>(y, x + 1);
+    v[2] = f.at<float>(y + 1, x + 1);
+    v[3] = f.at<float>(y + 1, x);
+    return true;
+  });
+}
+
+Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
+  CV_Assert(in.grid.type() == CV_32FC4 && in.field.type() == CV_32FC2 && in.tone.type() == CV_32FC1 &&
+            in.style.type() == CV_32FC1);
+  const int w = in.grid.cols, h = in.grid.rows;
+  const float d = static_cast<float>(params.spacing);
+  Scene scene;
+  scene.width = w;
+  scene.height = h;
+  const bool lines = params.drawLines && !in.lines.empty() && !in.lineShade.empty();
+
+  // The tone the primitives draw (render.comp): T over the lines' white share, and the
+  // window's scale (--adaptive-spacing), per pixel.
+  cv::Mat b = in.tone.clone();
+  if (lines) cv::divide(in.tone, cv::max(in.lineShade, 1e-3f), b);
+  b = cv::min(cv::max(b, 0.0f), 1.0f);
+  cv::Mat scale(h, w, CV_32FC1, cv::Scalar(1.0f));
+  if (params.adaptive.enabled && !in.scaleTone.empty()) {
+    const float lo = params.adaptive.minScale, hi = params.adaptive.maxScale;
+    cv::Mat t = cv::min(cv::max(in.scaleTone, 0.0f), 1.0f);
+    scale = lo + (hi - lo) * t;
+  }
+  auto tangent = [&](int x, int y) {
+    const cv::Vec2f t = in.field.at<cv::Vec2f>(y, x);
+    return cv::Point2f(t[0], t[1]);
+  };
+  auto length = [&](int x, int y) {
+    const cv::Vec4f g = in.grid.at<cv::Vec4f>(y, x);
+    return std::hypot(g[0], g[1]);
+  };
+
+  // Dots: the intersections (intersections.comp's test), at their sub-pixel centres.
+  struct Site {
+    cv::Point2f c;
+    int x, y;           // the pixel it was found at
+    int n = 0;          // pixels in its Voronoi cell
+    double bSum = 0.0;  // their tone
+  };
+  std::vector<Site> sites;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const float v = length(x, y);
+      if (v >= 0.25f * d) continue;
+      bool minimum = true;
+      for (int j = -1; j <= 1 && minimum; ++j)
+        for (int i = -1; i <= 1; ++i) {
+          const int qx = x + i, qy = y + j;
+          if ((i == 0 && j == 0) || qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+          const float u = length(qx, qy);
+          const bool before = j < 0 || (j == 0 && i < 0);
+          if (u < v || (u == v && before)) {
+            minimum = false;
+            break;
+          }
+        }
+      if (!minimum) continue;
+      const cv::Vec4f g = in.grid.at<cv::Vec4f>(y, x);
+      const cv::Point2f t = tangent(x, y), n(-t.y, t.x);
+      const float sc = scale.at<float>(y, x);
+      const cv::Point2f c = cv::Point2f(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f) -
+                            sc * (wrapHalf(g[2], d) * n + wrapHalf(g[3], d) * t);
+      sites.push_back({c, x, y});
+    }
+  // The raster renderer inks each pixel by the dot its own phases place, as if the grid
+  // were a perfect lattice of d x d cells; real circles sit where the deformed grid puts
+  // them, so each takes the area its tone asks of its own cell instead: the Voronoi cell
+  // of its centre (N pixels, mean tone b), radius from §6.1 / Appendix B with the cell's
+  // side sqrt(N) for d. With d for every cell, the circles of a compressed patch overlap
+  // and those of a stretched one leave paper: a flat 30 % grey came out 0.32.
+  {
+    const float cell = d;
+    const int gw = static_cast<int>(static_cast<float>(w) / cell) + 1, gh = static_cast<int>(static_cast<float>(h) / cell) + 1;
+    std::vector<std::vector<int>> buckets(static_cast<size_t>(gw) * static_cast<size_t>(gh));
+    for (size_t i = 0; i < sites.size(); ++i) {
+      const int bx = std::clamp(static_cast<int>(sites[i].c.x / cell), 0, gw - 1);
+      const int by = std::clamp(static_cast<int>(sites[i].c.y / cell), 0, gh - 1);
+      buckets[static_cast<size_t>(by) * static_cast<size_t>(gw) + static_cast<size_t>(bx)].push_back(static_cast<int>(i));
+    }
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const cv::Point2f p(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+        const int bx = static_cast<int>(p.x / cell), by = static_cast<int>(p.y / cell);
+        int best = -1;
+        float bestD = 4.0f * d * d;  // no site within 2 d: the pixel belongs to none
+        for (int j = by - 2; j <= by + 2; ++j)
+          for (int i = bx - 2; i <= bx + 2; ++i) {
+            if (i < 0 || j < 0 || i >= gw || j >= gh) continue;
+            for (int k : buckets[static_cast<size_t>(j) * static_cast<size_t>(gw) + static_cast<size_t>(i)]) {
+              const cv::Point2f v = sites[static_cast<size_t>(k)].c - p;
+              const float dd = v.dot(v);
+              if (dd < bestD) {
+                bestD = dd;
+                best = k;
+              }
+            }
+          }
+        if (best < 0) continue;
+        Site& s = sites[static_cast<size_t>(best)];
+        ++s.n;
+        s.bSum += b.at<float>(y, x);
+      }
+  }
+  // Circles closer than the sum of their radii overlap, and the union loses the lens
+  // between them: each circle grows until its area less half of each lens is the ink its
+  // cell asks for (a few fixed-point passes; the overlaps are small).
+  std::vector<int> dotSite;
+  std::vector<float> target, radius;
+  for (size_t i = 0; i < sites.size(); ++i) {
+    const Site& st = sites[i];
+    if (in.style.at<float>(st.y, st.x) > 0.5f || st.n == 0) continue;
+    const float bMean = static_cast<float>(st.bSum / st.n);
+    const float s = core::dotRadius(bMean, std::sqrt(static_cast<float>(st.n)), params.dotModel);
+    if (s <= 0.05f) continue;  // (dots or hatching: the raster's choice, its style map)
+    dotSite.push_back(static_cast<int>(i));
+    target.push_back((1.0f - bMean) * static_cast<float>(st.n));
+    radius.push_back(s);
+  }
+  {
+    const float cell = d;
+    const int gw = static_cast<int>(static_cast<float>(w) / cell) + 1, gh = static_cast<int>(static_cast<float>(h) / cell) + 1;
+    std::vector<std::vector<int>> buckets(static_cast<size_t>(gw) * static_cast<size_t>(gh));
+    auto bucketOf = [&](cv::Point2f c) {
+      return std::pair{std::clamp(static_cast<int>(c.x / cell), 0, gw - 1), std::clamp(static_cast<int>(c.y / cell), 0, gh - 1)};
+    };
+    for (size_t k = 0; k < dotSite.size(); ++k) {
+      const auto [bx, by] = bucketOf(sites[static_cast<size_t>(dotSite[k])].c);
+      buckets[static_cast<size_t>(by) * static_cast<size_t>(gw) + static_cast<size_t>(bx)].push_back(static_cast<int>(k));
+    }
+    auto lens = [](float r1, float r2, float dist) -> float {  // the overlap area of two discs
+      if (dist >= r1 + r2) return 0.0f;
+      const float rmin = std::min(r1, r2);
+      if (dist <= std::abs(r1 - r2)) return static_cast<float>(CV_PI) * rmin * rmin;
+      const float a = r1 * r1 * std::acos(std::clamp((dist * dist + r1 * r1 - r2 * r2) / (2 * dist * r1), -1.0f, 1.0f));
+      const float b2 = r2 * r2 * std::acos(std::clamp((dist * dist + r2 * r2 - r1 * r1) / (2 * dist * r2), -1.0f, 1.0f));
+      const float c = 0.5f * std::sqrt(std::max(0.0f, (-dist + r1 + r2) * (dist + r1 - r2) * (dist - r1 + r2) * (dist + r1 + r2)));
+      return a + b2 - c;
+    };
+    for (int pass = 0; pass < 4; ++pass) {
+      std::vector<float> next(radius.size());
+      for (size_t k = 0; k < dotSite.size(); ++k) {
+        const cv::Point2f c = sites[static_cast<size_t>(dotSite[k])].c;
+        const auto [bx, by] = bucketOf(c);
+        float lost = 0.0f;
+        for (int j = by - 2; j <= by + 2; ++j)
+          for (int i = bx - 2; i <= bx + 2; ++i) {
+            if (i < 0 || j < 0 || i >= gw || j >= gh) continue;
+            for (int m : buckets[static_cast<size_t>(j) * static_cast<size_t>(gw) + static_cast<size_t>(i)]) {
+              if (static_cast<size_t>(m) == k) continue;
+              const cv::Point2f v = sites[static_cast<size_t>(dotSite[static_cast<size_t>(m)])].c - c;
+              lost += 0.5f * lens(radius[k], radius[static_cast<size_t>(m)], std::sqrt(v.dot(v)));
+            }
+          }
+        next[k] = std::sqrt((target[k] + lost) / static_cast<float>(CV_PI));
+      }
+      radius.swap(next);
+    }
+  }
+  for (size_t k = 0; k < dotSite.size(); ++k) {
+    const cv::Point2f c = sites[static_cast<size_t>(dotSite[k])].c;
+    scene.dots.emplace_back(c.x, c.y, radius[k]);
+  }
+
+  // Hatching: for each family, the zero set of the phase wrapped to the nearest grid line,
+  // over cells whose four pixels hatch. The phases are turned to the cell's first pixel's
+  // tangent (the field's sign is free) and unwrapped to it; a cell across the wrap seam
+  // (the phase jumps by d there, half a period from any line) is skipped.
+  for (int fam = 0; fam < 2; ++fam) {
+    const auto polylines = trace(w, h, 0.0f, [&](int x, int y, float* v) {
+      const int px[4] = {x, x + 1, x + 1, x}, py[4] = {y, y, y + 1, y + 1};
+      const cv::Point2f ta = tangent(x, y);
+      const float xa = in.grid.at<cv::Vec4f>(y, x)[2 + fam];
+      float lo = 1e9f, hi = -1e9f;
+      int hatched = 0;
+      for (int k = 0; k < 4; ++k) hatched += in.style.at<float>(py[k], px[k]) > 0.5f ? 1 : 0;
+      if (hatched < 2) return false;  // the border of a hatched region: half its cells
+      for (int k = 0; k < 4; ++k) {
+        float xk = in.grid.at<cv::Vec4f>(py[k], px[k])[2 + fam];
+        if (tangent(px[k], py[k]).dot(ta) < 0.0f) xk = -xk;
+        v[k] = (wrapHalf(xa, d) + wrapHalf(xk - xa, d)) * scale.at<float>(py[k], px[k]);
+        lo = std::min(lo, v[k]);
+        hi = std::max(hi, v[k]);
+      }
+      return hi - lo < 0.5f * d;
+    });
+    // Runs of nearly one width: a new run where the width moves 0.25 px off the run's.
+    for (const auto& pl : polylines) {
+      Polyline run;
+      auto widthAt = [&](cv::Point2f p) {
+        const int x = std::clamp(static_cast<int>(p.x), 0, w - 1), y = std::clamp(static_cast<int>(p.y), 0, h - 1);
+        return core::hatchWidth(bilinear(b, p), d * scale.at<float>(y, x));
+      };
+      for (const cv::Point2f& p : pl) {
+        const float wp = widthAt(p);
+        if (!run.points.empty() && std::abs(wp - run.width) > 0.25f) {
+          run.points.push_back(p);
+          if (run.width > 0.05f) scene.hatching.push_back(run);
+          run = Polyline{{p}, wp};
+          continue;
+        }
+        if (run.points.empty()) run.width = wp;
+        run.points.push_back(p);
+      }
+      if (run.points.size() >= 2 && run.width > 0.05f) scene.hatching.push_back(run);
+    }
+  }
+
+  // Feature lines: closed outlines of the line map at half ink, the map padded with paper
+  // so that lines at the border close too.
+  if (lines) {
+    cv::Mat padded;
+    cv::copyMakeBorder(in.lines, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(1.0f));
+    for (auto& loop : isolines(padded, 0.5f)) {
+      for (auto& p : loop) p -= cv::Point2f(1.0f, 1.0f);
+      if (loop.size() >= 3) scene.lineLoops.push_back(std::move(loop));
+    }
+  }
+  return scene;
+}
+
+SceneInputs sceneInputs(const Pipeline& pipeline, const PipelineParams& params) {
+  SceneInputs in;
+  in.grid = pipeline.download(Stage::RenderGrid);
+  in.field = pipeline.download(Stage::Field);
+  in.tone = pipeline.download(Stage::Tone);
+  in.style = pipeline.download(Stage::Style);
+  if (params.drawLines) {
+    in.lineShade = pipeline.download(Stage::LineShade);
+    cv::extractChannel(pipeline.download(Stage::Lines), in.lines, 0);
+  }
+  if (params.adaptive.enabled) in.scaleTone = pipeline.download(Stage::SpacingTone);
+  return in;
+}
+
+std::string toSvg(const Scene& scene, const PipelineParams& params) {
+  auto colour = [](const std::array<std::uint8_t, 3>& c) {
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c[0], c[1], c[2]);
+    return std::string(buf);
+  };
+  auto num = [](float v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f", static_cast<double>(v));
+    std::string s(buf);
+    while (!s.empty() && s.back() == '0') s.pop_back();
+    if (!s.empty() && s.back() == '.') s.pop_back();
+    return s == "-0" ? std::string("0") : s;
+  };
+  const std::string ink = colour(params.ink);
+  std::string out;
+  out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(scene.width) + "\" height=\"" +
+         std::to_string(scene.height) + "\" viewBox=\"0 0 " + std::to_string(scene.width) + " " +
+         std::to_string(scene.height) + "\">\n";
+  out += "<rect id=\"paper\" width=\"100%\" height=\"100%\" fill=\"" + colour(params.paper) + "\"/>\n";
+  out += "<g id=\"hatching\" fill=\"none\" stroke=\"" + ink + "\" stroke-linecap=\"butt\" stroke-linejoin=\"round\">\n";
+  for (const Polyline& pl : scene.hatching) {
+    out += "<polyline stroke-width=\"" + num(pl.width) + "\" points=\"";
+    for (size_t i = 0; i < pl.points.size(); ++i) {
+      if (i) out += ' ';
+      out += num(pl.points[i].x);
+      out += ',';
+      out += num(pl.points[i].y);
+    }
+    out += "\"/>\n";
+  }
+  out += "</g>\n<g id=\"dots\" fill=\"" + ink + "\">\n";
+  for (const cv::Vec3f& c : scene.dots)
+    out += "<circle cx=\"" + num(c[0]) + "\" cy=\"" + num(c[1]) + "\" r=\"" + num(c[2]) + "\"/>\n";
+  out += "</g>\n<g id=\"lines\" fill=\"" + ink + "\" fill-rule=\"evenodd\">\n";
+  if (!scene.lineLoops.empty()) {
+    out += "<path d=\"";
+    for (const auto& loop : scene.lineLoops) {
+      for (size_t i = 0; i < loop.size(); ++i) {
+        out += i ? " L" : "M";
+        out += num(loop[i].x);
+        out += ',';
+        out += num(loop[i].y);
+      }
+      out += " Z ";
+    }
+    out += "\"/>\n";
+  }
+  out += "</g>\n</svg>\n";
+  return out;
+}
+
+}  // namespace hedcut::vector

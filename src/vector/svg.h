@@ -1,0 +1,66 @@
+#pragma once
+// Vector output (SVG): the hedcut's primitives as shapes instead of pixels, for pen
+// plotters, laser engravers and print layouts. The shapes are read from the same grid,
+// tone and line map the raster renderer (render.comp) draws from, so the two agree:
+//  - dots: a circle at each grid intersection, the local minimum of sqrt(t0^2 + t1^2),
+//    placed at the sub-pixel dot centre its phases give, with the radius its tone gives
+//    (§6.1, Appendix B), where the style is dots;
+//  - hatching: the grid lines (x0 = 0 along the tangent, x1 = 0 along the normal) traced
+//    by marching squares where the style is hatching, as polylines cut into runs of
+//    nearly one width h = d (1 - sqrt b) (§6.2);
+//  - feature lines: the outlines of the line map at half its ink, traced by marching
+//    squares (sub-pixel, so not a staircase), filled even-odd, on top (§3).
+// Each kind in its own group (<g id="dots">, "hatching", "lines"), so that a plotter can
+// give each its own pen; the viewBox is in input pixels.
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/params.h"
+
+namespace hedcut {
+class Pipeline;
+}
+
+namespace hedcut::vector {
+
+// What the scene is read from, all CV_32F of one size, as Pipeline::download gives them.
+struct SceneInputs {
+  cv::Mat grid;       // 4 channels: t0, t1, x0, x1 (the grid the renderer draws from)
+  cv::Mat field;      // 2 channels: unit tangents
+  cv::Mat tone;       // T, after the tone controls and --background
+  cv::Mat lineShade;  // the lines' local white share (1 where no lines); empty: no lines
+  cv::Mat lines;      // the line map, 1 = paper; empty: no lines
+  cv::Mat style;      // 1 where the renderer hatched
+  cv::Mat scaleTone;  // --adaptive-spacing: T blurred at sigma = d; empty otherwise
+};
+
+struct Polyline {
+  std::vector<cv::Point2f> points;
+  float width = 0.0f;  // stroke width, px (hatching)
+};
+
+struct Scene {
+  int width = 0, height = 0;
+  std::vector<cv::Vec3f> dots;                       // (x, y, r), px
+  std::vector<Polyline> hatching;                    // open polylines with a width
+  std::vector<std::vector<cv::Point2f>> lineLoops;   // closed outlines of the lines
+};
+
+// The level set f = level of a CV_32FC1 field by marching squares over its pixel centres
+// (pixel (x, y) at (x + 0.5, y + 0.5)), chained into polylines; a closed one ends where
+// it began. Saddles are split by the cell's mean.
+std::vector<std::vector<cv::Point2f>> isolines(const cv::Mat& f, float level);
+
+Scene extractScene(const SceneInputs& in, const PipelineParams& params);
+
+// The inputs read back from a pipeline that has just run a frame with `params`.
+SceneInputs sceneInputs(const Pipeline& pipeline, const PipelineParams& params);
+
+// The scene as an SVG document in the ink and paper colours of `params`.
+std::string toSvg(const Scene& scene, const PipelineParams& params);
+
+}  // namespace hedcut::vector
