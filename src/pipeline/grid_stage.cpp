@@ -186,35 +186,28 @@ void GridStage::enhance(const gpu::Texture& field) {
   intersections(field);
   jfa(marks, 0, 1);
   const float d = static_cast<float>(params_.spacing);
-  {
-    ScopedPass pass(timer_, "enhance-prime");
-    enhancePrime_->set("uSpacing", d);
-    enhancePrime_->sample("uGrid", grid);
-    enhancePrime_->sample("uField", field);
-    enhancePrime_->sample("uSeeds", seeds);
-    enhancePrime_->sample("uMarks", marks);
-    bindWindowScale(*enhancePrime_, params_, scale_);
-    enhancePrime_->image("uDst", prime, GL_WRITE_ONLY);
-    enhancePrime_->dispatch2D(w_, h_);
-  }
+  // Both passes read the cells (seeds, marks) and the window scale, and write one grid.
+  auto cellPass = [&](const gpu::ComputeProgram& prog, const char* name, const gpu::Texture& dst) {
+    ScopedPass pass(timer_, name);
+    prog.set("uSpacing", d);
+    prog.sample("uGrid", grid);
+    prog.sample("uSeeds", seeds);
+    prog.sample("uMarks", marks);
+    bindWindowScale(prog, params_, scale_);
+    prog.image("uDst", dst, GL_WRITE_ONLY);
+    prog.dispatch2D(w_, h_);
+  };
+  enhancePrime_->sample("uField", field);
+  cellPass(*enhancePrime_, "enhance-prime", prime);
   // G'': the synthesis run on G' in the grid's place, the grid itself set aside.
   std::swap(grid, saved);
   glCopyImageSubData(prime.id(), GL_TEXTURE_2D, 0, 0, 0, 0, grid.id(), GL_TEXTURE_2D, 0, 0, 0, 0, w_, h_, 1);
   stripes(0, params_.enhanceIterations, field, false, nullptr);
   stripes(1, params_.enhanceIterations, field, false, nullptr);
   phaseSmooth(field, nullptr);
-  {
-    ScopedPass pass(timer_, "enhance-blend");
-    enhanceBlend_->set("uSpacing", d);
-    enhanceBlend_->set("uReach", params_.enhanceReach * d);
-    enhanceBlend_->sample("uGrid", grid);
-    enhanceBlend_->sample("uPrime", prime);
-    enhanceBlend_->sample("uSeeds", seeds);
-    enhanceBlend_->sample("uMarks", marks);
-    bindWindowScale(*enhanceBlend_, params_, scale_);
-    enhanceBlend_->image("uDst", enhanced, GL_WRITE_ONLY);
-    enhanceBlend_->dispatch2D(w_, h_);
-  }
+  enhanceBlend_->set("uReach", params_.enhanceReach * d);
+  enhanceBlend_->sample("uPrime", prime);
+  cellPass(*enhanceBlend_, "enhance-blend", enhanced);
   std::swap(grid, saved);
 }
 
