@@ -31,7 +31,7 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
                  "input image (PNG, JPEG, BMP, TIFF, WebP, PNM; - for stdin) or video (anything libav reads; image "
                  "sequences as frames/%04d.png); several, or a folder, convert into the -o folder");
   app.add_option("-o,--output", o.output,
-                 "output: .png/.jpg/.jpeg for an image (- for PNG on stdout); .mp4, .mkv or frames/%04d.png for a "
+                 "output: .png/.jpg/.jpeg for an image, .svg for its vector shapes (- for PNG on stdout); .mp4, .mkv or frames/%04d.png for a "
                  "video; a folder (ending in / to create it) for several inputs, each named after its input");
   auto* yes = app.add_flag("-y,--overwrite", o.overwrite,
                            "replace an existing output. Without it an existing output is kept and hedcut exits 1: it "
