@@ -306,18 +306,28 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
         const int x = std::clamp(static_cast<int>(p.x), 0, w - 1), y = std::clamp(static_cast<int>(p.y), 0, h - 1);
         return core::hatchWidth(bilinear(b, p), d * scale.at<float>(y, x));
       };
+      // A run is stroked at the mean of its points' widths.
+      float first = 0.0f, sum = 0.0f;
+      auto flush = [&]() {
+        run.width = sum / static_cast<float>(run.points.size());
+        if (run.points.size() >= 2 && run.width > 0.05f) scene.hatching.push_back(run);
+      };
       for (const cv::Point2f& p : pl) {
         const float wp = widthAt(p);
-        if (!run.points.empty() && std::abs(wp - run.width) > 0.25f) {
+        if (!run.points.empty() && std::abs(wp - first) > 0.25f) {
           run.points.push_back(p);
-          if (run.width > 0.05f) scene.hatching.push_back(run);
-          run = Polyline{{p}, wp};
-          continue;
+          sum += wp;
+          flush();
+          run = Polyline{{}, 0.0f};
         }
-        if (run.points.empty()) run.width = wp;
+        if (run.points.empty()) {
+          first = wp;
+          sum = 0.0f;
+        }
         run.points.push_back(p);
+        sum += wp;
       }
-      if (run.points.size() >= 2 && run.width > 0.05f) scene.hatching.push_back(run);
+      if (!run.points.empty()) flush();
     }
   }
 
