@@ -93,6 +93,37 @@ std::vector<std::vector<cv::Point2f>> trace(int w, int h, float level, const Cel
   return out;
 }
 
+// Points bucketed in square cells of `cell` px, for the neighbours within two cells of a
+// place: the Voronoi assignment and the circles' overlaps both ask that.
+class PointBuckets {
+ public:
+  PointBuckets(int w, int h, float cell)
+      : cell_(cell),
+        gw_(static_cast<int>(static_cast<float>(w) / cell) + 1),
+        gh_(static_cast<int>(static_cast<float>(h) / cell) + 1),
+        b_(static_cast<size_t>(gw_) * static_cast<size_t>(gh_)) {}
+  void add(cv::Point2f p, int id) { b_[index(bucketOf(p))].push_back(id); }
+  // f(id) for every point in the 5 x 5 buckets about p.
+  template <class F>
+  void near(cv::Point2f p, F&& f) const {
+    const cv::Point2i c = bucketOf(p);
+    for (int j = c.y - 2; j <= c.y + 2; ++j)
+      for (int i = c.x - 2; i <= c.x + 2; ++i) {
+        if (i < 0 || j < 0 || i >= gw_ || j >= gh_) continue;
+        for (int id : b_[index({i, j})]) f(id);
+      }
+  }
+
+ private:
+  cv::Point2i bucketOf(cv::Point2f p) const {
+    return {std::clamp(static_cast<int>(p.x / cell_), 0, gw_ - 1), std::clamp(static_cast<int>(p.y / cell_), 0, gh_ - 1)};
+  }
+  size_t index(cv::Point2i c) const { return static_cast<size_t>(c.y) * static_cast<size_t>(gw_) + static_cast<size_t>(c.x); }
+  float cell_;
+  int gw_, gh_;
+  std::vector<std::vector<int>> b_;
+};
+
 float bilinear(const cv::Mat& m, cv::Point2f p) {
   const float x = std::clamp(p.x - 0.5f, 0.0f, static_cast<float>(m.cols - 1));
   const float y = std::clamp(p.y - 0.5f, 0.0f, static_cast<float>(m.rows - 1));
@@ -185,32 +216,21 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
   // side sqrt(N) for d. With d for every cell, the circles of a compressed patch overlap
   // and those of a stretched one leave paper: a flat 30 % grey came out 0.32.
   {
-    const float cell = d;
-    const int gw = static_cast<int>(static_cast<float>(w) / cell) + 1, gh = static_cast<int>(static_cast<float>(h) / cell) + 1;
-    std::vector<std::vector<int>> buckets(static_cast<size_t>(gw) * static_cast<size_t>(gh));
-    for (size_t i = 0; i < sites.size(); ++i) {
-      const int bx = std::clamp(static_cast<int>(sites[i].c.x / cell), 0, gw - 1);
-      const int by = std::clamp(static_cast<int>(sites[i].c.y / cell), 0, gh - 1);
-      buckets[static_cast<size_t>(by) * static_cast<size_t>(gw) + static_cast<size_t>(bx)].push_back(static_cast<int>(i));
-    }
+    PointBuckets buckets(w, h, d);
+    for (size_t i = 0; i < sites.size(); ++i) buckets.add(sites[i].c, static_cast<int>(i));
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         const cv::Point2f p(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
-        const int bx = static_cast<int>(p.x / cell), by = static_cast<int>(p.y / cell);
         int best = -1;
         float bestD = 4.0f * d * d;  // no site within 2 d: the pixel belongs to none
-        for (int j = by - 2; j <= by + 2; ++j)
-          for (int i = bx - 2; i <= bx + 2; ++i) {
-            if (i < 0 || j < 0 || i >= gw || j >= gh) continue;
-            for (int k : buckets[static_cast<size_t>(j) * static_cast<size_t>(gw) + static_cast<size_t>(i)]) {
-              const cv::Point2f v = sites[static_cast<size_t>(k)].c - p;
-              const float dd = v.dot(v);
-              if (dd < bestD) {
-                bestD = dd;
-                best = k;
-              }
-            }
+        buckets.near(p, [&](int k) {
+          const cv::Point2f v = sites[static_cast<size_t>(k)].c - p;
+          const float dd = v.dot(v);
+          if (dd < bestD) {
+            bestD = dd;
+            best = k;
           }
+        });
         if (best < 0) continue;
         Site& s = sites[static_cast<size_t>(best)];
         ++s.n;
@@ -233,16 +253,8 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
     radius.push_back(s);
   }
   {
-    const float cell = d;
-    const int gw = static_cast<int>(static_cast<float>(w) / cell) + 1, gh = static_cast<int>(static_cast<float>(h) / cell) + 1;
-    std::vector<std::vector<int>> buckets(static_cast<size_t>(gw) * static_cast<size_t>(gh));
-    auto bucketOf = [&](cv::Point2f c) {
-      return std::pair{std::clamp(static_cast<int>(c.x / cell), 0, gw - 1), std::clamp(static_cast<int>(c.y / cell), 0, gh - 1)};
-    };
-    for (size_t k = 0; k < dotSite.size(); ++k) {
-      const auto [bx, by] = bucketOf(sites[static_cast<size_t>(dotSite[k])].c);
-      buckets[static_cast<size_t>(by) * static_cast<size_t>(gw) + static_cast<size_t>(bx)].push_back(static_cast<int>(k));
-    }
+    PointBuckets buckets(w, h, d);
+    for (size_t k = 0; k < dotSite.size(); ++k) buckets.add(sites[static_cast<size_t>(dotSite[k])].c, static_cast<int>(k));
     auto lens = [](float r1, float r2, float dist) -> float {  // the overlap area of two discs
       if (dist >= r1 + r2) return 0.0f;
       const float rmin = std::min(r1, r2);
@@ -256,17 +268,12 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
       std::vector<float> next(radius.size());
       for (size_t k = 0; k < dotSite.size(); ++k) {
         const cv::Point2f c = sites[static_cast<size_t>(dotSite[k])].c;
-        const auto [bx, by] = bucketOf(c);
         float lost = 0.0f;
-        for (int j = by - 2; j <= by + 2; ++j)
-          for (int i = bx - 2; i <= bx + 2; ++i) {
-            if (i < 0 || j < 0 || i >= gw || j >= gh) continue;
-            for (int m : buckets[static_cast<size_t>(j) * static_cast<size_t>(gw) + static_cast<size_t>(i)]) {
-              if (static_cast<size_t>(m) == k) continue;
-              const cv::Point2f v = sites[static_cast<size_t>(dotSite[static_cast<size_t>(m)])].c - c;
-              lost += 0.5f * lens(radius[k], radius[static_cast<size_t>(m)], std::sqrt(v.dot(v)));
-            }
-          }
+        buckets.near(c, [&](int m) {
+          if (static_cast<size_t>(m) == k) return;
+          const cv::Point2f v = sites[static_cast<size_t>(dotSite[static_cast<size_t>(m)])].c - c;
+          lost += 0.5f * lens(radius[k], radius[static_cast<size_t>(m)], std::sqrt(v.dot(v)));
+        });
         next[k] = std::sqrt((target[k] + lost) / static_cast<float>(CV_PI));
       }
       radius.swap(next);
@@ -278,7 +285,7 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
   }
 
   // Hatching: for each family, the zero set of the phase wrapped to the nearest grid line,
-  // over cells whose four pixels hatch. The phases are turned to the cell's first pixel's
+  // over cells of which at least two of the four pixels hatch. The phases are turned to the cell's first pixel's
   // tangent (the field's sign is free) and unwrapped to it; a cell across the wrap seam
   // (the phase jumps by d there, half a period from any line) is skipped.
   for (int fam = 0; fam < 2; ++fam) {
