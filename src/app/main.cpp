@@ -242,13 +242,9 @@ int main(int argc, char** argv) {
     av_log_set_level(AV_LOG_QUIET);
     if (hedcut::io::isStillImagePath(out) || out == "-")
       return fail(out, "a video input needs a video output (.mp4, .mkv, or frames/%04d.png)", 2);
-    {
-      std::string ext = std::filesystem::path(out).extension().string();
-      for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-      // (The image2 muxer would write PNG data under any name.)
-      if (ext == ".svg")
-        return fail(out, "SVG output is written for stills only so far; write a clip's frames as frames/%04d.png", 2);
-    }
+    // (The image2 muxer would write PNG data under any name.)
+    if (hedcut::io::lowerExtension(out) == ".svg")
+      return fail(out, "SVG output is written for stills only so far; write a clip's frames as frames/%04d.png", 2);
     gGraceful.store(true);
     hedcut::job::VideoJobOptions job = vopt;
     job.input = in;
@@ -327,9 +323,7 @@ int main(int argc, char** argv) {
       warnLine(in == "-" ? "stdin" + m.substr(path.size()) : m);
     });
     if (out != "-") hedcut::io::checkWritable(out);  // before the work, so a typo costs nothing
-    std::string ext = std::filesystem::path(out).extension().string();
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    const bool svg = ext == ".svg";
+    const bool svg = hedcut::io::lowerExtension(out) == ".svg";
     if (svg && params.style == hedcut::Style::Mosaic)
       return fail(out, "SVG output draws the hedcut style only, not --style mosaic", 2);
     if (!debugDir.empty()) {

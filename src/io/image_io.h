@@ -39,6 +39,9 @@ ImageHeader readImageHeader(const std::string& path);
 cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels,
                   const std::function<void(const std::string&)>& warn = {});
 
+// The extension of `path`, dot included, in lower case ("" for none).
+std::string lowerExtension(const std::string& path);
+
 // Checks that `path` has an extension we can write (.png, .jpg, .jpeg, .svg) and that its folder
 // accepts a new file, by creating and removing the temporary file. Throws IoError.
 void checkWritable(const std::string& path);
