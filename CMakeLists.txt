@@ -76,7 +76,6 @@ add_library(hedcut_core STATIC
   src/pipeline/debug_views.cpp
   src/pipeline/stripe_source.cpp
   src/metrics/quality.cpp
-  src/vector/svg.cpp
   src/temporal/motion.cpp
   src/metrics/temporal_metrics.cpp
   src/api/stylizer.cpp
@@ -118,10 +117,17 @@ target_link_libraries(hedcut_job PUBLIC hedcut_core
                       PRIVATE hedcut_video PkgConfig::EPOXY $<BUILD_INTERFACE:glm::glm> Threads::Threads)
 target_compile_options(hedcut_job PRIVATE ${HEDCUT_WARNINGS})
 
+# --- vector/: the hedcut as shapes (SVG, PDF through cairo), pen-plotter order; for this
+# build's programs, not installed (the library's API is rasters) ---
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-pdf)
+add_library(hedcut_vector STATIC src/vector/svg.cpp src/vector/draw.cpp src/vector/plot.cpp)
+target_link_libraries(hedcut_vector PUBLIC hedcut_core PRIVATE PkgConfig::CAIRO)
+target_compile_options(hedcut_vector PRIVATE ${HEDCUT_WARNINGS})
+
 # This build's own programs and tests reach inside (src/, video/): they get what the
 # internal headers include. Not installed.
 add_library(hedcut_internal INTERFACE)
-target_link_libraries(hedcut_internal INTERFACE hedcut_job hedcut_video PkgConfig::EPOXY PkgConfig::EGL
+target_link_libraries(hedcut_internal INTERFACE hedcut_vector hedcut_job hedcut_video PkgConfig::EPOXY PkgConfig::EGL
                       nlohmann_json::nlohmann_json glm::glm)
 
 # --- the installed package: find_package(hedcut) gives hedcut::hedcut (stills,

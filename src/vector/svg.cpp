@@ -6,8 +6,11 @@
 #include <functional>
 #include <unordered_map>
 
+#include <opencv2/imgproc.hpp>
+
 #include "core/grid_math.h"
 #include "pipeline/pipeline.h"
+#include "vector/draw.h"
 
 namespace hedcut::vector {
 namespace {
@@ -132,6 +135,38 @@ float bilinear(const cv::Mat& m, cv::Point2f p) {
   const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
   return (1 - fy) * ((1 - fx) * m.at<float>(y0, x0) + fx * m.at<float>(y0, x1)) +
          fy * ((1 - fx) * m.at<float>(y1, x0) + fx * m.at<float>(y1, x1));
+}
+
+// The shapes' sizes fitted to the raster renderer's tone. The circles and strokes sized
+// above agree with the raster over flat tone, but not where the grid is deformed: at
+// dark, merged dots and lattice defects the raster's per-pixel test inks what separate
+// circles leave as paper, and where dots meet hatching the two overlap (on chelsea the
+// SVG's tone PSNR was 4.4 dB below the raster's). So the scene is drawn (cairo, as
+// librsvg would), both it and the raster blurred at d/2, and each circle's area and
+// each run's ink scaled by the ratio of the raster's local ink to the scene's there; a
+// few rounds, since overlapping shapes share their gain. The positions never move:
+// only sizes change, so a dot stays where the grid put it.
+void fitTone(Scene& scene, const cv::Mat& render, float d) {
+  const double sigma = 0.5 * d;
+  cv::Mat targetInk = 1.0 - render, target;
+  cv::GaussianBlur(targetInk, target, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
+  constexpr float kFloor = 0.01f;  // ink below which paper is paper: no ratio of noise
+  for (int round = 0; round < 4; ++round) {
+    cv::Mat inkNow = 1.0 - rasterise(scene), now;
+    cv::GaussianBlur(inkNow, now, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
+    cv::Mat ratio = (target + kFloor) / (now + kFloor);
+    auto ratioAt = [&](cv::Point2f p) { return std::clamp(bilinear(ratio, p), 0.5f, 2.0f); };
+    for (cv::Vec3f& c : scene.dots) c[2] = std::min(c[2] * std::sqrt(ratioAt({c[0], c[1]})), 0.75f * d);
+    for (Polyline& pl : scene.hatching) {
+      float f = 0.0f;
+      for (const cv::Point2f& p : pl.points) f += ratioAt(p);
+      f /= static_cast<float>(pl.points.size());
+      // A run's family and the crossing one ink 1 - (1 - h/d)^2 together; scale that.
+      const float a = 1.0f - pl.width / d;
+      const float ink = std::clamp((1.0f - a * a) * f, 0.0f, 0.99f);
+      pl.width = d * (1.0f - std::sqrt(1.0f - ink));
+    }
+  }
 }
 
 }  // namespace
@@ -348,11 +383,13 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
       if (loop.size() >= 3) scene.lineLoops.push_back(std::move(loop));
     }
   }
+  if (!in.render.empty()) fitTone(scene, in.render, d);
   return scene;
 }
 
 SceneInputs sceneInputs(const Pipeline& pipeline, const PipelineParams& params) {
   SceneInputs in;
+  in.render = pipeline.download(Stage::Output);
   in.grid = pipeline.download(Stage::RenderGrid);
   in.field = pipeline.download(Stage::Field);
   in.tone = pipeline.download(Stage::Tone);
@@ -365,7 +402,7 @@ SceneInputs sceneInputs(const Pipeline& pipeline, const PipelineParams& params) 
   return in;
 }
 
-std::string toSvg(const Scene& scene, const PipelineParams& params) {
+std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& page) {
   auto colour = [](const std::array<std::uint8_t, 3>& c) {
     char buf[8];
     std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c[0], c[1], c[2]);
@@ -382,9 +419,18 @@ std::string toSvg(const Scene& scene, const PipelineParams& params) {
   const std::string ink = colour(params.ink);
   std::string out;
   out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + std::to_string(scene.width) + "\" height=\"" +
-         std::to_string(scene.height) + "\" viewBox=\"0 0 " + std::to_string(scene.width) + " " +
-         std::to_string(scene.height) + "\">\n";
+  // The size: a print size in millimetres, or the output's pixels; the shapes stay in
+  // the scene's pixels (the viewBox).
+  std::string sw, sh;
+  if (page.widthMm > 0 && page.heightMm > 0) {
+    sw = num(static_cast<float>(page.widthMm)) + "mm";
+    sh = num(static_cast<float>(page.heightMm)) + "mm";
+  } else {
+    sw = std::to_string(page.widthPx > 0 ? page.widthPx : scene.width);
+    sh = std::to_string(page.heightPx > 0 ? page.heightPx : scene.height);
+  }
+  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + sw + "\" height=\"" + sh + "\" viewBox=\"0 0 " +
+         std::to_string(scene.width) + " " + std::to_string(scene.height) + "\">\n";
   out += "<rect id=\"paper\" width=\"100%\" height=\"100%\" fill=\"" + colour(params.paper) + "\"/>\n";
   out += "<g id=\"hatching\" fill=\"none\" stroke=\"" + ink + "\" stroke-linecap=\"butt\" stroke-linejoin=\"round\">\n";
   for (const Polyline& pl : scene.hatching) {
@@ -400,6 +446,19 @@ std::string toSvg(const Scene& scene, const PipelineParams& params) {
   out += "</g>\n<g id=\"dots\" fill=\"" + ink + "\">\n";
   for (const cv::Vec3f& c : scene.dots)
     out += "<circle cx=\"" + num(c[0]) + "\" cy=\"" + num(c[1]) + "\" r=\"" + num(c[2]) + "\"/>\n";
+  // Pen-drawn dots: strokes with round caps (a single point is one touch of the pen).
+  for (const Polyline& pl : scene.dotStrokes) {
+    out += "<path fill=\"none\" stroke=\"" + ink + "\" stroke-linecap=\"round\" stroke-linejoin=\"round\" stroke-width=\"" +
+           num(pl.width) + "\" d=\"M";
+    for (size_t i = 0; i < pl.points.size(); ++i) {
+      if (i) out += ' ';
+      out += num(pl.points[i].x);
+      out += ',';
+      out += num(pl.points[i].y);
+    }
+    if (pl.points.size() == 1) out += " h0";  // a zero-length segment: the caps draw it
+    out += "\"/>\n";
+  }
   out += "</g>\n<g id=\"lines\" fill=\"" + ink + "\" fill-rule=\"evenodd\">\n";
   if (!scene.lineLoops.empty()) {
     out += "<path d=\"";

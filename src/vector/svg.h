@@ -29,6 +29,9 @@ namespace hedcut::vector {
 
 // What the scene is read from, all CV_32F of one size, as Pipeline::download gives them.
 struct SceneInputs {
+  // The raster renderer's output in [0, 1] (Stage::Output): the tone the shapes are
+  // fitted to (extractScene). Empty: no fit, the shapes as the grid sizes them.
+  cv::Mat render;
   cv::Mat grid;       // 4 channels: t0, t1, x0, x1 (the grid the renderer draws from)
   cv::Mat field;      // 2 channels: unit tangents
   cv::Mat tone;       // T, after the tone controls and --background
@@ -45,9 +48,19 @@ struct Polyline {
 
 struct Scene {
   int width = 0, height = 0;
-  std::vector<cv::Vec3f> dots;                       // (x, y, r), px
+  std::vector<cv::Vec3f> dots;                       // (x, y, r), px: filled circles
+  // Dots drawn by a pen instead of filled (--dot-style, --pen-width; vector/plot.h):
+  // strokes of the pen's width with round caps, in place of `dots`.
+  std::vector<Polyline> dotStrokes;
   std::vector<Polyline> hatching;                    // open polylines with a width
   std::vector<std::vector<cv::Point2f>> lineLoops;   // closed outlines of the lines
+};
+
+// The physical size a vector output declares: its page. Zero: the output's pixels, as
+// CSS pixels (SVG) or at 96 per inch (PDF).
+struct Page {
+  int widthPx = 0, heightPx = 0;     // the output size in pixels (the scene's, scaled)
+  double widthMm = 0, heightMm = 0;  // a print size, or 0
 };
 
 // The level set f = level of a CV_32FC1 field by marching squares over its pixel centres
@@ -60,7 +73,8 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params);
 // The inputs read back from a pipeline that has just run a frame with `params`.
 SceneInputs sceneInputs(const Pipeline& pipeline, const PipelineParams& params);
 
-// The scene as an SVG document in the ink and paper colours of `params`.
-std::string toSvg(const Scene& scene, const PipelineParams& params);
+// The scene as an SVG document in the ink and paper colours of `params`; the viewBox is
+// the scene's pixels, the size the page's (default: the scene's size in px).
+std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& page = {});
 
 }  // namespace hedcut::vector

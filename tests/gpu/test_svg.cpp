@@ -10,6 +10,7 @@
 
 #include "gpu_test.h"
 #include "pipeline/pipeline.h"
+#include "metrics/quality.h"
 #include "vector/svg.h"
 
 using namespace hedcut;
@@ -17,18 +18,20 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The SVG rasterised by librsvg at 4 x and area-averaged back down (at 1 x cairo's
-// flattening of small circles loses about 2.5 % of their area), as gray in [0, 1].
+// The SVG rasterised by librsvg at 8 x and area-averaged back down, as gray in [0, 1].
+// librsvg flattens a circle into a polygon inside it with a tolerance in the document's
+// units, so small circles come out light: on chelsea the mean tone at 1 x was 0.013
+// above the exact area's, at 4 x 0.003, at 8 x 0.0007.
 cv::Mat rasterise(const std::string& svg, const std::string& name) {
   const fs::path dir = fs::path(HEDCUT_TEST_OUT_DIR) / "svg";
   fs::create_directories(dir);
   const fs::path in = dir / (name + ".svg"), out = dir / (name + ".png");
   std::ofstream(in) << svg;
-  const std::string cmd = "rsvg-convert --zoom 4 '" + in.string() + "' -o '" + out.string() + "'";
+  const std::string cmd = "rsvg-convert --zoom 8 '" + in.string() + "' -o '" + out.string() + "'";
   if (std::system(cmd.c_str()) != 0) return {};
   cv::Mat big = cv::imread(out.string(), cv::IMREAD_GRAYSCALE), small;
   if (big.empty()) return {};
-  cv::resize(big, small, {}, 0.25, 0.25, cv::INTER_AREA);
+  cv::resize(big, small, {}, 0.125, 0.125, cv::INTER_AREA);
   small.convertTo(small, CV_32F, 1.0 / 255.0);
   return small;
 }
@@ -75,4 +78,29 @@ TEST(GpuSvg, StillHasDotsHatchingAndLines) {
   EXPECT_NEAR(static_cast<double>(scene.dots.size()) / dotCells, 1.0, 0.15);
   EXPECT_GT(scene.hatching.size(), 10u);
   EXPECT_GT(scene.lineLoops.size(), 10u);
+}
+
+// The yardstick on the bundled stills: the SVG rasterised by librsvg and the
+// raster output, each blurred at sigma 4 against the input's luminance (docs/quality.md's
+// tone PSNR), over the interior (12 px in, where the page cuts circles and the raster
+// is not cut), within 1 dB of each other.
+TEST(GpuSvg, BundledStillsKeepTheRastersTonePsnr) {
+  if (!haveRsvg()) GTEST_SKIP() << "rsvg-convert (librsvg2-bin) not installed";
+  for (const char* name : {"chelsea", "coffee"}) {
+    const cv::Mat bgr = cv::imread(std::string(HEDCUT_CLIPS_DIR) + "/" + name + ".png", cv::IMREAD_COLOR);
+    ASSERT_FALSE(bgr.empty());
+    const PipelineParams params;
+    Pipeline p(params);
+    const cv::Mat raster = p.run(bgr);
+    const cv::Mat lum = p.download(Stage::Luminance);
+    const auto scene = vector::extractScene(vector::sceneInputs(p, params), params);
+    const cv::Mat svg = rasterise(vector::toSvg(scene, params), std::string("still-") + name);
+    ASSERT_FALSE(svg.empty());
+    const cv::Rect inner(12, 12, raster.cols - 24, raster.rows - 24);
+    const double a = metrics::blurredPsnr(raster(inner).clone(), lum(inner).clone(), 4.0);
+    const double b = metrics::blurredPsnr(svg(inner).clone(), lum(inner).clone(), 4.0);
+    std::printf("[ svg      ] %s: tone PSNR raster %.2f dB, svg %.2f dB (%zu dots, %zu hatch runs)\n", name, a, b,
+                scene.dots.size(), scene.hatching.size());
+    EXPECT_GT(b, a - 1.0) << name;
+  }
 }

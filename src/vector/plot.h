@@ -1,0 +1,40 @@
+#pragma once
+// The scene for a pen plotter: dots drawn by a pen that cannot fill (--dot-style,
+// --pen-width), and each group's shapes ordered to cut the pen-up travel between them
+// (--plot-order).
+#include <string>
+#include <vector>
+
+#include "vector/svg.h"
+
+namespace hedcut::vector {
+
+enum class DotStyle {
+  Circle,  // a filled circle; with a pen width, concentric rings a pen width apart
+  Spiral,  // one Archimedean spiral from the centre out, a pen width a turn, closed by its outline
+  Hatch,   // one zigzag of chords a pen width apart, filling the disc
+};
+
+// Replaces the scene's filled dots by strokes of a pen `penWidth` px wide (in the scene's
+// pixels) that cover the same discs: each dot one pen-down (Spiral, Hatch) or one per
+// ring (Circle). A dot smaller than the pen is one touch of the pen, a dot of the pen's
+// width. penWidth <= 0 with Circle leaves the filled circles as they are.
+void applyPen(Scene& scene, DotStyle style, float penWidth);
+
+// Pen-up travel, px: from the page's origin to each group's first shape and between the
+// end of each shape and the start of the next, summed over the groups (each group is
+// its own pen, starting at the origin).
+struct TravelReport {
+  std::string group;
+  size_t shapes = 0;
+  double before = 0.0, after = 0.0;
+};
+double penUpTravel(const Scene& scene);
+
+// Orders each group's shapes: a nearest-neighbour tour from the origin (a polyline may
+// be drawn from either end), then 2-opt moves over each shape's nearest neighbours until
+// none shortens the travel. Never longer than the order given (a tour that came out
+// longer is not taken). Deterministic.
+std::vector<TravelReport> orderForPlotter(Scene& scene);
+
+}  // namespace hedcut::vector
