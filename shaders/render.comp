@@ -47,22 +47,40 @@ uniform float uDelta;
 uniform int uDotModel;   // 0 Appendix B, 1 exact clipped-disc area
 uniform int uDrawLines;
 uniform int uSMaxFollowsSpacing;  // s_max given relative to d: it follows the local spacing
+// Output size (--width, --print-size): the output is uOutScale times the input's size.
+// Each output pixel draws the primitives of the input pixel it lies in, whose phases
+// give the lattice about it (the dot centre and the grid lines are where that pixel's
+// phases put them, seen from the output pixel's own position), with a footprint of
+// uDelta / uOutScale input pixels; the tone and the lines' white share are sampled
+// bilinearly (bound with linear filtering), and the line map's antialiased edge is
+// sharpened to one output pixel. So a larger output is drawn, not enlarged. 1: the
+// input's size (the textures read at their own pixels; no style written otherwise).
+uniform float uOutScale;
 #include "scale_common.glsl"
 
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uOut);
   if (p.x >= size.x || p.y >= size.y) return;
-  float b = clamp(texel(uTone, p).r, 0.0, 1.0);
-  if (uDrawLines != 0) b = clamp(b / max(texel(uLineShade, p).r, 1e-3), 0.0, 1.0);
-  vec4 g = texel(uGrid, p);
-  vec2 t = texel(uField, p).xy;
+  bool scaled = uOutScale != 1.0;
+  ivec2 inSize = textureSize(uGrid, 0);
+  vec2 P = (vec2(p) + 0.5) / uOutScale;  // the output pixel's centre, in input pixels
+  ivec2 q = scaled ? clamp(ivec2(floor(P)), ivec2(0), inSize - 1) : p;
+  vec2 off = P - (vec2(q) + 0.5);        // from that input pixel's centre
+  float delta = uDelta / uOutScale;
+  float b = clamp(scaled ? textureLod(uTone, P / vec2(inSize), 0.0).r : texel(uTone, p).r, 0.0, 1.0);
+  if (uDrawLines != 0) {
+    float shade = scaled ? textureLod(uLineShade, P / vec2(inSize), 0.0).r : texel(uLineShade, p).r;
+    b = clamp(b / max(shade, 1e-3), 0.0, 1.0);
+  }
+  vec4 g = texel(uGrid, q);
+  vec2 t = texel(uField, q).xy;
   vec2 n = vec2(-t.y, t.x);
   // With adaptive spacing the local spacing is scale x d, and the phases (period d) are
   // in the window's units: pixel distances are the phases times the scale.
-  float scale = windowScale(p);
+  float scale = windowScale(q);
   float d = uSpacing * scale;
-  float u0 = wrapHalf(g.z, uSpacing) * scale, u1 = wrapHalf(g.w, uSpacing) * scale;
+  float u0 = wrapHalf(g.z, uSpacing) * scale + dot(off, n), u1 = wrapHalf(g.w, uSpacing) * scale + dot(off, t);
   float s = dotRadius(b, d, uDotModel);
   float sMax = uSMaxFollowsSpacing != 0 ? uSMax * scale : uSMax;
   if (uWarm != 0 && texel(uValid, p).r > 0.5) {
@@ -70,27 +88,31 @@ void main() {
     if (texel(uPrevStyle, q).r > 0.5) sMax -= uStyleHysteresis;
   }
   bool hatch = s > sMax;
-  imageStore(uStyle, p, vec4(hatch ? 1.0 : 0.0));
+  if (!scaled) imageStore(uStyle, p, vec4(hatch ? 1.0 : 0.0));
   float ink;
   if (hatch) {
     float e = 0.5 * hatchWidth(b, d);
-    float a0 = stripCoverage(-u0, e, n, d, uDelta), a1 = stripCoverage(-u1, e, t, d, uDelta);
+    float a0 = stripCoverage(-u0, e, n, d, delta), a1 = stripCoverage(-u1, e, t, d, delta);
     ink = a0 + a1 - a0 * a1;  // the two families cross; their overlap counted once
   } else {
     vec2 c = -(u0 * n + u1 * t);
-    ink = discCoverage(c, s, uDelta);
+    ink = discCoverage(c, s, delta);
     // Past d/2 - (half the footprint's diagonal) the neighbouring dots reach the pixel
     // too: the three on its side of the nearest one.
-    if (s > 0.5 * d - 0.71 * uDelta) {
+    if (s > 0.5 * d - 0.71 * delta) {
       vec2 sn = (u0 >= 0.0 ? 1.0 : -1.0) * d * n, st = (u1 >= 0.0 ? 1.0 : -1.0) * d * t;
       float keep = 1.0 - ink;
-      keep *= 1.0 - discCoverage(c + sn, s, uDelta);
-      keep *= 1.0 - discCoverage(c + st, s, uDelta);
-      keep *= 1.0 - discCoverage(c + sn + st, s, uDelta);
+      keep *= 1.0 - discCoverage(c + sn, s, delta);
+      keep *= 1.0 - discCoverage(c + st, s, delta);
+      keep *= 1.0 - discCoverage(c + sn + st, s, delta);
       ink = 1.0 - keep;
     }
   }
   float v = 1.0 - ink;
-  if (uDrawLines != 0) v = min(v, texel(uLines, p).r);
+  if (uDrawLines != 0) {
+    float line = scaled ? clamp((textureLod(uLines, P / vec2(inSize), 0.0).r - 0.5) * uOutScale + 0.5, 0.0, 1.0)
+                        : texel(uLines, p).r;
+    v = min(v, line);
+  }
   imageStore(uOut, p, vec4(v));
 }

@@ -31,6 +31,8 @@ struct WriterConfig;
 namespace hedcut::job {
 
 struct VideoJobOptions {
+  // output empty: no file is written by the job; each frame reaches runVideoJob's
+  // onFrame only (the CLI writes vector frames there).
   std::string input, output;
   double startSeconds = 0.0;   // --start
   int64_t maxFrames = -1;      // --frames; -1 = all

@@ -27,6 +27,8 @@
 #include "gpu/context.h"
 #include "gpu/gl.h"
 #include "io/image_io.h"
+#include "vector/draw.h"
+#include "vector/plot.h"
 #include "vector/svg.h"
 #include "io/temp_name.h"
 #include "pipeline/debug_views.h"
@@ -115,6 +117,23 @@ std::string firstOfSequence(const std::string& pattern) {
   const size_t w = width.empty() ? 0 : static_cast<size_t>(std::stoul(width));
   if (number.size() < w) number.insert(0, w - number.size(), '0');
   return pattern.substr(0, pct) + number + pattern.substr(end + 1);
+}
+
+// Frame n (from 1) of a sequence name such as frames/%04d.svg.
+std::string sequenceName(const std::string& pattern, long long n) {
+  const size_t pct = pattern.find('%');
+  size_t end = pct + 1;
+  while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end]))) ++end;
+  const std::string width = pattern.substr(pct + 1, end - pct - 1);
+  std::string number = std::to_string(n);
+  const size_t w = width.empty() ? 0 : static_cast<size_t>(std::stoul(width));
+  if (number.size() < w) number.insert(0, w - number.size(), '0');
+  return pattern.substr(0, pct) + number + pattern.substr(end + 1);
+}
+
+bool isVectorPath(const std::string& path) {
+  const std::string ext = hedcut::io::lowerExtension(path);
+  return ext == ".svg" || ext == ".pdf";
 }
 
 }  // namespace
@@ -218,6 +237,68 @@ int main(int argc, char** argv) {
                            "--etf-warm-iterations", "--style-hysteresis", "--line-hysteresis"})
     if (!anyVideo && app.count(name) > 0)
       return fail(name, "applies to video only, and " + (batch ? std::string("every input") : inputs[0]) + " is a still image", 2);
+  // The output size and the plotter's options, against the outputs they apply to.
+  const bool anyVector = std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) { return isVectorPath(j.second); });
+  const bool sizeGiven = o.size.width > 0 || o.size.height > 0 || o.size.dpi > 0 || !o.size.printSize.empty();
+  for (const char* name : {"--plot-order", "--dot-style", "--pen-width"})
+    if (!anyVector && app.count(name) > 0) return fail(name, "applies to SVG and PDF output only", 2);
+  if ((o.dotStyle == "spiral" || o.dotStyle == "hatch") && o.size.penWidth.empty())
+    return fail("--dot-style", o.dotStyle + " draws dots with a pen: give its width (--pen-width)", 2);
+  if (sizeGiven && anyVideo && std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) {
+        return !isStill(j.first) && !isVectorPath(j.second);
+      }))
+    return fail(o.size.width > 0 ? "--width" : o.size.height > 0 ? "--height" : !o.size.printSize.empty() ? "--print-size" : "--dpi",
+                "applies to stills and to a clip's SVG or PDF frames; a clip's video is written at its own size", 2);
+  if (sizeGiven && params.style == hedcut::Style::Mosaic)
+    return fail("--style", "mosaic is drawn at the input's size only (no --width, --height or --print-size)", 2);
+  // One line per bad size option, before any work (each input's own size is checked again
+  // when it is read).
+  try {
+    if (sizeGiven || !o.size.penWidth.empty()) {
+      const auto r = hedcut::app::resolveOutputSize(100, 100, o.size, anyVector);
+      hedcut::app::penWidthInputPx(o.size, r, 100);
+    }
+  } catch (const hedcut::app::OutputSizeError& e) {
+    return fail(e.option, e.what(), 2);
+  }
+
+  // The hedcut as shapes: read back from the pipeline that has just drawn it, dots drawn
+  // by the pen if one is given, ordered for a plotter if asked, written whole or not at all.
+  auto writeVector = [&](const hedcut::Pipeline& pipeline, const hedcut::PipelineParams& p, const std::string& path,
+                         int inW, int inH, bool report) {
+    const auto size = hedcut::app::resolveOutputSize(inW, inH, o.size, true);
+    auto scene = hedcut::vector::extractScene(hedcut::vector::sceneInputs(pipeline, p), p);
+    const hedcut::vector::DotStyle style = o.dotStyle == "spiral"  ? hedcut::vector::DotStyle::Spiral
+                                           : o.dotStyle == "hatch" ? hedcut::vector::DotStyle::Hatch
+                                                                   : hedcut::vector::DotStyle::Circle;
+    hedcut::vector::applyPen(scene, style, hedcut::app::penWidthInputPx(o.size, size, inW));
+    if (o.plotOrder) {
+      const auto travel = hedcut::vector::orderForPlotter(scene);
+      if (report && gLog >= LogLevel::Info) {
+        // In output pixels, and in centimetres on paper when a print size is given.
+        auto length = [&](double inputPx) {
+          char buf[64];
+          if (size.widthMm > 0) std::snprintf(buf, sizeof buf, "%.1f cm", inputPx * size.widthMm / inW / 10.0);
+          else std::snprintf(buf, sizeof buf, "%.0f px", inputPx * size.scale);
+          return std::string(buf);
+        };
+        double before = 0, after = 0;
+        for (const auto& t : travel) {
+          std::fprintf(stderr, "  pen-up travel, %-8s %6zu shapes: %12s -> %s\n", t.group.c_str(), t.shapes,
+                       length(t.before).c_str(), length(t.after).c_str());
+          before += t.before;
+          after += t.after;
+        }
+        std::fprintf(stderr, "  pen-up travel, in all:         %12s -> %s (%.1f %% less)\n", length(before).c_str(),
+                     length(after).c_str(), before > 0 ? 100.0 * (1.0 - after / before) : 0.0);
+      }
+    }
+    const hedcut::vector::Page page{size.width, size.height, size.widthMm, size.heightMm};
+    const std::string doc = hedcut::io::lowerExtension(path) == ".pdf" ? hedcut::vector::toPdf(scene, p, page)
+                                                                       : hedcut::vector::toSvg(scene, p, page);
+    hedcut::io::writeBytesAtomic(path, doc.data(), doc.size());
+  };
+
   if (!anyStill && !debugDir.empty())
     return fail("--debug-dir", "applies to stills only, and " + (batch ? std::string("every input") : inputs[0]) + " is a video", 2);
   if (batch && !debugDir.empty()) return fail("--debug-dir", "takes one still, not a batch", 2);
@@ -242,13 +323,21 @@ int main(int argc, char** argv) {
     av_log_set_level(AV_LOG_QUIET);
     if (hedcut::io::isStillImagePath(out) || out == "-")
       return fail(out, "a video input needs a video output (.mp4, .mkv, or frames/%04d.png)", 2);
-    // (The image2 muxer would write PNG data under any name.)
-    if (hedcut::io::lowerExtension(out) == ".svg")
-      return fail(out, "SVG output is written for stills only so far; write a clip's frames as frames/%04d.png", 2);
+    // Vector frames: one file per frame, written on the GPU thread as each is drawn (the
+    // image2 muxer would write PNG data under any name).
+    const bool vectorFrames = isVectorPath(out);
+    if (vectorFrames && firstOfSequence(out) == out)
+      return fail(out, "a clip's SVG or PDF frames need a numbered name, such as frames/%04d.svg", 2);
+    if (vectorFrames && params.style == hedcut::Style::Mosaic)
+      return fail(out, "SVG and PDF output draw the hedcut style only, not --style mosaic", 2);
+    if (vectorFrames) {
+      const std::filesystem::path dir = std::filesystem::path(out).parent_path();
+      if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) return fail(dir.string(), "no such folder for the frames");
+    }
     gGraceful.store(true);
     hedcut::job::VideoJobOptions job = vopt;
     job.input = in;
-    job.output = out;
+    job.output = vectorFrames ? std::string() : out;
     job.timings = timings;
     job.maxPixels = maxPixels;
     hedcut::video::VideoReader reader(in);  // bad input is told before any GPU work
@@ -274,7 +363,14 @@ int main(int argc, char** argv) {
                      tty ? "   " : "\n");
         if (perFrame) std::fflush(stderr);
       };
-    const auto r = hedcut::job::runVideoJob(job, paramsFor(reader.info().width, reader.info().height), reader, gStop, cb);
+    const hedcut::PipelineParams clipParams = paramsFor(reader.info().width, reader.info().height);
+    std::function<void(const hedcut::Pipeline&, const hedcut::job::VideoJobProgress&)> onFrame;
+    if (vectorFrames)
+      onFrame = [&](const hedcut::Pipeline& pl, const hedcut::job::VideoJobProgress& p) {
+        writeVector(pl, clipParams, sequenceName(out, static_cast<long long>(p.done)), reader.info().width,
+                    reader.info().height, p.done == 1);
+      };
+    const auto r = hedcut::job::runVideoJob(job, clipParams, reader, gStop, cb, onFrame);
     if (!job.quiet && tty && lastReport > -1e9) std::fprintf(stderr, "\r%60s\r", "");
     gGraceful.store(false);
     if (r.corruptPackets > 0)
@@ -323,9 +419,16 @@ int main(int argc, char** argv) {
       warnLine(in == "-" ? "stdin" + m.substr(path.size()) : m);
     });
     if (out != "-") hedcut::io::checkWritable(out);  // before the work, so a typo costs nothing
-    const bool svg = hedcut::io::lowerExtension(out) == ".svg";
-    if (svg && params.style == hedcut::Style::Mosaic)
-      return fail(out, "SVG output draws the hedcut style only, not --style mosaic", 2);
+    const bool vector = isVectorPath(out);
+    if (vector && params.style == hedcut::Style::Mosaic)
+      return fail(out, "SVG and PDF output draw the hedcut style only, not --style mosaic", 2);
+    // A raster at another size: checked against --max-pixels and the GPU before the work.
+    const auto size = hedcut::app::resolveOutputSize(bgr.cols, bgr.rows, o.size, vector);
+    if (!vector && size.changed() &&
+        static_cast<std::uint64_t>(size.width) * static_cast<std::uint64_t>(size.height) > maxPixels)
+      return fail(o.size.width > 0 ? "--width" : o.size.height > 0 ? "--height" : "--print-size",
+                  std::to_string(size.width) + " x " + std::to_string(size.height) + " is over --max-pixels (" +
+                      std::to_string(maxPixels) + ")", 2);
     if (!debugDir.empty()) {
       std::filesystem::create_directories(debugDir, ec);
       if (ec) return fail(debugDir, "cannot create folder: " + ec.message());
@@ -334,6 +437,10 @@ int main(int argc, char** argv) {
     if (const std::string why = hedcut::gpu::textureLimitReason(bgr.cols, bgr.rows, ctx->info().maxTextureSize);
         !why.empty())
       return fail(in, why);
+    if (!vector && size.changed())
+      if (const std::string why = hedcut::gpu::textureLimitReason(size.width, size.height, ctx->info().maxTextureSize);
+          !why.empty())
+        return fail("--width", "the output size: " + why);
 
     const hedcut::PipelineParams stillParams = paramsFor(bgr.cols, bgr.rows);
     hedcut::Pipeline pipeline(stillParams);
@@ -348,13 +455,13 @@ int main(int argc, char** argv) {
         progressShown = true;
         std::fprintf(stderr, "\rhedcut: %s: %-12s %5.1f s", in.c_str(), pass.c_str(), el);
       });
-    const cv::Mat result = hedcut::io::toOutput(pipeline.run(bgr), stillParams);
+    cv::Mat drawn = pipeline.run(bgr);
+    if (!vector && size.changed()) drawn = pipeline.renderAt(size.width, size.height);
+    const cv::Mat result = hedcut::io::toOutput(drawn, stillParams);
     if (progressShown) std::fprintf(stderr, "\r%*s\r", static_cast<int>(in.size()) + 32, "");
-    if (svg) {
+    if (vector) {
       // The primitives as shapes, from the grid and tone the raster was drawn from.
-      const auto scene = hedcut::vector::extractScene(hedcut::vector::sceneInputs(pipeline, stillParams), stillParams);
-      const std::string doc = hedcut::vector::toSvg(scene, stillParams);
-      hedcut::io::writeBytesAtomic(out, doc.data(), doc.size());
+      writeVector(pipeline, stillParams, out, bgr.cols, bgr.rows, true);
     } else if (out == "-") {
       const std::vector<uchar> png = hedcut::io::encodeImage("-", result);
       if (std::fwrite(png.data(), 1, png.size(), stdout) != png.size() || std::fflush(stdout) != 0)

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "app/options.h"
+#include "app/output_size.h"
 #include "app/preset.h"
 #include "job/video_job.h"
 #include "core/params.h"
@@ -23,6 +24,9 @@ struct RunOptions {
   int dotsAcross = 0;  // > 0: the spacing from each input's size (spacingForDotsAcross)
   bool gpuInfo = false, timings = false, overwrite = false, noOverwrite = false;
   job::VideoJobOptions video;
+  OutputSizeOptions size;
+  bool plotOrder = false;
+  std::string dotStyle = "circle";
 };
 
 inline void addRunOptions(CLI::App& app, RunOptions& o) {
@@ -31,8 +35,9 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
                  "input image (PNG, JPEG, BMP, TIFF, WebP, PNM; - for stdin) or video (anything libav reads; image "
                  "sequences as frames/%04d.png); several, or a folder, convert into the -o folder");
   app.add_option("-o,--output", o.output,
-                 "output: .png/.jpg/.jpeg for an image, .svg for its vector shapes (- for PNG on stdout); .mp4, .mkv or frames/%04d.png for a "
-                 "video; a folder (ending in / to create it) for several inputs, each named after its input");
+                 "output: .png/.jpg/.jpeg for an image, .svg or .pdf for its vector shapes (- for PNG on stdout); .mp4, .mkv, "
+                 "frames/%04d.png, or frames/%04d.svg or .pdf (vector frames) for a video; a folder (ending in / to "
+                 "create it) for several inputs, each named after its input");
   auto* yes = app.add_flag("-y,--overwrite", o.overwrite,
                            "replace an existing output. Without it an existing output is kept and hedcut exits 1: it "
                            "cannot ask (it runs in scripts), and a rerun must not replace earlier work by accident");
@@ -91,6 +96,27 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
                  "pipe), frames (a line \"frame N/M\" for every frame written, for a program reading stderr)")
       ->check(CLI::IsMember({"auto", "frames"}))->capture_default_str();
   app.add_flag("--gpu-info", o.gpuInfo, "print the GPU platform, vendor and renderer, then exit");
+  app.add_option("--width", o.size.width,
+                 "output width in pixels (the input's aspect kept): a larger raster is drawn at that size from the "
+                 "grid, not enlarged; an SVG or PDF takes it as its page size")
+      ->check(CLI::Range(1, 65536));
+  app.add_option("--height", o.size.height, "output height in pixels (with --width: the largest size inside both)")
+      ->check(CLI::Range(1, 65536));
+  app.add_option("--print-size", o.size.printSize,
+                 "the printed size, such as 10cm, 4in or 150x100mm (the largest inside both): an SVG's or PDF's page, "
+                 "and with --dpi (300 if not given) a raster's pixels");
+  app.add_option("--dpi", o.size.dpi, "pixels per inch of a raster printed at --print-size")
+      ->check(finite())->check(CLI::Range(1.0, 10000.0));
+  app.add_flag("--plot-order", o.plotOrder,
+               "SVG/PDF: order each group's shapes for a pen plotter (nearest neighbour, then 2-opt) and print the "
+               "pen-up travel before and after");
+  app.add_option("--dot-style", o.dotStyle,
+                 "SVG/PDF: how a dot is drawn: circle (filled; with --pen-width, rings a pen width apart), spiral or "
+                 "hatch (one pen stroke each; need --pen-width)")
+      ->check(CLI::IsMember({"circle", "spiral", "hatch"}))->capture_default_str();
+  app.add_option("--pen-width", o.size.penWidth,
+                 "SVG/PDF: the plotter pen's width, in output pixels (2) or with a unit and --print-size (0.3mm): dots "
+                 "are drawn as strokes of this pen (--dot-style)");
 
 }
 

@@ -241,8 +241,8 @@ cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels, const std::f
 
 void checkWritable(const std::string& path) {
   const std::string ext = lowerExtension(path);
-  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".svg")
-    throw IoError(path, "unsupported output type '" + ext + "' (use .png, .jpg, .jpeg or .svg)");
+  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".svg" && ext != ".pdf")
+    throw IoError(path, "unsupported output type '" + ext + "' (use .png, .jpg, .jpeg, .svg or .pdf)");
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a folder");
   const std::string tmp = temporarySibling(path);

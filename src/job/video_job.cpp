@@ -100,10 +100,12 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   wc.ptsOffset = static_cast<int64_t>(std::llround(opt.startSeconds / av_q2d(info.timeBase)));
   if (reader.format()->streams[reader.videoStreamIndex()]->start_time != AV_NOPTS_VALUE)
     wc.ptsOffset += reader.format()->streams[reader.videoStreamIndex()]->start_time;
+  // No output name: the frames go to onFrame alone (vector frames, written there).
   const std::unique_ptr<video::VideoWriter> writerPtr =
-      callbacks.makeWriter ? callbacks.makeWriter(opt.output, wc, &reader, warn)
-                           : std::make_unique<video::VideoWriter>(opt.output, wc, &reader, warn);
-  video::VideoWriter& writer = *writerPtr;
+      opt.output.empty()     ? nullptr
+      : callbacks.makeWriter ? callbacks.makeWriter(opt.output, wc, &reader, warn)
+                             : std::make_unique<video::VideoWriter>(opt.output, wc, &reader, warn);
+  video::VideoWriter* writer = writerPtr.get();
 
   const size_t depth = static_cast<size_t>(std::max(opt.queueDepth, 1));
   BoundedQueue<Upstream> up(depth);
@@ -172,17 +174,18 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   std::thread encoder([&] {
     try {
       while (auto item = down.pop()) {
+        if (!writer) continue;  // (audio packets, with nothing to mux them into)
         if (auto* r = std::get_if<Rendered>(&*item)) {
           const auto e0 = std::chrono::steady_clock::now();
-          writer.write(r->gray, r->pts);
+          writer->write(r->gray, r->pts);
           encodeMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - e0).count();
         }
-        else writer.writeOtherPacket(*std::get<AudioPacket>(*item).pkt);
+        else writer->writeOtherPacket(*std::get<AudioPacket>(*item).pkt);
       }
       // Stopped before any frame: nothing is renamed, and an existing output stays as it
       // was (the temporary is removed with the writer). With no frame and no stop,
       // finish() reports the empty run as an error.
-      if (!failed.load() && !(stop.load() && writer.framesWritten() == 0)) writer.finish();
+      if (writer && !failed.load() && !(stop.load() && writer->framesWritten() == 0)) writer->finish();
     } catch (...) {
       encodeError = std::current_exception();
       failed.store(true);
@@ -229,7 +232,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         (compiles ? it->second.first : it->second.second) += t.wallMs;
       }
       if (!w.write) continue;
-      if (!down.push(Rendered{io::toOutput(out, params), w.frame.pts})) break;
+      if (writer && !down.push(Rendered{io::toOutput(out, params), w.frame.pts})) break;
       ++done;
       const VideoJobProgress progress{done, result.framesExpected,
                                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),

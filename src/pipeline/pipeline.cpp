@@ -225,6 +225,16 @@ void Pipeline::renderPass(bool warm) {
   render_.run(tone_.tone, renderGrid(), lines_.lines, field_.field, tone_.scratch, warm ? &m : nullptr);
 }
 
+cv::Mat Pipeline::renderAt(int width, int height) {
+  if (params_.style == Style::Mosaic) throw std::invalid_argument("renderAt: the mosaic style has no scaled render");
+  gpu::Texture out;
+  render_.runScaled(tone_.tone, renderGrid(), lines_.lines, field_.field, out, width, height);
+  const std::vector<float> data = out.download(1);
+  cv::Mat m(height, width, CV_32FC1);
+  std::copy(data.begin(), data.end(), m.ptr<float>());
+  return m;
+}
+
 void Pipeline::uploadMotion(const Motion& motion) {
   ensureTemporal();
   warm_.uploadMotion(motion.backwardFlow, motion.valid);

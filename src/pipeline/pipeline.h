@@ -147,6 +147,12 @@ class Pipeline {
   double refinedShare() const;
   void keepForNextFrame();
 
+  // After run(): the hedcut drawn again at width x height (the input's aspect; any size
+  // the GPU's textures allow), in [0, 1], from the frame's grid, tone and lines: each
+  // output pixel inked by the primitives about it (render.comp), not the frame enlarged.
+  // Not for the mosaic style (throws std::invalid_argument).
+  cv::Mat renderAt(int width, int height);
+
   // Allocates every image for a width x height frame (upload() does this too).
   void resize(int width, int height);
   // Reads a stage back as a float Mat with the stage's channel count.

@@ -28,6 +28,7 @@ void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const 
   render_.set("uDelta", params_.delta);
   render_.set("uDotModel", params_.dotModel == DotModel::Exact ? 1 : 0);
   render_.set("uDrawLines", params_.drawLines ? 1 : 0);
+  render_.set("uOutScale", 1.0f);
   render_.sample("uTone", tone);
   render_.sample("uGrid", grid);
   render_.sample("uLines", lines);
@@ -43,6 +44,31 @@ void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const 
   render_.image("uStyle", style, GL_WRITE_ONLY);
   render_.image("uOut", output, GL_WRITE_ONLY);
   render_.dispatch2D(w_, h_);
+}
+
+void RenderStage::runScaled(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
+                            const gpu::Texture& field, gpu::Texture& out, int outW, int outH) {
+  ScopedPass pass(timer_, "render-scaled");
+  gpu::ensureTexture(out, outW, outH, GL_R32F);
+  render_.set("uSpacing", static_cast<float>(params_.spacing));
+  render_.set("uSMax", params_.effectiveSMax());
+  render_.set("uSMaxFollowsSpacing", params_.sMax < 0.0f ? 1 : 0);
+  bindWindowScale(render_, params_, scale_);
+  render_.set("uDelta", params_.delta);
+  render_.set("uDotModel", params_.dotModel == DotModel::Exact ? 1 : 0);
+  render_.set("uDrawLines", params_.drawLines ? 1 : 0);
+  // One scale for both axes: the caller keeps the aspect (the width's ratio is used).
+  render_.set("uOutScale", static_cast<float>(outW) / static_cast<float>(w_));
+  render_.sample("uTone", tone, gpu::Filter::Linear);
+  render_.sample("uGrid", grid);
+  render_.sample("uLines", lines, gpu::Filter::Linear);
+  render_.sample("uField", field);
+  render_.sample("uLineShade", lineShade, gpu::Filter::Linear);
+  render_.set("uWarm", 0);
+  render_.set("uStyleHysteresis", params_.styleHysteresis);
+  render_.image("uStyle", style, GL_WRITE_ONLY);  // (not written at a scale)
+  render_.image("uOut", out, GL_WRITE_ONLY);
+  render_.dispatch2D(outW, outH);
 }
 
 void RenderStage::keep() {

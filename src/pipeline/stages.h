@@ -194,6 +194,10 @@ class RenderStage {
   // warm: the dot/hatching switch with hysteresis against the previous frame's style.
   void run(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines, const gpu::Texture& field,
            const gpu::Texture& scratch, const FrameMotion* warm);
+  // The primitives again into `out`, outW x outH (the input's aspect), from the textures
+  // run() drew from (its line shade included): a larger output drawn, not enlarged.
+  void runScaled(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
+                 const gpu::Texture& field, gpu::Texture& out, int outW, int outH);
   void keep();
 
   gpu::Texture output, lineShade, style;
