@@ -15,5 +15,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libgtest-dev libgmock-dev libbenchmark-dev \
   libavformat-dev libavcodec-dev libswscale-dev libswresample-dev libavutil-dev \
   libglfw3-dev xvfb xauth \
-  librsvg2-bin libcairo2-dev \
+  librsvg2-bin libcairo2-dev poppler-utils \
   clang libclang-rt-14-dev

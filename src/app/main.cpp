@@ -332,7 +332,7 @@ int main(int argc, char** argv) {
       return fail(out, "SVG and PDF output draw the hedcut style only, not --style mosaic", 2);
     if (vectorFrames) {
       const std::filesystem::path dir = std::filesystem::path(out).parent_path();
-      if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) return fail(dir.string(), "no such folder for the frames");
+      if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) return fail(dir.string(), "no such folder for the frames", 1);
     }
     gGraceful.store(true);
     hedcut::job::VideoJobOptions job = vopt;

@@ -94,7 +94,7 @@ inline float penWidthInputPx(const OutputSizeOptions& o, const ResolvedSize& r, 
   const double v = std::strtod(s, &end);
   if (end != s && *end == '\0') {
     if (!std::isfinite(v) || v <= 0 || v > 1000)
-      throw OutputSizeError("--pen-width", "'" + o.penWidth + "' is not a width from 0 to 1000 px");
+      throw OutputSizeError("--pen-width", "'" + o.penWidth + "' is not a width above 0 and at most 1000 px");
     return static_cast<float>(v / r.scale);
   }
   const double mm = parseLengthMm(o.penWidth, "--pen-width");

@@ -59,11 +59,14 @@ void RenderStage::runScaled(const gpu::Texture& tone, const gpu::Texture& grid, 
   render_.set("uDrawLines", params_.drawLines ? 1 : 0);
   // One scale for both axes: the caller keeps the aspect (the width's ratio is used).
   render_.set("uOutScale", static_cast<float>(outW) / static_cast<float>(w_));
-  render_.sample("uTone", tone, gpu::Filter::Linear);
+  // Bilinear where the output's pixels fall between the input's; at the input's own size
+  // the frame's own lookups, so that the render is the frame's bit for bit.
+  const gpu::Filter between = outW == w_ ? gpu::Filter::Nearest : gpu::Filter::Linear;
+  render_.sample("uTone", tone, between);
   render_.sample("uGrid", grid);
-  render_.sample("uLines", lines, gpu::Filter::Linear);
+  render_.sample("uLines", lines, between);
   render_.sample("uField", field);
-  render_.sample("uLineShade", lineShade, gpu::Filter::Linear);
+  render_.sample("uLineShade", lineShade, between);
   render_.set("uWarm", 0);
   render_.set("uStyleHysteresis", params_.styleHysteresis);
   render_.image("uStyle", style, GL_WRITE_ONLY);  // (not written at a scale)

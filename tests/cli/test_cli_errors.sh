@@ -79,8 +79,21 @@ expect 2 "^hedcut: error: --dots-across: Value 1 not in range" "$CLIPS/chelsea.p
 expect 2 "^hedcut: error: --adaptive-spacing: not MIN,MAX with 0.25 <= MIN <= MAX <= 1: 0.1,1" "$CLIPS/chelsea.png" -o "$OUT/out.png" --adaptive-spacing 0.1,1
 expect 2 "^hedcut: error: --adaptive-spacing: not MIN,MAX .*: 0.9,0.5" "$CLIPS/chelsea.png" -o "$OUT/out.png" --adaptive-spacing 0.9,0.5
 expect 2 "^hedcut: error: --adaptive-spacing: not MIN,MAX .*: 0.5" "$CLIPS/chelsea.png" -o "$OUT/out.png" --adaptive-spacing 0.5
-expect 2 "^hedcut: error: .*x.svg: SVG output draws the hedcut style only" "$CLIPS/chelsea.png" -o "$OUT/x.svg" --style mosaic
-expect 2 "^hedcut: error: .*: SVG output is written for stills only" "$CLIPS/city.mp4" -o "$OUT/%04d.svg"
+expect 2 "^hedcut: error: .*x.svg: SVG and PDF output draw the hedcut style only" "$CLIPS/chelsea.png" -o "$OUT/x.svg" --style mosaic
+expect 2 "^hedcut: error: .*x.svg: a clip's SVG or PDF frames need a numbered name" "$CLIPS/city.mp4" -o "$OUT/x.svg"
+expect 1 "^hedcut: error: .*nowhere: no such folder for the frames" "$CLIPS/city.mp4" -o "$OUT/nowhere/%04d.svg"
+# Vector and output-size options: each bad one named, before any work.
+expect 2 "^hedcut: error: --dot-style: spiral draws dots with a pen: give its width \(--pen-width\)" "$CLIPS/chelsea.png" -o "$OUT/x.svg" --dot-style spiral
+expect 2 "^hedcut: error: --pen-width: in mm needs --print-size" "$CLIPS/chelsea.png" -o "$OUT/x.svg" --pen-width 0.3mm
+expect 2 "^hedcut: error: --pen-width: '0' is not a width" "$CLIPS/chelsea.png" -o "$OUT/x.svg" --pen-width 0
+expect 2 "^hedcut: error: --plot-order: applies to SVG and PDF output only" "$CLIPS/chelsea.png" -o "$OUT/out.png" --plot-order
+expect 2 "^hedcut: error: --dpi: needs --print-size" "$CLIPS/chelsea.png" -o "$OUT/out.png" --dpi 300
+expect 2 "^hedcut: error: --print-size: '10' needs a unit: mm, cm or in" "$CLIPS/chelsea.png" -o "$OUT/out.png" --print-size 10
+expect 2 "^hedcut: error: --width: applies to stills and to a clip's SVG or PDF frames" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --width 640
+expect 2 "^hedcut: error: --width: 20000 x 13304 is over --max-pixels" "$CLIPS/chelsea.png" -o "$OUT/out.png" --width 20000
+expect 2 "^hedcut: error: --style: mosaic is drawn at the input's size only" "$CLIPS/chelsea.png" -o "$OUT/out.png" --style mosaic --width 900
+expect 2 "^hedcut: error: --width: Value 0 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --width 0
+expect 1 "^hedcut: error: .*x.eps: unsupported output type '.eps' \(use .png, .jpg, .jpeg, .svg or .pdf\)" "$CLIPS/chelsea.png" -o "$OUT/x.eps"
 expect 2 "^hedcut: error: --enhance-iterations: Value 21 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --enhance-dots --enhance-iterations 21
 expect 2 "^hedcut: error: --ink: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out.png" --ink '#12345g'
 expect 2 "^hedcut: error: --paper: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out.png" --paper purple-ish

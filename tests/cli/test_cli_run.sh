@@ -100,6 +100,30 @@ for g in hatching dots lines; do
   check "the SVG has the $g group" grep -q "<g id=\"$g\"" "$OUT/vector.svg"
 done
 check "the SVG ends" grep -q '^</svg>$' "$OUT/vector.svg"
+# PDF by extension; the print size is the page, and the SVG's size in mm.
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/vector.pdf" --loglevel warning
+check "a .pdf output is a PDF document" bash -c "head -c 5 '$OUT/vector.pdf' | grep -q '^%PDF-'"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/print.svg" --print-size 150x100mm --loglevel warning
+check "--print-size sets the SVG's size in mm (the largest inside it)" grep -q 'width="150mm" height="99.78mm" viewBox="0 0 451 300"' "$OUT/print.svg"
+# The plotter's order: every group's pen-up travel reported, never longer after.
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/plot.svg" --plot-order --dot-style spiral --pen-width 1.5 2>"$OUT/plot.err"
+check "--plot-order reports the pen-up travel" grep -q "pen-up travel, in all" "$OUT/plot.err"
+check "--plot-order never lengthens the travel" awk '/pen-up travel/ { n++; b = $(NF-4); a = $(NF-1); if (/in all/) { b = $(NF-6); a = $(NF-3) } if (a + 0 > b + 0) bad = 1 } END { exit !(n == 4 && !bad) }' "$OUT/plot.err"
+check "--dot-style spiral draws dots as pen strokes, not circles" bash -c "grep -q 'stroke-linecap=\"round\"' '$OUT/plot.svg' && ! grep -q '<circle' '$OUT/plot.svg'"
+check "the plot's SVG has the same groups" bash -c "grep -q '<g id=\"dots\"' '$OUT/plot.svg' && grep -q '<g id=\"hatching\"' '$OUT/plot.svg' && grep -q '<g id=\"lines\"' '$OUT/plot.svg'"
+# Output size: a raster drawn at the size asked.
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/big.png" --width 1353 --loglevel warning
+check "--width 1353 gives 1353 x 900" test "$(pngsize "$OUT/big.png")" = "1353 900"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/print.png" --print-size 10cm --dpi 254 --loglevel warning
+check "--print-size 10cm --dpi 254 gives 1000 x 665" test "$(pngsize "$OUT/print.png")" = "1000 665"
+# A clip's frames as SVG and as PDF, one file each, numbered from 1.
+mkdir -p "$OUT/svg-frames" "$OUT/pdf-frames"
+"$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/svg-frames/%04d.svg" --frames 3 --loglevel warning
+check "a clip's SVG frames: 3 files" bash -c "[ -s '$OUT/svg-frames/0001.svg' ] && [ -s '$OUT/svg-frames/0003.svg' ] && [ ! -e '$OUT/svg-frames/0004.svg' ]"
+check "each SVG frame is whole" bash -c "for f in '$OUT'/svg-frames/*.svg; do grep -q '<g id=\"dots\"' \"\$f\" && tail -1 \"\$f\" | grep -q '^</svg>$' || exit 1; done"
+check "the SVG frames differ (the clip moves)" bash -c "! cmp -s '$OUT/svg-frames/0001.svg' '$OUT/svg-frames/0003.svg'"
+"$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/pdf-frames/f%d.pdf" --frames 2 --loglevel warning
+check "a clip's PDF frames" bash -c "head -c 5 '$OUT/pdf-frames/f2.pdf' | grep -q '^%PDF-' && [ ! -e '$OUT/pdf-frames/f3.pdf' ]"
 # Tone controls: identity settings are the default bytes; each control changes the output.
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/tone-id.png" --contrast 1 --gamma 1 --background keep --loglevel warning
 check "--contrast 1 --gamma 1 --background keep is the default output" cmp -s "$OUT/tone-id.png" "$OUT/a.png"

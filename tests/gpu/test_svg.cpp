@@ -11,6 +11,7 @@
 #include "gpu_test.h"
 #include "pipeline/pipeline.h"
 #include "metrics/quality.h"
+#include "vector/draw.h"
 #include "vector/svg.h"
 
 using namespace hedcut;
@@ -103,4 +104,79 @@ TEST(GpuSvg, BundledStillsKeepTheRastersTonePsnr) {
                 scene.dots.size(), scene.hatching.size());
     EXPECT_GT(b, a - 1.0) << name;
   }
+}
+
+// The PDF (cairo) holds the same shapes as the SVG, on a page of the output's size:
+// rasterised by poppler's pdftocairo, it matches the SVG rasterised by librsvg, blurred,
+// and is deterministic. (Not its tone PSNR against the input: poppler fills a shape a
+// little bolder than its exact area, 1.5 % more ink on 2 px circles at 8 x, which on
+// chelsea darkens the whole page by 0.009.)
+TEST(GpuSvg, PdfHoldsTheSvgsShapes) {
+  if (!haveRsvg()) GTEST_SKIP() << "rsvg-convert (librsvg2-bin) not installed";
+  if (std::system("pdftocairo -v > /dev/null 2>&1") != 0) GTEST_SKIP() << "pdftocairo (poppler-utils) not installed";
+  const cv::Mat bgr = cv::imread(std::string(HEDCUT_CLIPS_DIR) + "/chelsea.png", cv::IMREAD_COLOR);
+  ASSERT_FALSE(bgr.empty());
+  const PipelineParams params;
+  Pipeline p(params);
+  const cv::Mat raster = p.run(bgr);
+  const auto scene = vector::extractScene(vector::sceneInputs(p, params), params);
+  const std::string pdf = vector::toPdf(scene, params);
+  ASSERT_EQ(pdf.compare(0, 5, "%PDF-"), 0);
+  EXPECT_EQ(pdf, vector::toPdf(scene, params)) << "the same scene gives the same bytes";
+  const fs::path dir = fs::path(HEDCUT_TEST_OUT_DIR) / "svg";
+  fs::create_directories(dir);
+  std::ofstream(dir / "chelsea.pdf", std::ios::binary) << pdf;
+  // The page is the pixels at 96 per inch: -r 768 draws it at 8 x.
+  const std::string cmd = "pdftocairo -png -r 768 -gray -singlefile '" + (dir / "chelsea.pdf").string() + "' '" +
+                          (dir / "chelsea-pdf").string() + "'";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  cv::Mat big = cv::imread((dir / "chelsea-pdf.png").string(), cv::IMREAD_GRAYSCALE), fromPdf;
+  ASSERT_FALSE(big.empty());
+  ASSERT_EQ(big.cols, raster.cols * 8);
+  ASSERT_EQ(big.rows, raster.rows * 8);
+  cv::resize(big, fromPdf, raster.size(), 0, 0, cv::INTER_AREA);
+  fromPdf.convertTo(fromPdf, CV_32F, 1.0 / 255.0);
+  const cv::Mat fromSvg = rasterise(vector::toSvg(scene, params), "pdf-twin");
+  ASSERT_FALSE(fromSvg.empty());
+  cv::Mat a, b;
+  cv::GaussianBlur(fromPdf, a, cv::Size(), 4.0);
+  cv::GaussianBlur(fromSvg, b, cv::Size(), 4.0);
+  const double psnr = cv::PSNR(a, b, 1.0), bias = cv::mean(fromPdf)[0] - cv::mean(fromSvg)[0];
+  std::printf("[ pdf      ] chelsea: %zu bytes; against the SVG, blurred: PSNR %.1f dB, mean %+.4f\n", pdf.size(), psnr,
+              bias);
+  EXPECT_GT(psnr, 35.0);
+  EXPECT_LT(std::abs(bias), 0.015);
+}
+
+// A 3 x output drawn from the grid is sharper than the 1 x output enlarged (few pixels
+// between ink and paper, where the enlargement's edges are three pixels of grey), and
+// has its tone: area-averaged back to 1 x, blurred, the two agree.
+TEST(GpuSvg, LargerOutputIsDrawnNotEnlarged) {
+  const cv::Mat bgr = cv::imread(std::string(HEDCUT_CLIPS_DIR) + "/chelsea.png", cv::IMREAD_COLOR);
+  ASSERT_FALSE(bgr.empty());
+  const PipelineParams params;
+  Pipeline p(params);
+  const cv::Mat one = p.run(bgr);
+  const cv::Mat three = p.renderAt(one.cols * 3, one.rows * 3);
+  ASSERT_EQ(three.cols, one.cols * 3);
+  cv::Mat enlarged, back;
+  cv::resize(one, enlarged, three.size(), 0, 0, cv::INTER_CUBIC);
+  auto greyShare = [](const cv::Mat& m) {
+    return static_cast<double>(cv::countNonZero((m > 0.1f) & (m < 0.9f))) / static_cast<double>(m.total());
+  };
+  const double g3 = greyShare(three), gUp = greyShare(enlarged);
+  cv::resize(three, back, one.size(), 0, 0, cv::INTER_AREA);
+  cv::Mat b1, b3;
+  cv::GaussianBlur(one, b1, cv::Size(), 4.0);
+  cv::GaussianBlur(back, b3, cv::Size(), 4.0);
+  const double psnr = cv::PSNR(b1, b3, 1.0);
+  const double meanDiff = cv::mean(back)[0] - cv::mean(one)[0];
+  std::printf("[ size     ] 3x: grey pixels %.3f drawn, %.3f enlarged; tone back at 1x: PSNR %.1f dB, mean %+.4f\n", g3,
+              gUp, psnr, meanDiff);
+  EXPECT_LT(g3, 0.5 * gUp);
+  EXPECT_GT(psnr, 35.0);
+  EXPECT_LT(std::abs(meanDiff), 0.005);
+  // At 1 x the scaled render is the frame's own.
+  const cv::Mat same = p.renderAt(one.cols, one.rows);
+  EXPECT_EQ(cv::norm(same, one, cv::NORM_INF), 0.0);
 }

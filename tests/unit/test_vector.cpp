@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "app/output_size.h"
+#include "vector/draw.h"
+#include "vector/plot.h"
 #include "vector/svg.h"
 
 // Marching squares: the level set of the distance from a point is one closed loop on the
@@ -48,3 +52,148 @@ TEST(VectorSvg, WritesTheGroupsInOrder) {
   for (size_t at = svg.find("<circle"); at != std::string::npos; at = svg.find("<circle", at + 1)) ++circles;
   EXPECT_EQ(circles, 2u);
 }
+
+// --- pen-plotter order and pens (vector/plot.h) ------------------------------------------
+
+namespace hedcut {
+namespace {
+
+// A scene of n dots and m short strokes at pseudo-random places (a fixed LCG, so the
+// test is the same every run), in the given (scan) order.
+vector::Scene scatteredScene(int n, int m, unsigned seed) {
+  vector::Scene s;
+  s.width = 400;
+  s.height = 300;
+  auto next = [&]() {
+    seed = seed * 1664525u + 1013904223u;
+    return static_cast<float>(seed >> 8) / 16777216.0f;
+  };
+  for (int i = 0; i < n; ++i) s.dots.emplace_back(next() * 400.0f, next() * 300.0f, 2.0f);
+  for (int i = 0; i < m; ++i) {
+    const cv::Point2f a(next() * 400.0f, next() * 300.0f);
+    s.hatching.push_back({{a, a + cv::Point2f(next() * 20.0f - 10.0f, next() * 20.0f - 10.0f)}, 1.5f});
+  }
+  return s;
+}
+
+}  // namespace
+
+// The order never lengthens the pen-up travel, on scattered shapes, on shapes already in
+// a good order (a row-by-row scan: nothing to gain there but it must not lose), and on one
+// shape; the reported travel is the scene's.
+TEST(VectorPlot, OrderNeverMakesTheTravelLonger) {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    vector::Scene s = scatteredScene(2000, 300, seed);
+    const double before = vector::penUpTravel(s);
+    const auto report = vector::orderForPlotter(s);
+    const double after = vector::penUpTravel(s);
+    double sumBefore = 0, sumAfter = 0;
+    for (const auto& r : report) sumBefore += r.before, sumAfter += r.after;
+    EXPECT_NEAR(sumBefore, before, 1e-3 * before);
+    EXPECT_NEAR(sumAfter, after, 1e-3 * before);
+    EXPECT_LE(after, before);
+    // Scattered points: a good tour is several times shorter than the given order.
+    EXPECT_LT(after, 0.25 * before) << "seed " << seed;
+    EXPECT_EQ(s.dots.size(), 2000u);
+    EXPECT_EQ(s.hatching.size(), 300u);
+  }
+  vector::Scene grid;
+  grid.width = grid.height = 100;
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 10; ++x) grid.dots.emplace_back(10.0f * (y % 2 ? 9 - x : x) + 5.0f, 10.0f * y + 5.0f, 2.0f);
+  const double snake = vector::penUpTravel(grid);
+  vector::orderForPlotter(grid);
+  EXPECT_LE(vector::penUpTravel(grid), snake + 1e-3);
+  vector::Scene one;
+  one.dots.emplace_back(3.0f, 4.0f, 1.0f);
+  vector::orderForPlotter(one);
+  EXPECT_DOUBLE_EQ(vector::penUpTravel(one), 5.0);
+}
+
+// Ordering moves and reverses strokes, and loses none.
+TEST(VectorPlot, OrderKeepsEveryShapeAndReversesStrokes) {
+  vector::Scene s = scatteredScene(0, 200, 7);
+  std::vector<std::pair<cv::Point2f, cv::Point2f>> ends;
+  for (const auto& p : s.hatching) ends.emplace_back(p.points.front(), p.points.back());
+  vector::orderForPlotter(s);
+  // Every stroke is still there, drawn one way or the other.
+  for (const auto& [a, b] : ends) {
+    const bool found = std::any_of(s.hatching.begin(), s.hatching.end(), [&](const vector::Polyline& p) {
+      return (p.points.front() == a && p.points.back() == b) || (p.points.front() == b && p.points.back() == a);
+    });
+    EXPECT_TRUE(found);
+  }
+}
+
+// A pen of width w covers each dot's disc: the strokes drawn (cairo) ink the same area
+// as the filled circles within 15 % for every style, and a dot smaller than the pen is
+// one touch of it.
+TEST(VectorPlot, PenStylesCoverTheDots) {
+  for (auto style : {vector::DotStyle::Circle, vector::DotStyle::Spiral, vector::DotStyle::Hatch}) {
+    vector::Scene filled;
+    filled.width = 200;
+    filled.height = 60;
+    for (int i = 0; i < 5; ++i) filled.dots.emplace_back(20.0f + 40.0f * i, 30.0f, 4.0f + 3.0f * i);
+    vector::Scene pen = filled;
+    vector::applyPen(pen, style, 1.0f);
+    EXPECT_TRUE(pen.dots.empty());
+    EXPECT_GE(pen.dotStrokes.size(), 5u);
+    const double a = cv::sum(1.0 - vector::rasterise(filled))[0], b = cv::sum(1.0 - vector::rasterise(pen))[0];
+    std::printf("[ pen      ] style %d: ink %.3f of the filled circles\n", static_cast<int>(style), b / a);
+    EXPECT_NEAR(b / a, 1.0, 0.15) << "style " << static_cast<int>(style);
+  }
+  vector::Scene tiny;
+  tiny.width = tiny.height = 10;
+  tiny.dots.emplace_back(5.0f, 5.0f, 0.3f);
+  vector::applyPen(tiny, vector::DotStyle::Spiral, 1.0f);
+  ASSERT_EQ(tiny.dotStrokes.size(), 1u);
+  EXPECT_EQ(tiny.dotStrokes[0].points.size(), 1u);
+}
+
+// --- output size (app/output_size.h) ---------------------------------------------------
+
+TEST(OutputSize, ResolvesPixelsAndPages) {
+  using app::OutputSizeOptions;
+  auto r = app::resolveOutputSize(400, 300, OutputSizeOptions{.width = 1200}, false);
+  EXPECT_EQ(r.width, 1200);
+  EXPECT_EQ(r.height, 900);
+  EXPECT_DOUBLE_EQ(r.scale, 3.0);
+  r = app::resolveOutputSize(400, 300, OutputSizeOptions{.width = 1200, .height = 600}, false);  // fits inside
+  EXPECT_EQ(r.width, 800);
+  EXPECT_EQ(r.height, 600);
+  r = app::resolveOutputSize(400, 300, OutputSizeOptions{.dpi = 254, .printSize = "10cm"}, false);
+  EXPECT_EQ(r.width, 1000);  // 100 mm at 10 px/mm
+  EXPECT_EQ(r.height, 750);
+  EXPECT_DOUBLE_EQ(r.heightMm, 75.0);
+  r = app::resolveOutputSize(400, 300, OutputSizeOptions{.printSize = "200x100mm"}, true);  // a page: pixels kept
+  EXPECT_EQ(r.width, 400);
+  EXPECT_NEAR(r.widthMm, 133.33, 0.01);
+  EXPECT_DOUBLE_EQ(r.heightMm, 100.0);
+  r = app::resolveOutputSize(400, 300, OutputSizeOptions{.printSize = "4in"}, false);  // 300 dpi by default
+  EXPECT_EQ(r.width, 1200);
+  EXPECT_NEAR(app::penWidthInputPx(OutputSizeOptions{.printSize = "4in", .penWidth = "0.254mm"}, r, 400), 1.0, 1e-4);
+  EXPECT_NEAR(app::penWidthInputPx(OutputSizeOptions{.penWidth = "3"}, r, 400), 1.0, 1e-6);  // output px
+}
+
+TEST(OutputSize, BadSizesNameTheirOption) {
+  using app::OutputSizeOptions;
+  auto option = [](const OutputSizeOptions& o) {
+    try {
+      const auto r = app::resolveOutputSize(400, 300, o, false);
+      app::penWidthInputPx(o, r, 400);
+    } catch (const app::OutputSizeError& e) {
+      return e.option;
+    }
+    return std::string("none");
+  };
+  EXPECT_EQ(option({.printSize = "10"}), "--print-size");       // no unit
+  EXPECT_EQ(option({.printSize = "10furlongs"}), "--print-size");
+  EXPECT_EQ(option({.printSize = "-3cm"}), "--print-size");
+  EXPECT_EQ(option({.dpi = 300}), "--dpi");                      // no print size
+  EXPECT_EQ(option({.width = 100, .dpi = 300, .printSize = "1in"}), "--dpi");
+  EXPECT_EQ(option({.penWidth = "0.3mm"}), "--pen-width");       // mm without a print size
+  EXPECT_EQ(option({.penWidth = "0"}), "--pen-width");
+  EXPECT_EQ(option({.printSize = "10cm", .penWidth = "0.3mm"}), "none");
+}
+
+}  // namespace hedcut
