@@ -54,6 +54,20 @@ render cuppaper cup "the cup, --background paper: the flat, light table left whi
 render cuplevels cup "the cup, --auto-levels" --auto-levels
 render cupacross cup "the cup, --dots-across 25 (d from the picture's size)" --dots-across 25
 
+# The vector output (docs/vector.md): the eyes as SVG, and a 4 x close-up of one patch of
+# them for each way of drawing the dots with a pen, rasterised by librsvg.
+"$H" "$T/eyes0001.png" -o docs/images/eyes.svg -y --quiet
+V=docs/images/vector
+rm -rf "$V"
+mkdir -p "$V"
+for style in filled circle spiral hatch; do
+  if [ "$style" = filled ]; then opts=(); else opts=(--dot-style "$style" --pen-width 0.75); fi
+  "$H" "$T/eyes0001.png" -o "$T/$style.svg" -y --quiet "${opts[@]}"
+  rsvg-convert --zoom 4 "$T/$style.svg" -o "$T/$style-4x.png"
+  "$MK" "$T/$style-4x.png" "$T/$style-crop%04d.png" --width 240 --height 160 --x0 360 --y0 200 --frames 1 --dx 0 >/dev/null
+  mv "$T/$style-crop0001.png" "$V/$style.png"
+done
+
 {
   echo "# Gallery"
   echo
@@ -71,4 +85,4 @@ render cupacross cup "the cup, --dots-across 25 (d from the picture's size)" --d
     echo "| ![$name](images/gallery/$name.png) | $caption | \`${opts:-(none)}\` |"
   done
 } >docs/gallery.md
-echo "wrote docs/gallery.md and $(ls "$G" | wc -l) pictures in $G"
+echo "wrote docs/gallery.md, $(ls "$G" | wc -l) pictures in $G, docs/images/eyes.svg and $V"

@@ -258,16 +258,20 @@ void applyPen(Scene& scene, DotStyle style, float w) {
       continue;
     }
     if (style == DotStyle::Circle) {
-      // Rings from the outline inwards, a pen width apart, the innermost a touch at the
-      // centre once the rest of the disc is within the pen's reach.
-      for (float rho = R; rho > 0.0f; rho -= w) {
-        if (rho < half) {
+      // Rings from the outline inwards, each reaching 0.1 pen widths into the one outside
+      // it (so no hairline of paper shows between them), until one covers the centre or
+      // what is left is one touch of the pen. u: the radius not yet covered.
+      for (float u = r;;) {
+        const float rho = u - half;
+        if (rho <= 0.0f) {
           scene.dotStrokes.push_back({{c}, w});
           break;
         }
         Polyline pl{{}, w};
         ring(pl.points, c, rho);
         scene.dotStrokes.push_back(std::move(pl));
+        if (rho <= half) break;
+        u = rho - half + 0.1f * w;
       }
     } else if (style == DotStyle::Spiral) {
       // rho = w theta / 2 pi out to R, then once round at R, so the edge is a circle.
