@@ -137,6 +137,26 @@ float bilinear(const cv::Mat& m, cv::Point2f p) {
          fy * ((1 - fx) * m.at<float>(y1, x0) + fx * m.at<float>(y1, x1));
 }
 
+// Taubin's smoothing of a closed outline (its last point its first): a step towards the
+// neighbours' mean (lambda), then one back past it (mu), so that the corners marching
+// squares leaves at each pixel cell are rounded off without the loop shrinking, as a
+// plain mean would shrink a thin line's outline and thin the line.
+void smoothLoop(std::vector<cv::Point2f>& loop) {
+  const bool closed = loop.size() > 3 && cv::norm(loop.front() - loop.back()) < 1e-3;
+  if (!closed) return;
+  const size_t n = loop.size() - 1;  // the distinct points
+  std::vector<cv::Point2f> next(n);
+  for (int pass = 0; pass < 2; ++pass)
+    for (const float k : {0.5f, -0.53f}) {
+      for (size_t i = 0; i < n; ++i) {
+        const cv::Point2f mean = 0.5f * (loop[(i + n - 1) % n] + loop[(i + 1) % n]);
+        next[i] = loop[i] + k * (mean - loop[i]);
+      }
+      std::copy(next.begin(), next.end(), loop.begin());
+      loop[n] = loop[0];
+    }
+}
+
 // The shapes' sizes fitted to the raster renderer's tone. The circles and strokes sized
 // above agree with the raster over flat tone, but not where the grid is deformed: at
 // dark, merged dots and lattice defects the raster's per-pixel test inks what separate
@@ -380,7 +400,9 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
     cv::copyMakeBorder(in.lines, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(1.0f));
     for (auto& loop : isolines(padded, 0.5f)) {
       for (auto& p : loop) p -= cv::Point2f(1.0f, 1.0f);
-      if (loop.size() >= 3) scene.lineLoops.push_back(std::move(loop));
+      if (loop.size() < 3) continue;
+      smoothLoop(loop);
+      scene.lineLoops.push_back(std::move(loop));
     }
   }
   if (!in.render.empty()) fitTone(scene, in.render, d);

@@ -77,6 +77,19 @@ TEST(GpuSvg, StillHasDotsHatchingAndLines) {
   std::printf("[ svg      ] chelsea: %zu dots for %.0f cells of dots, %zu hatch runs, %zu line outlines\n",
               scene.dots.size(), dotCells, scene.hatching.size(), scene.lineLoops.size());
   EXPECT_NEAR(static_cast<double>(scene.dots.size()) / dotCells, 1.0, 0.15);
+  // The document holds the scene: a <circle> per dot, a <polyline> per run, a subpath per
+  // outline, in their groups, and librsvg parses it.
+  const std::string svg = vector::toSvg(scene, params);
+  auto count = [&](const std::string& what) {
+    size_t n = 0;
+    for (size_t at = svg.find(what); at != std::string::npos; at = svg.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("<circle "), scene.dots.size());
+  EXPECT_EQ(count("<polyline "), scene.hatching.size());
+  EXPECT_EQ(count(" Z"), scene.lineLoops.size());
+  for (const char* g : {"<g id=\"hatching\"", "<g id=\"dots\"", "<g id=\"lines\""}) EXPECT_EQ(count(g), 1u) << g;
+  if (haveRsvg()) EXPECT_FALSE(rasterise(svg, "counts").empty()) << "librsvg could not read the SVG";
   EXPECT_GT(scene.hatching.size(), 10u);
   EXPECT_GT(scene.lineLoops.size(), 10u);
 }
