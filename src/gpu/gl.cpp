@@ -75,6 +75,14 @@ std::vector<float> Texture::download(int channels) const {
   return out;
 }
 
+void Texture::downloadRows(int y0, int rows, int channels, float* dst) const {
+  const PixelLayout l = layoutFor(fmt_, channels);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  const size_t bytes = static_cast<size_t>(w_) * static_cast<size_t>(rows) * static_cast<size_t>(channels) * sizeof(float);
+  glGetTextureSubImage(id(), 0, 0, y0, 0, w_, rows, 1, l.format, l.type, static_cast<GLsizei>(bytes), dst);
+  checkGl("texture download");
+}
+
 void ensureTexture(Texture& tex, int width, int height, GLenum internalFormat) {
   if (tex && tex.width() == width && tex.height() == height && tex.format() == internalFormat) return;
   tex = Texture(width, height, internalFormat);

@@ -91,6 +91,9 @@ class Texture {
   void upload(const float* data, int channels);
   // Reads back the texture as floats with `channels` components per texel.
   std::vector<float> download(int channels) const;
+  // Reads back rows y0 .. y0 + rows - 1 into `dst` (rows x width x channels floats): a
+  // large texture read in strips, so that no second copy of it is ever held.
+  void downloadRows(int y0, int rows, int channels, float* dst) const;
 
  private:
   GlName<detail::deleteTexture> name_;

@@ -34,15 +34,18 @@ void FieldStage::start() {
   // approximation's finest lattice is far coarser (28 px on a 450-px image), so the
   // field hardly changes, and the CPU work falls to about a third (80 000 feature pixels
   // at 720 x 528 took 49 ms); every line keeps points, being at least a pixel wide.
-  const std::vector<float> feat = featureMap.download(4);
+  // Read back in strips of rows: the whole map at once was the still's peak of memory
+  // (16 bytes a pixel on top of the textures).
+  constexpr int kStrip = 64;
+  std::vector<float> feat(static_cast<size_t>(w_) * kStrip * 4);
   std::vector<core::MbaPoint> pts;
-  pts.reserve(feat.size() / 16);
   const int bw = (w_ + 1) / 2;
   std::vector<unsigned char> taken(static_cast<size_t>(bw) * ((h_ + 1) / 2), 0);
   featureCount_ = 0;
-  for (int y = 0; y < h_; ++y)
+  for (int y = 0; y < h_; ++y) {
+    if (y % kStrip == 0) featureMap.downloadRows(y, std::min(kStrip, h_ - y), 4, feat.data());
     for (int x = 0; x < w_; ++x) {
-      const float* f = &feat[(static_cast<size_t>(y) * w_ + x) * 4];
+      const float* f = &feat[(static_cast<size_t>(y % kStrip) * w_ + x) * 4];
       if (f[2] < 0.5f) continue;
       ++featureCount_;
       unsigned char& block = taken[static_cast<size_t>(y / 2) * bw + x / 2];
@@ -50,6 +53,7 @@ void FieldStage::start() {
       block = 1;
       pts.push_back({static_cast<float>(x), static_cast<float>(y), {f[0] * f[0], f[0] * f[1], f[1] * f[1]}});
     }
+  }
   // No feature at all (a flat frame): a constant horizontal flow.
   if (pts.empty()) pts.push_back({0.0f, 0.0f, {1.0f, 0.0f, 0.0f}});
   // The approximation itself runs on a worker thread while the GPU passes that do not

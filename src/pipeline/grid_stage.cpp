@@ -5,8 +5,10 @@
 namespace hedcut::detail {
 
 GridStage::GridStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer,
-                     const gpu::Texture& scale)
-    : params_(params),
+                     const gpu::Texture& scale, SharedScratch& shared)
+    : seedsTmp(shared.rg),
+      gridTmp(shared.rgba),
+      params_(params),
       timer_(timer),
       scale_(scale),
       jfaInit_(programs["jfa_init.comp"]),

@@ -2,8 +2,12 @@
 
 namespace hedcut::detail {
 
-LineStage::LineStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer)
-    : params_(params),
+LineStage::LineStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer,
+                     SharedScratch& shared, gpu::Texture& dogScratch)
+    : etfTmp(shared.rgba),
+      dog(dogScratch),
+      lineMargin(shared.rg),
+      params_(params),
       timer_(timer),
       etfInit_(programs["etf_init.comp"]),
       etfWarm_(programs["etf_warm.comp"]),

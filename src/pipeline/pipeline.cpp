@@ -90,9 +90,9 @@ Pipeline::Pipeline(const PipelineParams& params)
     : params_(params),
       programs_(params_),
       tone_(programs_, params_, timer_),
-      lines_(programs_, params_, timer_),
+      lines_(programs_, params_, timer_, shared_, tone_.scratch),
       field_(programs_, params_, timer_),
-      grid_(programs_, params_, timer_, tone_.spacing),
+      grid_(programs_, params_, timer_, tone_.spacing, shared_),
       warm_(programs_, params_, timer_, tone_.spacing),
       render_(programs_, params_, timer_, tone_.spacing) {
   if (params_.style == Style::Mosaic) mosaic_.emplace(programs_, params_, timer_);
@@ -152,9 +152,8 @@ const gpu::Texture& Pipeline::tex(Stage s) const {
 cv::Mat Pipeline::download(Stage stage) const {
   const gpu::Texture& t = tex(stage);
   const int ch = stage == Stage::Grid ? 2 : channelsOf(t.format());
-  std::vector<float> data = t.download(ch);
-  cv::Mat m(t.height(), t.width(), CV_32FC(ch));
-  std::copy(data.begin(), data.end(), m.ptr<float>());
+  cv::Mat m(t.height(), t.width(), CV_32FC(ch));  // read straight into the Mat, no second copy
+  t.downloadRows(0, t.height(), ch, m.ptr<float>());
   return m;
 }
 
@@ -229,9 +228,8 @@ cv::Mat Pipeline::renderAt(int width, int height) {
   if (params_.style == Style::Mosaic) throw std::invalid_argument("renderAt: the mosaic style has no scaled render");
   gpu::Texture out;
   render_.runScaled(tone_.tone, renderGrid(), lines_.lines, field_.field, out, width, height);
-  const std::vector<float> data = out.download(1);
   cv::Mat m(height, width, CV_32FC1);
-  std::copy(data.begin(), data.end(), m.ptr<float>());
+  out.downloadRows(0, height, 1, m.ptr<float>());
   return m;
 }
 

@@ -190,6 +190,7 @@ class Pipeline {
   GLint maxTextureSize_ = 0;  // GL_MAX_TEXTURE_SIZE, asked once
   gpu::PassTimer timer_;
   detail::Programs programs_;
+  detail::SharedScratch shared_;  // before the stages that hold references to it
   detail::ToneStage tone_;
   detail::LineStage lines_;
   detail::FieldStage field_;

@@ -66,9 +66,21 @@ class ToneStage {
   int w_ = 0, h_ = 0;
 };
 
+// Scratch textures that stages share, since no two of their users are alive at once
+// (docs/benchmarks.md, memory): one RGBA32F (the ETF's separable temporary, the stripe
+// passes' ping-pong partner) and one RG32F (the FDoG's margin map, the flooding's
+// ping-pong partner). Each stage holds a reference and ensures the size it needs; a
+// stage that swaps its partner with its own texture (the stripes, the flooding) leaves
+// the other stage a texture of the same size and format, whose contents it never reads.
+struct SharedScratch {
+  gpu::Texture rgba, rg;
+};
+
 class LineStage {
  public:
-  LineStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer);
+  // dog: the tone stage's scratch (the DoG lives from its pass to the next only).
+  LineStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer, SharedScratch& shared,
+            gpu::Texture& dog);
   void resize(int w, int h, bool temporal);
   // warm: start from this frame's gradient blended with the previous frame's flow.
   void etf(const gpu::Texture& tone, int iterations, const FrameMotion* warm);
@@ -76,7 +88,8 @@ class LineStage {
   void lineMap(const gpu::Texture& lum, const FrameMotion* warm);
   void keep();
 
-  gpu::Texture etfMap, etfTmp, dog, lineMargin, lines;
+  gpu::Texture etfMap, lines;
+  gpu::Texture &etfTmp, &dog, &lineMargin;  // shared scratch
   gpu::Texture prevEtf, prevLines;  // video
 
  private:
@@ -114,7 +127,8 @@ class FieldStage {
 class GridStage {
  public:
   // scale: ToneStage::spacing, read with --adaptive-spacing only.
-  GridStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer, const gpu::Texture& scale);
+  GridStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer, const gpu::Texture& scale,
+            SharedScratch& shared);
   void resize(int w, int h, bool temporal);
   void jfa(const gpu::Texture& features, int maxReach, int scale);
   void init(const gpu::Texture& features, bool distanceStart);
@@ -131,7 +145,8 @@ class GridStage {
   // The seeds of the last jfa: per pixel, or per cell when it flooded cells.
   const gpu::Texture& seedMap() const { return seedScale_ > 1 ? coarseSeeds : seeds; }
 
-  gpu::Texture seeds, seedsTmp, coarseSeeds, coarseSeedsTmp, grid, gridTmp, rows;
+  gpu::Texture seeds, coarseSeeds, coarseSeedsTmp, grid, rows;
+  gpu::Texture &seedsTmp, &gridTmp;  // shared scratch
   gpu::Texture prevGrid;  // video
   gpu::Texture marks;                    // intersections (mosaic, enhancement)
   gpu::Texture prime, enhanced, saved;   // enhancement: G', the result, G set aside
