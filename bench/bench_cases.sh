@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# The benchmark cases of issue 12, one JSON line each, the same on any machine: a still at
+# 450 x 600 and at 1920 x 1080, the video loop at 720 x 528 and at 1920 x 1080 (warm, as a
+# user runs it), and with --scaling the still from 256^2 to 4096^2 (time and memory
+# against pixel count). Each line names the GPU's renderer and EGL platform, so that runs
+# on different machines can be told apart; wall times include the start-up (EGL, program
+# compilation), as a user waits for them.
+#   bench/bench_cases.sh [BUILD_DIR] [--scaling]
+# On a machine with an NVIDIA GPU the EGL device platform is tried first (docs/benchmarks.md);
+# `hedcut --gpu-info` says which platform a run got.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+B=build
+SCALING=0
+for a in "$@"; do
+  case "$a" in
+    --scaling) SCALING=1 ;;
+    *) B=$a ;;
+  esac
+done
+H="$B/hedcut"
+MK="$B/tests/hedcut-make-clip"
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+info=$("$H" --gpu-info)
+renderer=$(sed -n 's/^renderer: *//p' <<<"$info")
+platform=$(sed -n 's/^platform: *//p' <<<"$info")
+json() { printf '{"case":"%s","width":%d,"height":%d,%s,"renderer":"%s","platform":"%s"}\n' "$1" "$2" "$3" "$4" "$renderer" "$platform"; }
+
+# A still of w x h: the bundled coffee cup magnified to cover it (make-clip's first frame).
+still() {  # w h out
+  local w=$1 h=$2 s
+  s=$(awk -v w="$1" -v h="$2" 'BEGIN { a = w / 600; b = h / 400; printf "%.4f", (a > b ? a : b) * 1.001 }')
+  "$MK" clips/coffee.png "$T/still%04d.png" --width "$w" --height "$h" --scale "$s" --frames 1 --dx 0 >/dev/null
+  mv "$T/still0001.png" "$3"
+}
+run_still() {  # name w h
+  still "$2" "$3" "$T/in.png"
+  local out passes wall rss
+  # The wall time and memory as a user gets them; then the passes' own times, which
+  # --timings measures with a glFinish around each (slower in all, so a second run).
+  out=$( { /usr/bin/time -f '%e %M' "$H" "$T/in.png" -o "$T/out.png" -y --loglevel warning; } 2>&1)
+  read -r wall rss < <(tail -1 <<<"$out")
+  passes=$("$H" "$T/in.png" -o "$T/out.png" -y --timings 2>&1 | awk '$1 == "total" { print $2 }')
+  json "$1" "$2" "$3" "\"wall_s\":$wall,\"passes_ms\":$passes,\"peak_rss_kib\":$rss"
+}
+run_video() {  # name w h frames
+  "$MK" clips/city.mp4 "$T/clip.mkv" --video --width "$2" --height "$3" --frames "$4" --crf 20 >/dev/null
+  local out fps wall rss
+  out=$( { /usr/bin/time -f '%e %M' "$H" "$T/clip.mkv" -o "$T/out.mp4" -y; } 2>&1)
+  fps=$(sed -n 's/.*frames in [0-9.]* s (\([0-9.]*\) fps).*/\1/p' <<<"$out")
+  read -r wall rss < <(tail -1 <<<"$out")
+  json "$1" "$2" "$3" "\"frames\":$4,\"fps\":$fps,\"wall_s\":$wall,\"peak_rss_kib\":$rss"
+}
+
+run_still still-450x600 450 600
+run_still still-1920x1080 1920 1080
+run_video video-720x528 720 528 40
+run_video video-1920x1080 1920 1080 20
+if [ "$SCALING" = 1 ]; then
+  for s in 256 512 1024 2048 4096; do run_still "scaling-$s" "$s" "$s"; done
+fi
