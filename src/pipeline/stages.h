@@ -223,6 +223,9 @@ class RenderStage {
   gpu::PassTimer& timer_;
   const gpu::Texture& scale_;
   const gpu::ComputeProgram &blur_, &render_;
+  // The uniforms and inputs both renders share (uOutScale 1: the frame's own size).
+  void bindInputs(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
+                  const gpu::Texture& field, float outScale, gpu::Filter between) const;
   int w_ = 0, h_ = 0;
 };
 
