@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -456,7 +457,10 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "\rhedcut: %s: %-12s %5.1f s", in.c_str(), pass.c_str(), el);
       });
     cv::Mat drawn = pipeline.run(bgr);
-    if (!vector && size.changed()) drawn = pipeline.renderAt(size.width, size.height);
+    // Larger: drawn at that size. Smaller: the frame area-averaged down, since an output
+    // pixel then spans several dots, more than the render's one lattice cell reaches.
+    if (!vector && size.scale > 1.0) drawn = pipeline.renderAt(size.width, size.height);
+    else if (!vector && size.changed()) cv::resize(drawn.clone(), drawn, cv::Size(size.width, size.height), 0, 0, cv::INTER_AREA);
     const cv::Mat result = hedcut::io::toOutput(drawn, stillParams);
     if (progressShown) std::fprintf(stderr, "\r%*s\r", static_cast<int>(in.size()) + 32, "");
     if (vector) {

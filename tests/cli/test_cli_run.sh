@@ -114,6 +114,8 @@ check "the plot's SVG has the same groups" bash -c "grep -q '<g id=\"dots\"' '$O
 # Output size: a raster drawn at the size asked.
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/big.png" --width 1353 --loglevel warning
 check "--width 1353 gives 1353 x 900" test "$(pngsize "$OUT/big.png")" = "1353 900"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/small.png" --width 200 --loglevel warning
+check "--width 200 gives 200 x 133 (area-averaged down)" test "$(pngsize "$OUT/small.png")" = "200 133"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/print.png" --print-size 10cm --dpi 254 --loglevel warning
 check "--print-size 10cm --dpi 254 gives 1000 x 665" test "$(pngsize "$OUT/print.png")" = "1000 665"
 # A clip's frames as SVG and as PDF, one file each, numbered from 1.
