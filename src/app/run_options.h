@@ -116,7 +116,7 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
       ->check(CLI::IsMember({"circle", "spiral", "hatch"}))->capture_default_str();
   app.add_option("--pen-width", o.size.penWidth,
                  "SVG/PDF: the plotter pen's width, in output pixels (2) or with a unit and --print-size (0.3mm): dots "
-                 "are drawn as strokes of this pen (--dot-style)");
+                 "are drawn as strokes of this pen (--dot-style), hatching as strokes of it side by side");
 
 }
 

@@ -307,6 +307,36 @@ void applyPen(Scene& scene, DotStyle style, float w) {
     }
   }
   scene.dots.clear();
+
+  // Hatching: a run of width h becomes ceil(h / w) strokes of the pen side by side, their
+  // centres spread over the band the pen's centre may reach (h - w wide), so together
+  // they cover the run's width and no gap is wider than nothing (they overlap where
+  // h / w is not whole). A run narrower than the pen is one stroke of it.
+  std::vector<Polyline> strokes;
+  for (const Polyline& run : scene.hatching) {
+    const size_t m = run.points.size();
+    if (m < 2) continue;
+    const int n = std::max(1, static_cast<int>(std::ceil(run.width / w - 1e-3f)));
+    // Per point, the unit normal: the mean of its segments' normals.
+    std::vector<cv::Point2f> normal(m);
+    for (size_t i = 0; i < m; ++i) {
+      const cv::Point2f a = run.points[i > 0 ? i - 1 : 0], b = run.points[std::min(i + 1, m - 1)];
+      const cv::Point2f t = b - a;
+      const float len = std::sqrt(t.dot(t));
+      normal[i] = len > 1e-6f ? cv::Point2f(-t.y / len, t.x / len) : cv::Point2f(0.0f, 0.0f);
+    }
+    const float span = std::max(0.0f, run.width - w);
+    for (int k = 0; k < n; ++k) {
+      const float off = n == 1 ? 0.0f : -0.5f * span + span * static_cast<float>(k) / static_cast<float>(n - 1);
+      Polyline pl{{}, w};
+      pl.points.reserve(m);
+      for (size_t i = 0; i < m; ++i) pl.points.push_back(run.points[i] + off * normal[i]);
+      // Every other stroke backwards, so that drawn in this order the pen zigzags.
+      if (k % 2) std::reverse(pl.points.begin(), pl.points.end());
+      strokes.push_back(std::move(pl));
+    }
+  }
+  scene.hatching = std::move(strokes);
 }
 
 double penUpTravel(const Scene& scene) {

@@ -18,7 +18,8 @@ enum class DotStyle {
 // Replaces the scene's filled dots by strokes of a pen `penWidth` px wide (in the scene's
 // pixels) that cover the same discs: each dot one pen-down (Spiral, Hatch) or one per
 // ring (Circle). A dot smaller than the pen is one touch of the pen, a dot of the pen's
-// width. penWidth <= 0 with Circle leaves the filled circles as they are.
+// width. Each hatching run becomes ceil(width / pen) strokes of the pen side by side,
+// covering its width. penWidth <= 0 leaves the scene as it is.
 void applyPen(Scene& scene, DotStyle style, float penWidth);
 
 // Pen-up travel, px: from the page's origin to each group's first shape and between the

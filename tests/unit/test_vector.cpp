@@ -142,6 +142,23 @@ TEST(VectorPlot, PenStylesCoverTheDots) {
     std::printf("[ pen      ] style %d: ink %.3f of the filled circles\n", static_cast<int>(style), b / a);
     EXPECT_NEAR(b / a, 1.0, 0.15) << "style " << static_cast<int>(style);
   }
+  // Hatching runs: strokes of the pen side by side, inking the run's width.
+  vector::Scene runs;
+  runs.width = 200;
+  runs.height = 60;
+  for (int i = 0; i < 4; ++i) {
+    vector::Polyline pl{{}, 0.6f + 1.3f * static_cast<float>(i)};
+    for (int k = 0; k <= 20; ++k)
+      pl.points.emplace_back(10.0f + 8.0f * static_cast<float>(k), 10.0f + 12.0f * static_cast<float>(i) + 2.0f * std::sin(0.3f * static_cast<float>(k)));
+    runs.hatching.push_back(pl);
+  }
+  vector::Scene penRuns = runs;
+  vector::applyPen(penRuns, vector::DotStyle::Circle, 1.0f);
+  EXPECT_EQ(penRuns.hatching.size(), 1u + 2u + 4u + 5u);  // ceil(width / pen) for 0.6, 1.9, 3.2, 4.5
+  for (const auto& pl : penRuns.hatching) EXPECT_FLOAT_EQ(pl.width, 1.0f);
+  const double runInk = cv::sum(1.0 - vector::rasterise(runs))[0], penInk = cv::sum(1.0 - vector::rasterise(penRuns))[0];
+  std::printf("[ pen      ] hatching runs: ink %.3f of the stroked runs'\n", penInk / runInk);
+  EXPECT_NEAR(penInk / runInk, 1.0, 0.1);
   vector::Scene tiny;
   tiny.width = tiny.height = 10;
   tiny.dots.emplace_back(5.0f, 5.0f, 0.3f);
