@@ -18,6 +18,7 @@
 #include "vector/draw.h"
 #include "vector/plot.h"
 #include "vector/svg.h"
+#include "../tests/tools/rsvg_raster.h"
 
 using namespace hedcut;
 namespace fs = std::filesystem;
@@ -26,18 +27,6 @@ namespace {
 
 double ms(std::chrono::steady_clock::time_point a) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count();
-}
-
-cv::Mat rsvg(const std::string& svg, const fs::path& dir, const std::string& name, cv::Size size) {
-  const fs::path in = dir / (name + ".svg"), out = dir / (name + ".png");
-  std::ofstream(in) << svg;
-  const std::string cmd = "rsvg-convert --zoom 8 '" + in.string() + "' -o '" + out.string() + "'";
-  if (std::system(cmd.c_str()) != 0) return {};
-  cv::Mat big = cv::imread(out.string(), cv::IMREAD_GRAYSCALE), small;
-  if (big.empty()) return {};
-  cv::resize(big, small, size, 0, 0, cv::INTER_AREA);
-  small.convertTo(small, CV_32F, 1.0 / 255.0);
-  return small;
 }
 
 }  // namespace
@@ -83,8 +72,8 @@ int main(int argc, char** argv) {
       const std::string svg = vector::toSvg(scene, v.params), pdf = vector::toPdf(scene, v.params);
       const cv::Rect inner(12, 12, raster.cols - 24, raster.rows - 24);
       auto tone = [&](const cv::Mat& m) { return metrics::blurredPsnr(m(inner).clone(), lum(inner).clone(), 4.0); };
-      const cv::Mat a = rsvg(svg, dir, std::string(still) + "-fitted", raster.size());
-      const cv::Mat b = rsvg(vector::toSvg(raw, v.params), dir, std::string(still) + "-raw", raster.size());
+      const cv::Mat a = test::rsvgRaster(svg, dir, std::string(still) + "-fitted");
+      const cv::Mat b = test::rsvgRaster(vector::toSvg(raw, v.params), dir, std::string(still) + "-raw");
       if (a.empty() || b.empty()) {
         std::fprintf(stderr, "rsvg-convert failed\n");
         return 1;

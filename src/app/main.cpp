@@ -98,7 +98,6 @@ int guarded(const std::string& input, Body&& body) {
   }
 }
 
-// The first file an image-sequence pattern (frames/%04d.png) names, frame 1.
 // m:ss, or --:-- while unknown (the progress line's ETA).
 std::string clockText(double s) {
   if (!std::isfinite(s) || s < 0) return "--:--";
@@ -108,29 +107,22 @@ std::string clockText(double s) {
   return buf;
 }
 
-std::string firstOfSequence(const std::string& pattern) {
-  const size_t pct = pattern.find('%');
-  size_t end = pct + 1;
-  while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end]))) ++end;
-  if (pct == std::string::npos || end >= pattern.size() || pattern[end] != 'd') return pattern;
-  const std::string width = pattern.substr(pct + 1, end - pct - 1);
-  std::string number = "1";
-  const size_t w = width.empty() ? 0 : static_cast<size_t>(std::stoul(width));
-  if (number.size() < w) number.insert(0, w - number.size(), '0');
-  return pattern.substr(0, pct) + number + pattern.substr(end + 1);
-}
-
-// Frame n (from 1) of a sequence name such as frames/%04d.svg.
+// Frame n of a sequence name such as frames/%04d.png (%d, or %0Nd), or the name itself
+// when it holds no such number.
 std::string sequenceName(const std::string& pattern, long long n) {
   const size_t pct = pattern.find('%');
   size_t end = pct + 1;
   while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end]))) ++end;
+  if (pct == std::string::npos || end >= pattern.size() || pattern[end] != 'd') return pattern;
   const std::string width = pattern.substr(pct + 1, end - pct - 1);
   std::string number = std::to_string(n);
   const size_t w = width.empty() ? 0 : static_cast<size_t>(std::stoul(width));
   if (number.size() < w) number.insert(0, w - number.size(), '0');
   return pattern.substr(0, pct) + number + pattern.substr(end + 1);
 }
+
+// The first file an image-sequence pattern (frames/%04d.png) names, frame 1.
+std::string firstOfSequence(const std::string& pattern) { return sequenceName(pattern, 1); }
 
 bool isVectorPath(const std::string& path) {
   const std::string ext = hedcut::io::lowerExtension(path);
@@ -241,6 +233,10 @@ int main(int argc, char** argv) {
   // The output size and the plotter's options, against the outputs they apply to.
   const bool anyVector = std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) { return isVectorPath(j.second); });
   const bool sizeGiven = o.size.width > 0 || o.size.height > 0 || o.size.dpi > 0 || !o.size.printSize.empty();
+  // The option an error about the output size names: the first of them given.
+  auto sizeOption = [&]() -> std::string {
+    return o.size.width > 0 ? "--width" : o.size.height > 0 ? "--height" : !o.size.printSize.empty() ? "--print-size" : "--dpi";
+  };
   for (const char* name : {"--plot-order", "--dot-style", "--pen-width"})
     if (!anyVector && app.count(name) > 0) return fail(name, "applies to SVG and PDF output only", 2);
   if ((o.dotStyle == "spiral" || o.dotStyle == "hatch") && o.size.penWidth.empty())
@@ -248,8 +244,7 @@ int main(int argc, char** argv) {
   if (sizeGiven && anyVideo && std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) {
         return !isStill(j.first) && !isVectorPath(j.second);
       }))
-    return fail(o.size.width > 0 ? "--width" : o.size.height > 0 ? "--height" : !o.size.printSize.empty() ? "--print-size" : "--dpi",
-                "applies to stills and to a clip's SVG or PDF frames; a clip's video is written at its own size", 2);
+    return fail(sizeOption(), "applies to stills and to a clip's SVG or PDF frames; a clip's video is written at its own size", 2);
   if (sizeGiven && params.style == hedcut::Style::Mosaic)
     return fail("--style", "mosaic is drawn at the input's size only (no --width, --height or --print-size)", 2);
   // One line per bad size option, before any work (each input's own size is checked again
@@ -427,8 +422,7 @@ int main(int argc, char** argv) {
     const auto size = hedcut::app::resolveOutputSize(bgr.cols, bgr.rows, o.size, vector);
     if (!vector && size.changed() &&
         static_cast<std::uint64_t>(size.width) * static_cast<std::uint64_t>(size.height) > maxPixels)
-      return fail(o.size.width > 0 ? "--width" : o.size.height > 0 ? "--height" : "--print-size",
-                  std::to_string(size.width) + " x " + std::to_string(size.height) + " is over --max-pixels (" +
+      return fail(sizeOption(), std::to_string(size.width) + " x " + std::to_string(size.height) + " is over --max-pixels (" +
                       std::to_string(maxPixels) + ")", 2);
     if (!debugDir.empty()) {
       std::filesystem::create_directories(debugDir, ec);
@@ -441,7 +435,7 @@ int main(int argc, char** argv) {
     if (!vector && size.changed())
       if (const std::string why = hedcut::gpu::textureLimitReason(size.width, size.height, ctx->info().maxTextureSize);
           !why.empty())
-        return fail("--width", "the output size: " + why);
+        return fail(sizeOption(), "the output size: " + why);
 
     const hedcut::PipelineParams stillParams = paramsFor(bgr.cols, bgr.rows);
     hedcut::Pipeline pipeline(stillParams);

@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "gpu_test.h"
+#include "../tools/rsvg_raster.h"
 #include "pipeline/pipeline.h"
 #include "metrics/quality.h"
 #include "vector/draw.h"
@@ -19,22 +20,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The SVG rasterised by librsvg at 8 x and area-averaged back down, as gray in [0, 1].
-// librsvg flattens a circle into a polygon inside it with a tolerance in the document's
-// units, so small circles come out light: on chelsea the mean tone at 1 x was 0.013
-// above the exact area's, at 4 x 0.003, at 8 x 0.0007.
+// The SVG rasterised by librsvg at 8 x (tests/tools/rsvg_raster.h), into the tests' output.
 cv::Mat rasterise(const std::string& svg, const std::string& name) {
-  const fs::path dir = fs::path(HEDCUT_TEST_OUT_DIR) / "svg";
-  fs::create_directories(dir);
-  const fs::path in = dir / (name + ".svg"), out = dir / (name + ".png");
-  std::ofstream(in) << svg;
-  const std::string cmd = "rsvg-convert --zoom 8 '" + in.string() + "' -o '" + out.string() + "'";
-  if (std::system(cmd.c_str()) != 0) return {};
-  cv::Mat big = cv::imread(out.string(), cv::IMREAD_GRAYSCALE), small;
-  if (big.empty()) return {};
-  cv::resize(big, small, {}, 0.125, 0.125, cv::INTER_AREA);
-  small.convertTo(small, CV_32F, 1.0 / 255.0);
-  return small;
+  return test::rsvgRaster(svg, fs::path(HEDCUT_TEST_OUT_DIR) / "svg", name);
 }
 
 bool haveRsvg() { return std::system("rsvg-convert --version > /dev/null 2>&1") == 0; }
