@@ -246,6 +246,56 @@ TEST(VideoJob, AGpuStageThatFailsEndsTheRunCleanly) {
   }
 }
 
+// No output file (the frames go to the per-frame hook alone, as the CLI's SVG and PDF
+// frames do): the whole clip reaches the hook, and a hook that fails part way, or a reader
+// that fails, still ends the run with every queue closed and every thread joined (the
+// encoder thread, with no writer, only drains its queue).
+TEST(VideoJob, WithoutAWriterEveryFrameReachesTheHookAndFailuresEndTheRun) {
+  (void)test::context();
+  const std::string in = testClip(40);
+  {
+    std::atomic<bool> stop{false};
+    video::VideoReader reader(in);
+    int64_t seen = 0;
+    job::VideoJobResult r;
+    runWithin(std::chrono::seconds(120), [&] {
+      r = job::runVideoJob(options(in, ""), smallParams(), reader, stop, {},
+                           [&](const Pipeline&, const job::VideoJobProgress& p) { seen = p.done; });
+    });
+    EXPECT_EQ(seen, 40);
+    EXPECT_EQ(r.framesWritten, 40);
+  }
+  for (int failAt : {1, 5}) {
+    std::atomic<bool> stop{false};
+    video::VideoReader reader(in);
+    std::string error;
+    auto failing = [&](const Pipeline&, const job::VideoJobProgress& p) {
+      if (p.done == failAt) throw std::runtime_error("disk full (a test hook that fails)");
+    };
+    runWithin(std::chrono::seconds(60), [&] {
+      try {
+        job::runVideoJob(options(in, ""), smallParams(), reader, stop, {}, failing);
+      } catch (const std::runtime_error& e) {
+        error = e.what();
+      }
+    });
+    EXPECT_EQ(error, "disk full (a test hook that fails)") << "hook fails on frame " << failAt;
+  }
+  {
+    std::atomic<bool> stop{false};
+    FailingReader reader(in, 6);
+    std::string error;
+    runWithin(std::chrono::seconds(60), [&] {
+      try {
+        job::runVideoJob(options(in, ""), smallParams(), reader, stop, {}, [](const Pipeline&, const job::VideoJobProgress&) {});
+      } catch (const video::VideoError& e) {
+        error = e.what();
+      }
+    });
+    EXPECT_EQ(error, "read error (a test reader that fails)");
+  }
+}
+
 // A stop request (the CLI's SIGINT) between frames: the frames done so far are written
 // and the file is whole and playable.
 TEST(VideoJob, AStopRequestLeavesAPlayableFile) {
