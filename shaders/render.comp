@@ -39,6 +39,11 @@ layout(r32f, binding = 1) uniform writeonly image2D uStyle;
 layout(binding = 5) uniform sampler2D uPrevStyle;
 layout(binding = 6) uniform sampler2D uFlow;
 layout(binding = 7) uniform sampler2D uValid;
+// Tone feedback (tone_fit.comp): a correction added to the primitives' tone, for their
+// sizes only; the style is chosen from the uncorrected tone, so that the loop never
+// switches a region between dots and hatching.
+layout(binding = 8) uniform sampler2D uToneFix;  // half the input's size, linear
+uniform int uToneFit;
 uniform int uWarm;
 uniform float uStyleHysteresis;
 uniform float uSpacing;
@@ -81,13 +86,18 @@ void main() {
   float scale = windowScale(q);
   float d = uSpacing * scale;
   float u0 = wrapHalf(g.z, uSpacing) * scale + dot(off, n), u1 = wrapHalf(g.w, uSpacing) * scale + dot(off, t);
-  float s = dotRadius(b, d, uDotModel);
+  float s = dotRadius(b, d, uDotModel), sStyle = s;
+  if (uToneFit != 0) {
+    float fix = textureLod(uToneFix, P / vec2(inSize), 0.0).r;  // half size, bilinear
+    b = clamp(b + fix, 0.0, 1.0);
+    s = dotRadius(b, d, uDotModel);
+  }
   float sMax = uSMaxFollowsSpacing != 0 ? uSMax * scale : uSMax;
   if (uWarm != 0 && texel(uValid, p).r > 0.5) {
     ivec2 q = sourcePixel(uFlow, p, size);
     if (texel(uPrevStyle, q).r > 0.5) sMax -= uStyleHysteresis;
   }
-  bool hatch = s > sMax;
+  bool hatch = sStyle > sMax;
   if (!scaled) imageStore(uStyle, p, vec4(hatch ? 1.0 : 0.0));
   float ink;
   if (hatch) {

@@ -102,6 +102,11 @@ struct PipelineParams {
                                  // down to s_max - this (px) (render.comp)
   float delta = 1.0f;            // antialiasing: the pixel footprint square side whose covered share is the ink (§6.1, render.comp)
   float toneSigma = 1.5f;        // Gaussian smoothing of the tone map T (§6)
+  // Tone feedback (not in the paper; docs/method.md §9, shaders/tone_fit.comp): rounds of
+  // render, compare with the tone map at sigma = d / 2, correct the primitives' sizes.
+  // 0: the render as the paper draws it.
+  int toneFitRounds = 2;
+  float toneFitLimit = 0.25f;    // the most the correction changes a primitive's tone
   int mbaFinestCell = 32;        // finest MBA lattice spacing at most this, pixels (§4.2)
   std::uint32_t seed = 1;        // hash seed for the t1 start
   bool drawLines = true;         // feature lines on top (§3)
@@ -138,6 +143,10 @@ struct PipelineParams {
   // The feature lines' local share of ink is their line map blurred at this sigma (px):
   // a third of the spacing, the scale at which primitives share out the tone (render.comp).
   float lineShadeSigma() const { return static_cast<float>(spacing) / 3.0f; }
+  // The tone feedback compares render and tone map at this sigma (px): half the spacing,
+  // where the dots blur into tone (a Gaussian of d / 2 leaves under 1 % of the lattice's
+  // ripple at period d).
+  float toneFitSigma() const { return static_cast<float>(spacing) * 0.5f; }
 };
 
 // The spacing that puts `dotsAcross` dots across the shorter side of a width x height

@@ -131,6 +131,10 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
       ->check(finite())->check(CLI::Range(0.0f, 8.0f))->capture_default_str();
   app.add_option("--tone-sigma", p.toneSigma, "Gaussian smoothing of the tone map, pixels")
       ->check(finite())->check(CLI::Range(0.0f, 20.0f))->capture_default_str();
+  app.add_option("--tone-fit", p.toneFitRounds,
+                 "rounds of tone feedback: the render compared with the tone map a few dots wide and the primitives' "
+                 "sizes corrected (0 = the paper's render as is)")
+      ->check(CLI::Range(0, 8))->capture_default_str();
   app.add_option("--seed", p.seed, "seed of the hashed t1 start")->capture_default_str();
   app.add_flag("!--no-lines", p.drawLines, "leave the feature lines out of the output");
   app.add_option("--contrast", p.tone.contrast, "tone control before the pipeline: contrast about mid-grey (1 = as is)")

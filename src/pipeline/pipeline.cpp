@@ -52,6 +52,8 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
       {"jfa_step.comp", ""},
       {"grid_init.comp", ad},
       {"render.comp", ad},
+      {"tone_fit.comp", ""},
+      {"gauss_decimate.comp", define("HALF", detail::gaussianRadius(params.toneFitSigma()))},
       {"warm_merge.comp", ""},
       {"refine_flags.comp", ad},
       {"refine_dist.comp", ""},
@@ -145,6 +147,9 @@ const gpu::Texture& Pipeline::tex(Stage s) const {
     case Stage::SpacingTone:
       if (!params_.adaptive.enabled) throw gpu::GlError("Stage::SpacingTone: not --adaptive-spacing");
       return tone_.spacing;
+    case Stage::ToneFix:
+      if (params_.toneFitRounds <= 0) throw gpu::GlError("Stage::ToneFix: no tone feedback (--tone-fit 0)");
+      return render_.toneFix;
   }
   return render_.output;
 }

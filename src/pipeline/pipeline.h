@@ -50,6 +50,8 @@ enum class Stage {
   RenderGrid,   // RGBA: the grid the primitives are drawn from (the enhanced one with --enhance-dots)
   LineShade,    // R: the lines' local white share the primitives' tone is divided by
   SpacingTone,  // R: T blurred at sigma = d, the window scale's tone (--adaptive-spacing only)
+  ToneFix,      // R, half the frame's size: the tone feedback's correction of the primitives'
+                // tone, read bilinearly (tone_fit.comp; params.toneFitRounds > 0 only)
 };
 
 // Every compute program the pipeline compiles for `params`, with its generated defines

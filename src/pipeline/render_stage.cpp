@@ -1,15 +1,41 @@
 #include "pipeline/stages.h"
 
+#include <cmath>
+
 namespace hedcut::detail {
+namespace {
+
+// gauss_decimate.comp's taps: a Gaussian about the midpoint between two source pixels,
+// at the 2 x half offsets -half + 1 .. half from the first of them, normalised.
+std::vector<float> halfPixelGaussian(float sigma) {
+  const int half = gaussianRadius(sigma);
+  std::vector<float> w(static_cast<std::size_t>(2 * half));
+  float sum = 0.0f;
+  for (int k = 0; k < 2 * half; ++k) {
+    const float x = static_cast<float>(k - half + 1) - 0.5f;
+    w[static_cast<std::size_t>(k)] = std::exp(-x * x / (2.0f * sigma * sigma));
+    sum += w[static_cast<std::size_t>(k)];
+  }
+  for (float& v : w) v /= sum;
+  return w;
+}
+
+}  // namespace
 
 RenderStage::RenderStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer,
                          const gpu::Texture& scale)
-    : params_(params), timer_(timer), scale_(scale), blur_(programs["gauss_blur.comp#lines"]), render_(programs["render.comp"]) {}
+    : params_(params), timer_(timer), scale_(scale), blur_(programs["gauss_blur.comp#lines"]), render_(programs["render.comp"]),
+      decimate_(programs["gauss_decimate.comp"]),
+      fit_(programs["tone_fit.comp"]) {}
 
 void RenderStage::resize(int w, int h, bool temporal) {
   w_ = w;
   h_ = h;
   for (gpu::Texture* t : {&output, &lineShade, &style}) gpu::ensureTexture(*t, w, h, GL_R32F);
+  if (params_.toneFitRounds > 0) {
+    for (gpu::Texture* t : {&fitOut, &fitTone, &toneFix}) gpu::ensureTexture(*t, (w + 1) / 2, (h + 1) / 2, GL_R32F);
+    gpu::ensureTexture(fitTmp, (w + 1) / 2, h, GL_R32F);
+  }
   if (temporal) gpu::ensureTexture(prevStyle, w, h, GL_R32F);
 }
 
@@ -29,26 +55,61 @@ void RenderStage::bindInputs(const gpu::Texture& tone, const gpu::Texture& grid,
   render_.sample("uLines", lines, between);
   render_.sample("uField", field);
   render_.sample("uLineShade", lineShade, between);
+  if (params_.toneFitRounds > 0) render_.sample("uToneFix", toneFix, gpu::Filter::Linear);
 }
 
 void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
                       const gpu::Texture& field, const gpu::Texture& scratch, const FrameMotion* warm) {
-  ScopedPass pass(timer_, "render");
-  if (params_.drawLines) {
-    // The lines' local white share, which the primitives' tone is divided by (render.comp).
-    blur_.set("uWeights", normalisedHalf(gaussianHalf(params_.lineShadeSigma())));
-    separable(blur_, blur_, lines, scratch, lineShade, w_, h_);
+  // Every input bound again for each draw: the feedback's own passes take the same units.
+  auto draw = [&](bool fit) {
+    bindInputs(tone, grid, lines, field, 1.0f, gpu::Filter::Nearest);
+    if (warm) {
+      render_.sample("uPrevStyle", prevStyle);
+      render_.sample("uFlow", warm->flow);
+      render_.sample("uValid", warm->valid);
+    }
+    render_.set("uWarm", warm ? 1 : 0);
+    render_.set("uToneFit", fit ? 1 : 0);
+    render_.image("uStyle", style, GL_WRITE_ONLY);
+    render_.image("uOut", output, GL_WRITE_ONLY);
+    render_.dispatch2D(w_, h_);
+  };
+  {
+    ScopedPass pass(timer_, "render");
+    if (params_.drawLines) {
+      // The lines' local white share, which the primitives' tone is divided by (render.comp).
+      blur_.set("uWeights", normalisedHalf(gaussianHalf(params_.lineShadeSigma())));
+      separable(blur_, blur_, lines, scratch, lineShade, w_, h_);
+    }
+    draw(false);
   }
-  bindInputs(tone, grid, lines, field, 1.0f, gpu::Filter::Nearest);
-  if (warm) {
-    render_.sample("uPrevStyle", prevStyle);
-    render_.sample("uFlow", warm->flow);
-    render_.sample("uValid", warm->valid);
+  if (params_.toneFitRounds <= 0) return;
+  ScopedPass pass(timer_, "tone-fit");
+  const int hw = toneFix.width(), hh = toneFix.height();
+  // A frame blurred and halved, x then y (gauss_decimate.comp).
+  auto halfBlur = [&](const gpu::Texture& src, const gpu::Texture& dst) {
+    decimate_.sample("uSrc", src);
+    decimate_.set("uDir", glm::ivec2(1, 0));
+    decimate_.image("uDst", fitTmp, GL_WRITE_ONLY);
+    decimate_.dispatch2D(hw, h_);
+    decimate_.sample("uSrc", fitTmp);
+    decimate_.set("uDir", glm::ivec2(0, 1));
+    decimate_.image("uDst", dst, GL_WRITE_ONLY);
+    decimate_.dispatch2D(hw, hh);
+  };
+  decimate_.set("uWeights", halfPixelGaussian(params_.toneFitSigma()));
+  fit_.set("uLimit", params_.toneFitLimit);
+  halfBlur(tone, fitTone);
+  for (int round = 0; round < params_.toneFitRounds; ++round) {
+    halfBlur(output, fitOut);
+    fit_.set("uFirst", round == 0 ? 1 : 0);
+    fit_.sample("uOutBlur", fitOut);
+    fit_.sample("uToneBlur", fitTone);
+    fit_.image("uFix", toneFix, GL_READ_WRITE);
+    fit_.dispatch2D(hw, hh);
+    // The style comes out as the first draw's: the correction does not enter it.
+    draw(true);
   }
-  render_.set("uWarm", warm ? 1 : 0);
-  render_.image("uStyle", style, GL_WRITE_ONLY);
-  render_.image("uOut", output, GL_WRITE_ONLY);
-  render_.dispatch2D(w_, h_);
 }
 
 void RenderStage::runScaled(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
@@ -61,6 +122,7 @@ void RenderStage::runScaled(const gpu::Texture& tone, const gpu::Texture& grid, 
   bindInputs(tone, grid, lines, field, static_cast<float>(outW) / static_cast<float>(w_),
              outW == w_ ? gpu::Filter::Nearest : gpu::Filter::Linear);
   render_.set("uWarm", 0);
+  render_.set("uToneFit", params_.toneFitRounds > 0 ? 1 : 0);
   render_.image("uStyle", style, GL_WRITE_ONLY);  // (not written at a scale)
   render_.image("uOut", out, GL_WRITE_ONLY);
   render_.dispatch2D(outW, outH);

@@ -217,12 +217,16 @@ class RenderStage {
 
   gpu::Texture output, lineShade, style;
   gpu::Texture prevStyle;  // video
+  // Tone feedback (params.toneFitRounds > 0): the render and the tone map blurred, and
+  // the correction the next round's render adds to the primitives' tone.
+  // At half the frame's size (tone_fit.comp); fitTmp is the blur's temporary, halved in x.
+  gpu::Texture fitOut, fitTone, toneFix, fitTmp;
 
  private:
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
   const gpu::Texture& scale_;
-  const gpu::ComputeProgram &blur_, &render_;
+  const gpu::ComputeProgram &blur_, &render_, &decimate_, &fit_;
   // The uniforms and inputs both renders share (uOutScale 1: the frame's own size).
   void bindInputs(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
                   const gpu::Texture& field, float outScale, gpu::Filter between) const;

@@ -217,6 +217,13 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
   cv::Mat b = in.tone.clone();
   if (lines) cv::divide(in.tone, cv::max(in.lineShade, 1e-3f), b);
   b = cv::min(cv::max(b, 0.0f), 1.0f);
+  if (!in.toneFix.empty()) {
+    // The feedback's correction, resampled as the renderer reads it (bilinear, the
+    // texture's edges at the frame's).
+    cv::Mat fix;
+    cv::resize(in.toneFix, fix, cv::Size(w, h), 0.0, 0.0, cv::INTER_LINEAR);
+    b = cv::min(cv::max(b + fix, 0.0f), 1.0f);
+  }
   cv::Mat scale(h, w, CV_32FC1, cv::Scalar(1.0f));
   if (params.adaptive.enabled && !in.scaleTone.empty()) {
     const float lo = params.adaptive.minScale, hi = params.adaptive.maxScale;
@@ -421,6 +428,7 @@ SceneInputs sceneInputs(const Pipeline& pipeline, const PipelineParams& params) 
     cv::extractChannel(pipeline.download(Stage::Lines), in.lines, 0);
   }
   if (params.adaptive.enabled) in.scaleTone = pipeline.download(Stage::SpacingTone);
+  if (params.toneFitRounds > 0) in.toneFix = pipeline.download(Stage::ToneFix);
   return in;
 }
 

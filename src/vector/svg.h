@@ -39,6 +39,7 @@ struct SceneInputs {
   cv::Mat lines;      // the line map, 1 = paper; empty: no lines
   cv::Mat style;      // 1 where the renderer hatched
   cv::Mat scaleTone;  // --adaptive-spacing: T blurred at sigma = d; empty otherwise
+  cv::Mat toneFix;    // the tone feedback's correction (Stage::ToneFix), at any size; empty: none
 };
 
 struct Polyline {

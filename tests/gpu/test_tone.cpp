@@ -4,6 +4,10 @@
 #include <cstdlib>
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "gpu_test.h"
 #include "pipeline/pipeline.h"
@@ -169,4 +173,45 @@ TEST(GpuTone, SubPixelMovesKeepTheTone) {
   const double rampDots = toneSpreadUnderShift(dots, 0.9f, 0.0f, true), rampHatch = toneSpreadUnderShift(hatch, 0.5f, 0.0f, true);
   std::printf("[ tone     ] the band ramp on the same moves: dots %.5f, hatching %.5f\n", rampDots, rampHatch);
   EXPECT_GT(std::max(rampDots, rampHatch), 0.002);
+}
+
+namespace {
+
+// Mean |render - T| over the interior (12 px in), both blurred at sigma = d / 2: the
+// local tone error a few dots wide, which the tone feedback closes.
+double localToneError(const cv::Mat& render, const cv::Mat& tone, float sigma) {
+  cv::Mat a, b, diff;
+  cv::GaussianBlur(render, a, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
+  cv::GaussianBlur(tone, b, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
+  cv::absdiff(a, b, diff);
+  return cv::mean(diff(cv::Rect(12, 12, diff.cols - 24, diff.rows - 24)))[0];
+}
+
+}  // namespace
+
+// The tone feedback (tone_fit.comp): on real photographs, whose grids have stretched,
+// squeezed and merged cells that Appendix B's tone does not know, the render's local
+// tone follows the tone map with under 0.6 times the error of the paper's render alone (about
+// half, measured: docs/method.md); and
+// the feedback changes the primitives' sizes only, so the same pixels hatch.
+TEST(GpuTone, FeedbackFollowsTheToneMapOnTheBundledStills) {
+  for (const char* name : {"chelsea", "coffee"}) {
+    const cv::Mat bgr = cv::imread(std::string(HEDCUT_CLIPS_DIR) + "/" + name + ".png", cv::IMREAD_COLOR);
+    ASSERT_FALSE(bgr.empty());
+    PipelineParams paper;
+    paper.toneFitRounds = 0;
+    const PipelineParams fitted;
+    ASSERT_GT(fitted.toneFitRounds, 0);
+    Pipeline a(paper), b(fitted);
+    const cv::Mat ra = a.run(bgr), rb = b.run(bgr);
+    const float sigma = fitted.toneFitSigma();
+    const double ea = localToneError(ra, a.download(Stage::Tone), sigma);
+    const double eb = localToneError(rb, b.download(Stage::Tone), sigma);
+    std::printf("[ tone     ] %s: mean local tone error %.4f without the feedback, %.4f with %d rounds\n", name, ea, eb,
+                fitted.toneFitRounds);
+    EXPECT_LT(eb, 0.6 * ea) << name;
+    cv::Mat diff;
+    cv::absdiff(a.download(Stage::Style), b.download(Stage::Style), diff);
+    EXPECT_EQ(cv::countNonZero(diff), 0) << name << ": the feedback switched pixels between dots and hatching";
+  }
 }
