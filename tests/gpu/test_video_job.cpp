@@ -87,6 +87,21 @@ void runWithin(std::chrono::seconds limit, F f) {
   watchdog.join();
 }
 
+// The message of the E that `job` throws, run under the watchdog; empty when it throws
+// none. Any other exception goes up and fails the test.
+template <typename E, typename F>
+std::string errorWithin(F job) {
+  std::string error;
+  runWithin(std::chrono::seconds(60), [&] {
+    try {
+      job();
+    } catch (const E& e) {
+      error = e.what();
+    }
+  });
+  return error;
+}
+
 class FailingWriter : public video::VideoWriter {
  public:
   FailingWriter(const std::string& path, const video::WriterConfig& wc, const video::VideoReader* src,
@@ -179,14 +194,9 @@ TEST(VideoJob, AWriterThatFailsEndsTheRunCleanly) {
                         std::function<void(const std::string&)> warn) -> std::unique_ptr<video::VideoWriter> {
       return std::make_unique<FailingWriter>(path, wc, src, std::move(warn), failAt);
     };
-    std::string error;
     const auto t0 = std::chrono::steady_clock::now();
-    runWithin(std::chrono::seconds(60), [&] {
-      try {
-        job::runVideoJob(options(in, out), smallParams(), reader, stop, cb);
-      } catch (const video::VideoError& e) {
-        error = e.what();
-      }
+    const std::string error = errorWithin<video::VideoError>([&] {
+      job::runVideoJob(options(in, out), smallParams(), reader, stop, cb);
     });
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("[ job ] writer fails on frame %d: ended in %.2f s with \"%s\"\n", failAt, s, error.c_str());
@@ -206,13 +216,8 @@ TEST(VideoJob, AReaderThatFailsEndsTheRunCleanly) {
     const fs::path dir = fs::path(out).parent_path();
     std::atomic<bool> stop{false};
     FailingReader reader(in, failAt);
-    std::string error;
-    runWithin(std::chrono::seconds(60), [&] {
-      try {
-        job::runVideoJob(options(in, out), smallParams(), reader, stop, {});
-      } catch (const video::VideoError& e) {
-        error = e.what();
-      }
+    const std::string error = errorWithin<video::VideoError>([&] {
+      job::runVideoJob(options(in, out), smallParams(), reader, stop, {});
     });
     EXPECT_EQ(error, "read error (a test reader that fails)");
     EXPECT_TRUE(leftovers(dir).empty()) << "left behind: " << (leftovers(dir).empty() ? "" : leftovers(dir)[0]);
@@ -230,16 +235,11 @@ TEST(VideoJob, AGpuStageThatFailsEndsTheRunCleanly) {
     const fs::path dir = fs::path(out).parent_path();
     std::atomic<bool> stop{false};
     video::VideoReader reader(in);
-    std::string error;
     auto failing = [&](const Pipeline&, const job::VideoJobProgress& p) {
       if (p.done == failAt) throw std::runtime_error("GPU lost (a test stage that fails)");
     };
-    runWithin(std::chrono::seconds(60), [&] {
-      try {
-        job::runVideoJob(options(in, out), smallParams(), reader, stop, {}, failing);
-      } catch (const std::runtime_error& e) {
-        error = e.what();
-      }
+    const std::string error = errorWithin<std::runtime_error>([&] {
+      job::runVideoJob(options(in, out), smallParams(), reader, stop, {}, failing);
     });
     EXPECT_EQ(error, "GPU lost (a test stage that fails)");
     EXPECT_TRUE(leftovers(dir).empty()) << "left behind: " << (leftovers(dir).empty() ? "" : leftovers(dir)[0]);
@@ -268,29 +268,19 @@ TEST(VideoJob, WithoutAWriterEveryFrameReachesTheHookAndFailuresEndTheRun) {
   for (int failAt : {1, 5}) {
     std::atomic<bool> stop{false};
     video::VideoReader reader(in);
-    std::string error;
     auto failing = [&](const Pipeline&, const job::VideoJobProgress& p) {
       if (p.done == failAt) throw std::runtime_error("disk full (a test hook that fails)");
     };
-    runWithin(std::chrono::seconds(60), [&] {
-      try {
-        job::runVideoJob(options(in, ""), smallParams(), reader, stop, {}, failing);
-      } catch (const std::runtime_error& e) {
-        error = e.what();
-      }
+    const std::string error = errorWithin<std::runtime_error>([&] {
+      job::runVideoJob(options(in, ""), smallParams(), reader, stop, {}, failing);
     });
     EXPECT_EQ(error, "disk full (a test hook that fails)") << "hook fails on frame " << failAt;
   }
   {
     std::atomic<bool> stop{false};
     FailingReader reader(in, 6);
-    std::string error;
-    runWithin(std::chrono::seconds(60), [&] {
-      try {
-        job::runVideoJob(options(in, ""), smallParams(), reader, stop, {}, [](const Pipeline&, const job::VideoJobProgress&) {});
-      } catch (const video::VideoError& e) {
-        error = e.what();
-      }
+    const std::string error = errorWithin<video::VideoError>([&] {
+      job::runVideoJob(options(in, ""), smallParams(), reader, stop, {}, [](const Pipeline&, const job::VideoJobProgress&) {});
     });
     EXPECT_EQ(error, "read error (a test reader that fails)");
   }
