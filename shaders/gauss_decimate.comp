@@ -5,8 +5,7 @@
 // The tone feedback (tone_fit.comp) works at half size, and must see the render blurred
 // before it is sampled there: a 2 x 2 box mean first folds the dot lattice's harmonics
 // into patterns that do not move with the dots, which the feedback then chased from frame
-// to frame (the still pan's blurred warping error 4.1x the input's against 3.3x at full
-// size; docs/coherence.md).
+// to frame (docs/method.md §7 has the measurement).
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uSrc;
 layout(r32f, binding = 0) uniform writeonly image2D uDst;

@@ -1,6 +1,6 @@
 #version 450
 #include "common.glsl"
-// Tone feedback (not in the paper; docs/method.md §9): one round of a closed loop that
+// Tone feedback (not in the paper; docs/method.md §7): one round of a closed loop that
 // makes the rendered frame's local tone the tone map's. The render is blurred at the
 // scale where dots stop being seen and only tone is (sigma = d / 2), the tone map at the
 // same scale, and their difference is added to a correction the next render adds to the

@@ -102,7 +102,7 @@ struct PipelineParams {
                                  // down to s_max - this (px) (render.comp)
   float delta = 1.0f;            // antialiasing: the pixel footprint square side whose covered share is the ink (§6.1, render.comp)
   float toneSigma = 1.5f;        // Gaussian smoothing of the tone map T (§6)
-  // Tone feedback (not in the paper; docs/method.md §9, shaders/tone_fit.comp): rounds of
+  // Tone feedback (not in the paper; docs/method.md §7, shaders/tone_fit.comp): rounds of
   // render, compare with the tone map at sigma = d / 2, correct the primitives' sizes.
   // 0: the render as the paper draws it.
   int toneFitRounds = 2;

@@ -32,6 +32,19 @@ std::vector<float> normalisedHalf(std::vector<float> w) {
   return w;
 }
 
+std::vector<float> halfPixelGaussian(float sigma) {
+  const int half = gaussianRadius(sigma);
+  std::vector<float> w(static_cast<std::size_t>(2 * half));
+  float sum = 0.0f;
+  for (int k = 0; k < 2 * half; ++k) {
+    const float x = static_cast<float>(k - half + 1) - 0.5f;
+    w[static_cast<std::size_t>(k)] = std::exp(-x * x / (2.0f * sigma * sigma));
+    sum += w[static_cast<std::size_t>(k)];
+  }
+  for (float& v : w) v /= sum;
+  return w;
+}
+
 void separable(const gpu::ComputeProgram& xProg, const gpu::ComputeProgram& yProg, const gpu::Texture& src,
                const gpu::Texture& tmp, const gpu::Texture& dst, int width, int height) {
   xProg.set("uDir", glm::ivec2(1, 0));

@@ -50,6 +50,10 @@ int gaussianRadius(float sigma);
 std::vector<float> gaussianHalf(float sigma, int half = -1);
 // Normalised over the whole kernel, -half .. half.
 std::vector<float> normalisedHalf(std::vector<float> w);
+// A blur that halves the frame as it goes (gauss_decimate.comp): the Gaussian about the
+// midpoint between two source pixels, at the 2 x half offsets -half + 1 .. half from the
+// first of them (half = gaussianRadius(sigma)), normalised.
+std::vector<float> halfPixelGaussian(float sigma);
 
 // A separable pass over a width x height frame: `xProg` along x from src into tmp, then
 // `yProg` along y from tmp into dst (each samples uSrc and writes uDst).

@@ -52,8 +52,6 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
       {"jfa_step.comp", ""},
       {"grid_init.comp", ad},
       {"render.comp", ad},
-      {"tone_fit.comp", ""},
-      {"gauss_decimate.comp", define("HALF", detail::gaussianRadius(params.toneFitSigma()))},
       {"warm_merge.comp", ""},
       {"refine_flags.comp", ad},
       {"refine_dist.comp", ""},
@@ -80,6 +78,10 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   }
   if (params.adaptive.enabled)
     add("gauss_blur.comp#spacing", define("HALF", detail::gaussianRadius(static_cast<float>(params.spacing))));
+  if (params.toneFitRounds > 0) {
+    add("tone_fit.comp", "");
+    add("gauss_decimate.comp", define("HALF", detail::gaussianRadius(params.toneFitSigma())));
+  }
   if (params.style == Style::Mosaic || params.enhanceDots) add("intersections.comp", ad);
   if (params.style == Style::Mosaic)
     for (const char* key : {"cell_stats.comp", "mosaic.comp"}) add(key, "");

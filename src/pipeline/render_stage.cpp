@@ -1,32 +1,14 @@
 #include "pipeline/stages.h"
 
-#include <cmath>
-
 namespace hedcut::detail {
-namespace {
-
-// gauss_decimate.comp's taps: a Gaussian about the midpoint between two source pixels,
-// at the 2 x half offsets -half + 1 .. half from the first of them, normalised.
-std::vector<float> halfPixelGaussian(float sigma) {
-  const int half = gaussianRadius(sigma);
-  std::vector<float> w(static_cast<std::size_t>(2 * half));
-  float sum = 0.0f;
-  for (int k = 0; k < 2 * half; ++k) {
-    const float x = static_cast<float>(k - half + 1) - 0.5f;
-    w[static_cast<std::size_t>(k)] = std::exp(-x * x / (2.0f * sigma * sigma));
-    sum += w[static_cast<std::size_t>(k)];
-  }
-  for (float& v : w) v /= sum;
-  return w;
-}
-
-}  // namespace
 
 RenderStage::RenderStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer,
                          const gpu::Texture& scale)
-    : params_(params), timer_(timer), scale_(scale), blur_(programs["gauss_blur.comp#lines"]), render_(programs["render.comp"]),
-      decimate_(programs["gauss_decimate.comp"]),
-      fit_(programs["tone_fit.comp"]) {}
+    : params_(params), timer_(timer), scale_(scale), blur_(programs["gauss_blur.comp#lines"]), render_(programs["render.comp"]) {
+  if (params.toneFitRounds <= 0) return;
+  decimate_ = &programs["gauss_decimate.comp"];
+  fit_ = &programs["tone_fit.comp"];
+}
 
 void RenderStage::resize(int w, int h, bool temporal) {
   w_ = w;
@@ -88,25 +70,25 @@ void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const 
   const int hw = toneFix.width(), hh = toneFix.height();
   // A frame blurred and halved, x then y (gauss_decimate.comp).
   auto halfBlur = [&](const gpu::Texture& src, const gpu::Texture& dst) {
-    decimate_.sample("uSrc", src);
-    decimate_.set("uDir", glm::ivec2(1, 0));
-    decimate_.image("uDst", fitTmp, GL_WRITE_ONLY);
-    decimate_.dispatch2D(hw, h_);
-    decimate_.sample("uSrc", fitTmp);
-    decimate_.set("uDir", glm::ivec2(0, 1));
-    decimate_.image("uDst", dst, GL_WRITE_ONLY);
-    decimate_.dispatch2D(hw, hh);
+    decimate_->sample("uSrc", src);
+    decimate_->set("uDir", glm::ivec2(1, 0));
+    decimate_->image("uDst", fitTmp, GL_WRITE_ONLY);
+    decimate_->dispatch2D(hw, h_);
+    decimate_->sample("uSrc", fitTmp);
+    decimate_->set("uDir", glm::ivec2(0, 1));
+    decimate_->image("uDst", dst, GL_WRITE_ONLY);
+    decimate_->dispatch2D(hw, hh);
   };
-  decimate_.set("uWeights", halfPixelGaussian(params_.toneFitSigma()));
-  fit_.set("uLimit", params_.toneFitLimit);
+  decimate_->set("uWeights", halfPixelGaussian(params_.toneFitSigma()));
+  fit_->set("uLimit", params_.toneFitLimit);
   halfBlur(tone, fitTone);
   for (int round = 0; round < params_.toneFitRounds; ++round) {
     halfBlur(output, fitOut);
-    fit_.set("uFirst", round == 0 ? 1 : 0);
-    fit_.sample("uOutBlur", fitOut);
-    fit_.sample("uToneBlur", fitTone);
-    fit_.image("uFix", toneFix, GL_READ_WRITE);
-    fit_.dispatch2D(hw, hh);
+    fit_->set("uFirst", round == 0 ? 1 : 0);
+    fit_->sample("uOutBlur", fitOut);
+    fit_->sample("uToneBlur", fitTone);
+    fit_->image("uFix", toneFix, GL_READ_WRITE);
+    fit_->dispatch2D(hw, hh);
     // The style comes out as the first draw's: the correction does not enter it.
     draw(true);
   }

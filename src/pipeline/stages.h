@@ -226,7 +226,9 @@ class RenderStage {
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
   const gpu::Texture& scale_;
-  const gpu::ComputeProgram &blur_, &render_, &decimate_, &fit_;
+  const gpu::ComputeProgram &blur_, &render_;
+  // The tone feedback's passes: compiled only with params.toneFitRounds > 0.
+  const gpu::ComputeProgram *decimate_ = nullptr, *fit_ = nullptr;
   // The uniforms and inputs both renders share (uOutScale 1: the frame's own size).
   void bindInputs(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
                   const gpu::Texture& field, float outScale, gpu::Filter between) const;
