@@ -8,7 +8,7 @@
 // drawn on top, still show what lies inside such a region.
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uStats;   // (local mean, local mean square)
-layout(r32f, binding = 0) uniform image2D uTone; // read-write
+layout(r16, binding = 0) uniform image2D uTone; // read-write
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uTone);

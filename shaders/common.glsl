@@ -143,3 +143,6 @@ float stripCoverage(float m, float e, vec2 n, float d, float delta) {
             squareCdf(m2 - e, n, delta);
   return clamp(c, 0.0, 1.0);
 }
+
+// The feature map holds kind * tangent (features.comp): kind 0 none, 1 line, 2 isophote.
+bool isFeature(vec2 v) { return dot(v, v) > 0.25; }

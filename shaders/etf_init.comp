@@ -5,7 +5,7 @@
 // image-wide maximum magnitude goes to an SSBO (positive floats order like their bits).
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uLum;
-layout(rgba32f, binding = 0) uniform writeonly image2D uEtf;  // (tx, ty, |g|, 0)
+layout(rgba16f, binding = 0) uniform writeonly image2D uEtf;  // (tx, ty, |g|, 0)
 layout(std430, binding = 0) buffer MaxMag { uint maxMagBits; };
 shared uint groupMax;
 void main() {

@@ -10,7 +10,12 @@
 // the variant that has no .w to read yet.
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uSrc;   // (tx, ty, |g|, 0)
-layout(rgba32f, binding = 0) uniform writeonly image2D uDst;  // (tx, ty, |g|, e)
+// DST_FORMAT: the x half writes the shared 32-bit scratch, the y half the half-float ETF
+// map (docs/benchmarks.md, memory).
+#ifndef DST_FORMAT
+#define DST_FORMAT rgba32f
+#endif
+layout(DST_FORMAT, binding = 0) uniform writeonly image2D uDst;  // (tx, ty, |g|, e)
 layout(std430, binding = 0) buffer MaxMag { uint maxMagBits; };
 uniform ivec2 uDir;
 // ETF_RADIUS (mu) is a define (Pipeline::Pipeline), so the loop unrolls.

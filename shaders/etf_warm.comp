@@ -12,7 +12,7 @@ layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uPrevEtf;  // (tx, ty, |g|, e), nearest
 layout(binding = 1) uniform sampler2D uFlow;     // backward flow, pixels
 layout(binding = 2) uniform sampler2D uValid;    // 1 where the flow is consistent
-layout(rgba32f, binding = 0) uniform image2D uEtf;  // read-write: this frame's start
+layout(rgba16f, binding = 0) uniform image2D uEtf;  // read-write: this frame's start
 uniform float uBlend;
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);

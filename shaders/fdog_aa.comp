@@ -11,7 +11,7 @@
 // Output: (white share, H).
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uMargin;  // (m, H), nearest
-layout(rg32f, binding = 0) uniform writeonly image2D uLines;
+layout(rg16f, binding = 0) uniform writeonly image2D uLines;
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uLines);

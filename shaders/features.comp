@@ -4,12 +4,13 @@
 // quantised to q levels changes. An isophote pixel is marked on the darker side of the
 // boundary only, so isophotes are one pixel wide. Tangents come from the ETF; where the
 // ETF has none (flat luminance) the isophote direction of T itself is used.
-// Output (tx, ty, kind, 0): kind 0 none, 1 line, 2 isophote.
+// Output kind * (tx, ty): kind 0 none, 1 line, 2 isophote, the length telling which, in
+// two half floats (docs/benchmarks.md, memory).
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uLines;  // .r: 0 line, 1 white
 layout(binding = 1) uniform sampler2D uTone;
 layout(binding = 2) uniform sampler2D uEtf;
-layout(rgba32f, binding = 0) uniform writeonly image2D uFeatures;
+layout(rg16f, binding = 0) uniform writeonly image2D uFeatures;
 uniform int uLevels;        // q, 0 = no isophotes
 uniform int uUseLines;      // 0 leaves FDoG lines out of the feature map
 int level(ivec2 q, ivec2 size) {
@@ -30,8 +31,12 @@ void main() {
                 (p.y > 0 && level(p - ivec2(0, 1), size) > l);
     if (edge) kind = 2.0;
   }
+  if (kind == 0.0) {
+    imageStore(uFeatures, p, vec4(0.0));
+    return;
+  }
   vec2 t = texel(uEtf, p).xy;
-  if (kind != 0.0 && dot(t, t) < 1e-12) {
+  if (dot(t, t) < 1e-12) {
     float gx = texel(uTone, clamp(p + ivec2(1, 0), ivec2(0), size - 1)).r -
                texel(uTone, clamp(p - ivec2(1, 0), ivec2(0), size - 1)).r;
     float gy = texel(uTone, clamp(p + ivec2(0, 1), ivec2(0), size - 1)).r -
@@ -39,5 +44,5 @@ void main() {
     vec2 g = vec2(-gy, gx);
     t = dot(g, g) > 1e-12 ? normalize(g) : vec2(1.0, 0.0);
   }
-  imageStore(uFeatures, p, vec4(t, kind, 0.0));
+  imageStore(uFeatures, p, vec4(kind * normalize(t), 0.0, 0.0));
 }

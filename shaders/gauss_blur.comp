@@ -5,7 +5,12 @@
 // than the lookups on llvmpipe.
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uSrc;
-layout(r32f, binding = 0) uniform writeonly image2D uDst;
+// DST_FORMAT: the x half writes a 32-bit scratch, the y half of the tone map and the line
+// shade 16-bit unorm (docs/benchmarks.md, memory).
+#ifndef DST_FORMAT
+#define DST_FORMAT r32f
+#endif
+layout(DST_FORMAT, binding = 0) uniform writeonly image2D uDst;
 uniform ivec2 uDir;                     // (1,0) or (0,1)
 // HALF = ceil(3 sigma), 0 copies: a define (Pipeline::Pipeline), so the loop unrolls.
 #ifndef HALF

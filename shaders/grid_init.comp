@@ -8,7 +8,7 @@
 // every feature pixel itself (which warm_merge.comp relies on at line pixels).
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uSeeds;
-layout(binding = 1) uniform sampler2D uFeatures;   // .z: kind
+layout(binding = 1) uniform sampler2D uFeatures;   // kind * tangent (features.comp)
 layout(rgba32f, binding = 0) uniform writeonly image2D uGrid;  // (t0, t1, x0, x1)
 uniform float uSpacing;
 uniform uint uSeed;
@@ -20,7 +20,7 @@ void main() {
   if (p.x >= size.x || p.y >= size.y) return;
   vec2 s = uHashOnly != 0 ? vec2(-1.0) : texel(uSeeds, p / uSeedScale).xy;
   float half_d = 0.5 * uSpacing;
-  float dist = texel(uFeatures, p).z > 0.5 ? 0.0 : length(s - vec2(p)) / windowScale(p);  // in phase units
+  float dist = isFeature(texel(uFeatures, p).xy) ? 0.0 : length(s - vec2(p)) / windowScale(p);  // in phase units
   float t0 = s.x < 0.0 ? half_d * hash01(p, uSeed * 2u + 1u) : periodicS(dist, uSpacing);
   float t1 = half_d * hash01(p, uSeed * 2u);
   // Phases: the start has no side of the grid line, so x = t (synthesis sets them).

@@ -5,9 +5,14 @@
 // uScale x uScale block, which then keeps its first feature pixel in raster order (video
 // warm frames: see Pipeline::jfaPass).
 layout(local_size_x = 16, local_size_y = 16) in;
-layout(binding = 0) uniform sampler2D uFeatures;   // .z: kind
+layout(binding = 0) uniform sampler2D uFeatures;   // kind * tangent (features.comp), or marks
 layout(rg32f, binding = 0) uniform writeonly image2D uSeeds;
 uniform int uScale;
+uniform int uMarks;  // 1: the seeds are the grid's intersections, flagged in .z (intersections.comp)
+bool seedAt(ivec2 p) {
+  vec4 v = texel(uFeatures, p);
+  return uMarks != 0 ? v.z > 0.5 : isFeature(v.xy);
+}
 void main() {
   ivec2 c = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uSeeds);
@@ -17,7 +22,7 @@ void main() {
   for (int j = uScale - 1; j >= 0; --j)
     for (int i = uScale - 1; i >= 0; --i) {
       ivec2 p = c * uScale + ivec2(i, j);
-      if (p.x < full.x && p.y < full.y && texel(uFeatures, p).z > 0.5) seed = vec4(vec2(p), 0.0, 0.0);
+      if (p.x < full.x && p.y < full.y && seedAt(p)) seed = vec4(vec2(p), 0.0, 0.0);
     }
   imageStore(uSeeds, c, seed);
 }

@@ -7,7 +7,7 @@
 // so the default output is exactly the luminance.
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uRgb;
-layout(r32f, binding = 0) uniform writeonly image2D uLum;
+layout(r16, binding = 0) uniform writeonly image2D uLum;  // in [0, 1]: 16-bit unorm
 uniform int uAdjust;  // 0: no tone control is on
 uniform float uBlack, uWhite, uExponent, uContrast;
 void main() {

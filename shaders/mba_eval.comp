@@ -5,8 +5,11 @@
 // the three structure-tensor components, and takes the major eigenvector as the tangent.
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uLattice;   // (E, F, G, 0), (m+3) x (n+3), nearest
-layout(rgba32f, binding = 0) uniform writeonly image2D uTensor;  // (E, F, G, 0)
-layout(rg32f, binding = 1) uniform writeonly image2D uField;     // unit tangent
+layout(rgba16f, binding = 0) uniform writeonly image2D uTensor;  // (E, F, G, 0)
+// Video only: the next frame blends its tensors with these (warm_merge.comp); a still
+// reads only the field.
+uniform int uWriteTensor;
+layout(rg16_snorm, binding = 1) uniform writeonly image2D uField;     // unit tangent
 uniform float uCell;   // lattice spacing in pixels
 float B(int k, float t) {
   float it = 1.0 - t;
@@ -28,6 +31,6 @@ void main() {
     for (int k = 0; k < 4; ++k)
       acc += B(k, f.x) * bl * texel(uLattice, base + ivec2(k, l)).xyz;
   }
-  imageStore(uTensor, p, vec4(acc, 0.0));
+  if (uWriteTensor != 0) imageStore(uTensor, p, vec4(acc, 0.0));
   imageStore(uField, p, vec4(majorEigenvector(acc.x, acc.y, acc.z), 0.0, 0.0));
 }

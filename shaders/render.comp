@@ -28,14 +28,14 @@ layout(binding = 1) uniform sampler2D uGrid;    // (t0, t1, x0, x1)
 layout(binding = 2) uniform sampler2D uLines;
 layout(binding = 3) uniform sampler2D uField;   // unit tangent the phases count along
 layout(binding = 4) uniform sampler2D uLineShade;  // the line map blurred: local white share
-layout(r32f, binding = 0) uniform writeonly image2D uOut;
+layout(r16, binding = 0) uniform writeonly image2D uOut;  // ink in [0, 1]: 16-bit unorm
 // Video warm frames: the style (dots 0, hatching 1) switches with hysteresis, so that a
 // region whose dot radius hovers at s_max does not flip between dots and hatching with
 // noise: where the previous frame (warped along the backward flow, nearest) hatched, it
 // hatches while s > s_max - uStyleHysteresis, elsewhere once s > s_max. (The band lies
 // below s_max, not about it: dots past s_max = d/2 overlap, where Appendix B's tone is
 // least exact; on the fade clip a band about s_max cost 2.8 dB.)
-layout(r32f, binding = 1) uniform writeonly image2D uStyle;
+layout(r8, binding = 1) uniform writeonly image2D uStyle;  // 0 dots, 1 hatching
 layout(binding = 5) uniform sampler2D uPrevStyle;
 layout(binding = 6) uniform sampler2D uFlow;
 layout(binding = 7) uniform sampler2D uValid;

@@ -11,7 +11,7 @@
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uGrid;   // bilinear
 layout(binding = 1) uniform sampler2D uField;  // nearest
-layout(r32f, binding = 0) uniform writeonly image2D uRows;
+layout(r16f, binding = 0) uniform writeonly image2D uRows;
 uniform int uPattern;
 void main() {
   ivec2 p = invocationPixel();

@@ -60,7 +60,8 @@ std::vector<DebugView> debugViews(const Pipeline& p) {
   cv::Mat fv(feat.size(), CV_8UC3, cv::Scalar(255, 255, 255));
   for (int y = 0; y < feat.rows; ++y)
     for (int x = 0; x < feat.cols; ++x) {
-      const float kind = feat.at<cv::Vec4f>(y, x)[2];
+      const cv::Vec2f f = feat.at<cv::Vec2f>(y, x);
+      const float kind = std::hypot(f[0], f[1]);  // kind * tangent
       if (kind > 1.5f) fv.at<cv::Vec3b>(y, x) = {255, 90, 0};  // isophote: blue (BGR)
       else if (kind > 0.5f) fv.at<cv::Vec3b>(y, x) = {0, 0, 0};
     }

@@ -1,5 +1,7 @@
 #include "pipeline/stages.h"
 
+#include <cmath>
+
 namespace hedcut::detail {
 
 FieldStage::FieldStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer)
@@ -8,11 +10,15 @@ FieldStage::FieldStage(const Programs& programs, const PipelineParams& params, g
 void FieldStage::resize(int w, int h, bool temporal) {
   w_ = w;
   h_ = h;
-  gpu::ensureTexture(field, w, h, GL_RG32F);
-  for (gpu::Texture* t : {&featureMap, &tensor}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
+  gpu::ensureTexture(field, w, h, GL_RG16_SNORM);
+  gpu::ensureTexture(featureMap, w, h, GL_RG16F);
+  // The tensors are read only by the next video frame's blend (warm_merge.comp): a still
+  // gets a 1 x 1 placeholder for the image binding, which the evaluation does not write
+  // (8 bytes a pixel less; docs/benchmarks.md, memory).
+  gpu::ensureTexture(tensor, temporal ? w : 1, temporal ? h : 1, GL_RGBA16F);
   if (!temporal) return;
-  gpu::ensureTexture(prevField, w, h, GL_RG32F);
-  gpu::ensureTexture(prevTensor, w, h, GL_RGBA32F);
+  gpu::ensureTexture(prevField, w, h, GL_RG16_SNORM);
+  gpu::ensureTexture(prevTensor, w, h, GL_RGBA16F);
 }
 
 void FieldStage::features(const gpu::Texture& lines, const gpu::Texture& tone, const gpu::Texture& etf) {
@@ -37,16 +43,18 @@ void FieldStage::start() {
   // Read back in strips of rows: the whole map at once was the still's peak of memory
   // (16 bytes a pixel on top of the textures).
   constexpr int kStrip = 64;
-  std::vector<float> feat(static_cast<size_t>(w_) * kStrip * 4);
+  std::vector<float> feat(static_cast<size_t>(w_) * kStrip * 2);
   std::vector<core::MbaPoint> pts;
   const int bw = (w_ + 1) / 2;
   std::vector<unsigned char> taken(static_cast<size_t>(bw) * ((h_ + 1) / 2), 0);
   featureCount_ = 0;
   for (int y = 0; y < h_; ++y) {
-    if (y % kStrip == 0) featureMap.downloadRows(y, std::min(kStrip, h_ - y), 4, feat.data());
+    if (y % kStrip == 0) featureMap.downloadRows(y, std::min(kStrip, h_ - y), 2, feat.data());
     for (int x = 0; x < w_; ++x) {
-      const float* f = &feat[(static_cast<size_t>(y % kStrip) * w_ + x) * 4];
-      if (f[2] < 0.5f) continue;
+      const float* v = &feat[(static_cast<size_t>(y % kStrip) * w_ + x) * 2];
+      const float len = std::hypot(v[0], v[1]);  // the kind (features.comp)
+      if (len < 0.5f) continue;
+      const float f[2] = {v[0] / len, v[1] / len};
       ++featureCount_;
       unsigned char& block = taken[static_cast<size_t>(y / 2) * bw + x / 2];
       if (block) continue;
@@ -74,6 +82,7 @@ void FieldStage::finish() {
   lattice.upload(flat.data(), 4);
   eval_.set("uCell", m.cell);
   eval_.sample("uLattice", lattice);
+  eval_.set("uWriteTensor", tensor.width() == w_ && tensor.height() == h_ ? 1 : 0);
   eval_.image("uTensor", tensor, GL_WRITE_ONLY);
   eval_.image("uField", field, GL_WRITE_ONLY);
   eval_.dispatch2D(w_, h_);

@@ -28,7 +28,7 @@ GridStage::GridStage(const Programs& programs, const PipelineParams& params, gpu
 void GridStage::resize(int w, int h, bool temporal) {
   w_ = w;
   h_ = h;
-  gpu::ensureTexture(rows, w, h, GL_R32F);
+  gpu::ensureTexture(rows, w, h, GL_R16F);
   for (gpu::Texture* t : {&seeds, &seedsTmp}) gpu::ensureTexture(*t, w, h, GL_RG32F);
   for (gpu::Texture* t : {&grid, &gridTmp}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
   if (temporal) gpu::ensureTexture(prevGrid, w, h, GL_RGBA32F);
@@ -63,6 +63,7 @@ void GridStage::jfa(const gpu::Texture& features, int maxReach, int scale) {
     tmp = &coarseSeedsTmp;
   }
   jfaInit_.set("uScale", scale);
+  jfaInit_.set("uMarks", &features == &marks ? 1 : 0);
   jfaInit_.sample("uFeatures", features);
   jfaInit_.image("uSeeds", *s, GL_WRITE_ONLY);
   jfaInit_.dispatch2D(cw, ch);

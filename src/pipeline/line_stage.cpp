@@ -13,6 +13,7 @@ LineStage::LineStage(const Programs& programs, const PipelineParams& params, gpu
       etfWarm_(programs["etf_warm.comp"]),
       etfSmooth_(programs["etf_smooth.comp"]),
       etfSmoothFirst_(programs["etf_smooth.comp#first"]),
+      etfSmoothY_(programs["etf_smooth.comp#y"]),
       dog_(programs["fdog_dog.comp"]),
       flow_(programs["fdog_flow.comp"]),
       aa_(programs["fdog_aa.comp"]),
@@ -22,11 +23,13 @@ void LineStage::resize(int w, int h, bool temporal) {
   w_ = w;
   h_ = h;
   gpu::ensureTexture(dog, w, h, GL_R32F);
-  for (gpu::Texture* t : {&lines, &lineMargin}) gpu::ensureTexture(*t, w, h, GL_RG32F);
-  for (gpu::Texture* t : {&etfMap, &etfTmp}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
+  gpu::ensureTexture(lines, w, h, GL_RG16F);
+  gpu::ensureTexture(lineMargin, w, h, GL_RG32F);
+  gpu::ensureTexture(etfMap, w, h, GL_RGBA16F);
+  gpu::ensureTexture(etfTmp, w, h, GL_RGBA32F);
   if (!temporal) return;
-  gpu::ensureTexture(prevLines, w, h, GL_RG32F);
-  gpu::ensureTexture(prevEtf, w, h, GL_RGBA32F);
+  gpu::ensureTexture(prevLines, w, h, GL_RG16F);
+  gpu::ensureTexture(prevEtf, w, h, GL_RGBA16F);
 }
 
 void LineStage::etf(const gpu::Texture& tone, int iterations, const FrameMotion* warm) {
@@ -50,11 +53,13 @@ void LineStage::etf(const gpu::Texture& tone, int iterations, const FrameMotion*
   }
   etfSmooth_.set("uEta", params_.etf.eta);
   etfSmoothFirst_.set("uEta", params_.etf.eta);
+  etfSmoothY_.set("uEta", params_.etf.eta);
+  etfSmoothY_.storage("MaxMag", maxMag_);
   etfSmooth_.storage("MaxMag", maxMag_);
   // The x half of the first iteration computes each tap's magnitude weight and stores
   // the pixel's factor for every half after it (etf_smooth.comp).
   for (int it = 0; it < iterations; ++it)
-    separable(it == 0 ? etfSmoothFirst_ : etfSmooth_, etfSmooth_, etfMap, etfTmp, etfMap, w_, h_);
+    separable(it == 0 ? etfSmoothFirst_ : etfSmooth_, etfSmoothY_, etfMap, etfTmp, etfMap, w_, h_);
 }
 
 void LineStage::lineMap(const gpu::Texture& lum, const FrameMotion* warm) {

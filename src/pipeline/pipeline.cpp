@@ -16,8 +16,13 @@ constexpr float kLevelsFollow = 0.1f;
 
 int channelsOf(GLenum fmt) {
   switch (fmt) {
-    case GL_R32F: return 1;
-    case GL_RG32F: return 2;
+    case GL_R32F:
+    case GL_R16F:
+    case GL_R16:
+    case GL_R8: return 1;
+    case GL_RG32F:
+    case GL_RG16F:
+    case GL_RG16_SNORM: return 2;
     default: return 4;
   }
 }
@@ -38,11 +43,14 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   const std::pair<const char*, std::string> programs[] = {
       {"luminance.comp", ""},
       {"gauss_blur.comp", define("HALF", detail::gaussianRadius(params.toneSigma))},
+      {"gauss_blur.comp#y", define("HALF", detail::gaussianRadius(params.toneSigma)) + "#define DST_FORMAT r16\n"},
       {"gauss_blur.comp#lines", define("HALF", detail::gaussianRadius(params.lineShadeSigma()))},
+      {"gauss_blur.comp#lines-y", define("HALF", detail::gaussianRadius(params.lineShadeSigma())) + "#define DST_FORMAT r16\n"},
       {"etf_init.comp", ""},
       {"etf_warm.comp", ""},
       {"etf_smooth.comp", etf},
       {"etf_smooth.comp#first", etf + "#define FIRST_PASS 1\n"},
+      {"etf_smooth.comp#y", etf + "#define DST_FORMAT rgba16f\n"},
       {"fdog_dog.comp", define("HALF", detail::gaussianRadius(1.6f * params.fdog.sigmaC * params.effectiveLineScale()))},
       {"fdog_flow.comp", define("HALF", detail::gaussianRadius(params.fdog.sigmaM * params.effectiveLineScale()))},
       {"fdog_aa.comp", ""},
@@ -133,7 +141,9 @@ const gpu::Texture& Pipeline::tex(Stage s) const {
     case Stage::Dog: return lines_.dog;
     case Stage::Lines: return lines_.lines;
     case Stage::Features: return field_.featureMap;
-    case Stage::Tensor: return field_.tensor;
+    case Stage::Tensor:
+      if (!temporal_) throw gpu::GlError("Stage::Tensor: kept for video frames only (runFrame or setStage first)");
+      return field_.tensor;
     case Stage::Field: return field_.field;
     case Stage::Seeds: return grid_.seedMap();
     case Stage::Grid: return grid_.grid;
@@ -165,6 +175,9 @@ cv::Mat Pipeline::download(Stage stage) const {
 }
 
 void Pipeline::setStage(Stage stage, const cv::Mat& values) {
+  // The tensors are kept for video frames only (FieldStage::resize): setting them
+  // allocates what a video frame has.
+  if (stage == Stage::Tensor) ensureTemporal();
   if (stage == Stage::Grid && values.type() == CV_32FC2) {
     // (t0, t1) with phases x = t: the side of the grid line is left to synthesis.
     cv::Mat g4;

@@ -36,8 +36,8 @@ enum class Stage {
   Etf,        // RGBA: (tx, ty, |g|, 0)
   Dog,        // R: DoG across the flow
   Lines,      // RG: (0 line / 1 white, H)
-  Features,   // RGBA: (tx, ty, kind, 0), kind 0 none / 1 line / 2 isophote
-  Tensor,     // RGBA: interpolated (E, F, G, 0)
+  Features,   // RG: kind * (tx, ty), kind 0 none / 1 line / 2 isophote (the length)
+  Tensor,     // RGBA: interpolated (E, F, G, 0); kept for video frames only
   Field,      // RG: unit tangent of the feature vector field
   Seeds,      // RG: coordinates of the nearest feature pixel, -1 if none (per cell of the last jfaPass)
   Grid,       // RG: (t0, t1); set with 2 channels (phases = t) or 4 as GridPhase

@@ -4,7 +4,8 @@ namespace hedcut::detail {
 
 RenderStage::RenderStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer,
                          const gpu::Texture& scale)
-    : params_(params), timer_(timer), scale_(scale), blur_(programs["gauss_blur.comp#lines"]), render_(programs["render.comp"]) {
+    : params_(params), timer_(timer), scale_(scale), blur_(programs["gauss_blur.comp#lines"]),
+      blurY_(programs["gauss_blur.comp#lines-y"]), render_(programs["render.comp"]) {
   if (params.toneFitRounds <= 0) return;
   decimate_ = &programs["gauss_decimate.comp"];
   fit_ = &programs["tone_fit.comp"];
@@ -13,12 +14,14 @@ RenderStage::RenderStage(const Programs& programs, const PipelineParams& params,
 void RenderStage::resize(int w, int h, bool temporal) {
   w_ = w;
   h_ = h;
-  for (gpu::Texture* t : {&output, &lineShade, &style}) gpu::ensureTexture(*t, w, h, GL_R32F);
+  // Ink and the line shade lie in [0, 1]: 16-bit unorm (docs/benchmarks.md, memory).
+  for (gpu::Texture* t : {&output, &lineShade}) gpu::ensureTexture(*t, w, h, GL_R16);
+  gpu::ensureTexture(style, w, h, GL_R8);
   if (params_.toneFitRounds > 0) {
     for (gpu::Texture* t : {&fitOut, &fitTone, &toneFix}) gpu::ensureTexture(*t, (w + 1) / 2, (h + 1) / 2, GL_R32F);
     gpu::ensureTexture(fitTmp, (w + 1) / 2, h, GL_R32F);
   }
-  if (temporal) gpu::ensureTexture(prevStyle, w, h, GL_R32F);
+  if (temporal) gpu::ensureTexture(prevStyle, w, h, GL_R8);
 }
 
 void RenderStage::bindInputs(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
@@ -61,7 +64,8 @@ void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const 
     if (params_.drawLines) {
       // The lines' local white share, which the primitives' tone is divided by (render.comp).
       blur_.set("uWeights", normalisedHalf(gaussianHalf(params_.lineShadeSigma())));
-      separable(blur_, blur_, lines, scratch, lineShade, w_, h_);
+      blurY_.set("uWeights", normalisedHalf(gaussianHalf(params_.lineShadeSigma())));
+      separable(blur_, blurY_, lines, scratch, lineShade, w_, h_);
     }
     draw(false);
   }
@@ -97,7 +101,7 @@ void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const 
 void RenderStage::runScaled(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
                             const gpu::Texture& field, gpu::Texture& out, int outW, int outH) {
   ScopedPass pass(timer_, "render-scaled");
-  gpu::ensureTexture(out, outW, outH, GL_R32F);
+  gpu::ensureTexture(out, outW, outH, GL_R16);
   // One scale for both axes: the caller keeps the aspect (the width's ratio is used).
   // Bilinear where the output's pixels fall between the input's; at the input's own size
   // the frame's own lookups, so that the render is the frame's bit for bit.

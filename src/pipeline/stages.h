@@ -59,7 +59,7 @@ class ToneStage {
  private:
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
-  const gpu::ComputeProgram &luminance_, &blur_;
+  const gpu::ComputeProgram &luminance_, &blur_, &blurY_;
   // --background paper only (null otherwise: programVariants compiles them for it alone).
   const gpu::ComputeProgram *statsFirst_ = nullptr, *stats_ = nullptr, *background_ = nullptr;
   const gpu::ComputeProgram* spacingBlur_ = nullptr;  // --adaptive-spacing only
@@ -95,7 +95,7 @@ class LineStage {
  private:
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
-  const gpu::ComputeProgram &etfInit_, &etfWarm_, &etfSmooth_, &etfSmoothFirst_, &dog_, &flow_, &aa_;
+  const gpu::ComputeProgram &etfInit_, &etfWarm_, &etfSmooth_, &etfSmoothFirst_, &etfSmoothY_, &dog_, &flow_, &aa_;
   gpu::Buffer maxMag_;
   int w_ = 0, h_ = 0;
 };
@@ -226,7 +226,7 @@ class RenderStage {
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
   const gpu::Texture& scale_;
-  const gpu::ComputeProgram &blur_, &render_;
+  const gpu::ComputeProgram &blur_, &blurY_, &render_;
   // The tone feedback's passes: compiled only with params.toneFitRounds > 0.
   const gpu::ComputeProgram *decimate_ = nullptr, *fit_ = nullptr;
   // The uniforms and inputs both renders share (uOutScale 1: the frame's own size).

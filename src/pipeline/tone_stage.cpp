@@ -6,7 +6,8 @@ ToneStage::ToneStage(const Programs& programs, const PipelineParams& params, gpu
     : params_(params),
       timer_(timer),
       luminance_(programs["luminance.comp"]),
-      blur_(programs["gauss_blur.comp"]) {
+      blur_(programs["gauss_blur.comp"]),
+      blurY_(programs["gauss_blur.comp#y"]) {
   if (params.adaptive.enabled) spacingBlur_ = &programs["gauss_blur.comp#spacing"];
   if (params.tone.background != Background::Paper) return;
   statsFirst_ = &programs["background_stats.comp#first"];
@@ -18,7 +19,10 @@ void ToneStage::resize(int w, int h) {
   w_ = w;
   h_ = h;
   gpu::ensureTexture(rgb, w, h, GL_RGBA8);
-  for (gpu::Texture* t : {&lum, &tone, &scratch}) gpu::ensureTexture(*t, w, h, GL_R32F);
+  // Luminance and T lie in [0, 1]: 16-bit unorm keeps them to 1.5e-5 (8 bits would band
+  // the dots' sizes); the scratch also holds the signed DoG.
+  for (gpu::Texture* t : {&lum, &tone}) gpu::ensureTexture(*t, w, h, GL_R16);
+  gpu::ensureTexture(scratch, w, h, GL_R32F);
   if (spacingBlur_) gpu::ensureTexture(spacing, w, h, GL_R32F);
   if (params_.tone.background == Background::Paper)
     for (gpu::Texture* t : {&bgStats, &bgTmp}) gpu::ensureTexture(*t, w, h, GL_RG32F);
@@ -45,7 +49,8 @@ void ToneStage::run(const core::Levels& levels) {
   luminance_.dispatch2D(w_, h_);
   // T: separable Gaussian, x then y.
   blur_.set("uWeights", normalisedHalf(gaussianHalf(params_.toneSigma)));
-  separable(blur_, blur_, lum, scratch, tone, w_, h_);
+  blurY_.set("uWeights", normalisedHalf(gaussianHalf(params_.toneSigma)));
+  separable(blur_, blurY_, lum, scratch, tone, w_, h_);
   if (spacingBlur_) {
     // The tone the window's scale follows, smooth at the scale of the grid (sigma = d),
     // so the spacing changes over several cells instead of from pixel to pixel.

@@ -20,12 +20,12 @@ struct Flooded {
 Flooded floodRandomSeeds(int w, int h, double density, unsigned rngSeed, int scale) {
   std::mt19937 rng(rngSeed);
   std::bernoulli_distribution seed(density);
-  cv::Mat feat(h, w, CV_32FC4, cv::Scalar(1, 0, 0, 0));
+  cv::Mat feat(h, w, CV_32FC2, cv::Scalar(0, 0));  // kind * tangent: none
   Flooded f;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       if (seed(rng)) {
-        feat.at<cv::Vec4f>(y, x)[2] = 1.0f;
+        feat.at<cv::Vec2f>(y, x) = {1.0f, 0.0f};  // a line pixel
         f.seeds.emplace_back(x, y);
       }
   Pipeline p(PipelineParams{});
