@@ -29,7 +29,9 @@ void GridStage::resize(int w, int h, bool temporal) {
   w_ = w;
   h_ = h;
   gpu::ensureTexture(rows, w, h, GL_R16F);
-  for (gpu::Texture* t : {&seeds, &seedsTmp}) gpu::ensureTexture(*t, w, h, GL_RG32F);
+  // The full-resolution seeds are allocated by the first one-pixel flood (jfa): stills
+  // and cold frames flood coarser cells (Pipeline::floodCell), and only the intersections'
+  // cells (mosaics, the dot-shape enhancement) need them.
   for (gpu::Texture* t : {&grid, &gridTmp}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
   if (temporal) gpu::ensureTexture(prevGrid, w, h, GL_RGBA32F);
   if (intersections_) gpu::ensureTexture(marks, w, h, GL_RGBA32F);
@@ -56,6 +58,8 @@ void GridStage::jfa(const gpu::Texture& features, int maxReach, int scale) {
   gpu::Texture* s = &seeds;
   gpu::Texture* tmp = &seedsTmp;
   const int cw = (w_ + scale - 1) / scale, ch = (h_ + scale - 1) / scale;
+  if (scale == 1)
+    for (gpu::Texture* t : {&seeds, &seedsTmp}) gpu::ensureTexture(*t, w_, h_, GL_RG32F);
   if (scale > 1) {
     gpu::ensureTexture(coarseSeeds, cw, ch, GL_RG32F);
     gpu::ensureTexture(coarseSeedsTmp, cw, ch, GL_RG32F);

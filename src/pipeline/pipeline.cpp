@@ -221,6 +221,12 @@ void Pipeline::fieldStart() { field_.start(); }
 
 void Pipeline::fieldFinish() { field_.finish(); }
 
+int Pipeline::floodCell() const {
+  const float finest = params_.adaptive.enabled ? params_.adaptive.minScale * static_cast<float>(params_.spacing)
+                                                : static_cast<float>(params_.spacing);
+  return std::max(1, static_cast<int>(finest / 3.0f));
+}
+
 void Pipeline::jfaPass(int maxReach, int scale) { grid_.jfa(field_.featureMap, maxReach, scale); }
 
 void Pipeline::gridInitPass(bool distanceStart) { grid_.init(field_.featureMap, distanceStart); }
@@ -322,7 +328,13 @@ cv::Mat Pipeline::process(const cv::Mat& bgr, const Motion* motion, bool video) 
   // border kept grid that pulls their phase in: their start is hashed, no jump flooding
   // (measured on the coherence suite: the same warping error, tone within 0.5 dB, 30 ms a
   // frame less at 720 x 528; docs/video.md).
-  if (!warm) jfaPass();
+  // The others flood cells of a third of the spacing (the finest local spacing with
+  // --adaptive-spacing): t0 = S(distance) is only synthesis's start, and its iterations
+  // leave the same grid within the seeds' spread (alignment, spacing CV and tone on the
+  // bundled stills), at a third of the flooding's cost (docs/benchmarks.md). Cells of
+  // half the spacing were cheaper still, but left the stripes beside the feature lines
+  // less in phase with them (GpuPipeline.OptionsChangeTheRendering).
+  if (!warm) jfaPass(0, floodCell());
   gridInitPass(!warm);
   fieldFinish();
   if (warm) {
