@@ -328,13 +328,15 @@ cv::Mat Pipeline::process(const cv::Mat& bgr, const Motion* motion, bool video) 
   // border kept grid that pulls their phase in: their start is hashed, no jump flooding
   // (measured on the coherence suite: the same warping error, tone within 0.5 dB, 30 ms a
   // frame less at 720 x 528; docs/video.md).
-  // The others flood cells of a third of the spacing (the finest local spacing with
+  // Stills flood cells of a third of the spacing (the finest local spacing with
   // --adaptive-spacing): t0 = S(distance) is only synthesis's start, and its iterations
   // leave the same grid within the seeds' spread (alignment, spacing CV and tone on the
   // bundled stills), at a third of the flooding's cost (docs/benchmarks.md). Cells of
   // half the spacing were cheaper still, but left the stripes beside the feature lines
-  // less in phase with them (GpuPipeline.OptionsChangeTheRendering).
-  if (!warm) jfaPass(0, floodCell());
+  // less in phase with them (GpuPipeline.OptionsChangeTheRendering). Cold video frames
+  // keep one-pixel cells: a clip's first frame is the grid every warm frame inherits,
+  // and the long clip's grid figures moved with it (docs/coherence.md).
+  if (!warm) jfaPass(0, video ? 1 : floodCell());
   gridInitPass(!warm);
   fieldFinish();
   if (warm) {

@@ -119,7 +119,7 @@ class Pipeline {
   // which is a feature pixel at most (2 sqrt(1/2) + sqrt(2)) (scale / 2) px farther than
   // the nearest one (cell centre to pixel twice, plus the seed's offset in its cell).
   void jfaPass(int maxReach = 0, int scale = 1);
-  // The cell a still or cold frame floods: a third of the finest spacing, at least 1 px.
+  // The cell a still floods: a third of the finest spacing, at least 1 px.
   int floodCell() const;
   // distanceStart false: t0 from the hash too (video warm frames, whose few cold pixels
   // take their phase from the kept grid around them).
