@@ -2,8 +2,8 @@
 #include "common.glsl"
 // Jump flooding (Rong and Tan 2006), seeds: a cell holding a feature pixel stores that
 // pixel's coordinates; other cells start empty (-1). A cell is one pixel (uScale 1) or a
-// uScale x uScale block, which then keeps its first feature pixel in raster order (video
-// warm frames: see Pipeline::jfaPass).
+// uScale x uScale block, which then keeps its first feature pixel in raster order
+// (stills: Pipeline::floodCell).
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uFeatures;   // kind * tangent (features.comp), or marks
 layout(rg32f, binding = 0) uniform writeonly image2D uSeeds;

@@ -30,8 +30,8 @@ void GridStage::resize(int w, int h, bool temporal) {
   h_ = h;
   gpu::ensureTexture(rows, w, h, GL_R16F);
   // The full-resolution seeds are allocated by the first one-pixel flood (jfa): stills
-  // and cold frames flood coarser cells (Pipeline::floodCell), and only the intersections'
-  // cells (mosaics, the dot-shape enhancement) need them.
+  // flood coarser cells (Pipeline::floodCell), so there only the intersections' cells
+  // (mosaics, the dot-shape enhancement) need them; cold video frames flood pixels.
   for (gpu::Texture* t : {&grid, &gridTmp}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
   if (temporal) gpu::ensureTexture(prevGrid, w, h, GL_RGBA32F);
   if (intersections_) gpu::ensureTexture(marks, w, h, GL_RGBA32F);

@@ -40,12 +40,17 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   // Tone-adaptive spacing is compiled in only when asked for: the fixed spacing's
   // programs stay as they were, to the bit.
   const std::string ad = params.adaptive.enabled ? define("ADAPTIVE_SPACING", 1) : "";
+  // The y halves of separable passes that write a narrower texture than their 32-bit
+  // temporary (docs/benchmarks.md, memory).
+  const std::string toneBlur = define("HALF", detail::gaussianRadius(params.toneSigma));
+  const std::string shadeBlur = define("HALF", detail::gaussianRadius(params.lineShadeSigma()));
+  const std::string unorm16 = "#define DST_FORMAT r16\n";
   const std::pair<const char*, std::string> programs[] = {
       {"luminance.comp", ""},
-      {"gauss_blur.comp", define("HALF", detail::gaussianRadius(params.toneSigma))},
-      {"gauss_blur.comp#y", define("HALF", detail::gaussianRadius(params.toneSigma)) + "#define DST_FORMAT r16\n"},
-      {"gauss_blur.comp#lines", define("HALF", detail::gaussianRadius(params.lineShadeSigma()))},
-      {"gauss_blur.comp#lines-y", define("HALF", detail::gaussianRadius(params.lineShadeSigma())) + "#define DST_FORMAT r16\n"},
+      {"gauss_blur.comp", toneBlur},
+      {"gauss_blur.comp#y", toneBlur + unorm16},
+      {"gauss_blur.comp#lines", shadeBlur},
+      {"gauss_blur.comp#lines-y", shadeBlur + unorm16},
       {"etf_init.comp", ""},
       {"etf_warm.comp", ""},
       {"etf_smooth.comp", etf},

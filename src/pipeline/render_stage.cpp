@@ -63,8 +63,9 @@ void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const 
     ScopedPass pass(timer_, "render");
     if (params_.drawLines) {
       // The lines' local white share, which the primitives' tone is divided by (render.comp).
-      blur_.set("uWeights", normalisedHalf(gaussianHalf(params_.lineShadeSigma())));
-      blurY_.set("uWeights", normalisedHalf(gaussianHalf(params_.lineShadeSigma())));
+      const std::vector<float> weights = normalisedHalf(gaussianHalf(params_.lineShadeSigma()));
+      blur_.set("uWeights", weights);
+      blurY_.set("uWeights", weights);
       separable(blur_, blurY_, lines, scratch, lineShade, w_, h_);
     }
     draw(false);

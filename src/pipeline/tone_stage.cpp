@@ -48,8 +48,9 @@ void ToneStage::run(const core::Levels& levels) {
   luminance_.image("uLum", lum, GL_WRITE_ONLY);
   luminance_.dispatch2D(w_, h_);
   // T: separable Gaussian, x then y.
-  blur_.set("uWeights", normalisedHalf(gaussianHalf(params_.toneSigma)));
-  blurY_.set("uWeights", normalisedHalf(gaussianHalf(params_.toneSigma)));
+  const std::vector<float> weights = normalisedHalf(gaussianHalf(params_.toneSigma));
+  blur_.set("uWeights", weights);
+  blurY_.set("uWeights", weights);
   separable(blur_, blurY_, lum, scratch, tone, w_, h_);
   if (spacingBlur_) {
     // The tone the window's scale follows, smooth at the scale of the grid (sigma = d),
