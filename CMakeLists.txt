@@ -42,15 +42,19 @@ add_custom_command(
 
 # --- files: image headers and decoding, temporary names renamed into place (used by
 # both layers below, and by the fuzzers on their own) ---
-add_library(hedcut_files STATIC src/io/temp_name.cpp src/io/image_io.cpp)
+# Stills are decoded and encoded by libav's image codecs, which the video layer links
+# anyway: OpenCV's imgcodecs pulls in GDAL and some 130 libraries whose initialisers cost
+# every run a tenth of a second (docs/benchmarks.md, start-up).
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libswresample libavutil)
+add_library(hedcut_files STATIC src/io/temp_name.cpp src/io/image_io.cpp video/av.cpp)
 target_include_directories(hedcut_files PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                           $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
-target_link_libraries(hedcut_files PUBLIC OpenCVModules::OpenCV)
+                           $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>
+                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hedcut_files PUBLIC OpenCVModules::OpenCV PRIVATE PkgConfig::LIBAV)
 target_compile_options(hedcut_files PRIVATE ${HEDCUT_WARNINGS})
 
 # --- video/: the libav layer, frames in and frames out, knowing nothing of stylization ---
-pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libswresample libavutil)
-add_library(hedcut_video STATIC video/av.cpp video/reader.cpp video/writer.cpp)
+add_library(hedcut_video STATIC video/reader.cpp video/writer.cpp)
 target_include_directories(hedcut_video PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                            $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(hedcut_video PUBLIC PkgConfig::LIBAV OpenCVModules::OpenCV hedcut_files)
@@ -198,11 +202,11 @@ endif()
 if(HEDCUT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(hedcut-bench bench/bench_pipeline.cpp)
-  target_link_libraries(hedcut-bench PRIVATE hedcut_internal benchmark::benchmark)
+  target_link_libraries(hedcut-bench PRIVATE hedcut_internal OpenCVModules::imgcodecs benchmark::benchmark)
   target_compile_options(hedcut-bench PRIVATE ${HEDCUT_WARNINGS})
   target_compile_definitions(hedcut-bench PRIVATE HEDCUT_CLIPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/clips")
   add_executable(hedcut-vector-bench bench/bench_vector.cpp)
-  target_link_libraries(hedcut-vector-bench PRIVATE hedcut_internal)
+  target_link_libraries(hedcut-vector-bench PRIVATE hedcut_internal OpenCVModules::imgcodecs)
   target_compile_options(hedcut-vector-bench PRIVATE ${HEDCUT_WARNINGS})
   target_compile_definitions(hedcut-vector-bench PRIVATE HEDCUT_CLIPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/clips")
 endif()

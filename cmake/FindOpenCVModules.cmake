@@ -2,11 +2,15 @@
 # Debian's libopencv-dev (which ships OpenCVConfig.cmake) drags in every module, VTK
 # included; the per-module packages ship headers and libraries but no CMake config.
 find_path(OpenCVModules_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4)
-set(_hedcut_cv_modules core imgproc imgcodecs video)
+# The tool itself needs core, imgproc and video (DIS flow); imgcodecs is for the tests'
+# and benchmarks' own image files only (OpenCVModules::imgcodecs).
+set(_hedcut_cv_modules core imgproc video imgcodecs)
 set(OpenCVModules_LIBRARIES)
 foreach(m ${_hedcut_cv_modules})
   find_library(OpenCVModules_${m}_LIBRARY opencv_${m})
-  list(APPEND OpenCVModules_LIBRARIES ${OpenCVModules_${m}_LIBRARY})
+  if(NOT m STREQUAL "imgcodecs")
+    list(APPEND OpenCVModules_LIBRARIES ${OpenCVModules_${m}_LIBRARY})
+  endif()
   list(APPEND _hedcut_cv_vars OpenCVModules_${m}_LIBRARY)
 endforeach()
 include(FindPackageHandleStandardArgs)
@@ -16,4 +20,9 @@ if(OpenCVModules_FOUND AND NOT TARGET OpenCVModules::OpenCV)
   set_target_properties(OpenCVModules::OpenCV PROPERTIES
     INTERFACE_INCLUDE_DIRECTORIES "${OpenCVModules_INCLUDE_DIR}"
     INTERFACE_LINK_LIBRARIES "${OpenCVModules_LIBRARIES}")
+endif()
+if(OpenCVModules_FOUND AND NOT TARGET OpenCVModules::imgcodecs)
+  add_library(OpenCVModules::imgcodecs INTERFACE IMPORTED)
+  set_target_properties(OpenCVModules::imgcodecs PROPERTIES
+    INTERFACE_LINK_LIBRARIES "${OpenCVModules_imgcodecs_LIBRARY};OpenCVModules::OpenCV")
 endif()

@@ -1,5 +1,5 @@
 // libFuzzer harness: the still-image path, header first (our own PNG, JPEG, BMP, WebP,
-// TIFF and PNM parsers), then OpenCV's decode under the pixel limit. Any IoError is the
+// TIFF and PNM parsers), then libav's decoder for the format under the pixel limit. Any IoError is the
 // expected outcome for bad bytes; anything else escaping, or a sanitizer report, is a
 // finding.
 #include "fuzz_common.h"

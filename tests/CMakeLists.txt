@@ -9,14 +9,14 @@ set(HEDCUT_TEST_DATA_DEFS
 # Unit tests: no GL needed.
 add_executable(hedcut-unit-tests
   unit/test_grid_math.cpp unit/test_mba.cpp unit/test_image_io.cpp unit/test_metrics.cpp unit/test_vector.cpp)
-target_link_libraries(hedcut-unit-tests PRIVATE hedcut_internal GTest::gtest_main)
+target_link_libraries(hedcut-unit-tests PRIVATE hedcut_internal OpenCVModules::imgcodecs GTest::gtest_main)
 target_compile_definitions(hedcut-unit-tests PRIVATE ${HEDCUT_TEST_DATA_DEFS})
 gtest_discover_tests(hedcut-unit-tests DISCOVERY_TIMEOUT 60)
 
 # GPU tests: need an EGL context; each reports SKIP (exit 77) when none can be made.
 add_executable(hedcut-gpu-tests gpu/gpu_main.cpp gpu/test_stripes.cpp gpu/test_jfa.cpp gpu/test_tone.cpp
   gpu/test_pipeline.cpp gpu/test_quality.cpp gpu/test_temporal.cpp gpu/test_video_job.cpp gpu/test_svg.cpp)
-target_link_libraries(hedcut-gpu-tests PRIVATE hedcut_internal GTest::gtest)
+target_link_libraries(hedcut-gpu-tests PRIVATE hedcut_internal OpenCVModules::imgcodecs GTest::gtest)
 target_compile_definitions(hedcut-gpu-tests PRIVATE ${HEDCUT_TEST_DATA_DEFS})
 foreach(suite GpuStripes GpuJfa GpuTone GpuPipeline GpuProgram GpuGolden GpuQuality GpuTemporal VideoJob GpuSvg)
   add_test(NAME ${suite} COMMAND hedcut-gpu-tests --gtest_filter=${suite}.*)
@@ -45,7 +45,7 @@ set_tests_properties(Preview PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # Makes clips with known motion for the video tests.
 add_executable(hedcut-make-clip tools/make_clip.cpp)
-target_link_libraries(hedcut-make-clip PRIVATE hedcut_video CLI11::CLI11)
+target_link_libraries(hedcut-make-clip PRIVATE hedcut_video OpenCVModules::imgcodecs CLI11::CLI11)
 add_executable(hedcut-probe tools/probe.cpp)
 target_link_libraries(hedcut-probe PRIVATE hedcut_video)
 

@@ -5,4 +5,6 @@ project(hedcut_convert_example LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 20)
 find_package(hedcut 0.1 REQUIRED)
 add_executable(hedcut-convert-example main.cpp)
-target_link_libraries(hedcut-convert-example PRIVATE hedcut::video)
+# The example reads and writes its pictures with OpenCV's imgcodecs, which the hedcut
+# package finds (OpenCVModules::imgcodecs) but does not itself link.
+target_link_libraries(hedcut-convert-example PRIVATE hedcut::video OpenCVModules::imgcodecs)

@@ -1,7 +1,6 @@
 // hedcut: turns a photograph into a hedcut illustration (the paper's §3-§6.3 on the GPU).
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utils/logger.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>

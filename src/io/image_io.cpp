@@ -1,7 +1,15 @@
 #include "io/image_io.h"
 #include "io/temp_name.h"
 
-#include <opencv2/imgcodecs.hpp>
+#include "video/av.h"
+
+extern "C" {
+#include <libavutil/dict.h>
+#include <libavutil/opt.h>
+#include <libavutil/pixdesc.h>
+}
+
+#include <opencv2/core.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -141,6 +149,204 @@ class QuietStderr {
   int saved_ = -1;
 };
 
+// Magic numbers of image formats hedcut does not read, so that the user is told which of
+// the two it is: not an image at all, or an image in another format.
+bool otherImageFormat(const unsigned char* head, size_t got, std::ifstream& f) {
+  auto starts = [&](const char* magic, size_t n, size_t at = 0) {
+    return got >= at + n && std::memcmp(head + at, magic, n) == 0;
+  };
+  if (starts("GIF87a", 6) || starts("GIF89a", 6) || starts("8BPS", 4) || starts("#?RADIANCE", 10) ||
+      starts("#?RGBE", 6) || starts("\x76\x2f\x31\x01", 4) || starts("\x59\xa6\x6a\x95", 4) ||  // EXR, Sun raster
+      starts("\x00\x00\x00\x0cjP  ", 8) || starts("\xff\x4f\xff\x51", 4) ||                      // JPEG 2000
+      starts("\xff\x0a", 2) || starts("\x00\x00\x00\x0cJXL ", 8) ||                               // JPEG XL
+      starts("\x00\x00\x01\x00", 4) || starts("qoif", 4) || starts("ftypheic", 8, 4) ||           // ICO, QOI, HEIF
+      starts("ftypavif", 8, 4) || starts("ftypmif1", 8, 4) || starts("SIMPLE  =", 9))             // AVIF, FITS
+    return true;
+  char dicm[4] = {};  // DICOM: "DICM" after a 128-byte preamble
+  f.clear();
+  f.seekg(128);
+  return f.read(dicm, 4) && std::memcmp(dicm, "DICM", 4) == 0;
+}
+
+AVCodecID decoderFor(const ImageHeader& h, const std::vector<uint8_t>& bytes) {
+  if (h.format == "png") return AV_CODEC_ID_PNG;
+  if (h.format == "jpeg") return AV_CODEC_ID_MJPEG;
+  if (h.format == "bmp") return AV_CODEC_ID_BMP;
+  if (h.format == "webp") return AV_CODEC_ID_WEBP;
+  if (h.format == "tiff") return AV_CODEC_ID_TIFF;
+  switch (bytes.size() > 1 ? bytes[1] : 0) {  // PNM: P1/P4 bitmap, P2/P5 grey, P3/P6 colour
+    case '1': case '4': return AV_CODEC_ID_PBM;
+    case '2': case '5': return AV_CODEC_ID_PGM;
+    default: return AV_CODEC_ID_PPM;
+  }
+}
+
+// A JPEG decoder's frames start mid grey, as libjpeg fills the part of a truncated file
+// that is missing (libav's own buffers start zeroed, which is dark green in YCbCr).
+int greyFilledBuffer(AVCodecContext* c, AVFrame* frame, int flags) {
+  const int r = avcodec_default_get_buffer2(c, frame, flags);
+  if (r < 0) return r;
+  const AVPixFmtDescriptor* d = av_pix_fmt_desc_get(static_cast<AVPixelFormat>(frame->format));
+  if (!d || (d->flags & (AV_PIX_FMT_FLAG_RGB | AV_PIX_FMT_FLAG_PAL | AV_PIX_FMT_FLAG_BE))) return r;
+  for (int i = 0; i < 4 && frame->data[i]; ++i) {
+    const int rows = i == 1 || i == 2 ? AV_CEIL_RSHIFT(frame->height, d->log2_chroma_h) : frame->height;
+    if (frame->linesize[i] > 0) std::memset(frame->data[i], 128, size_t(frame->linesize[i]) * size_t(rows));
+  }
+  return r;
+}
+
+// The full-range pixel formats libav's JPEG decoder still gives, as their plain forms and
+// a full-range flag (swscale warns about the deprecated ones).
+AVPixelFormat plainFormat(AVPixelFormat f, int& fullRange) {
+  fullRange = 1;
+  switch (f) {
+    case AV_PIX_FMT_YUVJ420P: return AV_PIX_FMT_YUV420P;
+    case AV_PIX_FMT_YUVJ422P: return AV_PIX_FMT_YUV422P;
+    case AV_PIX_FMT_YUVJ444P: return AV_PIX_FMT_YUV444P;
+    case AV_PIX_FMT_YUVJ440P: return AV_PIX_FMT_YUV440P;
+    case AV_PIX_FMT_YUVJ411P: return AV_PIX_FMT_YUV411P;
+    default: fullRange = 0; return f;
+  }
+}
+
+// EXIF orientation (tag 0x0112) as the transform that shows the picture upright, as
+// OpenCV's imread applied it: 2 mirrored, 3 turned half round, 4 flipped, 5 to 8 with
+// rows and columns exchanged.
+cv::Mat applyOrientation(const cv::Mat& img, int orientation) {
+  cv::Mat out;
+  switch (orientation) {
+    case 2: cv::flip(img, out, 1); return out;
+    case 3: cv::flip(img, out, -1); return out;
+    case 4: cv::flip(img, out, 0); return out;
+    case 5: cv::transpose(img, out); return out;
+    case 6: cv::transpose(img, out); cv::flip(out, out, 1); return out;
+    case 7: cv::transpose(img, out); cv::flip(out, out, -1); return out;
+    case 8: cv::transpose(img, out); cv::flip(out, out, 0); return out;
+    default: return img;
+  }
+}
+
+// Decodes a still, whose header readImageHeader has read, with libav's decoder for its
+// format, to 8-bit BGR (alpha dropped, 16-bit samples rounded to 8).
+cv::Mat decodeStill(const std::string& path, const ImageHeader& h, std::uint64_t maxPixels) {
+  using namespace hedcut::video;
+  std::ifstream f(path, std::ios::binary | std::ios::ate);
+  if (!f) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
+  const std::streamoff size = f.tellg();
+  if (size <= 0 || size > std::streamoff(INT_MAX - AV_INPUT_BUFFER_PADDING_SIZE))
+    throw IoError(path, "cannot decode: file too large");
+  std::vector<uint8_t> bytes(size_t(size) + AV_INPUT_BUFFER_PADDING_SIZE, 0);  // libav reads past the end
+  f.seekg(0);
+  if (!f.read(reinterpret_cast<char*>(bytes.data()), size)) throw IoError(path, "cannot read the file");
+  bytes.resize(size_t(size));
+
+  const AVCodecID id = decoderFor(h, bytes);
+  const AVCodec* codec = avcodec_find_decoder(id);
+  if (!codec) throw IoError(path, std::string("this libav has no ") + avcodec_get_name(id) + " decoder");
+  CodecContextPtr ctx(avcodec_alloc_context3(codec));
+  if (!ctx) throw std::bad_alloc();
+  ctx->thread_count = 1;  // one picture, and the same bytes out every time
+  ctx->max_pixels = static_cast<int64_t>(std::min<std::uint64_t>(maxPixels, INT64_MAX));
+  if (id == AV_CODEC_ID_MJPEG) ctx->get_buffer2 = greyFilledBuffer;
+  int r = avcodec_open2(ctx.get(), codec, nullptr);
+  if (r < 0) throw IoError(path, "cannot decode: " + averr(r));
+  bytes.resize(size_t(size) + AV_INPUT_BUFFER_PADDING_SIZE, 0);
+  PacketPtr pkt = makePacket();
+  pkt->data = bytes.data();
+  pkt->size = static_cast<int>(size);
+  FramePtr frame = makeFrame();
+  r = avcodec_send_packet(ctx.get(), pkt.get());
+  if (r >= 0) r = avcodec_receive_frame(ctx.get(), frame.get());
+  if (r == AVERROR(EAGAIN)) {  // a decoder that holds its picture until the end
+    avcodec_send_packet(ctx.get(), nullptr);
+    r = avcodec_receive_frame(ctx.get(), frame.get());
+  }
+  if (r < 0) throw IoError(path, "cannot decode (corrupt or unsupported image): " + averr(r));
+  if (frame->width <= 0 || frame->height <= 0) throw IoError(path, "cannot decode: the picture has no pixels");
+
+  int fullRange = 0;
+  const AVPixelFormat src = plainFormat(static_cast<AVPixelFormat>(frame->format), fullRange);
+  SwsPtr sws(sws_getContext(frame->width, frame->height, src, frame->width, frame->height, AV_PIX_FMT_BGR24,
+                            SWS_BILINEAR | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP, nullptr,
+                            nullptr, nullptr));
+  if (!sws) throw IoError(path, std::string("cannot convert its pixels (") + av_get_pix_fmt_name(src) + ")");
+  if (fullRange) {
+    const int* coeffs = sws_getCoefficients(SWS_CS_ITU601);  // JFIF: BT.601, full range
+    sws_setColorspaceDetails(sws.get(), coeffs, 1, coeffs, 1, 0, 1 << 16, 1 << 16);
+  }
+  cv::Mat img(frame->height, frame->width, CV_8UC3);
+  uint8_t* dst[4] = {img.data, nullptr, nullptr, nullptr};
+  const int dstStride[4] = {static_cast<int>(img.step), 0, 0, 0};
+  sws_scale(sws.get(), frame->data, frame->linesize, 0, frame->height, dst, dstStride);
+
+  if (const AVDictionaryEntry* e = av_dict_get(frame->metadata, "Orientation", nullptr, 0))
+    img = applyOrientation(img, std::atoi(e->value));
+  return img;
+}
+
+// Encodes 8-bit grey or BGR as PNG (zlib level 6, each row's filter chosen as libpng
+// does) or JPEG (quantiser 2, about libjpeg's quality 95; 4:4:4, so thin coloured lines
+// keep their colour).
+std::vector<uchar> encodeStill(const std::string& path, const cv::Mat& image, bool jpeg) {
+  using namespace hedcut::video;
+  if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
+    throw IoError(path, "cannot encode image: not 8-bit grey or colour");
+  const AVCodecID id = jpeg ? AV_CODEC_ID_MJPEG : AV_CODEC_ID_PNG;
+  const AVCodec* codec = avcodec_find_encoder(id);
+  if (!codec) throw IoError(path, std::string("this libav has no ") + avcodec_get_name(id) + " encoder");
+  const AVPixelFormat in = image.channels() == 1 ? AV_PIX_FMT_GRAY8 : AV_PIX_FMT_BGR24;
+  const AVPixelFormat out = jpeg ? AV_PIX_FMT_YUVJ444P : image.channels() == 1 ? AV_PIX_FMT_GRAY8 : AV_PIX_FMT_RGB24;
+  CodecContextPtr ctx(avcodec_alloc_context3(codec));
+  if (!ctx) throw std::bad_alloc();
+  ctx->width = image.cols;
+  ctx->height = image.rows;
+  ctx->pix_fmt = out;
+  ctx->time_base = AVRational{1, 25};
+  ctx->thread_count = 1;
+  if (jpeg) {
+    ctx->flags |= AV_CODEC_FLAG_QSCALE;
+    ctx->global_quality = FF_QP2LAMBDA * 2;
+    ctx->color_range = AVCOL_RANGE_JPEG;
+  } else {
+    ctx->compression_level = 6;
+    av_opt_set(ctx->priv_data, "pred", "mixed", 0);
+  }
+  int r = avcodec_open2(ctx.get(), codec, nullptr);
+  if (r < 0) throw IoError(path, "cannot encode image: " + averr(r));
+
+  FramePtr frame = makeFrame();
+  frame->format = out;
+  frame->width = image.cols;
+  frame->height = image.rows;
+  if ((r = av_frame_get_buffer(frame.get(), 0)) < 0) throw IoError(path, "cannot encode image: " + averr(r));
+  frame->pts = 0;
+  if (jpeg) frame->color_range = AVCOL_RANGE_JPEG;
+  SwsPtr sws(sws_getContext(image.cols, image.rows, in, image.cols, image.rows, jpeg ? AV_PIX_FMT_YUV444P : out,
+                            SWS_POINT | SWS_ACCURATE_RND, nullptr, nullptr, nullptr));
+  if (!sws) throw IoError(path, "cannot encode image: no pixel conversion");
+  if (jpeg) {
+    const int* coeffs = sws_getCoefficients(SWS_CS_ITU601);
+    sws_setColorspaceDetails(sws.get(), coeffs, 1, coeffs, 1, 0, 1 << 16, 1 << 16);  // grey in is full range too
+  }
+  const uint8_t* src[4] = {image.data, nullptr, nullptr, nullptr};
+  const int srcStride[4] = {static_cast<int>(image.step), 0, 0, 0};
+  sws_scale(sws.get(), src, srcStride, 0, image.rows, frame->data, frame->linesize);
+
+  std::vector<uchar> bytes;
+  PacketPtr pkt = makePacket();
+  r = avcodec_send_frame(ctx.get(), frame.get());
+  if (r >= 0) r = avcodec_send_frame(ctx.get(), nullptr);
+  while (r >= 0) {
+    r = avcodec_receive_packet(ctx.get(), pkt.get());
+    if (r < 0) break;
+    bytes.insert(bytes.end(), pkt->data, pkt->data + pkt->size);
+    av_packet_unref(pkt.get());
+  }
+  if (r != AVERROR_EOF) throw IoError(path, "cannot encode image: " + averr(r));
+  if (bytes.empty()) throw IoError(path, "cannot encode image");
+  return bytes;
+}
+
 }  // namespace
 
 ImageHeader readImageHeader(const std::string& path) {
@@ -201,11 +407,11 @@ ImageHeader readImageHeader(const std::string& path) {
     h.format = "pnm";
     if (!pnmSize(f, h.width, h.height)) throw IoError(path, "truncated or corrupt PNM header");
   } else {
-    // Only formats whose header we read go to OpenCV, so the pixel limit holds before any
-    // decoding, and no bytes reach its other readers: the fuzzer found that OpenCV hands a
-    // file with "DICM" at offset 128 to GDCM, which aborts the process on a damaged one
-    // (fuzz/regressions/image/).
-    if (!cv::haveImageReader(path)) throw IoError(path, "not an image (unrecognised format)");
+    // Only formats whose header we read go to a decoder, so the pixel limit holds before
+    // any decoding, and no bytes reach other readers: the fuzzer found that OpenCV, which
+    // decoded stills before libav did, handed a file with "DICM" at offset 128 to GDCM,
+    // which aborted the process on a damaged one (fuzz/regressions/image/).
+    if (!otherImageFormat(head, static_cast<size_t>(got), f)) throw IoError(path, "not an image (unrecognised format)");
     throw IoError(path, "an image format hedcut does not read (it reads PNG, JPEG, BMP, TIFF, WebP and PNM)");
   }
   if (h.width <= 0 || h.height <= 0) throw IoError(path, "image header gives a zero size");
@@ -220,14 +426,9 @@ cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels, const std::f
                             std::to_string(maxPixels) + " pixels (--max-pixels)");
   cv::Mat img;
   {
-    // libpng and libjpeg print their own complaints on stderr before OpenCV returns an
-    // empty image; the user gets our one line instead.
+    // libav's decoders log their complaints; the user gets our one line instead.
     QuietStderr quiet;
-    try {
-      img = cv::imread(path, cv::IMREAD_COLOR);
-    } catch (const cv::Exception& e) {
-      throw IoError(path, "cannot decode: " + std::string(e.err));
-    }
+    img = decodeStill(path, h, maxPixels);
   }
   if (img.empty()) throw IoError(path, "cannot decode (corrupt or unsupported image)");
   if (h.format == "jpeg" && warn && !jpegHasEnd(path))
@@ -254,17 +455,9 @@ void checkWritable(const std::string& path) {
 
 std::vector<uchar> encodeImage(const std::string& path, const cv::Mat& image) {
   const std::string ext = path == "-" ? ".png" : lowerExtension(path);
-  std::vector<uchar> bytes;
-  std::vector<int> opts;
-  if (ext == ".jpg" || ext == ".jpeg") opts = {cv::IMWRITE_JPEG_QUALITY, 95};
-  else if (ext == ".png") opts = {cv::IMWRITE_PNG_COMPRESSION, 6};
-  else throw IoError(path, "unsupported output type '" + ext + "' (use .png, .jpg or .jpeg)");
-  try {
-    if (!cv::imencode(ext, image, bytes, opts)) throw IoError(path, "cannot encode image");
-  } catch (const cv::Exception& e) {
-    throw IoError(path, "cannot encode image: " + std::string(e.err));
-  }
-  return bytes;
+  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg")
+    throw IoError(path, "unsupported output type '" + ext + "' (use .png, .jpg or .jpeg)");
+  return encodeStill(path, image, ext != ".png");
 }
 
 void writeImageAtomic(const std::string& path, const cv::Mat& image) {

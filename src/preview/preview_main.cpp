@@ -7,7 +7,6 @@
 #include <epoxy/gl.h>  // before GLFW, which then leaves GL's headers alone
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>

@@ -35,11 +35,12 @@ if ! grep -q -e "-I$OUT/prefix/include" -e "isystem $OUT/prefix/include" "$OUT/e
   bad "the example's include path is the prefix's"
 else ok "the example's include path is the prefix's"; fi
 EX="$OUT/example/hedcut-convert-example"
-# The same program through the pkg-config file.
+# The same program through the pkg-config file (and OpenCV's imgcodecs, which the example
+# uses for its own files and hedcut does not link).
 PC="env PKG_CONFIG_PATH=$OUT/prefix/lib/pkgconfig pkg-config"
 # shellcheck disable=SC2086
 c++ -std=c++20 -O1 $CXXFLAGS_BUILD "$SRC/examples/convert/main.cpp" -o "$OUT/example-pc" $($PC --cflags hedcut) \
-  $($PC --libs hedcut) $LDFLAGS_BUILD \
+  $($PC --libs hedcut) -lopencv_imgcodecs $LDFLAGS_BUILD \
   >"$OUT/pc-build.log" 2>&1
 check "the example builds through pkg-config" test $? = 0 -a -x "$OUT/example-pc"
 

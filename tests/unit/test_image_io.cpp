@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <filesystem>
 #include <fstream>
@@ -96,4 +97,115 @@ TEST(ImageIo, OutputColoursMixInkAndPaper) {
   EXPECT_EQ(c.at<cv::Vec3b>(0, 0), cv::Vec3b(68, 42, 31));     // BGR
   EXPECT_EQ(c.at<cv::Vec3b>(0, 2), cv::Vec3b(215, 236, 245));
   EXPECT_EQ(c.at<cv::Vec3b>(0, 1), cv::Vec3b(142, 139, 138));  // half way, rounded
+}
+
+namespace {
+cv::Mat chelsea() { return cv::imread(std::string(HEDCUT_CLIPS_DIR) + "/chelsea.png", cv::IMREAD_COLOR); }
+double maxDiff(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return 1e9;
+  cv::Mat d;
+  cv::absdiff(a, b, d);
+  double mx = 0;
+  cv::minMaxLoc(d.reshape(1), nullptr, &mx);
+  return mx;
+}
+double meanGreyDiff(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat d;
+  cv::absdiff(a.reshape(1), b.reshape(1), d);
+  return cv::mean(d)[0];
+}
+}  // namespace
+
+// Stills decode through libav's image codecs (OpenCV's imgcodecs is the tests' reference
+// only): every lossless format gives exactly the pixels OpenCV's readers give.
+TEST(ImageIo, LosslessFormatsDecodeExactly) {
+  const cv::Mat ref = chelsea();
+  ASSERT_FALSE(ref.empty());
+  cv::Mat grey, bgra, wide;
+  cv::cvtColor(ref, grey, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(ref, bgra, cv::COLOR_BGR2BGRA);
+  const auto d = outDir();
+  struct Case {
+    const char* name;
+    cv::Mat image;
+    std::vector<int> opts;
+  };
+  const Case cases[] = {
+      {"lossless.png", ref, {}},           {"grey.png", grey, {}},  {"alpha.png", bgra, {}},
+      {"lossless.bmp", ref, {}},           {"lossless.tif", ref, {}},
+      {"lossless.webp", ref, {cv::IMWRITE_WEBP_QUALITY, 101}},
+      {"colour.ppm", ref, {}},             {"grey.pgm", grey, {}},
+      {"ascii.ppm", ref, {cv::IMWRITE_PXM_BINARY, 0}},
+  };
+  for (const Case& c : cases) {
+    const std::string p = (d / c.name).string();
+    ASSERT_TRUE(cv::imwrite(p, c.image, c.opts)) << p;
+    const cv::Mat got = hedcut::io::loadImage(p, 1u << 30);
+    EXPECT_EQ(maxDiff(got, cv::imread(p, cv::IMREAD_COLOR)), 0.0) << c.name;
+  }
+}
+
+// JPEG: libav's IDCT and chroma upsampling differ from libjpeg's by rounding; the
+// luminance, which the pipeline reads, by a few hundredths of a level.
+TEST(ImageIo, JpegDecodesCloseToLibjpegAndHonoursExifOrientation) {
+  const cv::Mat ref = chelsea();
+  const auto p = (outDir() / "photo.jpg").string();
+  ASSERT_TRUE(cv::imwrite(p, ref, {cv::IMWRITE_JPEG_QUALITY, 90}));
+  const cv::Mat got = hedcut::io::loadImage(p, 1u << 30), lib = cv::imread(p, cv::IMREAD_COLOR);
+  ASSERT_EQ(got.size(), lib.size());
+  cv::Mat ga, gb;
+  cv::cvtColor(got, ga, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(lib, gb, cv::COLOR_BGR2GRAY);
+  EXPECT_LT(meanGreyDiff(ga, gb), 0.1);
+  EXPECT_LT(meanGreyDiff(got, lib), 1.5);
+
+  // The same file with an EXIF block saying "turn 90° clockwise to view" (orientation 6).
+  std::ifstream in(p, std::ios::binary);
+  const std::string jpg((std::istreambuf_iterator<char>(in)), {});
+  const std::string tiff = std::string("II*\0\x08\0\0\0\x01\0\x12\x01\x03\0\x01\0\0\0\x06\0\0\0\0\0\0\0", 26);
+  const std::string app1 = std::string("Exif\0\0", 6) + tiff;
+  const size_t len = app1.size() + 2;
+  const std::string seg = std::string("\xff\xe1", 2) + char(len >> 8) + char(len & 0xff) + app1;
+  const auto turned = (outDir() / "turned.jpg").string();
+  writeBytes(turned, jpg.substr(0, 2) + seg + jpg.substr(2));
+  const cv::Mat upright = hedcut::io::loadImage(turned, 1u << 30);
+  cv::Mat expect;
+  cv::rotate(got, expect, cv::ROTATE_90_CLOCKWISE);
+  EXPECT_EQ(maxDiff(upright, expect), 0.0);
+  EXPECT_EQ(upright.size(), cv::imread(turned, cv::IMREAD_COLOR).size());  // as OpenCV turns it
+
+  // Cut in half: it decodes, with a warning, and the missing rows are mid grey as
+  // libjpeg fills them (not libav's zeroed buffer, which is dark green).
+  const auto cut = (outDir() / "cut.jpg").string();
+  writeBytes(cut, jpg.substr(0, jpg.size() / 2));
+  std::string warned;
+  const cv::Mat half = hedcut::io::loadImage(cut, 1u << 30, [&](const std::string& w) { warned = w; });
+  EXPECT_NE(warned.find("ends early"), std::string::npos);
+  const cv::Scalar bottom = cv::mean(half.rowRange(half.rows - 20, half.rows));
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(bottom[c], 128.0, 2.0);
+}
+
+TEST(ImageIo, EncodedStillsRoundTrip) {
+  const cv::Mat ref = chelsea();
+  cv::Mat grey;
+  cv::cvtColor(ref, grey, cv::COLOR_BGR2GRAY);
+  for (const cv::Mat& m : {ref, grey}) {
+    const auto png = hedcut::io::encodeImage("x.png", m);
+    const cv::Mat back = cv::imdecode(png, m.channels() == 1 ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+    EXPECT_EQ(maxDiff(back, m), 0.0) << m.channels() << " channel(s), PNG";
+    EXPECT_EQ(hedcut::io::encodeImage("x.png", m), png) << "the same bytes every time";
+    const auto jpg = hedcut::io::encodeImage("x.jpg", m);
+    const cv::Mat j = cv::imdecode(jpg, m.channels() == 1 ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+    ASSERT_EQ(j.size(), m.size());
+    EXPECT_LT(meanGreyDiff(j, m), 2.0) << m.channels() << " channel(s), JPEG";
+  }
+  EXPECT_THROW(hedcut::io::encodeImage("x.png", cv::Mat(4, 4, CV_32F)), IoError);
+}
+
+TEST(ImageIo, OtherImageFormatsAreNamedAsSuch) {
+  const auto d = outDir();
+  writeBytes(d / "anim.png", std::string("GIF89a\x10\0\x10\0\0\0\0", 13) + std::string(32, '\0'));
+  EXPECT_NE(reasonFor((d / "anim.png").string()).find("an image format hedcut does not read"), std::string::npos);
+  writeBytes(d / "scan.png", std::string(128, '\0') + "DICM" + std::string(64, '\0'));
+  EXPECT_NE(reasonFor((d / "scan.png").string()).find("an image format hedcut does not read"), std::string::npos);
 }
