@@ -16,4 +16,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libavformat-dev libavcodec-dev libswscale-dev libswresample-dev libavutil-dev \
   libglfw3-dev xvfb xauth \
   librsvg2-bin libcairo2-dev poppler-utils \
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev \
+  parallel

@@ -63,6 +63,13 @@ add_test(NAME VideoReliability COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/video/test_re
          ${CMAKE_CURRENT_BINARY_DIR}/reliability-out)
 set_tests_properties(VideoReliability PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
+# A clip cut into segments, converted apart and joined (hedcut plan, run-segment, join).
+# Exit 77 without a GPU.
+add_test(NAME Segments COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/segments/test_segments.sh $<TARGET_FILE:hedcut>
+         $<TARGET_FILE:hedcut-make-clip> $<TARGET_FILE:hedcut-probe> ${PROJECT_SOURCE_DIR}/clips
+         ${CMAKE_CURRENT_BINARY_DIR}/segments-out)
+set_tests_properties(Segments PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
 # The fuzzers' seed corpus and every input a fuzzing run found (fuzz/regressions/), run
 # once through each harness built as a plain program (docs/fuzzing.md).
 if(NOT HEDCUT_FUZZ)

@@ -103,6 +103,7 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
     // x264 holds its rate-control lookahead of frames (30 or more with most presets);
     // 10 keeps the encoder's share of memory small and reached within the first frames.
     av_dict_set(&opts, "rc-lookahead", "10", 0);
+    if (config.noBFrames) av_dict_set(&opts, "bf", "0", 0);
     enc_->thread_count = 2;
   }
   r = avcodec_open2(enc_.get(), codec, &opts);

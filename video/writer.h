@@ -30,6 +30,7 @@ struct WriterConfig {
   AVRational frameRate{25, 1};     // nominal, for the encoder's rate control
   int crf = 18;                    // libx264 constant rate factor
   std::string preset = "fast";     // libx264 preset
+  bool noBFrames = false;          // decode order = display order (parts that join by copy)
   int64_t ptsOffset = 0;           // subtracted from every pts (a --start offset)
   double startSeconds = 0.0;       // audio before this is dropped, the rest shifted
   // The source's video start time: the one time origin of video, audio and --start, so

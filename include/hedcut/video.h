@@ -40,6 +40,10 @@ struct VideoJobOptions {
   bool cold = false;           // --cold: every frame independent
   int crf = 18;
   std::string preset = "fast";
+  bool noAudio = false;        // --no-audio: the video stream alone
+  // --joinable: H.264 without B-frames, whose decode order is its display order, so that
+  // parts of one clip made apart join by stream copy with rising timestamps (hedcut join).
+  bool joinable = false;
   bool quiet = false;           // the CLI prints no progress line or summary (the job prints nothing)
   bool timings = false;        // glFinish between passes and report each pass's mean time
   // The warm start's optical flow (docs/video.md): DIS at OpenCV's medium preset at full

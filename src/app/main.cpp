@@ -20,6 +20,7 @@
 #include <string>
 
 #include "app/run_options.h"
+#include "app/segments.h"
 #include "app/subcommands.h"
 #include "job/video_job.h"
 #include "video/av.h"
@@ -130,7 +131,20 @@ bool isVectorPath(const std::string& path) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int runCli(int argc, char** argv);
+
+// hedcut run-segment: the ordinary conversion, on the command line the manifest gives.
+static int runCommandLine(const std::vector<std::string>& args) {
+  std::vector<std::string> copy = args;
+  std::vector<char*> argv;
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  return runCli(static_cast<int>(copy.size()), argv.data());
+}
+
+int main(int argc, char** argv) { return runCli(argc, argv); }
+
+static int runCli(int argc, char** argv) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   installSignalHandlers();
 
@@ -152,6 +166,9 @@ int main(int argc, char** argv) {
 
   const auto metricsCommand = hedcut::app::addMetricsCommand(app);
   const auto diffCommand = hedcut::app::addDiffCommand(app);
+  const auto planCommand = hedcut::app::addPlanCommand(app);
+  const auto runSegmentCommand = hedcut::app::addRunSegmentCommand(app, runCommandLine);
+  const auto joinCommand = hedcut::app::addJoinCommand(app);
   app.require_subcommand(0, 1);
   try {
     app.parse(argc, argv);
@@ -168,7 +185,8 @@ int main(int argc, char** argv) {
   if (vopt.quiet && gLog > LogLevel::Warning) gLog = LogLevel::Warning;
   vopt.quiet = gLog < LogLevel::Info;
 
-  for (const auto& cmd : {metricsCommand, diffCommand})
+  if (planCommand || runSegmentCommand || joinCommand) av_log_set_level(AV_LOG_QUIET);
+  for (const auto& cmd : {metricsCommand, diffCommand, planCommand, runSegmentCommand, joinCommand})
     if (const int rc = guarded(input, cmd); rc >= 0) return rc;
   if (gpuInfo) return guarded(input, [&]() -> int {
       std::string why;
@@ -224,7 +242,7 @@ int main(int argc, char** argv) {
   // batch: when no input is of the kind they apply to).
   const bool anyVideo = std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) { return !isStill(j.first); });
   const bool anyStill = std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) { return isStill(j.first); });
-  for (const char* name : {"--crf", "--x264-preset", "--start", "--frames", "--warmup", "--cold", "--warm-flow",
+  for (const char* name : {"--crf", "--x264-preset", "--no-audio", "--joinable", "--start", "--frames", "--warmup", "--cold", "--warm-flow",
                            "--warm-iterations", "--field-blend", "--refine-threshold", "--refresh-period",
                            "--etf-warm-iterations", "--style-hysteresis", "--line-hysteresis"})
     if (!anyVideo && app.count(name) > 0)

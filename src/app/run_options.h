@@ -90,6 +90,10 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
       ->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower",
                              "veryslow", "placebo"}))
       ->capture_default_str();
+  app.add_flag("--no-audio", o.video.noAudio, "video: write the video stream alone (no audio copied from the input)");
+  app.add_flag("--joinable", o.video.joinable,
+               "video: H.264 without B-frames, so that parts made apart join by stream copy (what hedcut run-segment "
+               "writes)");
   app.add_flag("--quiet", o.video.quiet, "no progress display (--loglevel warning)");
   app.add_option("--progress", o.progress,
                  "video: the progress display: auto (a line redrawn on a terminal, a line every 5 s into a file or "

@@ -90,6 +90,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   wc.frameRate = info.frameRate;
   wc.crf = opt.crf;
   wc.preset = opt.preset;
+  wc.noBFrames = opt.joinable;
   wc.startSeconds = opt.startSeconds;
   wc.originSeconds = info.startSeconds;
   wc.colorRange = info.colorRange;
@@ -103,8 +104,8 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   // No output name: the frames go to onFrame alone (vector frames, written there).
   const std::unique_ptr<video::VideoWriter> writerPtr =
       opt.output.empty()     ? nullptr
-      : callbacks.makeWriter ? callbacks.makeWriter(opt.output, wc, &reader, warn)
-                             : std::make_unique<video::VideoWriter>(opt.output, wc, &reader, warn);
+      : callbacks.makeWriter ? callbacks.makeWriter(opt.output, wc, opt.noAudio ? nullptr : &reader, warn)
+                             : std::make_unique<video::VideoWriter>(opt.output, wc, opt.noAudio ? nullptr : &reader, warn);
   video::VideoWriter* writer = writerPtr.get();
 
   const size_t depth = static_cast<size_t>(std::max(opt.queueDepth, 1));
@@ -117,7 +118,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   // Decode and optical flow.
   std::thread decoder([&] {
     try {
-      reader.setOtherPacketSink([&](const AVPacket& p) {
+      if (!opt.noAudio) reader.setOtherPacketSink([&](const AVPacket& p) {
         video::PacketPtr c(av_packet_clone(&p));
         if (c) up.push(AudioPacket{std::move(c)});
       });

@@ -1,0 +1,694 @@
+#include "app/segments.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+extern "C" {
+#include <libavutil/sha.h>
+}
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include "hedcut/errors.h"
+#include "io/image_io.h"
+#include "io/temp_name.h"
+#include "video/av.h"
+#include "video/reader.h"
+
+namespace fs = std::filesystem;
+
+namespace hedcut::app {
+namespace {
+
+using video::VideoError;
+
+constexpr int kManifestVersion = 1;
+
+// --- the clip's frames, from its packets alone -----------------------------------------
+
+struct ClipScan {
+  AVRational timeBase{1, 25}, frameRate{25, 1};
+  int64_t startTime = 0;          // the video stream's, in timeBase
+  std::vector<int64_t> pts;       // every frame's, in display order
+  std::vector<char> key;          // key frame?
+  int width = 0, height = 0;
+  double seconds(size_t frame) const {
+    // As the reader computes a frame's time (video/reader.cpp), so that run-segment's
+    // --start selects exactly this frame.
+    return static_cast<double>(pts[frame]) * av_q2d(timeBase) - static_cast<double>(startTime) * av_q2d(timeBase);
+  }
+};
+
+ClipScan scanClip(const std::string& path) {
+  AVFormatContext* raw = nullptr;
+  int r = avformat_open_input(&raw, path.c_str(), nullptr, nullptr);
+  if (r < 0) throw VideoError(path, "cannot open: " + video::averr(r));
+  video::InputFormatPtr fmt(raw);
+  if ((r = avformat_find_stream_info(fmt.get(), nullptr)) < 0) throw VideoError(path, "cannot read: " + video::averr(r));
+  const int vs = av_find_best_stream(fmt.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+  if (vs < 0) throw VideoError(path, "no video stream");
+  const AVStream* st = fmt->streams[vs];
+  ClipScan c;
+  c.timeBase = st->time_base;
+  c.frameRate = st->avg_frame_rate.num > 0 ? st->avg_frame_rate : st->r_frame_rate;
+  c.startTime = st->start_time != AV_NOPTS_VALUE ? st->start_time : 0;
+  c.width = st->codecpar->width;
+  c.height = st->codecpar->height;
+  for (unsigned i = 0; i < fmt->nb_streams; ++i)
+    if (static_cast<int>(i) != vs) fmt->streams[i]->discard = AVDISCARD_ALL;
+  std::vector<std::pair<int64_t, char>> frames;
+  video::PacketPtr pkt = video::makePacket();
+  while ((r = av_read_frame(fmt.get(), pkt.get())) >= 0) {
+    if (pkt->stream_index == vs) {
+      const int64_t t = pkt->pts != AV_NOPTS_VALUE ? pkt->pts : pkt->dts;
+      if (t != AV_NOPTS_VALUE) frames.emplace_back(t, (pkt->flags & AV_PKT_FLAG_KEY) ? 1 : 0);
+    }
+    av_packet_unref(pkt.get());
+  }
+  if (r != AVERROR_EOF) throw VideoError(path, "cannot read to the end: " + video::averr(r));
+  std::sort(frames.begin(), frames.end());
+  for (const auto& [t, k] : frames) {
+    c.pts.push_back(t);
+    c.key.push_back(k);
+  }
+  if (c.pts.empty()) throw VideoError(path, "no video frames");
+  return c;
+}
+
+// Frame-to-frame change of tiny grey thumbnails over frames [from, to) of the clip
+// (decoded from the key frame before `from`): change[i] is between frame from+i-1 and
+// from+i (change[0] is 0).
+std::vector<double> thumbnailChanges(const std::string& path, const ClipScan& clip, size_t from, size_t to) {
+  video::VideoReader reader(path);
+  if (from > 0) reader.seek(clip.seconds(from - 1));
+  std::vector<double> change(to - from, 0.0);
+  cv::Mat prev;
+  video::DecodedFrame f;
+  size_t frame = from > 0 ? from - 1 : 0;
+  while (frame < to && reader.read(f)) {
+    // The reader drops the frames before the seek; map this one to its index by time.
+    const double s = f.seconds;
+    while (frame + 1 < clip.pts.size() && clip.seconds(frame) + 1e-9 < s) ++frame;
+    cv::Mat g, small;
+    cv::cvtColor(f.bgr, g, cv::COLOR_BGR2GRAY);
+    cv::resize(g, small, cv::Size(48, 27), 0, 0, cv::INTER_AREA);
+    small.convertTo(small, CV_32F, 1.0 / 255.0);
+    if (!prev.empty() && frame >= from && frame < to) {
+      cv::Mat d;
+      cv::absdiff(small, prev, d);
+      change[frame - from] = cv::mean(d)[0];
+    }
+    prev = small;
+    ++frame;
+  }
+  return change;
+}
+
+// --- the manifest ------------------------------------------------------------------------
+
+struct Segment {
+  int64_t startFrame = 0, frames = 0;
+  int warmup = 0;
+  std::string cut;  // what the cut before it is: "start", "scene cut", "key frame", "frame"
+  std::string part;  // relative to the manifest's folder
+};
+
+struct Manifest {
+  fs::path path;   // of the manifest file
+  nlohmann::json j;
+  std::string input;
+  int64_t inputBytes = 0;
+  int64_t frames = 0;
+  std::vector<Segment> segments;
+  fs::path folder() const { return path.parent_path(); }
+  fs::path partPath(size_t i) const { return folder() / segments[i].part; }
+};
+
+Manifest loadManifest(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw PathError(path, std::string("cannot open: ") + std::strerror(errno));
+  Manifest m;
+  m.path = fs::absolute(path);
+  try {
+    m.j = nlohmann::json::parse(f);
+    if (m.j.at("hedcut_manifest").get<int>() != kManifestVersion)
+      throw PathError(path, "a manifest of another hedcut version");
+    m.input = m.j.at("input").get<std::string>();
+    m.inputBytes = m.j.at("input_bytes").get<int64_t>();
+    m.frames = m.j.at("frames").get<int64_t>();
+    for (const auto& s : m.j.at("segments")) {
+      Segment g;
+      g.startFrame = s.at("start_frame").get<int64_t>();
+      g.frames = s.at("frames").get<int64_t>();
+      g.warmup = s.at("warmup").get<int>();
+      g.cut = s.at("cut").get<std::string>();
+      g.part = s.at("part").get<std::string>();
+      m.segments.push_back(g);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw PathError(path, std::string("not a hedcut manifest: ") + e.what());
+  }
+  if (m.segments.empty()) throw PathError(path, "the manifest lists no segments");
+  return m;
+}
+
+std::string sha256File(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw PathError(path, std::string("cannot open: ") + std::strerror(errno));
+  std::unique_ptr<AVSHA, decltype(&av_free)> sha(av_sha_alloc(), &av_free);
+  if (!sha) throw std::bad_alloc();
+  av_sha_init(sha.get(), 256);
+  std::vector<char> buf(1 << 20);
+  while (f) {
+    f.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    if (f.gcount() > 0) av_sha_update(sha.get(), reinterpret_cast<const uint8_t*>(buf.data()), static_cast<size_t>(f.gcount()));
+  }
+  if (f.bad()) throw PathError(path, "read error");
+  uint8_t digest[32];
+  av_sha_final(sha.get(), digest);
+  char hex[65];
+  for (int i = 0; i < 32; ++i) std::snprintf(hex + 2 * i, 3, "%02x", digest[i]);
+  return hex;
+}
+
+void writeTextAtomic(const fs::path& p, const std::string& text, bool executable = false) {
+  io::writeBytesAtomic(p.string(), text.data(), text.size());
+  if (executable) fs::permissions(p, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add);
+}
+
+// Shell quoting for the scripts plan writes.
+std::string shq(const std::string& s) {
+  std::string o = "'";
+  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return o + "'";
+}
+
+// --- a part's check ------------------------------------------------------------------------
+
+struct PartCheck {
+  bool ok = false;
+  std::string why;  // when not ok
+  int64_t frames = 0;
+};
+
+// A part is whole when it opens, holds one video stream of the clip's size whose packets
+// are `frames` frames with rising timestamps from 0, decode order = display order (it was
+// made --joinable), and carries the same codec set-up (extradata) as the first part.
+PartCheck checkPart(const fs::path& part, int64_t frames, int width, int height, const std::vector<uint8_t>* extradata) {
+  PartCheck c;
+  std::error_code ec;
+  if (!fs::exists(part, ec)) {
+    c.why = "missing";
+    return c;
+  }
+  AVFormatContext* raw = nullptr;
+  if (avformat_open_input(&raw, part.c_str(), nullptr, nullptr) < 0) {
+    c.why = "cannot be opened (not a whole video file)";
+    return c;
+  }
+  video::InputFormatPtr fmt(raw);
+  if (avformat_find_stream_info(fmt.get(), nullptr) < 0 || fmt->nb_streams != 1 ||
+      fmt->streams[0]->codecpar->codec_type != AVMEDIA_TYPE_VIDEO) {
+    c.why = "not a part hedcut run-segment writes (one video stream)";
+    return c;
+  }
+  const AVCodecParameters* par = fmt->streams[0]->codecpar;
+  if (par->width != width || par->height != height) {
+    c.why = std::to_string(par->width) + "x" + std::to_string(par->height) + ", the clip is " + std::to_string(width) +
+            "x" + std::to_string(height);
+    return c;
+  }
+  if (extradata && std::vector<uint8_t>(par->extradata, par->extradata + par->extradata_size) != *extradata) {
+    c.why = "encoded with other settings than the first part (it cannot join by stream copy)";
+    return c;
+  }
+  video::PacketPtr pkt = video::makePacket();
+  int64_t last = AV_NOPTS_VALUE;
+  int r;
+  while ((r = av_read_frame(fmt.get(), pkt.get())) >= 0) {
+    const int64_t pts = pkt->pts, dts = pkt->dts;
+    av_packet_unref(pkt.get());
+    if (pts == AV_NOPTS_VALUE || (dts != AV_NOPTS_VALUE && dts != pts)) {
+      c.why = "frames out of display order (not made --joinable)";
+      return c;
+    }
+    if ((last == AV_NOPTS_VALUE && pts != 0) || (last != AV_NOPTS_VALUE && pts <= last)) {
+      c.why = "its timestamps do not rise from 0";
+      return c;
+    }
+    last = pts;
+    ++c.frames;
+  }
+  if (r != AVERROR_EOF) {
+    c.why = "damaged after frame " + std::to_string(c.frames);
+    return c;
+  }
+  if (c.frames != frames) {
+    c.why = std::to_string(c.frames) + " frames, the manifest expects " + std::to_string(frames);
+    return c;
+  }
+  c.ok = true;
+  return c;
+}
+
+std::vector<uint8_t> extradataOf(const fs::path& part) {
+  AVFormatContext* raw = nullptr;
+  if (avformat_open_input(&raw, part.c_str(), nullptr, nullptr) < 0) return {};
+  video::InputFormatPtr fmt(raw);
+  if (avformat_find_stream_info(fmt.get(), nullptr) < 0 || fmt->nb_streams < 1) return {};
+  const AVCodecParameters* par = fmt->streams[0]->codecpar;
+  return std::vector<uint8_t>(par->extradata, par->extradata + par->extradata_size);
+}
+
+// The array indices "0,3,5-7" of the segments in `missing`.
+std::string arrayList(const std::vector<size_t>& missing) {
+  std::string s;
+  for (size_t i = 0; i < missing.size();) {
+    size_t j = i;
+    while (j + 1 < missing.size() && missing[j + 1] == missing[j] + 1) ++j;
+    if (!s.empty()) s += ",";
+    s += std::to_string(missing[i]);
+    if (j > i) s += (j == i + 1 ? "," : "-") + std::to_string(missing[j]);
+    i = j + 1;
+  }
+  return s;
+}
+
+}  // namespace
+
+// --- hedcut plan ---------------------------------------------------------------------------
+
+std::function<int()> addPlanCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "plan",
+      "cut a clip into segments for many machines: writes DIR/manifest.json, a Slurm job-array script "
+      "(DIR/hedcut.sbatch) and the GNU parallel command (DIR/parallel.sh); options after -- are the conversion's "
+      "(hedcut run-segment passes them on)");
+  struct Opts {
+    std::string input, dir;
+    int segments = 0, warmup = 8, crf = 18;
+    double segmentSeconds = 0.0;
+    std::string preset = "fast", hedcut;
+    std::vector<std::string> args;
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_option("input", o->input, "the clip")->required();
+  cmd->add_option("-o,--output", o->dir, "the folder for the manifest, the scripts and the parts (default: INPUT.segments)");
+  auto* nOpt = cmd->add_option("--segments", o->segments, "how many segments")->check(CLI::Range(1, 100000));
+  cmd->add_option("--segment-seconds", o->segmentSeconds, "or: segments of about this length")
+      ->check(CLI::Range(0.1, 1e7))->excludes(nOpt);
+  cmd->add_option("--warmup", o->warmup,
+                  "frames before each segment stylised to prime its grid, not written (none at a scene cut)")
+      ->check(CLI::Range(0, 1000))->capture_default_str();
+  cmd->add_option("--crf", o->crf, "libx264 quality of every part")->check(CLI::Range(0, 51))->capture_default_str();
+  cmd->add_option("--x264-preset", o->preset, "libx264 preset of every part")
+      ->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower",
+                             "veryslow", "placebo"}))
+      ->capture_default_str();
+  cmd->add_option("--hedcut", o->hedcut, "the hedcut program the scripts run (default: this one's full path)");
+  cmd->add_option("args", o->args, "conversion options, after --");
+  return [cmd, o]() -> int {
+    if (!cmd->parsed()) return -1;
+    if (o->segments == 0 && o->segmentSeconds <= 0) throw PathError("--segments", "give --segments N or --segment-seconds S");
+    const std::string input = fs::absolute(o->input).lexically_normal().string();
+    std::error_code ec;
+    if (!fs::is_regular_file(input, ec)) throw PathError(o->input, "no such file");
+    for (const auto& a : o->args)
+      for (const char* own : {"-o", "--output", "--start", "--frames", "--warmup", "--crf", "--x264-preset"})
+        if (a == own) throw PathError(a, "is set by the plan for each segment; give it to plan itself, not after --");
+    const ClipScan clip = scanClip(input);
+    const int64_t total = static_cast<int64_t>(clip.pts.size());
+    const double rate = av_q2d(clip.frameRate) > 0 ? av_q2d(clip.frameRate) : 25.0;
+    int n = o->segments > 0 ? o->segments
+                            : std::max(1, static_cast<int>(std::llround(static_cast<double>(total) / rate / o->segmentSeconds)));
+    n = static_cast<int>(std::min<int64_t>(n, total));
+
+    // Each cut near its even share: at a scene cut within a quarter segment (and 5 s) of
+    // it, which hides the seam (a cut starts cold anyway); else at a key frame there,
+    // where decoding starts; else at that very frame.
+    const int64_t even = total / n;
+    const int64_t reach = std::max<int64_t>(0, std::min<int64_t>(even / 4, static_cast<int64_t>(5 * rate)));
+    std::vector<int64_t> starts{0};
+    std::vector<std::string> cuts{"start"};
+    for (int k = 1; k < n; ++k) {
+      const int64_t target = static_cast<int64_t>(std::llround(static_cast<double>(k) * static_cast<double>(total) / n));
+      const int64_t lo = std::max<int64_t>(starts.back() + 1, target - reach), hi = std::min<int64_t>(total - 1, target + reach);
+      if (lo > hi) continue;
+      int64_t best = -1;
+      std::string kind = "frame";
+      if (hi > lo) {
+        const std::vector<double> change = thumbnailChanges(input, clip, static_cast<size_t>(lo), static_cast<size_t>(hi + 1));
+        std::vector<double> sorted(change.begin() + 1, change.end());
+        std::sort(sorted.begin(), sorted.end());
+        const double median = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
+        for (int64_t f = lo + 1; f <= hi; ++f) {
+          const double c = change[static_cast<size_t>(f - lo)];
+          if (c > 0.08 && c > 4.0 * median && (best < 0 || std::llabs(f - target) < std::llabs(best - target))) best = f;
+        }
+        if (best >= 0) kind = "scene cut";
+      }
+      if (best < 0)
+        for (int64_t f = lo; f <= hi; ++f)
+          if (clip.key[static_cast<size_t>(f)] && (best < 0 || std::llabs(f - target) < std::llabs(best - target))) {
+            best = f;
+            kind = "key frame";
+          }
+      if (best < 0) best = std::clamp(target, lo, hi);
+      starts.push_back(best);
+      cuts.push_back(kind);
+    }
+
+    const fs::path dir = o->dir.empty() ? fs::path(input + ".segments") : fs::absolute(o->dir);
+    fs::create_directories(dir / "parts", ec);
+    if (ec) throw PathError(dir.string(), "cannot create folder: " + ec.message());
+    nlohmann::json segs = nlohmann::json::array();
+    for (size_t i = 0; i < starts.size(); ++i) {
+      const int64_t end = i + 1 < starts.size() ? starts[i + 1] : total;
+      char part[64];
+      std::snprintf(part, sizeof part, "parts/part-%05zu.mp4", i);
+      const int warm = cuts[i] == "start" || cuts[i] == "scene cut" ? 0 : static_cast<int>(std::min<int64_t>(o->warmup, starts[i]));
+      segs.push_back({{"index", i},
+                      {"start_frame", starts[i]},
+                      {"start_seconds", clip.seconds(static_cast<size_t>(starts[i]))},
+                      {"start_pts", clip.pts[static_cast<size_t>(starts[i])] - clip.startTime},
+                      {"frames", end - starts[i]},
+                      {"warmup", warm},
+                      {"cut", cuts[i]},
+                      {"part", part}});
+    }
+    nlohmann::json m{{"hedcut_manifest", kManifestVersion},
+                     {"input", input},
+                     {"input_bytes", static_cast<int64_t>(fs::file_size(input))},
+                     {"input_sha256", sha256File(input)},
+                     {"frames", total},
+                     {"frame_rate", std::to_string(clip.frameRate.num) + "/" + std::to_string(clip.frameRate.den)},
+                     {"time_base", std::to_string(clip.timeBase.num) + "/" + std::to_string(clip.timeBase.den)},
+                     {"size", {clip.width, clip.height}},
+                     {"encoder", {{"codec", "libx264"}, {"crf", o->crf}, {"preset", o->preset}, {"b_frames", 0}}},
+                     {"args", o->args},
+                     {"segments", segs}};
+    writeTextAtomic(dir / "manifest.json", m.dump(2) + "\n");
+
+    std::string self = o->hedcut;
+    if (self.empty()) {
+      self = fs::read_symlink("/proc/self/exe", ec).string();
+      if (ec || self.empty()) self = "hedcut";
+    }
+    const std::string manifest = (dir / "manifest.json").string();
+    const size_t count = starts.size();
+    std::ostringstream sb;
+    sb << "#!/bin/bash\n"
+       << "# A Slurm job array, one task per segment of " << input << " (hedcut plan).\n"
+       << "#   sbatch " << shq((dir / "hedcut.sbatch").string()) << "\n"
+       << "# then: hedcut join " << shq(manifest) << " -o OUT.mp4\n"
+       << "#SBATCH --job-name=hedcut\n"
+       << "#SBATCH --array=0-" << count - 1 << "\n"
+       << "#SBATCH --ntasks=1\n"
+       << "#SBATCH --cpus-per-task=2\n"
+       << "#SBATCH --output=" << (dir / "parts" / "slurm-%A_%a.log").string() << "\n"
+       << "exec " << shq(self) << " run-segment " << shq(manifest) << " --index \"$SLURM_ARRAY_TASK_ID\"\n";
+    writeTextAtomic(dir / "hedcut.sbatch", sb.str(), true);
+    std::ostringstream ps;
+    ps << "#!/bin/sh\n"
+       << "# Every segment of " << input << " on this machine with GNU parallel, JOBS at once\n"
+       << "# (default 1: one conversion already uses every core), then the join into $1.\n"
+       << "#   " << shq((dir / "parallel.sh").string()) << " OUT.mp4\n"
+       << "set -e\n"
+       << "out=${1:-}\n"
+       << "[ -n \"$out\" ] || out=" << shq((dir / "joined.mp4").string()) << "\n"
+       << "parallel -j \"${JOBS:-1}\" --halt now,fail=1 " << shq(self) << " run-segment " << shq(manifest)
+       << " --index {} ::: $(seq 0 " << count - 1 << ")\n"
+       << shq(self) << " join " << shq(manifest) << " -o \"$out\" -y\n";
+    writeTextAtomic(dir / "parallel.sh", ps.str(), true);
+
+    int scene = 0, key = 0;
+    for (const auto& c : cuts) scene += c == "scene cut", key += c == "key frame";
+    std::fprintf(stderr, "hedcut: %s: %lld frames in %zu segments (%d cuts at scene cuts, %d at key frames)\n",
+                 input.c_str(), static_cast<long long>(total), count, scene, key);
+    std::printf("%s\n%s\n%s\n", manifest.c_str(), (dir / "hedcut.sbatch").c_str(), (dir / "parallel.sh").c_str());
+    return 0;
+  };
+}
+
+// --- hedcut run-segment --------------------------------------------------------------------
+
+std::function<int()> addRunSegmentCommand(CLI::App& app, RunCommandLine run) {
+  auto* cmd = app.add_subcommand(
+      "run-segment",
+      "convert one segment of a plan into its part (its warm-up frames first, unwritten); a part already whole is "
+      "not made again. The index is SLURM_ARRAY_TASK_ID in a Slurm job array");
+  struct Opts {
+    std::string manifest;
+    int index = -1;
+    bool force = false, quiet = false;
+    std::vector<std::string> extra;
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_option("manifest", o->manifest, "the plan's manifest.json")->required();
+  cmd->add_option("--index", o->index, "the segment, from 0")->required()->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--force", o->force, "make the part again even if it is whole");
+  cmd->add_flag("--quiet", o->quiet, "no progress display");
+  cmd->add_option("args", o->extra, "more conversion options after -- (--loglevel, --progress), added to the plan's");
+  return [cmd, o, run]() -> int {
+    if (!cmd->parsed()) return -1;
+    const Manifest m = loadManifest(o->manifest);
+    if (o->index >= static_cast<int>(m.segments.size()))
+      throw PathError("--index", std::to_string(o->index) + " is past the last segment (" +
+                                     std::to_string(m.segments.size() - 1) + ")");
+    std::error_code ec;
+    if (!fs::is_regular_file(m.input, ec)) throw PathError(m.input, "the manifest's input is not there");
+    if (static_cast<int64_t>(fs::file_size(m.input, ec)) != m.inputBytes)
+      throw PathError(m.input, "has changed since the plan (its size differs from the manifest's)");
+    const size_t i = static_cast<size_t>(o->index);
+    const Segment& s = m.segments[i];
+    const fs::path part = m.partPath(i);
+    const int w = m.j.at("size").at(0).get<int>(), h = m.j.at("size").at(1).get<int>();
+    if (!o->force && checkPart(part, s.frames, w, h, nullptr).ok) {
+      std::fprintf(stderr, "hedcut: %s: already whole (%lld frames); not made again\n", part.c_str(),
+                   static_cast<long long>(s.frames));
+      return 0;
+    }
+    fs::create_directories(part.parent_path(), ec);
+    char start[64];
+    std::snprintf(start, sizeof start, "%.17g", m.j.at("segments").at(i).at("start_seconds").get<double>());
+    const auto& enc = m.j.at("encoder");
+    std::vector<std::string> args{"hedcut",  m.input, "-o", part.string(), "-y", "--no-audio", "--joinable",
+                                  "--start", start,   "--frames", std::to_string(s.frames),
+                                  "--warmup", std::to_string(s.warmup), "--crf", std::to_string(enc.at("crf").get<int>()),
+                                  "--x264-preset", enc.at("preset").get<std::string>()};
+    for (const auto& a : m.j.at("args")) args.push_back(a.get<std::string>());
+    args.insert(args.end(), o->extra.begin(), o->extra.end());
+    if (o->quiet) args.push_back("--quiet");
+    const int rc = run(args);
+    if (rc != 0) return rc;
+    const PartCheck c = checkPart(part, s.frames, w, h, nullptr);
+    if (!c.ok) throw PathError(part.string(), "written but not whole: " + c.why);
+    return 0;
+  };
+}
+
+// --- hedcut join ---------------------------------------------------------------------------
+
+std::function<int()> addJoinCommand(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "join",
+      "check every part of a plan and join them by stream copy, with the input's audio taken once, whole; a missing "
+      "or broken part is named and nothing is written");
+  struct Opts {
+    std::string manifest, output;
+    bool resume = false, overwrite = false;
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_option("manifest", o->manifest, "the plan's manifest.json")->required();
+  cmd->add_option("-o,--output", o->output, "the joined clip (.mp4 or .mkv)");
+  cmd->add_flag("--resume", o->resume, "if parts are missing or broken, print the Slurm command that reruns only those");
+  cmd->add_flag("-y,--overwrite", o->overwrite, "replace an existing output");
+  return [cmd, o]() -> int {
+    if (!cmd->parsed()) return -1;
+    const Manifest m = loadManifest(o->manifest);
+    if (o->output.empty() && !o->resume) throw PathError("--output", "missing (hedcut join MANIFEST -o OUT.mp4)");
+    const int w = m.j.at("size").at(0).get<int>(), h = m.j.at("size").at(1).get<int>();
+
+    // Every part, checked before anything is written.
+    std::vector<size_t> bad;
+    std::vector<uint8_t> extradata;
+    for (size_t i = 0; i < m.segments.size(); ++i) {
+      const fs::path part = m.partPath(i);
+      PartCheck c = checkPart(part, m.segments[i].frames, w, h, extradata.empty() ? nullptr : &extradata);
+      if (c.ok && extradata.empty()) extradata = extradataOf(part);
+      if (!c.ok) {
+        std::fprintf(stderr, "hedcut: error: %s: segment %zu: %s\n", part.c_str(), i, c.why.c_str());
+        bad.push_back(i);
+      }
+    }
+    if (!bad.empty()) {
+      std::fprintf(stderr, "hedcut: %zu of %zu parts missing or broken; nothing joined\n", bad.size(), m.segments.size());
+      if (o->resume)
+        std::printf("sbatch --array=%s %s\n", arrayList(bad).c_str(), (m.folder() / "hedcut.sbatch").c_str());
+      return 1;
+    }
+    if (o->output.empty()) {
+      std::fprintf(stderr, "hedcut: every part is whole; give -o to join them\n");
+      return 0;
+    }
+    const std::string ext = io::lowerExtension(o->output);
+    if (ext != ".mp4" && ext != ".mkv" && ext != ".mov")
+      throw PathError(o->output, "join writes .mp4, .mkv or .mov");
+    std::error_code ec;
+    if (fs::exists(o->output, ec) && !o->overwrite) throw PathError(o->output, "exists (-y replaces it)");
+    if (!fs::is_regular_file(m.input, ec)) throw PathError(m.input, "the manifest's input (for its audio) is not there");
+    if (m.j.contains("input_sha256") && sha256File(m.input) != m.j.at("input_sha256").get<std::string>())
+      throw PathError(m.input, "has changed since the plan (its SHA-256 differs from the manifest's)");
+
+    // The input, for its audio streams (its video is skipped unread).
+    AVFormatContext* raw = nullptr;
+    int r = avformat_open_input(&raw, m.input.c_str(), nullptr, nullptr);
+    if (r < 0) throw VideoError(m.input, "cannot open: " + video::averr(r));
+    video::InputFormatPtr in(raw);
+    if ((r = avformat_find_stream_info(in.get(), nullptr)) < 0) throw VideoError(m.input, "cannot read: " + video::averr(r));
+    const int vs = av_find_best_stream(in.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+    if (vs < 0) throw VideoError(m.input, "no video stream");
+    const AVStream* inVideo = in->streams[vs];
+    const int64_t origin = inVideo->start_time != AV_NOPTS_VALUE ? inVideo->start_time : 0;
+    const AVRational inTb = inVideo->time_base;
+
+    io::TempFile tmp(o->output);
+    AVFormatContext* oraw = nullptr;
+    r = avformat_alloc_output_context2(&oraw, nullptr, nullptr, tmp.path().c_str());
+    if (r < 0 || !oraw) throw VideoError(o->output, "cannot make the output: " + video::averr(r));
+    video::OutputFormatPtr out(oraw);
+    av_dict_copy(&out->metadata, in->metadata, 0);
+
+    // The parts' video stream: the first part's set-up (every part has the same).
+    std::vector<video::InputFormatPtr> parts;
+    for (size_t i = 0; i < m.segments.size(); ++i) {
+      AVFormatContext* p = nullptr;
+      if ((r = avformat_open_input(&p, m.partPath(i).c_str(), nullptr, nullptr)) < 0 ||
+          (r = avformat_find_stream_info(p, nullptr)) < 0)
+        throw VideoError(m.partPath(i).string(), "cannot open: " + video::averr(r));
+      parts.emplace_back(p);
+    }
+    AVStream* ov = avformat_new_stream(out.get(), nullptr);
+    if (!ov) throw std::bad_alloc();
+    avcodec_parameters_copy(ov->codecpar, parts[0]->streams[0]->codecpar);
+    ov->codecpar->codec_tag = 0;
+    ov->time_base = parts[0]->streams[0]->time_base;
+    ov->avg_frame_rate = parts[0]->streams[0]->avg_frame_rate;
+    av_dict_copy(&ov->metadata, inVideo->metadata, 0);
+    // The input's audio, copied where the container holds its codec.
+    std::vector<int> map(in->nb_streams, -1);
+    for (unsigned s = 0; s < in->nb_streams; ++s) {
+      const AVStream* ist = in->streams[s];
+      if (ist->codecpar->codec_type != AVMEDIA_TYPE_AUDIO) {
+        in->streams[s]->discard = AVDISCARD_ALL;
+        continue;
+      }
+      if (avformat_query_codec(out->oformat, ist->codecpar->codec_id, FF_COMPLIANCE_NORMAL) != 1) {
+        std::fprintf(stderr, "hedcut: warning: %s: audio stream %u (%s) cannot be copied into %s; it is left out "
+                     "(join into .mkv to keep it)\n", m.input.c_str(), s, avcodec_get_name(ist->codecpar->codec_id),
+                     ext.c_str());
+        in->streams[s]->discard = AVDISCARD_ALL;
+        continue;
+      }
+      AVStream* os = avformat_new_stream(out.get(), nullptr);
+      if (!os) throw std::bad_alloc();
+      avcodec_parameters_copy(os->codecpar, ist->codecpar);
+      os->codecpar->codec_tag = 0;
+      os->time_base = ist->time_base;
+      av_dict_copy(&os->metadata, ist->metadata, 0);
+      map[s] = os->index;
+    }
+    if ((r = avio_open(&out->pb, tmp.path().c_str(), AVIO_FLAG_WRITE)) < 0)
+      throw VideoError(o->output, "cannot write: " + video::averr(r));
+    if ((r = avformat_write_header(out.get(), nullptr)) < 0)
+      throw VideoError(o->output, "cannot write the header: " + video::averr(r));
+
+    // The two sources merged in time order: the parts one after another, each shifted to
+    // its segment's start, and the input's audio from the first frame's time.
+    video::PacketPtr vp = video::makePacket(), ap = video::makePacket();
+    size_t part = 0;
+    bool haveV = false, haveA = false, audioDone = false;
+    double vTime = 0, aTime = 0, videoEnd = 0;
+    int64_t written = 0;
+    auto nextVideo = [&]() {
+      while (part < parts.size()) {
+        if (av_read_frame(parts[part].get(), vp.get()) >= 0) {
+          const AVStream* ps = parts[part]->streams[0];
+          // The part starts at 0; its segment starts start_pts after the clip's first frame.
+          const int64_t shift = av_rescale_q(m.j.at("segments").at(part).at("start_pts").get<int64_t>(), inTb, ov->time_base);
+          av_packet_rescale_ts(vp.get(), ps->time_base, ov->time_base);
+          vp->pts += shift;
+          vp->dts += shift;
+          vp->stream_index = ov->index;
+          vTime = static_cast<double>(vp->pts) * av_q2d(ov->time_base);
+          videoEnd = std::max(videoEnd, vTime + static_cast<double>(vp->duration) * av_q2d(ov->time_base));
+          return true;
+        }
+        ++part;
+      }
+      return false;
+    };
+    auto nextAudio = [&]() {
+      while (!audioDone) {
+        if (av_read_frame(in.get(), ap.get()) < 0) {
+          audioDone = true;
+          return false;
+        }
+        if (ap->stream_index < 0 || map[static_cast<size_t>(ap->stream_index)] < 0) {
+          av_packet_unref(ap.get());
+          continue;
+        }
+        const AVStream* ist = in->streams[ap->stream_index];
+        const int64_t shift = av_rescale_q(origin, inVideo->time_base, ist->time_base);
+        if (ap->pts != AV_NOPTS_VALUE) ap->pts -= shift;
+        if (ap->dts != AV_NOPTS_VALUE) ap->dts -= shift;
+        const int64_t t = ap->pts != AV_NOPTS_VALUE ? ap->pts : ap->dts;
+        aTime = static_cast<double>(t) * av_q2d(ist->time_base);
+        av_packet_rescale_ts(ap.get(), ist->time_base, out->streams[map[static_cast<size_t>(ap->stream_index)]]->time_base);
+        ap->stream_index = map[static_cast<size_t>(ap->stream_index)];
+        return true;
+      }
+      return false;
+    };
+    haveV = nextVideo();
+    haveA = nextAudio();
+    while (haveV || haveA) {
+      if (haveV && (!haveA || vTime <= aTime)) {
+        if ((r = av_interleaved_write_frame(out.get(), vp.get())) < 0)
+          throw VideoError(o->output, "write failed: " + video::averr(r));
+        ++written;
+        haveV = nextVideo();
+      } else {
+        // Audio past the last frame's end is dropped, as the conversion does.
+        if (!haveV && aTime >= videoEnd) {
+          av_packet_unref(ap.get());
+          haveA = false;
+          break;
+        }
+        if ((r = av_interleaved_write_frame(out.get(), ap.get())) < 0)
+          throw VideoError(o->output, "write failed: " + video::averr(r));
+        haveA = nextAudio();
+      }
+    }
+    if ((r = av_write_trailer(out.get())) < 0) throw VideoError(o->output, "cannot finish: " + video::averr(r));
+    if ((r = avio_closep(&out->pb)) < 0) throw VideoError(o->output, "cannot finish: " + video::averr(r));
+    if (written != m.frames)
+      throw VideoError(o->output, std::to_string(written) + " frames joined, the manifest lists " + std::to_string(m.frames));
+    if (!tmp.commit()) throw PathError(o->output, std::string("cannot rename into place: ") + std::strerror(errno));
+    std::fprintf(stderr, "hedcut: %s: %lld frames from %zu parts\n", o->output.c_str(), static_cast<long long>(written),
+                 parts.size());
+    return 0;
+  };
+}
+
+}  // namespace hedcut::app

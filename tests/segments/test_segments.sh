@@ -1,0 +1,100 @@
+#!/usr/bin/env bash
+# A clip cut into segments, converted apart and joined (docs/segments.md): hedcut plan,
+# run-segment and join, run here by a plain loop (and GNU parallel where it is
+# installed). The joined clip has every frame once with the input's timestamps and its
+# audio; a part run again is not redone; a missing or broken part is named by join,
+# which writes nothing, and --resume prints the Slurm command for just those; the seams'
+# warping error stays near the segments' own. Exit 77 without a GPU.
+set -u
+HEDCUT=$1 MAKECLIP=$2 PROBE=$3 CLIPS=$4 OUT=$5
+# shellcheck source=../video/common.sh
+source "$(dirname "$0")/../video/common.sh"
+
+# 48 frames panned over the cat, with an AAC track.
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/in.mp4" --width 192 --height 128 --frames 48 --dx 0.7 --dy 0.3 --audio >/dev/null
+
+"$HEDCUT" plan "$OUT/in.mp4" --segments 3 -o "$OUT/plan" -- --seed 3 >"$OUT/plan.out" 2>"$OUT/plan.err"; rc=$?
+check "plan: exit 0 (rc $rc)" test $rc = 0
+M=$OUT/plan/manifest.json
+check "plan: the manifest, the Slurm script and the parallel script" test -f "$M" -a -x "$OUT/plan/hedcut.sbatch" -a -x "$OUT/plan/parallel.sh"
+check "plan: 3 segments covering the 48 frames" python3 -c "
+import json; m = json.load(open('$M')); s = m['segments']
+assert len(s) == 3 and m['frames'] == 48
+assert s[0]['start_frame'] == 0 and all(a['start_frame'] + a['frames'] == b['start_frame'] for a, b in zip(s, s[1:]))
+assert s[-1]['start_frame'] + s[-1]['frames'] == 48
+assert s[0]['warmup'] == 0 and all(x['warmup'] > 0 for x in s[1:]), 'warm-up before each cut that is not a scene cut'
+assert m['args'] == ['--seed', '3'] and len(m['input_sha256']) == 64"
+check "plan: the array runs one task per segment" grep -q '^#SBATCH --array=0-2$' "$OUT/plan/hedcut.sbatch"
+check "plan: each task reads its index from SLURM_ARRAY_TASK_ID" grep -q 'run-segment .* --index "$SLURM_ARRAY_TASK_ID"' "$OUT/plan/hedcut.sbatch"
+
+for i in 0 1 2; do "$HEDCUT" run-segment "$M" --index "$i" --quiet 2>"$OUT/seg$i.err" || echo "segment $i failed" >>"$OUT/seg.fail"; done
+check "run-segment: every segment converts" test ! -e "$OUT/seg.fail"
+P1=$OUT/plan/parts/part-00001.mp4
+before=$(stat -c %Y.%s "$P1")
+sleep 1
+"$HEDCUT" run-segment "$M" --index 1 2>"$OUT/again.err"; rc=$?
+check "run-segment again: exit 0, said, not redone (rc $rc)" bash -c "[ $rc = 0 ] && grep -q 'already whole' '$OUT/again.err' && [ \"\$(stat -c %Y.%s '$P1')\" = '$before' ]"
+"$HEDCUT" run-segment "$M" --index 3 2>"$OUT/idx.err"; rc=$?
+check "run-segment --index past the end: exit 1, named (rc $rc)" bash -c "[ $rc = 1 ] && grep -q '^hedcut: error: --index: 3 is past the last segment (2)' '$OUT/idx.err'"
+
+"$HEDCUT" join "$M" -o "$OUT/joined.mp4" 2>"$OUT/join.err"; rc=$?
+check "join: exit 0 (rc $rc)" test $rc = 0
+jp=$(fact "$OUT/joined.mp4" pts) ip=$(fact "$OUT/in.mp4" pts)
+check "join: every frame once, the input's timestamps" bash -c "[ '$jp' = '$ip' ] && [ '$(fact "$OUT/joined.mp4" video_frames)' = 48 ]"
+check "join: the input's audio, once, whole" bash -c "[ '$(fact "$OUT/joined.mp4" audio_codec)' = aac ] && [ '$(fact "$OUT/joined.mp4" audio_packets)' = '$(fact "$OUT/in.mp4" audio_packets)' ]"
+
+# Each segment is the conversion of its frames: segment 0 (no warm-up) is exactly a
+# --frames run of the clip's start with the parts' encoding.
+n0=$(python3 -c "import json; print(json.load(open('$M'))['segments'][0]['frames'])")
+"$HEDCUT" "$OUT/in.mp4" -o "$OUT/first.mkv" --frames "$n0" --seed 3 --quiet --no-audio --joinable
+"$HEDCUT" diff "$OUT/first.mkv" "$OUT/plan/parts/part-00000.mp4" --max 0 --mean 0 >"$OUT/diff0.txt"
+check "segment 0 is the clip's first frames converted" test $? = 0
+
+# The seams: the raw warping error (hedcut metrics) of each pair across a cut, against
+# the median of the pairs inside the segments and against a cold run's (every frame a
+# new grid). A segment's grid is its own, so a cut within a shot jumps from one grid to
+# another: today about 3.5 times the segments' median, 1.8 times a cold frame's
+# (docs/segments.md; issue 13's target of 1.2 times the median is not met yet). The bound
+# is what holds now, so that a seam that grows worse fails.
+"$HEDCUT" "$OUT/in.mp4" -o "$OUT/cold.mp4" --seed 3 --cold --quiet
+"$HEDCUT" metrics "$OUT/in.mp4" "$OUT/joined.mp4" "$OUT/cold.mp4" >"$OUT/metrics.json" 2>/dev/null
+check "each seam's warping error at most 2.5 x a cold frame's" python3 -c "
+import json, statistics
+m = json.load(open('$M')); e = json.load(open('$OUT/metrics.json'))
+starts = {s['start_frame'] + 1 for s in m['segments'][1:]}
+pairs = e['outputs'][0]['per_pair']
+seam = [p['mae_raw'] for p in pairs if p['frame'] in starts]
+inside = statistics.median(p['mae_raw'] for p in pairs if p['frame'] not in starts)
+cold = statistics.median(p['mae_raw'] for p in e['outputs'][1]['per_pair'])
+print('seams', [round(s / inside, 2) for s in seam], 'x the segments\' median', round(inside, 4), '; cold', round(cold / inside, 2), 'x')
+assert len(seam) == 2 and max(seam) <= 2.5 * cold"
+
+# A broken part and a missing one: both named, nothing written, the rerun command given.
+cp "$P1" "$OUT/p1.keep"
+head -c 3000 "$OUT/p1.keep" >"$P1"
+rm "$OUT/plan/parts/part-00002.mp4"
+"$HEDCUT" join "$M" -o "$OUT/broken.mp4" --resume >"$OUT/resume.out" 2>"$OUT/broken.err"; rc=$?
+check "join with a broken and a missing part: exit 1 (rc $rc)" test $rc = 1
+check "join names the broken part" grep -q "^hedcut: error: $OUT/plan/parts/part-00001.mp4: segment 1: " "$OUT/broken.err"
+check "join names the missing part" grep -q "^hedcut: error: $OUT/plan/parts/part-00002.mp4: segment 2: missing" "$OUT/broken.err"
+check "join writes nothing then" bash -c "[ ! -e '$OUT/broken.mp4' ] && ! ls -a '$OUT' | grep -q 'broken.tmp-'"
+check "join --resume prints the Slurm command for those two" grep -qx "sbatch --array=1,2 $OUT/plan/hedcut.sbatch" "$OUT/resume.out"
+for i in 1 2; do "$HEDCUT" run-segment "$M" --index "$i" --quiet 2>>"$OUT/rerun.err"; done
+"$HEDCUT" join "$M" -o "$OUT/broken.mp4" 2>>"$OUT/rerun.err"; rc=$?
+check "after rerunning them, join succeeds (rc $rc)" bash -c "[ $rc = 0 ] && [ '$(fact "$OUT/broken.mp4" video_frames)' = 48 ]"
+check "the rerun gives the same frames (deterministic)" "$HEDCUT" diff "$OUT/joined.mp4" "$OUT/broken.mp4" --max 0 --mean 0
+
+# A manifest that is not one.
+echo '{}' >"$OUT/bad.json"
+"$HEDCUT" join "$OUT/bad.json" -o "$OUT/x.mp4" 2>"$OUT/bad.err"; rc=$?
+check "join of a non-manifest: exit 1, named (rc $rc)" bash -c "[ $rc = 1 ] && grep -q '^hedcut: error: $OUT/bad.json: not a hedcut manifest' '$OUT/bad.err'"
+
+# The same plan on one machine through GNU parallel.
+if command -v parallel >/dev/null; then
+  rm -f "$OUT"/plan/parts/*.mp4
+  JOBS=2 "$OUT/plan/parallel.sh" "$OUT/parallel.mp4" >"$OUT/parallel.log" 2>&1; rc=$?
+  check "parallel.sh: exit 0, the same frames (rc $rc)" bash -c "[ $rc = 0 ] && '$HEDCUT' diff '$OUT/joined.mp4' '$OUT/parallel.mp4' --max 0 --mean 0 >/dev/null"
+else
+  echo "note: GNU parallel is not installed; parallel.sh not run"
+fi
+summary
