@@ -16,6 +16,10 @@
 
 namespace hedcut::app {
 
+// libx264's presets, fastest first (--x264-preset, and hedcut plan's).
+inline const std::vector<std::string> kX264Presets{"ultrafast", "superfast", "veryfast", "faster", "fast",
+                                                   "medium",    "slow",      "slower",   "veryslow", "placebo"};
+
 struct RunOptions {
   PipelineParams params;
   std::vector<std::string> inputs;
@@ -87,8 +91,7 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
   app.add_option("--crf", o.video.crf, "video: libx264 quality (0 best .. 51 worst)")->check(CLI::Range(0, 51))
       ->capture_default_str();
   app.add_option("--x264-preset", o.video.preset, "video: libx264 preset (speed against size)")
-      ->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower",
-                             "veryslow", "placebo"}))
+      ->check(CLI::IsMember(kX264Presets))
       ->capture_default_str();
   app.add_flag("--no-audio", o.video.noAudio, "video: write the video stream alone (no audio copied from the input)");
   app.add_flag("--joinable", o.video.joinable,

@@ -1,5 +1,7 @@
 #include "app/segments.h"
 
+#include "app/run_options.h"
+
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -312,8 +314,7 @@ std::function<int()> addPlanCommand(CLI::App& app) {
       ->check(CLI::Range(0, 1000))->capture_default_str();
   cmd->add_option("--crf", o->crf, "libx264 quality of every part")->check(CLI::Range(0, 51))->capture_default_str();
   cmd->add_option("--x264-preset", o->preset, "libx264 preset of every part")
-      ->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower",
-                             "veryslow", "placebo"}))
+      ->check(CLI::IsMember(kX264Presets))
       ->capture_default_str();
   cmd->add_option("--hedcut", o->hedcut, "the hedcut program the scripts run (default: this one's full path)");
   cmd->add_option("args", o->args, "conversion options, after --");
