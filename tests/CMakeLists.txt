@@ -70,6 +70,13 @@ add_test(NAME Segments COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/segments/test_segment
          ${CMAKE_CURRENT_BINARY_DIR}/segments-out)
 set_tests_properties(Segments PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
+# The same on a real Slurm: a single-node cluster started by the test (as root), the job
+# array, a failed task named by join and rerun. Exit 77 without Slurm, munge, root or a GPU.
+add_test(NAME SegmentsSlurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/segments/test_slurm.sh $<TARGET_FILE:hedcut>
+         $<TARGET_FILE:hedcut-make-clip> $<TARGET_FILE:hedcut-probe> ${PROJECT_SOURCE_DIR}/clips
+         ${CMAKE_CURRENT_BINARY_DIR}/slurm-out)
+set_tests_properties(SegmentsSlurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
 # The fuzzers' seed corpus and every input a fuzzing run found (fuzz/regressions/), run
 # once through each harness built as a plain program (docs/fuzzing.md).
 if(NOT HEDCUT_FUZZ)

@@ -44,6 +44,11 @@ struct VideoJobOptions {
   // --joinable: H.264 without B-frames, whose decode order is its display order, so that
   // parts of one clip made apart join by stream copy with rising timestamps (hedcut join).
   bool joinable = false;
+  // A segment of a plan with cross-fades (hedcut run-segment): the first head frames go
+  // to segmentHeadPath, the last tail frames of maxFrames to segmentTailPath (lossless
+  // Matroska), the rest to output; each file's timestamps start at 0.
+  int segmentHeadFrames = 0, segmentTailFrames = 0;
+  std::string segmentHeadPath, segmentTailPath;
   bool quiet = false;           // the CLI prints no progress line or summary (the job prints nothing)
   bool timings = false;        // glFinish between passes and report each pass's mean time
   // The warm start's optical flow (docs/video.md): DIS at OpenCV's medium preset at full

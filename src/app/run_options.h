@@ -97,6 +97,12 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
   app.add_flag("--joinable", o.video.joinable,
                "video: H.264 without B-frames, so that parts made apart join by stream copy (what hedcut run-segment "
                "writes)");
+  // hedcut run-segment's: a segment's first and last frames into files of their own, for
+  // the join's cross-fades (docs/segments.md). Not in --help: run-segment sets them.
+  app.add_option("--segment-head", o.video.segmentHeadFrames)->check(CLI::Range(0, 100000))->group("");
+  app.add_option("--segment-tail", o.video.segmentTailFrames)->check(CLI::Range(0, 100000))->group("");
+  app.add_option("--segment-head-file", o.video.segmentHeadPath)->group("");
+  app.add_option("--segment-tail-file", o.video.segmentTailPath)->group("");
   app.add_flag("--quiet", o.video.quiet, "no progress display (--loglevel warning)");
   app.add_option("--progress", o.progress,
                  "video: the progress display: auto (a line redrawn on a terminal, a line every 5 s into a file or "

@@ -25,7 +25,9 @@ extern "C" {
 #include "io/image_io.h"
 #include "io/temp_name.h"
 #include "video/av.h"
+#include "job/video_job.h"
 #include "video/reader.h"
+#include "video/writer.h"
 
 namespace fs = std::filesystem;
 
@@ -123,6 +125,12 @@ struct Segment {
   int warmup = 0;
   std::string cut;  // what the cut before it is: "start", "scene cut", "key frame", "frame"
   std::string part;  // relative to the manifest's folder
+  // The cross-fade into this segment: its first fadeIn frames go to `head` (lossless), the
+  // part holds the rest; `tail` frames past its end go to `tailFile` for the next fade.
+  int fadeIn = 0, tail = 0;
+  std::string head, tailFile;
+  int64_t startPts = 0, bodyStartPts = 0;  // from the clip's first frame, input time base
+  int64_t bodyFrames() const { return frames - fadeIn; }
 };
 
 struct Manifest {
@@ -134,6 +142,8 @@ struct Manifest {
   std::vector<Segment> segments;
   fs::path folder() const { return path.parent_path(); }
   fs::path partPath(size_t i) const { return folder() / segments[i].part; }
+  fs::path headPath(size_t i) const { return folder() / segments[i].head; }
+  fs::path tailPath(size_t i) const { return folder() / segments[i].tailFile; }
 };
 
 Manifest loadManifest(const std::string& path) {
@@ -155,6 +165,12 @@ Manifest loadManifest(const std::string& path) {
       g.warmup = s.at("warmup").get<int>();
       g.cut = s.at("cut").get<std::string>();
       g.part = s.at("part").get<std::string>();
+      g.fadeIn = s.value("fade_in", 0);
+      g.tail = s.value("tail", 0);
+      g.head = s.value("head", std::string());
+      g.tailFile = s.value("tail_file", std::string());
+      g.startPts = s.at("start_pts").get<int64_t>();
+      g.bodyStartPts = s.value("body_start_pts", g.startPts);
       m.segments.push_back(g);
     }
   } catch (const nlohmann::json::exception& e) {
@@ -272,6 +288,21 @@ std::vector<uint8_t> extradataOf(const fs::path& part) {
   return std::vector<uint8_t>(par->extradata, par->extradata + par->extradata_size);
 }
 
+// Segment i's files, each checked: the part, and the head and tail files of its fades.
+std::vector<std::pair<fs::path, PartCheck>> checkSegment(const Manifest& m, size_t i, const std::vector<uint8_t>* extradata) {
+  const int w = m.j.at("size").at(0).get<int>(), h = m.j.at("size").at(1).get<int>();
+  const Segment& s = m.segments[i];
+  std::vector<std::pair<fs::path, PartCheck>> out;
+  out.emplace_back(m.partPath(i), checkPart(m.partPath(i), s.bodyFrames(), w, h, extradata));
+  if (s.fadeIn > 0) out.emplace_back(m.headPath(i), checkPart(m.headPath(i), s.fadeIn, w, h, nullptr));
+  if (s.tail > 0) out.emplace_back(m.tailPath(i), checkPart(m.tailPath(i), s.tail, w, h, nullptr));
+  return out;
+}
+
+bool whole(const std::vector<std::pair<fs::path, PartCheck>>& files) {
+  return std::all_of(files.begin(), files.end(), [](const auto& f) { return f.second.ok; });
+}
+
 // The array indices "0,3,5-7" of the segments in `missing`.
 std::string arrayList(const std::vector<size_t>& missing) {
   std::string s;
@@ -298,7 +329,7 @@ std::function<int()> addPlanCommand(CLI::App& app) {
       "(hedcut run-segment passes them on)");
   struct Opts {
     std::string input, dir;
-    int segments = 0, warmup = 8, crf = 18;
+    int segments = 0, warmup = 8, fade = 8, crf = 18;
     double segmentSeconds = 0.0;
     std::string preset = "fast", hedcut;
     std::vector<std::string> args;
@@ -311,6 +342,10 @@ std::function<int()> addPlanCommand(CLI::App& app) {
       ->check(CLI::Range(0.1, 1e7))->excludes(nOpt);
   cmd->add_option("--warmup", o->warmup,
                   "frames before each segment stylised to prime its grid, not written (none at a scene cut)")
+      ->check(CLI::Range(0, 1000))->capture_default_str();
+  cmd->add_option("--fade", o->fade,
+                  "frames over which each cut within a shot cross-fades from one segment's render to the next's "
+                  "(0 = a hard cut)")
       ->check(CLI::Range(0, 1000))->capture_default_str();
   cmd->add_option("--crf", o->crf, "libx264 quality of every part")->check(CLI::Range(0, 51))->capture_default_str();
   cmd->add_option("--x264-preset", o->preset, "libx264 preset of every part")
@@ -372,20 +407,37 @@ std::function<int()> addPlanCommand(CLI::App& app) {
     const fs::path dir = o->dir.empty() ? fs::path(input + ".segments") : fs::absolute(o->dir);
     fs::create_directories(dir / "parts", ec);
     if (ec) throw PathError(dir.string(), "cannot create folder: " + ec.message());
+    // The fade into segment i: none into the first or at a scene cut (the picture changes
+    // anyway), and never the whole segment.
+    std::vector<int> fadeIn(starts.size(), 0);
+    for (size_t i = 1; i < starts.size(); ++i) {
+      const int64_t len = (i + 1 < starts.size() ? starts[i + 1] : total) - starts[i];
+      if (cuts[i] != "scene cut") fadeIn[i] = static_cast<int>(std::min<int64_t>(o->fade, len - 1));
+    }
     nlohmann::json segs = nlohmann::json::array();
     for (size_t i = 0; i < starts.size(); ++i) {
       const int64_t end = i + 1 < starts.size() ? starts[i + 1] : total;
-      char part[64];
+      char part[64], head[64], tail[64];
       std::snprintf(part, sizeof part, "parts/part-%05zu.mp4", i);
+      std::snprintf(head, sizeof head, "parts/part-%05zu.head.mkv", i);
+      std::snprintf(tail, sizeof tail, "parts/part-%05zu.tail.mkv", i);
       const int warm = cuts[i] == "start" || cuts[i] == "scene cut" ? 0 : static_cast<int>(std::min<int64_t>(o->warmup, starts[i]));
-      segs.push_back({{"index", i},
-                      {"start_frame", starts[i]},
-                      {"start_seconds", clip.seconds(static_cast<size_t>(starts[i]))},
-                      {"start_pts", clip.pts[static_cast<size_t>(starts[i])] - clip.startTime},
-                      {"frames", end - starts[i]},
-                      {"warmup", warm},
-                      {"cut", cuts[i]},
-                      {"part", part}});
+      const int tailN = i + 1 < starts.size() ? fadeIn[i + 1] : 0;
+      const size_t s0 = static_cast<size_t>(starts[i]);
+      nlohmann::json g{{"index", i},
+                       {"start_frame", starts[i]},
+                       {"start_seconds", clip.seconds(s0)},
+                       {"start_pts", clip.pts[s0] - clip.startTime},
+                       {"body_start_pts", clip.pts[s0 + static_cast<size_t>(fadeIn[i])] - clip.startTime},
+                       {"frames", end - starts[i]},
+                       {"warmup", warm},
+                       {"cut", cuts[i]},
+                       {"fade_in", fadeIn[i]},
+                       {"tail", tailN},
+                       {"part", part}};
+      if (fadeIn[i] > 0) g["head"] = head;
+      if (tailN > 0) g["tail_file"] = tail;
+      segs.push_back(g);
     }
     nlohmann::json m{{"hedcut_manifest", kManifestVersion},
                      {"input", input},
@@ -396,6 +448,7 @@ std::function<int()> addPlanCommand(CLI::App& app) {
                      {"time_base", std::to_string(clip.timeBase.num) + "/" + std::to_string(clip.timeBase.den)},
                      {"size", {clip.width, clip.height}},
                      {"encoder", {{"codec", "libx264"}, {"crf", o->crf}, {"preset", o->preset}, {"b_frames", 0}}},
+                     {"fade", o->fade},
                      {"args", o->args},
                      {"segments", segs}};
     writeTextAtomic(dir / "manifest.json", m.dump(2) + "\n");
@@ -473,8 +526,7 @@ std::function<int()> addRunSegmentCommand(CLI::App& app, RunCommandLine run) {
     const size_t i = static_cast<size_t>(o->index);
     const Segment& s = m.segments[i];
     const fs::path part = m.partPath(i);
-    const int w = m.j.at("size").at(0).get<int>(), h = m.j.at("size").at(1).get<int>();
-    if (!o->force && checkPart(part, s.frames, w, h, nullptr).ok) {
+    if (!o->force && whole(checkSegment(m, i, nullptr))) {
       std::fprintf(stderr, "hedcut: %s: already whole (%lld frames); not made again\n", part.c_str(),
                    static_cast<long long>(s.frames));
       return 0;
@@ -484,16 +536,20 @@ std::function<int()> addRunSegmentCommand(CLI::App& app, RunCommandLine run) {
     std::snprintf(start, sizeof start, "%.17g", m.j.at("segments").at(i).at("start_seconds").get<double>());
     const auto& enc = m.j.at("encoder");
     std::vector<std::string> args{"hedcut",  m.input, "-o", part.string(), "-y", "--no-audio", "--joinable",
-                                  "--start", start,   "--frames", std::to_string(s.frames),
+                                  "--start", start,   "--frames", std::to_string(s.frames + s.tail),
                                   "--warmup", std::to_string(s.warmup), "--crf", std::to_string(enc.at("crf").get<int>()),
                                   "--x264-preset", enc.at("preset").get<std::string>()};
+    if (s.fadeIn > 0)
+      args.insert(args.end(), {"--segment-head", std::to_string(s.fadeIn), "--segment-head-file", m.headPath(i).string()});
+    if (s.tail > 0)
+      args.insert(args.end(), {"--segment-tail", std::to_string(s.tail), "--segment-tail-file", m.tailPath(i).string()});
     for (const auto& a : m.j.at("args")) args.push_back(a.get<std::string>());
     args.insert(args.end(), o->extra.begin(), o->extra.end());
     if (o->quiet) args.push_back("--quiet");
     const int rc = run(args);
     if (rc != 0) return rc;
-    const PartCheck c = checkPart(part, s.frames, w, h, nullptr);
-    if (!c.ok) throw PathError(part.string(), "written but not whole: " + c.why);
+    for (const auto& [file, c] : checkSegment(m, i, nullptr))
+      if (!c.ok) throw PathError(file.string(), "written but not whole: " + c.why);
     return 0;
   };
 }
@@ -518,19 +574,18 @@ std::function<int()> addJoinCommand(CLI::App& app) {
     if (!cmd->parsed()) return -1;
     const Manifest m = loadManifest(o->manifest);
     if (o->output.empty() && !o->resume) throw PathError("--output", "missing (hedcut join MANIFEST -o OUT.mp4)");
-    const int w = m.j.at("size").at(0).get<int>(), h = m.j.at("size").at(1).get<int>();
 
     // Every part, checked before anything is written.
     std::vector<size_t> bad;
     std::vector<uint8_t> extradata;
     for (size_t i = 0; i < m.segments.size(); ++i) {
-      const fs::path part = m.partPath(i);
-      PartCheck c = checkPart(part, m.segments[i].frames, w, h, extradata.empty() ? nullptr : &extradata);
-      if (c.ok && extradata.empty()) extradata = extradataOf(part);
-      if (!c.ok) {
-        std::fprintf(stderr, "hedcut: error: %s: segment %zu: %s\n", part.c_str(), i, c.why.c_str());
-        bad.push_back(i);
+      bool ok = true;
+      for (const auto& [file, c] : checkSegment(m, i, extradata.empty() ? nullptr : &extradata)) {
+        if (c.ok && extradata.empty() && file == m.partPath(i)) extradata = extradataOf(file);
+        if (!c.ok) std::fprintf(stderr, "hedcut: error: %s: segment %zu: %s\n", file.c_str(), i, c.why.c_str());
+        ok = ok && c.ok;
       }
+      if (!ok) bad.push_back(i);
     }
     if (!bad.empty()) {
       std::fprintf(stderr, "hedcut: %zu of %zu parts missing or broken; nothing joined\n", bad.size(), m.segments.size());
@@ -570,21 +625,83 @@ std::function<int()> addJoinCommand(CLI::App& app) {
     video::OutputFormatPtr out(oraw);
     av_dict_copy(&out->metadata, in->metadata, 0);
 
-    // The parts' video stream: the first part's set-up (every part has the same).
-    std::vector<video::InputFormatPtr> parts;
-    for (size_t i = 0; i < m.segments.size(); ++i) {
-      AVFormatContext* p = nullptr;
-      if ((r = avformat_open_input(&p, m.partPath(i).c_str(), nullptr, nullptr)) < 0 ||
-          (r = avformat_find_stream_info(p, nullptr)) < 0)
-        throw VideoError(m.partPath(i).string(), "cannot open: " + video::averr(r));
-      parts.emplace_back(p);
+    // The cross-fades, encoded as the parts are (the same settings give the same codec
+    // set-up, so they join by copy): into a temporary file each, beside the parts.
+    struct Removed {  // the fades' files go when the join ends, whole or not
+      std::vector<std::string> paths;
+      ~Removed() {
+        std::error_code e;
+        for (const auto& p : paths) fs::remove(p, e);
+      }
+    } fades;
+    fades.paths.resize(m.segments.size());
+    {
+      video::VideoReader src(m.input);
+      const ClipScan clip = scanClip(m.input);
+      job::VideoJobOptions jo;
+      jo.crf = m.j.at("encoder").at("crf").get<int>();
+      jo.preset = m.j.at("encoder").at("preset").get<std::string>();
+      jo.joinable = true;
+      for (size_t k = 1; k < m.segments.size(); ++k) {
+        const Segment& g = m.segments[k];
+        if (g.fadeIn <= 0) continue;
+        video::VideoReader from(m.tailPath(k - 1).string()), to(m.headPath(k).string());
+        std::unique_ptr<video::VideoWriter> fw;
+        char name[64];
+        std::snprintf(name, sizeof name, "fade-%05zu.mp4", k);
+        fades.paths[k] = (m.folder() / "parts" / name).string();
+        for (int j = 0; j < g.fadeIn; ++j) {
+          video::DecodedFrame a, b;
+          if (!from.read(a)) throw PathError(m.tailPath(k - 1).string(), "ends before its fade's frames");
+          if (!to.read(b)) throw PathError(m.headPath(k).string(), "ends before its fade's frames");
+          // The next segment's render rises from 1 / (F + 1) to F / (F + 1).
+          const double wb = static_cast<double>(j + 1) / (g.fadeIn + 1);
+          cv::Mat mix;
+          cv::addWeighted(a.bgr, 1.0 - wb, b.bgr, wb, 0.0, mix);
+          std::vector<cv::Mat> ch;
+          cv::split(mix, ch);
+          const bool grey = cv::countNonZero(ch[0] != ch[1]) == 0 && cv::countNonZero(ch[1] != ch[2]) == 0;
+          if (!fw) {
+            video::WriterConfig wc = job::writerConfig(jo, src, !grey);
+            wc.ptsOffset = 0;
+            fw = std::make_unique<video::VideoWriter>(fades.paths[k], wc, nullptr, [](const std::string&) {});
+          }
+          const size_t f = static_cast<size_t>(g.startFrame + j);
+          fw->write(grey ? ch[0] : mix, clip.pts[f] - clip.pts[static_cast<size_t>(g.startFrame)]);
+        }
+        fw->finish();
+        if (extradataOf(fades.paths[k]) != extradata)
+          throw PathError(fades.paths[k], "the fade's encoding differs from the parts' (this libx264 cannot join them by copy)");
+      }
     }
+
+    // The video: per segment its fade (if any), then its part, each shifted to where its
+    // first frame is in the input.
+    struct Source {
+      video::InputFormatPtr fmt;
+      int64_t shift = 0;  // input time base
+      std::string path;
+    };
+    std::vector<Source> sources;
+    auto open = [&](const std::string& path, int64_t shift) {
+      AVFormatContext* p = nullptr;
+      if ((r = avformat_open_input(&p, path.c_str(), nullptr, nullptr)) < 0 || (r = avformat_find_stream_info(p, nullptr)) < 0) {
+        if (p) avformat_close_input(&p);
+        throw VideoError(path, "cannot open: " + video::averr(r));
+      }
+      sources.push_back(Source{video::InputFormatPtr(p), shift, path});
+    };
+    for (size_t k = 0; k < m.segments.size(); ++k) {
+      if (m.segments[k].fadeIn > 0) open(fades.paths[k], m.segments[k].startPts);
+      open(m.partPath(k).string(), m.segments[k].bodyStartPts);
+    }
+    AVFormatContext* first = sources[m.segments[0].fadeIn > 0 ? 1 : 0].fmt.get();
     AVStream* ov = avformat_new_stream(out.get(), nullptr);
     if (!ov) throw std::bad_alloc();
-    avcodec_parameters_copy(ov->codecpar, parts[0]->streams[0]->codecpar);
+    avcodec_parameters_copy(ov->codecpar, first->streams[0]->codecpar);
     ov->codecpar->codec_tag = 0;
-    ov->time_base = parts[0]->streams[0]->time_base;
-    ov->avg_frame_rate = parts[0]->streams[0]->avg_frame_rate;
+    ov->time_base = first->streams[0]->time_base;
+    ov->avg_frame_rate = first->streams[0]->avg_frame_rate;
     av_dict_copy(&ov->metadata, inVideo->metadata, 0);
     // The input's audio, copied where the container holds its codec.
     std::vector<int> map(in->nb_streams, -1);
@@ -622,11 +739,10 @@ std::function<int()> addJoinCommand(CLI::App& app) {
     double vTime = 0, aTime = 0, videoEnd = 0;
     int64_t written = 0;
     auto nextVideo = [&]() {
-      while (part < parts.size()) {
-        if (av_read_frame(parts[part].get(), vp.get()) >= 0) {
-          const AVStream* ps = parts[part]->streams[0];
-          // The part starts at 0; its segment starts start_pts after the clip's first frame.
-          const int64_t shift = av_rescale_q(m.j.at("segments").at(part).at("start_pts").get<int64_t>(), inTb, ov->time_base);
+      while (part < sources.size()) {
+        if (av_read_frame(sources[part].fmt.get(), vp.get()) >= 0) {
+          const AVStream* ps = sources[part].fmt->streams[0];
+          const int64_t shift = av_rescale_q(sources[part].shift, inTb, ov->time_base);
           av_packet_rescale_ts(vp.get(), ps->time_base, ov->time_base);
           vp->pts += shift;
           vp->dts += shift;
@@ -687,7 +803,7 @@ std::function<int()> addJoinCommand(CLI::App& app) {
       throw VideoError(o->output, std::to_string(written) + " frames joined, the manifest lists " + std::to_string(m.frames));
     if (!tmp.commit()) throw PathError(o->output, std::string("cannot rename into place: ") + std::strerror(errno));
     std::fprintf(stderr, "hedcut: %s: %lld frames from %zu parts\n", o->output.c_str(), static_cast<long long>(written),
-                 parts.size());
+                 m.segments.size());
     return 0;
   };
 }

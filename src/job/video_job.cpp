@@ -56,6 +56,68 @@ void checkVideoJob(const VideoJobOptions& opt, const video::VideoInfo& info) {
   }
 }
 
+video::WriterConfig writerConfig(const VideoJobOptions& opt, const video::VideoReader& reader, bool colour) {
+  const video::VideoInfo& info = reader.info();
+  video::WriterConfig wc;
+  wc.width = info.width;
+  wc.height = info.height;
+  wc.timeBase = info.timeBase;
+  wc.frameRate = info.frameRate;
+  wc.crf = opt.crf;
+  wc.preset = opt.preset;
+  wc.noBFrames = opt.joinable;
+  wc.startSeconds = opt.startSeconds;
+  wc.originSeconds = info.startSeconds;
+  wc.colorRange = info.colorRange;
+  wc.colorPrimaries = info.colorPrimaries;
+  wc.colorTransfer = info.colorTransfer;
+  wc.colorSpace = info.colorSpace;
+  wc.colour = colour;
+  wc.ptsOffset = static_cast<int64_t>(std::llround(opt.startSeconds / av_q2d(info.timeBase)));
+  if (reader.format()->streams[reader.videoStreamIndex()]->start_time != AV_NOPTS_VALUE)
+    wc.ptsOffset += reader.format()->streams[reader.videoStreamIndex()]->start_time;
+  return wc;
+}
+
+namespace {
+
+// Frames [0, H) to the head file, [H, N − T) to the part, the last T to the tail file:
+// the head and tail lossless (x264 at crf 0, Matroska), each file's timestamps from 0.
+class SegmentWriter : public video::VideoWriter {
+ public:
+  SegmentWriter(const VideoJobOptions& opt, const video::WriterConfig& wc, std::function<void(const std::string&)> warn)
+      : VideoWriter(opt.output, wc, nullptr, warn), head_(opt.segmentHeadFrames), tail_(opt.segmentTailFrames),
+        body_(opt.maxFrames - opt.segmentHeadFrames - opt.segmentTailFrames) {
+    video::WriterConfig lossless = wc;
+    lossless.crf = 0;
+    if (head_ > 0) headWriter_ = std::make_unique<video::VideoWriter>(opt.segmentHeadPath, lossless, nullptr, warn);
+    if (tail_ > 0) tailWriter_ = std::make_unique<video::VideoWriter>(opt.segmentTailPath, lossless, nullptr, warn);
+  }
+  void write(const cv::Mat& frame, int64_t pts) override {
+    if (n_ == 0) first_ = pts;
+    if (n_ < head_) headWriter_->write(frame, pts);
+    else if (n_ < head_ + body_) {
+      if (n_ == head_) bodyShift_ = pts - first_;
+      VideoWriter::write(frame, pts - bodyShift_);
+    } else {
+      if (n_ == head_ + body_) tailShift_ = pts - first_;
+      tailWriter_->write(frame, pts - tailShift_);
+    }
+    ++n_;
+  }
+  void finish() override {
+    if (headWriter_ && headWriter_->framesWritten() > 0) headWriter_->finish();
+    VideoWriter::finish();
+    if (tailWriter_ && tailWriter_->framesWritten() > 0) tailWriter_->finish();
+  }
+
+ private:
+  int64_t head_, tail_, body_, n_ = 0, first_ = 0, bodyShift_ = 0, tailShift_ = 0;
+  std::unique_ptr<video::VideoWriter> headWriter_, tailWriter_;
+};
+
+}  // namespace
+
 VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& params, video::VideoReader& reader,
                            const std::atomic<bool>& stop, const VideoJobCallbacks& callbacks,
                            const std::function<void(const Pipeline&, const VideoJobProgress&)>& onFrame) {
@@ -83,27 +145,14 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   if (opt.maxFrames >= 0 && (result.framesExpected == 0 || opt.maxFrames < result.framesExpected))
     result.framesExpected = opt.maxFrames;
 
-  video::WriterConfig wc;
-  wc.width = info.width;
-  wc.height = info.height;
-  wc.timeBase = info.timeBase;
-  wc.frameRate = info.frameRate;
-  wc.crf = opt.crf;
-  wc.preset = opt.preset;
-  wc.noBFrames = opt.joinable;
-  wc.startSeconds = opt.startSeconds;
-  wc.originSeconds = info.startSeconds;
-  wc.colorRange = info.colorRange;
-  wc.colorPrimaries = info.colorPrimaries;
-  wc.colorTransfer = info.colorTransfer;
-  wc.colorSpace = info.colorSpace;
-  wc.colour = params.colourOutput();
-  wc.ptsOffset = static_cast<int64_t>(std::llround(opt.startSeconds / av_q2d(info.timeBase)));
-  if (reader.format()->streams[reader.videoStreamIndex()]->start_time != AV_NOPTS_VALUE)
-    wc.ptsOffset += reader.format()->streams[reader.videoStreamIndex()]->start_time;
+  const video::WriterConfig wc = writerConfig(opt, reader, params.colourOutput());
   // No output name: the frames go to onFrame alone (vector frames, written there).
+  // A segment of a plan with fades (hedcut run-segment): its first and last frames go to
+  // files of their own, for the join's cross-fades.
+  const bool split = opt.segmentHeadFrames > 0 || opt.segmentTailFrames > 0;
   const std::unique_ptr<video::VideoWriter> writerPtr =
       opt.output.empty()     ? nullptr
+      : split                ? std::make_unique<SegmentWriter>(opt, wc, warn)
       : callbacks.makeWriter ? callbacks.makeWriter(opt.output, wc, opt.noAudio ? nullptr : &reader, warn)
                              : std::make_unique<video::VideoWriter>(opt.output, wc, opt.noAudio ? nullptr : &reader, warn);
   video::VideoWriter* writer = writerPtr.get();

@@ -20,6 +20,8 @@ class Pipeline;
 }
 namespace hedcut::video {
 struct VideoInfo;
+struct WriterConfig;
+class VideoReader;
 }
 
 namespace hedcut::job {
@@ -28,6 +30,10 @@ namespace hedcut::job {
 // GPU's texture size (when options.maxTextureSize is set), --start within the clip.
 // Throws video::VideoError naming the input.
 void checkVideoJob(const VideoJobOptions& options, const video::VideoInfo& info);
+
+// The encoder settings a job writes `reader`'s frames with (the join's fades are encoded
+// with the same, so that they join the parts by stream copy).
+video::WriterConfig writerConfig(const VideoJobOptions& options, const video::VideoReader& reader, bool colour);
 
 // Runs the job. `reader` is the input, opened once by the caller (so that bad input is
 // told before any GPU work, and a pipe is read once) and not yet read; the job seeks it.

@@ -23,6 +23,7 @@ assert len(s) == 3 and m['frames'] == 48
 assert s[0]['start_frame'] == 0 and all(a['start_frame'] + a['frames'] == b['start_frame'] for a, b in zip(s, s[1:]))
 assert s[-1]['start_frame'] + s[-1]['frames'] == 48
 assert s[0]['warmup'] == 0 and all(x['warmup'] > 0 for x in s[1:]), 'warm-up before each cut that is not a scene cut'
+assert [x['fade_in'] for x in s] == [0, 8, 8] and [x['tail'] for x in s] == [8, 8, 0], 'a fade at each cut within the shot'
 assert m['args'] == ['--seed', '3'] and len(m['input_sha256']) == 64"
 check "plan: the array runs one task per segment" grep -q '^#SBATCH --array=0-2$' "$OUT/plan/hedcut.sbatch"
 check "plan: each task reads its index from SLURM_ARRAY_TASK_ID" grep -q 'run-segment .* --index "$SLURM_ARRAY_TASK_ID"' "$OUT/plan/hedcut.sbatch"
@@ -40,6 +41,7 @@ check "run-segment --index past the end: exit 1, named (rc $rc)" bash -c "[ $rc 
 "$HEDCUT" join "$M" -o "$OUT/joined.mp4" 2>"$OUT/join.err"; rc=$?
 check "join: exit 0 (rc $rc)" test $rc = 0
 jp=$(fact "$OUT/joined.mp4" pts) ip=$(fact "$OUT/in.mp4" pts)
+check "join: the fades' own files are gone" bash -c "! ls '$OUT/plan/parts' | grep -q fade"
 check "join: every frame once, the input's timestamps" bash -c "[ '$jp' = '$ip' ] && [ '$(fact "$OUT/joined.mp4" video_frames)' = 48 ]"
 check "join: the input's audio, once, whole" bash -c "[ '$(fact "$OUT/joined.mp4" audio_codec)' = aac ] && [ '$(fact "$OUT/joined.mp4" audio_packets)' = '$(fact "$OUT/in.mp4" audio_packets)' ]"
 
@@ -50,24 +52,14 @@ n0=$(python3 -c "import json; print(json.load(open('$M'))['segments'][0]['frames
 "$HEDCUT" diff "$OUT/first.mkv" "$OUT/plan/parts/part-00000.mp4" --max 0 --mean 0 >"$OUT/diff0.txt"
 check "segment 0 is the clip's first frames converted" test $? = 0
 
-# The seams: the raw warping error (hedcut metrics) of each pair across a cut, against
-# the median of the pairs inside the segments and against a cold run's (every frame a
-# new grid). A segment's grid is its own, so a cut within a shot jumps from one grid to
-# another: today about 3.5 times the segments' median, 1.8 times a cold frame's
-# (docs/segments.md; issue 13's target of 1.2 times the median is not met yet). The bound
-# is what holds now, so that a seam that grows worse fails.
-"$HEDCUT" "$OUT/in.mp4" -o "$OUT/cold.mp4" --seed 3 --cold --quiet
-"$HEDCUT" metrics "$OUT/in.mp4" "$OUT/joined.mp4" "$OUT/cold.mp4" >"$OUT/metrics.json" 2>/dev/null
-check "each seam's warping error at most 2.5 x a cold frame's" python3 -c "
-import json, statistics
-m = json.load(open('$M')); e = json.load(open('$OUT/metrics.json'))
-starts = {s['start_frame'] + 1 for s in m['segments'][1:]}
-pairs = e['outputs'][0]['per_pair']
-seam = [p['mae_raw'] for p in pairs if p['frame'] in starts]
-inside = statistics.median(p['mae_raw'] for p in pairs if p['frame'] not in starts)
-cold = statistics.median(p['mae_raw'] for p in e['outputs'][1]['per_pair'])
-print('seams', [round(s / inside, 2) for s in seam], 'x the segments\' median', round(inside, 4), '; cold', round(cold / inside, 2), 'x')
-assert len(seam) == 2 and max(seam) <= 2.5 * cold"
+# The seams: the raw warping error (hedcut metrics) of the pairs across each cut, over
+# its cross-fade, against the median of the pairs inside the segments. Each segment's grid
+# is its own, so a hard cut within a shot jumps from one dot lattice to another (about
+# 2.5 times the median, a cold frame's jump; docs/segments.md); the fade spreads that
+# jump over its frames.
+"$HEDCUT" metrics "$OUT/in.mp4" "$OUT/joined.mp4" >"$OUT/metrics.json" 2>/dev/null
+check "the seams' warping error, over the fades, within 1.5 x the segments' median" \
+  python3 "$(dirname "$0")/seams.py" "$M" "$OUT/metrics.json" 1.5
 
 # A broken part and a missing one: both named, nothing written, the rerun command given.
 cp "$P1" "$OUT/p1.keep"
