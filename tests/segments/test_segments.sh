@@ -23,7 +23,8 @@ assert len(s) == 3 and m['frames'] == 48
 assert s[0]['start_frame'] == 0 and all(a['start_frame'] + a['frames'] == b['start_frame'] for a, b in zip(s, s[1:]))
 assert s[-1]['start_frame'] + s[-1]['frames'] == 48
 assert s[0]['warmup'] == 0 and all(x['warmup'] > 0 for x in s[1:]), 'warm-up before each cut that is not a scene cut'
-assert [x['fade_in'] for x in s] == [0, 8, 8] and [x['tail'] for x in s] == [8, 8, 0], 'a fade at each cut within the shot'
+assert s[0]['fade_in'] == 0 and all(0 < x['fade_in'] < x['frames'] for x in s[1:]), 'a fade at each cut within the shot'
+assert [x['tail'] for x in s] == [x['fade_in'] for x in s[1:]] + [0], 'each segment renders the next fade'
 assert m['args'] == ['--seed', '3'] and len(m['input_sha256']) == 64"
 check "plan: the array runs one task per segment" grep -q '^#SBATCH --array=0-2$' "$OUT/plan/hedcut.sbatch"
 check "plan: each task reads its index from SLURM_ARRAY_TASK_ID" grep -q 'run-segment .* --index "$SLURM_ARRAY_TASK_ID"' "$OUT/plan/hedcut.sbatch"
@@ -58,8 +59,8 @@ check "segment 0 is the clip's first frames converted" test $? = 0
 # 2.5 times the median, a cold frame's jump; docs/segments.md); the fade spreads that
 # jump over its frames.
 "$HEDCUT" metrics "$OUT/in.mp4" "$OUT/joined.mp4" >"$OUT/metrics.json" 2>/dev/null
-check "the seams' warping error, over the fades, within 1.5 x the segments' median" \
-  python3 "$(dirname "$0")/seams.py" "$M" "$OUT/metrics.json" 1.5
+check "the seams' warping error, over the fades, within 1.2 x the segments' median" \
+  python3 "$(dirname "$0")/seams.py" "$M" "$OUT/metrics.json" 1.2
 
 # A broken part and a missing one: both named, nothing written, the rerun command given.
 cp "$P1" "$OUT/p1.keep"

@@ -98,6 +98,6 @@ jp=$(fact "$OUT/joined.mp4" pts) ip=$(fact "$OUT/in.mp4" pts)
 check "joined: every frame once, the input's timestamps" bash -c "[ '$jp' = '$ip' ] && [ '$(fact "$OUT/joined.mp4" video_frames)' = 48 ]"
 check "joined: the input's audio" bash -c "[ '$(fact "$OUT/joined.mp4" audio_codec)' = aac ] && [ '$(fact "$OUT/joined.mp4" audio_packets)' = '$(fact "$OUT/in.mp4" audio_packets)' ]"
 "$HEDCUT" metrics "$OUT/in.mp4" "$OUT/joined.mp4" >"$OUT/metrics.json" 2>/dev/null
-check "joined: the seams' warping error within 1.5 x the segments' median" \
-  python3 "$(dirname "$0")/seams.py" "$M" "$OUT/metrics.json" 1.5
+check "joined: the seams' warping error within 1.2 x the segments' median" \
+  python3 "$(dirname "$0")/seams.py" "$M" "$OUT/metrics.json" 1.2
 summary
