@@ -487,7 +487,7 @@ std::function<int()> addPlanCommand(CLI::App& app) {
 
     int scene = 0, key = 0;
     for (const auto& c : cuts) scene += c == "scene cut", key += c == "key frame";
-    std::fprintf(stderr, "hedcut: %s: %lld frames in %zu segments (%d cuts at scene cuts, %d at key frames)\n",
+    std::fprintf(stderr, "hedcut: %s: %lld frames in %zu segments (%d cuts at scene cuts, %d at key frames, the rest at frames)\n",
                  input.c_str(), static_cast<long long>(total), count, scene, key);
     std::printf("%s\n%s\n%s\n", manifest.c_str(), (dir / "hedcut.sbatch").c_str(), (dir / "parallel.sh").c_str());
     return 0;

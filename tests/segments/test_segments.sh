@@ -77,6 +77,21 @@ for i in 1 2; do "$HEDCUT" run-segment "$M" --index "$i" --quiet 2>>"$OUT/rerun.
 check "after rerunning them, join succeeds (rc $rc)" bash -c "[ $rc = 0 ] && [ '$(fact "$OUT/broken.mp4" video_frames)' = 48 ]"
 check "the rerun gives the same frames (deterministic)" "$HEDCUT" diff "$OUT/joined.mp4" "$OUT/broken.mp4" --max 0 --mean 0
 
+# A clip with a scene cut at frame 20 and a variable frame rate: the cut near the first
+# even share (16) goes to the scene cut, which needs neither warm-up nor fade; the joined
+# clip keeps the uneven timestamps.
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/cut.mp4" --width 192 --height 128 --frames 48 --dx 0.7 --vfr \
+  --cut-to "$CLIPS/coffee.png" --cut-at 20 >/dev/null
+"$HEDCUT" plan "$OUT/cut.mp4" --segments 3 -o "$OUT/cutplan" >/dev/null 2>"$OUT/cutplan.err"
+check "plan: the cut placed at the scene cut, with no warm-up or fade there" python3 -c "
+import json; s = json.load(open('$OUT/cutplan/manifest.json'))['segments']
+assert (s[1]['start_frame'], s[1]['cut'], s[1]['warmup'], s[1]['fade_in']) == (20, 'scene cut', 0, 0), s[1]"
+check "plan: says how many cuts went to scene cuts" grep -q "in 3 segments (1 cuts at scene cuts" "$OUT/cutplan.err"
+for i in 0 1 2; do "$HEDCUT" run-segment "$OUT/cutplan/manifest.json" --index "$i" --quiet 2>>"$OUT/cutseg.err"; done
+"$HEDCUT" join "$OUT/cutplan/manifest.json" -o "$OUT/cutjoined.mp4" 2>>"$OUT/cutseg.err"; rc=$?
+cp=$(fact "$OUT/cutjoined.mp4" pts) ip=$(fact "$OUT/cut.mp4" pts)
+check "variable frame rate: joined with the input's timestamps (rc $rc)" bash -c "[ $rc = 0 ] && [ -n '$ip' ] && [ '$cp' = '$ip' ]"
+
 # A manifest that is not one.
 echo '{}' >"$OUT/bad.json"
 "$HEDCUT" join "$OUT/bad.json" -o "$OUT/x.mp4" 2>"$OUT/bad.err"; rc=$?

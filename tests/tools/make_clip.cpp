@@ -179,7 +179,8 @@ int main(int argc, char** argv) {
   int width = 320, height = 240, count = 30, fps = 25, crf = 18;
   double dx = 2.0, dy = 0.0, zoom = 0.0, x0 = 0.0, y0 = 0.0, fade = 0.0, scale = 1.0;
   bool audio = false, fromVideo = false, vfr = false, audioOnly = false, pcm = false;
-  int skip = 0;
+  int skip = 0, cutAt = 0;
+  std::string cutTo;
   CLI::App app{"hedcut-make-clip: a clip with known motion from a still", "hedcut-make-clip"};
   app.add_option("image", image)->required();
   app.add_option("output", out)->required();
@@ -207,6 +208,8 @@ int main(int argc, char** argv) {
   app.add_option("--title", tags.title, "container title (and a creation time)");
   app.add_option("--language", tags.language, "the video stream's language tag");
   app.add_option("--video-delay", tags.videoDelay, "video timestamps start this many seconds after the audio's");
+  app.add_option("--cut-to", cutTo, "a scene cut: from frame --cut-at on, pan over this other image instead");
+  app.add_option("--cut-at", cutAt, "with --cut-to: the first frame of the second shot");
   app.add_option("--fade", fade, "darken towards the last frame, which keeps 1 - FADE of the brightness (a fade to black)")
       ->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
@@ -241,12 +244,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hedcut-make-clip: error: %s: cannot read\n", image.c_str());
     return 1;
   }
+  const cv::Mat second = cutTo.empty() ? cv::Mat() : cv::imread(cutTo, cv::IMREAD_COLOR);
+  if (!cutTo.empty() && second.empty()) {
+    std::fprintf(stderr, "hedcut-make-clip: error: %s: cannot read\n", cutTo.c_str());
+    return 1;
+  }
   for (int i = 0; i < count; ++i) {
     // Frame pixel (x, y) shows source pixel (x0 + i dx + x / s, y0 + i dy + y / s).
     const double s = (1.0 + zoom * i) * scale;
     cv::Mat m = (cv::Mat_<double>(2, 3) << s, 0, -s * (x0 + i * dx), 0, s, -s * (y0 + i * dy));
     cv::Mat f;
-    cv::warpAffine(src, f, m, cv::Size(width, height), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+    cv::warpAffine(!second.empty() && i >= cutAt ? second : src, f, m, cv::Size(width, height), cv::INTER_CUBIC,
+                   cv::BORDER_REFLECT);
     frames.push_back(f);
   }
   faded(frames);
