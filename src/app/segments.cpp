@@ -362,6 +362,21 @@ std::function<int()> addPlanCommand(CLI::App& app) {
     for (const auto& a : o->args)
       for (const char* own : {"-o", "--output", "--start", "--frames", "--warmup", "--crf", "--x264-preset"})
         if (a == own) throw PathError(a, "is set by the plan for each segment; give it to plan itself, not after --");
+    // The conversion options are checked now, not by 64 tasks failing one after another.
+    {
+      CLI::App check{"hedcut"};
+      RunOptions ro;
+      addRunOptions(check, ro);
+      std::vector<std::string> line{input, "-o", "check.mp4"};
+      line.insert(line.end(), o->args.begin(), o->args.end());
+      std::reverse(line.begin(), line.end());  // CLI11 takes a vector in reverse order
+      try {
+        check.parse(line);
+      } catch (const CLI::ParseError& e) {
+        std::fprintf(stderr, "hedcut: error: plan: a conversion option after --: %s\n", e.what());
+        return 2;  // a usage error, as on the conversion's own command line
+      }
+    }
     const ClipScan clip = scanClip(input);
     const int64_t total = static_cast<int64_t>(clip.pts.size());
     const double rate = av_q2d(clip.frameRate) > 0 ? av_q2d(clip.frameRate) : 25.0;

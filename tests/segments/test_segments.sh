@@ -92,6 +92,17 @@ for i in 0 1 2; do "$HEDCUT" run-segment "$OUT/cutplan/manifest.json" --index "$
 cp=$(fact "$OUT/cutjoined.mp4" pts) ip=$(fact "$OUT/cut.mp4" pts)
 check "variable frame rate: joined with the input's timestamps (rc $rc)" bash -c "[ $rc = 0 ] && [ -n '$ip' ] && [ '$cp' = '$ip' ]"
 
+# A bad conversion option is told by plan, not by every task.
+"$HEDCUT" plan "$OUT/in.mp4" --segments 2 -o "$OUT/badplan" -- --spacing 999 2>"$OUT/badplan.err"; rc=$?
+check "plan with a bad conversion option: exit 2, named (rc $rc)" bash -c "[ $rc = 2 ] && grep -q '^hedcut: error: plan: a conversion option after --: --spacing: Value 999 not in range' '$OUT/badplan.err'"
+
+# An input that changed after the plan is refused.
+cp "$OUT/in.mp4" "$OUT/moved.mp4"
+"$HEDCUT" plan "$OUT/moved.mp4" --segments 2 -o "$OUT/movedplan" >/dev/null 2>&1
+printf 'x' >>"$OUT/moved.mp4"
+"$HEDCUT" run-segment "$OUT/movedplan/manifest.json" --index 0 2>"$OUT/moved.err"; rc=$?
+check "run-segment of a changed input: exit 1, named (rc $rc)" bash -c "[ $rc = 1 ] && grep -q '^hedcut: error: $OUT/moved.mp4: has changed since the plan' '$OUT/moved.err'"
+
 # A manifest that is not one.
 echo '{}' >"$OUT/bad.json"
 "$HEDCUT" join "$OUT/bad.json" -o "$OUT/x.mp4" 2>"$OUT/bad.err"; rc=$?
