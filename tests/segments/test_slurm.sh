@@ -31,10 +31,12 @@ mkdir -p "$T/state" "$T/spool" "$T/log"
 head -c 1024 /dev/urandom >"$T/munge.key" && chmod 400 "$T/munge.key"
 munged --key-file="$T/munge.key" --socket="$T/munge.socket" --pid-file="$T/munged.pid" \
   --log-file="$T/munged.log" --seed-file="$T/munge.seed" || skip "munged does not start (see above)"
+# The node by its own name, reached at the loopback address (a fresh machine's name may
+# not resolve).
 NODE=$(hostname -s)
 cat >"$T/slurm.conf" <<CONF
 ClusterName=hedcuttest
-SlurmctldHost=$NODE
+SlurmctldHost=$NODE(127.0.0.1)
 SlurmUser=root
 SlurmdUser=root
 SlurmctldPort=26817
@@ -56,12 +58,12 @@ SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 MpiDefault=none
 ReturnToService=2
-NodeName=$NODE CPUs=$(nproc) State=UNKNOWN
+NodeName=$NODE NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
 PartitionName=hedcut Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 CONF
 export SLURM_CONF=$T/slurm.conf
 slurmctld -f "$SLURM_CONF" || skip "slurmctld does not start: $(tail -2 "$T/log/slurmctld.log" 2>/dev/null)"
-slurmd -f "$SLURM_CONF" || skip "slurmd does not start: $(tail -2 "$T/log/slurmd.log" 2>/dev/null)"
+slurmd -f "$SLURM_CONF" -N "$NODE" || skip "slurmd does not start: $(tail -2 "$T/log/slurmd.log" 2>/dev/null)"
 up=0
 for _ in $(seq 1 60); do
   sinfo -h -o %t 2>/dev/null | grep -qx idle && { up=1; break; }
