@@ -662,6 +662,7 @@ std::function<int()> addJoinCommand(CLI::App& app) {
         if (g.fadeIn <= 0) continue;
         video::VideoReader from(m.tailPath(k - 1).string()), to(m.headPath(k).string());
         std::unique_ptr<video::VideoWriter> fw;
+        bool grey = true;  // black ink on white: grey frames, as the parts were encoded from
         char name[64];
         std::snprintf(name, sizeof name, "fade-%05zu.mp4", k);
         fades.paths[k] = (m.folder() / "parts" / name).string();
@@ -675,8 +676,8 @@ std::function<int()> addJoinCommand(CLI::App& app) {
           cv::addWeighted(a.bgr, 1.0 - wb, b.bgr, wb, 0.0, mix);
           std::vector<cv::Mat> ch;
           cv::split(mix, ch);
-          const bool grey = cv::countNonZero(ch[0] != ch[1]) == 0 && cv::countNonZero(ch[1] != ch[2]) == 0;
           if (!fw) {
+            grey = cv::countNonZero(ch[0] != ch[1]) == 0 && cv::countNonZero(ch[1] != ch[2]) == 0;
             video::WriterConfig wc = job::writerConfig(jo, src, !grey);
             wc.ptsOffset = 0;
             fw = std::make_unique<video::VideoWriter>(fades.paths[k], wc, nullptr, [](const std::string&) {});

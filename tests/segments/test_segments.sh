@@ -92,6 +92,12 @@ for i in 0 1 2; do "$HEDCUT" run-segment "$OUT/cutplan/manifest.json" --index "$
 cp=$(fact "$OUT/cutjoined.mp4" pts) ip=$(fact "$OUT/cut.mp4" pts)
 check "variable frame rate: joined with the input's timestamps (rc $rc)" bash -c "[ $rc = 0 ] && [ -n '$ip' ] && [ '$cp' = '$ip' ]"
 
+# Coloured ink: the fade is mixed and encoded in colour, and still joins by copy.
+"$HEDCUT" plan "$OUT/in.mp4" --segments 2 -o "$OUT/navy" -- --ink navy --paper cream >/dev/null 2>&1
+for i in 0 1; do "$HEDCUT" run-segment "$OUT/navy/manifest.json" --index "$i" --quiet 2>>"$OUT/navy.err"; done
+"$HEDCUT" join "$OUT/navy/manifest.json" -o "$OUT/navy.mp4" 2>>"$OUT/navy.err"; rc=$?
+check "coloured ink: joined with its fade (rc $rc)" bash -c "[ $rc = 0 ] && [ '$(fact "$OUT/navy.mp4" video_frames)' = 48 ]"
+
 # A bad conversion option is told by plan, not by every task.
 "$HEDCUT" plan "$OUT/in.mp4" --segments 2 -o "$OUT/badplan" -- --spacing 999 2>"$OUT/badplan.err"; rc=$?
 check "plan with a bad conversion option: exit 2, named (rc $rc)" bash -c "[ $rc = 2 ] && grep -q '^hedcut: error: plan: a conversion option after --: --spacing: Value 999 not in range' '$OUT/badplan.err'"
