@@ -1,5 +1,7 @@
 #include "av.h"
 
+#include <cstring>
+
 namespace hedcut::video {
 
 std::string averr(int code) {
@@ -18,6 +20,30 @@ PacketPtr makePacket() {
   PacketPtr p(av_packet_alloc());
   if (!p) throw std::bad_alloc();
   return p;
+}
+
+namespace {
+int paddedStride(int rowBytes) { return (rowBytes + 63) / 64 * 64; }
+}  // namespace
+
+cv::Mat scaleToPacked(SwsContext* sws, const AVFrame& frame, int width, int height, int channels, cv::Mat& scratch) {
+  const int stride = paddedStride(width * channels);
+  if (scratch.rows != height + 1 || static_cast<int>(scratch.step) != stride) scratch.create(height + 1, stride, CV_8UC1);
+  uint8_t* dst[1] = {scratch.data};
+  int dstStride[1] = {stride};
+  sws_scale(sws, frame.data, frame.linesize, 0, frame.height, dst, dstStride);
+  return cv::Mat(height, width, CV_8UC(channels), scratch.data, static_cast<size_t>(stride));
+}
+
+void scaleFromPacked(SwsContext* sws, const cv::Mat& image, cv::Mat& scratch, uint8_t* const dst[], const int dstStride[]) {
+  const int rowBytes = image.cols * static_cast<int>(image.elemSize());
+  const int stride = paddedStride(rowBytes);
+  if (scratch.rows != image.rows + 1 || static_cast<int>(scratch.step) != stride)
+    scratch = cv::Mat::zeros(image.rows + 1, stride, CV_8UC1);
+  for (int y = 0; y < image.rows; ++y) std::memcpy(scratch.ptr(y), image.ptr(y), static_cast<size_t>(rowBytes));
+  const uint8_t* src[1] = {scratch.data};
+  const int srcStride[1] = {stride};
+  sws_scale(sws, src, srcStride, 0, image.rows, dst, dstStride);
 }
 
 }  // namespace hedcut::video

@@ -8,6 +8,8 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
+#include <opencv2/core.hpp>
+
 #include <memory>
 #include <stdexcept>
 
@@ -53,5 +55,17 @@ using SwsPtr = std::unique_ptr<SwsContext, SwsDeleter>;
 
 FramePtr makeFrame();
 PacketPtr makePacket();
+
+// swscale's SIMD paths read and write whole vectors past the end of a row: into a tight
+// 3-bytes-a-pixel buffer that overran the heap (a 10 px wide clip crashed). So packed
+// 8-bit pixels go in and out of swscale through `scratch`, rows padded to 64 bytes with
+// a spare row, kept by the caller from one call to the next.
+//
+// Converts `frame` (all its rows) with `sws` into `width` x `height` packed pixels of
+// `channels` bytes; the result is a view of `scratch`.
+cv::Mat scaleToPacked(SwsContext* sws, const AVFrame& frame, int width, int height, int channels, cv::Mat& scratch);
+// Converts packed 8-bit `image` (its rows copied into `scratch` first) with `sws` into
+// the planes `dst`.
+void scaleFromPacked(SwsContext* sws, const cv::Mat& image, cv::Mat& scratch, uint8_t* const dst[], const int dstStride[]);
 
 }  // namespace hedcut::video

@@ -121,16 +121,8 @@ void VideoReader::convert(const AVFrame& f, DecodedFrame& out) {
     swsH_ = f.height;
     swsFmt_ = f.format;
   }
-  // swscale's SIMD paths write whole vectors past the end of a row: into a tight
-  // 3-bytes-a-pixel buffer that overran the heap (a 10 px wide clip crashed). It writes
-  // into rows padded to 64 bytes, with a spare row, and the frame is copied out.
-  const int stride = (storedWidth_ * 3 + 63) / 64 * 64;
-  if (scratch_.rows != storedHeight_ + 1 || static_cast<int>(scratch_.step) != stride)
-    scratch_.create(storedHeight_ + 1, stride, CV_8UC1);
-  uint8_t* dst[1] = {scratch_.data};
-  int dstStride[1] = {stride};
-  sws_scale(sws_.get(), f.data, f.linesize, 0, f.height, dst, dstStride);
-  const cv::Mat stored(storedHeight_, storedWidth_, CV_8UC3, scratch_.data, static_cast<size_t>(stride));
+  // Through padded rows (scaleToPacked, av.h), and the frame is copied out below.
+  const cv::Mat stored = scaleToPacked(sws_.get(), f, storedWidth_, storedHeight_, 3, scratch_);
   if (info_.rotation == 90) cv::rotate(stored, out.bgr, cv::ROTATE_90_CLOCKWISE);
   else if (info_.rotation == 180) cv::rotate(stored, out.bgr, cv::ROTATE_180);
   else if (info_.rotation == 270) cv::rotate(stored, out.bgr, cv::ROTATE_90_COUNTERCLOCKWISE);

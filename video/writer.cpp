@@ -232,15 +232,8 @@ void VideoWriter::write(const cv::Mat& in, int64_t pts) {
   }
   int r = av_frame_make_writable(frame_.get());
   if (r < 0) throw VideoError(path_, "frame buffer: " + averr(r));
-  // swscale's SIMD paths read whole vectors past a row's end: the rows go through a
-  // buffer padded to 64 bytes, with a spare row, so no read leaves it.
-  const int rowBytes = padW_ * static_cast<int>(img.elemSize());
-  const int stride = (rowBytes + 63) / 64 * 64;
-  if (src_.rows != padH_ + 1 || static_cast<int>(src_.step) != stride) src_ = cv::Mat::zeros(padH_ + 1, stride, CV_8UC1);
-  for (int y = 0; y < padH_; ++y) std::memcpy(src_.ptr(y), img.ptr(y), static_cast<size_t>(rowBytes));
-  const uint8_t* srcData[1] = {src_.data};
-  const int srcStride[1] = {stride};
-  sws_scale(sws_.get(), srcData, srcStride, 0, padH_, frame_->data, frame_->linesize);
+  // Through padded rows (scaleFromPacked, av.h), so no read leaves the buffer.
+  scaleFromPacked(sws_.get(), img, src_, frame_->data, frame_->linesize);
   int64_t p = pts - config_.ptsOffset;
   if (lastPts_ != AV_NOPTS_VALUE && p <= lastPts_) p = lastPts_ + 1;  // encoders need rising pts
   frame_->pts = p;

@@ -145,7 +145,9 @@ static int runCommandLine(const std::vector<std::string>& args) {
 int main(int argc, char** argv) { return runCli(argc, argv); }
 
 static int runCli(int argc, char** argv) {
+  // OpenCV and libav log nothing: hedcut says what went wrong in its own one line.
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  av_log_set_level(AV_LOG_QUIET);
   installSignalHandlers();
 
   hedcut::app::RunOptions o;
@@ -185,7 +187,6 @@ static int runCli(int argc, char** argv) {
   if (vopt.quiet && gLog > LogLevel::Warning) gLog = LogLevel::Warning;
   vopt.quiet = gLog < LogLevel::Info;
 
-  if (planCommand || runSegmentCommand || joinCommand) av_log_set_level(AV_LOG_QUIET);
   for (const auto& cmd : {metricsCommand, diffCommand, planCommand, runSegmentCommand, joinCommand})
     if (const int rc = guarded(input, cmd); rc >= 0) return rc;
   if (gpuInfo) return guarded(input, [&]() -> int {
@@ -333,7 +334,6 @@ static int runCli(int argc, char** argv) {
 
   auto runVideo = [&](const std::string& in, const std::string& out) -> int {
     // Video: frames streamed through libav (video/), warm-started frame to frame.
-    av_log_set_level(AV_LOG_QUIET);
     if (hedcut::io::isStillImagePath(out) || out == "-")
       return fail(out, "a video input needs a video output (.mp4, .mkv, or frames/%04d.png)", 2);
     // Vector frames: one file per frame, written on the GPU thread as each is drawn (the

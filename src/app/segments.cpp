@@ -38,6 +38,15 @@ using video::VideoError;
 
 constexpr int kManifestVersion = 1;
 
+// Opens a container and reads its streams' set-up: 0, or libav's error code.
+int openContainer(const std::string& path, video::InputFormatPtr& fmt) {
+  AVFormatContext* raw = nullptr;
+  int r = avformat_open_input(&raw, path.c_str(), nullptr, nullptr);
+  if (r < 0) return r;
+  fmt.reset(raw);
+  return avformat_find_stream_info(fmt.get(), nullptr);
+}
+
 // --- the clip's frames, from its packets alone -----------------------------------------
 
 struct ClipScan {
@@ -54,11 +63,9 @@ struct ClipScan {
 };
 
 ClipScan scanClip(const std::string& path) {
-  AVFormatContext* raw = nullptr;
-  int r = avformat_open_input(&raw, path.c_str(), nullptr, nullptr);
+  video::InputFormatPtr fmt;
+  int r = openContainer(path, fmt);
   if (r < 0) throw VideoError(path, "cannot open: " + video::averr(r));
-  video::InputFormatPtr fmt(raw);
-  if ((r = avformat_find_stream_info(fmt.get(), nullptr)) < 0) throw VideoError(path, "cannot read: " + video::averr(r));
   const int vs = av_find_best_stream(fmt.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
   if (vs < 0) throw VideoError(path, "no video stream");
   const AVStream* st = fmt->streams[vs];
@@ -139,6 +146,7 @@ struct Manifest {
   std::string input;
   int64_t inputBytes = 0;
   int64_t frames = 0;
+  int width = 0, height = 0;
   std::vector<Segment> segments;
   fs::path folder() const { return path.parent_path(); }
   fs::path partPath(size_t i) const { return folder() / segments[i].part; }
@@ -158,6 +166,8 @@ Manifest loadManifest(const std::string& path) {
     m.input = m.j.at("input").get<std::string>();
     m.inputBytes = m.j.at("input_bytes").get<int64_t>();
     m.frames = m.j.at("frames").get<int64_t>();
+    m.width = m.j.at("size").at(0).get<int>();
+    m.height = m.j.at("size").at(1).get<int>();
     for (const auto& s : m.j.at("segments")) {
       Segment g;
       g.startFrame = s.at("start_frame").get<int64_t>();
@@ -217,6 +227,7 @@ struct PartCheck {
   bool ok = false;
   std::string why;  // when not ok
   int64_t frames = 0;
+  std::vector<uint8_t> extradata;  // its codec set-up, when it opened
 };
 
 // A part is whole when it opens, holds one video stream of the clip's size whose packets
@@ -229,24 +240,24 @@ PartCheck checkPart(const fs::path& part, int64_t frames, int width, int height,
     c.why = "missing";
     return c;
   }
-  AVFormatContext* raw = nullptr;
-  if (avformat_open_input(&raw, part.c_str(), nullptr, nullptr) < 0) {
+  video::InputFormatPtr fmt;
+  const int opened = openContainer(part.string(), fmt);
+  if (!fmt) {
     c.why = "cannot be opened (not a whole video file)";
     return c;
   }
-  video::InputFormatPtr fmt(raw);
-  if (avformat_find_stream_info(fmt.get(), nullptr) < 0 || fmt->nb_streams != 1 ||
-      fmt->streams[0]->codecpar->codec_type != AVMEDIA_TYPE_VIDEO) {
+  if (opened < 0 || fmt->nb_streams != 1 || fmt->streams[0]->codecpar->codec_type != AVMEDIA_TYPE_VIDEO) {
     c.why = "not a part hedcut run-segment writes (one video stream)";
     return c;
   }
   const AVCodecParameters* par = fmt->streams[0]->codecpar;
+  c.extradata.assign(par->extradata, par->extradata + par->extradata_size);
   if (par->width != width || par->height != height) {
     c.why = std::to_string(par->width) + "x" + std::to_string(par->height) + ", the clip is " + std::to_string(width) +
             "x" + std::to_string(height);
     return c;
   }
-  if (extradata && std::vector<uint8_t>(par->extradata, par->extradata + par->extradata_size) != *extradata) {
+  if (extradata && c.extradata != *extradata) {
     c.why = "encoded with other settings than the first part (it cannot join by stream copy)";
     return c;
   }
@@ -279,18 +290,9 @@ PartCheck checkPart(const fs::path& part, int64_t frames, int width, int height,
   return c;
 }
 
-std::vector<uint8_t> extradataOf(const fs::path& part) {
-  AVFormatContext* raw = nullptr;
-  if (avformat_open_input(&raw, part.c_str(), nullptr, nullptr) < 0) return {};
-  video::InputFormatPtr fmt(raw);
-  if (avformat_find_stream_info(fmt.get(), nullptr) < 0 || fmt->nb_streams < 1) return {};
-  const AVCodecParameters* par = fmt->streams[0]->codecpar;
-  return std::vector<uint8_t>(par->extradata, par->extradata + par->extradata_size);
-}
-
 // Segment i's files, each checked: the part, and the head and tail files of its fades.
 std::vector<std::pair<fs::path, PartCheck>> checkSegment(const Manifest& m, size_t i, const std::vector<uint8_t>* extradata) {
-  const int w = m.j.at("size").at(0).get<int>(), h = m.j.at("size").at(1).get<int>();
+  const int w = m.width, h = m.height;
   const Segment& s = m.segments[i];
   std::vector<std::pair<fs::path, PartCheck>> out;
   out.emplace_back(m.partPath(i), checkPart(m.partPath(i), s.bodyFrames(), w, h, extradata));
@@ -596,7 +598,7 @@ std::function<int()> addJoinCommand(CLI::App& app) {
     for (size_t i = 0; i < m.segments.size(); ++i) {
       bool ok = true;
       for (const auto& [file, c] : checkSegment(m, i, extradata.empty() ? nullptr : &extradata)) {
-        if (c.ok && extradata.empty() && file == m.partPath(i)) extradata = extradataOf(file);
+        if (c.ok && extradata.empty() && file == m.partPath(i)) extradata = c.extradata;
         if (!c.ok) std::fprintf(stderr, "hedcut: error: %s: segment %zu: %s\n", file.c_str(), i, c.why.c_str());
         ok = ok && c.ok;
       }
@@ -622,11 +624,9 @@ std::function<int()> addJoinCommand(CLI::App& app) {
       throw PathError(m.input, "has changed since the plan (its SHA-256 differs from the manifest's)");
 
     // The input, for its audio streams (its video is skipped unread).
-    AVFormatContext* raw = nullptr;
-    int r = avformat_open_input(&raw, m.input.c_str(), nullptr, nullptr);
+    video::InputFormatPtr in;
+    int r = openContainer(m.input, in);
     if (r < 0) throw VideoError(m.input, "cannot open: " + video::averr(r));
-    video::InputFormatPtr in(raw);
-    if ((r = avformat_find_stream_info(in.get(), nullptr)) < 0) throw VideoError(m.input, "cannot read: " + video::averr(r));
     const int vs = av_find_best_stream(in.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
     if (vs < 0) throw VideoError(m.input, "no video stream");
     const AVStream* inVideo = in->streams[vs];
@@ -686,8 +686,8 @@ std::function<int()> addJoinCommand(CLI::App& app) {
           fw->write(grey ? ch[0] : mix, clip.pts[f] - clip.pts[static_cast<size_t>(g.startFrame)]);
         }
         fw->finish();
-        if (extradataOf(fades.paths[k]) != extradata)
-          throw PathError(fades.paths[k], "the fade's encoding differs from the parts' (this libx264 cannot join them by copy)");
+        if (const PartCheck c = checkPart(fades.paths[k], g.fadeIn, m.width, m.height, &extradata); !c.ok)
+          throw PathError(fades.paths[k], "the fade cannot join the parts by copy: " + c.why);
       }
     }
 
@@ -700,12 +700,9 @@ std::function<int()> addJoinCommand(CLI::App& app) {
     };
     std::vector<Source> sources;
     auto open = [&](const std::string& path, int64_t shift) {
-      AVFormatContext* p = nullptr;
-      if ((r = avformat_open_input(&p, path.c_str(), nullptr, nullptr)) < 0 || (r = avformat_find_stream_info(p, nullptr)) < 0) {
-        if (p) avformat_close_input(&p);
-        throw VideoError(path, "cannot open: " + video::averr(r));
-      }
-      sources.push_back(Source{video::InputFormatPtr(p), shift, path});
+      video::InputFormatPtr p;
+      if ((r = openContainer(path, p)) < 0) throw VideoError(path, "cannot open: " + video::averr(r));
+      sources.push_back(Source{std::move(p), shift, path});
     };
     for (size_t k = 0; k < m.segments.size(); ++k) {
       if (m.segments[k].fadeIn > 0) open(fades.paths[k], m.segments[k].startPts);

@@ -274,10 +274,8 @@ cv::Mat decodeStill(const std::string& path, const ImageHeader& h, std::uint64_t
     const int* coeffs = sws_getCoefficients(SWS_CS_ITU601);  // JFIF: BT.601, full range
     sws_setColorspaceDetails(sws.get(), coeffs, 1, coeffs, 1, 0, 1 << 16, 1 << 16);
   }
-  cv::Mat img(frame->height, frame->width, CV_8UC3);
-  uint8_t* dst[4] = {img.data, nullptr, nullptr, nullptr};
-  const int dstStride[4] = {static_cast<int>(img.step), 0, 0, 0};
-  sws_scale(sws.get(), frame->data, frame->linesize, 0, frame->height, dst, dstStride);
+  cv::Mat scratch;  // swscale writes past a tight row's end (scaleToPacked, video/av.h)
+  cv::Mat img = scaleToPacked(sws.get(), *frame, frame->width, frame->height, 3, scratch).clone();
 
   if (const AVDictionaryEntry* e = av_dict_get(frame->metadata, "Orientation", nullptr, 0))
     img = applyOrientation(img, std::atoi(e->value));
@@ -328,9 +326,8 @@ std::vector<uchar> encodeStill(const std::string& path, const cv::Mat& image, bo
     const int* coeffs = sws_getCoefficients(SWS_CS_ITU601);
     sws_setColorspaceDetails(sws.get(), coeffs, 1, coeffs, 1, 0, 1 << 16, 1 << 16);  // grey in is full range too
   }
-  const uint8_t* src[4] = {image.data, nullptr, nullptr, nullptr};
-  const int srcStride[4] = {static_cast<int>(image.step), 0, 0, 0};
-  sws_scale(sws.get(), src, srcStride, 0, image.rows, frame->data, frame->linesize);
+  cv::Mat scratch;  // swscale reads past a tight row's end (scaleFromPacked, video/av.h)
+  scaleFromPacked(sws.get(), image, scratch, frame->data, frame->linesize);
 
   std::vector<uchar> bytes;
   PacketPtr pkt = makePacket();
