@@ -11,12 +11,19 @@
 // warm_merge.comp warps it with the grid. A block is flagged where any of its pixels has
 // no valid flow (its grid is the cold start), or where the warp has stretched, sheared,
 // turned or folded its stripes: the block's mean rise of the error over that reference
-// exceeds uThreshold (phase per pixel). One invocation per REFINE_BLOCK x REFINE_BLOCK block.
+// exceeds uThreshold (phase per pixel). A block where any pixel's source lies past the
+// frame's edge (content entering; warm_merge.comp carried the grid's phases on past the
+// edge) is refined like a rise, damped: the continued lattice is a good start, not a
+// grid the match has seen, and at full weight the match re-phased it from scratch
+// every frame (on a static camera, flow noise points a frame's edge pixels outside half
+// the time; kept undamped there, the edge's grid crept along the noise and lost tone:
+// docs/coherence.md). One invocation per REFINE_BLOCK x REFINE_BLOCK block.
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(binding = 0) uniform sampler2D uGrid;    // nearest: (t0, t1, x0, x1)
 layout(binding = 1) uniform sampler2D uField;   // nearest: unit tangent
 layout(binding = 2) uniform sampler2D uValid;   // nearest: 1 where the flow is consistent
 layout(binding = 3) uniform sampler2D uRefErr;  // nearest: the error when last synthesised
+layout(binding = 4) uniform sampler2D uFlow;    // nearest: backward flow, pixels
 layout(r32f, binding = 0) uniform writeonly image2D uFlags;
 uniform float uSpacing;
 uniform float uThreshold;
@@ -39,7 +46,7 @@ void main() {
   ivec2 bsize = imageSize(uFlags);
   if (blk.x >= bsize.x || blk.y >= bsize.y) return;
   ivec2 size = textureSize(uGrid, 0);
-  bool invalid = false;
+  bool invalid = false, past = false;
   float rise = 0.0;
   int n = 0;
   for (int j = 0; j < REFINE_BLOCK; ++j)
@@ -47,6 +54,8 @@ void main() {
       ivec2 p = blk * REFINE_BLOCK + ivec2(i, j);
       if (p.x >= size.x || p.y >= size.y) continue;
       if (texel(uValid, p).r < 0.5) invalid = true;
+      vec2 q = vec2(p) + texel(uFlow, p).xy;
+      if (any(lessThan(q, vec2(0.0))) || any(greaterThan(q, vec2(size - 1)))) past = true;
       rise += max(gridError(p, size) - texel(uRefErr, p).r, 0.0);
       ++n;
     }
@@ -54,6 +63,6 @@ void main() {
   // so nearly every tile, into the masked passes.
   ivec2 tile = blk / (REFINE_TILE / REFINE_BLOCK);
   bool refresh = uRefreshPeriod > 0 && (tile.x + 7 * tile.y + uRefreshPhase) % uRefreshPeriod == 0;
-  float flag = invalid || refresh ? 1.0 : rise > uThreshold * float(max(n, 1)) ? uRiseWeight : 0.0;
+  float flag = invalid || refresh ? 1.0 : past || rise > uThreshold * float(max(n, 1)) ? uRiseWeight : 0.0;
   imageStore(uFlags, blk, vec4(flag));
 }

@@ -18,6 +18,13 @@
 // direction (negated where its previous tangent points the other way), then the four
 // are unwrapped to the period nearest the tap closest to the sample point, blended and
 // wrapped back into [0, d).
+//
+// A source past the previous frame's edge (content entering the frame; the mask lets
+// through those up to PipelineParams::edgeReach spacings out) takes the phases at the
+// nearest edge point carried on along their gradient there: a grid is locally a linear
+// phase, so this continues the lattice past the edge as the picture's own grid would
+// have, and the entering strip slides in with it instead of being synthesised anew (and
+// differently) every frame.
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uPrevGrid;     // nearest: (t0, t1, x0, x1)
 layout(binding = 1) uniform sampler2D uPrevTensor;   // bilinear: previous field tensors
@@ -34,6 +41,25 @@ uniform float uSpacing;
 
 float unwrapNear(float x, float ref, float d) { return x - d * floor((x - ref) / d + 0.5); }
 
+// The previous grid's phases at pixel c, counted along this pixel's direction tc.
+vec2 phasesToward(ivec2 c, vec2 tc) {
+  vec2 x = texel(uPrevGrid, c).zw;
+  return dot(texel(uPrevField, c).xy, tc) < 0.0 ? -x : x;
+}
+// Their change per pixel along `step` (one pixel into the frame) from edge pixel c: the
+// mean of three one-pixel differences, each well under half a period, so unwrapping each
+// is safe where a longer baseline could wrap.
+vec2 edgeGradient(ivec2 c, ivec2 step, vec2 tc, ivec2 size, float d) {
+  vec2 sum = vec2(0.0);
+  vec2 prev = phasesToward(c, tc);
+  for (int k = 1; k <= 3; ++k) {
+    vec2 x = phasesToward(clamp(c + k * step, ivec2(0), size - 1), tc);
+    sum += vec2(wrapHalf(x.x - prev.x, d), wrapHalf(x.y - prev.y, d));
+    prev = x;
+  }
+  return sum / 3.0;
+}
+
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uGrid);
@@ -47,6 +73,9 @@ void main() {
   imageStore(uField, p, vec4(tc, 0.0, 0.0));
 
   float d = uSpacing;
+  vec2 qc = clamp(q, vec2(0.0), vec2(size - 1));
+  vec2 past = q - qc;  // how far past the edge the source lies (0 inside)
+  q = qc;
   vec2 base = floor(q);
   vec2 f = q - base;
   ivec2 b = ivec2(base);
@@ -62,6 +91,9 @@ void main() {
   for (int k = 0; k < 4; ++k)
     u[k] = vec2(unwrapNear(ph[k].x, ph[ref].x, d), unwrapNear(ph[k].y, ph[ref].y, d));
   vec2 x = mix(mix(u[0], u[1], f.x), mix(u[2], u[3], f.x), f.y);
+  ivec2 edge = ivec2(round(qc));
+  if (past.x != 0.0) x += edgeGradient(edge, ivec2(past.x < 0.0 ? 1 : -1, 0), tc, size, d) * -abs(past.x);
+  if (past.y != 0.0) x += edgeGradient(edge, ivec2(0, past.y < 0.0 ? 1 : -1), tc, size, d) * -abs(past.y);
   x -= d * floor(x / d);
   vec4 g = vec4(periodicS(x.x, d), periodicS(x.y, d), x);
   imageStore(uGrid, p, g);

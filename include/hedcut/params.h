@@ -121,6 +121,12 @@ struct PipelineParams {
   // flow valid): below 1 they ease back over a few frames instead of popping, which costs
   // tone on fast motion (docs/coherence.md); 1 = the full match.
   float refineRiseWeight = 0.5f;
+  // video: how far past the frame's edge, in spacings d, the warm start continues the
+  // previous grid's phases (their local gradient carried on from the edge), so that content
+  // entering at an edge slides in under the grid already there instead of being
+  // synthesised afresh every frame (shaders/warm_merge.comp). 0: sources outside the
+  // frame are disocclusions.
+  float edgeReach = 1.0f;
   int refreshPeriod = 128;       // video: each block of a kept grid is synthesised again once
                                  // in this many warm frames (0: never; refine_flags.comp)
   // Output colours, 8-bit RGB: the ink and the paper. Black on white gives 8-bit gray

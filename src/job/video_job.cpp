@@ -177,6 +177,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       temporal::MotionEstimator motion(opt.warmFlow == "fast-half" && info.width >= opt.halfFlowFromWidth ? 0.5 : 1.0,
                                        opt.warmFlow == "medium" ? temporal::FlowMethod::DisMedium
                                                                 : temporal::FlowMethod::DisFast);
+      motion.setOutsideReach(params.edgeReach * static_cast<float>(params.spacing));
       using clk = std::chrono::steady_clock;
       cv::Mat prevGray;
       int64_t written = 0;

@@ -68,6 +68,7 @@ void WarmStage::flag(const gpu::Texture& grid, const gpu::Texture& field) {
   bindWindowScale(flags_, params_, scale_);
   flags_.sample("uField", field);
   flags_.sample("uValid", valid);
+  flags_.sample("uFlow", flow);
   flags_.sample("uRefErr", refErr);
   flags_.image("uFlags", refineFlags, GL_WRITE_ONLY);
   flags_.dispatch2D(refineFlags.width(), refineFlags.height());

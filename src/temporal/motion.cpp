@@ -32,7 +32,7 @@ cv::Mat warpBackward(const cv::Mat& image, const cv::Mat& backward, int interpol
   return out;
 }
 
-cv::Mat consistencyMask(const cv::Mat& backward, const cv::Mat& forward) {
+cv::Mat consistencyMask(const cv::Mat& backward, const cv::Mat& forward, float outsideReach) {
   const cv::Mat fAtB = warpBackward(forward, backward, cv::INTER_LINEAR);
   cv::Mat valid(backward.size(), CV_32FC1);
   for (int y = 0; y < backward.rows; ++y) {
@@ -43,8 +43,9 @@ cv::Mat consistencyMask(const cv::Mat& backward, const cv::Mat& forward) {
       const float sx = b[x][0] + f[x][0], sy = b[x][1] + f[x][1];
       const float nb = b[x].dot(b[x]), nf = f[x].dot(f[x]);
       const float px = static_cast<float>(x) + b[x][0], py = static_cast<float>(y) + b[x][1];
-      const bool inside = px >= 0 && py >= 0 && px <= static_cast<float>(backward.cols - 1) &&
-                          py <= static_cast<float>(backward.rows - 1);
+      const float r = outsideReach;
+      const bool inside = px >= -r && py >= -r && px <= static_cast<float>(backward.cols - 1) + r &&
+                          py <= static_cast<float>(backward.rows - 1) + r;
       v[x] = inside && sx * sx + sy * sy <= 0.01f * (nb + nf) + 0.5f ? 1.0f : 0.0f;
     }
   }
@@ -89,7 +90,7 @@ MotionEstimate MotionEstimator::estimate(const cv::Mat& prevGray, const cv::Mat&
     calc(curGray, prevGray, m.backward);
     calc(prevGray, curGray, m.forward);
   }
-  m.valid = consistencyMask(m.backward, m.forward);
+  m.valid = consistencyMask(m.backward, m.forward, outsideReach_);
   m.validFraction = cv::mean(m.valid)[0];
   return m;
 }

@@ -21,7 +21,11 @@ struct MotionEstimate {
 
 // Occlusion test of Lai et al. 2018 on the backward flow B and the forward flow F
 // sampled where B points: valid where |B + F(p + B)|^2 <= 0.01 (|B|^2 + |F(p + B)|^2) + 0.5.
-cv::Mat consistencyMask(const cv::Mat& backward, const cv::Mat& forward);
+// A pixel whose source p + B lies outside the previous frame is invalid, unless it lies
+// within `outsideReach` pixels of it (F then sampled at the nearest edge pixel): the warm
+// start continues its grid's phases that far past the edge (shaders/warm_merge.comp),
+// so content entering at a frame's edge slides in with the grid around it.
+cv::Mat consistencyMask(const cv::Mat& backward, const cv::Mat& forward, float outsideReach = 0.0f);
 
 // Motion boundaries (Lai et al.): |grad F|^2 > 0.01 |F|^2 + 0.002, as a 0/1 CV_32FC1 map.
 cv::Mat motionBoundaries(const cv::Mat& flow);
@@ -44,11 +48,15 @@ class MotionEstimator {
   ~MotionEstimator();
   // Flow both ways between two 8-bit gray frames of the same size.
   MotionEstimate estimate(const cv::Mat& prevGray, const cv::Mat& curGray);
+  // How far past the previous frame's edge a source may lie and count as valid
+  // (consistencyMask); 0, the default, is the yardstick's strict test.
+  void setOutsideReach(float px) { outsideReach_ = px; }
 
  private:
   void calc(const cv::Mat& from, const cv::Mat& to, cv::Mat& flow);
   cv::Ptr<cv::DISOpticalFlow> dis_;
   double scale_ = 1.0;
+  float outsideReach_ = 0.0f;
   FlowMethod method_ = FlowMethod::DisFast;
 };
 

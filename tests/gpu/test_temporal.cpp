@@ -199,18 +199,25 @@ TEST(GpuTemporal, PhasesWarpExactly) {
   p.warmStartPass();
   const cv::Mat got = p.download(Stage::GridPhase), newField = p.download(Stage::Field);
   const cv::Mat want = linearPhases(w, h, angle, move, d);
-  double worst = 0;
-  for (int y = 4; y < h - 4; ++y)
-    for (int x = 4; x < w - 4; ++x) {
+  // Inside, and along the edges the content entered from (x < 2, y > h - 2): there the
+  // source lies past the previous frame's edge and the phases are carried on from it.
+  double worst = 0, worstEdge = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool entered = x < 2 || y > h - 2;
+      if (!entered && (x < 4 || y < 4 || x >= w - 4 || y >= h - 4)) continue;
       const cv::Vec4f a = got.at<cv::Vec4f>(y, x), b = want.at<cv::Vec4f>(y, x);
       const float s = glm::dot(test::vec2At(newField, y, x), t) < 0 ? -1.0f : 1.0f;  // the phase counts along this pixel's field
       for (int k : {2, 3}) {
         // Across the period's wrap too: the taps are unwrapped before they are blended.
-        worst = std::max(worst, static_cast<double>(std::abs(wrapHalf(s * a[k] - b[k], d))));
+        const double e = std::abs(wrapHalf(s * a[k] - b[k], d));
+        (entered ? worstEdge : worst) = std::max(entered ? worstEdge : worst, e);
       }
     }
-  std::printf("[ temporal ] warped phases: worst error %.5f px\n", worst);
+  std::printf("[ temporal ] warped phases: worst error %.5f px inside, %.5f px where the content entered\n", worst,
+              worstEdge);
   EXPECT_LT(worst, 1e-3);
+  EXPECT_LT(worstEdge, 1e-3);
 }
 
 // Warm frames keep the warped grid where the warp did not spoil it (refine_flags.comp):
@@ -240,6 +247,29 @@ TEST(GpuTemporal, StillSceneKeepsItsGrid) {
     else EXPECT_NEAR(p.refinedShare(), 1.0 / period, 0.03);
     EXPECT_GT(kept, static_cast<int>(frame.total() / 2));
   }
+}
+
+// A strip whose source lies past the previous frame's edge takes the grid continued
+// there and is refined (damped, as a rise is): with the content moving right by 1.5 px,
+// every block of the first column is flagged, and nothing else is at the edges the
+// content left.
+TEST(GpuTemporal, StripPastTheEdgeIsRefined) {
+  const cv::Mat frame = pannedFrames(1)[0];
+  const Pipeline::Motion move{cv::Mat(frame.size(), CV_32FC2, cv::Scalar(-1.5, 0)),
+                              cv::Mat(frame.size(), CV_32FC1, cv::Scalar(1))};
+  Pipeline p(PipelineParams{.refineThreshold = 10.0f, .refreshPeriod = 0});
+  p.runFrame(frame, nullptr);
+  p.runFrame(frame, &move);
+  const cv::Mat dist = p.download(Stage::Refine);
+  int firstFlagged = 0, lastFlagged = 0;
+  for (int by = 0; by < dist.rows; ++by) {
+    firstFlagged += dist.at<float>(by, 0) < 0.5f;
+    lastFlagged += dist.at<float>(by, dist.cols - 1) < 0.5f;
+  }
+  std::printf("[ temporal ] content moved 1.5 px right: %d of %d blocks of the first column refined, %d of the last\n",
+              firstFlagged, dist.rows, lastFlagged);
+  EXPECT_EQ(firstFlagged, dist.rows);
+  EXPECT_EQ(lastFlagged, 0);
 }
 
 // Dots and hatching switch with hysteresis on warm frames (render.comp): where the

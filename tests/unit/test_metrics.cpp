@@ -179,3 +179,25 @@ TEST(FieldSingularities, DotsNearKeepsTheDotsWithinTheRadius) {
   EXPECT_LE(near.medianDeviationDeg, 4.0);
   EXPECT_EQ(hedcut::metrics::dotsNear(all, {}, 5.0).measured, 0u);
 }
+
+// The occlusion test: a source past the previous frame's edge is invalid, unless the warm
+// start asked for a reach past it (its grid is carried on that far); inside the frame
+// the reach changes nothing.
+TEST(ConsistencyMask, SourcesPastTheEdgeCountOnlyWithinTheReach) {
+  const cv::Size size(40, 30);
+  const cv::Mat backward(size, CV_32FC2, cv::Scalar(-1.5f, 0.0f)), forward(size, CV_32FC2, cv::Scalar(1.5f, 0.0f));
+  const cv::Mat strict = hedcut::temporal::consistencyMask(backward, forward);
+  const cv::Mat one = hedcut::temporal::consistencyMask(backward, forward, 1.0f);
+  const cv::Mat two = hedcut::temporal::consistencyMask(backward, forward, 2.0f);
+  for (int y = 0; y < size.height; ++y) {
+    EXPECT_EQ(strict.at<float>(y, 0), 0.0f);  // its source at x = -1.5
+    EXPECT_EQ(strict.at<float>(y, 1), 0.0f);  // at -0.5
+    EXPECT_EQ(one.at<float>(y, 0), 0.0f);
+    EXPECT_EQ(one.at<float>(y, 1), 1.0f);
+    EXPECT_EQ(two.at<float>(y, 0), 1.0f);
+    for (int x = 2; x < size.width; ++x) EXPECT_EQ(strict.at<float>(y, x), 1.0f);
+  }
+  // An inconsistent pair stays invalid however far the reach.
+  const cv::Mat wrong(size, CV_32FC2, cv::Scalar(-1.5f, 3.0f));
+  EXPECT_EQ(cv::countNonZero(hedcut::temporal::consistencyMask(wrong, forward, 2.0f)), 0);
+}
