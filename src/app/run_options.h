@@ -76,8 +76,9 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
                  "disocclusions take the full match")
       ->check(finite())->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
   app.add_option("--edge-reach", o.params.edgeReach,
-                 "video: content entering at the frame's edge up to this many spacings d per frame takes the "
-                 "previous grid continued past the edge instead of a new synthesis (0 = a new synthesis)")
+                 "video: content entering at the frame's edge, up to this many spacings d a frame, takes the "
+                 "previous grid continued past the edge, eased in by a damped refinement, instead of a new "
+                 "synthesis (0 = a new synthesis)")
       ->check(finite())->check(CLI::Range(0.0f, 4.0f))->capture_default_str();
   app.add_option("--refresh-period", o.params.refreshPeriod,
                  "video: each block of the kept grid is synthesised again once in this many frames (0 = never)")
