@@ -41,7 +41,8 @@ uniform float uSpacing;
 
 float unwrapNear(float x, float ref, float d) { return x - d * floor((x - ref) / d + 0.5); }
 
-// The previous grid's phases at pixel c, counted along this pixel's direction tc.
+// The previous grid's phases at pixel c, counted along this pixel's direction tc (the
+// twin of phase_common.glsl's, on the previous frame's grid and field).
 vec2 phasesToward(ivec2 c, vec2 tc) {
   vec2 x = texel(uPrevGrid, c).zw;
   return dot(texel(uPrevField, c).xy, tc) < 0.0 ? -x : x;
@@ -81,11 +82,7 @@ void main() {
   ivec2 b = ivec2(base);
   ivec2 taps[4] = ivec2[4](b, b + ivec2(1, 0), b + ivec2(0, 1), b + ivec2(1, 1));
   vec2 ph[4];
-  for (int k = 0; k < 4; ++k) {
-    ivec2 c = clamp(taps[k], ivec2(0), size - 1);
-    vec2 x = texel(uPrevGrid, c).zw;
-    ph[k] = dot(texel(uPrevField, c).xy, tc) < 0.0 ? -x : x;
-  }
+  for (int k = 0; k < 4; ++k) ph[k] = phasesToward(clamp(taps[k], ivec2(0), size - 1), tc);
   int ref = (f.x < 0.5 ? 0 : 1) + (f.y < 0.5 ? 0 : 2);
   vec2 u[4];
   for (int k = 0; k < 4; ++k)
