@@ -18,10 +18,12 @@ vec4 texel(sampler2D s, ivec2 q) { return textureLod(s, (vec2(q) + 0.5) * (1.0 /
 #define REFINE_BLOCK 4
 #define REFINE_MARGIN 1
 #define REFINE_ROWS 3
-// The masked stripe passes run only the REFINE_TILE x REFINE_TILE tiles (one work group
-// each) that refine_tiles.comp listed: on llvmpipe an invocation that returns early costs
-// nearly as much as one that works, so skipping must happen a whole group at a time.
-#define REFINE_TILE 16
+// The masked stripe passes run only the blocks that refine_lists.comp listed, packed
+// REFINE_GROUP_BLOCKS to a 16 x 16 work group: on llvmpipe an invocation that returns
+// early costs nearly as much as one that works, so skipping must happen a whole group at
+// a time, and whole tiles of 16 x 16 pixels ran 1.4 (rows) to 2.4 (match) times the
+// pixels the blocks need on a typical clip (docs/benchmarks.md).
+#define REFINE_GROUP_BLOCKS 16
 
 // Periodic reflection function, §5.2 Eq. (1): S(x) = S(x + d) = min(x, d - x), 0 <= x < d.
 float periodicS(float x, float d) {

@@ -5,11 +5,19 @@
 // the way, so the kept grid around them pulls the new part into phase; the rest is kept.
 uniform int uMasked;
 layout(binding = 3) uniform sampler2D uRefine;
-// The tiles of a masked pass (refine_tiles.comp), dispatched indirectly, a group a tile.
-layout(std430, binding = 2) readonly buffer RefineTiles { uint tileGroups[4]; uvec2 tiles[]; };
+// The blocks of a masked pass (refine_lists.comp), dispatched indirectly, 16 blocks a
+// work group of 16 x 16: invocation i of a group takes pixel i % 16 of the group's block
+// i / 16, so each SIMD row of invocations reads neighbouring pixels. Invocations past the
+// list's end (the last group's) get a pixel outside every image, which every pass's bounds
+// test turns away.
+layout(std430, binding = 2) readonly buffer RefineBlocks { uint blockHeader[4]; uvec2 blocks[]; };
 ivec2 invocationPixel() {
   if (uMasked == 0) return ivec2(gl_GlobalInvocationID.xy);
-  return ivec2(tiles[gl_WorkGroupID.x] * uvec2(REFINE_TILE)) + ivec2(gl_LocalInvocationID.xy);
+  const uint perBlock = uint(REFINE_BLOCK * REFINE_BLOCK);
+  uint i = gl_WorkGroupID.x * uint(REFINE_GROUP_BLOCKS) + gl_LocalInvocationIndex / perBlock;
+  if (i >= blockHeader[3]) return ivec2(1 << 30);
+  uint k = gl_LocalInvocationIndex % perBlock;
+  return ivec2(blocks[i]) * REFINE_BLOCK + ivec2(k % uint(REFINE_BLOCK), k / uint(REFINE_BLOCK));
 }
 float blockDistance(ivec2 p) { return uMasked != 0 ? texel(uRefine, p / REFINE_BLOCK).r : 0.0; }
 // Per block, the match's weight (refine_dist.comp): 1 where a disocclusion or the refresh

@@ -11,7 +11,7 @@ layout(r32f, binding = 0) uniform image2D uRefErr;
 uniform float uSpacing;
 #include "scale_common.glsl"
 #include "phase_common.glsl"
-// Masked: the match's tiles only (refine_tiles.comp), a group a tile.
+// Masked: the match's blocks only (refine_lists.comp), 16 blocks a group.
 #include "refine_common.glsl"
 void main() {
   ivec2 p = invocationPixel();

@@ -104,10 +104,10 @@ void GridStage::init(const gpu::Texture& features, bool distanceStart) {
   init_.dispatch2D(w_, h_);
 }
 
-void GridStage::dispatch(const gpu::ComputeProgram& prog, const gpu::Buffer* tiles) const {
-  if (!tiles) return prog.dispatch2D(w_, h_);
-  prog.storage("RefineTiles", *tiles);
-  prog.dispatchIndirect(*tiles);
+void GridStage::dispatch(const gpu::ComputeProgram& prog, const gpu::Buffer* blocks) const {
+  if (!blocks) return prog.dispatch2D(w_, h_);
+  prog.storage("RefineBlocks", *blocks);
+  prog.dispatchIndirect(*blocks);
 }
 
 void GridStage::copyGridToTmp() const {
@@ -141,18 +141,18 @@ void GridStage::stripes(int pattern, int iterations, const gpu::Texture& field, 
       paper_.sample("uGrid", grid, gpu::Filter::Linear);
       paper_.sample("uField", field);
       paper_.image("uDst", gridTmp, GL_WRITE_ONLY);
-      dispatch(paper_, mask ? &mask->matchTiles : nullptr);
+      dispatch(paper_, mask ? &mask->matchBlocks : nullptr);
     } else {
       rowAvg_.sample("uGrid", grid, gpu::Filter::Linear);
       rowAvg_.sample("uField", field);
       rowAvg_.image("uRows", rows, GL_WRITE_ONLY);
-      dispatch(rowAvg_, mask ? &mask->rowTiles : nullptr);
+      dispatch(rowAvg_, mask ? &mask->rowBlocks : nullptr);
       match_.set("uReseed", reseed);
       match_.sample("uRows", rows, gpu::Filter::Linear);
       match_.sample("uField", field);
       match_.sample("uGrid", grid);
       match_.image("uDst", gridTmp, GL_WRITE_ONLY);
-      dispatch(match_, mask ? &mask->matchTiles : nullptr);
+      dispatch(match_, mask ? &mask->matchBlocks : nullptr);
     }
     std::swap(grid, gridTmp);
   }
@@ -170,7 +170,7 @@ void GridStage::phaseSmooth(const gpu::Texture& field, const RefineMask* mask) {
     smooth_.sample("uGrid", grid);
     smooth_.sample("uField", field);
     smooth_.image("uDst", gridTmp, GL_WRITE_ONLY);
-    dispatch(smooth_, mask ? &mask->matchTiles : nullptr);
+    dispatch(smooth_, mask ? &mask->matchBlocks : nullptr);
     std::swap(grid, gridTmp);
   }
 }

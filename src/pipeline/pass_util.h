@@ -13,8 +13,6 @@ namespace hedcut::detail {
 
 // Side of a refine block in pixels; REFINE_BLOCK in the shaders (common.glsl).
 constexpr int kRefineBlock = 4;
-// REFINE_TILE: the masked stripe passes' tiles, one 16 x 16 work group each.
-constexpr int kRefineTile = 16;
 
 // Every program of programVariants(params), compiled once. Stages look theirs up by key
 // when they are made, never per pass.

@@ -69,7 +69,7 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
       {"refine_flags.comp", ad},
       {"refine_dist.comp", ""},
       {"refine_ref.comp", ad},
-      {"refine_tiles.comp", ""},
+      {"refine_lists.comp", ""},
       {"phase_smooth.comp", ad},
       {"stripe_paper.comp", radius + ad},
       {"stripe_rowavg.comp", radius + ad},

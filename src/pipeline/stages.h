@@ -30,13 +30,13 @@ struct FrameMotion {
 };
 
 // Which pixels a masked (warm-frame) pass updates: block distances to the flagged
-// blocks and their match weights (refine_dist.comp), and the tiles to dispatch
-// (refine_tiles.comp).
+// blocks and their match weights (refine_dist.comp), and the lists of blocks to dispatch
+// (refine_lists.comp).
 struct RefineMask {
   const gpu::Texture& dist;
   const gpu::Texture& strength;
-  const gpu::Buffer& rowTiles;
-  const gpu::Buffer& matchTiles;
+  const gpu::Buffer& rowBlocks;
+  const gpu::Buffer& matchBlocks;
 };
 
 class ToneStage {
@@ -185,7 +185,7 @@ class WarmStage {
   double refinedShare() const;
   void keep();
   FrameMotion motion() const { return {flow, valid}; }
-  RefineMask mask() const { return {refineDist, refineStrength, rowTiles_, matchTiles_}; }
+  RefineMask mask() const { return {refineDist, refineStrength, rowBlocks_, matchBlocks_}; }
 
   gpu::Texture flow, valid, refineFlags, refineDist, refineStrength, refErr, prevRefErr;
 
@@ -193,11 +193,11 @@ class WarmStage {
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
   const gpu::Texture& scale_;
-  const gpu::ComputeProgram &merge_, &flags_, &dist_, &tiles_, &ref_;
-  // The tiles the masked stripe passes run (refine_tiles.comp): the row averages' and the
-  // match's, each (groups x, y, z, pad) then one (x, y) a tile.
-  gpu::Buffer rowTiles_, matchTiles_;
-  int tilesX_ = 0, tilesY_ = 0;
+  const gpu::ComputeProgram &merge_, &flags_, &dist_, &lists_, &ref_;
+  // The blocks the masked stripe passes run (refine_lists.comp): the row averages' and the
+  // match's, each (groups x, y, z, blocks listed) then one (x, y) a block.
+  gpu::Buffer rowBlocks_, matchBlocks_;
+  int blocksX_ = 0, blocksY_ = 0;
   int warmFrames_ = 0;  // warm frames run, the refresh's phase
   int w_ = 0, h_ = 0;
 };

@@ -10,7 +10,7 @@ WarmStage::WarmStage(const Programs& programs, const PipelineParams& params, gpu
       merge_(programs["warm_merge.comp"]),
       flags_(programs["refine_flags.comp"]),
       dist_(programs["refine_dist.comp"]),
-      tiles_(programs["refine_tiles.comp"]),
+      lists_(programs["refine_lists.comp"]),
       ref_(programs["refine_ref.comp"]) {}
 
 void WarmStage::resize(int w, int h) {
@@ -20,13 +20,13 @@ void WarmStage::resize(int w, int h) {
   gpu::ensureTexture(flow, w, h, GL_RG32F);
   for (gpu::Texture* t : {&refineFlags, &refineDist, &refineStrength})
     gpu::ensureTexture(*t, (w + kRefineBlock - 1) / kRefineBlock, (h + kRefineBlock - 1) / kRefineBlock, GL_R32F);
-  const int tx = (w + kRefineTile - 1) / kRefineTile, ty = (h + kRefineTile - 1) / kRefineTile;
-  if (tx != tilesX_ || ty != tilesY_) {
-    tilesX_ = tx;
-    tilesY_ = ty;
-    const size_t bytes = 4 * sizeof(GLuint) + 2 * sizeof(GLuint) * static_cast<size_t>(tx) * static_cast<size_t>(ty);
-    rowTiles_ = gpu::Buffer(bytes);
-    matchTiles_ = gpu::Buffer(bytes);
+  const int bx = refineDist.width(), by = refineDist.height();
+  if (bx != blocksX_ || by != blocksY_) {
+    blocksX_ = bx;
+    blocksY_ = by;
+    const size_t bytes = 4 * sizeof(GLuint) + 2 * sizeof(GLuint) * static_cast<size_t>(bx) * static_cast<size_t>(by);
+    rowBlocks_ = gpu::Buffer(bytes);
+    matchBlocks_ = gpu::Buffer(bytes);
   }
 }
 
@@ -77,13 +77,12 @@ void WarmStage::flag(const gpu::Texture& grid, const gpu::Texture& field) {
   dist_.image("uStrength", refineStrength, GL_WRITE_ONLY);
   dist_.dispatch2D(refineDist.width(), refineDist.height());
   const GLuint reset[4] = {0, 1, 1, 0};
-  rowTiles_.upload(reset, sizeof reset);
-  matchTiles_.upload(reset, sizeof reset);
-  tiles_.set("uTiles", glm::ivec2(tilesX_, tilesY_));
-  tiles_.sample("uRefine", refineDist);
-  tiles_.storage("RowTiles", rowTiles_);
-  tiles_.storage("MatchTiles", matchTiles_);
-  tiles_.dispatch2D(tilesX_, tilesY_);
+  rowBlocks_.upload(reset, sizeof reset);
+  matchBlocks_.upload(reset, sizeof reset);
+  lists_.sample("uRefine", refineDist);
+  lists_.storage("RowBlocks", rowBlocks_);
+  lists_.storage("MatchBlocks", matchBlocks_);
+  lists_.dispatch2D(blocksX_, blocksY_);
 }
 
 void WarmStage::reference(const gpu::Texture& grid, const gpu::Texture& field, bool masked) {
@@ -96,8 +95,8 @@ void WarmStage::reference(const gpu::Texture& grid, const gpu::Texture& field, b
   ref_.sample("uRefine", refineDist);
   ref_.image("uRefErr", refErr, GL_READ_WRITE);
   if (!masked) return ref_.dispatch2D(w_, h_);
-  ref_.storage("RefineTiles", matchTiles_);
-  ref_.dispatchIndirect(matchTiles_);
+  ref_.storage("RefineBlocks", matchBlocks_);
+  ref_.dispatchIndirect(matchBlocks_);
 }
 
 double WarmStage::refinedShare() const {
