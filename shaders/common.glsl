@@ -51,6 +51,13 @@ float hash01(ivec2 p, uint seed) {
   uint h = pcgHash(uint(p.x) ^ pcgHash(uint(p.y) ^ pcgHash(seed)));
   return float(h >> 8) * (1.0 / 16777216.0);
 }
+// The hashed grid start (§5.2's t1 start, and t0's where there is no distance): the
+// grid texel (t0, t1, x0, x1) with both folds in [0, d/2] and the phases equal to them
+// (grid_init.comp; warm_merge.comp's disoccluded pixels).
+vec4 hashedGridStart(ivec2 p, uint seed, float d) {
+  float t0 = 0.5 * d * hash01(p, seed * 2u + 1u), t1 = 0.5 * d * hash01(p, seed * 2u);
+  return vec4(t0, t1, t0, t1);
+}
 
 // Unit eigenvector of the larger eigenvalue of the structure tensor [E F; F G] (§4.2),
 // from whichever of the two closed forms is better conditioned.

@@ -8,6 +8,20 @@ layout(binding = 0) uniform sampler2D uLum;
 layout(rgba16f, binding = 0) uniform writeonly image2D uEtf;  // (tx, ty, |g|, 0)
 layout(std430, binding = 0) buffer MaxMag { uint maxMagBits; };
 shared uint groupMax;
+// WARM (video warm frames, the variant "etf_init.comp#warm"): the start blended with the
+// previous frame's smoothed flow, so the smoothing iterations continue the previous
+// frame's instead of starting over (fewer are needed, and the line map flickers less).
+// The previous tangent is taken at the pixel's source along the backward flow, nearest
+// (a tangent's sign is arbitrary, so four neighbours cannot be blended), turned to agree
+// with this frame's, and mixed with weight uBlend; where the flow is not valid, or the
+// mix vanishes, this frame's own start stays. The gradient magnitude (.z) is always this
+// frame's. (Blended in this pass rather than in one of its own after it: a pass less.)
+#ifdef WARM
+layout(binding = 1) uniform sampler2D uPrevEtf;  // (tx, ty, |g|, e), nearest
+layout(binding = 2) uniform sampler2D uFlow;     // backward flow, pixels
+layout(binding = 3) uniform sampler2D uValid;    // 1 where the flow is consistent
+uniform float uBlend;
+#endif
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uEtf);
@@ -23,6 +37,21 @@ void main() {
     float gy = (v[6] + 2.0 * v[7] + v[8]) - (v[0] + 2.0 * v[1] + v[2]);
     float mag = length(vec2(gx, gy));
     vec2 t = mag > 1e-6 ? vec2(-gy, gx) / mag : vec2(0.0);
+#ifdef WARM
+    if (texel(uValid, p).r >= 0.5) {
+      // The blend starts from the start rounded to half floats as the image store
+      // rounds it on llvmpipe (toward zero), as when the blend was a pass of its own
+      // that read the stored start back: the output stays bit-identical to that version
+      // on the renderer the tests run on (on a GPU that rounds to nearest, it differs
+      // by at most an ulp of a half float here).
+      vec2 cur = uintBitsToFloat(floatBitsToUint(t) & uvec2(0xFFFFE000u));
+      vec2 prev = texel(uPrevEtf, sourcePixel(uFlow, p, size)).xy;
+      if (dot(prev, cur) < 0.0) prev = -prev;
+      vec2 m = mix(cur, prev, uBlend);
+      float n = length(m);
+      if (n > 1e-6) t = m / n;
+    }
+#endif
     imageStore(uEtf, p, vec4(t, mag, 0.0));
     atomicMax(groupMax, floatBitsToUint(mag));
   }

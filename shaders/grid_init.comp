@@ -19,10 +19,11 @@ void main() {
   ivec2 size = imageSize(uGrid);
   if (p.x >= size.x || p.y >= size.y) return;
   vec2 s = uHashOnly != 0 ? vec2(-1.0) : texel(uSeeds, p / uSeedScale).xy;
-  float half_d = 0.5 * uSpacing;
-  float dist = isFeature(texel(uFeatures, p).xy) ? 0.0 : length(s - vec2(p)) / windowScale(p);  // in phase units
-  float t0 = s.x < 0.0 ? half_d * hash01(p, uSeed * 2u + 1u) : periodicS(dist, uSpacing);
-  float t1 = half_d * hash01(p, uSeed * 2u);
+  vec4 g = hashedGridStart(p, uSeed, uSpacing);
+  if (s.x >= 0.0) {
+    float dist = isFeature(texel(uFeatures, p).xy) ? 0.0 : length(s - vec2(p)) / windowScale(p);  // in phase units
+    g.x = g.z = periodicS(dist, uSpacing);
+  }
   // Phases: the start has no side of the grid line, so x = t (synthesis sets them).
-  imageStore(uGrid, p, vec4(t0, t1, t0, t1));
+  imageStore(uGrid, p, g);
 }

@@ -1,11 +1,13 @@
 #version 450
 #include "common.glsl"
-// Warm start (video), after this frame's own field and cold grid start are in place, at
-// each pixel p whose backward flow B is valid (p came from p + B in the previous frame):
+// Warm start (video), after this frame's own field is in place, at each pixel p whose
+// backward flow B is valid (p came from p + B in the previous frame):
 //  - the field tensor is blended with the previous one sampled at p + B (bilinear),
 //    so orientations do not flicker, and the field recomputed from the blend;
 //  - the grid takes the previous grid warped along the backward flow where the flow is
-//    valid, and keeps the cold start (S(distance), hash) at disoccluded pixels;
+//    valid, and the hashed start at disoccluded pixels, which the refinement then pulls
+//    into phase with the kept grid around them (written here rather than by a grid_init
+//    pass over the whole frame first: one pass less a warm frame, the same texels);
 //  - the reference error of refine_flags.comp moves with the grid (nearest);
 //
 // The grid is warped as *phases* x0, x1 (t = S(x)), not as the folded distances t: a
@@ -33,11 +35,12 @@ layout(binding = 4) uniform sampler2D uFlow;         // backward flow, pixels
 layout(binding = 5) uniform sampler2D uPrevField;    // nearest: previous unit tangents
 layout(rgba16f, binding = 0) uniform image2D uTensor;  // read-write: this frame's
 layout(rg16_snorm, binding = 1) uniform writeonly image2D uField;
-layout(rgba32f, binding = 2) uniform image2D uGrid;    // read-write: the cold start
+layout(rgba32f, binding = 2) uniform writeonly image2D uGrid;
 layout(binding = 6) uniform sampler2D uPrevRefErr;   // nearest: refine_ref.comp's reference
 layout(r32f, binding = 3) uniform writeonly image2D uRefErr;
 uniform float uFieldBlend;  // weight of the previous frame's tensor
 uniform float uSpacing;
+uniform uint uSeed;         // the hashed start's (grid_init.comp's)
 
 float unwrapNear(float x, float ref, float d) { return x - d * floor((x - ref) / d + 0.5); }
 
@@ -65,7 +68,10 @@ void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uGrid);
   if (p.x >= size.x || p.y >= size.y) return;
-  if (texel(uValid, p).r < 0.5) return;
+  if (texel(uValid, p).r < 0.5) {
+    imageStore(uGrid, p, hashedGridStart(p, uSeed, uSpacing));
+    return;
+  }
   vec2 q = vec2(p) + texel(uFlow, p).xy;  // source position, pixel-centre units
   vec4 warpedTensor = texture(uPrevTensor, (q + 0.5) / vec2(size));
   vec4 tensor = mix(imageLoad(uTensor, p), warpedTensor, uFieldBlend);

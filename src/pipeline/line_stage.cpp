@@ -10,7 +10,7 @@ LineStage::LineStage(const Programs& programs, const PipelineParams& params, gpu
       params_(params),
       timer_(timer),
       etfInit_(programs["etf_init.comp"]),
-      etfWarm_(programs["etf_warm.comp"]),
+      etfInitWarm_(programs["etf_init.comp#warm"]),
       etfSmooth_(programs["etf_smooth.comp"]),
       etfSmoothFirst_(programs["etf_smooth.comp#first"]),
       etfSmoothY_(programs["etf_smooth.comp#y"]),
@@ -39,18 +39,17 @@ void LineStage::etf(const gpu::Texture& tone, int iterations, const FrameMotion*
   // The gradient is taken on T, not on the raw luminance: Kang et al. smooth the input
   // before the ETF, and on fur and grain the raw gradient's direction is noise, which the
   // isophote pixels would carry into the field (docs/method.md §2).
-  etfInit_.storage("MaxMag", maxMag_);
-  etfInit_.sample("uLum", tone);
-  etfInit_.image("uEtf", etfMap, GL_WRITE_ONLY);
-  etfInit_.dispatch2D(w_, h_);
+  const gpu::ComputeProgram& init = warm ? etfInitWarm_ : etfInit_;
+  init.storage("MaxMag", maxMag_);
+  init.sample("uLum", tone);
+  init.image("uEtf", etfMap, GL_WRITE_ONLY);
   if (warm) {
-    etfWarm_.set("uBlend", params_.fieldBlend);
-    etfWarm_.sample("uPrevEtf", prevEtf);
-    etfWarm_.sample("uFlow", warm->flow);
-    etfWarm_.sample("uValid", warm->valid);
-    etfWarm_.image("uEtf", etfMap, GL_READ_WRITE);
-    etfWarm_.dispatch2D(w_, h_);
+    init.set("uBlend", params_.fieldBlend);
+    init.sample("uPrevEtf", prevEtf);
+    init.sample("uFlow", warm->flow);
+    init.sample("uValid", warm->valid);
   }
+  init.dispatch2D(w_, h_);
   etfSmooth_.set("uEta", params_.etf.eta);
   etfSmoothFirst_.set("uEta", params_.etf.eta);
   etfSmoothY_.set("uEta", params_.etf.eta);

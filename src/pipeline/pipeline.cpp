@@ -52,7 +52,7 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
       {"gauss_blur.comp#lines", shadeBlur},
       {"gauss_blur.comp#lines-y", shadeBlur + unorm16},
       {"etf_init.comp", ""},
-      {"etf_warm.comp", ""},
+      {"etf_init.comp#warm", "#define WARM 1\n"},
       {"etf_smooth.comp", etf},
       {"etf_smooth.comp#first", etf + "#define FIRST_PASS 1\n"},
       {"etf_smooth.comp#y", etf + "#define DST_FORMAT rgba16f\n"},
@@ -341,8 +341,11 @@ cv::Mat Pipeline::process(const cv::Mat& bgr, const Motion* motion, bool video) 
   // less in phase with them (GpuPipeline.OptionsChangeTheRendering). Cold video frames
   // keep one-pixel cells: a clip's first frame is the grid every warm frame inherits,
   // and the long clip's grid figures moved with it (docs/coherence.md).
-  if (!warm) jfaPass(0, video ? 1 : floodCell());
-  gridInitPass(!warm);
+  // Warm frames' disoccluded pixels take the hashed start in the warm start's own pass.
+  if (!warm) {
+    jfaPass(0, video ? 1 : floodCell());
+    gridInitPass();
+  }
   fieldFinish();
   if (warm) {
     warmStartPass();

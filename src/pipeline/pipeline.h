@@ -99,7 +99,7 @@ class Pipeline {
   void upload(const cv::Mat& bgr);
   void tonePass();
   // iterations < 0: the parameters' own (etf.iterations). warm: start from this frame's
-  // gradient blended with the previous frame's flow (shaders/etf_warm.comp; needs
+  // gradient blended with the previous frame's flow (shaders/etf_init.comp, WARM; needs
   // uploadMotion and a kept frame).
   void etfPass(int iterations = -1, bool warm = false);
   // warm: threshold with hysteresis against the previous frame's line map (needs
@@ -121,8 +121,9 @@ class Pipeline {
   void jfaPass(int maxReach = 0, int scale = 1);
   // The cell a still floods: a third of the finest spacing, at least 1 px.
   int floodCell() const;
-  // distanceStart false: t0 from the hash too (video warm frames, whose few cold pixels
-  // take their phase from the kept grid around them).
+  // distanceStart false: t0 from the hash too (what video warm frames' few cold pixels
+  // start from, written by warmStartPass, which takes their phase from the kept grid
+  // around them).
   void gridInitPass(bool distanceStart = true);
   // restartFlat: let flat windows restart from the hash (cold starts; see stripe_common.glsl).
   // masked: update only the pixels near blocks refinePass flagged (video warm frames).

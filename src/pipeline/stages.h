@@ -95,7 +95,7 @@ class LineStage {
  private:
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
-  const gpu::ComputeProgram &etfInit_, &etfWarm_, &etfSmooth_, &etfSmoothFirst_, &etfSmoothY_, &dog_, &flow_, &aa_;
+  const gpu::ComputeProgram &etfInit_, &etfInitWarm_, &etfSmooth_, &etfSmoothFirst_, &etfSmoothY_, &dog_, &flow_, &aa_;
   gpu::Buffer maxMag_;
   int w_ = 0, h_ = 0;
 };

@@ -44,6 +44,7 @@ void WarmStage::merge(const gpu::Texture& prevGrid, const gpu::Texture& prevTens
   ScopedPass pass(timer_, "warm-start");
   merge_.set("uFieldBlend", params_.fieldBlend);
   merge_.set("uSpacing", static_cast<float>(params_.spacing));
+  merge_.set("uSeed", params_.seed);
   merge_.sample("uPrevGrid", prevGrid);
   merge_.sample("uPrevTensor", prevTensor, gpu::Filter::Linear);
   merge_.sample("uValid", valid);
@@ -51,7 +52,7 @@ void WarmStage::merge(const gpu::Texture& prevGrid, const gpu::Texture& prevTens
   merge_.sample("uPrevField", prevField);
   merge_.image("uTensor", tensor, GL_READ_WRITE);
   merge_.image("uField", field, GL_WRITE_ONLY);
-  merge_.image("uGrid", grid, GL_READ_WRITE);
+  merge_.image("uGrid", grid, GL_WRITE_ONLY);
   merge_.sample("uPrevRefErr", prevRefErr);
   merge_.image("uRefErr", refErr, GL_WRITE_ONLY);
   merge_.dispatch2D(w_, h_);
