@@ -10,6 +10,9 @@ layout(binding = 3) uniform sampler2D uRefine;
 // i / 16, so each SIMD row of invocations reads neighbouring pixels. Invocations past the
 // list's end (the last group's) get a pixel outside every image, which every pass's bounds
 // test turns away.
+#if REFINE_GROUP_BLOCKS * REFINE_BLOCK * REFINE_BLOCK != 256
+#error "a masked pass's 16 x 16 work group must hold REFINE_GROUP_BLOCKS blocks exactly"
+#endif
 layout(std430, binding = 2) readonly buffer RefineBlocks { uint blockHeader[4]; uvec2 blocks[]; };
 ivec2 invocationPixel() {
   if (uMasked == 0) return ivec2(gl_GlobalInvocationID.xy);
