@@ -3,7 +3,7 @@
 #include "scale_common.glsl"
 // Structure grid start (§5.2): t0 = S(distance to the nearest feature pixel), by jump
 // flooding; t1 from a seeded hash in [0, d/2]. Without any feature pixel, t0 is hashed
-// too. The seeds may be per uSeedScale x uSeedScale block (video warm frames): the
+// too. The seeds may be per uSeedScale x uSeedScale block (stills: Pipeline::floodCell): the
 // distance is still measured exactly, from this pixel to its block's seed, and is 0 at
 // every feature pixel itself (which warm_merge.comp relies on at line pixels).
 layout(local_size_x = 16, local_size_y = 16) in;
@@ -13,12 +13,11 @@ layout(rgba32f, binding = 0) uniform writeonly image2D uGrid;  // (t0, t1, x0, x
 uniform float uSpacing;
 uniform uint uSeed;
 uniform int uSeedScale;
-uniform int uHashOnly;  // no distance start: t0 hashed too
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uGrid);
   if (p.x >= size.x || p.y >= size.y) return;
-  vec2 s = uHashOnly != 0 ? vec2(-1.0) : texel(uSeeds, p / uSeedScale).xy;
+  vec2 s = texel(uSeeds, p / uSeedScale).xy;
   vec4 g = hashedGridStart(p, uSeed, uSpacing);
   if (s.x >= 0.0) {
     float dist = isFeature(texel(uFeatures, p).xy) ? 0.0 : length(s - vec2(p)) / windowScale(p);  // in phase units

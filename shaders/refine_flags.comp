@@ -32,7 +32,7 @@ uniform float uThreshold;
 // to ease back into a good grid over a few frames instead of popping in one
 // (docs/coherence.md has what it trades). Disocclusions and the refresh take the full match.
 uniform float uRiseWeight;
-// A slow refresh: every warm frame also refines one tile (4 x 4 blocks) in uRefreshPeriod, a different
+// A slow refresh: every warm frame also refines one tile of blocks in uRefreshPeriod, a different
 // one each frame (none when 0), so that each block is synthesised again, pulled into phase
 // by the kept grid around it, once a period: the resampling of many warps otherwise wears
 // a kept lattice's regularity down over hundreds of frames.
@@ -59,9 +59,11 @@ void main() {
       rise += max(gridError(p, size) - texel(uRefErr, p).r, 0.0);
       ++n;
     }
-  // The refresh takes 4 x 4 blocks at a time: isolated blocks would each pull their
-  // dilated rows region (7 x 7 blocks) into the masked passes, and so nearly every block.
-  ivec2 tile = blk / 4;
+  // The refresh takes kRefreshTile x kRefreshTile blocks at a time: isolated blocks would
+  // each pull their dilated rows region (7 x 7 blocks) into the masked passes, and so
+  // nearly every block.
+  const int kRefreshTile = 4;
+  ivec2 tile = blk / kRefreshTile;
   bool refresh = uRefreshPeriod > 0 && (tile.x + 7 * tile.y + uRefreshPhase) % uRefreshPeriod == 0;
   float flag = invalid || refresh ? 1.0 : past || rise > uThreshold * float(max(n, 1)) ? uRiseWeight : 0.0;
   imageStore(uFlags, blk, vec4(flag));

@@ -91,9 +91,8 @@ void GridStage::jfa(const gpu::Texture& features, int maxReach, int scale) {
   }
 }
 
-void GridStage::init(const gpu::Texture& features, bool distanceStart) {
+void GridStage::init(const gpu::Texture& features) {
   ScopedPass pass(timer_, "grid-init");
-  init_.set("uHashOnly", distanceStart ? 0 : 1);
   init_.set("uSpacing", static_cast<float>(params_.spacing));
   init_.set("uSeed", params_.seed);
   init_.set("uSeedScale", seedScale_);

@@ -234,7 +234,7 @@ int Pipeline::floodCell() const {
 
 void Pipeline::jfaPass(int maxReach, int scale) { grid_.jfa(field_.featureMap, maxReach, scale); }
 
-void Pipeline::gridInitPass(bool distanceStart) { grid_.init(field_.featureMap, distanceStart); }
+void Pipeline::gridInitPass() { grid_.init(field_.featureMap); }
 
 void Pipeline::stripePass(int pattern, int iterations, bool restartFlat, bool masked) {
   const detail::RefineMask m = refineMask();

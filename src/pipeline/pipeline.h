@@ -121,10 +121,9 @@ class Pipeline {
   void jfaPass(int maxReach = 0, int scale = 1);
   // The cell a still floods: a third of the finest spacing, at least 1 px.
   int floodCell() const;
-  // distanceStart false: t0 from the hash too (what video warm frames' few cold pixels
-  // start from, written by warmStartPass, which takes their phase from the kept grid
-  // around them).
-  void gridInitPass(bool distanceStart = true);
+  // After jfaPass (stills and cold video frames; warm frames' disoccluded pixels take the
+  // hashed start in warmStartPass).
+  void gridInitPass();
   // restartFlat: let flat windows restart from the hash (cold starts; see stripe_common.glsl).
   // masked: update only the pixels near blocks refinePass flagged (video warm frames).
   void stripePass(int pattern, int iterations, bool restartFlat = true, bool masked = false);

@@ -131,7 +131,7 @@ class GridStage {
             SharedScratch& shared);
   void resize(int w, int h, bool temporal);
   void jfa(const gpu::Texture& features, int maxReach, int scale);
-  void init(const gpu::Texture& features, bool distanceStart);
+  void init(const gpu::Texture& features);
   // mask: update only the pixels near flagged blocks (video warm frames).
   void stripes(int pattern, int iterations, const gpu::Texture& field, bool restartFlat, const RefineMask* mask);
   void phaseSmooth(const gpu::Texture& field, const RefineMask* mask);
