@@ -72,6 +72,19 @@ struct PipelineParams {
   int spacing = 6;               // d, grid spacing in pixels (§5.1)
   int radius = 0;                // r, stripe window radius; 0 means r = d (§5.2)
   int iterations = 5;            // stripe-synthesis passes per pattern (§5.2, §7.2)
+  // Stills: stripe-synthesis passes per pattern at half the resolution (spacing d / 2, radius
+  // r / 2) first, whose grid becomes the start of fineIterations passes at full resolution
+  // in place of `iterations` (not in the paper; docs/method.md §6, grid_fine.comp). The
+  // coarse passes organise the t1 start's noise over twice the reach at a quarter of the
+  // cost: the bundled photos' grids come out better aligned in less time, but on flat
+  // patches the defects the coarse grid leaves stay, and pure hatching at mid-tone missed
+  // the ±0.03 of §6 (docs/quality.md), so it is an option. 0: off. Taken only where
+  // coarseStart() holds: d and r even and at least 6 (at d = 4 the coarse period of 2 px
+  // cannot hold a stripe), the split window, a fixed spacing. Video frames keep
+  // `iterations`: their first frame is the grid every warm frame inherits, measured by the
+  // coherence suite as it is.
+  int coarseIterations = 0;
+  int fineIterations = 2;
   // After synthesis, passes of a phase-preserving 3 x 3 mean of the phases, which removes
   // the match's pixel-scale noise and keeps straight stripes where they are (not in the
   // paper; docs/method.md §6, shaders/phase_smooth.comp). 0: off.
@@ -144,6 +157,11 @@ struct PipelineParams {
   bool grayOutput() const { return ink == std::array<std::uint8_t, 3>{0, 0, 0} && paper == std::array<std::uint8_t, 3>{255, 255, 255}; }
   bool colourOutput() const { return style == Style::Mosaic || !grayOutput(); }
   int effectiveRadius() const { return radius > 0 ? radius : spacing; }
+  bool coarseStart() const {
+    const int r = effectiveRadius();
+    return coarseIterations > 0 && spacing % 2 == 0 && r % 2 == 0 && spacing >= 6 && r >= 6 &&
+           window == StripeWindow::Split && !adaptive.enabled;
+  }
   float effectiveSMax() const { return sMax >= 0.0f ? sMax : sMaxRelative * static_cast<float>(spacing); }
   float effectiveLineScale() const { return lineScale > 0.0f ? lineScale : static_cast<float>(spacing) / 6.0f; }
   // The feature lines' local share of ink is their line map blurred at this sigma (px):

@@ -82,7 +82,16 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
       ->check(CLI::Range(2, 64))->capture_default_str();
   app.add_option("-r,--radius", p.radius, "stripe window radius r; 0 means r = d")
       ->check(CLI::Range(0, 64))->capture_default_str();
-  app.add_option("--iterations", p.iterations, "stripe-synthesis iterations per pattern")
+  app.add_option("--iterations", p.iterations,
+                 "stripe-synthesis iterations per pattern (video frames; stills without the coarse start)")
+      ->check(CLI::Range(0, 100))->capture_default_str();
+  app.add_option("--coarse-iterations", p.coarseIterations,
+                 "stills: stripe-synthesis iterations per pattern at half the resolution first, then --fine-iterations "
+                 "at full resolution in place of --iterations: better aligned grids in less time (not in the paper; "
+                 "taken where d and r are even and at least 6, with the split window and a fixed spacing; 0 = off)")
+      ->check(CLI::Range(0, 100))->capture_default_str();
+  app.add_option("--fine-iterations", p.fineIterations,
+                 "stills: stripe-synthesis iterations per pattern at full resolution after the coarse ones")
       ->check(CLI::Range(0, 100))->capture_default_str();
   app.add_option("--phase-smoothing", p.phaseSmoothing,
                  "passes of a phase-preserving 3 x 3 mean of the grid's phases after synthesis: rounder dots, truer "

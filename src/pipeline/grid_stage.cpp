@@ -19,6 +19,12 @@ GridStage::GridStage(const Programs& programs, const PipelineParams& params, gpu
       match_(programs["stripe_match.comp"]),
       smooth_(programs["phase_smooth.comp"]) {
   if (params.style == Style::Mosaic || params.enhanceDots) intersections_ = &programs["intersections.comp"];
+  if (params.coarseStart()) {
+    coarseRowAvg_ = &programs["stripe_rowavg.comp#coarse"];
+    coarseMatch_ = &programs["stripe_match.comp#coarse"];
+    coarseDown_ = &programs["grid_coarse.comp"];
+    coarseUp_ = &programs["grid_fine.comp"];
+  }
   if (params.enhanceDots) {
     enhancePrime_ = &programs["enhance_prime.comp"];
     enhanceBlend_ = &programs["enhance_blend.comp"];
@@ -42,11 +48,13 @@ void GridStage::resize(int w, int h, bool temporal) {
   // t = d/4 region, a fixed point of the update, spreads from the border; mirroring
   // continues the stripes instead.
   // (`saved` takes the grid's place while the enhancement synthesises on G'.)
-  for (gpu::Texture* t : {&grid, &gridTmp, &rows, &saved}) {
-    if (t->id() == 0) continue;
-    glTextureParameteri(t->id(), GL_TEXTURE_WRAP_S, GL_MIRRORED_REPEAT);
-    glTextureParameteri(t->id(), GL_TEXTURE_WRAP_T, GL_MIRRORED_REPEAT);
-  }
+  for (gpu::Texture* t : {&grid, &gridTmp, &rows, &saved}) mirror(*t);
+}
+
+void GridStage::mirror(const gpu::Texture& t) {
+  if (t.id() == 0) return;
+  glTextureParameteri(t.id(), GL_TEXTURE_WRAP_S, GL_MIRRORED_REPEAT);
+  glTextureParameteri(t.id(), GL_TEXTURE_WRAP_T, GL_MIRRORED_REPEAT);
 }
 
 void GridStage::jfa(const gpu::Texture& features, int maxReach, int scale) {
@@ -119,42 +127,85 @@ void GridStage::stripes(int pattern, int iterations, const gpu::Texture& field, 
                         const RefineMask* mask) {
   ScopedPass pass(timer_, pattern == 0 ? "stripe-t0" : "stripe-t1");
   if (mask && iterations > 0) copyGridToTmp();
-  const bool paper = params_.window == StripeWindow::Paper;
-  for (const gpu::ComputeProgram* p : {paper ? &paper_ : &rowAvg_, paper ? &paper_ : &match_}) {
-    p->set("uPattern", pattern);
-    p->set("uMasked", mask ? 1 : 0);
-    bindWindowScale(*p, params_, scale_);
-    if (mask) {
-      p->sample("uRefine", mask->dist);
-      p->sample("uRefineStrength", mask->strength);
-    }
+  if (params_.window == StripeWindow::Paper) {
+    paperStripes(pattern, iterations, field, restartFlat, mask);
+    return;
   }
+  synthesise({rowAvg_, match_, grid, gridTmp, rows, field, w_, h_}, pattern, iterations, restartFlat, mask);
+}
+
+// Flat windows restart from the hash in the first half of the iterations only, so the
+// restarted pixels have the second half to organise (stripe_common.glsl).
+unsigned GridStage::reseedSalt(int pattern, int it, int iterations, bool restartFlat) const {
+  return restartFlat && 2 * it < iterations - 1
+      ? (params_.seed * 7919u + static_cast<unsigned>(pattern) * 131u + static_cast<unsigned>(it)) | 1u
+      : 0u;
+}
+
+void GridStage::bindStripeCommon(const gpu::ComputeProgram& p, int pattern, const RefineMask* mask) const {
+  p.set("uPattern", pattern);
+  p.set("uMasked", mask ? 1 : 0);
+  bindWindowScale(p, params_, scale_);
+  if (mask) {
+    p.sample("uRefine", mask->dist);
+    p.sample("uRefineStrength", mask->strength);
+  }
+}
+
+void GridStage::paperStripes(int pattern, int iterations, const gpu::Texture& field, bool restartFlat,
+                             const RefineMask* mask) {
+  bindStripeCommon(paper_, pattern, mask);
   for (int it = 0; it < iterations; ++it) {
-    // Flat windows restart from the hash in the first half of the iterations only, so
-    // the restarted pixels have the second half to organise (stripe_common.glsl).
-    const unsigned reseed = restartFlat && 2 * it < iterations - 1
-        ? (params_.seed * 7919u + static_cast<unsigned>(pattern) * 131u + static_cast<unsigned>(it)) | 1u
-        : 0u;
-    if (paper) {
-      paper_.set("uReseed", reseed);
-      paper_.sample("uGrid", grid, gpu::Filter::Linear);
-      paper_.sample("uField", field);
-      paper_.image("uDst", gridTmp, GL_WRITE_ONLY);
-      dispatch(paper_, mask ? &mask->matchBlocks : nullptr);
-    } else {
-      rowAvg_.sample("uGrid", grid, gpu::Filter::Linear);
-      rowAvg_.sample("uField", field);
-      rowAvg_.image("uRows", rows, GL_WRITE_ONLY);
-      dispatch(rowAvg_, mask ? &mask->rowBlocks : nullptr);
-      match_.set("uReseed", reseed);
-      match_.sample("uRows", rows, gpu::Filter::Linear);
-      match_.sample("uField", field);
-      match_.sample("uGrid", grid);
-      match_.image("uDst", gridTmp, GL_WRITE_ONLY);
-      dispatch(match_, mask ? &mask->matchBlocks : nullptr);
-    }
+    paper_.set("uReseed", reseedSalt(pattern, it, iterations, restartFlat));
+    paper_.sample("uGrid", grid, gpu::Filter::Linear);
+    paper_.sample("uField", field);
+    paper_.image("uDst", gridTmp, GL_WRITE_ONLY);
+    dispatch(paper_, mask ? &mask->matchBlocks : nullptr);
     std::swap(grid, gridTmp);
   }
+}
+
+void GridStage::synthesise(const Level& level, int pattern, int iterations, bool restartFlat, const RefineMask* mask) {
+  for (const gpu::ComputeProgram* p : {&level.rowAvg, &level.match}) bindStripeCommon(*p, pattern, mask);
+  auto run = [&](const gpu::ComputeProgram& prog, const gpu::Buffer* blocks) {
+    if (mask) dispatch(prog, blocks);
+    else prog.dispatch2D(level.w, level.h);
+  };
+  for (int it = 0; it < iterations; ++it) {
+    level.rowAvg.sample("uGrid", level.grid, gpu::Filter::Linear);
+    level.rowAvg.sample("uField", level.field);
+    level.rowAvg.image("uRows", level.rows, GL_WRITE_ONLY);
+    run(level.rowAvg, mask ? &mask->rowBlocks : nullptr);
+    level.match.set("uReseed", reseedSalt(pattern, it, iterations, restartFlat));
+    level.match.sample("uRows", level.rows, gpu::Filter::Linear);
+    level.match.sample("uField", level.field);
+    level.match.sample("uGrid", level.grid);
+    level.match.image("uDst", level.tmp, GL_WRITE_ONLY);
+    run(level.match, mask ? &mask->matchBlocks : nullptr);
+    std::swap(level.grid, level.tmp);
+  }
+}
+
+void GridStage::coarseStart(const gpu::Texture& field, int iterations) {
+  if (!coarseDown_) throw gpu::GlError("GridStage::coarseStart: not compiled for these settings");
+  ScopedPass pass(timer_, "stripe-coarse");
+  const int cw = (w_ + 1) / 2, ch = (h_ + 1) / 2;
+  // Held for this pass only: a quarter of the full-resolution grid's texels each.
+  gpu::Texture cGrid(cw, ch, GL_RGBA32F), cTmp(cw, ch, GL_RGBA32F), cRows(cw, ch, GL_R16F), cField(cw, ch, GL_RG16_SNORM);
+  for (const gpu::Texture* t : {&cGrid, &cTmp, &cRows}) mirror(*t);
+  coarseDown_->sample("uGrid", grid);
+  coarseDown_->sample("uField", field);
+  coarseDown_->image("uCoarseGrid", cGrid, GL_WRITE_ONLY);
+  coarseDown_->image("uCoarseField", cField, GL_WRITE_ONLY);
+  coarseDown_->dispatch2D(cw, ch);
+  const Level level{*coarseRowAvg_, *coarseMatch_, cGrid, cTmp, cRows, cField, cw, ch};
+  synthesise(level, 0, iterations, true, nullptr);
+  synthesise(level, 1, iterations, true, nullptr);
+  coarseUp_->set("uSpacing", static_cast<float>(params_.spacing));
+  coarseUp_->sample("uCoarseGrid", cGrid);
+  coarseUp_->sample("uCoarseField", cField);
+  coarseUp_->image("uGrid", grid, GL_WRITE_ONLY);
+  coarseUp_->dispatch2D(w_, h_);
 }
 
 void GridStage::phaseSmooth(const gpu::Texture& field, const RefineMask* mask) {

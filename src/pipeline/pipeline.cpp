@@ -91,6 +91,15 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   }
   if (params.adaptive.enabled)
     add("gauss_blur.comp#spacing", define("HALF", detail::gaussianRadius(static_cast<float>(params.spacing))));
+  if (params.coarseStart()) {
+    // The half-resolution synthesis: its own spacing and radius, so its own generated match.
+    const int cd = params.spacing / 2, cr = params.effectiveRadius() / 2;
+    const std::string coarse = define("RADIUS", cr) + define("SPACING", cd) + unrolledMatchSource(cd, cr);
+    add("stripe_rowavg.comp#coarse", coarse);
+    add("stripe_match.comp#coarse", coarse);
+    add("grid_coarse.comp", "");
+    add("grid_fine.comp", "");
+  }
   if (params.toneFitRounds > 0) {
     add("tone_fit.comp", "");
     add("gauss_decimate.comp", define("HALF", detail::gaussianRadius(params.toneFitSigma())));
@@ -241,6 +250,8 @@ void Pipeline::stripePass(int pattern, int iterations, bool restartFlat, bool ma
   grid_.stripes(pattern, iterations, field_.field, restartFlat, masked ? &m : nullptr);
 }
 
+void Pipeline::coarseStartPass() { grid_.coarseStart(field_.field, params_.coarseIterations); }
+
 void Pipeline::phaseSmoothPass(bool masked) {
   const detail::RefineMask m = refineMask();
   grid_.phaseSmooth(field_.field, masked ? &m : nullptr);
@@ -351,7 +362,11 @@ cv::Mat Pipeline::process(const cv::Mat& bgr, const Motion* motion, bool video) 
     warmStartPass();
     refinePass();
   }
-  const int n = warm ? params_.warmIterations : params_.iterations;
+  // Stills synthesise at half the resolution first, and fewer passes at full resolution
+  // finish the grid (PipelineParams::coarseIterations).
+  const bool coarse = !video && params_.coarseStart();
+  if (coarse) coarseStartPass();
+  const int n = warm ? params_.warmIterations : coarse ? params_.fineIterations : params_.iterations;
   stripePass(0, n, !warm, warm);
   stripePass(1, n, !warm, warm);
   phaseSmoothPass(warm);

@@ -129,6 +129,9 @@ class Pipeline {
   void stripePass(int pattern, int iterations, bool restartFlat = true, bool masked = false);
   // params.phaseSmoothing passes of the phase-preserving 3 x 3 mean
   // (shaders/phase_smooth.comp); masked: only the pixels the masked stripePass updated.
+  // Stills with PipelineParams::coarseStart: synthesis at half the resolution first, as the
+  // full-resolution iterations' start (after the grid start and the field).
+  void coarseStartPass();
   void phaseSmoothPass(bool masked = false);
   // Dot-shape enhancement (§6.4) when params.enhanceDots: the grid to render, from the
   // grid's intersections; the grid itself (what video warps) is left as synthesised.

@@ -135,6 +135,11 @@ class GridStage {
   // mask: update only the pixels near flagged blocks (video warm frames).
   void stripes(int pattern, int iterations, const gpu::Texture& field, bool restartFlat, const RefineMask* mask);
   void phaseSmooth(const gpu::Texture& field, const RefineMask* mask);
+  // Coarse-to-fine start on stills (PipelineParams::coarseStart): the grid start taken to
+  // half the resolution, `iterations` of each pattern synthesised there at d / 2 and r / 2,
+  // and the result brought back as the full-resolution start (grid_coarse.comp,
+  // grid_fine.comp).
+  void coarseStart(const gpu::Texture& field, int iterations);
   // The grid's intersections as a feature map (.z = 1) for the flooding, with their
   // sub-pixel places in .xy (intersections.comp): the mosaic and the enhancement only.
   void intersections(const gpu::Texture& field);
@@ -157,6 +162,19 @@ class GridStage {
   // Masked updates leave the kept pixels unwritten, so both ping-pong textures must hold
   // them: the target starts as a copy.
   void copyGridToTmp() const;
+  // One resolution's split-window synthesis: its programs, grid ping-pong, rows, field, size.
+  struct Level {
+    const gpu::ComputeProgram &rowAvg, &match;
+    gpu::Texture &grid, &tmp, &rows;
+    const gpu::Texture& field;
+    int w, h;
+  };
+  void synthesise(const Level& level, int pattern, int iterations, bool restartFlat, const RefineMask* mask);
+  void paperStripes(int pattern, int iterations, const gpu::Texture& field, bool restartFlat, const RefineMask* mask);
+  void bindStripeCommon(const gpu::ComputeProgram& p, int pattern, const RefineMask* mask) const;
+  unsigned reseedSalt(int pattern, int it, int iterations, bool restartFlat) const;
+  // Mirrored wrapping for the textures the stripe windows read past the border (resize).
+  static void mirror(const gpu::Texture& t);
 
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
@@ -165,6 +183,8 @@ class GridStage {
   // Compiled only for the settings that run them (null otherwise): the mosaic and the
   // enhancement.
   const gpu::ComputeProgram *intersections_ = nullptr, *enhancePrime_ = nullptr, *enhanceBlend_ = nullptr;
+  const gpu::ComputeProgram *coarseRowAvg_ = nullptr, *coarseMatch_ = nullptr, *coarseDown_ = nullptr,
+                           *coarseUp_ = nullptr;  // coarseStart only
   int seedScale_ = 1;
   int w_ = 0, h_ = 0;
 };

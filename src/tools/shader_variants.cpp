@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
       p.tone.background = hedcut::Background::Paper;
       p.enhanceDots = true;
       p.adaptive.enabled = adaptive;
+      p.coarseIterations = 5;  // the coarse start's programs, where coarseStart() takes them
       for (const hedcut::ProgramVariant& v : hedcut::programVariants(p)) {
         std::string name = v.key;
         for (char& c : name)

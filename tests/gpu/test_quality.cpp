@@ -31,3 +31,27 @@ TEST(GpuQuality, BundledPhotosMeetTheTargets) {
     EXPECT_GE(psnr, 22.0) << name;
   }
 }
+
+// The coarse-to-fine start (PipelineParams::coarseIterations, an option): on the bundled
+// photos its grid is better aligned than the default's, with the spacing and tone targets
+// still held (docs/quality.md has the figures).
+TEST(GpuQuality, CoarseStartAlignsPhotosBetter) {
+  for (const char* name : {"chelsea.png", "coffee.png"}) {
+    const cv::Mat bgr = cv::imread(std::string(HEDCUT_CLIPS_DIR) + "/" + name, cv::IMREAD_COLOR);
+    ASSERT_FALSE(bgr.empty()) << name;
+    const PipelineParams coarse{.coarseIterations = 5};
+    ASSERT_TRUE(coarse.coarseStart());
+    PipelineParams dots = coarse;
+    dots.sMax = 100.0f;
+    dots.drawLines = false;
+    const auto st = metrics::measureDots(Pipeline(dots).run(bgr), 6.0);
+    const auto base = metrics::measureDots(Pipeline(PipelineParams{.sMax = 100.0f, .drawLines = false}).run(bgr), 6.0);
+    const double psnr = metrics::blurredPsnr(Pipeline(coarse).run(bgr), metrics::luminance(bgr), 4.0);
+    std::printf("[ quality  ] %-12s coarse start: alignment %.2f deg (default %.2f), spacing CV %.3f, tone PSNR %.2f dB\n",
+                name, st.medianDeviationDeg, base.medianDeviationDeg, st.spacingCv, psnr);
+    EXPECT_GT(st.measured, 500u) << name;
+    EXPECT_LT(st.medianDeviationDeg, base.medianDeviationDeg - 0.5) << name;
+    EXPECT_LE(st.spacingCv, 0.12) << name;
+    EXPECT_GE(psnr, 22.0) << name;
+  }
+}
