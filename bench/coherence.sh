@@ -41,6 +41,7 @@ CLIPS=(
   "street|$VTEST|--width 768 --height 576 --frames 48 --fps 10|a static camera, pedestrians walking (small movers)"
   "night|$ROOT/clips/city.mp4|--width 320 --height 180 --frames 75 --fps 25|a night time-lapse with camera motion: low light, flickering lights"
   "fade|$DOG|--width 640 --height 360 --frames 40 --fps 30 --fade 0.8|a dog's face, phone video, fading to 20 % brightness"
+  "turn|$ROOT/clips/chelsea.png|--width 320 --height 240 --frames 60 --fps 25 --spin 1.5 --dx 0 --scale 1.2 --x0 40 --y0 20|a still turning 1.5° a frame about the centre (rendered): sustained rotation"
 )
 
 {
@@ -50,8 +51,11 @@ CLIPS=(
 for entry in "${CLIPS[@]}"; do
   IFS='|' read -r name src args what <<<"$entry"
   clip="$C/clips/$name.mkv"
+  # A clip is cut from its source; a still (the rendered turn) is moved by make-clip itself.
+  video=--video
+  [[ "$src" == *.png ]] && video=
   # shellcheck disable=SC2086
-  [ -f "$clip" ] || "$MK" "$src" "$clip" --video --crf 18 $args >/dev/null
+  [ -f "$clip" ] || "$MK" "$src" "$clip" $video --crf 18 $args >/dev/null
   if [ "${REUSE:-0}" != 1 ] || [ ! -f "$C/out/$name-cold.mkv" ]; then
     rm -f "$C/out/$name-warm.mkv" "$C/out/$name-cold.mkv"
     "$H" "$clip" -o "$C/out/$name-warm.mkv" -y --quiet

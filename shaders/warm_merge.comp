@@ -39,6 +39,7 @@ layout(rgba32f, binding = 2) uniform writeonly image2D uGrid;
 layout(binding = 6) uniform sampler2D uPrevRefErr;   // nearest: refine_ref.comp's reference
 layout(r32f, binding = 3) uniform writeonly image2D uRefErr;
 uniform float uFieldBlend;  // weight of the previous frame's tensor
+uniform int uTurnReach;     // px: the flow's curl is taken over this reach (0: not turned)
 uniform float uSpacing;
 uniform uint uSeed;         // the hashed start's (grid_init.comp's)
 
@@ -74,6 +75,21 @@ void main() {
   }
   vec2 q = vec2(p) + texel(uFlow, p).xy;  // source position, pixel-centre units
   vec4 warpedTensor = texture(uPrevTensor, (q + 0.5) / vec2(size));
+  // Turned with the picture (PipelineParams::fieldTurnReach): bilinear sampling carries a
+  // tensor to its new place but not to its new orientation, so on a turning picture the
+  // warped field lagged the content the warped phases follow, the more the heavier its
+  // blend. The local rotation is the backward flow B's curl over ±uTurnReach px: a turn by
+  // theta from the previous frame to this one gives dBx/dy - dBy/dx = 2 sin theta. (Its
+  // full Jacobian, stretch and shear too, was noisier: docs/coherence.md.)
+  if (uTurnReach > 0) {
+    ivec2 rx = ivec2(uTurnReach, 0), ry = ivec2(0, uTurnReach);
+    float dBxdy = texel(uFlow, clamp(p + ry, ivec2(0), size - 1)).x - texel(uFlow, clamp(p - ry, ivec2(0), size - 1)).x;
+    float dBydx = texel(uFlow, clamp(p + rx, ivec2(0), size - 1)).y - texel(uFlow, clamp(p - rx, ivec2(0), size - 1)).y;
+    float w = 0.25 * (dBxdy - dBydx) / float(uTurnReach);
+    mat2 R = mat2(cos(w), sin(w), -sin(w), cos(w));
+    mat2 T = R * mat2(warpedTensor.x, warpedTensor.y, warpedTensor.y, warpedTensor.z) * transpose(R);
+    warpedTensor.xyz = vec3(T[0][0], T[0][1], T[1][1]);
+  }
   vec4 tensor = mix(imageLoad(uTensor, p), warpedTensor, uFieldBlend);
   imageStore(uTensor, p, tensor);
   vec2 tc = majorEigenvector(tensor.x, tensor.y, tensor.z);

@@ -44,7 +44,7 @@ struct EtfParams {
   int radius = 5;        // mu, the neighbourhood radius
   int iterations = 3;    // 2 to 3 in Kang et al.
   int warmIterations = 1;  // video frames, which start from the previous frame's flow
-                           // blended in (shaders/etf_warm.comp, docs/video.md)
+                           // blended in (etf_init.comp#warm, PipelineParams::etfBlend)
   float eta = 1.0f;      // magnitude-weight steepness
 };
 
@@ -124,7 +124,16 @@ struct PipelineParams {
   std::uint32_t seed = 1;        // hash seed for the t1 start
   bool drawLines = true;         // feature lines on top (§3)
   int warmIterations = 4;        // video: stripe iterations per pattern on the refined part of a warped grid
-  float fieldBlend = 0.5f;       // video: weight of the warped previous field tensor and ETF
+  // video: the weights of the warped previous field tensor and ETF in each frame's own
+  // (where the flow is valid). Heavier blends (0.95, with fieldTurnReach 8) jitter less on
+  // the coherence suite's real clips, but a segmented conversion's warm-up of 8 frames no
+  // longer settles the field before its seam (docs/coherence.md), so 0.5 stays the default.
+  float fieldBlend = 0.5f;
+  float etfBlend = 0.5f;
+  // video: the warped previous field tensor is turned by the flow's local rotation, its curl
+  // over ±this many px (warm_merge.comp): bilinear sampling moves a tensor without turning
+  // it, and with a heavy blend a turning picture's field lagged (docs/coherence.md). 0: off.
+  int fieldTurnReach = 0;
   // video: a 4 x 4 block of the warped grid is synthesised again where its phase-gradient
   // error (off the field's unit normal and tangent) rose by more than this, in phase per
   // pixel over the block, since it was last synthesised; elsewhere the warped grid is kept

@@ -63,8 +63,16 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
       ->check(CLI::IsMember({"quiet", "error", "warning", "info"}))->capture_default_str();
   app.add_option("--warm-iterations", o.params.warmIterations, "video: stripe iterations from the warped previous grid")
       ->check(CLI::Range(0, 100))->capture_default_str();
-  app.add_option("--field-blend", o.params.fieldBlend, "video: weight of the warped previous field tensors and edge flow (0 = none)")
+  app.add_option("--field-blend", o.params.fieldBlend, "video: weight of the warped previous field tensors (0 = none)")
       ->check(finite())->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
+  app.add_option("--etf-blend", o.params.etfBlend,
+                 "video: weight of the warped previous edge tangent flow in each frame's start (0 = none)")
+      ->check(finite())->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
+  app.add_option("--field-turn", o.params.fieldTurnReach,
+                 "video: turn the warped previous field by the flow's local rotation, measured over this many px "
+                 "(0 = off): a turning picture's field then turns with it, so that heavier --field-blend values "
+                 "do not lag")
+      ->check(CLI::Range(0, 64))->capture_default_str();
   app.add_option("--refine-threshold", o.params.refineThreshold,
                  "video: re-synthesise a 4 x 4 block of the warped grid only where its phase-gradient error rose by "
                  "more than this (phase per pixel, block mean) since it was last synthesised, or its flow is not "

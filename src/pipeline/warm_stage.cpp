@@ -43,6 +43,7 @@ void WarmStage::merge(const gpu::Texture& prevGrid, const gpu::Texture& prevTens
                       const gpu::Texture& tensor, const gpu::Texture& field, const gpu::Texture& grid) {
   ScopedPass pass(timer_, "warm-start");
   merge_.set("uFieldBlend", params_.fieldBlend);
+  merge_.set("uTurnReach", params_.fieldTurnReach);
   merge_.set("uSpacing", static_cast<float>(params_.spacing));
   merge_.set("uSeed", params_.seed);
   merge_.sample("uPrevGrid", prevGrid);

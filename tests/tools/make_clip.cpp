@@ -177,6 +177,7 @@ int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps
 int main(int argc, char** argv) {
   std::string image, out;
   int width = 320, height = 240, count = 30, fps = 25, crf = 18;
+  double spin = 0.0;
   double dx = 2.0, dy = 0.0, zoom = 0.0, x0 = 0.0, y0 = 0.0, fade = 0.0, scale = 1.0;
   bool audio = false, fromVideo = false, vfr = false, audioOnly = false, pcm = false;
   int skip = 0, cutAt = 0;
@@ -191,6 +192,7 @@ int main(int argc, char** argv) {
   app.add_option("--dx", dx, "pan per frame, pixels");
   app.add_option("--dy", dy);
   app.add_option("--zoom", zoom, "scale change per frame (0.01 = 1 %)");
+  app.add_option("--spin", spin, "rotation per frame about the frame's centre, degrees (counter-clockwise)");
   app.add_option("--scale", scale, "magnify the still by this much (frame pixels per source pixel)")
       ->check(CLI::Range(0.01, 100.0));
   app.add_option("--x0", x0);
@@ -253,6 +255,15 @@ int main(int argc, char** argv) {
     // Frame pixel (x, y) shows source pixel (x0 + i dx + x / s, y0 + i dy + y / s).
     const double s = (1.0 + zoom * i) * scale;
     cv::Mat m = (cv::Mat_<double>(2, 3) << s, 0, -s * (x0 + i * dx), 0, s, -s * (y0 + i * dy));
+    if (spin != 0.0) {
+      // Then turned about the frame's centre: the rotation composed after the pan and zoom.
+      const cv::Mat r = cv::getRotationMatrix2D(cv::Point2f(0.5f * static_cast<float>(width), 0.5f * static_cast<float>(height)), spin * i, 1.0);
+      cv::Mat r3 = cv::Mat::eye(3, 3, CV_64F), m3 = cv::Mat::eye(3, 3, CV_64F);
+      r.copyTo(r3.rowRange(0, 2));
+      m.copyTo(m3.rowRange(0, 2));
+      const cv::Mat rm = r3 * m3;
+      m = rm.rowRange(0, 2).clone();
+    }
     cv::Mat f;
     cv::warpAffine(!second.empty() && i >= cutAt ? second : src, f, m, cv::Size(width, height), cv::INTER_CUBIC,
                    cv::BORDER_REFLECT);
