@@ -111,8 +111,8 @@ void GridStage::init(const gpu::Texture& features) {
   init_.dispatch2D(w_, h_);
 }
 
-void GridStage::dispatch(const gpu::ComputeProgram& prog, const gpu::Buffer* blocks) const {
-  if (!blocks) return prog.dispatch2D(w_, h_);
+void GridStage::dispatch(const gpu::ComputeProgram& prog, const gpu::Buffer* blocks, int w, int h) const {
+  if (!blocks) return prog.dispatch2D(w, h);
   prog.storage("RefineBlocks", *blocks);
   prog.dispatchIndirect(*blocks);
 }
@@ -160,28 +160,24 @@ void GridStage::paperStripes(int pattern, int iterations, const gpu::Texture& fi
     paper_.sample("uGrid", grid, gpu::Filter::Linear);
     paper_.sample("uField", field);
     paper_.image("uDst", gridTmp, GL_WRITE_ONLY);
-    dispatch(paper_, mask ? &mask->matchBlocks : nullptr);
+    dispatch(paper_, mask ? &mask->matchBlocks : nullptr, w_, h_);
     std::swap(grid, gridTmp);
   }
 }
 
 void GridStage::synthesise(const Level& level, int pattern, int iterations, bool restartFlat, const RefineMask* mask) {
   for (const gpu::ComputeProgram* p : {&level.rowAvg, &level.match}) bindStripeCommon(*p, pattern, mask);
-  auto run = [&](const gpu::ComputeProgram& prog, const gpu::Buffer* blocks) {
-    if (mask) dispatch(prog, blocks);
-    else prog.dispatch2D(level.w, level.h);
-  };
   for (int it = 0; it < iterations; ++it) {
     level.rowAvg.sample("uGrid", level.grid, gpu::Filter::Linear);
     level.rowAvg.sample("uField", level.field);
     level.rowAvg.image("uRows", level.rows, GL_WRITE_ONLY);
-    run(level.rowAvg, mask ? &mask->rowBlocks : nullptr);
+    dispatch(level.rowAvg, mask ? &mask->rowBlocks : nullptr, level.w, level.h);
     level.match.set("uReseed", reseedSalt(pattern, it, iterations, restartFlat));
     level.match.sample("uRows", level.rows, gpu::Filter::Linear);
     level.match.sample("uField", level.field);
     level.match.sample("uGrid", level.grid);
     level.match.image("uDst", level.tmp, GL_WRITE_ONLY);
-    run(level.match, mask ? &mask->matchBlocks : nullptr);
+    dispatch(level.match, mask ? &mask->matchBlocks : nullptr, level.w, level.h);
     std::swap(level.grid, level.tmp);
   }
 }
@@ -220,7 +216,7 @@ void GridStage::phaseSmooth(const gpu::Texture& field, const RefineMask* mask) {
     smooth_.sample("uGrid", grid);
     smooth_.sample("uField", field);
     smooth_.image("uDst", gridTmp, GL_WRITE_ONLY);
-    dispatch(smooth_, mask ? &mask->matchBlocks : nullptr);
+    dispatch(smooth_, mask ? &mask->matchBlocks : nullptr, w_, h_);
     std::swap(grid, gridTmp);
   }
 }

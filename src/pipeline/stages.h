@@ -157,8 +157,8 @@ class GridStage {
   gpu::Texture prime, enhanced, saved;   // enhancement: G', the result, G set aside
 
  private:
-  // Over the whole frame, or (masked) over the blocks listed in `blocks`.
-  void dispatch(const gpu::ComputeProgram& prog, const gpu::Buffer* blocks) const;
+  // Over the whole w x h level, or (masked) over the blocks listed in `blocks`.
+  void dispatch(const gpu::ComputeProgram& prog, const gpu::Buffer* blocks, int w, int h) const;
   // Masked updates leave the kept pixels unwritten, so both ping-pong textures must hold
   // them: the target starts as a copy.
   void copyGridToTmp() const;

@@ -10,6 +10,21 @@
 
 using namespace hedcut;
 
+namespace {
+
+// The dots of a photo's pure-stippling rendering without lines, otherwise with `params`.
+metrics::DotStats stippleDots(const cv::Mat& bgr, PipelineParams params) {
+  params.sMax = 100.0f;
+  params.drawLines = false;
+  return metrics::measureDots(Pipeline(params).run(bgr), 6.0);
+}
+// The tone PSNR of a photo's rendering with `params` (lines on by default).
+double tonePsnr(const cv::Mat& bgr, const PipelineParams& params) {
+  return metrics::blurredPsnr(Pipeline(params).run(bgr), metrics::luminance(bgr), 4.0);
+}
+
+}  // namespace
+
 // The quality the paper claims, on the bundled photos at the default settings:
 //  - alignment: median deviation of the four-neighbour gaps from 90 deg <= 8 deg
 //    (blue-noise or Lloyd stippling gives about 30 deg), on a --no-lines --smax 100
@@ -21,8 +36,8 @@ TEST(GpuQuality, BundledPhotosMeetTheTargets) {
   for (const char* name : {"chelsea.png", "coffee.png"}) {
     const cv::Mat bgr = cv::imread(std::string(HEDCUT_CLIPS_DIR) + "/" + name, cv::IMREAD_COLOR);
     ASSERT_FALSE(bgr.empty()) << name;
-    const double psnr = metrics::blurredPsnr(Pipeline(PipelineParams{}).run(bgr), metrics::luminance(bgr), 4.0);
-    const auto st = metrics::measureDots(Pipeline(PipelineParams{.sMax = 100.0f, .drawLines = false}).run(bgr), 6.0);
+    const double psnr = tonePsnr(bgr, PipelineParams{});
+    const auto st = stippleDots(bgr, PipelineParams{});
     std::printf("[ quality  ] %-12s alignment %.2f deg (%zu of %zu dots), spacing CV %.3f, tone PSNR %.2f dB\n", name,
                 st.medianDeviationDeg, st.measured, st.dots, st.spacingCv, psnr);
     EXPECT_GT(st.measured, 500u) << name;
@@ -41,12 +56,9 @@ TEST(GpuQuality, CoarseStartAlignsPhotosBetter) {
     ASSERT_FALSE(bgr.empty()) << name;
     const PipelineParams coarse{.coarseIterations = 5};
     ASSERT_TRUE(coarse.coarseStart());
-    PipelineParams dots = coarse;
-    dots.sMax = 100.0f;
-    dots.drawLines = false;
-    const auto st = metrics::measureDots(Pipeline(dots).run(bgr), 6.0);
-    const auto base = metrics::measureDots(Pipeline(PipelineParams{.sMax = 100.0f, .drawLines = false}).run(bgr), 6.0);
-    const double psnr = metrics::blurredPsnr(Pipeline(coarse).run(bgr), metrics::luminance(bgr), 4.0);
+    const auto st = stippleDots(bgr, coarse);
+    const auto base = stippleDots(bgr, PipelineParams{});
+    const double psnr = tonePsnr(bgr, coarse);
     std::printf("[ quality  ] %-12s coarse start: alignment %.2f deg (default %.2f), spacing CV %.3f, tone PSNR %.2f dB\n",
                 name, st.medianDeviationDeg, base.medianDeviationDeg, st.spacingCv, psnr);
     EXPECT_GT(st.measured, 500u) << name;
