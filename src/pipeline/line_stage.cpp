@@ -44,7 +44,7 @@ void LineStage::etf(const gpu::Texture& tone, int iterations, const FrameMotion*
   init.sample("uLum", tone);
   init.image("uEtf", etfMap, GL_WRITE_ONLY);
   if (warm) {
-    init.set("uBlend", params_.fieldBlend);
+    init.set("uBlend", params_.etfBlend);
     init.sample("uPrevEtf", prevEtf);
     init.sample("uFlow", warm->flow);
     init.sample("uValid", warm->valid);

@@ -142,6 +142,16 @@ TEST(GpuTemporal, WarmEtfContinuesThePreviousFlow) {
               warmErr, onceErr);
   EXPECT_LT(warmErr, 0.6 * onceErr);
   EXPECT_LT(warmErr, 3.0);
+  // The blend is the ETF's own weight (PipelineParams::etfBlend), not the field's: at 0 the
+  // warm frame's one iteration starts from this frame's gradients alone, as from scratch.
+  PipelineParams unblended;
+  unblended.etfBlend = 0.0f;
+  Pipeline q(unblended);
+  q.runFrame(frame, nullptr);
+  q.runFrame(frame, &still);
+  const double unblendedErr = medianAngleDeg(q.download(Stage::Etf), converged);
+  std::printf("[ temporal ] ETF median angle to 3 iterations, --etf-blend 0: %.2f deg\n", unblendedErr);
+  EXPECT_GT(unblendedErr, 0.8 * onceErr);
 }
 
 namespace {
