@@ -125,15 +125,16 @@ struct PipelineParams {
   bool drawLines = true;         // feature lines on top (§3)
   int warmIterations = 4;        // video: stripe iterations per pattern on the refined part of a warped grid
   // video: the weights of the warped previous field tensor and ETF in each frame's own
-  // (where the flow is valid). Heavier blends (0.95, with fieldTurnReach 8) jitter less on
-  // the coherence suite's real clips, but a segmented conversion's warm-up of 8 frames no
-  // longer settles the field before its seam (docs/coherence.md), so 0.5 stays the default.
-  float fieldBlend = 0.5f;
-  float etfBlend = 0.5f;
+  // (where the flow is valid). 0.95 rather than 0.5: on the coherence suite's real clips the
+  // heavier blend jitters less, and with the turn below it does not lag a turning picture
+  // (docs/coherence.md). It settles more slowly, so a segmented conversion warms each
+  // segment up over 16 frames (hedcut plan --warmup).
+  float fieldBlend = 0.95f;
+  float etfBlend = 0.95f;
   // video: the warped previous field tensor is turned by the flow's local rotation, its curl
   // over ±this many px (warm_merge.comp): bilinear sampling moves a tensor without turning
   // it, and with a heavy blend a turning picture's field lagged (docs/coherence.md). 0: off.
-  int fieldTurnReach = 0;
+  int fieldTurnReach = 8;
   // video: a 4 x 4 block of the warped grid is synthesised again where its phase-gradient
   // error (off the field's unit normal and tangent) rose by more than this, in phase per
   // pixel over the block, since it was last synthesised; elsewhere the warped grid is kept

@@ -70,8 +70,8 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
       ->check(finite())->check(CLI::Range(0.0f, 1.0f))->capture_default_str();
   app.add_option("--field-turn", o.params.fieldTurnReach,
                  "video: turn the warped previous field by the flow's local rotation, measured over this many px "
-                 "(0 = off): a turning picture's field then turns with it, so that heavier --field-blend values "
-                 "do not lag")
+                 "(0 = off): a turning picture's field then turns with it, so that the heavy --field-blend does "
+                 "not make it lag")
       ->check(CLI::Range(0, 64))->capture_default_str();
   app.add_option("--refine-threshold", o.params.refineThreshold,
                  "video: re-synthesise a 4 x 4 block of the warped grid only where its phase-gradient error rose by "

@@ -331,7 +331,7 @@ std::function<int()> addPlanCommand(CLI::App& app) {
       "(hedcut run-segment passes them on)");
   struct Opts {
     std::string input, dir;
-    int segments = 0, warmup = 8, fade = 16, crf = 18;
+    int segments = 0, warmup = 16, fade = 16, crf = 18;
     double segmentSeconds = 0.0;
     std::string preset = "fast", hedcut;
     std::vector<std::string> args;
