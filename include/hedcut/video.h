@@ -51,10 +51,11 @@ struct VideoJobOptions {
   std::string segmentHeadPath, segmentTailPath;
   bool quiet = false;           // the CLI prints no progress line or summary (the job prints nothing)
   bool timings = false;        // glFinish between passes and report each pass's mean time
-  // The warm start's optical flow (docs/video.md): DIS at OpenCV's medium preset at full
-  // resolution, or the fast preset, at full resolution or (fast-half) at half resolution
-  // for frames at least halfFlowFromWidth wide.
-  std::string warmFlow = "medium";
+  // The warm start's optical flow (docs/video.md): DIS at OpenCV's medium preset with its
+  // patches searched down to full resolution (medium-full), the preset itself (medium, down
+  // to half resolution), or the fast preset, on the frames or (fast-half) on frames halved
+  // where they are at least halfFlowFromWidth wide.
+  std::string warmFlow = "medium-full";
   int halfFlowFromWidth = 640;
   // Frames (and audio packets) in flight between the decoder and the GPU, and between
   // the GPU and the encoder: what keeps memory flat however long the clip.

@@ -175,8 +175,9 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       // resolution (a quarter of the work), but its errors move a kept grid with them,
       // which is why the default is the medium preset at full resolution (docs/video.md).
       temporal::MotionEstimator motion(opt.warmFlow == "fast-half" && info.width >= opt.halfFlowFromWidth ? 0.5 : 1.0,
-                                       opt.warmFlow == "medium" ? temporal::FlowMethod::DisMedium
-                                                                : temporal::FlowMethod::DisFast);
+                                       opt.warmFlow == "medium"        ? temporal::FlowMethod::DisMedium
+                                       : opt.warmFlow == "medium-full" ? temporal::FlowMethod::DisMediumFull
+                                                                       : temporal::FlowMethod::DisFast);
       motion.setOutsideReach(params.edgeReach * static_cast<float>(params.spacing));
       using clk = std::chrono::steady_clock;
       cv::Mat prevGray;

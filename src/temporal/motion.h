@@ -38,7 +38,9 @@ cv::Mat warpBackward(const cv::Mat& image, const cv::Mat& backward, int interpol
 // yardstick does not share the warm start's errors.
 // DisFine is DIS past the medium preset: patches down to full resolution, a denser patch
 // grid and more iterations; too slow for the frame loop, meant for the yardstick.
-enum class FlowMethod { DisFast, DisMedium, DisFine, Farneback };
+// DisMediumFull is the medium preset with its patches searched down to full resolution (the
+// preset stops at half resolution and upsamples the flow): the warm start's default.
+enum class FlowMethod { DisFast, DisMedium, DisMediumFull, DisFine, Farneback };
 
 class MotionEstimator {
  public:
