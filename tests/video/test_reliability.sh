@@ -14,11 +14,15 @@ T=30  # seconds any single case may take; a hang hits it (then SIGKILL 5 s on) a
 
 "$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/long.mkv" --width 160 --height 120 --frames 400 --dx 0.5
 "$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/pan.mp4" --width 160 --height 120 --frames 24 --dx 2 --dy 1 --audio
+# At 5 fps: the Matroska muxer holds a cluster (5 s of video) before its first write, so
+# the write error comes after 25 frames rather than 125, well inside the timeout even
+# under the sanitizers on a loaded machine.
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/slow.mkv" --width 160 --height 120 --frames 100 --dx 0.5 --fps 5
 
 # A write error mid-video (a file-size limit: EFBIG) ends the run: every thread joins,
 # the temporary file goes, one line names the output. (This hung before: the encoder
 # stopped, the decoder waited on a full queue forever.)
-timeout -k 5 $T bash -c "ulimit -f 40; exec '$HEDCUT' '$OUT/long.mkv' -o '$OUT/big.mkv' --quiet" 2>"$OUT/efbig.err"; rc=$?
+timeout -k 5 $T bash -c "ulimit -f 40; exec '$HEDCUT' '$OUT/slow.mkv' -o '$OUT/big.mkv' --quiet" 2>"$OUT/efbig.err"; rc=$?
 check "write error mid-video: exit 1, not a hang (rc $rc)" test $rc = 1
 check "write error: one line naming the output" bash -c "[ \$(wc -l <'$OUT/efbig.err') = 1 ] && grep -q '^hedcut: error: $OUT/big.mkv: .*File too large' '$OUT/efbig.err'"
 check "write error: no output, no temporary" bash -c "[ ! -e '$OUT/big.mkv' ] && ! ls -a '$OUT' | grep -q 'big.tmp-'"
