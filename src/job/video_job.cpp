@@ -173,7 +173,8 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       });
       // fast-half: frames halfFlowFromWidth wide or more get their flow at half
       // resolution (a quarter of the work), but its errors move a kept grid with them,
-      // which is why the default is the medium preset at full resolution (docs/video.md).
+      // which is why the default is the medium preset searched down to full resolution
+      // (medium-full; docs/video.md item 1).
       temporal::MotionEstimator motion(opt.warmFlow == "fast-half" && info.width >= opt.halfFlowFromWidth ? 0.5 : 1.0,
                                        opt.warmFlow == "medium"        ? temporal::FlowMethod::DisMedium
                                        : opt.warmFlow == "medium-full" ? temporal::FlowMethod::DisMediumFull

@@ -13,10 +13,9 @@ MotionEstimator::MotionEstimator(double scale, FlowMethod method) : scale_(scale
                                                                     : cv::DISOpticalFlow::PRESET_MEDIUM);
   // The medium preset searches its patches down to half resolution only and upsamples the
   // flow bilinearly; the warm start's kept grid moves with that flow's errors, so its
-  // search goes on to full resolution (docs/video.md item 1).
-  if (method == FlowMethod::DisMediumFull) dis_->setFinestScale(0);
+  // search goes on to full resolution (docs/video.md item 1), as the yardstick's does.
+  if (method == FlowMethod::DisMediumFull || method == FlowMethod::DisFine) dis_->setFinestScale(0);
   if (method == FlowMethod::DisFine) {
-    dis_->setFinestScale(0);
     dis_->setPatchStride(2);
     dis_->setGradientDescentIterations(40);
     dis_->setVariationalRefinementIterations(10);
