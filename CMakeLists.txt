@@ -79,6 +79,7 @@ add_library(hedcut_core STATIC
   src/pipeline/mosaic_stage.cpp
   src/pipeline/debug_views.cpp
   src/pipeline/stripe_source.cpp
+  src/metrics/dot_motion.cpp
   src/metrics/quality.cpp
   src/temporal/motion.cpp
   src/metrics/temporal_metrics.cpp

@@ -52,17 +52,22 @@ for entry in "${CLIPS[@]}"; do
   IFS='|' read -r name src args what <<<"$entry"
   clip="$C/clips/$name.mkv"
   # A clip is cut from its source; a still (the rendered turn) is moved by make-clip itself.
-  video=--video
-  [[ "$src" == *.png ]] && video=
+  video=--video motion=() known=()
+  if [[ "$src" == *.png ]]; then
+    # A rendered clip's exact motion, for `hedcut metrics --motion` (the table of known
+    # motions below).
+    video= motion=(--motion "$C/clips/$name.motion.json") known=(--motion "$C/clips/$name.motion.json")
+    [ -f "$C/clips/$name.motion.json" ] || rm -f "$clip"
+  fi
   # shellcheck disable=SC2086
-  [ -f "$clip" ] || "$MK" "$src" "$clip" $video --crf 18 $args >/dev/null
+  [ -f "$clip" ] || "$MK" "$src" "$clip" $video --crf 18 $args "${motion[@]}" >/dev/null
   if [ "${REUSE:-0}" != 1 ] || [ ! -f "$C/out/$name-cold.mkv" ]; then
     rm -f "$C/out/$name-warm.mkv" "$C/out/$name-cold.mkv"
     "$H" "$clip" -o "$C/out/$name-warm.mkv" -y --quiet
     "$H" "$clip" -o "$C/out/$name-cold.mkv" -y --quiet --cold
   fi
   "$M" metrics "$clip" "$C/out/$name-warm.mkv" "$C/out/$name-cold.mkv" --labels warm,cold \
-    --plot "$ROOT/docs/images/coherence-$name.png" --every 1000 > "$C/out/$name.json"
+    --plot "$ROOT/docs/images/coherence-$name.png" --every 1000 "${known[@]}" > "$C/out/$name.json"
   "$M" metrics "$clip" "$C/out/$name-warm.mkv" "$C/out/$name-cold.mkv" --labels warm,cold --flow farneback \
     --every 1000 > "$C/out/$name-farneback.json"
   python3 - "$C/out/$name.json" "$C/out/$name-farneback.json" "$name" "$what" >> "$C/table.md" <<'PY'
@@ -113,7 +118,9 @@ F="$C/floor"
 mkdir -p "$F"
 STILL="$ROOT/clips/chelsea.png"
 PAN="--frames 30 --fps 25 --crf 0"
-[ -f "$C/clips/still-pan.mkv" ] || "$MK" "$STILL" "$C/clips/still-pan.mkv" --width 320 --height 240 --dx 0.37 --dy 0.21 $PAN >/dev/null
+[ -f "$C/clips/still-pan.motion.json" ] || rm -f "$C/clips/still-pan.mkv"
+[ -f "$C/clips/still-pan.mkv" ] || "$MK" "$STILL" "$C/clips/still-pan.mkv" --width 320 --height 240 --dx 0.37 --dy 0.21 $PAN \
+  --motion "$C/clips/still-pan.motion.json" >/dev/null
 if [ "${REUSE:-0}" != 1 ] || [ ! -f "$F/ideal.mkv" ]; then
   "$MK" "$STILL" "$F/big%04d.png" --scale 4 --width 1804 --height 1200 --frames 1 --dx 0 >/dev/null
   "$H" "$F/big0001.png" -o "$F/big-hedcut.png" -y --quiet -d 24 --smax 100 --no-lines
@@ -123,7 +130,7 @@ if [ "${REUSE:-0}" != 1 ] || [ ! -f "$F/ideal.mkv" ]; then
   "$H" "$C/clips/still-pan.mkv" -o "$F/cold.mkv" -y --quiet --smax 100 --no-lines --crf 0 --cold
 fi
 "$M" metrics "$C/clips/still-pan.mkv" "$F/ideal.mkv" "$F/warm.mkv" "$F/cold.mkv" --labels ideal,warm,cold \
-  --every 1000 > "$F/floor.json"
+  --every 1000 --motion "$C/clips/still-pan.motion.json" > "$F/floor.json"
 python3 - "$F/floor.json" > "$C/floor.md" <<'PY'
 import json, sys
 j = json.load(open(sys.argv[1]))
@@ -137,4 +144,18 @@ for o in j["outputs"]:
     print(f"| {o['label']} | {e['mae_raw']:.4f} ({e['mae_raw'] / cold:.2f}) | {e['mae_blurred_sigma3']:.4f} ({o['blurred_over_input']:.1f}×) "
           f"| {f['mae_raw']:.4f} ({f['mae_raw'] / cold:.2f}), {f['mae_blurred_sigma3']:.4f} ({f['mae_blurred_sigma3'] / inp['mae_blurred_sigma3']:.1f}×) | {o['tone_psnr_db']:.1f} dB |")
 PY
-cat "$C/table.md"; echo; cat "$C/long.md"; echo; cat "$C/floor.md"
+# Against the exact motion of the two rendered clips (no flow in the yardstick at all):
+# each output's warping error with that motion and its dots' own motion (hedcut metrics
+# --motion).
+python3 - "$C/out/turn.json" "$F/floor.json" > "$C/known.md" <<'PY'
+import json, sys
+print("| clip, output | blurred MAE, exact motion (÷ input) | raw MAE, exact motion | dot residual p50 / p90 / p99 (px) | dot ink change p50 / p90 / p99 | dots lost |")
+print("| --- | --- | --- | --- | --- | --- |")
+for path, clip in zip(sys.argv[1:], ["turn", "still pan"]):
+    for o in json.load(open(path))["outputs"]:
+        k = o["known_motion"]; r, i = k["dot_residual_px"], k["dot_ink_change"]
+        print(f"| {clip}, {o['label']} | {k['e_warp']['mae_blurred_sigma3']:.5f} ({k['blurred_over_input']:.1f}×) | {k['e_warp']['mae_raw']:.4f} "
+              f"| {r['p50']:.3f} / {r['p90']:.3f} / {r['p99']:.3f} | {100 * i['p50']:.1f} / {100 * i['p90']:.1f} / {100 * i['p99']:.1f} % "
+              f"| {100 * k['dots_lost_share']:.0f} % |")
+PY
+cat "$C/table.md"; echo; cat "$C/long.md"; echo; cat "$C/floor.md"; echo; cat "$C/known.md"

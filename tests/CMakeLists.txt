@@ -45,7 +45,7 @@ set_tests_properties(Preview PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # Makes clips with known motion for the video tests.
 add_executable(hedcut-make-clip tools/make_clip.cpp)
-target_link_libraries(hedcut-make-clip PRIVATE hedcut_video OpenCVModules::imgcodecs CLI11::CLI11)
+target_link_libraries(hedcut-make-clip PRIVATE hedcut_video OpenCVModules::imgcodecs CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_executable(hedcut-probe tools/probe.cpp)
 target_link_libraries(hedcut-probe PRIVATE hedcut_video)
 

@@ -1,6 +1,8 @@
 #include "app/subcommands.h"
 
 #include <nlohmann/json.hpp>
+
+#include <optional>
 #include <opencv2/imgproc.hpp>
 
 #include <cstdio>
@@ -9,6 +11,7 @@
 #include <memory>
 
 #include "io/image_io.h"
+#include "metrics/dot_motion.h"
 #include "metrics/quality.h"
 #include "metrics/temporal_metrics.h"
 #include "video/reader.h"
@@ -59,7 +62,7 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
       "quality and temporal-coherence figures of stylised stills or clips against their input, as JSON; give\n"
       "several stylised clips (warm and --cold runs, say) to compare them over the same frames and flow");
   struct Opts {
-    std::string input, plot, flow = "dis-fine", errorMaps;
+    std::string input, plot, flow = "dis-fine", errorMaps, motion;
     std::vector<std::string> outputs, labels;
     int spacing = 6;
     int every = 10;
@@ -82,9 +85,25 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
                   "write, for every frame pair, DIR/NNNN.png: each stylised frame beside its blurred warping error "
                   "(x 20, white = 0.05 or more), one row per clip")
       ->check(CLI::ExistingDirectory);
+  cmd->add_option("--motion", o->motion,
+                  "the input's exact motion (a clip made from a still by hedcut-make-clip --motion FILE): adds, per "
+                  "output, the warping error with that motion instead of a flow, and each dot's own motion against it "
+                  "(how far it lands from where the picture took it, how much its ink changes: percentiles)")
+      ->check(CLI::ExistingFile);
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     const size_t n = o->outputs.size();
+    std::optional<metrics::KnownMotion> known;
+    if (!o->motion.empty()) {
+      try {
+        known = metrics::readKnownMotion(o->motion);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "hedcut: error: --motion: %s\n", e.what());
+        return 1;
+      }
+    }
+    std::vector<metrics::DotMotionMeter> dotMeters(n, metrics::DotMotionMeter(o->spacing));
+    metrics::DotMotionMeter inputMeter(o->spacing);
     std::vector<std::string> labels = o->labels;
     for (size_t k = labels.size(); k < n; ++k) labels.push_back(n == 1 ? "output" : "output" + std::to_string(k + 1));
     labels.resize(n);
@@ -101,7 +120,7 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
       nlohmann::json grid = nlohmann::json::array();
     };
     std::vector<PerOutput> per(n);
-    cv::Mat inBgr, prevIn;
+    cv::Mat inBgr, prevIn, prevLum;
     std::vector<cv::Mat> prevOut(n), curOut(n);
     int frames = 0, gridFrames = 0;
     // Stylised clips shorter than the input (a --frames or interrupted run) are compared
@@ -122,6 +141,17 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
       }
       if (!all) break;
       const cv::Mat lum = metrics::luminance(inBgr);
+      if (known && frames > 0) {
+        if (static_cast<size_t>(frames) >= known->sourceToFrame.size() || known->width != lum.cols || known->height != lum.rows) {
+          std::fprintf(stderr, "hedcut: error: --motion: %s does not describe %s (its frames or their size differ)\n",
+                       o->motion.c_str(), o->input.c_str());
+          return 1;
+        }
+        const cv::Matx23d map = known->pairMap(static_cast<size_t>(frames));
+        for (size_t k = 0; k < n; ++k) dotMeters[k].add(prevOut[k], curOut[k], map);
+        inputMeter.add(prevLum, lum, map);
+      }
+      prevLum = lum;
       const bool grid = frames % o->every == 0;
       for (size_t k = 0; k < n; ++k) {
         per[k].psnrSum += metrics::blurredPsnr(curOut[k], lum, 4.0);
@@ -178,6 +208,19 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
                          {"raw_over_input", inputErr.maeRaw > 0 ? e.maeRaw / inputErr.maeRaw : 0.0},
                          {"resampling_floor", {{"mae_raw", e.floorMaeRaw}, {"mae_blurred_sigma3", e.floorMaeBlurred}}},
                          {"per_pair", perPair}});
+      if (known) {
+        const metrics::DotMotion dm = dotMeters[k].result(), im = inputMeter.result();
+        auto pct = [](const metrics::Percentiles& p) {
+          return nlohmann::json{{"mean", p.mean}, {"p50", p.p50}, {"p90", p.p90}, {"p99", p.p99}};
+        };
+        outputs.back()["known_motion"] = {
+            {"e_warp", {{"mae_raw", dm.maeRaw}, {"mae_blurred_sigma3", dm.maeBlurred}}},
+            {"blurred_over_input", im.maeBlurred > 0 ? dm.maeBlurred / im.maeBlurred : 0.0},
+            {"dots_tracked", dm.tracked},
+            {"dots_lost_share", dm.lostShare},
+            {"dot_residual_px", pct(dm.residualPx)},
+            {"dot_ink_change", pct(dm.inkChange)}};
+      }
     }
     nlohmann::json j{{"input", o->input},
                      {"flow", o->flow + ", full resolution, both ways"},
@@ -187,6 +230,10 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
                      {"grid_frames", gridFrames},
                      {"input_e_warp", figures(inputErr)},
                      {"outputs", outputs}};
+    if (known) {
+      const metrics::DotMotion im = inputMeter.result();
+      j["known_motion"] = {{"motion", o->motion}, {"input_e_warp", {{"mae_raw", im.maeRaw}, {"mae_blurred_sigma3", im.maeBlurred}}}};
+    }
     if (n >= 2) {
       const double a = warp.mean(0).maeRaw, b = warp.mean(1).maeRaw;
       j["raw_ratio_first_over_second"] = b > 0 ? a / b : 0.0;

@@ -5,8 +5,11 @@
 // optional AAC sine track.
 // The tests make their clips with it at test time; clips/ holds one made by it too.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include <fstream>
 
 extern "C" {
 #include <libavcodec/avcodec.h>
@@ -212,6 +215,10 @@ int main(int argc, char** argv) {
   app.add_option("--video-delay", tags.videoDelay, "video timestamps start this many seconds after the audio's");
   app.add_option("--cut-to", cutTo, "a scene cut: from frame --cut-at on, pan over this other image instead");
   app.add_option("--cut-at", cutAt, "with --cut-to: the first frame of the second shot");
+  std::string motionOut;
+  app.add_option("--motion", motionOut,
+                 "also write the motion: a JSON file of each frame's 2 x 3 source-to-frame matrix, which `hedcut "
+                 "metrics --motion` measures the output's dots against (stills only, not --video)");
   app.add_option("--fade", fade, "darken towards the last frame, which keeps 1 - FADE of the brightness (a fade to black)")
       ->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
@@ -222,6 +229,10 @@ int main(int argc, char** argv) {
   };
   av_log_set_level(AV_LOG_ERROR);
   std::vector<cv::Mat> frames;
+  if (fromVideo && !motionOut.empty()) {
+    std::fprintf(stderr, "hedcut-make-clip: error: --motion: a clip's own motion is not known (not with --video)\n");
+    return 1;
+  }
   if (fromVideo) {
     hedcut::video::VideoReader r(image);
     hedcut::video::DecodedFrame f;
@@ -251,6 +262,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hedcut-make-clip: error: %s: cannot read\n", cutTo.c_str());
     return 1;
   }
+  std::vector<std::vector<double>> motion;
   for (int i = 0; i < count; ++i) {
     // Frame pixel (x, y) shows source pixel (x0 + i dx + x / s, y0 + i dy + y / s).
     const double s = (1.0 + zoom * i) * scale;
@@ -264,10 +276,22 @@ int main(int argc, char** argv) {
       const cv::Mat rm = r3 * m3;
       m = rm.rowRange(0, 2).clone();
     }
+    if (!motionOut.empty()) {
+      motion.push_back(std::vector<double>(6));
+      for (int k = 0; k < 6; ++k) motion.back()[static_cast<size_t>(k)] = m.at<double>(k / 3, k % 3);
+    }
     cv::Mat f;
     cv::warpAffine(!second.empty() && i >= cutAt ? second : src, f, m, cv::Size(width, height), cv::INTER_CUBIC,
                    cv::BORDER_REFLECT);
     frames.push_back(f);
+  }
+  if (!motionOut.empty()) {
+    std::ofstream mf(motionOut);
+    mf << nlohmann::json{{"width", width}, {"height", height}, {"source_to_frame", motion}}.dump() << "\n";
+    if (!mf) {
+      std::fprintf(stderr, "hedcut-make-clip: error: %s: cannot write\n", motionOut.c_str());
+      return 1;
+    }
   }
   faded(frames);
   return makeClip(out, frames, fps, audio, crf, vfr, audioOnly, pcm, tags);

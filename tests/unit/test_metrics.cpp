@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "metrics/dot_motion.h"
 #include "metrics/quality.h"
 #include "metrics/temporal_metrics.h"
 
@@ -200,4 +201,85 @@ TEST(ConsistencyMask, SourcesPastTheEdgeCountOnlyWithinTheReach) {
   // An inconsistent pair stays invalid however far the reach.
   const cv::Mat wrong(size, CV_32FC2, cv::Scalar(-1.5f, 3.0f));
   EXPECT_EQ(cv::countNonZero(hedcut::temporal::consistencyMask(wrong, forward, 2.0f)), 0);
+}
+
+namespace {
+// Discs of radius s at `centres`, antialiased by their covered area (16 x 16 samples a
+// pixel), ink dark on white: the sub-pixel position lives in the rim, as in hedcut's render.
+cv::Mat areaDiscs(const std::vector<cv::Point2d>& centres, const std::vector<double>& radii, cv::Size size) {
+  cv::Mat img(size, CV_32FC1, cv::Scalar(1.0f));
+  for (size_t i = 0; i < centres.size(); ++i) {
+    const cv::Point2d c = centres[i];
+    const double s = radii[i];
+    for (int y = static_cast<int>(c.y - s) - 1; y <= static_cast<int>(c.y + s) + 1; ++y)
+      for (int x = static_cast<int>(c.x - s) - 1; x <= static_cast<int>(c.x + s) + 1; ++x) {
+        if (x < 0 || y < 0 || x >= size.width || y >= size.height) continue;
+        int in = 0;
+        for (int v = 0; v < 16; ++v)
+          for (int u = 0; u < 16; ++u) {
+            const double px = x - 0.5 + (u + 0.5) / 16.0, py = y - 0.5 + (v + 0.5) / 16.0;
+            in += (px - c.x) * (px - c.x) + (py - c.y) * (py - c.y) <= s * s;
+          }
+        img.at<float>(y, x) -= static_cast<float>(in) / 256.0f;
+      }
+  }
+  return img;
+}
+cv::Point2d apply(const cv::Matx23d& m, cv::Point2d p) {
+  return {m(0, 0) * p.x + m(0, 1) * p.y + m(0, 2), m(1, 0) * p.x + m(1, 1) * p.y + m(1, 2)};
+}
+}  // namespace
+
+// Dots that move exactly with a known map (a turn and a sub-pixel shift) are found where
+// the map took them, with their ink; measured against a wrong map they are not, and a
+// dot that jumps or loses ink shows in the top percentiles, not in the median.
+TEST(DotMotion, DotsCarriedByTheMapStayPutAndOutliersShowInTheTail) {
+  const double d = 6.0, s = 1.8;
+  const cv::Size size(160, 120);
+  std::vector<cv::Point2d> a;
+  for (int j = -20; j < 20; ++j)
+    for (int i = -20; i < 20; ++i) {
+      const cv::Point2d p(80 + d * (i * std::cos(0.3) - j * std::sin(0.3)), 60 + d * (i * std::sin(0.3) + j * std::cos(0.3)));
+      if (p.x > 4 && p.y > 4 && p.x < size.width - 5 && p.y < size.height - 5) a.push_back(p);
+    }
+  const double th = 2.0 * CV_PI / 180.0;
+  const cv::Matx23d map(std::cos(th), -std::sin(th), 0.37 + 80 * (1 - std::cos(th)) + 60 * std::sin(th), std::sin(th),
+                        std::cos(th), -0.21 + 60 * (1 - std::cos(th)) - 80 * std::sin(th));
+  std::vector<cv::Point2d> b;
+  for (const auto& p : a) b.push_back(apply(map, p));
+  const std::vector<double> radii(a.size(), s);
+  const cv::Mat prev = areaDiscs(a, radii, size), cur = areaDiscs(b, radii, size);
+
+  const auto found = hedcut::metrics::findTrackedDots(prev, d);
+  ASSERT_GT(found.size(), a.size() * 9 / 10);
+
+  hedcut::metrics::DotMotionMeter exact(d);
+  exact.add(prev, cur, map);
+  const auto r = exact.result();
+  EXPECT_GT(r.tracked, a.size() * 8 / 10);
+  EXPECT_LT(r.lostShare, 0.05);
+  EXPECT_LT(r.residualPx.p50, 0.03);
+  EXPECT_LT(r.residualPx.p99, 0.1);
+  EXPECT_LT(r.inkChange.p50, 0.01);
+  EXPECT_LT(r.maeBlurred, 0.002);
+
+  // The identity instead of the map: every dot is off by the shift and the turn.
+  hedcut::metrics::DotMotionMeter wrong(d);
+  wrong.add(prev, cur, cv::Matx23d(1, 0, 0, 0, 1, 0));
+  const auto w = wrong.result();
+  EXPECT_GT(w.residualPx.p50, 0.25);
+  EXPECT_GT(w.maeBlurred, 3.0 * r.maeBlurred);
+
+  // One dot in twenty jumps by 0.8 px and one in twenty loses a third of its radius.
+  std::vector<cv::Point2d> c = b;
+  std::vector<double> rc = radii;
+  for (size_t i = 0; i < c.size(); i += 20) c[i].x += 0.8;
+  for (size_t i = 10; i < rc.size(); i += 20) rc[i] = s * 2.0 / 3.0;
+  hedcut::metrics::DotMotionMeter pops(d);
+  pops.add(prev, areaDiscs(c, rc, size), map);
+  const auto p = pops.result();
+  EXPECT_LT(p.residualPx.p50, 0.03);
+  EXPECT_GT(p.residualPx.p99, 0.5);
+  EXPECT_LT(p.inkChange.p50, 0.01);
+  EXPECT_GT(p.inkChange.p99, 0.4);
 }
