@@ -133,6 +133,23 @@ check "colour video frames are RGB PNGs" test "$(od -An -tu1 -j25 -N1 "$OUT/colo
 mkdir -p "$OUT/colour-back"
 "$MAKECLIP" "$OUT/colour.mkv" "$OUT/colour-back/%04d.png" --video --width 160 --height 120 --frames 3 >/dev/null 2>&1
 check "an encoded colour clip decodes to colour frames" test "$(od -An -tu1 -j25 -N1 "$OUT/colour-back/0002.png" | tr -d ' ')" = 2
+# metrics --motion: a clip rendered from a still with its motion written out, judged by
+# that motion (its dots tracked); a file that is not a motion, or one of another clip, is
+# refused in one line naming it.
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/known.mkv" --width 160 --height 120 --dx 0.37 --dy 0.21 --frames 6 --crf 0 \
+  --motion "$OUT/known.json" >/dev/null
+"$HEDCUT" "$OUT/known.mkv" -o "$OUT/known-out.mkv" --quiet --crf 0
+"$HEDCUT" metrics "$OUT/known.mkv" "$OUT/known-out.mkv" --motion "$OUT/known.json" >"$OUT/known-metrics.json"
+check "metrics --motion: dots tracked against the exact motion" \
+  test "$(sed -n 's/.*"dots_tracked": \([0-9]*\).*/\1/p' "$OUT/known-metrics.json" | head -1)" -gt 100
+echo '{"frames": 3}' >"$OUT/not-motion.json"
+"$HEDCUT" metrics "$OUT/known.mkv" "$OUT/known-out.mkv" --motion "$OUT/not-motion.json" >/dev/null 2>"$OUT/motion.err"
+check "metrics --motion: not a motion file, exit 1" test $? = 1
+check "metrics --motion: one line naming the file" \
+  test "$(wc -l <"$OUT/motion.err") $(grep -c "not-motion.json: not a motion file" "$OUT/motion.err")" = "1 1"
+"$HEDCUT" metrics "$OUT/pan.mp4" "$OUT/pan-out.mp4" --motion "$OUT/known.json" >/dev/null 2>"$OUT/motion2.err"
+check "metrics --motion: another clip's motion, exit 1" test $? = 1
+check "metrics --motion: said so" grep -q "does not describe" "$OUT/motion2.err"
 # And the diff tool can fail.
 check "diff tells different frames apart" bash -c "! '$HEDCUT' diff '$OUT/city/0001.png' '$OUT/city/$(printf '%04d' "$frames").png' >/dev/null"
 
