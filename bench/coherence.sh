@@ -52,11 +52,11 @@ for entry in "${CLIPS[@]}"; do
   IFS='|' read -r name src args what <<<"$entry"
   clip="$C/clips/$name.mkv"
   # A clip is cut from its source; a still (the rendered turn) is moved by make-clip itself.
-  video=--video motion=() known=()
+  video=--video motion=()
   if [[ "$src" == *.png ]]; then
     # A rendered clip's exact motion, for `hedcut metrics --motion` (the table of known
     # motions below).
-    video= motion=(--motion "$C/clips/$name.motion.json") known=(--motion "$C/clips/$name.motion.json")
+    video= motion=(--motion "$C/clips/$name.motion.json")
     [ -f "$C/clips/$name.motion.json" ] || rm -f "$clip"
   fi
   # shellcheck disable=SC2086
@@ -67,7 +67,7 @@ for entry in "${CLIPS[@]}"; do
     "$H" "$clip" -o "$C/out/$name-cold.mkv" -y --quiet --cold
   fi
   "$M" metrics "$clip" "$C/out/$name-warm.mkv" "$C/out/$name-cold.mkv" --labels warm,cold \
-    --plot "$ROOT/docs/images/coherence-$name.png" --every 1000 "${known[@]}" > "$C/out/$name.json"
+    --plot "$ROOT/docs/images/coherence-$name.png" --every 1000 "${motion[@]}" > "$C/out/$name.json"
   "$M" metrics "$clip" "$C/out/$name-warm.mkv" "$C/out/$name-cold.mkv" --labels warm,cold --flow farneback \
     --every 1000 > "$C/out/$name-farneback.json"
   python3 - "$C/out/$name.json" "$C/out/$name-farneback.json" "$name" "$what" >> "$C/table.md" <<'PY'

@@ -103,7 +103,7 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
       }
     }
     std::vector<metrics::DotMotionMeter> dotMeters(n, metrics::DotMotionMeter(o->spacing));
-    metrics::DotMotionMeter inputMeter(o->spacing);
+    metrics::DotMotionMeter inputMeter(o->spacing, false);
     std::vector<std::string> labels = o->labels;
     for (size_t k = labels.size(); k < n; ++k) labels.push_back(n == 1 ? "output" : "output" + std::to_string(k + 1));
     labels.resize(n);
@@ -189,6 +189,7 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
                             {"mse_blurred_sigma3", f.mseBlurred}};
     };
     const metrics::WarpFigures inputErr = warp.inputMean();
+    const metrics::DotMotion inputKnown = known ? inputMeter.result() : metrics::DotMotion{};
     nlohmann::json outputs = nlohmann::json::array();
     for (size_t k = 0; k < n; ++k) {
       const metrics::WarpFigures e = warp.mean(static_cast<int>(k));
@@ -209,13 +210,13 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
                          {"resampling_floor", {{"mae_raw", e.floorMaeRaw}, {"mae_blurred_sigma3", e.floorMaeBlurred}}},
                          {"per_pair", perPair}});
       if (known) {
-        const metrics::DotMotion dm = dotMeters[k].result(), im = inputMeter.result();
+        const metrics::DotMotion dm = dotMeters[k].result();
         auto pct = [](const metrics::Percentiles& p) {
           return nlohmann::json{{"mean", p.mean}, {"p50", p.p50}, {"p90", p.p90}, {"p99", p.p99}};
         };
         outputs.back()["known_motion"] = {
             {"e_warp", {{"mae_raw", dm.maeRaw}, {"mae_blurred_sigma3", dm.maeBlurred}}},
-            {"blurred_over_input", im.maeBlurred > 0 ? dm.maeBlurred / im.maeBlurred : 0.0},
+            {"blurred_over_input", inputKnown.maeBlurred > 0 ? dm.maeBlurred / inputKnown.maeBlurred : 0.0},
             {"dots_tracked", dm.tracked},
             {"dots_lost_share", dm.lostShare},
             {"dot_residual_px", pct(dm.residualPx)},
@@ -230,10 +231,9 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
                      {"grid_frames", gridFrames},
                      {"input_e_warp", figures(inputErr)},
                      {"outputs", outputs}};
-    if (known) {
-      const metrics::DotMotion im = inputMeter.result();
-      j["known_motion"] = {{"motion", o->motion}, {"input_e_warp", {{"mae_raw", im.maeRaw}, {"mae_blurred_sigma3", im.maeBlurred}}}};
-    }
+    if (known)
+      j["known_motion"] = {{"motion", o->motion},
+                           {"input_e_warp", {{"mae_raw", inputKnown.maeRaw}, {"mae_blurred_sigma3", inputKnown.maeBlurred}}}};
     if (n >= 2) {
       const double a = warp.mean(0).maeRaw, b = warp.mean(1).maeRaw;
       j["raw_ratio_first_over_second"] = b > 0 ? a / b : 0.0;

@@ -1,5 +1,7 @@
 #include "metrics/dot_motion.h"
 
+#include "metrics/temporal_metrics.h"
+
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -78,19 +80,18 @@ void DotMotionMeter::add(const cv::Mat& prev, const cv::Mat& cur, const cv::Matx
   // replicated edge.
   cv::Mat moved, inside;
   cv::warpAffine(prev, moved, cv::Mat(map), size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  cv::warpAffine(cv::Mat(prev.size(), CV_8U, cv::Scalar(255)), inside, cv::Mat(map), size, cv::INTER_NEAREST,
-                 cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::warpAffine(cv::Mat(prev.size(), CV_32F, cv::Scalar(1.0f)), inside, cv::Mat(map), size, cv::INTER_NEAREST,
+                 cv::BORDER_CONSTANT, cv::Scalar(0.0f));
   const int margin = 8;
   cv::erode(inside, inside, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * margin + 1, 2 * margin + 1)),
-            cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+            cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0.0f));
   if (cv::countNonZero(inside) > 0) {
-    cv::Mat bm, bc;
-    cv::GaussianBlur(moved, bm, cv::Size(), 3.0, 3.0, cv::BORDER_REPLICATE);
-    cv::GaussianBlur(cur, bc, cv::Size(), 3.0, 3.0, cv::BORDER_REPLICATE);
-    rawSum_ += cv::mean(cv::abs(moved - cur), inside)[0];
-    blurredSum_ += cv::mean(cv::abs(bm - bc), inside)[0];
+    const WarpFigures f = warpFigures(cur, moved, inside);
+    rawSum_ += f.maeRaw;
+    blurredSum_ += f.maeBlurred;
     ++pairs_;
   }
+  if (!trackDots_) return;
 
   const std::vector<TrackedDot> a = findTrackedDots(prev, spacing_), b = findTrackedDots(cur, spacing_);
   const double cell = spacing_;

@@ -52,13 +52,15 @@ std::vector<TrackedDot> findTrackedDots(const cv::Mat& render, double spacing);
 
 class DotMotionMeter {
  public:
-  explicit DotMotionMeter(double spacing) : spacing_(spacing) {}
+  // trackDots false: the warping error alone (for the input, which has no dots).
+  explicit DotMotionMeter(double spacing, bool trackDots = true) : spacing_(spacing), trackDots_(trackDots) {}
   // One frame pair: `map` takes the previous frame's pixels to the current one's.
   void add(const cv::Mat& prev, const cv::Mat& cur, const cv::Matx23d& map);
   DotMotion result() const;
 
  private:
   double spacing_;
+  bool trackDots_;
   std::vector<double> residuals_, inkChanges_;
   size_t candidates_ = 0;
   double rawSum_ = 0.0, blurredSum_ = 0.0;

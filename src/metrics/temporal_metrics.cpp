@@ -7,9 +7,7 @@
 
 namespace hedcut::metrics {
 
-namespace {
-
-WarpFigures figures(const cv::Mat& cur, const cv::Mat& warped, const cv::Mat& mask, cv::Mat* blurredDiff = nullptr) {
+WarpFigures warpFigures(const cv::Mat& cur, const cv::Mat& warped, const cv::Mat& mask, cv::Mat* blurredDiff) {
   WarpFigures f;
   const double m = cv::sum(mask)[0];
   if (m <= 0) return f;
@@ -27,8 +25,6 @@ WarpFigures figures(const cv::Mat& cur, const cv::Mat& warped, const cv::Mat& ma
   return f;
 }
 
-}  // namespace
-
 WarpError::WarpError(temporal::FlowMethod flow, int outputs)
     : flow_(1.0, flow), out_(static_cast<size_t>(std::max(outputs, 1))) {}
 
@@ -45,12 +41,12 @@ bool WarpError::add(const cv::Mat& inPrevGray, const cv::Mat& inCurGray, const s
   cv::Mat p32, c32;
   inPrevGray.convertTo(p32, CV_32F, 1.0 / 255.0);
   inCurGray.convertTo(c32, CV_32F, 1.0 / 255.0);
-  input_.push_back(figures(c32, temporal::warpBackward(p32, m.backward, cv::INTER_LINEAR), mask));
+  input_.push_back(warpFigures(c32, temporal::warpBackward(p32, m.backward, cv::INTER_LINEAR), mask));
   maps_.resize(out_.size());
   for (size_t k = 0; k < out_.size() && k < outPrev.size() && k < outCur.size(); ++k) {
     const cv::Mat warped = temporal::warpBackward(outPrev[k], m.backward, cv::INTER_LINEAR);
-    WarpFigures f = figures(outCur[k], warped, mask, keepMaps_ ? &maps_[k] : nullptr);
-    const WarpFigures floor = figures(temporal::warpBackward(outPrev[k], m.backward, cv::INTER_CUBIC), warped, mask);
+    WarpFigures f = warpFigures(outCur[k], warped, mask, keepMaps_ ? &maps_[k] : nullptr);
+    const WarpFigures floor = warpFigures(temporal::warpBackward(outPrev[k], m.backward, cv::INTER_CUBIC), warped, mask);
     f.floorMaeRaw = floor.maeRaw;
     f.floorMaeBlurred = floor.maeBlurred;
     out_[k].push_back(f);

@@ -31,6 +31,11 @@ struct WarpFigures {
   double floorMaeRaw = 0.0, floorMaeBlurred = 0.0;
 };
 
+// One frame pair's figures: `cur` against `warped` (frame t - 1 moved into t), raw and
+// blurred at sigma 3, over the pixels where the CV_32FC1 `mask` is 1 (the floor's left
+// zero). With blurredDiff, also |blurred difference| there, zero off the mask.
+WarpFigures warpFigures(const cv::Mat& cur, const cv::Mat& warped, const cv::Mat& mask, cv::Mat* blurredDiff = nullptr);
+
 class WarpError {
  public:
   // `outputs` stylised clips are compared over the same input frames.
