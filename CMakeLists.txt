@@ -82,6 +82,8 @@ add_library(hedcut_core STATIC
   src/metrics/dot_motion.cpp
   src/metrics/quality.cpp
   src/temporal/motion.cpp
+  src/flow/gpu_flow.cpp
+  src/flow/gpu_motion.cpp
   src/metrics/temporal_metrics.cpp
   src/api/stylizer.cpp
   ${HEDCUT_SHADER_CPP})
@@ -206,6 +208,9 @@ if(HEDCUT_BUILD_BENCH)
   target_link_libraries(hedcut-bench PRIVATE hedcut_internal OpenCVModules::imgcodecs benchmark::benchmark)
   target_compile_options(hedcut-bench PRIVATE ${HEDCUT_WARNINGS})
   target_compile_definitions(hedcut-bench PRIVATE HEDCUT_CLIPS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/clips")
+  add_executable(hedcut-flow-bench bench/bench_flow.cpp)
+  target_link_libraries(hedcut-flow-bench PRIVATE hedcut_internal)
+  target_compile_options(hedcut-flow-bench PRIVATE ${HEDCUT_WARNINGS})
   add_executable(hedcut-vector-bench bench/bench_vector.cpp)
   target_link_libraries(hedcut-vector-bench PRIVATE hedcut_internal OpenCVModules::imgcodecs)
   target_compile_options(hedcut-vector-bench PRIVATE ${HEDCUT_WARNINGS})

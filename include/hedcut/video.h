@@ -54,7 +54,8 @@ struct VideoJobOptions {
   // The warm start's optical flow (docs/video.md): DIS at OpenCV's medium preset with its
   // patches searched down to full resolution (medium-full), the preset itself (medium, down
   // to half resolution), or the fast preset, on the frames or (fast-half) on frames halved
-  // where they are at least halfFlowFromWidth wide.
+  // where they are at least halfFlowFromWidth wide; or gpu, DIS in compute shaders on the
+  // GPU thread (flow::GpuMotion).
   std::string warmFlow = "medium-full";
   int halfFlowFromWidth = 640;
   // Frames (and audio packets) in flight between the decoder and the GPU, and between

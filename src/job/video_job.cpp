@@ -12,6 +12,7 @@
 #include <thread>
 #include <variant>
 
+#include "flow/gpu_motion.h"
 #include "job/bounded_queue.h"
 #include "gpu/context.h"
 #include "io/image_io.h"
@@ -26,6 +27,7 @@ namespace {
 struct FrameWork {
   video::DecodedFrame frame;
   temporal::MotionEstimate motion;  // empty for the first frame and after a cut
+  cv::Mat gray;                     // --warm-flow gpu: the frame the GPU thread's flow takes
   bool warm = false;
   bool write = true;                // false for warm-up frames
 };
@@ -164,6 +166,11 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   double decodeMs = 0.0, flowMs = 0.0, encodeMs = 0.0;
   std::atomic<bool> failed{false};  // no rename into place after an error
 
+  // --warm-flow gpu: the flow is computed on the GPU thread (flow::GpuMotion), from the
+  // gray frames the decoder passes on.
+  const bool gpuFlow = opt.warmFlow == "gpu";
+  int64_t gpuCuts = 0;  // scene cuts the GPU thread found (too few valid pixels)
+
   // Decode and optical flow.
   std::thread decoder([&] {
     try {
@@ -196,13 +203,19 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         if (w.write && opt.maxFrames >= 0 && written >= opt.maxFrames) break;
         cv::Mat gray;
         cv::cvtColor(f.bgr, gray, cv::COLOR_BGR2GRAY);
-        if (!cold && !prevGray.empty()) {
+        if (!cold && !prevGray.empty() && gpuFlow) {
+          // The flow and its share of valid pixels come on the GPU thread; here only the
+          // histogram's half of the cut test (the share counted as whole).
+          w.warm = !temporal::isSceneCut(prevGray, gray, 1.0);
+          if (!w.warm) ++result.sceneCuts;
+        } else if (!cold && !prevGray.empty()) {
           const auto f0 = clk::now();
           w.motion = motion.estimate(prevGray, gray);
           flowMs += std::chrono::duration<double, std::milli>(clk::now() - f0).count();
           w.warm = !temporal::isSceneCut(prevGray, gray, w.motion.validFraction);
           if (!w.warm) ++result.sceneCuts;
         }
+        if (gpuFlow && !cold) w.gray = gray;
         prevGray = gray;
         if (reader.resizedFrames() > 0 && !sizeChangeSaid) {
           sizeChangeSaid = true;
@@ -253,6 +266,13 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   try {
     Pipeline pipeline(params);
     pipeline.setSynchronousTiming(opt.timings);
+    std::optional<flow::GpuMotion> gpuMotion;
+    gpu::PassTimer flowTimer;
+    if (gpuFlow && !cold) {
+      gpuMotion.emplace(flow::GpuFlowParams{}, params.edgeReach * static_cast<float>(params.spacing));
+      flowTimer.setSynchronous(opt.timings);
+      if (opt.timings) gpuMotion->setTimer(&flowTimer);
+    }
     // Per pass: milliseconds summed over the first two frames, and over the rest.
     std::vector<std::pair<std::string, std::pair<double, double>>> passSum;
     int64_t framesRun = 0;
@@ -263,12 +283,22 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         continue;
       }
       FrameWork& w = std::get<FrameWork>(*item);
-      if (!w.warm) pipeline.dropPrevious();
       Pipeline::Motion m;
-      if (w.warm) {
+      if (gpuMotion) {
+        if (!w.warm) gpuMotion->forget();
+        const bool paired = gpuMotion->next(w.gray);
+        if (paired && gpuMotion->validFraction() < temporal::kMinValidShare) {
+          w.warm = false;
+          ++gpuCuts;
+        }
+        w.warm = w.warm && paired;
+        m.backwardTexture = &gpuMotion->backward();
+        m.validTexture = &gpuMotion->valid();
+      } else if (w.warm) {
         m.backwardFlow = w.motion.backward;
         m.valid = w.motion.valid;
       }
+      if (!w.warm) pipeline.dropPrevious();
       const cv::Mat out = pipeline.runFrame(w.frame.bgr, w.warm ? &m : nullptr);
       if (opt.timings && w.warm) {
         result.refinedShare += pipeline.refinedShare();
@@ -279,7 +309,9 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       // would inflate a short clip's means: they are left out when there are more.
       const bool compiles = framesRun < 2;
       ++framesRun;
-      for (const auto& t : pipeline.takeTimings()) {
+      std::vector<gpu::PassTime> times = flowTimer.collect();
+      for (auto& t : pipeline.takeTimings()) times.push_back(std::move(t));
+      for (const auto& t : times) {
         auto it = std::find_if(passSum.begin(), passSum.end(), [&](const auto& e) { return e.first == t.name; });
         if (it == passSum.end()) it = passSum.insert(passSum.end(), {t.name, {0.0, 0.0}});
         (compiles ? it->second.first : it->second.second) += t.wallMs;
@@ -310,13 +342,14 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   down.close();
   decoder.join();
   encoder.join();
+  result.sceneCuts += gpuCuts;
   if (gpuError) std::rethrow_exception(gpuError);
   if (decodeError) std::rethrow_exception(decodeError);
   if (encodeError) std::rethrow_exception(encodeError);
   if (opt.timings && result.framesWritten > 0) {
     const double n = static_cast<double>(result.framesWritten);
     result.meanMs.emplace_back("decode (thread)", decodeMs / n);
-    result.meanMs.emplace_back("flow (thread)", flowMs / n);
+    if (!gpuFlow) result.meanMs.emplace_back("flow (thread)", flowMs / n);
     result.meanMs.emplace_back("encode (thread)", encodeMs / n);
   }
   result.interrupted = stop.load();

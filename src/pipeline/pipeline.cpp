@@ -277,7 +277,8 @@ cv::Mat Pipeline::renderAt(int width, int height) {
 
 void Pipeline::uploadMotion(const Motion& motion) {
   ensureTemporal();
-  warm_.uploadMotion(motion.backwardFlow, motion.valid);
+  if (motion.backwardTexture && motion.validTexture) warm_.copyMotion(*motion.backwardTexture, *motion.validTexture);
+  else warm_.uploadMotion(motion.backwardFlow, motion.valid);
 }
 
 void Pipeline::warmStartPass() {

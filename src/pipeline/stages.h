@@ -194,6 +194,8 @@ class WarmStage {
   WarmStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer, const gpu::Texture& scale);
   void resize(int w, int h);  // video only: allocates everything
   void uploadMotion(const cv::Mat& backwardFlow, const cv::Mat& valid);
+  // The same from textures already on the GPU (a copy there).
+  void copyMotion(const gpu::Texture& backwardFlow, const gpu::Texture& valid);
   // Warps the previous grid and tensors along the backward flow and merges them into
   // this frame's cold start and field (warm_merge.comp).
   void merge(const gpu::Texture& prevGrid, const gpu::Texture& prevTensor, const gpu::Texture& prevField,

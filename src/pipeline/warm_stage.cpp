@@ -39,6 +39,15 @@ void WarmStage::uploadMotion(const cv::Mat& backwardFlow, const cv::Mat& validMa
   valid.upload(v.ptr<float>(), 1);
 }
 
+void WarmStage::copyMotion(const gpu::Texture& backwardFlow, const gpu::Texture& validMask) {
+  if (backwardFlow.width() != w_ || backwardFlow.height() != h_ || backwardFlow.format() != GL_RG32F ||
+      validMask.width() != w_ || validMask.height() != h_ || validMask.format() != GL_R32F)
+    throw gpu::GlError("warm start: flow or mask texture does not match the frame");
+  glCopyImageSubData(backwardFlow.id(), GL_TEXTURE_2D, 0, 0, 0, 0, flow.id(), GL_TEXTURE_2D, 0, 0, 0, 0, w_, h_, 1);
+  glCopyImageSubData(validMask.id(), GL_TEXTURE_2D, 0, 0, 0, 0, valid.id(), GL_TEXTURE_2D, 0, 0, 0, 0, w_, h_, 1);
+  gpu::checkGl("warm start: motion copy");
+}
+
 void WarmStage::merge(const gpu::Texture& prevGrid, const gpu::Texture& prevTensor, const gpu::Texture& prevField,
                       const gpu::Texture& tensor, const gpu::Texture& field, const gpu::Texture& grid) {
   ScopedPass pass(timer_, "warm-start");

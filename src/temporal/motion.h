@@ -53,6 +53,9 @@ class MotionEstimator {
   // How far past the previous frame's edge a source may lie and count as valid
   // (consistencyMask); 0, the default, is the yardstick's strict test.
   void setOutsideReach(float px) { outsideReach_ = px; }
+  // One direction: the flow u with from(x) ~ to(x + u), at full resolution whatever the
+  // scale (the GPU flow's benchmark compares the methods one flow at a time).
+  void flow(const cv::Mat& from, const cv::Mat& to, cv::Mat& out) { calc(from, to, out); }
 
  private:
   void calc(const cv::Mat& from, const cv::Mat& to, cv::Mat& flow);
@@ -62,10 +65,13 @@ class MotionEstimator {
   FlowMethod method_ = FlowMethod::DisFast;
 };
 
+// Below this share of pixels with consistent flow, a frame pair is a scene cut.
+inline constexpr double kMinValidShare = 0.3;
+
 // A scene cut: the gray histograms differ by more than `histogramThreshold` (half the
 // L1 distance of the normalised 64-bin histograms, 0..1), or less than `minValid` of the
 // pixels have consistent flow.
 bool isSceneCut(const cv::Mat& prevGray, const cv::Mat& curGray, double validFraction,
-                double histogramThreshold = 0.5, double minValid = 0.3);
+                double histogramThreshold = 0.5, double minValid = kMinValidShare);
 
 }  // namespace hedcut::temporal

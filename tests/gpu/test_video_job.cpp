@@ -20,6 +20,7 @@
 
 #include "gpu_test.h"
 #include "job/video_job.h"
+#include "pipeline/pipeline.h"
 #include "video/av.h"
 #include "video/reader.h"
 #include "video/writer.h"
@@ -174,6 +175,34 @@ TEST(VideoJob, RunsAClipThroughTheCallbacks) {
   int frames = 0;
   while (check.read(f)) ++frames;
   EXPECT_EQ(frames, 12);
+}
+
+// --warm-flow gpu: the flow computed on the GPU thread (flow::GpuMotion) warm-starts every
+// frame after the first, and the same clip gives the same frames twice over.
+TEST(VideoJob, TheGpuFlowWarmStartsEveryFrameAndRepeatsItself) {
+  (void)test::context();
+  const std::string in = testClip(12);
+  std::vector<std::vector<cv::Mat>> runs;
+  for (int run = 0; run < 2; ++run) {
+    std::vector<cv::Mat> frames;
+    std::vector<bool> warm;
+    job::VideoJobOptions o = options(in, "");
+    o.warmFlow = "gpu";
+    std::atomic<bool> stop{false};
+    video::VideoReader reader(in);
+    job::VideoJobResult r;
+    auto keep = [&](const Pipeline& p, const job::VideoJobProgress& g) {
+      frames.push_back(p.download(Stage::Output));
+      warm.push_back(g.warm);
+    };
+    runWithin(std::chrono::seconds(300), [&] { r = job::runVideoJob(o, smallParams(), reader, stop, {}, keep); });
+    ASSERT_EQ(frames.size(), 12u);
+    EXPECT_EQ(r.sceneCuts, 0);
+    EXPECT_FALSE(warm.front());
+    for (size_t k = 1; k < warm.size(); ++k) EXPECT_TRUE(warm[k]) << "frame " << k;
+    runs.push_back(std::move(frames));
+  }
+  for (size_t k = 0; k < runs[0].size(); ++k) EXPECT_EQ(cv::norm(runs[0][k], runs[1][k], cv::NORM_INF), 0.0) << "frame " << k;
 }
 
 // The encoder fails on frame N while the decoder, ahead of it, fills its queue: the loop

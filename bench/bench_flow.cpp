@@ -1,0 +1,226 @@
+// The GPU optical flow (src/flow/gpu_flow.h) against the CPU's DIS, for docs/benchmarks.md
+// and docs/coherence.md: per frame pair of a clip, the backward flow (frame t to t - 1, what
+// the warm start samples) by
+//   cpu-medium-full  OpenCV's DIS, medium preset searched to full resolution (the default),
+//   gpu              ours, with the same parameters,
+// each judged by yardsticks it does not share: the exact motion where the clip was
+// rendered from a still (hedcut-make-clip --motion), the end-point error against DIS fine
+// (the yardstick of hedcut metrics; a relative of both, so a tie-breaker only), and the
+// photometric error |I_t(x) - I_t-1(x + u)| of the input frames. Times are per flow,
+// the GPU's with glFinish, after one warm-up pair.
+// Usage: hedcut-flow-bench CLIP [--motion FILE] [--pairs N] [--json] [--timings] [--gpu KEY=VALUE,...]
+//                           [--synthetic DX,DY,DEG,SCALE]
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <tuple>
+#include <string>
+#include <vector>
+
+#include "flow/gpu_flow.h"
+#include "gpu/context.h"
+#include "metrics/dot_motion.h"
+#include "temporal/motion.h"
+#include "video/reader.h"
+
+using namespace hedcut;
+
+namespace {
+
+double now() { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+// Mean |a - b| over the pixels at least `margin` inside the frame.
+double meanEndPointError(const cv::Mat& a, const cv::Mat& b, int margin) {
+  double sum = 0.0;
+  long n = 0;
+  for (int y = margin; y < a.rows - margin; ++y)
+    for (int x = margin; x < a.cols - margin; ++x) {
+      const cv::Vec2f d = a.at<cv::Vec2f>(y, x) - b.at<cv::Vec2f>(y, x);
+      sum += std::sqrt(d.dot(d));
+      ++n;
+    }
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+double photometric(const cv::Mat& cur, const cv::Mat& prev, const cv::Mat& backward, int margin) {
+  cv::Mat p32, c32;
+  prev.convertTo(p32, CV_32F);
+  cur.convertTo(c32, CV_32F);
+  const cv::Mat warped = temporal::warpBackward(p32, backward, cv::INTER_LINEAR);
+  const cv::Rect inner(margin, margin, cur.cols - 2 * margin, cur.rows - 2 * margin);
+  return cv::mean(cv::abs(c32(inner) - warped(inner)))[0];
+}
+
+cv::Mat exactBackward(const cv::Matx23d& pair, cv::Size size) {
+  cv::Matx23d inv;
+  cv::invertAffineTransform(pair, inv);
+  cv::Mat flow(size, CV_32FC2);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const double sx = inv(0, 0) * x + inv(0, 1) * y + inv(0, 2), sy = inv(1, 0) * x + inv(1, 1) * y + inv(1, 2);
+      flow.at<cv::Vec2f>(y, x) = {static_cast<float>(sx - x), static_cast<float>(sy - y)};
+    }
+  return flow;
+}
+
+struct Tally {
+  const char* name;
+  double ms = 0.0, exact = 0.0, fine = 0.0, farneback = 0.0, photo = 0.0;
+  int n = 0, timed = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: hedcut-flow-bench CLIP [--motion FILE] [--pairs N] [--json]\n");
+    return 2;
+  }
+  std::string clip = argv[1], motionPath, synthetic;
+  int pairs = 12;
+  bool json = false, timings = false;
+  flow::GpuFlowParams gp;
+  for (int i = 2; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--motion") && i + 1 < argc) motionPath = argv[++i];
+    else if (!std::strcmp(argv[i], "--pairs") && i + 1 < argc) pairs = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--json")) json = true;
+    else if (!std::strcmp(argv[i], "--timings")) timings = true;
+    else if (!std::strcmp(argv[i], "--synthetic") && i + 1 < argc) synthetic = argv[++i];
+    else if (!std::strcmp(argv[i], "--gpu") && i + 1 < argc) {
+      // NAME=VALUE,...: GpuFlowParams fields, to try settings (e.g. refine=0,alpha=10)
+      std::string spec = argv[++i];
+      for (size_t a = 0; a < spec.size();) {
+        const size_t comma = std::min(spec.find(',', a), spec.size()), eq = spec.find('=', a);
+        const std::string key = spec.substr(a, eq - a);
+        const double v = std::atof(spec.substr(eq + 1, comma - eq - 1).c_str());
+        if (key == "patch") gp.patchSize = static_cast<int>(v);
+        else if (key == "stride") gp.patchStride = static_cast<int>(v);
+        else if (key == "iterations") gp.iterations = static_cast<int>(v);
+        else if (key == "damping") gp.damping = static_cast<float>(v);
+        else if (key == "propagation") gp.propagation = static_cast<int>(v);
+        else if (key == "pit") gp.propagationIterations = static_cast<int>(v);
+        else if (key == "refine") gp.refineIterations = static_cast<int>(v);
+        else if (key == "sor") gp.sorIterations = static_cast<int>(v);
+        else if (key == "alpha") gp.alpha = static_cast<float>(v);
+        else if (key == "gamma") gp.gamma = static_cast<float>(v);
+        else if (key == "delta") gp.delta = static_cast<float>(v);
+        else if (key == "zeta") gp.zeta = static_cast<float>(v);
+        else if (key == "omega") gp.omega = static_cast<float>(v);
+        else {
+          std::fprintf(stderr, "hedcut-flow-bench: unknown --gpu key %s\n", key.c_str());
+          return 2;
+        }
+        a = comma + 1;
+      }
+    }
+    else {
+      std::fprintf(stderr, "hedcut-flow-bench: unknown argument %s\n", argv[i]);
+      return 2;
+    }
+  }
+  std::string why;
+  auto ctx = gpu::GpuContext::create(why);
+  if (!ctx) {
+    std::fprintf(stderr, "no GPU context: %s\n", why.c_str());
+    return 77;
+  }
+  metrics::KnownMotion known;
+  if (!motionPath.empty()) known = metrics::readKnownMotion(motionPath);
+
+  video::VideoReader reader(clip);
+  std::vector<cv::Mat> gray;
+  video::DecodedFrame f;
+  while (static_cast<int>(gray.size()) <= pairs && reader.read(f)) {
+    cv::Mat g;
+    cv::cvtColor(f.bgr, g, cv::COLOR_BGR2GRAY);
+    gray.push_back(g);
+  }
+  if (gray.size() < 2) {
+    std::fprintf(stderr, "%s: fewer than two frames\n", clip.c_str());
+    return 1;
+  }
+  const int margin = 8;
+  if (!synthetic.empty()) {
+    // The clip's first frame against itself moved by a known map: a turn of DEG degrees
+    // and a zoom by SCALE about the centre, then a shift by (DX, DY).
+    double dx = 0, dy = 0, angle = 0, scale = 1;
+    std::sscanf(synthetic.c_str(), "%lf,%lf,%lf,%lf", &dx, &dy, &angle, &scale);
+    cv::Mat moved;
+    cv::Mat rot = cv::getRotationMatrix2D(cv::Point2f(0.5f * static_cast<float>(gray[0].cols), 0.5f * static_cast<float>(gray[0].rows)), angle, scale);
+    rot.at<double>(0, 2) += dx;
+    rot.at<double>(1, 2) += dy;
+    const cv::Matx23d M(rot);
+    cv::warpAffine(gray[0], moved, rot, gray[0].size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+    const cv::Mat ex = exactBackward(M, gray[0].size());
+    flow::GpuFlow g(gp);
+    flow::FlowPyramid a, b;
+    g.build(gray[0], a);
+    g.build(moved, b);
+    const cv::Mat u = g.computeMat(b, a);
+    cv::Mat c;
+    temporal::MotionEstimator(1.0, temporal::FlowMethod::DisMediumFull).flow(moved, gray[0], c);
+    const cv::Rect inner(24, 24, u.cols - 48, u.rows - 48);
+    const cv::Scalar mg = cv::mean(u(inner)), mc = cv::mean(c(inner));
+    std::printf("moved by (%.2f, %.2f), %.2f deg, x %.3f: mean flow gpu (%.3f, %.3f), cpu (%.3f, %.3f); "
+                "EPE exact gpu %.4f, cpu-medium-full %.4f px\n",
+                dx, dy, angle, scale, mg[0], mg[1], mc[0], mc[1], meanEndPointError(u, ex, 24), meanEndPointError(c, ex, 24));
+    return 0;
+  }
+  temporal::MotionEstimator farneback(1.0, temporal::FlowMethod::Farneback);
+  temporal::MotionEstimator fine(1.0, temporal::FlowMethod::DisFine), cpu(1.0, temporal::FlowMethod::DisMediumFull);
+  flow::GpuFlow gpuFlow(gp);
+  gpu::PassTimer timer;
+  timer.setSynchronous(true);
+  if (timings) gpuFlow.setTimer(&timer);
+  Tally tc{"cpu-medium-full"}, tg{"gpu"};
+  flow::FlowPyramid prevPyr, curPyr;
+  for (size_t t = 1; t < gray.size(); ++t) {
+    const cv::Mat &prev = gray[t - 1], &cur = gray[t];
+    cv::Mat ref, bc;
+    fine.flow(cur, prev, ref);
+    cv::Mat fb;
+    farneback.flow(cur, prev, fb);
+    double t0 = now();
+    cpu.flow(cur, prev, bc);
+    const double cpuMs = now() - t0;
+    glFinish();
+    t0 = now();
+    gpuFlow.build(prev, prevPyr);
+    gpuFlow.build(cur, curPyr);
+    cv::Mat bg = gpuFlow.computeMat(curPyr, prevPyr);
+    const double gpuMs = now() - t0;
+    cv::Mat exact;
+    if (!known.sourceToFrame.empty() && t < known.sourceToFrame.size())
+      exact = exactBackward(known.pairMap(t), cur.size());
+    for (auto [tally, flowMat, ms] : {std::tuple{&tc, &bc, cpuMs}, std::tuple{&tg, &bg, gpuMs}}) {
+      if (t > 1) {
+        tally->ms += ms;
+        ++tally->timed;
+      }
+      tally->fine += meanEndPointError(*flowMat, ref, margin);
+      tally->farneback += meanEndPointError(*flowMat, fb, margin);
+      tally->photo += photometric(cur, prev, *flowMat, margin);
+      if (!exact.empty()) tally->exact += meanEndPointError(*flowMat, exact, margin);
+      ++tally->n;
+    }
+  }
+  if (timings)
+    for (const gpu::PassTime& p : timer.collect())
+      std::printf("  %-14s %8.1f ms/flow\n", p.name.c_str(), p.wallMs / static_cast<double>(gray.size() - 1));
+  for (const Tally* t : {&tc, &tg}) {
+    const double n = t->n, timed = std::max(t->timed, 1);
+    if (json)
+      std::printf("{\"clip\":\"%s\",\"flow\":\"%s\",\"width\":%d,\"height\":%d,\"pairs\":%d,\"ms\":%.2f,"
+                  "\"epe_exact\":%s,\"epe_fine\":%.4f,\"epe_farneback\":%.4f,\"photometric\":%.4f,\"renderer\":\"%s\"}\n",
+                  clip.c_str(), t->name, gray[0].cols, gray[0].rows, t->n, t->ms / timed,
+                  known.sourceToFrame.empty() ? "null" : std::to_string(t->exact / n).c_str(), t->fine / n,
+                  t->farneback / n, t->photo / n, ctx->info().renderer.c_str());
+    else
+      std::printf("%-16s %7.1f ms/flow  EPE exact %s  EPE vs fine %.4f  vs Farneback %.4f px  photometric %.3f\n", t->name,
+                  t->ms / timed, known.sourceToFrame.empty() ? "-" : std::to_string(t->exact / n).c_str(),
+                  t->fine / n, t->farneback / n, t->photo / n);
+  }
+  return 0;
+}

@@ -1,0 +1,67 @@
+#include "flow/gpu_motion.h"
+
+#include <algorithm>
+
+#include "gpu/shaders.h"
+
+namespace hedcut::flow {
+
+namespace {
+cv::Mat read(const gpu::Texture& t, int channels) {
+  const std::vector<float> data = t.download(channels);
+  cv::Mat out(t.height(), t.width(), CV_32FC(channels));
+  std::copy(data.begin(), data.end(), out.ptr<float>());
+  return out;
+}
+}  // namespace
+
+GpuMotion::GpuMotion(const GpuFlowParams& params, float outsideReach)
+    : flow_(params),
+      consistency_("flow_consistency.comp", gpu::shaderSource("flow_consistency.comp")),
+      count_(sizeof(GLuint)),
+      outsideReach_(outsideReach) {}
+
+void GpuMotion::setTimer(gpu::PassTimer* timer) {
+  timer_ = timer;
+  flow_.setTimer(timer);
+}
+
+bool GpuMotion::next(const cv::Mat& gray) {
+  const int cur = current_, prev = 1 - current_;
+  // A frame of another size cannot pair with the one before it.
+  if (hasPrevious_ && (pyramids_[prev].width() != gray.cols || pyramids_[prev].height() != gray.rows))
+    hasPrevious_ = false;
+  flow_.build(gray, pyramids_[cur]);
+  current_ = prev;  // this frame is the next call's previous one
+  if (!hasPrevious_) {
+    hasPrevious_ = true;
+    return false;
+  }
+  const int w = gray.cols, h = gray.rows;
+  gpu::ensureTexture(backward_, w, h, GL_RG32F);
+  gpu::ensureTexture(valid_, w, h, GL_R32F);
+  const gpu::Texture& b = flow_.compute(pyramids_[cur], pyramids_[prev]);
+  glCopyImageSubData(b.id(), GL_TEXTURE_2D, 0, 0, 0, 0, backward_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, w, h, 1);
+  const gpu::Texture& f = flow_.compute(pyramids_[prev], pyramids_[cur]);
+  forward_ = &f;
+  if (timer_) timer_->begin("flow-mask");
+  const GLuint zero = 0;
+  count_.upload(&zero, sizeof(zero));
+  consistency_.sample("uBackward", backward_);
+  consistency_.sample("uForward", f, gpu::Filter::Linear);
+  consistency_.set("uReach", outsideReach_);
+  consistency_.image("uValid", valid_, GL_WRITE_ONLY);
+  consistency_.storage("Count", count_);
+  consistency_.dispatch2D(w, h);
+  GLuint valid = 0;
+  count_.download(&valid, sizeof(valid));  // the frame loop's cut test needs it now
+  if (timer_) timer_->end();
+  validFraction_ = static_cast<double>(valid) / (static_cast<double>(w) * h);
+  return true;
+}
+
+cv::Mat GpuMotion::backwardMat() const { return read(backward_, 2); }
+cv::Mat GpuMotion::validMat() const { return read(valid_, 1); }
+cv::Mat GpuMotion::forwardMat() const { return read(*forward_, 2); }
+
+}  // namespace hedcut::flow

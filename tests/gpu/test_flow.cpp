@@ -1,0 +1,135 @@
+// The GPU optical flow (src/flow/gpu_flow.h, gpu_motion.h), judged by motion it does not
+// share: a photo moved by a known affine map, where the exact flow is known, and the CPU's
+// own forward-backward test (temporal::consistencyMask) for its mask.
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstdio>
+
+#include "flow/gpu_flow.h"
+#include "flow/gpu_motion.h"
+#include "gpu_test.h"
+#include "temporal/motion.h"
+
+using namespace hedcut;
+
+namespace {
+
+cv::Mat photo() {
+  cv::Mat g = cv::imread(std::string(HEDCUT_CLIPS_DIR) + "/chelsea.png", cv::IMREAD_GRAYSCALE);
+  EXPECT_FALSE(g.empty());
+  return g;
+}
+
+// The photo moved by `m` (a point p of it goes to m p), and the exact backward flow of
+// the moved frame: x -> m^-1 x - x.
+cv::Mat moved(const cv::Mat& g, const cv::Matx23d& m) {
+  cv::Mat out;
+  cv::warpAffine(g, out, cv::Mat(m), g.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+  return out;
+}
+cv::Mat exactBackward(const cv::Matx23d& m, cv::Size size) {
+  cv::Matx23d inv;
+  cv::invertAffineTransform(m, inv);
+  cv::Mat flow(size, CV_32FC2);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x)
+      flow.at<cv::Vec2f>(y, x) = {static_cast<float>(inv(0, 0) * x + inv(0, 1) * y + inv(0, 2) - x),
+                                  static_cast<float>(inv(1, 0) * x + inv(1, 1) * y + inv(1, 2) - y)};
+  return flow;
+}
+
+// Mean end-point error over the pixels `margin` or more inside (the border's content
+// came from outside the photo).
+double endPointError(const cv::Mat& a, const cv::Mat& b, int margin) {
+  double sum = 0.0;
+  int n = 0;
+  for (int y = margin; y < a.rows - margin; ++y)
+    for (int x = margin; x < a.cols - margin; ++x) {
+      const cv::Vec2f d = a.at<cv::Vec2f>(y, x) - b.at<cv::Vec2f>(y, x);
+      sum += std::sqrt(d.dot(d));
+      ++n;
+    }
+  return sum / n;
+}
+
+cv::Matx23d turnAndShift(cv::Size size, double degrees, double scale, double dx, double dy) {
+  cv::Mat r = cv::getRotationMatrix2D(cv::Point2f(0.5f * static_cast<float>(size.width), 0.5f * static_cast<float>(size.height)),
+                                      degrees, scale);
+  r.at<double>(0, 2) += dx;
+  r.at<double>(1, 2) += dy;
+  return cv::Matx23d(r);
+}
+
+cv::Mat gpuBackward(const cv::Mat& prev, const cv::Mat& cur) {
+  flow::GpuFlow f;
+  flow::FlowPyramid a, b;
+  f.build(prev, a);
+  f.build(cur, b);
+  return f.computeMat(b, a);
+}
+
+}  // namespace
+
+// A turn, a zoom and a shift of a photo, several pixels at its corners: the GPU flow finds
+// the exact motion to a tenth of a pixel on average, no worse than the CPU's DIS with the
+// same settings.
+TEST(GpuFlow, RecoversAKnownMotionOfAPhoto) {
+  (void)test::context();
+  const cv::Mat g = photo();
+  for (const cv::Matx23d& m : {turnAndShift(g.size(), 1.5, 1.02, 5.3, -2.7), turnAndShift(g.size(), -3.0, 0.98, -9.6, 4.2)}) {
+    const cv::Mat cur = moved(g, m), exact = exactBackward(m, g.size());
+    const double gpu = endPointError(gpuBackward(g, cur), exact, 16);
+    cv::Mat cpu;
+    temporal::MotionEstimator(1.0, temporal::FlowMethod::DisMediumFull).flow(cur, g, cpu);
+    const double cpuEpe = endPointError(cpu, exact, 16);
+    std::printf("GPU flow EPE %.4f px, CPU DIS medium-full %.4f px\n", gpu, cpuEpe);
+    EXPECT_LT(gpu, 0.1);
+    EXPECT_LT(gpu, 1.25 * cpuEpe + 0.01);
+  }
+}
+
+// A fade (gain and offset) on top of the motion: the patches' means are taken out, so the
+// motion is still found.
+TEST(GpuFlow, HoldsUnderABrightnessChange) {
+  (void)test::context();
+  const cv::Mat g = photo();
+  const cv::Matx23d m = turnAndShift(g.size(), 1.0, 1.0, 3.4, 2.2);
+  cv::Mat cur;
+  moved(g, m).convertTo(cur, CV_8U, 0.75, 20.0);
+  const double epe = endPointError(gpuBackward(g, cur), exactBackward(m, g.size()), 16);
+  std::printf("GPU flow EPE under a fade %.4f px\n", epe);
+  EXPECT_LT(epe, 0.2);
+}
+
+// The GPU's forward-backward mask is the CPU's test on the same two flows, pixel for
+// pixel but for a few where a bilinear lookup lands on the threshold; its count is the
+// mask's; and it marks the strip a moving square uncovers.
+TEST(GpuFlow, MaskIsTheCpuTestAndMarksTheUncoveredStrip) {
+  (void)test::context();
+  const cv::Mat g = photo();
+  cv::Mat prev = g.clone(), cur = g.clone();
+  const cv::Rect square(150, 100, 70, 70);
+  g(square).copyTo(prev(square));
+  g(square).copyTo(cur(square + cv::Point(12, 0)));  // the square moves right by 12 px
+  cv::rectangle(prev, square, cv::Scalar(255), 2);
+  cv::rectangle(cur, square + cv::Point(12, 0), cv::Scalar(255), 2);
+  flow::GpuMotion motion;
+  EXPECT_FALSE(motion.next(prev));
+  ASSERT_TRUE(motion.next(cur));
+  const cv::Mat valid = motion.validMat();
+  const cv::Mat cpu = temporal::consistencyMask(motion.backwardMat(), motion.forwardMat());
+  EXPECT_DOUBLE_EQ(motion.validFraction(), cv::mean(valid)[0]);
+  const double agree = static_cast<double>(cv::countNonZero(valid == cpu)) / static_cast<double>(valid.total());
+  EXPECT_GT(agree, 0.995);
+  // The strip the square left (12 px wide, at its left) was hidden in the previous frame.
+  const cv::Rect uncovered(square.x + 2, square.y + 6, 8, square.height - 12);
+  EXPECT_LT(cv::mean(valid(uncovered))[0], 0.5);
+  // Away from the square the photo stood still: valid.
+  EXPECT_GT(cv::mean(valid(cv::Rect(20, 20, 100, 60)))[0], 0.98);
+  // A cut: forget() starts a new chain, with no pair until the next frame.
+  motion.forget();
+  EXPECT_FALSE(motion.next(g));
+}
