@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The benchmark cases of issue 12, one JSON line each, the same on any machine: a still at
 # 450 x 600 and at 1920 x 1080, the video loop at 720 x 528 and at 1920 x 1080 (warm, as a
-# user runs it), and with --scaling the still from 256^2 to 4096^2 (time and memory
+# user runs it, with the CPU's flow and with the GPU's), and with --scaling the still from 256^2 to 4096^2 (time and memory
 # against pixel count). Each line names the GPU's renderer and EGL platform, so that runs
 # on different machines can be told apart; wall times include the start-up (EGL, program
 # compilation), as a user waits for them.
@@ -44,19 +44,24 @@ run_still() {  # name w h
   passes=$("$H" "$T/in.png" -o "$T/out.png" -y --timings 2>&1 | awk '$1 == "total" { print $2 }')
   json "$1" "$2" "$3" "\"wall_s\":$wall,\"passes_ms\":$passes,\"peak_rss_kib\":$rss"
 }
-run_video() {  # name w h frames
+run_video() {  # name w h frames [hedcut options...]
   "$MK" clips/city.mp4 "$T/clip.mkv" --video --width "$2" --height "$3" --frames "$4" --crf 20 >/dev/null
-  local out fps wall rss
-  out=$( { /usr/bin/time -f '%e %M' "$H" "$T/clip.mkv" -o "$T/out.mp4" -y; } 2>&1)
+  local out fps wall rss name=$1 w=$2 h=$3 n=$4
+  shift 4
+  out=$( { /usr/bin/time -f '%e %M' "$H" "$T/clip.mkv" -o "$T/out.mp4" -y "$@"; } 2>&1)
   fps=$(sed -n 's/.*frames in [0-9.]* s (\([0-9.]*\) fps).*/\1/p' <<<"$out")
   read -r wall rss < <(tail -1 <<<"$out")
-  json "$1" "$2" "$3" "\"frames\":$4,\"fps\":$fps,\"wall_s\":$wall,\"peak_rss_kib\":$rss"
+  json "$name" "$w" "$h" "\"frames\":$n,\"fps\":$fps,\"wall_s\":$wall,\"peak_rss_kib\":$rss"
 }
 
 run_still still-450x600 450 600
 run_still still-1920x1080 1920 1080
 run_video video-720x528 720 528 40
 run_video video-1920x1080 1920 1080 20
+# The warm start's flow computed on the GPU (--warm-flow gpu) instead of the CPU: what a
+# machine with a real GPU should run; on a software renderer (llvmpipe) it is the slower.
+run_video video-720x528-gpu-flow 720 528 40 --warm-flow gpu
+run_video video-1920x1080-gpu-flow 1920 1080 20 --warm-flow gpu
 if [ "$SCALING" = 1 ]; then
   for s in 256 512 1024 2048 4096; do run_still "scaling-$s" "$s" "$s"; done
 fi

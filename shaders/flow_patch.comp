@@ -16,7 +16,7 @@
 // than a patch's side from it (a match lost on a flat or repetitive patch, as DIS does).
 layout(local_size_x = 8, local_size_y = 8) in;
 layout(binding = 0) uniform sampler2D uI0;      // nearest: (I, Ix, Iy) of the reference
-layout(binding = 1) uniform sampler2D uI1;      // bilinear: the other frame (.r)
+layout(binding = 1) uniform sampler2D uI1;      // nearest: the other frame (.r)
 layout(binding = 2) uniform sampler2D uCoarse;  // bilinear: the coarser level's flow
 layout(binding = 3) uniform sampler2D uPrevPatches;  // nearest: the last pass's results
 layout(rg32f, binding = 0) uniform writeonly image2D uPatches;
@@ -34,18 +34,37 @@ ivec2 patchOrigin(ivec2 k, ivec2 size) { return min(k * uStride, size - PATCH); 
 // gradients G mean-free, the mean-free residual r = W - mean W - T has
 //   sum r^2 = sum W^2 - N mean(W)^2 - 2 sum W T + sum T^2,   sum G r = sum G W - sum G T.
 // Returns sum r^2 (less the constant sum T^2); b gets sum G W.
-float movedSums(ivec2 o, vec2 u, float T[N], vec2 G[N], vec2 invSize, out vec2 b) {
+// Every pixel of the patch moves by the same u, so the bilinear weights are the same for
+// all: the (PATCH + 1)^2 texels under the moved patch are read once each (nearest) and
+// blended here in full float precision, instead of PATCH^2 filtered lookups (a GPU's
+// filtering weights have 8 fractional bits; on llvmpipe a filtered lookup costs several
+// nearest ones).
+float movedSums(ivec2 o, vec2 u, float T[N], vec2 G[N], out vec2 b) {
+  vec2 fl = floor(u);
+  vec2 f = u - fl;
+  ivec2 base = o + ivec2(fl);
+  ivec2 last = textureSize(uI1, 0) - 1;
   float sw = 0.0, sww = 0.0, swt = 0.0;
   b = vec2(0.0);
-  for (int j = 0; j < PATCH; ++j)
+  float above[PATCH];
+  for (int j = 0; j <= PATCH; ++j) {
+    int y = clamp(base.y + j, 0, last.y);
+    float left = texel(uI1, ivec2(clamp(base.x, 0, last.x), y)).r;
     for (int i = 0; i < PATCH; ++i) {
-      int n = j * PATCH + i;
-      float w = texture(uI1, (vec2(o + ivec2(i, j)) + 0.5 + u) * invSize).r;
-      sw += w;
-      sww += w * w;
-      swt += w * T[n];
-      b += G[n] * w;
+      float right = texel(uI1, ivec2(clamp(base.x + i + 1, 0, last.x), y)).r;
+      float h = mix(left, right, f.x);
+      left = right;
+      if (j > 0) {
+        int n = (j - 1) * PATCH + i;
+        float w = mix(above[i], h, f.y);
+        sw += w;
+        sww += w * w;
+        swt += w * T[n];
+        b += G[n] * w;
+      }
+      above[i] = h;
     }
+  }
   return sww - sw * sw / float(N) - 2.0 * swt;
 }
 
@@ -80,21 +99,20 @@ void main() {
   }
   float det = hxx * hyy - hxy * hxy;
   vec2 inv1 = vec2(hyy, -hxy) / det, inv2 = vec2(-hxy, hxx) / det;
-  vec2 invSize = 1.0 / vec2(size);
   vec2 u0 = vec2(0.0);
   if (uHasCoarse != 0) u0 = 2.0 * texture(uCoarse, centre * 0.5 / vec2(textureSize(uCoarse, 0))).xy;
   vec2 start = u0;
   if (uJump > 0) {
     start = texelFetch(uPrevPatches, k, 0).xy;
     vec2 unused;
-    float startErr = movedSums(o, start, T, G, invSize, unused);
+    float startErr = movedSums(o, start, T, G, unused);
     const ivec2 nb[4] = ivec2[4](ivec2(1, 0), ivec2(-1, 0), ivec2(0, 1), ivec2(0, -1));
     for (int i = 0; i < 4; ++i) {
       ivec2 q = k + uJump * nb[i];
       if (q.x < 0 || q.y < 0 || q.x >= count.x || q.y >= count.y) continue;
       vec2 c = texelFetch(uPrevPatches, q, 0).xy;
       vec2 unused;
-      float e = movedSums(o, c, T, G, invSize, unused);
+      float e = movedSums(o, c, T, G, unused);
       if (e < startErr) {
         startErr = e;
         start = c;
@@ -107,7 +125,7 @@ void main() {
   for (int n = 0; n < N; ++n) gt += G[n] * T[n];
   for (int it = 0; it <= uIterations; ++it) {
     vec2 b;
-    float err = movedSums(o, u, T, G, invSize, b);
+    float err = movedSums(o, u, T, G, b);
     b -= gt;
     if (err < bestErr) {
       bestErr = err;

@@ -6,7 +6,8 @@
 //   (a11 + alpha sum w) du + a12 dv = b1 + alpha sum w (U_n + du_n - U),   (dv likewise)
 // over the 4 neighbours n, w the mean of the two pixels' smoothness weights. Only the
 // pixels of one colour ((x + y) % 2 == uColour) move, reading the other colour's, so the
-// update in place has no race.
+// update in place has no race. The dispatch is half the frame's width: invocation i of a
+// row takes that row's i-th pixel of the colour.
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uFlow;  // nearest: U
 layout(binding = 1) uniform sampler2D uCoefA; // nearest
@@ -16,9 +17,10 @@ uniform int uColour;
 uniform float uAlpha;
 uniform float uOmega;
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 g = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 p = ivec2(2 * g.x + ((g.y + uColour) & 1), g.y);
   ivec2 size = imageSize(uDelta);
-  if (p.x >= size.x || p.y >= size.y || ((p.x + p.y) & 1) != uColour) return;
+  if (p.x >= size.x || p.y >= size.y) return;
   vec4 A = texel(uCoefA, p);
   vec2 B = texel(uCoefB, p).xy;
   vec2 U = texel(uFlow, p).xy;

@@ -55,8 +55,9 @@ struct VideoJobOptions {
   // patches searched down to full resolution (medium-full), the preset itself (medium, down
   // to half resolution), or the fast preset, on the frames or (fast-half) on frames halved
   // where they are at least halfFlowFromWidth wide; or gpu, DIS in compute shaders on the
-  // GPU thread (flow::GpuMotion).
-  std::string warmFlow = "medium-full";
+  // GPU thread (flow::GpuMotion); auto: gpu on a real GPU, medium-full on a software
+  // renderer such as llvmpipe (where the GPU's flow runs on the CPU, and slower).
+  std::string warmFlow = "auto";
   int halfFlowFromWidth = 640;
   // Frames (and audio packets) in flight between the decoder and the GPU, and between
   // the GPU and the encoder: what keeps memory flat however long the clip.
@@ -85,6 +86,7 @@ struct VideoJobResult {
   int64_t framesExpected = 0;  // 0 if unknown
   int64_t corruptPackets = 0;
   int64_t sceneCuts = 0;
+  std::string warmFlow;  // the flow the warm start used (auto resolved); empty when cold
   bool truncated = false;
   bool interrupted = false;
   double seconds = 0.0;

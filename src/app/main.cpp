@@ -397,7 +397,8 @@ static int runCli(int argc, char** argv) {
     if (!job.quiet)
       std::fprintf(stderr, "hedcut: %lld frames in %.1f s (%.2f fps)%s\n", static_cast<long long>(r.framesWritten),
                    r.seconds, r.seconds > 0 ? static_cast<double>(r.framesWritten) / r.seconds : 0.0,
-                   job.cold ? ", cold" : (", " + std::to_string(r.sceneCuts) + " scene cut(s)").c_str());
+                   job.cold ? ", cold"
+                            : (", " + std::to_string(r.sceneCuts) + " scene cut(s), flow " + r.warmFlow).c_str());
     for (const auto& [name, ms] : r.meanMs) std::fprintf(stderr, "  %-16s %8.2f ms/frame\n", name.c_str(), ms);
     if (r.warmFrames > 0)
       std::fprintf(stderr, "  refined %.1f %% of the grid's blocks on %lld warm frames (the rest kept as warped)\n",

@@ -94,11 +94,11 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
   app.add_option("--warm-flow", o.video.warmFlow,
                  "video: the warm start's optical flow between the input frames: DIS at its medium preset with "
                  "patches searched down to full resolution (medium-full), the preset as it is (medium: down to "
-                 "half resolution, then upsampled), fast, or fast on frames halved from 640 px wide (fast-half); or gpu: "
-                 "our own DIS in compute shaders with the medium-full settings, computed where the frames already "
-                 "are and free of the CPU (for real GPUs: on a software renderer such as llvmpipe it is slower "
-                 "than the CPU's)")
-      ->check(CLI::IsMember({"medium", "medium-full", "fast", "fast-half", "gpu"}))->capture_default_str();
+                 "half resolution, then upsampled), fast, or fast on frames halved from 640 px wide (fast-half); gpu: "
+                 "our own DIS in compute shaders with the medium-full settings, computed on the GPU and free of the "
+                 "CPU; auto: gpu on a real GPU, medium-full on a software renderer such as llvmpipe (where the GPU's "
+                 "flow runs on the CPU, and slower)")
+      ->check(CLI::IsMember({"auto", "medium", "medium-full", "fast", "fast-half", "gpu"}))->capture_default_str();
   app.add_flag("--cold", o.video.cold, "video: process every frame independently (no warm start)");
   app.add_option("--frames", o.video.maxFrames, "video: stop after N frames")->check(CLI::Range(int64_t{1}, int64_t{1} << 40));
   app.add_option("--start", o.video.startSeconds, "video: begin at this time, seconds")

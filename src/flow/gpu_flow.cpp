@@ -134,7 +134,7 @@ void GpuFlow::refine(int s, const FlowPyramid& ref, const FlowPyramid& other) {
         sor_.sample("uCoefB", coefB_[s]);
         sor_.set("uColour", colour);
         sor_.image("uDelta", delta_[s], GL_READ_WRITE);
-        sor_.dispatch2D(lw, lh);
+        sor_.dispatch2D((lw + 1) / 2, lh);  // one colour's pixels (flow_vr_sor.comp)
       }
   }
   add_.sample("uFlow", dense_[s]);
@@ -155,7 +155,7 @@ const gpu::Texture& GpuFlow::compute(const FlowPyramid& ref, const FlowPyramid& 
     const int lw = dense_[s].width(), lh = dense_[s].height();
     std::optional<Timed> pass(std::in_place, timer_, "flow-patches");
     patch_.sample("uI0", ref.grad[s]);
-    patch_.sample("uI1", other.raw[s], gpu::Filter::Linear);
+    patch_.sample("uI1", other.raw[s]);
     const bool hasCoarse = s + 1 < levels;
     patch_.sample("uCoarse", hasCoarse ? refined_[s + 1] : refined_[s], gpu::Filter::Linear);
     patch_.set("uHasCoarse", hasCoarse ? 1 : 0);

@@ -179,4 +179,10 @@ void GpuContext::release() noexcept {
   context_ = EGL_NO_CONTEXT;
 }
 
+bool isSoftwareRenderer(const std::string& renderer) {
+  for (const char* name : {"llvmpipe", "softpipe", "swrast", "SwiftShader", "Software Rasterizer"})
+    if (renderer.find(name) != std::string::npos) return true;
+  return false;
+}
+
 }  // namespace hedcut::gpu

@@ -29,6 +29,11 @@ inline std::string textureLimitReason(int width, int height, int maxSide) {
          std::to_string(maxSide) + " px a side)";
 }
 
+// A renderer that runs on the CPU (Mesa's llvmpipe, softpipe or swrast, SwiftShader), by
+// its GL_RENDERER string: there the CPU's optical flow is the cheaper one, on a real GPU
+// the GPU's (`--warm-flow auto`).
+bool isSoftwareRenderer(const std::string& renderer);
+
 class GpuContext {
  public:
   static std::optional<GpuContext> create(std::string& error);

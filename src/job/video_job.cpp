@@ -167,8 +167,15 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   std::atomic<bool> failed{false};  // no rename into place after an error
 
   // --warm-flow gpu: the flow is computed on the GPU thread (flow::GpuMotion), from the
-  // gray frames the decoder passes on.
-  const bool gpuFlow = opt.warmFlow == "gpu";
+  // gray frames the decoder passes on. auto takes it on a real GPU; on a software
+  // renderer the GPU's flow runs on the CPU, slower than the CPU's own.
+  std::string flowName = opt.warmFlow;
+  if (flowName == "auto") {
+    const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    flowName = renderer && !gpu::isSoftwareRenderer(renderer) ? "gpu" : "medium-full";
+  }
+  const bool gpuFlow = flowName == "gpu";
+  if (!cold) result.warmFlow = flowName;
   int64_t gpuCuts = 0;  // scene cuts the GPU thread found (too few valid pixels)
 
   // Decode and optical flow.
@@ -182,9 +189,9 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       // resolution (a quarter of the work), but its errors move a kept grid with them,
       // which is why the default is the medium preset searched down to full resolution
       // (medium-full; docs/video.md item 1).
-      temporal::MotionEstimator motion(opt.warmFlow == "fast-half" && info.width >= opt.halfFlowFromWidth ? 0.5 : 1.0,
-                                       opt.warmFlow == "medium"        ? temporal::FlowMethod::DisMedium
-                                       : opt.warmFlow == "medium-full" ? temporal::FlowMethod::DisMediumFull
+      temporal::MotionEstimator motion(flowName == "fast-half" && info.width >= opt.halfFlowFromWidth ? 0.5 : 1.0,
+                                       flowName == "medium"        ? temporal::FlowMethod::DisMedium
+                                       : flowName == "medium-full" ? temporal::FlowMethod::DisMediumFull
                                                                        : temporal::FlowMethod::DisFast);
       motion.setOutsideReach(params.edgeReach * static_cast<float>(params.spacing));
       using clk = std::chrono::steady_clock;

@@ -133,3 +133,13 @@ TEST(GpuFlow, MaskIsTheCpuTestAndMarksTheUncoveredStrip) {
   motion.forget();
   EXPECT_FALSE(motion.next(g));
 }
+
+// --warm-flow auto tells a software renderer by its GL_RENDERER string.
+TEST(GpuFlow, AutoTellsASoftwareRendererFromAGpu) {
+  EXPECT_TRUE(gpu::isSoftwareRenderer("llvmpipe (LLVM 15.0.6, 256 bits)"));
+  EXPECT_TRUE(gpu::isSoftwareRenderer("softpipe"));
+  EXPECT_TRUE(gpu::isSoftwareRenderer("Google SwiftShader"));
+  EXPECT_FALSE(gpu::isSoftwareRenderer("NVIDIA H100 80GB HBM3/PCIe/SSE2"));
+  EXPECT_FALSE(gpu::isSoftwareRenderer("AMD Radeon RX 7900 XTX (radeonsi, navi31, LLVM 15.0.6, DRM 3.54)"));
+  EXPECT_FALSE(gpu::isSoftwareRenderer("Mesa Intel(R) UHD Graphics 620 (KBL GT2)"));
+}

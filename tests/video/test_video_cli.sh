@@ -46,6 +46,15 @@ check "--frames 5" test "$(fact "$OUT/first5.mkv" video_frames)" = 5
 check "--start 0.4 drops the first 10 frames" test "$(fact "$OUT/from.mkv" video_frames)" = 14
 check "--start output begins at 0" test "$(fact "$OUT/from.mkv" pts | awk '{print $1}')" = 0
 
+# The warm start's flow on the GPU, and auto's choice by the renderer (the CPU's flow on a
+# software renderer such as llvmpipe, the GPU's on a real GPU).
+"$HEDCUT" "$OUT/pan.mp4" -o "$OUT/gpuflow.mkv" --frames 4 --warm-flow gpu 2> "$OUT/gpuflow.err"
+check "--warm-flow gpu: runs, 4 frames" test "$(fact "$OUT/gpuflow.mkv" video_frames)" = 4
+check "--warm-flow gpu: said, no cut" grep -q "0 scene cut(s), flow gpu" "$OUT/gpuflow.err"
+"$HEDCUT" "$OUT/pan.mp4" -o "$OUT/autoflow.mkv" --frames 2 -y 2> "$OUT/autoflow.err"
+if "$HEDCUT" --gpu-info | grep -Eq "^renderer: .*(llvmpipe|softpipe|swrast|SwiftShader)"; then want=medium-full; else want=gpu; fi
+check "--warm-flow auto: $want on this renderer" grep -q "flow $want\$" "$OUT/autoflow.err"
+
 # Image sequences out and in.
 mkdir -p "$OUT/seq"
 "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/seq/%04d.png" --frames 4 --quiet
