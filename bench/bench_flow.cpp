@@ -31,19 +31,6 @@ namespace {
 
 double now() { return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
-// Mean |a - b| over the pixels at least `margin` inside the frame.
-double meanEndPointError(const cv::Mat& a, const cv::Mat& b, int margin) {
-  double sum = 0.0;
-  long n = 0;
-  for (int y = margin; y < a.rows - margin; ++y)
-    for (int x = margin; x < a.cols - margin; ++x) {
-      const cv::Vec2f d = a.at<cv::Vec2f>(y, x) - b.at<cv::Vec2f>(y, x);
-      sum += std::sqrt(d.dot(d));
-      ++n;
-    }
-  return n ? sum / static_cast<double>(n) : 0.0;
-}
-
 double photometric(const cv::Mat& cur, const cv::Mat& prev, const cv::Mat& backward, int margin) {
   cv::Mat p32, c32;
   prev.convertTo(p32, CV_32F);
@@ -51,18 +38,6 @@ double photometric(const cv::Mat& cur, const cv::Mat& prev, const cv::Mat& backw
   const cv::Mat warped = temporal::warpBackward(p32, backward, cv::INTER_LINEAR);
   const cv::Rect inner(margin, margin, cur.cols - 2 * margin, cur.rows - 2 * margin);
   return cv::mean(cv::abs(c32(inner) - warped(inner)))[0];
-}
-
-cv::Mat exactBackward(const cv::Matx23d& pair, cv::Size size) {
-  cv::Matx23d inv;
-  cv::invertAffineTransform(pair, inv);
-  cv::Mat flow(size, CV_32FC2);
-  for (int y = 0; y < size.height; ++y)
-    for (int x = 0; x < size.width; ++x) {
-      const double sx = inv(0, 0) * x + inv(0, 1) * y + inv(0, 2), sy = inv(1, 0) * x + inv(1, 1) * y + inv(1, 2);
-      flow.at<cv::Vec2f>(y, x) = {static_cast<float>(sx - x), static_cast<float>(sy - y)};
-    }
-  return flow;
 }
 
 struct Tally {
@@ -153,7 +128,7 @@ int main(int argc, char** argv) {
     rot.at<double>(1, 2) += dy;
     const cv::Matx23d M(rot);
     cv::warpAffine(gray[0], moved, rot, gray[0].size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
-    const cv::Mat ex = exactBackward(M, gray[0].size());
+    const cv::Mat ex = temporal::affineBackwardFlow(M, gray[0].size());
     flow::GpuFlow g(gp);
     flow::FlowPyramid a, b;
     g.build(gray[0], a);
@@ -165,7 +140,7 @@ int main(int argc, char** argv) {
     const cv::Scalar mg = cv::mean(u(inner)), mc = cv::mean(c(inner));
     std::printf("moved by (%.2f, %.2f), %.2f deg, x %.3f: mean flow gpu (%.3f, %.3f), cpu (%.3f, %.3f); "
                 "EPE exact gpu %.4f, cpu-medium-full %.4f px\n",
-                dx, dy, angle, scale, mg[0], mg[1], mc[0], mc[1], meanEndPointError(u, ex, 24), meanEndPointError(c, ex, 24));
+                dx, dy, angle, scale, mg[0], mg[1], mc[0], mc[1], temporal::meanEndPointError(u, ex, 24), temporal::meanEndPointError(c, ex, 24));
     return 0;
   }
   temporal::MotionEstimator farneback(1.0, temporal::FlowMethod::Farneback);
@@ -193,16 +168,16 @@ int main(int argc, char** argv) {
     const double gpuMs = now() - t0;
     cv::Mat exact;
     if (!known.sourceToFrame.empty() && t < known.sourceToFrame.size())
-      exact = exactBackward(known.pairMap(t), cur.size());
+      exact = temporal::affineBackwardFlow(known.pairMap(t), cur.size());
     for (auto [tally, flowMat, ms] : {std::tuple{&tc, &bc, cpuMs}, std::tuple{&tg, &bg, gpuMs}}) {
       if (t > 1) {
         tally->ms += ms;
         ++tally->timed;
       }
-      tally->fine += meanEndPointError(*flowMat, ref, margin);
-      tally->farneback += meanEndPointError(*flowMat, fb, margin);
+      tally->fine += temporal::meanEndPointError(*flowMat, ref, margin);
+      tally->farneback += temporal::meanEndPointError(*flowMat, fb, margin);
       tally->photo += photometric(cur, prev, *flowMat, margin);
-      if (!exact.empty()) tally->exact += meanEndPointError(*flowMat, exact, margin);
+      if (!exact.empty()) tally->exact += temporal::meanEndPointError(*flowMat, exact, margin);
       ++tally->n;
     }
   }

@@ -4,6 +4,7 @@
 #include <opencv2/video/tracking.hpp>
 
 #include <cmath>
+#include <cstdint>
 
 namespace hedcut::temporal {
 
@@ -33,6 +34,34 @@ cv::Mat warpBackward(const cv::Mat& image, const cv::Mat& backward, int interpol
   cv::Mat out;
   cv::remap(image, out, map, cv::noArray(), interpolation, cv::BORDER_REPLICATE);
   return out;
+}
+
+cv::Mat affineBackwardFlow(const cv::Matx23d& m, cv::Size size) {
+  cv::Matx23d inv;
+  cv::invertAffineTransform(m, inv);
+  cv::Mat flow(size, CV_32FC2);
+  for (int y = 0; y < size.height; ++y) {
+    cv::Vec2f* f = flow.ptr<cv::Vec2f>(y);
+    for (int x = 0; x < size.width; ++x)
+      f[x] = {static_cast<float>(inv(0, 0) * x + inv(0, 1) * y + inv(0, 2) - x),
+              static_cast<float>(inv(1, 0) * x + inv(1, 1) * y + inv(1, 2) - y)};
+  }
+  return flow;
+}
+
+double meanEndPointError(const cv::Mat& a, const cv::Mat& b, int margin) {
+  CV_Assert(a.size() == b.size() && a.type() == CV_32FC2 && b.type() == CV_32FC2);
+  double sum = 0.0;
+  int64_t n = 0;
+  for (int y = margin; y < a.rows - margin; ++y) {
+    const cv::Vec2f *pa = a.ptr<cv::Vec2f>(y), *pb = b.ptr<cv::Vec2f>(y);
+    for (int x = margin; x < a.cols - margin; ++x) {
+      const cv::Vec2f d = pa[x] - pb[x];
+      sum += std::sqrt(static_cast<double>(d.dot(d)));
+      ++n;
+    }
+  }
+  return n > 0 ? sum / static_cast<double>(n) : 0.0;
 }
 
 cv::Mat consistencyMask(const cv::Mat& backward, const cv::Mat& forward, float outsideReach) {

@@ -30,6 +30,14 @@ cv::Mat consistencyMask(const cv::Mat& backward, const cv::Mat& forward, float o
 // Motion boundaries (Lai et al.): |grad F|^2 > 0.01 |F|^2 + 0.002, as a 0/1 CV_32FC1 map.
 cv::Mat motionBoundaries(const cv::Mat& flow);
 
+// The backward flow of a frame moved by the affine map `m` (a point p of the previous
+// frame goes to m p in this one): x -> m^-1 x - x, at every pixel of `size`. The exact
+// motion of a clip rendered from a still (metrics::KnownMotion::pairMap), for judging a
+// flow.
+cv::Mat affineBackwardFlow(const cv::Matx23d& m, cv::Size size);
+// The mean end-point error |a - b| of two flows over the pixels `margin` or more inside.
+double meanEndPointError(const cv::Mat& a, const cv::Mat& b, int margin);
+
 // Warps `image` (any type) of the previous frame into the current one along `backward`.
 cv::Mat warpBackward(const cv::Mat& image, const cv::Mat& backward, int interpolation);
 

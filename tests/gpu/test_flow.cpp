@@ -23,38 +23,12 @@ cv::Mat photo() {
   return g;
 }
 
-// The photo moved by `m` (a point p of it goes to m p), and the exact backward flow of
-// the moved frame: x -> m^-1 x - x.
+// The photo moved by `m` (a point p of it goes to m p).
 cv::Mat moved(const cv::Mat& g, const cv::Matx23d& m) {
   cv::Mat out;
   cv::warpAffine(g, out, cv::Mat(m), g.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
   return out;
 }
-cv::Mat exactBackward(const cv::Matx23d& m, cv::Size size) {
-  cv::Matx23d inv;
-  cv::invertAffineTransform(m, inv);
-  cv::Mat flow(size, CV_32FC2);
-  for (int y = 0; y < size.height; ++y)
-    for (int x = 0; x < size.width; ++x)
-      flow.at<cv::Vec2f>(y, x) = {static_cast<float>(inv(0, 0) * x + inv(0, 1) * y + inv(0, 2) - x),
-                                  static_cast<float>(inv(1, 0) * x + inv(1, 1) * y + inv(1, 2) - y)};
-  return flow;
-}
-
-// Mean end-point error over the pixels `margin` or more inside (the border's content
-// came from outside the photo).
-double endPointError(const cv::Mat& a, const cv::Mat& b, int margin) {
-  double sum = 0.0;
-  int n = 0;
-  for (int y = margin; y < a.rows - margin; ++y)
-    for (int x = margin; x < a.cols - margin; ++x) {
-      const cv::Vec2f d = a.at<cv::Vec2f>(y, x) - b.at<cv::Vec2f>(y, x);
-      sum += std::sqrt(d.dot(d));
-      ++n;
-    }
-  return sum / n;
-}
-
 cv::Matx23d turnAndShift(cv::Size size, double degrees, double scale, double dx, double dy) {
   cv::Mat r = cv::getRotationMatrix2D(cv::Point2f(0.5f * static_cast<float>(size.width), 0.5f * static_cast<float>(size.height)),
                                       degrees, scale);
@@ -80,11 +54,11 @@ TEST(GpuFlow, RecoversAKnownMotionOfAPhoto) {
   (void)test::context();
   const cv::Mat g = photo();
   for (const cv::Matx23d& m : {turnAndShift(g.size(), 1.5, 1.02, 5.3, -2.7), turnAndShift(g.size(), -3.0, 0.98, -9.6, 4.2)}) {
-    const cv::Mat cur = moved(g, m), exact = exactBackward(m, g.size());
-    const double gpu = endPointError(gpuBackward(g, cur), exact, 16);
+    const cv::Mat cur = moved(g, m), exact = temporal::affineBackwardFlow(m, g.size());
+    const double gpu = temporal::meanEndPointError(gpuBackward(g, cur), exact, 16);
     cv::Mat cpu;
     temporal::MotionEstimator(1.0, temporal::FlowMethod::DisMediumFull).flow(cur, g, cpu);
-    const double cpuEpe = endPointError(cpu, exact, 16);
+    const double cpuEpe = temporal::meanEndPointError(cpu, exact, 16);
     std::printf("GPU flow EPE %.4f px, CPU DIS medium-full %.4f px\n", gpu, cpuEpe);
     EXPECT_LT(gpu, 0.1);
     EXPECT_LT(gpu, 1.25 * cpuEpe + 0.01);
@@ -99,7 +73,7 @@ TEST(GpuFlow, HoldsUnderABrightnessChange) {
   const cv::Matx23d m = turnAndShift(g.size(), 1.0, 1.0, 3.4, 2.2);
   cv::Mat cur;
   moved(g, m).convertTo(cur, CV_8U, 0.75, 20.0);
-  const double epe = endPointError(gpuBackward(g, cur), exactBackward(m, g.size()), 16);
+  const double epe = temporal::meanEndPointError(gpuBackward(g, cur), temporal::affineBackwardFlow(m, g.size()), 16);
   std::printf("GPU flow EPE under a fade %.4f px\n", epe);
   EXPECT_LT(epe, 0.2);
 }

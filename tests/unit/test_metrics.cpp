@@ -283,3 +283,21 @@ TEST(DotMotion, DotsCarriedByTheMapStayPutAndOutliersShowInTheTail) {
   EXPECT_LT(p.inkChange.p50, 0.01);
   EXPECT_GT(p.inkChange.p99, 0.4);
 }
+
+// The exact flow of an affine motion and the end-point error that judges a flow by it:
+// a shift's flow is minus the shift everywhere, a turn's is zero at its centre and grows
+// with the distance from it, and a flow off by (3, 4) everywhere is off by 5.
+TEST(FlowError, AffineFlowAndEndPointError) {
+  const cv::Size size(40, 30);
+  const cv::Mat shift = hedcut::temporal::affineBackwardFlow(cv::Matx23d(1, 0, 2.5, 0, 1, -1.5), size);
+  EXPECT_FLOAT_EQ(shift.at<cv::Vec2f>(7, 11)[0], -2.5f);
+  EXPECT_FLOAT_EQ(shift.at<cv::Vec2f>(7, 11)[1], 1.5f);
+  const cv::Mat r = cv::getRotationMatrix2D(cv::Point2f(20, 15), 10.0, 1.0);
+  const cv::Mat turn = hedcut::temporal::affineBackwardFlow(cv::Matx23d(r), size);
+  EXPECT_NEAR(cv::norm(turn.at<cv::Vec2f>(15, 20)), 0.0, 1e-4);
+  // A turn by 10 degrees moves a point 10 px from the centre by 2 * 10 * sin(5 deg).
+  EXPECT_NEAR(cv::norm(turn.at<cv::Vec2f>(15, 30)), 20.0 * std::sin(5.0 * CV_PI / 180.0), 1e-4);
+  EXPECT_DOUBLE_EQ(hedcut::temporal::meanEndPointError(turn, turn, 0), 0.0);
+  const cv::Mat off = shift + cv::Scalar(3.0, 4.0);
+  EXPECT_NEAR(hedcut::temporal::meanEndPointError(off, shift, 2), 5.0, 1e-6);
+}
