@@ -194,8 +194,9 @@ static int runCli(int argc, char** argv) {
       auto ctx = hedcut::gpu::GpuContext::create(why);
       if (!ctx) return fail("GPU", why);
       const auto& i = ctx->info();
-      std::printf("platform: %s\nvendor:   %s\nrenderer: %s\nversion:  %s\nmax texture: %d px\n", i.platform.c_str(),
-                  i.vendor.c_str(), i.renderer.c_str(), i.version.c_str(), i.maxTextureSize);
+      std::printf("platform: %s\nvendor:   %s\nrenderer: %s\nversion:  %s\nmax texture: %d px\nwarm flow (auto): %s\n",
+                  i.platform.c_str(), i.vendor.c_str(), i.renderer.c_str(), i.version.c_str(), i.maxTextureSize,
+                  hedcut::job::resolvedWarmFlow("auto", i.renderer).c_str());
       return 0;
     });
   if (inputs.empty()) return fail("input", "missing (usage: hedcut INPUT... -o OUTPUT [options]; see --help)", 2);
@@ -398,7 +399,9 @@ static int runCli(int argc, char** argv) {
       std::fprintf(stderr, "hedcut: %lld frames in %.1f s (%.2f fps)%s\n", static_cast<long long>(r.framesWritten),
                    r.seconds, r.seconds > 0 ? static_cast<double>(r.framesWritten) / r.seconds : 0.0,
                    job.cold ? ", cold"
-                            : (", " + std::to_string(r.sceneCuts) + " scene cut(s), flow " + r.warmFlow).c_str());
+                            : (", " + std::to_string(r.sceneCuts) + " scene cut(s)" +
+                               (r.warmFlow.empty() ? std::string() : ", flow " + r.warmFlow))
+                                  .c_str());
     for (const auto& [name, ms] : r.meanMs) std::fprintf(stderr, "  %-16s %8.2f ms/frame\n", name.c_str(), ms);
     if (r.warmFrames > 0)
       std::fprintf(stderr, "  refined %.1f %% of the grid's blocks on %lld warm frames (the rest kept as warped)\n",

@@ -120,6 +120,11 @@ class SegmentWriter : public video::VideoWriter {
 
 }  // namespace
 
+std::string resolvedWarmFlow(const std::string& choice, const std::string& renderer) {
+  if (choice != "auto") return choice;
+  return !renderer.empty() && !gpu::isSoftwareRenderer(renderer) ? "gpu" : "medium-full";
+}
+
 VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& params, video::VideoReader& reader,
                            const std::atomic<bool>& stop, const VideoJobCallbacks& callbacks,
                            const std::function<void(const Pipeline&, const VideoJobProgress&)>& onFrame) {
@@ -169,11 +174,8 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   // --warm-flow gpu: the flow is computed on the GPU thread (flow::GpuMotion), from the
   // gray frames the decoder passes on. auto takes it on a real GPU; on a software
   // renderer the GPU's flow runs on the CPU, slower than the CPU's own.
-  std::string flowName = opt.warmFlow;
-  if (flowName == "auto") {
-    const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-    flowName = renderer && !gpu::isSoftwareRenderer(renderer) ? "gpu" : "medium-full";
-  }
+  const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const std::string flowName = resolvedWarmFlow(opt.warmFlow, renderer ? renderer : "");
   const bool gpuFlow = flowName == "gpu";
   if (!cold) result.warmFlow = flowName;
   int64_t gpuCuts = 0;  // scene cuts the GPU thread found (too few valid pixels)

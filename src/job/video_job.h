@@ -35,6 +35,11 @@ void checkVideoJob(const VideoJobOptions& options, const video::VideoInfo& info)
 // with the same, so that they join the parts by stream copy).
 video::WriterConfig writerConfig(const VideoJobOptions& options, const video::VideoReader& reader, bool colour);
 
+// The warm start's flow a --warm-flow choice gives on a GPU whose GL_RENDERER is
+// `renderer`: auto becomes gpu on a real GPU and medium-full on a software renderer
+// (gpu::isSoftwareRenderer); any other choice stays as it is.
+std::string resolvedWarmFlow(const std::string& choice, const std::string& renderer);
+
 // Runs the job. `reader` is the input, opened once by the caller (so that bad input is
 // told before any GPU work, and a pipe is read once) and not yet read; the job seeks it.
 // `stop` is polled between frames (SIGINT/SIGTERM set it in the CLI): the frame in hand

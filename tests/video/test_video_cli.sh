@@ -54,6 +54,7 @@ check "--warm-flow gpu: said, no cut" grep -q "0 scene cut(s), flow gpu" "$OUT/g
 "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/autoflow.mkv" --frames 2 -y 2> "$OUT/autoflow.err"
 if "$HEDCUT" --gpu-info | grep -Eq "^renderer: .*(llvmpipe|softpipe|swrast|SwiftShader)"; then want=medium-full; else want=gpu; fi
 check "--warm-flow auto: $want on this renderer" grep -q "flow $want\$" "$OUT/autoflow.err"
+check "--gpu-info says auto's choice" grep -qx "warm flow (auto): $want" <<<"$("$HEDCUT" --gpu-info)"
 
 # Image sequences out and in.
 mkdir -p "$OUT/seq"
