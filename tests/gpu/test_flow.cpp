@@ -47,13 +47,14 @@ cv::Mat gpuBackward(const cv::Mat& prev, const cv::Mat& cur) {
 
 }  // namespace
 
-// A turn, a zoom and a shift of a photo, several pixels at its corners: the GPU flow finds
-// the exact motion to a tenth of a pixel on average, no worse than the CPU's DIS with the
-// same settings.
+// A turn, a zoom and a shift of a photo, several pixels at its corners, and a shift of
+// 28 px: the GPU flow finds the exact motion to a tenth of a pixel on average, no worse
+// than the CPU's DIS with the same settings.
 TEST(GpuFlow, RecoversAKnownMotionOfAPhoto) {
   (void)test::context();
   const cv::Mat g = photo();
-  for (const cv::Matx23d& m : {turnAndShift(g.size(), 1.5, 1.02, 5.3, -2.7), turnAndShift(g.size(), -3.0, 0.98, -9.6, 4.2)}) {
+  for (const cv::Matx23d& m : {turnAndShift(g.size(), 1.5, 1.02, 5.3, -2.7), turnAndShift(g.size(), -3.0, 0.98, -9.6, 4.2),
+                               turnAndShift(g.size(), 0.5, 1.0, 24.6, -13.2)}) {
     const cv::Mat cur = moved(g, m), exact = temporal::affineBackwardFlow(m, g.size());
     const double gpu = temporal::meanEndPointError(gpuBackward(g, cur), exact, 16);
     cv::Mat cpu;
