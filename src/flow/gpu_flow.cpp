@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -143,46 +142,52 @@ void GpuFlow::refine(int s, const FlowPyramid& ref, const FlowPyramid& other) {
   add_.dispatch2D(lw, lh);
 }
 
+const gpu::Texture& GpuFlow::searchPatches(int s, const FlowPyramid& ref, const FlowPyramid& other) {
+  Timed pass(timer_, "flow-patches");
+  const int levels = static_cast<int>(ref.raw.size());
+  const bool hasCoarse = s + 1 < levels;
+  patch_.set("uStride", params_.patchStride);
+  patch_.set("uDamping", params_.damping);
+  patch_.sample("uI0", ref.grad[s]);
+  patch_.sample("uI1", other.raw[s]);
+  patch_.sample("uCoarse", hasCoarse ? refined_[s + 1] : refined_[s], gpu::Filter::Linear);
+  patch_.set("uHasCoarse", hasCoarse ? 1 : 0);
+  patch_.set("uJump", 0);
+  patch_.set("uIterations", params_.iterations);
+  patch_.sample("uPrevPatches", patchesB_[s].width() ? patchesB_[s] : patches_[s]);  // (not read)
+  patch_.image("uPatches", patches_[s], GL_WRITE_ONLY);
+  patch_.dispatch2D(patches_[s].width(), patches_[s].height());
+  // Propagation, ping-pong between the two patch textures.
+  const gpu::Texture* last = &patches_[s];
+  for (int round = 0; round < params_.propagation; ++round) {
+    const gpu::Texture* next = last == &patches_[s] ? &patchesB_[s] : &patches_[s];
+    patch_.set("uJump", 1 << (params_.propagation - 1 - round));
+    patch_.set("uIterations", params_.propagationIterations);
+    patch_.sample("uPrevPatches", *last);
+    patch_.image("uPatches", *next, GL_WRITE_ONLY);
+    patch_.dispatch2D(next->width(), next->height());
+    last = next;
+  }
+  return *last;
+}
+
+void GpuFlow::densify(int s, const FlowPyramid& ref, const FlowPyramid& other, const gpu::Texture& patches) {
+  Timed pass(timer_, "flow-densify");
+  densify_.set("uStride", params_.patchStride);
+  densify_.sample("uI0", ref.grad[s]);
+  densify_.sample("uI1", other.raw[s], gpu::Filter::Linear);
+  densify_.sample("uPatches", patches);
+  densify_.image("uFlow", params_.refineIterations > 0 ? dense_[s] : refined_[s], GL_WRITE_ONLY);
+  densify_.dispatch2D(dense_[s].width(), dense_[s].height());
+}
+
 const gpu::Texture& GpuFlow::compute(const FlowPyramid& ref, const FlowPyramid& other) {
   if (ref.width() != other.width() || ref.height() != other.height() || ref.raw.size() != other.raw.size())
     throw std::invalid_argument("GPU flow: the two frames differ in size");
   ensureLevels(ref.width(), ref.height());
-  const int levels = static_cast<int>(ref.raw.size());
-  patch_.set("uStride", params_.patchStride);
-  patch_.set("uDamping", params_.damping);
-  densify_.set("uStride", params_.patchStride);
-  for (int s = levels - 1; s >= 0; --s) {
-    const int lw = dense_[s].width(), lh = dense_[s].height();
-    std::optional<Timed> pass(std::in_place, timer_, "flow-patches");
-    patch_.sample("uI0", ref.grad[s]);
-    patch_.sample("uI1", other.raw[s]);
-    const bool hasCoarse = s + 1 < levels;
-    patch_.sample("uCoarse", hasCoarse ? refined_[s + 1] : refined_[s], gpu::Filter::Linear);
-    patch_.set("uHasCoarse", hasCoarse ? 1 : 0);
-    patch_.set("uJump", 0);
-    patch_.set("uIterations", params_.iterations);
-    patch_.sample("uPrevPatches", patchesB_[s].width() ? patchesB_[s] : patches_[s]);
-    patch_.image("uPatches", patches_[s], GL_WRITE_ONLY);
-    patch_.dispatch2D(patches_[s].width(), patches_[s].height());
-    // Propagation, ping-pong between the two patch textures.
-    const gpu::Texture* last = &patches_[s];
-    for (int pass = 0; pass < params_.propagation; ++pass) {
-      const gpu::Texture* next = last == &patches_[s] ? &patchesB_[s] : &patches_[s];
-      patch_.set("uJump", 1 << (params_.propagation - 1 - pass));
-      patch_.set("uIterations", params_.propagationIterations);
-      patch_.sample("uPrevPatches", *last);
-      patch_.image("uPatches", *next, GL_WRITE_ONLY);
-      patch_.dispatch2D(next->width(), next->height());
-      last = next;
-    }
-    pass.reset();
-    pass.emplace(timer_, "flow-densify");
-    densify_.sample("uI0", ref.grad[s]);
-    densify_.sample("uI1", other.raw[s], gpu::Filter::Linear);
-    densify_.sample("uPatches", *last);
-    densify_.image("uFlow", params_.refineIterations > 0 ? dense_[s] : refined_[s], GL_WRITE_ONLY);
-    densify_.dispatch2D(lw, lh);
-    pass.reset();
+  // Coarse to fine: each level starts from the coarser one's refined flow.
+  for (int s = static_cast<int>(ref.raw.size()) - 1; s >= 0; --s) {
+    densify(s, ref, other, searchPatches(s, ref, other));
     if (params_.refineIterations > 0) refine(s, ref, other);
   }
   return refined_[0];

@@ -71,6 +71,10 @@ class GpuFlow {
 
  private:
   void ensureLevels(int width, int height);
+  // The passes of one level: the patch search with its propagation rounds (returns the
+  // texture holding the patches' flows), the densification, the refinement.
+  const gpu::Texture& searchPatches(int level, const FlowPyramid& ref, const FlowPyramid& other);
+  void densify(int level, const FlowPyramid& ref, const FlowPyramid& other, const gpu::Texture& patches);
   void refine(int level, const FlowPyramid& ref, const FlowPyramid& other);
 
   GpuFlowParams params_;
