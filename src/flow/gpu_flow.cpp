@@ -10,22 +10,6 @@
 namespace hedcut::flow {
 
 namespace {
-// A named pass on the timer for as long as the scope lives, when there is a timer.
-class Timed {
- public:
-  Timed(gpu::PassTimer* t, const char* name) : t_(t) {
-    if (t_) t_->begin(name);
-  }
-  ~Timed() {
-    if (t_) t_->end();
-  }
-  Timed(const Timed&) = delete;
-  Timed& operator=(const Timed&) = delete;
-
- private:
-  gpu::PassTimer* t_;
-};
-
 gpu::ComputeProgram program(const char* file, int patchSize) {
   return gpu::ComputeProgram(file, gpu::shaderSource(file, "#define PATCH " + std::to_string(patchSize) + "\n"));
 }
@@ -53,13 +37,13 @@ int GpuFlow::levelsFor(int width, int height) const {
   return std::max(std::min(byLong, byShort), 0) + 1;
 }
 
-void GpuFlow::build(const cv::Mat& gray, FlowPyramid& out) const {
+void GpuFlow::build(const cv::Mat& gray, FlowPyramid& out) {
   CV_Assert(gray.type() == CV_8UC1 && gray.isContinuous());
   cv::Mat f;
   gray.convertTo(f, CV_32F);
-  gpu::Texture t(gray.cols, gray.rows, GL_R32F);
-  t.upload(f.ptr<float>(), 1);
-  build(t, out);
+  gpu::ensureTexture(upload_, gray.cols, gray.rows, GL_R32F);
+  upload_.upload(f.ptr<float>(), 1);
+  build(upload_, out);
 }
 
 void GpuFlow::build(const gpu::Texture& intensity, FlowPyramid& out) const {
@@ -68,7 +52,7 @@ void GpuFlow::build(const gpu::Texture& intensity, FlowPyramid& out) const {
     throw std::invalid_argument("GPU flow: a " + std::to_string(w) + "x" + std::to_string(h) +
                                 " frame is smaller than one patch");
   const int levels = levelsFor(w, h);
-  Timed pass(timer_, "flow-pyramid");
+  gpu::ScopedPass pass(timer_, "flow-pyramid");
   out.raw.resize(static_cast<size_t>(levels));
   out.grad.resize(static_cast<size_t>(levels));
   for (int s = 0; s < levels; ++s) {
@@ -110,7 +94,7 @@ void GpuFlow::ensureLevels(int width, int height) {
 
 void GpuFlow::refine(int s, const FlowPyramid& ref, const FlowPyramid& other) {
   const int lw = dense_[s].width(), lh = dense_[s].height();
-  Timed pass(timer_, "flow-refine");
+  gpu::ScopedPass pass(timer_, "flow-refine");
   const float zero[2] = {0.0f, 0.0f};
   glClearTexImage(delta_[s].id(), 0, GL_RG, GL_FLOAT, zero);
   coeff_.set("uDeltaW", params_.delta);
@@ -143,7 +127,7 @@ void GpuFlow::refine(int s, const FlowPyramid& ref, const FlowPyramid& other) {
 }
 
 const gpu::Texture& GpuFlow::searchPatches(int s, const FlowPyramid& ref, const FlowPyramid& other) {
-  Timed pass(timer_, "flow-patches");
+  gpu::ScopedPass pass(timer_, "flow-patches");
   const int levels = static_cast<int>(ref.raw.size());
   const bool hasCoarse = s + 1 < levels;
   patch_.set("uStride", params_.patchStride);
@@ -172,7 +156,7 @@ const gpu::Texture& GpuFlow::searchPatches(int s, const FlowPyramid& ref, const 
 }
 
 void GpuFlow::densify(int s, const FlowPyramid& ref, const FlowPyramid& other, const gpu::Texture& patches) {
-  Timed pass(timer_, "flow-densify");
+  gpu::ScopedPass pass(timer_, "flow-densify");
   densify_.set("uStride", params_.patchStride);
   densify_.sample("uI0", ref.grad[s]);
   densify_.sample("uI1", other.raw[s], gpu::Filter::Linear);
@@ -193,12 +177,12 @@ const gpu::Texture& GpuFlow::compute(const FlowPyramid& ref, const FlowPyramid& 
   return refined_[0];
 }
 
-cv::Mat GpuFlow::computeMat(const FlowPyramid& ref, const FlowPyramid& other) {
-  const gpu::Texture& t = compute(ref, other);
-  const std::vector<float> data = t.download(2);
-  cv::Mat out(t.height(), t.width(), CV_32FC2);
-  std::copy(data.begin(), data.end(), out.ptr<float>());
+cv::Mat readTexture(const gpu::Texture& t, int channels) {
+  cv::Mat out(t.height(), t.width(), CV_32FC(channels));
+  t.downloadRows(0, t.height(), channels, out.ptr<float>());
   return out;
 }
+
+cv::Mat GpuFlow::computeMat(const FlowPyramid& ref, const FlowPyramid& other) { return readTexture(compute(ref, other), 2); }
 
 }  // namespace hedcut::flow

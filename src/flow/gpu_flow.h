@@ -46,6 +46,10 @@ struct FlowPyramid {
   int height() const { return raw.empty() ? 0 : raw[0].height(); }
 };
 
+// A flow or mask texture read back as a float Mat of `channels` channels, straight into
+// it (as Pipeline::download does).
+cv::Mat readTexture(const gpu::Texture& t, int channels);
+
 class GpuFlow {
  public:
   explicit GpuFlow(const GpuFlowParams& params = {});
@@ -58,8 +62,9 @@ class GpuFlow {
   // patches across its longer side (as DIS chooses it).
   int levelsFor(int width, int height) const;
 
-  // The pyramid of an 8-bit gray frame (CV_8UC1).
-  void build(const cv::Mat& gray, FlowPyramid& out) const;
+  // The pyramid of an 8-bit gray frame (CV_8UC1), uploaded through a texture kept for
+  // the next frame.
+  void build(const cv::Mat& gray, FlowPyramid& out);
   // The pyramid of an R32F texture holding intensities in 0..255.
   void build(const gpu::Texture& intensity, FlowPyramid& out) const;
 
@@ -80,6 +85,7 @@ class GpuFlow {
   GpuFlowParams params_;
   gpu::PassTimer* timer_ = nullptr;
   gpu::ComputeProgram down_, grad_, patch_, densify_, coeff_, sor_, add_;
+  gpu::Texture upload_;  // the last gray frame, as intensities
   // Per level: the patches' flows, the dense flow, its refinement increment and
   // coefficients, and the refined flow the next level starts from.
   std::vector<gpu::Texture> patches_, patchesB_, dense_, delta_, coefA_, coefB_, refined_;

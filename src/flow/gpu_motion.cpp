@@ -1,19 +1,8 @@
 #include "flow/gpu_motion.h"
 
-#include <algorithm>
-
 #include "gpu/shaders.h"
 
 namespace hedcut::flow {
-
-namespace {
-cv::Mat read(const gpu::Texture& t, int channels) {
-  const std::vector<float> data = t.download(channels);
-  cv::Mat out(t.height(), t.width(), CV_32FC(channels));
-  std::copy(data.begin(), data.end(), out.ptr<float>());
-  return out;
-}
-}  // namespace
 
 GpuMotion::GpuMotion(const GpuFlowParams& params, float outsideReach)
     : flow_(params),
@@ -44,7 +33,7 @@ bool GpuMotion::next(const cv::Mat& gray) {
   glCopyImageSubData(b.id(), GL_TEXTURE_2D, 0, 0, 0, 0, backward_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, w, h, 1);
   const gpu::Texture& f = flow_.compute(pyramids_[prev], pyramids_[cur]);
   forward_ = &f;
-  if (timer_) timer_->begin("flow-mask");
+  gpu::ScopedPass pass(timer_, "flow-mask");
   const GLuint zero = 0;
   count_.upload(&zero, sizeof(zero));
   consistency_.sample("uBackward", backward_);
@@ -55,13 +44,12 @@ bool GpuMotion::next(const cv::Mat& gray) {
   consistency_.dispatch2D(w, h);
   GLuint valid = 0;
   count_.download(&valid, sizeof(valid));  // the frame loop's cut test needs it now
-  if (timer_) timer_->end();
   validFraction_ = static_cast<double>(valid) / (static_cast<double>(w) * h);
   return true;
 }
 
-cv::Mat GpuMotion::backwardMat() const { return read(backward_, 2); }
-cv::Mat GpuMotion::validMat() const { return read(valid_, 1); }
-cv::Mat GpuMotion::forwardMat() const { return read(*forward_, 2); }
+cv::Mat GpuMotion::backwardMat() const { return readTexture(backward_, 2); }
+cv::Mat GpuMotion::validMat() const { return readTexture(valid_, 1); }
+cv::Mat GpuMotion::forwardMat() const { return readTexture(*forward_, 2); }
 
 }  // namespace hedcut::flow

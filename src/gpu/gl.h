@@ -211,4 +211,23 @@ class PassTimer {
   double wallStart_ = 0.0;
 };
 
+// One pass: a name on the timer for as long as the scope lives. The pointer form times
+// nothing when it is null (a part that is timed only when its caller asks, as the GPU
+// flow is).
+class ScopedPass {
+ public:
+  ScopedPass(PassTimer& t, const char* name) : ScopedPass(&t, name) {}
+  ScopedPass(PassTimer* t, const char* name) : t_(t) {
+    if (t_) t_->begin(name);
+  }
+  ~ScopedPass() {
+    if (t_) t_->end();
+  }
+  ScopedPass(const ScopedPass&) = delete;
+  ScopedPass& operator=(const ScopedPass&) = delete;
+
+ private:
+  PassTimer* t_;
+};
+
 }  // namespace hedcut::gpu

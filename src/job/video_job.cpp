@@ -212,16 +212,17 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         if (w.write && opt.maxFrames >= 0 && written >= opt.maxFrames) break;
         cv::Mat gray;
         cv::cvtColor(f.bgr, gray, cv::COLOR_BGR2GRAY);
-        if (!cold && !prevGray.empty() && gpuFlow) {
-          // The flow and its share of valid pixels come on the GPU thread; here only the
-          // histogram's half of the cut test (the share counted as whole).
-          w.warm = !temporal::isSceneCut(prevGray, gray, 1.0);
-          if (!w.warm) ++result.sceneCuts;
-        } else if (!cold && !prevGray.empty()) {
-          const auto f0 = clk::now();
-          w.motion = motion.estimate(prevGray, gray);
-          flowMs += std::chrono::duration<double, std::milli>(clk::now() - f0).count();
-          w.warm = !temporal::isSceneCut(prevGray, gray, w.motion.validFraction);
+        if (!cold && !prevGray.empty()) {
+          // With the GPU's flow, the flow and its share of valid pixels come on the GPU
+          // thread; here only the histogram's half of the cut test (the share counted whole).
+          double validShare = 1.0;
+          if (!gpuFlow) {
+            const auto f0 = clk::now();
+            w.motion = motion.estimate(prevGray, gray);
+            flowMs += std::chrono::duration<double, std::milli>(clk::now() - f0).count();
+            validShare = w.motion.validFraction;
+          }
+          w.warm = !temporal::isSceneCut(prevGray, gray, validShare);
           if (!w.warm) ++result.sceneCuts;
         }
         if (gpuFlow && !cold) w.gray = gray;

@@ -28,17 +28,7 @@ class Programs {
   std::vector<std::pair<std::string, gpu::ComputeProgram>> list_;
 };
 
-// One pass: a name on the timer for as long as the scope lives.
-class ScopedPass {
- public:
-  ScopedPass(gpu::PassTimer& t, const char* name) : t_(t) { t_.begin(name); }
-  ~ScopedPass() { t_.end(); }
-  ScopedPass(const ScopedPass&) = delete;
-  ScopedPass& operator=(const ScopedPass&) = delete;
-
- private:
-  gpu::PassTimer& t_;
-};
+using gpu::ScopedPass;  // one pass on the timer for as long as the scope lives
 
 // The half-width of a Gaussian's kernel, ceil(3 sigma); 0 for sigma <= 0 (a copy).
 int gaussianRadius(float sigma);
