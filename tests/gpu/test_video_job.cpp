@@ -259,20 +259,24 @@ TEST(VideoJob, AReaderThatFailsEndsTheRunCleanly) {
 TEST(VideoJob, AGpuStageThatFailsEndsTheRunCleanly) {
   (void)test::context();
   const std::string in = testClip(40);
-  for (int failAt : {1, 5}) {
-    const std::string out = freshOutput(in, ("gpu-fails-" + std::to_string(failAt)));
-    const fs::path dir = fs::path(out).parent_path();
-    std::atomic<bool> stop{false};
-    video::VideoReader reader(in);
-    auto failing = [&](const Pipeline&, const job::VideoJobProgress& p) {
-      if (p.done == failAt) throw std::runtime_error("GPU lost (a test stage that fails)");
-    };
-    const std::string error = errorWithin<std::runtime_error>([&] {
-      job::runVideoJob(options(in, out), smallParams(), reader, stop, {}, failing);
-    });
-    EXPECT_EQ(error, "GPU lost (a test stage that fails)");
-    EXPECT_TRUE(leftovers(dir).empty()) << "left behind: " << (leftovers(dir).empty() ? "" : leftovers(dir)[0]);
-  }
+  // Both flows: the CPU's on the decode thread, the GPU's on the GPU thread itself.
+  for (const char* flow : {"medium-full", "gpu"})
+    for (int failAt : {1, 5}) {
+      const std::string out = freshOutput(in, "gpu-fails-" + std::string(flow) + "-" + std::to_string(failAt));
+      const fs::path dir = fs::path(out).parent_path();
+      std::atomic<bool> stop{false};
+      video::VideoReader reader(in);
+      auto failing = [&](const Pipeline&, const job::VideoJobProgress& p) {
+        if (p.done == failAt) throw std::runtime_error("GPU lost (a test stage that fails)");
+      };
+      job::VideoJobOptions o = options(in, out);
+      o.warmFlow = flow;
+      const std::string error = errorWithin<std::runtime_error>([&] {
+        job::runVideoJob(o, smallParams(), reader, stop, {}, failing);
+      });
+      EXPECT_EQ(error, "GPU lost (a test stage that fails)") << flow;
+      EXPECT_TRUE(leftovers(dir).empty()) << "left behind: " << (leftovers(dir).empty() ? "" : leftovers(dir)[0]);
+    }
 }
 
 // No output file (the frames go to the per-frame hook alone, as the CLI's SVG and PDF
