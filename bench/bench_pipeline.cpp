@@ -10,6 +10,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <functional>
@@ -17,6 +19,7 @@
 #include <optional>
 #include <string>
 
+#include "core/mba.h"
 #include "gpu/context.h"
 #include "pipeline/pipeline.h"
 
@@ -31,6 +34,22 @@ hedcut::PipelineParams withWindow(hedcut::StripeWindow window) {
   hedcut::PipelineParams p;
   p.window = window;
   return p;
+}
+
+// The MBA on the CPU (§4.2) alone, for N feature points spread over a 1920 x 1080 frame
+// (a 1080p frame of the bundled clip gives about 100 000 at one point per 2 x 2 block):
+// on warm video frames nothing runs on the GPU while it does, so its time is the frame's.
+void benchMba(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0)), w = 1920, h = 1080;
+  std::vector<hedcut::core::MbaPoint> pts;
+  uint32_t r = 1;
+  auto next = [&r] { return (r = r * 1664525u + 1013904223u) >> 8; };
+  for (int i = 0; i < n; ++i) {
+    const float a = static_cast<float>(next() % 6283u) * 1e-3f, c = std::cos(a), s = std::sin(a);
+    pts.push_back({static_cast<float>(next() % w), static_cast<float>(next() % h), {c * c, c * s, s * s}});
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(hedcut::core::mbaApproximate(pts, w, h, 32).phi.data());
+  state.SetItemsProcessed(state.iterations() * n);
 }
 
 double finishMs(const std::chrono::steady_clock::time_point& t0) {
@@ -115,6 +134,7 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark((std::string("pass/stripe-t") + std::to_string(pat) + "/paper-window").c_str(),
                                  benchPass, W::Paper, [n, pat](hedcut::Pipeline& p) { p.stripePass(pat, n); })
         ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
+  benchmark::RegisterBenchmark("mba/points", benchMba)->Arg(25000)->Arg(100000)->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("total/split-window", benchTotal, W::Split)
       ->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(2.0);
   benchmark::RegisterBenchmark("total/paper-window", benchTotal, W::Paper)

@@ -17,10 +17,33 @@ inline void basis(float t, float b[4]) {
   b[3] = t * t * t / 6.0f;
 }
 
+// Where a point falls on a level's lattice: the first of its 4 x 4 control points and
+// the B-spline weights along each axis. Computed once per point and level, and used both
+// to spread the point's value over the lattice and to evaluate the level at the point.
+struct Footprint {
+  int iu, iv;
+  float bu[4], bv[4];
+};
+
+Footprint footprint(const MbaPoint& p, float cell, int cols, int rows) {
+  Footprint f;
+  const float u = p.x / cell, v = p.y / cell;
+  const int iu = static_cast<int>(std::floor(u)), iv = static_cast<int>(std::floor(v));
+  basis(u - static_cast<float>(iu), f.bu);
+  basis(v - static_cast<float>(iv), f.bv);
+  // A point inside the domain has all 16 control points on the lattice (cols = m + 3);
+  // the clamp only keeps a point outside it from reading past the storage.
+  f.iu = std::clamp(iu, 0, cols - 4);
+  f.iv = std::clamp(iv, 0, rows - 4);
+  return f;
+}
+
 // One level of B-spline approximation (BA, Lee et al. 1997, Fig. 3) of `values` at the
-// points, on a lattice of spacing `cell`.
-MbaLattice approximateLevel(const std::vector<MbaPoint>& pts, const std::vector<Value>& values,
-                            int m, int n, float cell) {
+// points, on a lattice of spacing `cell`: each point's value spread over its 4 x 4 control
+// points as phi_kl = w_kl z / sum(w^2) (Eq. 3), then each control point's share the
+// w^2-weighted mean of what reached it (Eq. 5).
+MbaLattice approximateLevel(const std::vector<Footprint>& fp, const std::vector<Value>& values, int m, int n,
+                            float cell) {
   MbaLattice L;
   L.cols = m + 3;
   L.rows = n + 3;
@@ -28,35 +51,45 @@ MbaLattice approximateLevel(const std::vector<MbaPoint>& pts, const std::vector<
   const size_t count = static_cast<size_t>(L.cols) * L.rows;
   std::vector<Value> delta(count, Value{});
   std::vector<float> omega(count, 0.0f);
-  for (size_t p = 0; p < pts.size(); ++p) {
-    const float u = pts[p].x / cell, v = pts[p].y / cell;
-    const int iu = static_cast<int>(std::floor(u)), iv = static_cast<int>(std::floor(v));
-    float bu[4], bv[4];
-    basis(u - static_cast<float>(iu), bu);
-    basis(v - static_cast<float>(iv), bv);
+  for (size_t p = 0; p < fp.size(); ++p) {
+    const Footprint& f = fp[p];
     float w[4][4], sum2 = 0.0f;
     for (int l = 0; l < 4; ++l)
       for (int k = 0; k < 4; ++k) {
-        w[l][k] = bu[k] * bv[l];
+        w[l][k] = f.bu[k] * f.bv[l];
         sum2 += w[l][k] * w[l][k];
       }
-    for (int l = 0; l < 4; ++l)
+    // z / sum(w^2) once per point: three divisions instead of one per tap and channel.
+    Value zs;
+    for (int c = 0; c < kMbaChannels; ++c) zs[static_cast<size_t>(c)] = values[p][static_cast<size_t>(c)] / sum2;
+    for (int l = 0; l < 4; ++l) {
+      const size_t row = static_cast<size_t>(f.iv + l) * static_cast<size_t>(L.cols) + static_cast<size_t>(f.iu);
       for (int k = 0; k < 4; ++k) {
-        const int cx = std::clamp(iu + k, 0, L.cols - 1), cy = std::clamp(iv + l, 0, L.rows - 1);
-        const size_t idx = static_cast<size_t>(cy) * L.cols + cx;
-        const float w2 = w[l][k] * w[l][k];
-        for (int c = 0; c < kMbaChannels; ++c) {
-          const float phiC = w[l][k] * values[p][static_cast<size_t>(c)] / sum2;
-          delta[idx][static_cast<size_t>(c)] += w2 * phiC;
-        }
-        omega[idx] += w2;
+        const float wk = w[l][k], w2 = wk * wk;
+        Value& d = delta[row + static_cast<size_t>(k)];
+        for (int c = 0; c < kMbaChannels; ++c) d[static_cast<size_t>(c)] += w2 * (wk * zs[static_cast<size_t>(c)]);
+        omega[row + static_cast<size_t>(k)] += w2;
       }
+    }
   }
   L.phi.assign(count, Value{});
   for (size_t i = 0; i < count; ++i)
     if (omega[i] > 0.0f)
       for (int c = 0; c < kMbaChannels; ++c) L.phi[i][static_cast<size_t>(c)] = delta[i][static_cast<size_t>(c)] / omega[i];
   return L;
+}
+
+// The level at a point, from its footprint (MbaLattice::evaluate without the search).
+Value evaluateAt(const MbaLattice& L, const Footprint& f) {
+  Value r{};
+  for (int l = 0; l < 4; ++l) {
+    const Value* row = &L.phi[static_cast<size_t>(f.iv + l) * static_cast<size_t>(L.cols) + static_cast<size_t>(f.iu)];
+    for (int k = 0; k < 4; ++k) {
+      const float wk = f.bu[k] * f.bv[l];
+      for (int c = 0; c < kMbaChannels; ++c) r[static_cast<size_t>(c)] += wk * row[k][static_cast<size_t>(c)];
+    }
+  }
+  return r;
 }
 
 // B-spline subdivision (Lee et al. 1997, Eq. 7-8) as two 1D passes: a lattice of m cells
@@ -139,11 +172,14 @@ MbaLattice mbaApproximate(const std::vector<MbaPoint>& points, int width, int he
   for (size_t i = 0; i < points.size(); ++i) residual[i] = points[i].z;
 
   MbaLattice total;
+  std::vector<Footprint> fp(points.size());
   for (int l = 0; l < levels; ++l) {
     const float cell = coarse / static_cast<float>(1 << l);
-    MbaLattice level = approximateLevel(points, residual, m0 << l, n0 << l, cell);
+    const int m = m0 << l, n = n0 << l;
+    for (size_t i = 0; i < points.size(); ++i) fp[i] = footprint(points[i], cell, m + 3, n + 3);
+    MbaLattice level = approximateLevel(fp, residual, m, n, cell);
     for (size_t i = 0; i < points.size(); ++i) {
-      const Value f = level.evaluate(points[i].x, points[i].y);
+      const Value f = evaluateAt(level, fp[i]);
       for (int c = 0; c < kMbaChannels; ++c) residual[i][static_cast<size_t>(c)] -= f[static_cast<size_t>(c)];
     }
     if (l == 0) {
