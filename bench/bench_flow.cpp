@@ -2,6 +2,8 @@
 // and docs/coherence.md: per frame pair of a clip, the backward flow (frame t to t - 1, what
 // the warm start samples) by
 //   cpu-medium-full  OpenCV's DIS, medium preset searched to full resolution (the default),
+//   cpu-medium, cpu-fast  the presets as they are, with --cpu (a comma-separated list of
+//                    medium-full, medium, fast: the CPU flows compared),
 //   gpu              ours, with the same parameters,
 // each judged by yardsticks it does not share: the exact motion where the clip was
 // rendered from a still (hedcut-make-clip --motion), the end-point error against DIS fine
@@ -9,12 +11,13 @@
 // photometric error |I_t(x) - I_t-1(x + u)| of the input frames. Times are per flow,
 // the GPU's with glFinish, after one warm-up pair.
 // Usage: hedcut-flow-bench CLIP [--motion FILE] [--pairs N] [--json] [--timings] [--gpu KEY=VALUE,...]
-//                           [--synthetic DX,DY,DEG,SCALE]
+//                           [--cpu LIST] [--synthetic DX,DY,DEG,SCALE]
 #include <opencv2/imgproc.hpp>
 
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <tuple>
 #include <string>
 #include <vector>
@@ -41,7 +44,7 @@ double photometric(const cv::Mat& cur, const cv::Mat& prev, const cv::Mat& backw
 }
 
 struct Tally {
-  const char* name;
+  std::string name;
   double ms = 0.0, exact = 0.0, fine = 0.0, farneback = 0.0, photo = 0.0;
   int n = 0, timed = 0;
 };
@@ -50,10 +53,10 @@ struct Tally {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: hedcut-flow-bench CLIP [--motion FILE] [--pairs N] [--json]\n");
+    std::fprintf(stderr, "usage: hedcut-flow-bench CLIP [--motion FILE] [--pairs N] [--json] [--timings] [--gpu K=V,...] [--cpu LIST] [--synthetic DX,DY,DEG,SCALE]\n");
     return 2;
   }
-  std::string clip = argv[1], motionPath, synthetic;
+  std::string clip = argv[1], motionPath, synthetic, cpuList = "medium-full";
   int pairs = 12;
   bool json = false, timings = false;
   flow::GpuFlowParams gp;
@@ -63,6 +66,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--json")) json = true;
     else if (!std::strcmp(argv[i], "--timings")) timings = true;
     else if (!std::strcmp(argv[i], "--synthetic") && i + 1 < argc) synthetic = argv[++i];
+    else if (!std::strcmp(argv[i], "--cpu") && i + 1 < argc) cpuList = argv[++i];
     else if (!std::strcmp(argv[i], "--gpu") && i + 1 < argc) {
       // NAME=VALUE,...: GpuFlowParams fields, to try settings (e.g. refine=0,alpha=10)
       std::string spec = argv[++i];
@@ -144,56 +148,78 @@ int main(int argc, char** argv) {
     return 0;
   }
   temporal::MotionEstimator farneback(1.0, temporal::FlowMethod::Farneback);
-  temporal::MotionEstimator fine(1.0, temporal::FlowMethod::DisFine), cpu(1.0, temporal::FlowMethod::DisMediumFull);
+  temporal::MotionEstimator fine(1.0, temporal::FlowMethod::DisFine);
+  // The CPU flows compared (--cpu, comma-separated): the warm start's choices.
+  std::vector<std::unique_ptr<temporal::MotionEstimator>> cpus;
+  std::vector<Tally> tallies;
+  for (size_t a = 0; a <= cpuList.size();) {
+    const size_t comma = std::min(cpuList.find(',', a), cpuList.size());
+    const std::string name = cpuList.substr(a, comma - a);
+    a = comma + 1;
+    if (name.empty()) continue;
+    temporal::FlowMethod m;
+    if (name == "medium-full") m = temporal::FlowMethod::DisMediumFull;
+    else if (name == "medium") m = temporal::FlowMethod::DisMedium;
+    else if (name == "fast") m = temporal::FlowMethod::DisFast;
+    else {
+      std::fprintf(stderr, "hedcut-flow-bench: unknown --cpu flow %s\n", name.c_str());
+      return 2;
+    }
+    cpus.push_back(std::make_unique<temporal::MotionEstimator>(1.0, m));
+    tallies.push_back({"cpu-" + name});
+  }
+  tallies.push_back({"gpu"});
   flow::GpuFlow gpuFlow(gp);
   gpu::PassTimer timer;
   timer.setSynchronous(true);
   if (timings) gpuFlow.setTimer(&timer);
-  Tally tc{"cpu-medium-full"}, tg{"gpu"};
   flow::FlowPyramid prevPyr, curPyr;
+  auto add = [&](Tally& tally, const cv::Mat& flowMat, double ms, size_t t, const cv::Mat& ref, const cv::Mat& fb,
+                 const cv::Mat& cur, const cv::Mat& prev, const cv::Mat& exact) {
+    if (t > 1) {
+      tally.ms += ms;
+      ++tally.timed;
+    }
+    tally.fine += temporal::meanEndPointError(flowMat, ref, margin);
+    tally.farneback += temporal::meanEndPointError(flowMat, fb, margin);
+    tally.photo += photometric(cur, prev, flowMat, margin);
+    if (!exact.empty()) tally.exact += temporal::meanEndPointError(flowMat, exact, margin);
+    ++tally.n;
+  };
   for (size_t t = 1; t < gray.size(); ++t) {
     const cv::Mat &prev = gray[t - 1], &cur = gray[t];
-    cv::Mat ref, bc;
+    cv::Mat ref, fb, exact;
     fine.flow(cur, prev, ref);
-    cv::Mat fb;
     farneback.flow(cur, prev, fb);
-    double t0 = now();
-    cpu.flow(cur, prev, bc);
-    const double cpuMs = now() - t0;
-    glFinish();
-    t0 = now();
-    gpuFlow.build(prev, prevPyr);
-    gpuFlow.build(cur, curPyr);
-    cv::Mat bg = gpuFlow.computeMat(curPyr, prevPyr);
-    const double gpuMs = now() - t0;
-    cv::Mat exact;
     if (!known.sourceToFrame.empty() && t < known.sourceToFrame.size())
       exact = temporal::affineBackwardFlow(known.pairMap(t), cur.size());
-    for (auto [tally, flowMat, ms] : {std::tuple{&tc, &bc, cpuMs}, std::tuple{&tg, &bg, gpuMs}}) {
-      if (t > 1) {
-        tally->ms += ms;
-        ++tally->timed;
-      }
-      tally->fine += temporal::meanEndPointError(*flowMat, ref, margin);
-      tally->farneback += temporal::meanEndPointError(*flowMat, fb, margin);
-      tally->photo += photometric(cur, prev, *flowMat, margin);
-      if (!exact.empty()) tally->exact += temporal::meanEndPointError(*flowMat, exact, margin);
-      ++tally->n;
+    for (size_t k = 0; k < cpus.size(); ++k) {
+      cv::Mat bc;
+      const double t0 = now();
+      cpus[k]->flow(cur, prev, bc);
+      add(tallies[k], bc, now() - t0, t, ref, fb, cur, prev, exact);
     }
+    glFinish();
+    const double t0 = now();
+    gpuFlow.build(prev, prevPyr);
+    gpuFlow.build(cur, curPyr);
+    const cv::Mat bg = gpuFlow.computeMat(curPyr, prevPyr);
+    add(tallies.back(), bg, now() - t0, t, ref, fb, cur, prev, exact);
   }
   if (timings)
     for (const gpu::PassTime& p : timer.collect())
       std::printf("  %-14s %8.1f ms/flow\n", p.name.c_str(), p.wallMs / static_cast<double>(gray.size() - 1));
-  for (const Tally* t : {&tc, &tg}) {
+  for (const Tally& tally : tallies) {
+    const Tally* t = &tally;
     const double n = t->n, timed = std::max(t->timed, 1);
     if (json)
       std::printf("{\"clip\":\"%s\",\"flow\":\"%s\",\"width\":%d,\"height\":%d,\"pairs\":%d,\"ms\":%.2f,"
                   "\"epe_exact\":%s,\"epe_fine\":%.4f,\"epe_farneback\":%.4f,\"photometric\":%.4f,\"renderer\":\"%s\"}\n",
-                  clip.c_str(), t->name, gray[0].cols, gray[0].rows, t->n, t->ms / timed,
+                  clip.c_str(), t->name.c_str(), gray[0].cols, gray[0].rows, t->n, t->ms / timed,
                   known.sourceToFrame.empty() ? "null" : std::to_string(t->exact / n).c_str(), t->fine / n,
                   t->farneback / n, t->photo / n, ctx->info().renderer.c_str());
     else
-      std::printf("%-16s %7.1f ms/flow  EPE exact %s  EPE vs fine %.4f  vs Farneback %.4f px  photometric %.3f\n", t->name,
+      std::printf("%-16s %7.1f ms/flow  EPE exact %s  EPE vs fine %.4f  vs Farneback %.4f px  photometric %.3f\n", t->name.c_str(),
                   t->ms / timed, known.sourceToFrame.empty() ? "-" : std::to_string(t->exact / n).c_str(),
                   t->fine / n, t->farneback / n, t->photo / n);
   }
