@@ -18,7 +18,6 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
-#include <tuple>
 #include <string>
 #include <vector>
 
@@ -209,19 +208,18 @@ int main(int argc, char** argv) {
   if (timings)
     for (const gpu::PassTime& p : timer.collect())
       std::printf("  %-14s %8.1f ms/flow\n", p.name.c_str(), p.wallMs / static_cast<double>(gray.size() - 1));
-  for (const Tally& tally : tallies) {
-    const Tally* t = &tally;
-    const double n = t->n, timed = std::max(t->timed, 1);
+  for (const Tally& t : tallies) {
+    const double n = t.n, timed = std::max(t.timed, 1);
     if (json)
       std::printf("{\"clip\":\"%s\",\"flow\":\"%s\",\"width\":%d,\"height\":%d,\"pairs\":%d,\"ms\":%.2f,"
                   "\"epe_exact\":%s,\"epe_fine\":%.4f,\"epe_farneback\":%.4f,\"photometric\":%.4f,\"renderer\":\"%s\"}\n",
-                  clip.c_str(), t->name.c_str(), gray[0].cols, gray[0].rows, t->n, t->ms / timed,
-                  known.sourceToFrame.empty() ? "null" : std::to_string(t->exact / n).c_str(), t->fine / n,
-                  t->farneback / n, t->photo / n, ctx->info().renderer.c_str());
+                  clip.c_str(), t.name.c_str(), gray[0].cols, gray[0].rows, t.n, t.ms / timed,
+                  known.sourceToFrame.empty() ? "null" : std::to_string(t.exact / n).c_str(), t.fine / n,
+                  t.farneback / n, t.photo / n, ctx->info().renderer.c_str());
     else
-      std::printf("%-16s %7.1f ms/flow  EPE exact %s  EPE vs fine %.4f  vs Farneback %.4f px  photometric %.3f\n", t->name.c_str(),
-                  t->ms / timed, known.sourceToFrame.empty() ? "-" : std::to_string(t->exact / n).c_str(),
-                  t->fine / n, t->farneback / n, t->photo / n);
+      std::printf("%-16s %7.1f ms/flow  EPE exact %s  EPE vs fine %.4f  vs Farneback %.4f px  photometric %.3f\n", t.name.c_str(),
+                  t.ms / timed, known.sourceToFrame.empty() ? "-" : std::to_string(t.exact / n).c_str(),
+                  t.fine / n, t.farneback / n, t.photo / n);
   }
   return 0;
 }
