@@ -69,6 +69,7 @@ add_library(hedcut_core STATIC
   src/gpu/gl.cpp
   src/gpu/shaders.cpp
   src/pipeline/pipeline.cpp
+  src/pipeline/tiled.cpp
   src/pipeline/pass_util.cpp
   src/pipeline/tone_stage.cpp
   src/pipeline/line_stage.cpp

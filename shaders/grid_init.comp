@@ -13,14 +13,17 @@ layout(rgba32f, binding = 0) uniform writeonly image2D uGrid;  // (t0, t1, x0, x
 uniform float uSpacing;
 uniform uint uSeed;
 uniform int uSeedScale;
+// This frame's top-left pixel in the whole picture (tiles, pipeline/tiled.h): seeds and the
+// hash are in picture coordinates.
+uniform ivec2 uOrigin;
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uGrid);
   if (p.x >= size.x || p.y >= size.y) return;
   vec2 s = texel(uSeeds, p / uSeedScale).xy;
-  vec4 g = hashedGridStart(p, uSeed, uSpacing);
+  vec4 g = hashedGridStart(p + uOrigin, uSeed, uSpacing);
   if (s.x >= 0.0) {
-    float dist = isFeature(texel(uFeatures, p).xy) ? 0.0 : length(s - vec2(p)) / windowScale(p);  // in phase units
+    float dist = isFeature(texel(uFeatures, p).xy) ? 0.0 : length(s - vec2(p + uOrigin)) / windowScale(p);  // in phase units
     g.x = g.z = periodicS(dist, uSpacing);
   }
   // Phases: the start has no side of the grid line, so x = t (synthesis sets them).

@@ -9,6 +9,9 @@ layout(binding = 0) uniform sampler2D uFeatures;   // kind * tangent (features.c
 layout(rg32f, binding = 0) uniform writeonly image2D uSeeds;
 uniform int uScale;
 uniform int uMarks;  // 1: the seeds are the grid's intersections, flagged in .z (intersections.comp)
+// Seeds are stored in the whole picture's coordinates: this frame's top-left pixel there (tiles,
+// pipeline/tiled.h; 0 for a whole picture and for the marks).
+uniform ivec2 uOrigin;
 bool seedAt(ivec2 p) {
   vec4 v = texel(uFeatures, p);
   return uMarks != 0 ? v.z > 0.5 : isFeature(v.xy);
@@ -22,7 +25,7 @@ void main() {
   for (int j = uScale - 1; j >= 0; --j)
     for (int i = uScale - 1; i >= 0; --i) {
       ivec2 p = c * uScale + ivec2(i, j);
-      if (p.x < full.x && p.y < full.y && seedAt(p)) seed = vec4(vec2(p), 0.0, 0.0);
+      if (p.x < full.x && p.y < full.y && seedAt(p)) seed = vec4(vec2(p + uOrigin), 0.0, 0.0);
     }
   imageStore(uSeeds, c, seed);
 }

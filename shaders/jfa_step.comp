@@ -8,12 +8,13 @@ layout(binding = 0) uniform sampler2D uSrc;
 layout(rg32f, binding = 0) uniform writeonly image2D uDst;
 uniform int uStep;
 uniform int uScale;
+uniform ivec2 uOrigin;  // the seeds' coordinates are the whole picture's (jfa_init.comp)
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uDst);
   if (p.x >= size.x || p.y >= size.y) return;
   vec2 best = texel(uSrc, p).xy;
-  vec2 pf = (vec2(p) + 0.5) * float(uScale) - 0.5;
+  vec2 pf = (vec2(p) + 0.5) * float(uScale) - 0.5 + vec2(uOrigin);
   float bestD = best.x < 0.0 ? 1e30 : dot(best - pf, best - pf);
   for (int j = -1; j <= 1; ++j)
     for (int i = -1; i <= 1; ++i) {

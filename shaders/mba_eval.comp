@@ -11,6 +11,8 @@ layout(rgba16f, binding = 0) uniform writeonly image2D uTensor;  // (E, F, G, 0)
 uniform int uWriteTensor;
 layout(rg16_snorm, binding = 1) uniform writeonly image2D uField;     // unit tangent
 uniform float uCell;   // lattice spacing in pixels
+// This frame's top-left pixel in the lattice's picture (tiles, pipeline/tiled.h; else 0).
+uniform ivec2 uOrigin;
 float B(int k, float t) {
   float it = 1.0 - t;
   if (k == 0) return it * it * it / 6.0;
@@ -22,7 +24,7 @@ void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uField);
   if (p.x >= size.x || p.y >= size.y) return;
-  vec2 u = vec2(p) / uCell;
+  vec2 u = vec2(p + uOrigin) / uCell;
   ivec2 base = ivec2(floor(u));
   vec2 f = u - vec2(base);
   vec3 acc = vec3(0.0);

@@ -26,6 +26,9 @@ float matchPhase(float w[kTaps]) { return bestShiftUnrolled(w); }
 // start crosses the field at a steep angle). Such pixels restart from the seeded hash
 // while uReseed is set, and then organise like the hashed t1 start.
 uniform uint uReseed;   // 0: never; else the hash salt of this iteration
+// This frame's top-left pixel in the whole picture (tiles, pipeline/tiled.h): the hash is
+// taken in picture coordinates, so that a tile restarts a pixel as the whole picture would.
+uniform ivec2 uOrigin;
 bool flatWindow(float w[kTaps]) {
   float lo = w[0], hi = w[0];
   for (int k = 1; k < kTaps; ++k) { lo = min(lo, w[k]); hi = max(hi, w[k]); }
@@ -33,7 +36,7 @@ bool flatWindow(float w[kTaps]) {
 }
 // The new phase of pixel p (in [0, d]).
 float updatePhase(float w[kTaps], ivec2 p) {
-  if (uReseed != 0u && flatWindow(w)) return 0.5 * kSpacing * hash01(p, uReseed);
+  if (uReseed != 0u && flatWindow(w)) return 0.5 * kSpacing * hash01(p + uOrigin, uReseed);
   return matchPhase(w);
 }
 

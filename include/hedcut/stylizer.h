@@ -26,7 +26,9 @@ class Stylizer {
   Stylizer(Stylizer&&) noexcept;
   Stylizer& operator=(Stylizer&&) noexcept;
 
-  // An 8-bit BGR or gray picture in, the hedcut out as 8-bit gray of the same size.
+  // An 8-bit BGR or gray picture in, the hedcut out as 8-bit gray of the same size. A picture
+  // over the GPU's texture limit, or over about 4 GiB of GPU memory (100 bytes a pixel), is
+  // drawn in overlapping tiles with no seam (not the mosaic style).
   // Throws std::invalid_argument for an empty or unsupported picture.
   cv::Mat stylize(const cv::Mat& picture);
   // The GPU that runs it (the GL renderer string) and the EGL platform used.

@@ -8,6 +8,7 @@
 #include "gpu/gl.h"
 #include "io/image_io.h"
 #include "pipeline/pipeline.h"
+#include "pipeline/tiled.h"
 
 namespace hedcut {
 
@@ -38,8 +39,19 @@ cv::Mat Stylizer::stylize(const cv::Mat& picture) {
   cv::Mat bgr = picture;
   if (picture.channels() == 1) cv::cvtColor(picture, bgr, cv::COLOR_GRAY2BGR);
   try {
-    return io::toOutput(impl_->pipeline.run(bgr), impl_->pipeline.params());
+    // A picture over the GPU's texture limit or the default memory budget is drawn in
+    // tiles (pipeline/tiled.h), with no seam.
+    Pipeline& p = impl_->pipeline;
+    const PipelineParams& params = p.params();
+    if (params.style != Style::Mosaic) {
+      const int core = autoTileCore(bgr.cols, bgr.rows, tileMargin(params), tileAlign(p.floodCell()),
+                                    impl_->context.info().maxTextureSize, kDefaultStillBudgetBytes);
+      if (core > 0) return io::toOutput(runTiled(p, bgr, core), params);
+    }
+    return io::toOutput(p.run(bgr), params);
   } catch (const gpu::FrameSizeError& e) {
+    throw std::invalid_argument(std::string("hedcut::Stylizer: ") + e.what());
+  } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("hedcut::Stylizer: ") + e.what());
   } catch (const gpu::GlError& e) {
     throw GpuUnavailable(e.what());

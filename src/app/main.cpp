@@ -28,6 +28,7 @@
 #include "gpu/context.h"
 #include "gpu/gl.h"
 #include "io/image_io.h"
+#include "pipeline/tiled.h"
 #include "vector/draw.h"
 #include "vector/plot.h"
 #include "vector/svg.h"
@@ -249,6 +250,9 @@ static int runCli(int argc, char** argv) {
                            "--etf-warm-iterations", "--style-hysteresis", "--line-hysteresis"})
     if (!anyVideo && app.count(name) > 0)
       return fail(name, "applies to video only, and " + (batch ? std::string("every input") : inputs[0]) + " is a still image", 2);
+  for (const char* name : {"--gpu-tile", "--gpu-memory"})
+    if (!anyStill && app.count(name) > 0)
+      return fail(name, "applies to stills only, and " + (batch ? std::string("every input") : inputs[0]) + " is a video", 2);
   // The output size and the plotter's options, against the outputs they apply to.
   const bool anyVector = std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) { return isVectorPath(j.second); });
   const bool sizeGiven = o.size.width > 0 || o.size.height > 0 || o.size.dpi > 0 || !o.size.printSize.empty();
@@ -449,16 +453,37 @@ static int runCli(int argc, char** argv) {
       std::filesystem::create_directories(debugDir, ec);
       if (ec) return fail(debugDir, "cannot create folder: " + ec.message());
     }
-    if (!gpu()) return fail("GPU", gpuWhy);
-    if (const std::string why = hedcut::gpu::textureLimitReason(bgr.cols, bgr.rows, ctx->info().maxTextureSize);
-        !why.empty())
-      return fail(in, why);
-    if (!vector && size.changed())
-      if (const std::string why = hedcut::gpu::textureLimitReason(size.width, size.height, ctx->info().maxTextureSize);
-          !why.empty())
-        return fail(sizeOption(), "the output size: " + why);
-
     const hedcut::PipelineParams stillParams = paramsFor(bgr.cols, bgr.rows);
+    // Tiles (pipeline/tiled.h), asked for or for a still over the GPU's texture limit or
+    // --gpu-memory, draw the still's parts apart: what needs it whole is refused.
+    auto tileConflict = [&]() -> const char* {
+      if (vector) return "SVG and PDF output draw the whole still at once";
+      if (!debugDir.empty()) return "--debug-dir shows the whole still's stages";
+      if (size.scale > 1.0) return "a larger output size draws the whole still again";
+      if (stillParams.style == hedcut::Style::Mosaic) return "the mosaic style is drawn whole";
+      return nullptr;
+    };
+    if (o.tile > 0)
+      if (const char* why = tileConflict()) return fail("--gpu-tile", std::string("cannot be used here: ") + why, 2);
+    if (!gpu()) return fail("GPU", gpuWhy);
+    int tileCore = o.tile;
+    if (tileCore == 0 && stillParams.style != hedcut::Style::Mosaic) {
+      try {
+        tileCore = hedcut::autoTileCore(bgr.cols, bgr.rows, hedcut::tileMargin(stillParams),
+                                        hedcut::tileAlign(hedcut::floodCellFor(stillParams)),
+                                        ctx->info().maxTextureSize, o.gpuMemoryMiB * 1024.0 * 1024.0);
+      } catch (const std::invalid_argument& e) {
+        return fail("--gpu-memory", e.what(), 2);
+      }
+      if (tileCore > 0)
+        if (const char* why = tileConflict())
+          return fail(in, std::string("is over the GPU's texture limit or --gpu-memory, so it is drawn in tiles, and ") +
+                              why);
+    }
+    if (tileCore == 0)
+      if (const std::string why = hedcut::gpu::textureLimitReason(bgr.cols, bgr.rows, ctx->info().maxTextureSize);
+          !why.empty())
+        return fail(in, why);
     hedcut::Pipeline pipeline(stillParams);
     pipeline.setSynchronousTiming(timings);
     // A progress line once a still takes more than a second (a large scan), on a terminal.
@@ -471,7 +496,23 @@ static int runCli(int argc, char** argv) {
         progressShown = true;
         std::fprintf(stderr, "\rhedcut: %s: %-12s %5.1f s", in.c_str(), pass.c_str(), el);
       });
-    cv::Mat drawn = pipeline.run(bgr);
+    cv::Mat drawn;
+    if (tileCore > 0) {
+      int tileNow = 0, tiles = 0;
+      pipeline.setProgress([&](const std::string& pass) {
+        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (gLog < LogLevel::Info || !::isatty(2) || el < 1.0 || tiles < 2) return;
+        progressShown = true;
+        std::fprintf(stderr, "\rhedcut: %s: tile %d of %d (%s) %-12s %5.1f s", in.c_str(), tileNow % (tiles / 2) + 1,
+                     tiles / 2, tileNow < tiles / 2 ? "features" : "drawing", pass.c_str(), el);
+      });
+      drawn = hedcut::runTiled(pipeline, bgr, tileCore, [&](int k, int n) {
+        tileNow = k;
+        tiles = n;
+      });
+    } else {
+      drawn = pipeline.run(bgr);
+    }
     // Larger: drawn at that size. Smaller: the frame area-averaged down, since an output
     // pixel then spans several dots, more than the render's one lattice cell reaches.
     if (!vector && size.scale > 1.0) drawn = pipeline.renderAt(size.width, size.height);

@@ -25,6 +25,8 @@ struct RunOptions {
   std::vector<std::string> inputs;
   std::string output, debugDir, logLevel = "info", progress = "auto";
   std::uint64_t maxPixels = 40'000'000;
+  int tile = 0;                 // stills: > 0 draws in tiles with cores this wide (pipeline/tiled.h)
+  double gpuMemoryMiB = 4096;  // stills: a larger one is drawn in tiles (kDefaultStillBudgetBytes)
   int dotsAcross = 0;  // > 0: the spacing from each input's size (spacingForDotsAcross)
   bool gpuInfo = false, timings = false, overwrite = false, noOverwrite = false;
   job::VideoJobOptions video;
@@ -58,6 +60,14 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
   app.add_option("--max-pixels", o.maxPixels, "refuse a still, or a video's frames, with more pixels than this (checked "
                                             "from the file's header, before decoding)")
       ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 32))->capture_default_str();
+  app.add_option("--gpu-tile", o.tile,
+                 "stills: draw on the GPU in overlapping tiles of N x N px (plus margins each side) instead of all at once, "
+                 "with no seam; 0: only when the still is over the GPU's texture limit or --gpu-memory")
+      ->check(CLI::Range(16, 1 << 20))->capture_default_str();
+  app.add_option("--gpu-memory", o.gpuMemoryMiB,
+                 "stills: the GPU memory in MiB a still may take (about 100 bytes a pixel); a larger still is drawn "
+                 "in tiles")
+      ->check(finite())->check(CLI::Range(64.0, 1048576.0))->capture_default_str();
   app.add_flag("--timings", o.timings, "print each pass's time to stderr (per frame on average for video)");
   app.add_option("--loglevel", o.logLevel, "what reaches stderr: quiet (nothing), error, warning (no progress), info")
       ->check(CLI::IsMember({"quiet", "error", "warning", "info"}))->capture_default_str();

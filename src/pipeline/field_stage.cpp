@@ -4,6 +4,28 @@
 
 namespace hedcut::detail {
 
+std::vector<core::MbaPoint> mbaPoints(const FieldStage& stage, const cv::Rect& region, glm::ivec2 origin,
+                                      size_t& featureCount) {
+  // One point per 2 x 2 pixel block of the picture (the first feature pixel in raster
+  // order): the approximation's finest lattice is far coarser (28 px on a 450-px image), so
+  // the field hardly changes, and the CPU work falls to about a third (80 000 feature
+  // pixels at 720 x 528 took 49 ms); every line keeps points, being at least a pixel wide.
+  // The blocks are the picture's (origin even), so tiles take the points the whole would.
+  std::vector<core::MbaPoint> pts;
+  const int x0 = region.x & ~1, y0 = region.y & ~1;
+  const int bw = (region.x + region.width - x0 + 1) / 2;
+  std::vector<unsigned char> taken(static_cast<size_t>(bw) * ((region.y + region.height - y0 + 1) / 2), 0);
+  featureCount = 0;
+  stage.visitFeatures(region, [&](int x, int y, float tx, float ty) {
+    ++featureCount;
+    unsigned char& block = taken[static_cast<size_t>((y - y0) / 2) * bw + (x - x0) / 2];
+    if (block) return;
+    block = 1;
+    pts.push_back({static_cast<float>(x + origin.x), static_cast<float>(y + origin.y), {tx * tx, tx * ty, ty * ty}});
+  });
+  return pts;
+}
+
 FieldStage::FieldStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer)
     : params_(params), timer_(timer), features_(programs["features.comp"]), eval_(programs["mba_eval.comp"]) {}
 
@@ -32,36 +54,31 @@ void FieldStage::features(const gpu::Texture& lines, const gpu::Texture& tone, c
   features_.dispatch2D(w_, h_);
 }
 
-void FieldStage::start() {
-  // §4.2 on the CPU, as in the paper: structure tensors (tx^2, tx ty, ty^2) at the
-  // feature pixels, scanned in raster order so the result is deterministic.
-  ScopedPass pass(timer_, "mba");
-  // One point per 2 x 2 pixel block (the first feature pixel in raster order): the
-  // approximation's finest lattice is far coarser (28 px on a 450-px image), so the
-  // field hardly changes, and the CPU work falls to about a third (80 000 feature pixels
-  // at 720 x 528 took 49 ms); every line keeps points, being at least a pixel wide.
+void FieldStage::visitFeatures(const cv::Rect& region, const std::function<void(int, int, float, float)>& f) const {
   // Read back in strips of rows: the whole map at once was the still's peak of memory
   // (16 bytes a pixel on top of the textures).
   constexpr int kStrip = 64;
+  const cv::Rect r = region & cv::Rect(0, 0, w_, h_);
+  if (r.empty()) return;
   std::vector<float> feat(static_cast<size_t>(w_) * kStrip * 2);
-  std::vector<core::MbaPoint> pts;
-  const int bw = (w_ + 1) / 2;
-  std::vector<unsigned char> taken(static_cast<size_t>(bw) * ((h_ + 1) / 2), 0);
-  featureCount_ = 0;
-  for (int y = 0; y < h_; ++y) {
-    if (y % kStrip == 0) featureMap.downloadRows(y, std::min(kStrip, h_ - y), 2, feat.data());
-    for (int x = 0; x < w_; ++x) {
-      const float* v = &feat[(static_cast<size_t>(y % kStrip) * w_ + x) * 2];
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    const int row = (y - r.y) % kStrip;
+    if (row == 0) featureMap.downloadRows(y, std::min(kStrip, r.y + r.height - y), 2, feat.data());
+    for (int x = r.x; x < r.x + r.width; ++x) {
+      const float* v = &feat[(static_cast<size_t>(row) * w_ + x) * 2];
       const float len = std::hypot(v[0], v[1]);  // the kind (features.comp)
       if (len < 0.5f) continue;
-      const float f[2] = {v[0] / len, v[1] / len};
-      ++featureCount_;
-      unsigned char& block = taken[static_cast<size_t>(y / 2) * bw + x / 2];
-      if (block) continue;
-      block = 1;
-      pts.push_back({static_cast<float>(x), static_cast<float>(y), {f[0] * f[0], f[0] * f[1], f[1] * f[1]}});
+      f(x, y, v[0] / len, v[1] / len);
     }
   }
+}
+
+void FieldStage::start() {
+  if (fixedLattice) return;  // a tile: the whole picture's lattice (finish())
+  // §4.2 on the CPU, as in the paper: structure tensors (tx^2, tx ty, ty^2) at the
+  // feature pixels, scanned in raster order so the result is deterministic.
+  ScopedPass pass(timer_, "mba");
+  std::vector<core::MbaPoint> pts = mbaPoints(*this, cv::Rect(0, 0, w_, h_), glm::ivec2(0), featureCount_);
   // No feature at all (a flat frame): a constant horizontal flow.
   if (pts.empty()) pts.push_back({0.0f, 0.0f, {1.0f, 0.0f, 0.0f}});
   // The approximation itself runs on a worker thread while the GPU passes that do not
@@ -73,14 +90,15 @@ void FieldStage::start() {
 
 void FieldStage::finish() {
   ScopedPass pass(timer_, "field");
-  if (!mbaJob_.valid()) throw gpu::GlError("field: finish without start");
-  const core::MbaLattice m = mbaJob_.get();
+  if (!fixedLattice && !mbaJob_.valid()) throw gpu::GlError("field: finish without start");
+  const core::MbaLattice m = fixedLattice ? *fixedLattice : mbaJob_.get();
   std::vector<float> flat(static_cast<size_t>(m.cols) * m.rows * 4, 0.0f);
   for (size_t i = 0; i < m.phi.size(); ++i)
     for (int c = 0; c < 3; ++c) flat[i * 4 + static_cast<size_t>(c)] = m.phi[i][static_cast<size_t>(c)];
   gpu::ensureTexture(lattice, m.cols, m.rows, GL_RGBA32F);
   lattice.upload(flat.data(), 4);
   eval_.set("uCell", m.cell);
+  eval_.set("uOrigin", origin);
   eval_.sample("uLattice", lattice);
   eval_.set("uWriteTensor", tensor.width() == w_ && tensor.height() == h_ ? 1 : 0);
   eval_.image("uTensor", tensor, GL_WRITE_ONLY);

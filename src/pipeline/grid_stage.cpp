@@ -74,11 +74,25 @@ void GridStage::jfa(const gpu::Texture& features, int maxReach, int scale) {
     s = &coarseSeeds;
     tmp = &coarseSeedsTmp;
   }
-  jfaInit_.set("uScale", scale);
-  jfaInit_.set("uMarks", &features == &marks ? 1 : 0);
-  jfaInit_.sample("uFeatures", features);
-  jfaInit_.image("uSeeds", *s, GL_WRITE_ONLY);
-  jfaInit_.dispatch2D(cw, ch);
+  // The intersections' cells (mosaic, enhancement) stay in this frame's coordinates; the
+  // feature pixels' seeds are the whole picture's (tiles).
+  const bool marksFlood = &features == &marks;
+  const glm::ivec2 seedOrigin = marksFlood ? glm::ivec2(0) : origin;
+  if (!marksFlood && !startSeeds.empty()) {
+    // A tile's flood starts from the whole picture's seeds (pipeline/tiled.cpp), not from
+    // its own feature pixels, whose outer margin is not the picture's.
+    if (startSeeds.cols != cw || startSeeds.rows != ch || startSeeds.type() != CV_32FC2)
+      throw gpu::GlError("jfa: the start seeds do not match the flood's cells");
+    cv::Mat c = startSeeds.isContinuous() ? startSeeds : startSeeds.clone();
+    s->upload(c.ptr<float>(), 2);
+  } else {
+    jfaInit_.set("uScale", scale);
+    jfaInit_.set("uMarks", marksFlood ? 1 : 0);
+    jfaInit_.set("uOrigin", seedOrigin);
+    jfaInit_.sample("uFeatures", features);
+    jfaInit_.image("uSeeds", *s, GL_WRITE_ONLY);
+    jfaInit_.dispatch2D(cw, ch);
+  }
   // 1+JFA+2 (Rong and Tan 2006): a first step of 1, the halving steps N/2 .. 1, then 2
   // and 1 again; together they remove nearly all of plain JFA's errors.
   int n = 1;
@@ -90,6 +104,7 @@ void GridStage::jfa(const gpu::Texture& features, int maxReach, int scale) {
   steps.push_back(2);
   steps.push_back(1);
   jfaStep_.set("uScale", scale);
+  jfaStep_.set("uOrigin", seedOrigin);
   for (int k : steps) {
     jfaStep_.set("uStep", k);
     jfaStep_.sample("uSrc", *s);
@@ -104,6 +119,7 @@ void GridStage::init(const gpu::Texture& features) {
   init_.set("uSpacing", static_cast<float>(params_.spacing));
   init_.set("uSeed", params_.seed);
   init_.set("uSeedScale", seedScale_);
+  init_.set("uOrigin", origin);
   init_.sample("uSeeds", seedMap());
   init_.sample("uFeatures", features);
   bindWindowScale(init_, params_, scale_);
@@ -131,7 +147,7 @@ void GridStage::stripes(int pattern, int iterations, const gpu::Texture& field, 
     paperStripes(pattern, iterations, field, restartFlat, mask);
     return;
   }
-  synthesise({rowAvg_, match_, grid, gridTmp, rows, field, w_, h_}, pattern, iterations, restartFlat, mask);
+  synthesise({rowAvg_, match_, grid, gridTmp, rows, field, w_, h_, origin}, pattern, iterations, restartFlat, mask);
 }
 
 // Flat windows restart from the hash in the first half of the iterations only, so the
@@ -142,8 +158,10 @@ unsigned GridStage::reseedSalt(int pattern, int it, int iterations, bool restart
       : 0u;
 }
 
-void GridStage::bindStripeCommon(const gpu::ComputeProgram& p, int pattern, const RefineMask* mask) const {
+void GridStage::bindStripeCommon(const gpu::ComputeProgram& p, int pattern, const RefineMask* mask,
+                                 glm::ivec2 at) const {
   p.set("uPattern", pattern);
+  p.set("uOrigin", at);
   p.set("uMasked", mask ? 1 : 0);
   bindWindowScale(p, params_, scale_);
   if (mask) {
@@ -154,7 +172,7 @@ void GridStage::bindStripeCommon(const gpu::ComputeProgram& p, int pattern, cons
 
 void GridStage::paperStripes(int pattern, int iterations, const gpu::Texture& field, bool restartFlat,
                              const RefineMask* mask) {
-  bindStripeCommon(paper_, pattern, mask);
+  bindStripeCommon(paper_, pattern, mask, origin);
   for (int it = 0; it < iterations; ++it) {
     paper_.set("uReseed", reseedSalt(pattern, it, iterations, restartFlat));
     paper_.sample("uGrid", grid, gpu::Filter::Linear);
@@ -166,7 +184,7 @@ void GridStage::paperStripes(int pattern, int iterations, const gpu::Texture& fi
 }
 
 void GridStage::synthesise(const Level& level, int pattern, int iterations, bool restartFlat, const RefineMask* mask) {
-  for (const gpu::ComputeProgram* p : {&level.rowAvg, &level.match}) bindStripeCommon(*p, pattern, mask);
+  for (const gpu::ComputeProgram* p : {&level.rowAvg, &level.match}) bindStripeCommon(*p, pattern, mask, level.origin);
   for (int it = 0; it < iterations; ++it) {
     level.rowAvg.sample("uGrid", level.grid, gpu::Filter::Linear);
     level.rowAvg.sample("uField", level.field);
@@ -194,7 +212,9 @@ void GridStage::coarseStart(const gpu::Texture& field, int iterations) {
   coarseDown_->image("uCoarseGrid", cGrid, GL_WRITE_ONLY);
   coarseDown_->image("uCoarseField", cField, GL_WRITE_ONLY);
   coarseDown_->dispatch2D(cw, ch);
-  const Level level{*coarseRowAvg_, *coarseMatch_, cGrid, cTmp, cRows, cField, cw, ch};
+  // Tile origins are even (pipeline/tiled.cpp), so the half-resolution pixel of the picture is
+  // exact.
+  const Level level{*coarseRowAvg_, *coarseMatch_, cGrid, cTmp, cRows, cField, cw, ch, origin / 2};
   synthesise(level, 0, iterations, true, nullptr);
   synthesise(level, 1, iterations, true, nullptr);
   coarseUp_->set("uSpacing", static_cast<float>(params_.spacing));

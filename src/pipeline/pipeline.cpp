@@ -3,6 +3,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "gpu/context.h"
 #include "gpu/shaders.h"
@@ -212,6 +213,25 @@ void Pipeline::upload(const cv::Mat& bgr) {
   tone_.upload(bgr);
 }
 
+void Pipeline::setOrigin(int x, int y) {
+  // Even, so that the 2 x 2 blocks of the MBA's points, the half-size tone feedback and the
+  // coarse start's half resolution are the picture's (pipeline/tiled.cpp aligns them).
+  if (x < 0 || y < 0 || x % 2 != 0 || y % 2 != 0)
+    throw std::invalid_argument("Pipeline::setOrigin: the origin must be even and not negative");
+  origin_ = {x, y};
+  field_.origin = origin_;
+  grid_.origin = origin_;
+}
+
+std::vector<core::MbaPoint> Pipeline::featurePoints(const cv::Rect& region) const {
+  size_t count = 0;
+  return detail::mbaPoints(field_, region, origin_, count);
+}
+
+void Pipeline::visitFeatures(const cv::Rect& region, const std::function<void(int, int)>& f) const {
+  field_.visitFeatures(region, [&f](int x, int y, float, float) { f(x, y); });
+}
+
 void Pipeline::tonePass() { tone_.run(levels_); }
 
 void Pipeline::etfPass(int iterations, bool warm) {
@@ -235,9 +255,9 @@ void Pipeline::fieldStart() { field_.start(); }
 
 void Pipeline::fieldFinish() { field_.finish(); }
 
-int Pipeline::floodCell() const {
-  const float finest = params_.adaptive.enabled ? params_.adaptive.minScale * static_cast<float>(params_.spacing)
-                                                : static_cast<float>(params_.spacing);
+int floodCellFor(const PipelineParams& params) {
+  const float finest = params.adaptive.enabled ? params.adaptive.minScale * static_cast<float>(params.spacing)
+                                               : static_cast<float>(params.spacing);
   return std::max(1, static_cast<int>(finest / 3.0f));
 }
 
@@ -330,7 +350,9 @@ cv::Mat Pipeline::process(const cv::Mat& bgr, const Motion* motion, bool video) 
   upload(bgr);  // may drop the kept frame if the size changed
   const bool warm = video && motion && hasPrevious_;
   if (warm) uploadMotion(*motion);
-  if (params_.tone.autoLevels) {
+  if (params_.tone.autoLevels && fixedLevels_) {
+    levels_ = *fixedLevels_;
+  } else if (params_.tone.autoLevels) {
     // On video the levels follow the frames slowly since the last cold start (a cut
     // resets them), so the automatic choice does not flicker.
     const core::Levels now = core::autoLevels(bgr);

@@ -19,9 +19,11 @@
 
 #include <functional>
 #include <future>
+#include <memory>
 #include <optional>
 #include <vector>
 
+#include "core/mba.h"
 #include "core/params.h"
 #include "gpu/gl.h"
 #include "pipeline/stages.h"
@@ -63,6 +65,10 @@ struct ProgramVariant {
   std::string source;
 };
 std::vector<ProgramVariant> programVariants(const PipelineParams& params);
+
+// The cell a still's jump flooding floods (Pipeline::jfaPass): a third of the finest
+// spacing, at least 1 px.
+int floodCellFor(const PipelineParams& params);
 
 class Pipeline {
  public:
@@ -123,8 +129,8 @@ class Pipeline {
   // which is a feature pixel at most (2 sqrt(1/2) + sqrt(2)) (scale / 2) px farther than
   // the nearest one (cell centre to pixel twice, plus the seed's offset in its cell).
   void jfaPass(int maxReach = 0, int scale = 1);
-  // The cell a still floods: a third of the finest spacing, at least 1 px.
-  int floodCell() const;
+  // The cell a still floods: a third of the finest spacing, at least 1 px (floodCellFor).
+  int floodCell() const { return floodCellFor(params_); }
   // After jfaPass (stills and cold video frames; warm frames' disoccluded pixels take the
   // hashed start in warmStartPass).
   void gridInitPass();
@@ -163,6 +169,25 @@ class Pipeline {
   // output pixel inked by the primitives about it (render.comp), not the frame enlarged.
   // Not for the mosaic style (throws std::invalid_argument).
   cv::Mat renderAt(int width, int height);
+
+  // Tiles of a picture too large for one pass (pipeline/tiled.h). setOrigin: this frame's
+  // top-left pixel in the whole picture, whose coordinates the hashes, the flood's seeds
+  // and the field's lattice then use, so that a tile draws what the whole picture would
+  // there ((0, 0) for a whole picture). setFixedLevels: --auto-levels takes these instead of
+  // each frame's own. setFixedLattice: the field from this lattice (the whole picture's MBA)
+  // instead of this frame's feature pixels. setStartSeeds: the next still flood starts
+  // from these cells' seeds (CV_32FC2, one per floodCell() cell, picture coordinates,
+  // x < 0 for none) instead of this frame's feature pixels. Empty or null: back to the
+  // frame's own.
+  void setOrigin(int x, int y);
+  void setFixedLevels(std::optional<core::Levels> levels) { fixedLevels_ = levels; }
+  void setFixedLattice(std::shared_ptr<const core::MbaLattice> lattice) { field_.fixedLattice = std::move(lattice); }
+  void setStartSeeds(cv::Mat seeds) { grid_.startSeeds = std::move(seeds); }
+  // After featurePass: the MBA's points of `region` (this frame's pixels), in the whole
+  // picture's coordinates, one per 2 x 2 block as fieldStart takes them; and each feature
+  // pixel of it, in raster order, to f(x, y) in this frame's pixels.
+  std::vector<core::MbaPoint> featurePoints(const cv::Rect& region) const;
+  void visitFeatures(const cv::Rect& region, const std::function<void(int, int)>& f) const;
 
   // Allocates every image for a width x height frame (upload() does this too).
   void resize(int width, int height);
@@ -210,6 +235,8 @@ class Pipeline {
   detail::RenderStage render_;
   std::optional<detail::MosaicStage> mosaic_;  // the mosaic style only
   core::Levels levels_;  // --auto-levels: the frame's, smoothed over a clip
+  std::optional<core::Levels> fixedLevels_;  // tiles: the whole picture's (setFixedLevels)
+  glm::ivec2 origin_{0, 0};
   bool hasPrevious_ = false;
   bool temporal_ = false;  // runFrame has run: the video-only textures are allocated
 };

@@ -15,7 +15,9 @@
 //   MosaicStage  tile mosaics: intersections, their Voronoi cells, the tiles (§7.3)
 #include <opencv2/core.hpp>
 
+#include <functional>
 #include <future>
+#include <memory>
 
 #include "core/levels.h"
 #include "core/mba.h"
@@ -111,8 +113,16 @@ class FieldStage {
   void finish();
   void keep();
   size_t featureCount() const { return featureCount_; }
+  // Calls f(x, y, tx, ty) for each feature pixel of `region` (this frame's pixels) in raster
+  // order, with its unit tangent; reads the feature map back in strips of rows.
+  void visitFeatures(const cv::Rect& region, const std::function<void(int, int, float, float)>& f) const;
 
   gpu::Texture featureMap, tensor, field, lattice;
+  // Tiles of a larger picture (pipeline/tiled.h): this frame's top-left pixel there, and
+  // the whole picture's lattice, which start() then takes instead of approximating this
+  // frame's own feature pixels.
+  glm::ivec2 origin{0, 0};
+  std::shared_ptr<const core::MbaLattice> fixedLattice;
   gpu::Texture prevTensor, prevField;  // video
 
  private:
@@ -123,6 +133,12 @@ class FieldStage {
   size_t featureCount_ = 0;
   int w_ = 0, h_ = 0;
 };
+
+// The MBA's points from the feature pixels of `region` of a stage's frame, one per 2 x 2
+// block, in picture coordinates (the frame's pixel plus `origin`, which is even);
+// featureCount is set to the feature pixels seen.
+std::vector<core::MbaPoint> mbaPoints(const FieldStage& stage, const cv::Rect& region, glm::ivec2 origin,
+                                      size_t& featureCount);
 
 class GridStage {
  public:
@@ -151,6 +167,12 @@ class GridStage {
   const gpu::Texture& seedMap() const { return seedScale_ > 1 ? coarseSeeds : seeds; }
 
   gpu::Texture seeds, coarseSeeds, coarseSeedsTmp, grid, rows;
+  // Tiles of a larger picture (pipeline/tiled.h): this frame's top-left pixel there, in
+  // whose coordinates the seeds and the hashes are taken; and, when not empty, the cells'
+  // seeds the next flood starts from instead of this frame's feature pixels (CV_32FC2, one
+  // per cell of that flood, picture coordinates, x < 0 for none).
+  glm::ivec2 origin{0, 0};
+  cv::Mat startSeeds;
   gpu::Texture &seedsTmp, &gridTmp;  // shared scratch
   gpu::Texture prevGrid;  // video
   gpu::Texture marks;                    // intersections (mosaic, enhancement)
@@ -168,10 +190,11 @@ class GridStage {
     gpu::Texture &grid, &tmp, &rows;
     const gpu::Texture& field;
     int w, h;
+    glm::ivec2 origin;  // the level's top-left pixel in the whole picture, at its resolution
   };
   void synthesise(const Level& level, int pattern, int iterations, bool restartFlat, const RefineMask* mask);
   void paperStripes(int pattern, int iterations, const gpu::Texture& field, bool restartFlat, const RefineMask* mask);
-  void bindStripeCommon(const gpu::ComputeProgram& p, int pattern, const RefineMask* mask) const;
+  void bindStripeCommon(const gpu::ComputeProgram& p, int pattern, const RefineMask* mask, glm::ivec2 at) const;
   unsigned reseedSalt(int pattern, int it, int iterations, bool restartFlat) const;
   // Mirrored wrapping for the textures the stripe windows read past the border (resize).
   static void mirror(const gpu::Texture& t);

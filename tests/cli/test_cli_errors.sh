@@ -99,6 +99,14 @@ expect 2 "^hedcut: error: --ink: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out
 expect 2 "^hedcut: error: --paper: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out.png" --paper purple-ish
 expect 2 "^hedcut: error: --gamma: Value 0 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gamma 0
 expect 2 "^hedcut: error: --background: " "$CLIPS/chelsea.png" -o "$OUT/out.png" --background grey
+# Tiles (--gpu-tile) where the still must be drawn whole, or on video.
+expect 2 "^hedcut: error: --gpu-tile: cannot be used here: SVG and PDF output" "$CLIPS/chelsea.png" -o "$OUT/out.svg" --gpu-tile 200
+expect 2 "^hedcut: error: --gpu-tile: cannot be used here: --debug-dir" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gpu-tile 200 --debug-dir "$OUT/dbg"
+expect 2 "^hedcut: error: --gpu-tile: cannot be used here: the mosaic style" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gpu-tile 200 --style mosaic
+expect 2 "^hedcut: error: --gpu-tile: cannot be used here: a larger output size" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gpu-tile 200 --width 900
+expect 2 "^hedcut: error: --gpu-tile: applies to stills only" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --gpu-tile 200
+expect 2 "^hedcut: error: --gpu-tile: Value 8 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gpu-tile 8
+
 # Video limits before any allocation or GPU work.
 expect 1 "^hedcut: error: $CLIPS/city.mp4: 320x180 exceeds the limit of 1000 pixels a frame \(--max-pixels\)" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --max-pixels 1000
 expect 1 "^hedcut: error: $CLIPS/city.mp4: --start 99 s is past the end of the clip \(duration [0-9.]+ s\)" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --start 99

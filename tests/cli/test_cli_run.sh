@@ -23,6 +23,10 @@ check "--debug-dir output equals the output" cmp -s "$OUT/debug/08-output.png" "
 check "no temporary files left" bash -c "! ls -a '$OUT' '$OUT/debug' | grep -q 'tmp-'"
 check "--help tells the options" bash -c "'$HEDCUT' --help | grep -q -- '--spacing' && '$HEDCUT' --help | grep -q -- '--no-lines'"
 check "--version" bash -c "'$HEDCUT' --version | grep -q '^hedcut '"
+# Tiles: the still drawn in parts of 128 px draws what it draws whole, a few dots wide
+# (tests/gpu/test_tiles.cpp measures the seams).
+check "--gpu-tile draws the still in tiles" "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/tiled.png" --gpu-tile 128 --loglevel warning
+check "tiles draw what the whole still draws" "$HEDCUT" diff "$OUT/a.png" "$OUT/tiled.png" --blur 3 --mean 0.5 --max 40
 # Pipelines: - is stdin for a still and stdout for its PNG.
 check "-o - writes the PNG to stdout" bash -c "'$HEDCUT' '$CLIPS/chelsea.png' -o - >'$OUT/stdout.png' && cmp -s '$OUT/stdout.png' '$OUT/a.png'"
 check "- reads the still from stdin" bash -c "'$HEDCUT' - -o '$OUT/stdin.png' <'$CLIPS/chelsea.png' && cmp -s '$OUT/stdin.png' '$OUT/a.png'"

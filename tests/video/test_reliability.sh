@@ -77,7 +77,10 @@ if [ -n "$max" ] && [ "$max" -lt 30000 ]; then
   timeout -k 5 $T "$HEDCUT" "$OUT/wide/%04d.png" -o "$OUT/wide.mkv" 2>"$OUT/wide.err"; rc=$?
   check "video past the texture size: exit 1, named (rc $rc)" grep -q "^hedcut: error: $OUT/wide/%04d.png: ${w}x8 is larger than this GPU's largest texture ($max px a side)" "$OUT/wide.err"
   timeout -k 5 $T "$HEDCUT" "$OUT/wide/0001.png" -o "$OUT/wide.png" 2>"$OUT/wide-still.err"; rc=$?
-  check "still past the texture size: exit 1, named (rc $rc)" bash -c "[ $rc = 1 ] && grep -q '^hedcut: error: $OUT/wide/0001.png: ${w}x8 is larger than this GPU' '$OUT/wide-still.err'"
+  # A still that wide is drawn in tiles (pipeline/tiled.h); as shapes it cannot be.
+  check "still past the texture size: drawn in tiles (rc $rc)" bash -c "[ $rc = 0 ] && [ \"\$(od -An -tu1 -j16 -N4 '$OUT/wide.png' | awk '{print \$1*16777216+\$2*65536+\$3*256+\$4}')\" = $w ]"
+  timeout -k 5 $T "$HEDCUT" "$OUT/wide/0001.png" -o "$OUT/wide.svg" 2>"$OUT/wide-svg.err"; rc=$?
+  check "still past the texture size as SVG: exit 1, named (rc $rc)" bash -c "[ $rc = 1 ] && grep -q '^hedcut: error: $OUT/wide/0001.png: is over the GPU.s texture limit or --gpu-memory, so it is drawn in tiles, and SVG' '$OUT/wide-svg.err'"
 fi
 
 # A truncated JPEG decodes, with a warning.

@@ -1,0 +1,59 @@
+#pragma once
+// Stills too large for one pass on the GPU (over its texture limit, or over a memory
+// budget) drawn in overlapping tiles, with no seam (issue 12; docs/method.md, "Tiles").
+//
+// Each tile is the part of the picture it keeps (its core) and a margin about it wider
+// than anything a pixel's drawing depends on (tileMargin). What reaches further than that
+// is made once for the whole picture and handed to every tile: the automatic levels, the
+// MBA lattice of §4.2 (from every core's feature pixels), and the seeds of §5.2's jump
+// flooding (every core's, and at each tile's inner border the picture's nearest). The
+// hashes of the grid start are taken in picture coordinates. So a core draws what the
+// untiled picture draws there, to the rounding of the GPU's sampling, and neighbouring
+// cores meet without a seam.
+#include <opencv2/core.hpp>
+
+#include <functional>
+#include <vector>
+
+#include "core/params.h"
+#include "pipeline/pipeline.h"
+
+namespace hedcut {
+
+struct TileLayout {
+  cv::Rect tile;  // the pixels the tile's passes run on, picture coordinates
+  cv::Rect core;  // the part of them its output keeps; the cores cover the picture once
+};
+
+// GPU memory a still takes per pixel, rounded up from the 97 bytes measured
+// (docs/benchmarks.md, "Memory per pixel of a still").
+constexpr double kStillBytesPerPixel = 100.0;
+// The GPU memory a still may take before it is tiled, unless told otherwise (hedcut
+// --gpu-memory; the library's Stylizer).
+constexpr double kDefaultStillBudgetBytes = 4096.0 * 1024.0 * 1024.0;
+
+// How far, in pixels, what one pixel draws depends on the picture around it: the reaches
+// of the passes from the tone map to the render, added up along the chain.
+int tileMargin(const PipelineParams& params);
+// Tile origins and core sizes are multiples of this: even (the 2 x 2 blocks of the MBA's
+// points, the half-size tone feedback, the coarse start) and a multiple of the still
+// flood's cell (Pipeline::floodCell).
+int tileAlign(int floodCell);
+// The tiles of a width x height picture for cores of `core` px a side (rounded down to
+// `align`, at least `align`) and the margin (rounded up to it).
+std::vector<TileLayout> planTiles(int width, int height, int core, int margin, int align);
+// The core size that keeps every tile within maxTexture px a side and budgetBytes of GPU
+// memory (kStillBytesPerPixel); 0 when the whole picture fits both. Throws
+// std::invalid_argument when not even a tile of one aligned core fits.
+int autoTileCore(int width, int height, int margin, int align, int maxTexture, double budgetBytes);
+
+// Draws `bgr` (CV_8UC3) in tiles with cores of `core` px, on `pipeline` (its textures
+// resized to each tile): the result is what Pipeline::run returns, CV_32FC1 in [0, 1].
+// progress(tile, tiles) is called before each tile's passes, over both rounds (the
+// feature round, then the drawing round: 2 x tiles calls). Not for the mosaic style
+// (std::invalid_argument). The pipeline is left set for whole pictures again. margin < 0:
+// tileMargin's (a smaller one is for the tests that show what it guards against).
+cv::Mat runTiled(Pipeline& pipeline, const cv::Mat& bgr, int core,
+                 const std::function<void(int, int)>& progress = {}, int margin = -1);
+
+}  // namespace hedcut
