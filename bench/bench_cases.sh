@@ -2,7 +2,8 @@
 # The benchmark cases of issue 12, one JSON line each, the same on any machine: a still at
 # 450 x 600 and at 1920 x 1080, the video loop at 720 x 528 and at 1920 x 1080 (warm, as a
 # user runs it, with the CPU's flow and with the GPU's), and with --scaling the still from 256^2 to 4096^2 (time and memory
-# against pixel count). Each line names the GPU's renderer and EGL platform, so that runs
+# against pixel count), and with --tiles a 4096^2 still whole and in tiles (--gpu-tile) and an
+# 8192^2 still, which the default --gpu-memory draws in tiles. Each line names the GPU's renderer and EGL platform, so that runs
 # on different machines can be told apart; wall times include the start-up (EGL, program
 # compilation), as a user waits for them.
 #   bench/bench_cases.sh [BUILD_DIR] [--scaling]
@@ -11,10 +12,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 B=build
-SCALING=0
+SCALING=0 TILES=0
 for a in "$@"; do
   case "$a" in
     --scaling) SCALING=1 ;;
+    --tiles) TILES=1 ;;
     *) B=$a ;;
   esac
 done
@@ -34,15 +36,21 @@ still() {  # w h out
   "$MK" clips/coffee.png "$T/still%04d.png" --width "$w" --height "$h" --scale "$s" --frames 1 --dx 0 >/dev/null
   mv "$T/still0001.png" "$3"
 }
-run_still() {  # name w h
-  still "$2" "$3" "$T/in.png"
-  local out passes wall rss
+run_still() {  # name w h [hedcut options...]
+  local out passes wall rss name=$1 w=$2 h=$3
+  shift 3
+  still "$w" "$h" "$T/in.png"
   # The wall time and memory as a user gets them; then the passes' own times, which
-  # --timings measures with a glFinish around each (slower in all, so a second run).
-  out=$( { /usr/bin/time -f '%e %M' "$H" "$T/in.png" -o "$T/out.png" -y --loglevel warning; } 2>&1)
+  # --timings measures with a glFinish around each (slower in all, so a second run; not
+  # for tiles, whose passes run once a tile).
+  out=$( { /usr/bin/time -f '%e %M' "$H" "$T/in.png" -o "$T/out.png" -y --loglevel warning "$@"; } 2>&1)
   read -r wall rss < <(tail -1 <<<"$out")
-  passes=$("$H" "$T/in.png" -o "$T/out.png" -y --timings 2>&1 | awk '$1 == "total" { print $2 }')
-  json "$1" "$2" "$3" "\"wall_s\":$wall,\"passes_ms\":$passes,\"peak_rss_kib\":$rss"
+  if [ $# -eq 0 ]; then
+    passes=$("$H" "$T/in.png" -o "$T/out.png" -y --timings 2>&1 | awk '$1 == "total" { print $2 }')
+    json "$name" "$w" "$h" "\"wall_s\":$wall,\"passes_ms\":$passes,\"peak_rss_kib\":$rss"
+  else
+    json "$name" "$w" "$h" "\"wall_s\":$wall,\"peak_rss_kib\":$rss,\"options\":\"$*\""
+  fi
 }
 run_video() {  # name w h frames [hedcut options...]
   "$MK" clips/city.mp4 "$T/clip.mkv" --video --width "$2" --height "$3" --frames "$4" --crf 20 >/dev/null
@@ -54,6 +62,13 @@ run_video() {  # name w h frames [hedcut options...]
   json "$name" "$w" "$h" "\"frames\":$n,\"fps\":$fps,\"wall_s\":$wall,\"peak_rss_kib\":$rss"
 }
 
+if [ "$TILES" = 1 ]; then
+  run_still tiles-4096-whole 4096 4096
+  run_still tiles-4096-core-2048 4096 4096 --gpu-tile 2048
+  run_still tiles-4096-core-1024 4096 4096 --gpu-tile 1024
+  run_still tiles-8192-auto 8192 8192 --max-pixels 70000000
+  exit 0
+fi
 run_still still-450x600 450 600
 run_still still-1920x1080 1920 1080
 run_video video-720x528 720 528 40

@@ -12,5 +12,16 @@ for f in 01-tone 02-lines 03-features 04-field-lic 05-stripes-t0 06-stripes-t1 0
   cp "$tmp/chelsea/$f.png" "$out/chelsea-$f.png"
 done
 
+# Tiles (docs/method.md §10): chelsea at twice its size in 12 tiles of 256 px cores, and
+# where its pixels differ from the whole run's.
+build/tests/hedcut-make-clip clips/chelsea.png "$tmp/big%04d.png" --width 902 --height 600 --scale 2 --frames 1 --dx 0 >/dev/null
+build/hedcut "$tmp/big0001.png" -o "$tmp/whole.png" -y --loglevel warning
+build/hedcut "$tmp/big0001.png" -o "$tmp/tiled.png" -y --gpu-tile 256 --loglevel warning
+build/hedcut diff "$tmp/whole.png" "$tmp/tiled.png" --max 0 --mean 0 --diff-dir "$tmp/diff" >/dev/null || true
+cp "$tmp/diff/frame00000-diff.png" "$out/chelsea-tiled-diff.png"
+# 240 x 240 px of the tiled run about the point (512, 256) where four cores meet.
+build/tests/hedcut-make-clip "$tmp/tiled.png" "$tmp/seams%04d.png" --width 240 --height 240 --x0 392 --y0 136 --frames 1 --dx 0 >/dev/null
+cp "$tmp/seams0001.png" "$out/chelsea-tiled-seams.png"
+
 build/hedcut-quality clips/chelsea.png --dot-map-dir "$out" >/dev/null
 echo "wrote the dot map"

@@ -96,8 +96,8 @@ TEST(GpuTiles, TiledStillMatchesTheWholeWithoutSeams) {
   ASSERT_EQ(tiles.size(), 12u);
   const double sigma = 0.5 * params.spacing;
   const SeamFigures f = compare(whole, tiled, tiles, params.spacing, sigma);
-  std::printf("tiled against whole, blurred at %.1f px: near the seams %.5f, elsewhere %.5f, max %.4f\n", sigma,
-              f.nearSeams, f.elsewhere, f.max);
+  std::printf("tiled (margins %d px) against whole, blurred at %.1f px: near the seams %.5f, elsewhere %.5f, "
+              "max %.4f\n", tileMargin(params), sigma, f.nearSeams, f.elsewhere, f.max);
   EXPECT_LT(f.elsewhere, 0.002);
   EXPECT_LT(f.nearSeams, 2.0 * f.elsewhere + 0.001);
   // A few spots where the synthesis settled otherwise from the rounding (dots placed
