@@ -18,102 +18,6 @@ namespace {
 
 int roundUp(int v, int a) { return (v + a - 1) / a * a; }
 
-// The feature pixels' flood seeds of the whole picture, one per cell of the still flood
-// (jfa_init.comp: a cell's first feature pixel in raster order), found in the first round
-// and looked up in the second: each tile's cells start from these, and its inner border's
-// cells from the picture's nearest seed (jfa_step.comp's distance and tie rule), so that
-// its flood finds what the whole picture's finds.
-class SeedIndex {
- public:
-  SeedIndex(int width, int height, int cell)
-      : cell_(cell), cw_((width + cell - 1) / cell), ch_((height + cell - 1) / cell),
-        offset_(static_cast<size_t>(cw_) * ch_, kNone),
-        bw_((width + kBucket - 1) / kBucket), bh_((height + kBucket - 1) / kBucket),
-        buckets_(static_cast<size_t>(bw_) * bh_) {}
-
-  // A feature pixel at picture (x, y); pixels come in raster order within each cell.
-  void add(int x, int y) {
-    std::uint16_t& o = offset_[static_cast<size_t>(y / cell_) * cw_ + x / cell_];
-    if (o != kNone) return;
-    o = static_cast<std::uint16_t>((y % cell_) * cell_ + x % cell_);
-    buckets_[static_cast<size_t>(y / kBucket) * bw_ + x / kBucket].push_back({x, y});
-  }
-
-  // The cell (gx, gy)'s own seed, or (-1, -1).
-  cv::Vec2f own(int gx, int gy) const {
-    const std::uint16_t o = offset_[static_cast<size_t>(gy) * cw_ + gx];
-    if (o == kNone) return {-1.0f, -1.0f};
-    return {static_cast<float>(gx * cell_ + o % cell_), static_cast<float>(gy * cell_ + o / cell_)};
-  }
-
-  // The seed nearest the centre of cell (gx, gy), as jfa_step.comp measures and breaks
-  // ties, or (-1, -1) when the picture has none: buckets searched ring by ring until no
-  // unseen one can hold a nearer seed.
-  cv::Vec2f nearest(int gx, int gy) const {
-    const float px = (static_cast<float>(gx) + 0.5f) * static_cast<float>(cell_) - 0.5f;
-    const float py = (static_cast<float>(gy) + 0.5f) * static_cast<float>(cell_) - 0.5f;
-    const int bx = std::clamp(static_cast<int>(px) / kBucket, 0, bw_ - 1);
-    const int by = std::clamp(static_cast<int>(py) / kBucket, 0, bh_ - 1);
-    float best = std::numeric_limits<float>::infinity();
-    cv::Point bestP(-1, -1);
-    auto visit = [&](int x, int y) {
-      if (x < 0 || y < 0 || x >= bw_ || y >= bh_) return;
-      for (const cv::Point& s : buckets_[static_cast<size_t>(y) * bw_ + x]) {
-        const float dx = static_cast<float>(s.x) - px, dy = static_cast<float>(s.y) - py;
-        const float d2 = dx * dx + dy * dy;
-        if (d2 < best || (d2 == best && (s.y < bestP.y || (s.y == bestP.y && s.x < bestP.x)))) {
-          best = d2;
-          bestP = s;
-        }
-      }
-    };
-    const int rings = std::max({bx, by, bw_ - 1 - bx, bh_ - 1 - by});
-    for (int r = 0; r <= rings; ++r) {
-      if (r == 0) {
-        visit(bx, by);
-      } else {
-        for (int i = -r; i <= r; ++i) {
-          visit(bx + i, by - r);
-          visit(bx + i, by + r);
-        }
-        for (int j = -r + 1; j <= r - 1; ++j) {
-          visit(bx - r, by + j);
-          visit(bx + r, by + j);
-        }
-      }
-      // Every bucket past ring r lies at least r buckets from the query's own.
-      const float reach = static_cast<float>(r * kBucket);
-      if (best < reach * reach) break;
-    }
-    if (bestP.x < 0) return {-1.0f, -1.0f};
-    return {static_cast<float>(bestP.x), static_cast<float>(bestP.y)};
-  }
-
-  // The start seeds of a tile (Pipeline::setStartSeeds): its cells' own, and at the sides
-  // that lie inside the picture, the nearest.
-  cv::Mat forTile(const cv::Rect& tile, int width, int height) const {
-    const int x0 = tile.x / cell_, y0 = tile.y / cell_;
-    const int cw = (tile.width + cell_ - 1) / cell_, ch = (tile.height + cell_ - 1) / cell_;
-    cv::Mat seeds(ch, cw, CV_32FC2);
-    const bool left = tile.x > 0, top = tile.y > 0;
-    const bool right = tile.x + tile.width < width, bottom = tile.y + tile.height < height;
-    for (int j = 0; j < ch; ++j)
-      for (int i = 0; i < cw; ++i) {
-        const bool border = (left && i == 0) || (top && j == 0) || (right && i == cw - 1) || (bottom && j == ch - 1);
-        seeds.at<cv::Vec2f>(j, i) = border ? nearest(x0 + i, y0 + j) : own(x0 + i, y0 + j);
-      }
-    return seeds;
-  }
-
- private:
-  static constexpr std::uint16_t kNone = 0xFFFF;
-  static constexpr int kBucket = 64;  // pixels
-  int cell_, cw_, ch_;
-  std::vector<std::uint16_t> offset_;  // per cell: the seed's place in it, or kNone
-  int bw_, bh_;
-  std::vector<std::vector<cv::Point>> buckets_;
-};
-
 // Puts the pipeline back to whole pictures however runTiled ends.
 struct WholePictureAgain {
   Pipeline& p;
@@ -126,6 +30,87 @@ struct WholePictureAgain {
 };
 
 }  // namespace
+
+namespace detail {
+
+SeedIndex::SeedIndex(int width, int height, int cell)
+    : cell_(cell),
+      cw_((width + cell - 1) / cell),
+      ch_((height + cell - 1) / cell),
+      offset_(static_cast<size_t>(cw_) * ch_, kNone),
+      bw_((width + kBucket - 1) / kBucket),
+      bh_((height + kBucket - 1) / kBucket),
+      buckets_(static_cast<size_t>(bw_) * bh_) {}
+
+void SeedIndex::add(int x, int y) {
+  std::uint16_t& o = offset_[static_cast<size_t>(y / cell_) * cw_ + x / cell_];
+  if (o != kNone) return;
+  o = static_cast<std::uint16_t>((y % cell_) * cell_ + x % cell_);
+  buckets_[static_cast<size_t>(y / kBucket) * bw_ + x / kBucket].push_back({x, y});
+}
+
+cv::Vec2f SeedIndex::own(int gx, int gy) const {
+  const std::uint16_t o = offset_[static_cast<size_t>(gy) * cw_ + gx];
+  if (o == kNone) return {-1.0f, -1.0f};
+  return {static_cast<float>(gx * cell_ + o % cell_), static_cast<float>(gy * cell_ + o / cell_)};
+}
+
+// Buckets searched ring by ring until no unseen one can hold a nearer seed.
+cv::Vec2f SeedIndex::nearest(int gx, int gy) const {
+  const float px = (static_cast<float>(gx) + 0.5f) * static_cast<float>(cell_) - 0.5f;
+  const float py = (static_cast<float>(gy) + 0.5f) * static_cast<float>(cell_) - 0.5f;
+  const int bx = std::clamp(static_cast<int>(px) / kBucket, 0, bw_ - 1);
+  const int by = std::clamp(static_cast<int>(py) / kBucket, 0, bh_ - 1);
+  float best = std::numeric_limits<float>::infinity();
+  cv::Point bestP(-1, -1);
+  auto visit = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= bw_ || y >= bh_) return;
+    for (const cv::Point& s : buckets_[static_cast<size_t>(y) * bw_ + x]) {
+      const float dx = static_cast<float>(s.x) - px, dy = static_cast<float>(s.y) - py;
+      const float d2 = dx * dx + dy * dy;
+      if (d2 < best || (d2 == best && (s.y < bestP.y || (s.y == bestP.y && s.x < bestP.x)))) {
+        best = d2;
+        bestP = s;
+      }
+    }
+  };
+  const int rings = std::max({bx, by, bw_ - 1 - bx, bh_ - 1 - by});
+  for (int r = 0; r <= rings; ++r) {
+    if (r == 0) {
+      visit(bx, by);
+    } else {
+      for (int i = -r; i <= r; ++i) {
+        visit(bx + i, by - r);
+        visit(bx + i, by + r);
+      }
+      for (int j = -r + 1; j <= r - 1; ++j) {
+        visit(bx - r, by + j);
+        visit(bx + r, by + j);
+      }
+    }
+    // Every bucket past ring r lies at least r buckets from the query's own.
+    const float reach = static_cast<float>(r * kBucket);
+    if (best < reach * reach) break;
+  }
+  if (bestP.x < 0) return {-1.0f, -1.0f};
+  return {static_cast<float>(bestP.x), static_cast<float>(bestP.y)};
+}
+
+cv::Mat SeedIndex::forTile(const cv::Rect& tile, int width, int height) const {
+  const int x0 = tile.x / cell_, y0 = tile.y / cell_;
+  const int cw = (tile.width + cell_ - 1) / cell_, ch = (tile.height + cell_ - 1) / cell_;
+  cv::Mat seeds(ch, cw, CV_32FC2);
+  const bool left = tile.x > 0, top = tile.y > 0;
+  const bool right = tile.x + tile.width < width, bottom = tile.y + tile.height < height;
+  for (int j = 0; j < ch; ++j)
+    for (int i = 0; i < cw; ++i) {
+      const bool border = (left && i == 0) || (top && j == 0) || (right && i == cw - 1) || (bottom && j == ch - 1);
+      seeds.at<cv::Vec2f>(j, i) = border ? nearest(x0 + i, y0 + j) : own(x0 + i, y0 + j);
+    }
+  return seeds;
+}
+
+}  // namespace detail
 
 int tileMargin(const PipelineParams& p) {
   const float d = static_cast<float>(p.spacing);
@@ -200,7 +185,7 @@ cv::Mat runTiled(Pipeline& pipeline, const cv::Mat& bgr, int core, const std::fu
   // Round 1: every core's feature pixels, as the whole picture's passes find them (the
   // margin is wider than the passes up to the feature map reach).
   std::vector<core::MbaPoint> points;
-  SeedIndex seeds(width, height, cell);
+  detail::SeedIndex seeds(width, height, cell);
   for (int k = 0; k < n; ++k) {
     const TileLayout& t = tiles[static_cast<size_t>(k)];
     if (progress) progress(k, 2 * n);

@@ -12,6 +12,7 @@
 // cores meet without a seam.
 #include <opencv2/core.hpp>
 
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -46,6 +47,38 @@ std::vector<TileLayout> planTiles(int width, int height, int core, int margin, i
 // memory (kStillBytesPerPixel); 0 when the whole picture fits both. Throws
 // std::invalid_argument when not even a tile of one aligned core fits.
 int autoTileCore(int width, int height, int margin, int align, int maxTexture, double budgetBytes);
+
+namespace detail {
+
+// The feature pixels' flood seeds of the whole picture, one per cell of the still flood
+// (jfa_init.comp: a cell's first feature pixel in raster order), found in the first round
+// and looked up in the second: each tile's cells start from these, and its inner border's
+// cells from the picture's nearest seed (jfa_step.comp's distance and tie rule), so that
+// its flood finds what the whole picture's finds.
+class SeedIndex {
+ public:
+  SeedIndex(int width, int height, int cell);
+  // A feature pixel at picture (x, y); pixels come in raster order within each cell.
+  void add(int x, int y);
+  // The cell (gx, gy)'s own seed, or (-1, -1).
+  cv::Vec2f own(int gx, int gy) const;
+  // The seed nearest the centre of cell (gx, gy), as jfa_step.comp measures and breaks
+  // ties, or (-1, -1) when the picture has none.
+  cv::Vec2f nearest(int gx, int gy) const;
+  // The start seeds of a tile (Pipeline::setStartSeeds): its cells' own, and at the sides
+  // that lie inside the width x height picture, the nearest.
+  cv::Mat forTile(const cv::Rect& tile, int width, int height) const;
+
+ private:
+  static constexpr std::uint16_t kNone = 0xFFFF;
+  static constexpr int kBucket = 64;  // pixels
+  int cell_, cw_, ch_;
+  std::vector<std::uint16_t> offset_;  // per cell: the seed's place in it, or kNone
+  int bw_, bh_;
+  std::vector<std::vector<cv::Point>> buckets_;
+};
+
+}  // namespace detail
 
 // Draws `bgr` (CV_8UC3) in tiles with cores of `core` px, on `pipeline` (its textures
 // resized to each tile): the result is what Pipeline::run returns, CV_32FC1 in [0, 1].
