@@ -484,6 +484,21 @@ static int runCli(int argc, char** argv) {
       if (const std::string why = hedcut::gpu::textureLimitReason(bgr.cols, bgr.rows, ctx->info().maxTextureSize);
           !why.empty())
         return fail(in, why);
+    if (o.tile > 0) {
+      // The largest tile the asked-for cores make, margins included, must fit the GPU.
+      const int margin = hedcut::tileMargin(stillParams), align = hedcut::tileAlign(hedcut::floodCellFor(stillParams));
+      int side = 0;
+      for (const hedcut::TileLayout& t : hedcut::planTiles(bgr.cols, bgr.rows, o.tile, margin, align))
+        side = std::max({side, t.tile.width, t.tile.height});
+      if (side > ctx->info().maxTextureSize)
+        return fail("--gpu-tile", std::to_string(o.tile) + "-px tiles with their margins are " + std::to_string(side) +
+                                      " px a side, over this GPU's largest texture (" +
+                                      std::to_string(ctx->info().maxTextureSize) + " px)", 2);
+    }
+    if (!vector && size.changed())
+      if (const std::string why = hedcut::gpu::textureLimitReason(size.width, size.height, ctx->info().maxTextureSize);
+          !why.empty())
+        return fail(sizeOption(), "the output size: " + why);
     hedcut::Pipeline pipeline(stillParams);
     pipeline.setSynchronousTiming(timings);
     // A progress line once a still takes more than a second (a large scan), on a terminal.
