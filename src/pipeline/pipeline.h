@@ -180,7 +180,10 @@ class Pipeline {
   // x < 0 for none) instead of this frame's feature pixels. Empty or null: back to the
   // frame's own.
   void setOrigin(int x, int y);
-  void setFixedLevels(std::optional<core::Levels> levels) { fixedLevels_ = levels; }
+  void setFixedLevels(std::optional<core::Levels> levels) {
+    fixedLevels_ = levels;
+    if (levels) levels_ = *levels;  // for tonePass() called on its own as well
+  }
   void setFixedLattice(std::shared_ptr<const core::MbaLattice> lattice) { field_.fixedLattice = std::move(lattice); }
   void setStartSeeds(cv::Mat seeds) { grid_.startSeeds = std::move(seeds); }
   // After featurePass: the MBA's points of `region` (this frame's pixels), in the whole

@@ -154,3 +154,33 @@ TEST(GpuTiles, StillsOverTheTextureLimitAreDrawnInTiles) {
               core, mean);
   EXPECT_LT(mean, 0.002);
 }
+
+// The options whose passes reach past a pixel's neighbourhood, or make something for the
+// whole picture, draw in tiles what they draw whole: the automatic levels (the whole
+// picture's histogram), the paper background, the dot-shape enhancement, the
+// tone-adaptive spacing, the coarse start.
+TEST(GpuTiles, OptionsDrawInTilesWhatTheyDrawWhole) {
+  const cv::Mat img = chelseaAt(1.0);
+  PipelineParams levels, paper, enhance, adaptive, coarse;
+  levels.tone.autoLevels = true;
+  paper.tone.background = Background::Paper;
+  enhance.enhanceDots = true;
+  adaptive.adaptive.enabled = true;
+  adaptive.adaptive.minScale = 0.5f;
+  coarse.coarseIterations = 5;
+  const std::pair<const char*, PipelineParams> cases[] = {
+      {"auto-levels", levels}, {"paper", paper}, {"enhance", enhance}, {"adaptive", adaptive}, {"coarse", coarse}};
+  for (const auto& [name, params] : cases) {
+    // A fresh pipeline for the tiles, as the CLI has: nothing of the whole run carried over.
+    Pipeline p(params), q(params);
+    const cv::Mat whole = p.run(img);
+    const cv::Mat tiled = runTiled(q, img, 160);
+    cv::Mat a, b, diff;
+    cv::GaussianBlur(whole, a, cv::Size(), 3.0);
+    cv::GaussianBlur(tiled, b, cv::Size(), 3.0);
+    cv::absdiff(a, b, diff);
+    const double mean = cv::mean(diff)[0];
+    std::printf("%s: tiled against whole, blurred, mean %.5f\n", name, mean);
+    EXPECT_LT(mean, 0.002) << name;
+  }
+}
