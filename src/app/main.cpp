@@ -533,7 +533,7 @@ static int runCli(int argc, char** argv) {
     if (!vector && size.scale > 1.0) drawn = pipeline.renderAt(size.width, size.height);
     else if (!vector && size.changed()) cv::resize(drawn.clone(), drawn, cv::Size(size.width, size.height), 0, 0, cv::INTER_AREA);
     const cv::Mat result = hedcut::io::toOutput(drawn, stillParams);
-    if (progressShown) std::fprintf(stderr, "\r%*s\r", static_cast<int>(in.size()) + 32, "");
+    if (progressShown) std::fprintf(stderr, "\r%*s\r", static_cast<int>(in.size()) + 64, "");
     if (vector) {
       // The primitives as shapes, from the grid and tone the raster was drawn from.
       writeVector(pipeline, stillParams, out, bgr.cols, bgr.rows, true);
