@@ -8,6 +8,9 @@ layout(binding = 0) uniform sampler2D uLum;
 layout(rgba16f, binding = 0) uniform writeonly image2D uEtf;  // (tx, ty, |g|, 0)
 layout(std430, binding = 0) buffer MaxMag { uint maxMagBits; };
 shared uint groupMax;
+// Only the pixels of [x0, x1) x [y0, y1) add to the maximum (tiles, pipeline/tiled.cpp:
+// a core's, whose gradient is the whole picture's); x1 <= x0: every pixel.
+uniform ivec4 uMaxRegion;
 // WARM (video warm frames, the variant "etf_init.comp#warm"): the start blended with the
 // previous frame's smoothed flow, so the smoothing iterations continue the previous
 // frame's instead of starting over (fewer are needed, and the line map flickers less).
@@ -53,7 +56,9 @@ void main() {
     }
 #endif
     imageStore(uEtf, p, vec4(t, mag, 0.0));
-    atomicMax(groupMax, floatBitsToUint(mag));
+    bool counted = uMaxRegion.z <= uMaxRegion.x ||
+                   (all(greaterThanEqual(p, uMaxRegion.xy)) && all(lessThan(p, uMaxRegion.zw)));
+    if (counted) atomicMax(groupMax, floatBitsToUint(mag));
   }
   // One image-wide atomic per workgroup instead of one per pixel: on llvmpipe at
   // 720 x 528 the pass took 12.5 ms with per-pixel atomics on the one word, 8.7 ms so.

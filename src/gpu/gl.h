@@ -5,6 +5,7 @@
 #include <epoxy/gl.h>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include <stdexcept>
 #include <functional>
@@ -144,6 +145,7 @@ class ComputeProgram {
   void set(const char* u, glm::vec2 v) const { glProgramUniform2f(id(), uniform(u), v.x, v.y); }
   void set(const char* u, glm::ivec2 v) const { glProgramUniform2i(id(), uniform(u), v.x, v.y); }
   void set(const char* u, glm::vec3 v) const { glProgramUniform3f(id(), uniform(u), v.x, v.y, v.z); }
+  void set(const char* u, glm::ivec4 v) const { glProgramUniform4i(id(), uniform(u), v.x, v.y, v.z, v.w); }
   void set(const char* u, const std::vector<float>& v) const {
     glProgramUniform1fv(id(), uniform(u), static_cast<GLsizei>(v.size()), v.data());
   }

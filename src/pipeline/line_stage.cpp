@@ -1,5 +1,7 @@
 #include "pipeline/stages.h"
 
+#include <cstring>
+
 namespace hedcut::detail {
 
 LineStage::LineStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer,
@@ -49,7 +51,15 @@ void LineStage::etf(const gpu::Texture& tone, int iterations, const FrameMotion*
     init.sample("uFlow", warm->flow);
     init.sample("uValid", warm->valid);
   }
+  init.set("uMaxRegion", glm::ivec4(0));
   init.dispatch2D(w_, h_);
+  if (fixedGradientMax > 0.0f) {
+    // A tile: the whole picture's maximum, in place of the one just taken.
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    GLuint bits = 0;
+    std::memcpy(&bits, &fixedGradientMax, sizeof bits);
+    maxMag_.upload(&bits, sizeof bits);
+  }
   etfSmooth_.set("uEta", params_.etf.eta);
   etfSmoothFirst_.set("uEta", params_.etf.eta);
   etfSmoothY_.set("uEta", params_.etf.eta);
@@ -59,6 +69,23 @@ void LineStage::etf(const gpu::Texture& tone, int iterations, const FrameMotion*
   // the pixel's factor for every half after it (etf_smooth.comp).
   for (int it = 0; it < iterations; ++it)
     separable(it == 0 ? etfSmoothFirst_ : etfSmooth_, etfSmoothY_, etfMap, etfTmp, etfMap, w_, h_);
+}
+
+float LineStage::gradientMax(const gpu::Texture& tone, const cv::Rect& region) {
+  ScopedPass pass(timer_, "etf-max");
+  const GLuint zero = 0;
+  maxMag_.upload(&zero, sizeof zero);
+  etfInit_.storage("MaxMag", maxMag_);
+  etfInit_.sample("uLum", tone);
+  etfInit_.image("uEtf", etfMap, GL_WRITE_ONLY);
+  etfInit_.set("uMaxRegion", glm::ivec4(region.x, region.y, region.x + region.width, region.y + region.height));
+  etfInit_.dispatch2D(w_, h_);
+  glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+  GLuint bits = 0;
+  maxMag_.download(&bits, sizeof bits);
+  float m = 0.0f;
+  std::memcpy(&m, &bits, sizeof m);
+  return m;
 }
 
 void LineStage::lineMap(const gpu::Texture& lum, const FrameMotion* warm) {

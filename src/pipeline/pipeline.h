@@ -186,6 +186,12 @@ class Pipeline {
   }
   void setFixedLattice(std::shared_ptr<const core::MbaLattice> lattice) { field_.fixedLattice = std::move(lattice); }
   void setStartSeeds(cv::Mat seeds) { grid_.startSeeds = std::move(seeds); }
+  // The ETF's magnitude weight is relative to the largest gradient magnitude of the
+  // picture: gradientMax measures it over `region` of this frame (after tonePass; it runs
+  // the ETF's start alone), setFixedGradientMax makes the ETF take the given one (> 0)
+  // instead of this frame's own (0: its own again).
+  float gradientMax(const cv::Rect& region) { return lines_.gradientMax(tone_.tone, region); }
+  void setFixedGradientMax(float m) { lines_.fixedGradientMax = m; }
   // After featurePass: the MBA's points of `region` (this frame's pixels), in the whole
   // picture's coordinates, one per 2 x 2 block as fieldStart takes them; and each feature
   // pixel of it, in raster order, to f(x, y) in this frame's pixels.

@@ -89,8 +89,14 @@ class LineStage {
   // warm: threshold with hysteresis against the previous frame's line map.
   void lineMap(const gpu::Texture& lum, const FrameMotion* warm);
   void keep();
+  // The largest gradient magnitude of the ETF's start over `region` (this frame's
+  // pixels): the ETF's magnitude weight is relative to the image-wide maximum, which
+  // tiles take from the whole picture (pipeline/tiled.cpp). Runs the start alone.
+  float gradientMax(const gpu::Texture& tone, const cv::Rect& region);
 
   gpu::Texture etfMap, lines;
+  // > 0: the ETF's magnitude weight takes this maximum instead of the frame's own (tiles).
+  float fixedGradientMax = 0.0f;
   gpu::Texture &etfTmp, &dog, &lineMargin;  // shared scratch
   gpu::Texture prevEtf, prevLines;  // video
 

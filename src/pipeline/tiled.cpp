@@ -26,6 +26,7 @@ struct WholePictureAgain {
     p.setFixedLevels(std::nullopt);
     p.setFixedLattice(nullptr);
     p.setStartSeeds(cv::Mat());
+    p.setFixedGradientMax(0.0f);
   }
 };
 
@@ -112,7 +113,13 @@ cv::Mat SeedIndex::forTile(const cv::Rect& tile, int width, int height) const {
 
 }  // namespace detail
 
-int tileMargin(const PipelineParams& p) {
+namespace {
+
+struct Reach {
+  int front, grid, back;
+};
+
+Reach reachOf(const PipelineParams& p) {
   const float d = static_cast<float>(p.spacing);
   const float ls = p.effectiveLineScale();
   const int r = p.effectiveRadius();
@@ -136,8 +143,17 @@ int tileMargin(const PipelineParams& p) {
   int back = cell + detail::gaussianRadius(p.lineShadeSigma());
   back += p.toneFitRounds * (2 * detail::gaussianRadius(p.toneFitSigma()) + 2 + cell);
   if (p.tone.background == Background::Paper) back += detail::gaussianRadius(d);
-  return front + grid + back;
+  return {front, grid, back};
 }
+
+}  // namespace
+
+int tileMargin(const PipelineParams& p) {
+  const Reach r = reachOf(p);
+  return r.front + r.grid + r.back;
+}
+
+int tileFeatureMargin(const PipelineParams& p) { return reachOf(p).front; }
 
 int tileAlign(int floodCell) { return std::lcm(2, std::max(floodCell, 1)); }
 
@@ -178,16 +194,33 @@ cv::Mat runTiled(Pipeline& pipeline, const cv::Mat& bgr, int core, const std::fu
   const int cell = pipeline.floodCell();
   const int align = tileAlign(cell);
   const std::vector<TileLayout> tiles = planTiles(width, height, core, margin < 0 ? tileMargin(params) : margin, align);
+  // The feature round needs only the reach of the passes up to the feature map: the same
+  // cores with narrower margins.
+  const std::vector<TileLayout> featureTiles =
+      planTiles(width, height, core, margin < 0 ? tileFeatureMargin(params) : margin, align);
   const int n = static_cast<int>(tiles.size());
   WholePictureAgain reset{pipeline};
   if (params.tone.autoLevels) pipeline.setFixedLevels(core::autoLevels(bgr));
 
+  // Round 0: the picture's largest gradient magnitude, which the ETF's magnitude weight is
+  // relative to (etf_init.comp), over each core as the whole picture's passes find it.
+  float gradientMax = 0.0f;
+  for (int k = 0; k < n; ++k) {
+    const TileLayout& t = featureTiles[static_cast<size_t>(k)];
+    pipeline.setOrigin(t.tile.x, t.tile.y);
+    pipeline.upload(bgr(t.tile).clone());
+    pipeline.tonePass();
+    gradientMax = std::max(gradientMax, pipeline.gradientMax(t.core - t.tile.tl()));
+  }
+  // A picture with no gradient at all keeps its own (zero) maximum: the ETF then guards it.
+  if (gradientMax > 0.0f) pipeline.setFixedGradientMax(gradientMax);
+
   // Round 1: every core's feature pixels, as the whole picture's passes find them (the
-  // margin is wider than the passes up to the feature map reach).
+  // margin is as wide as the passes up to the feature map reach).
   std::vector<core::MbaPoint> points;
   detail::SeedIndex seeds(width, height, cell);
   for (int k = 0; k < n; ++k) {
-    const TileLayout& t = tiles[static_cast<size_t>(k)];
+    const TileLayout& t = featureTiles[static_cast<size_t>(k)];
     if (progress) progress(k, 2 * n);
     pipeline.setOrigin(t.tile.x, t.tile.y);
     pipeline.upload(bgr(t.tile).clone());

@@ -36,6 +36,9 @@ constexpr double kDefaultStillBudgetBytes = 4096.0 * 1024.0 * 1024.0;
 // How far, in pixels, what one pixel draws depends on the picture around it: the reaches
 // of the passes from the tone map to the render, added up along the chain.
 int tileMargin(const PipelineParams& params);
+// The part of it up to the feature map (tone, ETF, FDoG, isophotes): the margin of the
+// first round, which only gathers the whole picture's feature pixels.
+int tileFeatureMargin(const PipelineParams& params);
 // Tile origins and core sizes are multiples of this: even (the 2 x 2 blocks of the MBA's
 // points, the half-size tone feedback, the coarse start) and a multiple of the still
 // flood's cell (Pipeline::floodCell).

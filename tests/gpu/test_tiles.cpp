@@ -98,7 +98,8 @@ TEST(GpuTiles, TiledStillMatchesTheWholeWithoutSeams) {
   const SeamFigures f = compare(whole, tiled, tiles, params.spacing, sigma);
   std::printf("tiled (margins %d px) against whole, blurred at %.1f px: near the seams %.5f, elsewhere %.5f, "
               "max %.4f\n", tileMargin(params), sigma, f.nearSeams, f.elsewhere, f.max);
-  EXPECT_LT(f.elsewhere, 0.002);
+  // (0.0003 while each tile's ETF took its own largest gradient as the whole picture's.)
+  EXPECT_LT(f.elsewhere, 0.0002);
   EXPECT_LT(f.nearSeams, 2.0 * f.elsewhere + 0.001);
   // A few spots where the synthesis settled otherwise from the rounding (dots placed
   // differently, as a change of seed would), not seams.
