@@ -5,7 +5,7 @@
 namespace hedcut::detail {
 
 std::vector<core::MbaPoint> mbaPoints(const FieldStage& stage, const cv::Rect& region, glm::ivec2 origin,
-                                      size_t& featureCount) {
+                                      size_t& featureCount, const std::function<void(int, int)>& eachPixel) {
   // One point per 2 x 2 pixel block of the picture (the first feature pixel in raster
   // order): the approximation's finest lattice is far coarser (28 px on a 450-px image), so
   // the field hardly changes, and the CPU work falls to about a third (80 000 feature
@@ -18,6 +18,7 @@ std::vector<core::MbaPoint> mbaPoints(const FieldStage& stage, const cv::Rect& r
   featureCount = 0;
   stage.visitFeatures(region, [&](int x, int y, float tx, float ty) {
     ++featureCount;
+    if (eachPixel) eachPixel(x, y);
     unsigned char& block = taken[static_cast<size_t>((y - y0) / 2) * bw + (x - x0) / 2];
     if (block) return;
     block = 1;

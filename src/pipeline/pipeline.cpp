@@ -218,18 +218,13 @@ void Pipeline::setOrigin(int x, int y) {
   // coarse start's half resolution are the picture's (pipeline/tiled.cpp aligns them).
   if (x < 0 || y < 0 || x % 2 != 0 || y % 2 != 0)
     throw std::invalid_argument("Pipeline::setOrigin: the origin must be even and not negative");
-  origin_ = {x, y};
-  field_.origin = origin_;
-  grid_.origin = origin_;
+  field_.origin = grid_.origin = {x, y};
 }
 
-std::vector<core::MbaPoint> Pipeline::featurePoints(const cv::Rect& region) const {
+std::vector<core::MbaPoint> Pipeline::featurePoints(const cv::Rect& region,
+                                                    const std::function<void(int, int)>& eachPixel) const {
   size_t count = 0;
-  return detail::mbaPoints(field_, region, origin_, count);
-}
-
-void Pipeline::visitFeatures(const cv::Rect& region, const std::function<void(int, int)>& f) const {
-  field_.visitFeatures(region, [&f](int x, int y, float, float) { f(x, y); });
+  return detail::mbaPoints(field_, region, field_.origin, count, eachPixel);
 }
 
 void Pipeline::tonePass() { tone_.run(levels_); }

@@ -193,10 +193,11 @@ class Pipeline {
   float gradientMax(const cv::Rect& region) { return lines_.gradientMax(tone_.tone, region); }
   void setFixedGradientMax(float m) { lines_.fixedGradientMax = m; }
   // After featurePass: the MBA's points of `region` (this frame's pixels), in the whole
-  // picture's coordinates, one per 2 x 2 block as fieldStart takes them; and each feature
-  // pixel of it, in raster order, to f(x, y) in this frame's pixels.
-  std::vector<core::MbaPoint> featurePoints(const cv::Rect& region) const;
-  void visitFeatures(const cv::Rect& region, const std::function<void(int, int)>& f) const;
+  // picture's coordinates, one per 2 x 2 block as fieldStart takes them; each feature pixel
+  // of it also goes, in raster order, to eachPixel(x, y) in this frame's pixels (one
+  // read-back for both).
+  std::vector<core::MbaPoint> featurePoints(const cv::Rect& region,
+                                            const std::function<void(int, int)>& eachPixel = {}) const;
 
   // Allocates every image for a width x height frame (upload() does this too).
   void resize(int width, int height);
@@ -245,7 +246,6 @@ class Pipeline {
   std::optional<detail::MosaicStage> mosaic_;  // the mosaic style only
   core::Levels levels_;  // --auto-levels: the frame's, smoothed over a clip
   std::optional<core::Levels> fixedLevels_;  // tiles: the whole picture's (setFixedLevels)
-  glm::ivec2 origin_{0, 0};
   bool hasPrevious_ = false;
   bool temporal_ = false;  // runFrame has run: the video-only textures are allocated
 };

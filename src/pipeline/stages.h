@@ -142,9 +142,10 @@ class FieldStage {
 
 // The MBA's points from the feature pixels of `region` of a stage's frame, one per 2 x 2
 // block, in picture coordinates (the frame's pixel plus `origin`, which is even);
-// featureCount is set to the feature pixels seen.
+// featureCount is set to the feature pixels seen, each of which also goes to eachPixel(x, y)
+// (this frame's pixels) when given.
 std::vector<core::MbaPoint> mbaPoints(const FieldStage& stage, const cv::Rect& region, glm::ivec2 origin,
-                                      size_t& featureCount);
+                                      size_t& featureCount, const std::function<void(int, int)>& eachPixel = {});
 
 class GridStage {
  public:

@@ -208,7 +208,7 @@ cv::Mat runTiled(Pipeline& pipeline, const cv::Mat& bgr, int core, const std::fu
   for (int k = 0; k < n; ++k) {
     const TileLayout& t = featureTiles[static_cast<size_t>(k)];
     pipeline.setOrigin(t.tile.x, t.tile.y);
-    pipeline.upload(bgr(t.tile).clone());
+    pipeline.upload(bgr(t.tile));
     pipeline.tonePass();
     gradientMax = std::max(gradientMax, pipeline.gradientMax(t.core - t.tile.tl()));
   }
@@ -223,15 +223,15 @@ cv::Mat runTiled(Pipeline& pipeline, const cv::Mat& bgr, int core, const std::fu
     const TileLayout& t = featureTiles[static_cast<size_t>(k)];
     if (progress) progress(k, 2 * n);
     pipeline.setOrigin(t.tile.x, t.tile.y);
-    pipeline.upload(bgr(t.tile).clone());
+    pipeline.upload(bgr(t.tile));
     pipeline.tonePass();
     pipeline.etfPass();
     pipeline.lineMapPass();
     pipeline.featurePass();
     const cv::Rect local = t.core - t.tile.tl();
-    const std::vector<core::MbaPoint> pts = pipeline.featurePoints(local);
+    const std::vector<core::MbaPoint> pts =
+        pipeline.featurePoints(local, [&](int x, int y) { seeds.add(x + t.tile.x, y + t.tile.y); });
     points.insert(points.end(), pts.begin(), pts.end());
-    pipeline.visitFeatures(local, [&](int x, int y) { seeds.add(x + t.tile.x, y + t.tile.y); });
   }
   // The whole picture's MBA, its points in raster order as one pass takes them.
   std::sort(points.begin(), points.end(),
@@ -248,7 +248,7 @@ cv::Mat runTiled(Pipeline& pipeline, const cv::Mat& bgr, int core, const std::fu
     if (progress) progress(n + k, 2 * n);
     pipeline.setOrigin(t.tile.x, t.tile.y);
     pipeline.setStartSeeds(seeds.forTile(t.tile, width, height));
-    const cv::Mat drawn = pipeline.run(bgr(t.tile).clone());
+    const cv::Mat drawn = pipeline.run(bgr(t.tile));
     drawn(t.core - t.tile.tl()).copyTo(out(t.core));
   }
   return out;
