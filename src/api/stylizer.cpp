@@ -44,8 +44,8 @@ cv::Mat Stylizer::stylize(const cv::Mat& picture) {
     Pipeline& p = impl_->pipeline;
     const PipelineParams& params = p.params();
     if (params.style != Style::Mosaic) {
-      const int core = autoTileCore(bgr.cols, bgr.rows, tileMargin(params), tileAlign(p.floodCell()),
-                                    impl_->context.info().maxTextureSize, kDefaultStillBudgetBytes);
+      const int core =
+          autoTileCore(params, bgr.cols, bgr.rows, impl_->context.info().maxTextureSize, kDefaultStillBudgetBytes);
       if (core > 0) return io::toOutput(runTiled(p, bgr, core), params);
     }
     return io::toOutput(p.run(bgr), params);

@@ -469,9 +469,8 @@ static int runCli(int argc, char** argv) {
     int tileCore = o.tile;
     if (tileCore == 0 && stillParams.style != hedcut::Style::Mosaic) {
       try {
-        tileCore = hedcut::autoTileCore(bgr.cols, bgr.rows, hedcut::tileMargin(stillParams),
-                                        hedcut::tileAlign(hedcut::floodCellFor(stillParams)),
-                                        ctx->info().maxTextureSize, o.gpuMemoryMiB * 1024.0 * 1024.0);
+        tileCore = hedcut::autoTileCore(stillParams, bgr.cols, bgr.rows, ctx->info().maxTextureSize,
+                                        o.gpuMemoryMiB * 1024.0 * 1024.0);
       } catch (const std::invalid_argument& e) {
         return fail("--gpu-memory", e.what(), 2);
       }

@@ -185,6 +185,10 @@ int autoTileCore(int width, int height, int margin, int align, int maxTexture, d
   return core;
 }
 
+int autoTileCore(const PipelineParams& params, int width, int height, int maxTexture, double budgetBytes) {
+  return autoTileCore(width, height, tileMargin(params), tileAlign(floodCellFor(params)), maxTexture, budgetBytes);
+}
+
 cv::Mat runTiled(Pipeline& pipeline, const cv::Mat& bgr, int core, const std::function<void(int, int)>& progress,
                  int margin) {
   const PipelineParams& params = pipeline.params();

@@ -50,6 +50,8 @@ std::vector<TileLayout> planTiles(int width, int height, int core, int margin, i
 // memory (kStillBytesPerPixel); 0 when the whole picture fits both. Throws
 // std::invalid_argument when not even a tile of one aligned core fits.
 int autoTileCore(int width, int height, int margin, int align, int maxTexture, double budgetBytes);
+// The same for a still drawn with `params` (its margin and alignment).
+int autoTileCore(const PipelineParams& params, int width, int height, int maxTexture, double budgetBytes);
 
 namespace detail {
 

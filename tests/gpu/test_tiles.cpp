@@ -132,8 +132,7 @@ TEST(GpuTiles, StillsOverTheTextureLimitAreDrawnInTiles) {
   const PipelineParams params{};
   Pipeline p(params);
   EXPECT_THROW(p.run(img), gpu::FrameSizeError);
-  const int core = autoTileCore(img.cols, img.rows, tileMargin(params), tileAlign(p.floodCell()), maxSide,
-                                kDefaultStillBudgetBytes);
+  const int core = autoTileCore(params, img.cols, img.rows, maxSide, kDefaultStillBudgetBytes);
   ASSERT_GT(core, 0);
   const cv::Mat out = runTiled(p, img, core);
   ASSERT_EQ(out.size(), img.size());
