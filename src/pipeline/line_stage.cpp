@@ -36,23 +36,14 @@ void LineStage::resize(int w, int h, bool temporal) {
 
 void LineStage::etf(const gpu::Texture& tone, int iterations, const FrameMotion* warm) {
   ScopedPass pass(timer_, "etf");
-  const GLuint zero = 0;
-  maxMag_.upload(&zero, sizeof zero);
-  // The gradient is taken on T, not on the raw luminance: Kang et al. smooth the input
-  // before the ETF, and on fur and grain the raw gradient's direction is noise, which the
-  // isophote pixels would carry into the field (docs/method.md §2).
   const gpu::ComputeProgram& init = warm ? etfInitWarm_ : etfInit_;
-  init.storage("MaxMag", maxMag_);
-  init.sample("uLum", tone);
-  init.image("uEtf", etfMap, GL_WRITE_ONLY);
   if (warm) {
     init.set("uBlend", params_.etfBlend);
     init.sample("uPrevEtf", prevEtf);
     init.sample("uFlow", warm->flow);
     init.sample("uValid", warm->valid);
   }
-  init.set("uMaxRegion", glm::ivec4(0));
-  init.dispatch2D(w_, h_);
+  start(init, tone, glm::ivec4(0));
   if (fixedGradientMax > 0.0f) {
     // A tile: the whole picture's maximum, in place of the one just taken.
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
@@ -71,15 +62,22 @@ void LineStage::etf(const gpu::Texture& tone, int iterations, const FrameMotion*
     separable(it == 0 ? etfSmoothFirst_ : etfSmooth_, etfSmoothY_, etfMap, etfTmp, etfMap, w_, h_);
 }
 
-float LineStage::gradientMax(const gpu::Texture& tone, const cv::Rect& region) {
-  ScopedPass pass(timer_, "etf-max");
+void LineStage::start(const gpu::ComputeProgram& init, const gpu::Texture& tone, glm::ivec4 maxRegion) {
   const GLuint zero = 0;
   maxMag_.upload(&zero, sizeof zero);
-  etfInit_.storage("MaxMag", maxMag_);
-  etfInit_.sample("uLum", tone);
-  etfInit_.image("uEtf", etfMap, GL_WRITE_ONLY);
-  etfInit_.set("uMaxRegion", glm::ivec4(region.x, region.y, region.x + region.width, region.y + region.height));
-  etfInit_.dispatch2D(w_, h_);
+  // The gradient is taken on T, not on the raw luminance: Kang et al. smooth the input
+  // before the ETF, and on fur and grain the raw gradient's direction is noise, which the
+  // isophote pixels would carry into the field (docs/method.md §2).
+  init.storage("MaxMag", maxMag_);
+  init.sample("uLum", tone);
+  init.image("uEtf", etfMap, GL_WRITE_ONLY);
+  init.set("uMaxRegion", maxRegion);
+  init.dispatch2D(w_, h_);
+}
+
+float LineStage::gradientMax(const gpu::Texture& tone, const cv::Rect& region) {
+  ScopedPass pass(timer_, "etf-max");
+  start(etfInit_, tone, glm::ivec4(region.x, region.y, region.x + region.width, region.y + region.height));
   glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
   GLuint bits = 0;
   maxMag_.download(&bits, sizeof bits);

@@ -103,6 +103,10 @@ class LineStage {
  private:
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
+  // The ETF's start (etf_init.comp, `init` with its variant's own uniforms set) into etfMap,
+  // the largest gradient over maxRegion (all of it when empty) into maxMag_.
+  void start(const gpu::ComputeProgram& init, const gpu::Texture& tone, glm::ivec4 maxRegion);
+
   const gpu::ComputeProgram &etfInit_, &etfInitWarm_, &etfSmooth_, &etfSmoothFirst_, &etfSmoothY_, &dog_, &flow_, &aa_;
   gpu::Buffer maxMag_;
   int w_ = 0, h_ = 0;
