@@ -76,14 +76,15 @@ struct PipelineParams {
   // r / 2) first, whose grid becomes the start of fineIterations passes at full resolution
   // in place of `iterations` (not in the paper; docs/method.md §6, grid_fine.comp). The
   // coarse passes organise the t1 start's noise over twice the reach at a quarter of the
-  // cost: the bundled photos' grids come out better aligned in less time, but on flat
-  // patches the defects the coarse grid leaves stay, and pure hatching at mid-tone missed
-  // the ±0.03 of §6 (docs/quality.md), so it is an option. 0: off. Taken only where
+  // cost: the bundled photos' grids come out better aligned, flat patches' tone truer, in
+  // less time (docs/quality.md, docs/benchmarks.md), so stills take it by default (it was
+  // an option while a box-window tone measure, biased by the lattice's phase, read a
+  // regular coarse-start lattice as 0.04 off at mid-tone). 0: off. Taken only where
   // coarseStart() holds: d and r even and at least 6 (at d = 4 the coarse period of 2 px
   // cannot hold a stripe), the split window, a fixed spacing. Video frames keep
   // `iterations`: their first frame is the grid every warm frame inherits, measured by the
   // coherence suite as it is.
-  int coarseIterations = 0;
+  int coarseIterations = 5;
   int fineIterations = 2;
   // After synthesis, passes of a phase-preserving 3 x 3 mean of the phases, which removes
   // the match's pixel-scale noise and keeps straight stripes where they are (not in the

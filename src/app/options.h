@@ -87,8 +87,9 @@ inline void addPipelineOptions(CLI::App& app, PipelineParams& p) {
       ->check(CLI::Range(0, 100))->capture_default_str();
   app.add_option("--coarse-iterations", p.coarseIterations,
                  "stills: stripe-synthesis iterations per pattern at half the resolution first, then --fine-iterations "
-                 "at full resolution in place of --iterations: better aligned grids in less time (not in the paper; "
-                 "taken where d and r are even and at least 6, with the split window and a fixed spacing; 0 = off)")
+                 "at full resolution in place of --iterations: better aligned grids, truer flat tone, in less time (not in "
+                 "the paper; taken where d and r are even and at least 6, with the split window and a fixed spacing; "
+                 "0 = off: --iterations at full resolution, as video frames)")
       ->check(CLI::Range(0, 100))->capture_default_str();
   app.add_option("--fine-iterations", p.fineIterations,
                  "stills: stripe-synthesis iterations per pattern at full resolution after the coarse ones")

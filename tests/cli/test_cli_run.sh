@@ -86,10 +86,13 @@ check "--enhance-dots changes the output" bash -c "! cmp -s '$OUT/enhance.png' '
 mkdir -p "$OUT/enhance-clip"
 "$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/enhance-clip/%04d.png" --enhance-dots --frames 3 --loglevel warning
 check "an enhanced clip writes its frames" test -s "$OUT/enhance-clip/0003.png"
-# Tone-adaptive spacing: a range of 1,1 is the fixed spacing, to the byte; the default
-# range (the option alone, after the input) differs from it, and from 0.35,1.
+# Tone-adaptive spacing: a range of 1,1 is the fixed spacing, to the byte (with the
+# full-resolution start, which adaptive spacing takes in place of the coarse one); the
+# default range (the option alone, after the input) differs from it, and from 0.35,1.
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/adapt11.png" --adaptive-spacing 1,1 --loglevel warning
-check "--adaptive-spacing 1,1 is the default output" cmp -s "$OUT/adapt11.png" "$OUT/a.png"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/fullstart.png" --coarse-iterations 0 --loglevel warning
+check "--adaptive-spacing 1,1 is the fixed spacing's output" cmp -s "$OUT/adapt11.png" "$OUT/fullstart.png"
+check "the coarse start (the default) differs from the full-resolution start" bash -c "! cmp -s '$OUT/fullstart.png' '$OUT/a.png'"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/adapt.png" --adaptive-spacing --loglevel warning
 check "--adaptive-spacing changes the output" bash -c "! cmp -s '$OUT/adapt.png' '$OUT/a.png'"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/adapt35.png" --adaptive-spacing 0.35,1 --loglevel warning

@@ -47,19 +47,21 @@ TEST(GpuQuality, BundledPhotosMeetTheTargets) {
   }
 }
 
-// The coarse-to-fine start (PipelineParams::coarseIterations, an option): on the bundled
-// photos its grid is better aligned than the default's, with the spacing and tone targets
-// still held (docs/quality.md has the figures).
+// The coarse-to-fine start (PipelineParams::coarseIterations, the stills' default): on the
+// bundled photos its grid is better aligned than the full-resolution start's (which video
+// frames take), with the spacing and tone targets still held (docs/quality.md has the
+// figures).
 TEST(GpuQuality, CoarseStartAlignsPhotosBetter) {
   for (const char* name : {"chelsea.png", "coffee.png"}) {
     const cv::Mat bgr = cv::imread(std::string(HEDCUT_CLIPS_DIR) + "/" + name, cv::IMREAD_COLOR);
     ASSERT_FALSE(bgr.empty()) << name;
-    const PipelineParams coarse{.coarseIterations = 5};
+    const PipelineParams coarse{.coarseIterations = 5}, full{.coarseIterations = 0};
     ASSERT_TRUE(coarse.coarseStart());
+    ASSERT_FALSE(full.coarseStart());
     const auto st = stippleDots(bgr, coarse);
-    const auto base = stippleDots(bgr, PipelineParams{});
+    const auto base = stippleDots(bgr, full);
     const double psnr = tonePsnr(bgr, coarse);
-    std::printf("[ quality  ] %-12s coarse start: alignment %.2f deg (default %.2f), spacing CV %.3f, tone PSNR %.2f dB\n",
+    std::printf("[ quality  ] %-12s coarse start: alignment %.2f deg (full-resolution start %.2f), spacing CV %.3f, tone PSNR %.2f dB\n",
                 name, st.medianDeviationDeg, base.medianDeviationDeg, st.spacingCv, psnr);
     EXPECT_GT(st.measured, 500u) << name;
     EXPECT_LT(st.medianDeviationDeg, base.medianDeviationDeg - 0.5) << name;

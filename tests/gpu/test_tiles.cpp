@@ -158,18 +158,18 @@ TEST(GpuTiles, StillsOverTheTextureLimitAreDrawnInTiles) {
 // The options whose passes reach past a pixel's neighbourhood, or make something for the
 // whole picture, draw in tiles what they draw whole: the automatic levels (the whole
 // picture's histogram), the paper background, the dot-shape enhancement, the
-// tone-adaptive spacing, the coarse start.
+// tone-adaptive spacing, the full-resolution start (the coarse one being the default).
 TEST(GpuTiles, OptionsDrawInTilesWhatTheyDrawWhole) {
   const cv::Mat img = chelseaAt(1.0);
-  PipelineParams levels, paper, enhance, adaptive, coarse;
+  PipelineParams levels, paper, enhance, adaptive, fullStart;
   levels.tone.autoLevels = true;
   paper.tone.background = Background::Paper;
   enhance.enhanceDots = true;
   adaptive.adaptive.enabled = true;
   adaptive.adaptive.minScale = 0.5f;
-  coarse.coarseIterations = 5;
+  fullStart.coarseIterations = 0;
   const std::pair<const char*, PipelineParams> cases[] = {
-      {"auto-levels", levels}, {"paper", paper}, {"enhance", enhance}, {"adaptive", adaptive}, {"coarse", coarse}};
+      {"auto-levels", levels}, {"paper", paper}, {"enhance", enhance}, {"adaptive", adaptive}, {"full-resolution start", fullStart}};
   for (const auto& [name, params] : cases) {
     // A fresh pipeline for the tiles, as the CLI has: nothing of the whole run carried over.
     Pipeline p(params), q(params);

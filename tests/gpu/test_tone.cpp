@@ -21,9 +21,28 @@ struct Patch {
   float output;  // mean of the rendering over the patch's centre
 };
 
+// Mean of a patch under a Hann window, raised-cosine in x and y: a box's edges cut a
+// periodic pattern at whatever phase the lattice has there, and a box d-aligned for an
+// ideal lattice is not for a synthesised one, whose period differs a little from d. A
+// regular lattice of period 5.8 px (a coarse-start grid on a flat patch) read 0.458 in a
+// 24 x 48 box where its local tone, blurred at sigma 3 over the same box, was 0.502;
+// the window's weights fall smoothly to zero at its edges, and the pattern's phase no
+// longer enters.
+double hannMean(const cv::Mat& img, const cv::Rect& r) {
+  double s = 0, ws = 0;
+  for (int y = 0; y < r.height; ++y)
+    for (int x = 0; x < r.width; ++x) {
+      const double w = (0.5 - 0.5 * std::cos(2.0 * CV_PI * (x + 0.5) / r.width)) *
+                       (0.5 - 0.5 * std::cos(2.0 * CV_PI * (y + 0.5) / r.height));
+      s += w * img.at<float>(r.y + y, r.x + x);
+      ws += w;
+    }
+  return s / ws;
+}
+
 // A strip of flat gray patches b = 0.10, 0.15, ..., 0.95, each 48 x 96 px, rendered
-// without feature lines; the mean is taken over each patch's central 24 x 48 px (whole
-// grid cells, away from the patch edges).
+// without feature lines; the mean is taken over each patch's interior (4 px in from its
+// edges) under a Hann window (hannMean).
 std::vector<Patch> toneRamp(PipelineParams params) {
   const int pw = 48, ph = 96, n = 18;
   cv::Mat img(ph, pw * n, CV_8UC3);
@@ -36,7 +55,8 @@ std::vector<Patch> toneRamp(PipelineParams params) {
   params.drawLines = false;
   Pipeline p(params);
   const cv::Mat r = p.run(img);
-  for (int i = 0; i < n; ++i) out[static_cast<size_t>(i)].output = static_cast<float>(cv::mean(r(cv::Rect(i * pw + 12, 24, 24, 48)))[0]);
+  CV_Assert(r.type() == CV_32FC1);
+  for (int i = 0; i < n; ++i) out[static_cast<size_t>(i)].output = static_cast<float>(hannMean(r, cv::Rect(i * pw + 4, 4, pw - 8, ph - 8)));
   return out;
 }
 
@@ -53,35 +73,51 @@ float expectTone(const PipelineParams& params, const char* what, float tolerance
 
 }  // namespace
 
-// §6: the ink reproduces the tone within +-0.03 for b in [0.1, 0.95].
-TEST(GpuTone, DefaultStyleMixingReproducesTone) { expectTone(PipelineParams{}, "default (s_max = 3, Appendix B)", 0.03f); }
+// §6: the ink reproduces the tone within +-0.03 for b in [0.1, 0.95]: the paper's render
+// alone (no tone feedback), from the stills' coarse start and from the full-resolution
+// start video frames take; and with the feedback (the default) within 0.01, which it
+// closes to about 0.002 (docs/method.md §7).
+void expectToneBothWays(PipelineParams params, const char* what) {
+  for (int coarse : {params.coarseIterations, 0}) {
+    params.coarseIterations = coarse;
+    const std::string start = params.coarseStart() ? ", coarse start" : ", full-resolution start";
+    PipelineParams paper = params;
+    paper.toneFitRounds = 0;
+    expectTone(paper, (what + start + ", no feedback").c_str(), 0.03f);
+    expectTone(params, (what + start).c_str(), 0.01f);
+  }
+}
+
+TEST(GpuTone, DefaultStyleMixingReproducesTone) { expectToneBothWays(PipelineParams{}, "default (s_max = 3)"); }
 
 // §6.4's dot-shape enhancement re-centres the dots in their cells; the tone holds.
 TEST(GpuTone, DotEnhancementReproducesTone) {
-  expectTone(PipelineParams{.enhanceDots = true}, "with dot-shape enhancement", 0.03f);
+  expectToneBothWays(PipelineParams{.enhanceDots = true}, "with dot-shape enhancement");
 }
 
 // Tone-adaptive spacing (end of §5.2, §7.2): a denser grid in dark tone, with primitives
 // sized for the local spacing; the tone holds as with the fixed one.
 TEST(GpuTone, AdaptiveSpacingReproducesTone) {
-  expectTone(PipelineParams{.adaptive = {.enabled = true}}, "with adaptive spacing 0.5,1", 0.03f);
-  expectTone(PipelineParams{.enhanceDots = true, .adaptive = {.enabled = true, .minScale = 0.4f, .maxScale = 0.8f}},
-             "adaptive 0.4,0.8 with enhancement", 0.03f);
+  expectToneBothWays(PipelineParams{.adaptive = {.enabled = true}}, "with adaptive spacing 0.5,1");
+  expectToneBothWays(PipelineParams{.enhanceDots = true, .adaptive = {.enabled = true, .minScale = 0.4f, .maxScale = 0.8f}},
+                     "adaptive 0.4,0.8 with enhancement");
 }
 
-TEST(GpuTone, PureHatchingReproducesTone) { expectTone(PipelineParams{.sMax = 0.0f}, "pure hatching (s_max = 0)", 0.03f); }
+TEST(GpuTone, PureHatchingReproducesTone) { expectToneBothWays(PipelineParams{.sMax = 0.0f}, "pure hatching (s_max = 0)"); }
 
-// Pure stippling: the dark end overlaps dots, where the synthesized grid's flattened
-// peaks (a period a little over d leaves t at d/2 over a plateau) widen the white
-// corners; 0.04 is what the exact dot area reaches there. Appendix B's approximation
-// does worse (docs/method.md gives both figures; 0.065 at worst on this ramp), which this
-// checks too, with a bound of its own so that it cannot drift unseen.
+// Pure stippling, the two dot-area models on their own (no feedback, which hides the
+// difference): the exact disc area within 0.01, Appendix B's approximation, which
+// overlaps dots in the dark end differently, worse (0.062 on this ramp from the coarse
+// start, 0.074 from the full-resolution one, against the exact area's 0.005 and 0.016;
+// docs/method.md), with a bound of its own so that it cannot drift unseen.
 TEST(GpuTone, PureStipplingExactAreaReproducesTone) {
-  const float exact = expectTone(PipelineParams{.sMax = 100.0f, .dotModel = DotModel::Exact},
-                                 "pure stippling, exact dot area", 0.04f);
-  const float appB = expectTone(PipelineParams{.sMax = 100.0f, .dotModel = DotModel::AppendixB},
-                                "pure stippling, Appendix B", 0.08f);
-  EXPECT_LT(exact, appB);
+  for (int coarse : {5, 0}) {
+    const float exact = expectTone(PipelineParams{.coarseIterations = coarse, .sMax = 100.0f, .toneFitRounds = 0, .dotModel = DotModel::Exact},
+                                   coarse ? "pure stippling, exact area, coarse start" : "pure stippling, exact area", coarse ? 0.01f : 0.025f);
+    const float appB = expectTone(PipelineParams{.coarseIterations = coarse, .sMax = 100.0f, .toneFitRounds = 0, .dotModel = DotModel::AppendixB},
+                                  coarse ? "pure stippling, Appendix B, coarse start" : "pure stippling, Appendix B", 0.08f);
+    EXPECT_LT(exact, appB);
+  }
 }
 
 namespace {
