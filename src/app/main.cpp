@@ -498,7 +498,10 @@ static int runCli(int argc, char** argv) {
       if (const std::string why = hedcut::gpu::textureLimitReason(size.width, size.height, ctx->info().maxTextureSize);
           !why.empty())
         return fail(sizeOption(), "the output size: " + why);
-    hedcut::Pipeline pipeline(stillParams);
+    // Held in an optional so that a plain raster output can give the GPU textures back
+    // before it is encoded (below).
+    std::optional<hedcut::Pipeline> held(std::in_place, stillParams);
+    hedcut::Pipeline& pipeline = *held;
     pipeline.setSynchronousTiming(timings);
     // A progress line once a still takes more than a second (a large scan), on a terminal.
     const auto t0 = std::chrono::steady_clock::now();
@@ -533,6 +536,15 @@ static int runCli(int argc, char** argv) {
     else if (!vector && size.changed()) cv::resize(drawn.clone(), drawn, cv::Size(size.width, size.height), 0, 0, cv::INTER_AREA);
     const cv::Mat result = hedcut::io::toOutput(drawn, stillParams);
     if (progressShown) std::fprintf(stderr, "\r%*s\r", static_cast<int>(in.size()) + 64, "");
+    std::vector<hedcut::gpu::PassTime> passTimes;
+    if (timings) passTimes = pipeline.takeTimings();
+    // Nothing below reads the pipeline for a raster without debug views: its textures go
+    // before the encoder's buffers and the 8-bit copy are made, which would otherwise
+    // add to the peak memory on top of them (docs/benchmarks.md, memory).
+    if (!vector && debugDir.empty()) {
+      drawn.release();
+      held.reset();
+    }
     if (vector) {
       // The primitives as shapes, from the grid and tone the raster was drawn from.
       writeVector(pipeline, stillParams, out, bgr.cols, bgr.rows, true);
@@ -550,7 +562,8 @@ static int runCli(int argc, char** argv) {
 
     if (timings) {
       double total = 0.0;
-      for (const auto& t : pipeline.takeTimings()) {
+      if (held) for (auto& t : held->takeTimings()) passTimes.push_back(std::move(t));
+      for (const auto& t : passTimes) {
         std::fprintf(stderr, "  %-10s %8.2f ms\n", t.name.c_str(), t.wallMs);
         total += t.wallMs;
       }

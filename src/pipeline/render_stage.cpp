@@ -19,7 +19,6 @@ void RenderStage::resize(int w, int h, bool temporal) {
   gpu::ensureTexture(style, w, h, GL_R8);
   if (params_.toneFitRounds > 0) {
     for (gpu::Texture* t : {&fitOut, &fitTone, &toneFix}) gpu::ensureTexture(*t, (w + 1) / 2, (h + 1) / 2, GL_R32F);
-    gpu::ensureTexture(fitTmp, (w + 1) / 2, h, GL_R32F);
   }
   if (temporal) gpu::ensureTexture(prevStyle, w, h, GL_R8);
 }
@@ -73,13 +72,16 @@ void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const 
   if (params_.toneFitRounds <= 0) return;
   ScopedPass pass(timer_, "tone-fit");
   const int hw = toneFix.width(), hh = toneFix.height();
-  // A frame blurred and halved, x then y (gauss_decimate.comp).
+  // A frame blurred and halved, x then y (gauss_decimate.comp). The x half goes to the
+  // left half of the tone stage's full-size scratch, free once the line shade is blurred:
+  // a texture of its own cost 2 bytes a pixel of peak memory (docs/benchmarks.md). The y
+  // half reads only that part (its x is that of its own pixel, its y clamped to the frame).
   auto halfBlur = [&](const gpu::Texture& src, const gpu::Texture& dst) {
     decimate_->sample("uSrc", src);
     decimate_->set("uDir", glm::ivec2(1, 0));
-    decimate_->image("uDst", fitTmp, GL_WRITE_ONLY);
+    decimate_->image("uDst", scratch, GL_WRITE_ONLY);
     decimate_->dispatch2D(hw, h_);
-    decimate_->sample("uSrc", fitTmp);
+    decimate_->sample("uSrc", scratch);
     decimate_->set("uDir", glm::ivec2(0, 1));
     decimate_->image("uDst", dst, GL_WRITE_ONLY);
     decimate_->dispatch2D(hw, hh);

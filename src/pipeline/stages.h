@@ -275,8 +275,8 @@ class RenderStage {
   gpu::Texture prevStyle;  // video
   // Tone feedback (params.toneFitRounds > 0): the render and the tone map blurred, and
   // the correction the next round's render adds to the primitives' tone.
-  // At half the frame's size (tone_fit.comp); fitTmp is the blur's temporary, halved in x.
-  gpu::Texture fitOut, fitTone, toneFix, fitTmp;
+  // At half the frame's size (tone_fit.comp); the blur's temporary is the scratch run() takes.
+  gpu::Texture fitOut, fitTone, toneFix;
 
  private:
   const PipelineParams& params_;
