@@ -63,7 +63,8 @@ inline double shortest(float v) {
 
 inline nlohmann::json presetJson(const PipelineParams& p) {
   nlohmann::json j = {{"spacing", p.spacing},          {"radius", p.radius},
-                      {"iterations", p.iterations},    {"isophotes", p.isophoteLevels},
+                      {"iterations", p.iterations},    {"coarse-iterations", p.coarseIterations},
+                      {"fine-iterations", p.fineIterations},      {"isophotes", p.isophoteLevels},
                       {"smax-rel", shortest(p.sMaxRelative)},    {"delta", shortest(p.delta)},
                       {"tone-sigma", shortest(p.toneSigma)},     {"seed", p.seed},
                       {"no-lines", !p.drawLines},      {"etf-iterations", p.etf.iterations},

@@ -91,6 +91,10 @@ void onKey(GLFWwindow* w, int key, int, int action, int mods) {
   else if (key == GLFW_KEY_RIGHT_BRACKET) p.sMaxRelative = std::min(p.sMaxRelative + 1.0f / 24.0f, 16.0f);
   else if (key == GLFW_KEY_LEFT_BRACKET) p.sMaxRelative = std::max(p.sMaxRelative - 1.0f / 24.0f, 0.0f);
   else if (key == GLFW_KEY_I) p.isophoteLevels = (p.isophoteLevels + (shift ? 4 : 1)) % 5;
+  // The keys change a still (a clip's settings are fixed), and a still with the coarse
+  // start (the default) runs its coarse passes in place of --iterations.
+  else if (key == GLFW_KEY_T && p.coarseStart())
+    p.coarseIterations = std::clamp(p.coarseIterations + (shift ? -1 : 1), 1, 30);
   else if (key == GLFW_KEY_T) p.iterations = std::clamp(p.iterations + (shift ? -1 : 1), 1, 30);
   else if (key == GLFW_KEY_F) p.etf.iterations = std::clamp(p.etf.iterations + (shift ? -1 : 1), 0, 10);
   else if (key == GLFW_KEY_L) p.drawLines = !p.drawLines;
@@ -112,17 +116,23 @@ void onKey(GLFWwindow* w, int key, int, int action, int mods) {
 }
 
 std::string title(const State& s, double ms) {
+  char iterations[32];
+  if (s.params.coarseStart())
+    std::snprintf(iterations, sizeof iterations, "%d coarse + %d", s.params.coarseIterations, s.params.fineIterations);
+  else
+    std::snprintf(iterations, sizeof iterations, "%d", s.params.iterations);
   char buf[256];
   std::snprintf(buf, sizeof buf,
-                "hedcut-preview: %s | d %d  s_max %.2f  isophotes %d  iterations %d  ETF %d  lines %s | %.0f ms",
+                "hedcut-preview: %s | d %d  s_max %.2f  isophotes %d  iterations %s  ETF %d  lines %s | %.0f ms",
                 kViews[s.view].name, s.params.spacing, static_cast<double>(s.params.effectiveSMax()), s.params.isophoteLevels,
-                s.params.iterations, s.params.etf.iterations, s.params.drawLines ? "on" : "off", ms);
+                iterations, s.params.etf.iterations, s.params.drawLines ? "on" : "off", ms);
   return buf;
 }
 
 const char* kHelp =
     "keys: 1 input, 2 tone, 3 line map, 4 field, 5 stripes t0, 6 stripes t1, 7 grid, 8 output; "
-    "+/- spacing d; ] / [ s_max; i / I isophote levels; t / T stripe iterations; f / F ETF iterations "
+    "+/- spacing d; ] / [ s_max; i / I isophote levels; t / T stripe iterations (the coarse ones with the coarse "
+    "start); f / F ETF iterations "
     "(field smoothness); l lines on/off; p saves the settings as a JSON preset; on a clip, space pauses "
     "and n steps one frame (settings are fixed while a clip runs); q or Esc quits";
 

@@ -48,6 +48,12 @@ check "the preview saves a preset" test -s "$OUT/saved.json"
 check "the saved preset gives the CLI the same bytes as the options" cmp -s "$OUT/from-preset.png" "$OUT/cli-d8.png"
 shot loaded --preset "$OUT/saved.json"
 check "the preview loads a preset" "$HEDCUT" diff "$OUT/cli-d8.png" "$OUT/loaded.png" --max 1 --mean 0.01
+# The coarse start's passes (what the t key changes on a still) travel in the preset too.
+shot coarse3 --coarse-iterations 3 --save-preset "$OUT/coarse3.json"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/from-coarse3.png" --quiet --preset "$OUT/coarse3.json"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/cli-coarse3.png" --quiet --coarse-iterations 3
+check "a preset keeps the coarse start's passes" cmp -s "$OUT/from-coarse3.png" "$OUT/cli-coarse3.png"
+check "which change the output" bash -c "! cmp -s '$OUT/cli-coarse3.png' '$OUT/cli.png'"
 # A clip plays as it converts; its screenshot is the last frame, as the CLI writes it.
 timeout 120 "$PREVIEW" "$CLIPS/city.mp4" --screenshot "$OUT/clip.png" -o "$OUT/clip.mkv" 2>"$OUT/clip.err"; rc=$?
 check "a clip: converted while shown (rc $rc)" bash -c "[ $rc = 0 ] && grep -q '75 frames written' '$OUT/clip.err' && [ -s '$OUT/clip.mkv' ]"
