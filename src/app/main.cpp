@@ -536,12 +536,12 @@ static int runCli(int argc, char** argv) {
     else if (!vector && size.changed()) cv::resize(drawn.clone(), drawn, cv::Size(size.width, size.height), 0, 0, cv::INTER_AREA);
     const cv::Mat result = hedcut::io::toOutput(drawn, stillParams);
     if (progressShown) std::fprintf(stderr, "\r%*s\r", static_cast<int>(in.size()) + 64, "");
-    std::vector<hedcut::gpu::PassTime> passTimes;
-    if (timings) passTimes = pipeline.takeTimings();
     // Nothing below reads the pipeline for a raster without debug views: its textures go
     // before the encoder's buffers and the 8-bit copy are made, which would otherwise
     // add to the peak memory on top of them (docs/benchmarks.md, memory).
+    std::vector<hedcut::gpu::PassTime> passTimes;
     if (!vector && debugDir.empty()) {
+      if (timings) passTimes = pipeline.takeTimings();
       drawn.release();
       held.reset();
     }
@@ -562,7 +562,7 @@ static int runCli(int argc, char** argv) {
 
     if (timings) {
       double total = 0.0;
-      if (held) for (auto& t : held->takeTimings()) passTimes.push_back(std::move(t));
+      if (held) passTimes = held->takeTimings();
       for (const auto& t : passTimes) {
         std::fprintf(stderr, "  %-10s %8.2f ms\n", t.name.c_str(), t.wallMs);
         total += t.wallMs;

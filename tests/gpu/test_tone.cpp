@@ -18,7 +18,7 @@ namespace {
 
 struct Patch {
   float b;       // the input tone, as stored in 8 bits
-  float output;  // mean of the rendering over the patch's centre
+  float output;  // mean of the rendering over the patch's interior (hannMean)
 };
 
 // Mean of a patch under a Hann window, raised-cosine in x and y: a box's edges cut a
@@ -78,8 +78,10 @@ float expectTone(const PipelineParams& params, const char* what, float tolerance
 // start video frames take; and with the feedback (the default) within 0.01, which it
 // closes to about 0.002 (docs/method.md §7).
 void expectToneBothWays(PipelineParams params, const char* what) {
-  for (int coarse : {params.coarseIterations, 0}) {
-    params.coarseIterations = coarse;
+  // Where the coarse start is not taken (adaptive spacing) both would draw the same.
+  const int starts = params.coarseStart() ? 2 : 1;
+  for (int k = 0; k < starts; ++k) {
+    if (k == 1) params.coarseIterations = 0;
     const std::string start = params.coarseStart() ? ", coarse start" : ", full-resolution start";
     PipelineParams paper = params;
     paper.toneFitRounds = 0;
