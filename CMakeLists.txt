@@ -161,7 +161,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hedcutConfig.cmake ${CMAKE_CURRENT_BIN
 configure_file(cmake/hedcut.pc.in ${CMAKE_CURRENT_BINARY_DIR}/hedcut.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hedcut.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
-add_executable(hedcut src/app/main.cpp src/app/subcommands.cpp src/app/segments.cpp)
+add_executable(hedcut src/app/main.cpp src/app/subcommands.cpp src/app/segments.cpp src/app/heap_room.cpp)
 target_link_libraries(hedcut PRIVATE hedcut_internal CLI11::CLI11 Threads::Threads)
 target_compile_options(hedcut PRIVATE ${HEDCUT_WARNINGS})
 

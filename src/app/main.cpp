@@ -14,11 +14,13 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <iostream>
 #include <signal.h>
 #include <unistd.h>
 #include <string>
 
+#include "app/heap_room.h"
 #include "app/run_options.h"
 #include "app/segments.h"
 #include "app/subcommands.h"
@@ -436,9 +438,16 @@ static int runCli(int argc, char** argv) {
       }
       if (std::fclose(f) != 0) return fail("stdin", "cannot buffer the input");
     }
-    const cv::Mat bgr = hedcut::io::loadImage(path, maxPixels, [&](const std::string& m) {
-      warnLine(in == "-" ? "stdin" + m.substr(path.size()) : m);
+    // The decode runs beside the GPU context's creation, which the first still waits
+    // for anyway (the driver's loading); a GPU failure is reported after the input's own
+    // errors, as without the overlap.
+    auto decoding = std::async(std::launch::async, [&] {
+      return hedcut::io::loadImage(path, maxPixels, [&](const std::string& m) {
+        warnLine(in == "-" ? "stdin" + m.substr(path.size()) : m);
+      });
     });
+    if (!ctx) gpu();
+    const cv::Mat bgr = decoding.get();
     if (out != "-") hedcut::io::checkWritable(out);  // before the work, so a typo costs nothing
     const bool vector = isVectorPath(out);
     if (vector && params.style == hedcut::Style::Mosaic)
@@ -500,6 +509,10 @@ static int runCli(int argc, char** argv) {
         return fail(sizeOption(), "the output size: " + why);
     // Held in an optional so that a plain raster output can give the GPU textures back
     // before it is encoded (below).
+    // Whole stills only: a tile's textures are a tile's size. Its peak use is about 100
+    // bytes a pixel; the room takes a little more, for what else the run allocates.
+    std::optional<hedcut::app::HeapRoom> room;
+    if (tileCore == 0) room.emplace(static_cast<std::size_t>(bgr.cols) * static_cast<std::size_t>(bgr.rows) * 120);
     std::optional<hedcut::Pipeline> held(std::in_place, stillParams);
     hedcut::Pipeline& pipeline = *held;
     pipeline.setSynchronousTiming(timings);
@@ -544,6 +557,7 @@ static int runCli(int argc, char** argv) {
       if (timings) passTimes = pipeline.takeTimings();
       drawn.release();
       held.reset();
+      room.reset();
     }
     if (vector) {
       // The primitives as shapes, from the grid and tone the raster was drawn from.

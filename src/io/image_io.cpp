@@ -282,8 +282,9 @@ cv::Mat decodeStill(const std::string& path, const ImageHeader& h, std::uint64_t
   return img;
 }
 
-// Encodes 8-bit grey or BGR as PNG (zlib level 6, each row's filter chosen as libpng
-// does) or JPEG (quantiser 2, about libjpeg's quality 95; 4:4:4, so thin coloured lines
+// Encodes 8-bit grey or BGR as PNG (zlib level 3, each row's filter chosen as libpng
+// does: on a hedcut half the time of level 6 for files about 3 % larger, which a still's
+// half-second run notices and its file hardly does) or JPEG (quantiser 2, about libjpeg's quality 95; 4:4:4, so thin coloured lines
 // keep their colour).
 std::vector<uchar> encodeStill(const std::string& path, const cv::Mat& image, bool jpeg) {
   using namespace hedcut::video;
@@ -306,7 +307,7 @@ std::vector<uchar> encodeStill(const std::string& path, const cv::Mat& image, bo
     ctx->global_quality = FF_QP2LAMBDA * 2;
     ctx->color_range = AVCOL_RANGE_JPEG;
   } else {
-    ctx->compression_level = 6;
+    ctx->compression_level = 3;
     av_opt_set(ctx->priv_data, "pred", "mixed", 0);
   }
   int r = avcodec_open2(ctx.get(), codec, nullptr);
