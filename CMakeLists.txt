@@ -45,19 +45,23 @@ add_custom_command(
 # Stills are decoded and encoded by libav's image codecs, which the video layer links
 # anyway: OpenCV's imgcodecs pulls in GDAL and some 130 libraries whose initialisers cost
 # every run a tenth of a second (docs/benchmarks.md, start-up).
-pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libswresample libavutil)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libswscale libswresample libavutil)
+# libavformat's headers only: video/avformat_lazy.cpp loads the library at its first use,
+# so that a still does not pay for loading it and what it links at every start.
+pkg_check_modules(LIBAVFORMAT REQUIRED libavformat)
 add_library(hedcut_files STATIC src/io/temp_name.cpp src/io/image_io.cpp video/av.cpp)
 target_include_directories(hedcut_files PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                            $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(hedcut_files SYSTEM PUBLIC ${LIBAVFORMAT_INCLUDE_DIRS})
 target_link_libraries(hedcut_files PUBLIC OpenCVModules::OpenCV PRIVATE PkgConfig::LIBAV)
 target_compile_options(hedcut_files PRIVATE ${HEDCUT_WARNINGS})
 
 # --- video/: the libav layer, frames in and frames out, knowing nothing of stylization ---
-add_library(hedcut_video STATIC video/reader.cpp video/writer.cpp)
+add_library(hedcut_video STATIC video/reader.cpp video/writer.cpp video/avformat_lazy.cpp)
 target_include_directories(hedcut_video PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                            $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
-target_link_libraries(hedcut_video PUBLIC PkgConfig::LIBAV OpenCVModules::OpenCV hedcut_files)
+target_link_libraries(hedcut_video PUBLIC PkgConfig::LIBAV OpenCVModules::OpenCV hedcut_files ${CMAKE_DL_LIBS})
 target_compile_options(hedcut_video PRIVATE ${HEDCUT_WARNINGS})
 
 # --- the library ----------------------------------------------------------------------

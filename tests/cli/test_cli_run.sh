@@ -23,6 +23,10 @@ check "--debug-dir output equals the output" cmp -s "$OUT/debug/08-output.png" "
 check "no temporary files left" bash -c "! ls -a '$OUT' '$OUT/debug' | grep -q 'tmp-'"
 check "--help tells the options" bash -c "'$HEDCUT' --help | grep -q -- '--spacing' && '$HEDCUT' --help | grep -q -- '--no-lines'"
 check "--version" bash -c "'$HEDCUT' --version | grep -q '^hedcut '"
+# libavformat is loaded at its first use (video/avformat_lazy.cpp): a still, which never
+# calls it, must not pay for loading it and its dependencies at start-up.
+LD_DEBUG=files "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/lazy.png" --loglevel warning 2>"$OUT/ld.log"
+check "a still draws without loading libavformat" bash -c "grep -q 'libavcodec' '$OUT/ld.log' && ! grep -q 'libavformat' '$OUT/ld.log' && cmp -s '$OUT/lazy.png' '$OUT/a.png'"
 # Tiles: the still drawn in parts of 128 px draws what it draws whole, a few dots wide
 # (tests/gpu/test_tiles.cpp measures the seams).
 check "--gpu-tile draws the still in tiles" "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/tiled.png" --gpu-tile 128 --loglevel warning
