@@ -27,9 +27,10 @@ constexpr std::size_t kHuge = std::size_t(2) << 20;
 // thresholds off for good, so the trim threshold is set, not restored).
 constexpr int kDefaultTrim = 128 * 1024;
 constexpr int kDefaultTopPad = 128 * 1024;
-// Past this a still is dominated by its passes, not by the faults, and its larger
-// textures come from mmap anyway.
-constexpr std::size_t kMaxRoom = std::size_t(INT_MAX) - (std::size_t(64) << 20);
+// Up to a still of about 9 megapixels. Past it the textures freed while the still runs,
+// which the room keeps, raise the peak memory by more than a few megabytes (at 16
+// megapixels by about 15 MB), and the faults it saves are a smaller share of the passes.
+constexpr std::size_t kMaxRoom = std::size_t(1) << 30;
 }  // namespace
 
 HeapRoom::HeapRoom(std::size_t bytes) {
