@@ -158,4 +158,32 @@ for path, clip in zip(sys.argv[1:], ["turn", "still pan"]):
               f"| {r['p50']:.3f} / {r['p90']:.3f} / {r['p99']:.3f} | {100 * i['p50']:.1f} / {100 * i['p90']:.1f} / {100 * i['p99']:.1f} % "
               f"| {100 * k['dots_lost_share']:.0f} % |")
 PY
-cat "$C/table.md"; echo; cat "$C/long.md"; echo; cat "$C/floor.md"; echo; cat "$C/known.md"
+# A perfect output of the turn clip (docs/coherence.md, "A perfect output of the turn"):
+# chelsea magnified four times the clip's 1.2, drawn at d = 24 (tone sigma and MBA cell
+# four times theirs), turned as the clip is at 1280 x 960 and area-averaged down to its
+# 320 x 240: dots that move exactly with the picture, judged beside the suite's warm and
+# cold outputs.
+T="$C/turn-ideal"
+mkdir -p "$T"
+if [ "${REUSE:-0}" != 1 ] || [ ! -f "$T/ideal.mkv" ]; then
+  "$MK" "$STILL" "$T/big%04d.png" --scale 4.8 --width 2165 --height 1440 --frames 1 --dx 0 >/dev/null
+  "$H" "$T/big0001.png" -o "$T/big-hedcut.png" -y --quiet -d 24 --tone-sigma 6 --mba-cell 128
+  "$MK" "$T/big-hedcut.png" "$T/big.mkv" --width 1280 --height 960 --frames 60 --fps 25 --spin 1.5 --dx 0 --scale 1 \
+    --x0 192 --y0 96 --crf 0 >/dev/null
+  "$MK" "$T/big.mkv" "$T/ideal.mkv" --video --width 320 --height 240 --frames 60 --fps 25 --crf 0 >/dev/null
+fi
+"$M" metrics "$C/clips/turn.mkv" "$T/ideal.mkv" "$C/out/turn-warm.mkv" "$C/out/turn-cold.mkv" --labels perfect,warm,cold \
+  --every 1000 --motion "$C/clips/turn.motion.json" > "$T/turn-ideal.json"
+python3 - "$T/turn-ideal.json" > "$C/turn-ideal.md" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+cold = j["outputs"][2]["e_warp"]["mae_raw"]
+print("| output | raw MAE (÷ cold) | blurred MAE, dis-fine (÷ input) | blurred, exact motion (÷ input) | dot residual p50 / p90 / p99 (px) | tone PSNR |")
+print("| --- | --- | --- | --- | --- | --- |")
+for o in j["outputs"]:
+    e, k = o["e_warp"], o["known_motion"]; r = k["dot_residual_px"]
+    print(f"| {o['label']} | {e['mae_raw']:.4f} ({e['mae_raw'] / cold:.2f}) | {e['mae_blurred_sigma3']:.4f} ({o['blurred_over_input']:.2f}×) "
+          f"| {k['e_warp']['mae_blurred_sigma3']:.5f} ({k['blurred_over_input']:.2f}×) | {r['p50']:.3f} / {r['p90']:.3f} / {r['p99']:.3f} "
+          f"| {o['tone_psnr_db']:.1f} dB |")
+PY
+cat "$C/table.md"; echo; cat "$C/long.md"; echo; cat "$C/floor.md"; echo; cat "$C/known.md"; echo; cat "$C/turn-ideal.md"
