@@ -70,6 +70,7 @@ add_library(hedcut_core STATIC
   src/core/mba.cpp
   src/core/levels.cpp
   src/gpu/context.cpp
+  src/gpu/program_pool.cpp
   src/gpu/gl.cpp
   src/gpu/shaders.cpp
   src/pipeline/pipeline.cpp

@@ -1,4 +1,5 @@
 #include "gpu/context.h"
+#include "gpu/program_pool.h"
 
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
@@ -172,6 +173,11 @@ GpuContext::~GpuContext() { release(); }
 
 void GpuContext::release() noexcept {
   if (display_ == EGL_NO_DISPLAY) return;
+  // The pooled programs go with their context (a later context may get the same handle),
+  // deleted while it is current.
+  if (context_ != EGL_NO_CONTEXT &&
+      (eglGetCurrentContext() == context_ || eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)))
+    ProgramPool::clearCurrent();
   eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
   eglTerminate(display_);

@@ -7,12 +7,12 @@
 namespace hedcut::detail {
 
 Programs::Programs(const PipelineParams& params) {
-  for (ProgramVariant& v : programVariants(params)) list_.emplace_back(v.key, gpu::ComputeProgram(v.key, v.source));
+  for (ProgramVariant& v : programVariants(params)) list_.emplace_back(v.key, gpu::ProgramPool::take(v.key, v.source));
 }
 
 const gpu::ComputeProgram& Programs::operator[](std::string_view key) const {
   for (const auto& [k, prog] : list_)
-    if (k == key) return prog;
+    if (k == key) return *prog;
   throw gpu::GlError("no program " + std::string(key));
 }
 

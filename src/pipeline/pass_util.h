@@ -8,14 +8,16 @@
 
 #include "core/params.h"
 #include "gpu/gl.h"
+#include "gpu/program_pool.h"
 
 namespace hedcut::detail {
 
 // Side of a refine block in pixels; REFINE_BLOCK in the shaders (common.glsl).
 constexpr int kRefineBlock = 4;
 
-// Every program of programVariants(params), compiled once. Stages look theirs up by key
-// when they are made, never per pass.
+// Every program of programVariants(params), compiled once, or taken from the programs an
+// earlier pipeline on this context gave back (gpu/program_pool.h). Stages look theirs up
+// by key when they are made, never per pass.
 class Programs {
  public:
   explicit Programs(const PipelineParams& params);
@@ -25,7 +27,7 @@ class Programs {
   const gpu::ComputeProgram& operator[](std::string_view key) const;
 
  private:
-  std::vector<std::pair<std::string, gpu::ComputeProgram>> list_;
+  std::vector<std::pair<std::string, gpu::ProgramPool::Handle>> list_;
 };
 
 using gpu::ScopedPass;  // one pass on the timer for as long as the scope lives

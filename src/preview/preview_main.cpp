@@ -340,8 +340,11 @@ int main(int argc, char** argv) {
       while (!glfwWindowShouldClose(window)) {
         if (state.dirty) {
           // Spacing and radius are compile-time defines of the stripe programs: a new
-          // pipeline for every change keeps one path for all of them.
+          // pipeline for every change keeps one path for all of them. The old one goes
+          // first, so that the new one takes the programs it gives back (gpu/program_pool.h)
+          // and compiles only those the change needs.
           const auto t0 = std::chrono::steady_clock::now();
+          pipeline.reset();
           pipeline = std::make_unique<Pipeline>(state.params);
           pipeline->run(bgr);
           ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <map>
 
+#include "gpu/program_pool.h"
 #include "gpu_test.h"
 #include "io/image_io.h"
 #include "metrics/quality.h"
@@ -185,6 +186,93 @@ void main() {
   prog.dispatch2D(8, 8);
   const std::vector<float> out = dst.download(1);
   for (size_t i = 0; i < out.size(); ++i) ASSERT_FLOAT_EQ(out[i], 0.5f * static_cast<float>(i)) << i;
+}
+
+// A pipeline gives its programs back to the pool and the next one on the context takes
+// them (gpu/program_pool.h): one holder at a time, and what comes out is what a fresh link
+// leaves, every uniform of the default block zero.
+TEST(GpuProgram, PooledProgramsComeBackAsFreshlyLinked) {
+  const std::string source = R"(#version 450
+layout(local_size_x = 1) in;
+layout(std430, binding = 0) buffer Out { float v[8]; };
+uniform float uA;
+uniform int uB;
+uniform uint uC;
+uniform vec2 uD[2];
+uniform float uW[3];
+void main() {
+  v[0] = uA; v[1] = float(uB); v[2] = float(uC); v[3] = uD[0].x; v[4] = uD[1].y; v[5] = uW[0]; v[6] = uW[2]; v[7] = 1.0;
+}
+)";
+  gpu::ProgramPool::clearCurrent();
+  ASSERT_EQ(gpu::ProgramPool::pooledForCurrent(), 0);
+  auto read = [](const gpu::ComputeProgram& prog) {
+    const std::vector<float> zeros(8, -1.0f);
+    gpu::Buffer buf(sizeof(float) * 8, zeros.data());
+    prog.storage("Out", buf);
+    prog.use();
+    glDispatchCompute(1, 1, 1);
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
+    std::vector<float> out(8);
+    glGetNamedBufferSubData(buf.id(), 0, sizeof(float) * 8, out.data());
+    return out;
+  };
+  GLuint first = 0;
+  {
+    auto h = gpu::ProgramPool::take("pool-test", source);
+    first = h->id();
+    h->set("uA", 2.5f);
+    h->set("uB", 7);
+    h->set("uC", 9u);
+    glProgramUniform2f(h->id(), glGetUniformLocation(h->id(), "uD[1]"), 3.0f, 4.0f);
+    glProgramUniform2f(h->id(), glGetUniformLocation(h->id(), "uD[0]"), 5.0f, 6.0f);
+    h->set("uW", std::vector<float>{1.0f, 2.0f, 3.0f});
+    const std::vector<float> set = read(*h);
+    EXPECT_EQ(set, (std::vector<float>{2.5f, 7.0f, 9.0f, 5.0f, 4.0f, 1.0f, 3.0f, 1.0f}));
+  }
+  EXPECT_EQ(gpu::ProgramPool::pooledForCurrent(), 1);
+  {
+    auto again = gpu::ProgramPool::take("pool-test", source);
+    EXPECT_EQ(again->id(), first) << "the pooled program is taken, not compiled again";
+    EXPECT_EQ(gpu::ProgramPool::pooledForCurrent(), 0);
+    EXPECT_EQ(read(*again), (std::vector<float>{0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, 1.0f}));
+    // Held: a second holder gets a program of its own.
+    auto other = gpu::ProgramPool::take("pool-test", source);
+    EXPECT_NE(other->id(), again->id());
+    // Another label is another program, even for the same source.
+    auto renamed = gpu::ProgramPool::take("pool-test-2", source);
+    EXPECT_NE(renamed->id(), again->id());
+    EXPECT_NE(renamed->id(), other->id());
+  }
+  EXPECT_EQ(gpu::ProgramPool::pooledForCurrent(), 3);
+  gpu::ProgramPool::clearCurrent();
+  EXPECT_EQ(gpu::ProgramPool::pooledForCurrent(), 0);
+}
+
+// What one pipeline set in its programs does not reach the next that takes them: a still
+// drawn after a video pipeline ran warm frames on the same programs (the warm paths set
+// uniforms a still never does) is the still drawn on freshly compiled ones, bit for bit.
+TEST(GpuPipeline, ReusedProgramsDrawAsFreshOnes) {
+  const cv::Mat img = halfChelsea();
+  const PipelineParams params{};
+  gpu::ProgramPool::clearCurrent();
+  cv::Mat fresh;
+  { fresh = Pipeline(params).run(img).clone(); }
+  const int pooled = gpu::ProgramPool::pooledForCurrent();
+  EXPECT_GT(pooled, 10);
+  {
+    Pipeline video(params);
+    video.runFrame(img, nullptr);
+    const cv::Mat flow(img.size(), CV_32FC2, cv::Scalar(0.3, -0.2)), valid(img.size(), CV_32F, cv::Scalar(1.0));
+    const Pipeline::Motion motion{flow, valid};
+    video.runFrame(img, &motion);
+    video.runFrame(img, &motion);
+  }
+  cv::Mat reused;
+  { reused = Pipeline(params).run(img).clone(); }
+  EXPECT_GE(gpu::ProgramPool::pooledForCurrent(), pooled);
+  ASSERT_EQ(fresh.size(), reused.size());
+  EXPECT_EQ(cv::norm(fresh, reused, cv::NORM_INF), 0.0);
 }
 
 // A frame the GPU cannot hold is the input's fault, told apart from a GPU failure

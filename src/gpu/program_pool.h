@@ -1,0 +1,39 @@
+#pragma once
+// Compiled programs kept for the next pipeline on the same context.
+//
+// A batch of stills makes a pipeline per input, and the preview one per change of
+// settings; compiling every program again cost each later input of a batch about 40 ms on
+// llvmpipe (docs/benchmarks.md, "Programs kept across a batch"), a tenth of its time. A
+// pipeline takes its programs from the pool and gives them back when it goes. A program
+// has one holder at a time, and comes out of the pool as a fresh link leaves it: every
+// uniform of its default block zero (samplers, images and storage blocks keep the
+// bindings their layout qualifiers give), so no holder sees what the one before set.
+#include <memory>
+#include <string>
+
+#include "gpu/gl.h"
+
+namespace hedcut::gpu {
+
+class ProgramPool {
+ public:
+  struct GiveBack {
+    void operator()(ComputeProgram* p) const noexcept;
+  };
+  using Handle = std::unique_ptr<ComputeProgram, GiveBack>;
+
+  // The program `label` of `source` for the current context: from the pool when one is
+  // there (uniforms reset), compiled otherwise (throws GlError as ComputeProgram does).
+  static Handle take(const std::string& label, const std::string& source);
+  // Deletes every pooled program of the current context; GpuContext calls it while its
+  // context is still current, before destroying it. Programs still held are deleted by
+  // their holders as before.
+  static void clearCurrent() noexcept;
+  // Programs waiting in the pool for the current context (for tests).
+  static int pooledForCurrent();
+};
+
+// Sets every default-block uniform of `program` to zero, as a fresh link leaves them.
+void resetUniforms(GLuint program);
+
+}  // namespace hedcut::gpu
