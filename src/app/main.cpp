@@ -421,6 +421,9 @@ static int runCli(int argc, char** argv) {
     return 0;
   };
 
+  // A batch keeps one heap room for all its stills (app/heap_room.h): the pages the first
+  // still's textures faulted in stay, and the next still's textures reuse them.
+  std::optional<hedcut::app::HeapRoom> batchRoom;
   auto runStill = [&](const std::string& in, const std::string& out) -> int {
     // "-": the still comes on stdin, kept in a temporary file for the header checks.
     hedcut::io::TempFile stdinCopy;
@@ -510,9 +513,14 @@ static int runCli(int argc, char** argv) {
     // Held in an optional so that a plain raster output can give the GPU textures back
     // before it is encoded (below).
     // Whole stills only: a tile's textures are a tile's size. Its peak use is about 100
-    // bytes a pixel; the room takes a little more, for what else the run allocates.
+    // bytes a pixel; the room takes a little more, for what else the run allocates. A
+    // single still gives it back before the encode (below), a batch at its end.
     std::optional<hedcut::app::HeapRoom> room;
-    if (tileCore == 0) room.emplace(static_cast<std::size_t>(bgr.cols) * static_cast<std::size_t>(bgr.rows) * 120);
+    if (tileCore == 0) {
+      const std::size_t bytes = static_cast<std::size_t>(bgr.cols) * static_cast<std::size_t>(bgr.rows) * 120;
+      if (!batch) room.emplace(bytes);
+      else if (!batchRoom) batchRoom.emplace(bytes);
+    }
     std::optional<hedcut::Pipeline> held(std::in_place, stillParams);
     hedcut::Pipeline& pipeline = *held;
     pipeline.setSynchronousTiming(timings);
