@@ -510,17 +510,18 @@ static int runCli(int argc, char** argv) {
       if (const std::string why = hedcut::gpu::textureLimitReason(size.width, size.height, ctx->info().maxTextureSize);
           !why.empty())
         return fail(sizeOption(), "the output size: " + why);
-    // Held in an optional so that a plain raster output can give the GPU textures back
-    // before it is encoded (below).
-    // Whole stills only: a tile's textures are a tile's size. Its peak use is about 100
-    // bytes a pixel; the room takes a little more, for what else the run allocates. A
-    // single still gives it back before the encode (below), a batch at its end.
+    // Room on the heap for the textures, whole stills only (a tile's textures are a
+    // tile's size). Its peak use is about 100 bytes a pixel; the room takes a little more,
+    // for what else the run allocates. A single still gives it back before the encode
+    // (below), a batch at its end.
     std::optional<hedcut::app::HeapRoom> room;
     if (tileCore == 0) {
       const std::size_t bytes = static_cast<std::size_t>(bgr.cols) * static_cast<std::size_t>(bgr.rows) * 120;
       if (!batch) room.emplace(bytes);
       else if (!batchRoom) batchRoom.emplace(bytes);
     }
+    // Held in an optional so that a plain raster output can give the GPU textures back
+    // before it is encoded (below).
     std::optional<hedcut::Pipeline> held(std::in_place, stillParams);
     hedcut::Pipeline& pipeline = *held;
     pipeline.setSynchronousTiming(timings);
