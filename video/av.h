@@ -24,6 +24,10 @@ using VideoError = PathError;
 // av_err2str for C++ (the macro uses a compound literal).
 std::string averr(int code);
 
+// Why libavformat, loaded at its first use (video/avformat_lazy.cpp), cannot be used: a
+// line naming the library and the reason; empty when it is loaded.
+std::string formatLibraryError();
+
 struct InputFormatDeleter {
   void operator()(AVFormatContext* c) const { avformat_close_input(&c); }
 };

@@ -6,7 +6,9 @@
 // and a still, decoded and encoded by libavcodec alone, never calls it. So hedcut does
 // not link it: these definitions of the few functions video/ calls open the library the
 // headers belong to on the first call and forward to it. Nothing else changes: the
-// types, the calls and their results are libavformat's own.
+// types, the calls and their results are libavformat's own. Where the library cannot be
+// loaded each call fails as libavformat's calls do (an error code, a null pointer), and
+// the reader and writer name the reason (formatLibraryError, video/av.h).
 extern "C" {
 #include <libavformat/avformat.h>
 #include <libavformat/avio.h>
@@ -16,33 +18,55 @@ extern "C" {
 #include <dlfcn.h>
 
 #include <cerrno>
-#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "video/av.h"
 
 namespace {
 
-// The soname of the headers compiled against, so that the layout of every struct agrees.
+// The soname of the headers compiled against, so that the layout of every struct agrees;
+// HEDCUT_AVFORMAT_LIBRARY names another file (the tests use it for the error path).
 constexpr const char* kLibrary = "libavformat.so." AV_STRINGIFY(LIBAVFORMAT_VERSION_MAJOR);
 
-void* library() {
-  static void* const handle = [] {
-    void* h = dlopen(kLibrary, RTLD_NOW | RTLD_LOCAL);
-    // Said once; each call then fails as libavformat's own calls do, with an error code or
-    // a null pointer, which the callers turn into an error naming the file.
-    if (!h) std::fprintf(stderr, "hedcut: cannot load %s: %s\n", kLibrary, dlerror());
-    return h;
+struct Library {
+  void* handle = nullptr;
+  std::string error;  // why it could not be loaded; empty once loaded
+};
+
+const Library& library() {
+  static const Library lib = [] {
+    Library l;
+    const char* name = std::getenv("HEDCUT_AVFORMAT_LIBRARY");
+    if (!name || !*name) name = kLibrary;
+    l.handle = dlopen(name, RTLD_NOW | RTLD_LOCAL);
+    if (!l.handle) {
+      const char* why = dlerror();
+      l.error = std::string("cannot load ") + name + (why ? std::string(": ") + why : std::string());
+    }
+    return l;
   }();
-  return handle;
+  return lib;
 }
 
 template <typename F>
 F* resolve(const char* name) {
-  void* const h = library();
-  void* const f = h ? dlsym(h, name) : nullptr;
-  if (h && !f) std::fprintf(stderr, "hedcut: %s has no %s\n", kLibrary, name);
-  return reinterpret_cast<F*>(f);
+  const Library& lib = library();
+  return lib.handle ? reinterpret_cast<F*>(dlsym(lib.handle, name)) : nullptr;
 }
 
 }  // namespace
+
+namespace hedcut::video {
+std::string formatLibraryError() {
+  const Library& lib = library();
+  if (!lib.error.empty()) return lib.error;
+  // Every function looked up, so that a library without one is told at once.
+  for (const char* f : {"avformat_open_input", "avformat_alloc_output_context2", "av_read_frame", "av_write_trailer"})
+    if (!dlsym(lib.handle, f)) return std::string(kLibrary) + " has no " + f;
+  return {};
+}
+}  // namespace hedcut::video
 
 // One forwarding definition: the real function looked up once, on the first call.
 #define HEDCUT_FORWARD(ret, name, params, args, fail) \

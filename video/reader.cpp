@@ -24,6 +24,7 @@ VideoReader::VideoReader(const std::string& path, double startSeconds) : path_(p
   if (!pattern && std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) == 0)
     throw VideoError(path, "empty file (0 bytes)");
   AVFormatContext* raw = nullptr;
+  if (const std::string why = formatLibraryError(); !why.empty()) throw VideoError(path, why);
   int r = avformat_open_input(&raw, path.c_str(), nullptr, nullptr);
   if (r < 0) throw VideoError(path, "cannot open as video: " + averr(r));
   fmt_.reset(raw);

@@ -53,6 +53,7 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
     tmpPath_ = tmp_.path();
   }
   AVFormatContext* raw = nullptr;
+  if (const std::string why = formatLibraryError(); !why.empty()) throw VideoError(path, why);
   int r = avformat_alloc_output_context2(&raw, nullptr, nullptr, tmpPath_.c_str());
   if (r < 0 || !raw) throw VideoError(path, "unsupported output type (use .mp4, .mkv, or a pattern such as %04d.png)");
   fmt_.reset(raw);

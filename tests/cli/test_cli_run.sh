@@ -27,6 +27,12 @@ check "--version" bash -c "'$HEDCUT' --version | grep -q '^hedcut '"
 # calls it, must not pay for loading it and its dependencies at start-up.
 LD_DEBUG=files "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/lazy.png" --loglevel warning 2>"$OUT/ld.log"
 check "a still draws without loading libavformat" bash -c "grep -q 'libavcodec' '$OUT/ld.log' && ! grep -q 'libavformat' '$OUT/ld.log' && cmp -s '$OUT/lazy.png' '$OUT/a.png'"
+# Where it cannot be loaded (HEDCUT_AVFORMAT_LIBRARY names another file), a still is drawn
+# as ever and a video fails with one line naming the file and the library.
+check "a still draws where libavformat cannot be loaded" bash -c "HEDCUT_AVFORMAT_LIBRARY=libhedcut-none.so '$HEDCUT' '$CLIPS/chelsea.png' -o '$OUT/nofmt.png' --loglevel warning && cmp -s '$OUT/nofmt.png' '$OUT/a.png'"
+HEDCUT_AVFORMAT_LIBRARY=libhedcut-none.so "$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/nofmt.mp4" --frames 2 2>"$OUT/nofmt.err"; rc=$?
+check "a video where libavformat cannot be loaded: exit 1 (rc $rc)" test $rc = 1
+check "  ... one line naming the file and the library" bash -c "[ \"\$(wc -l <'$OUT/nofmt.err')\" = 1 ] && grep -q '^hedcut: error: $CLIPS/city.mp4: cannot load libhedcut-none.so' '$OUT/nofmt.err' && [ ! -e '$OUT/nofmt.mp4' ]"
 # Tiles: the still drawn in parts of 128 px draws what it draws whole, a few dots wide
 # (tests/gpu/test_tiles.cpp measures the seams).
 check "--gpu-tile draws the still in tiles" "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/tiled.png" --gpu-tile 128 --loglevel warning
