@@ -30,6 +30,7 @@ namespace {
 constexpr const char* kLibrary = "libavformat.so." AV_STRINGIFY(LIBAVFORMAT_VERSION_MAJOR);
 
 struct Library {
+  std::string name;
   void* handle = nullptr;
   std::string error;  // why it could not be loaded; empty once loaded
 };
@@ -37,12 +38,12 @@ struct Library {
 const Library& library() {
   static const Library lib = [] {
     Library l;
-    const char* name = std::getenv("HEDCUT_AVFORMAT_LIBRARY");
-    if (!name || !*name) name = kLibrary;
-    l.handle = dlopen(name, RTLD_NOW | RTLD_LOCAL);
+    const char* env = std::getenv("HEDCUT_AVFORMAT_LIBRARY");
+    l.name = env && *env ? env : kLibrary;
+    l.handle = dlopen(l.name.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!l.handle) {
       const char* why = dlerror();
-      l.error = std::string("cannot load ") + name + (why ? std::string(": ") + why : std::string());
+      l.error = "cannot load " + l.name + (why ? std::string(": ") + why : std::string());
     }
     return l;
   }();
@@ -61,9 +62,10 @@ namespace hedcut::video {
 std::string formatLibraryError() {
   const Library& lib = library();
   if (!lib.error.empty()) return lib.error;
-  // Every function looked up, so that a library without one is told at once.
+  // The entry points of reading and of writing, so that a library that is not
+  // libavformat is told as such rather than by a failing call.
   for (const char* f : {"avformat_open_input", "avformat_alloc_output_context2", "av_read_frame", "av_write_trailer"})
-    if (!dlsym(lib.handle, f)) return std::string(kLibrary) + " has no " + f;
+    if (!dlsym(lib.handle, f)) return lib.name + " has no " + f;
   return {};
 }
 }  // namespace hedcut::video

@@ -27,7 +27,6 @@ class HeapRoom {
   // Gives the free room back now (the destructor's work): called once the pipeline
   // whose textures it held is freed, it returns their pages to the system.
   void release();
-  bool active() const { return active_; }
 
  private:
   bool active_ = false;

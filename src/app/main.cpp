@@ -327,8 +327,12 @@ static int runCli(int argc, char** argv) {
   // One GPU context for every job, made at the first that needs it.
   std::optional<hedcut::gpu::GpuContext> ctx;
   std::string gpuWhy;
+  // Tried once: a still asks for it beside its decode and again before its work, and a
+  // batch for every input; a context that could not be made is not tried again.
+  bool gpuTried = false;
   auto gpu = [&]() -> bool {
-    if (!ctx) ctx = hedcut::gpu::GpuContext::create(gpuWhy);
+    if (!ctx && !gpuTried) ctx = hedcut::gpu::GpuContext::create(gpuWhy);
+    gpuTried = true;
     return ctx.has_value();
   };
 
@@ -449,7 +453,7 @@ static int runCli(int argc, char** argv) {
         warnLine(in == "-" ? "stdin" + m.substr(path.size()) : m);
       });
     });
-    if (!ctx) gpu();
+    gpu();
     const cv::Mat bgr = decoding.get();
     if (out != "-") hedcut::io::checkWritable(out);  // before the work, so a typo costs nothing
     const bool vector = isVectorPath(out);

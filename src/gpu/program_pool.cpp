@@ -15,15 +15,8 @@ struct Pooled {
   ComputeProgram* program;
 };
 
-// A holder's context and key, kept beside the program it holds.
-struct Held {
-  EGLContext context;
-  std::string key;
-};
-
 std::mutex gMutex;
 std::vector<Pooled> gPool;
-std::vector<std::pair<ComputeProgram*, Held>> gHeld;
 
 }  // namespace
 
@@ -85,30 +78,21 @@ ProgramPool::Handle ProgramPool::take(const std::string& label, const std::strin
   }
   if (found) resetUniforms(found->id());
   else found = new ComputeProgram(label, source);
-  std::lock_guard<std::mutex> lock(gMutex);
-  gHeld.push_back({found, Held{context, std::move(key)}});
-  return Handle(found);
+  return Handle(found, GiveBack{context, std::move(key)});
 }
 
 void ProgramPool::GiveBack::operator()(ComputeProgram* p) const noexcept {
   if (!p) return;
-  std::unique_lock<std::mutex> lock(gMutex);
-  for (auto it = gHeld.begin(); it != gHeld.end(); ++it) {
-    if (it->first != p) continue;
-    Held held = std::move(it->second);
-    gHeld.erase(it);
-    // Pooled only while its context is current (and so still alive): a holder outliving
-    // its context, or going on another thread, deletes the program as before.
-    if (held.context != EGL_NO_CONTEXT && held.context == eglGetCurrentContext()) {
-      try {
-        gPool.push_back({held.context, std::move(held.key), p});
-        return;
-      } catch (...) {
-      }
+  // Pooled only while its context is current (and so still alive): a holder outliving
+  // its context, or going on another thread, deletes the program as before.
+  if (context != EGL_NO_CONTEXT && context == eglGetCurrentContext()) {
+    try {
+      std::lock_guard<std::mutex> lock(gMutex);
+      gPool.push_back({context, key, p});
+      return;
+    } catch (...) {
     }
-    break;
   }
-  lock.unlock();
   delete p;
 }
 

@@ -17,7 +17,11 @@ namespace hedcut::gpu {
 
 class ProgramPool {
  public:
+  // Gives the program back to the pool of the context it was made on (the deleter
+  // carries that context and the program's key).
   struct GiveBack {
+    void* context = nullptr;  // the EGLContext
+    std::string key;          // the label, a NUL, the source
     void operator()(ComputeProgram* p) const noexcept;
   };
   using Handle = std::unique_ptr<ComputeProgram, GiveBack>;
