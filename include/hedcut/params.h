@@ -140,7 +140,7 @@ struct PipelineParams {
   // error (off the field's unit normal and tangent) rose by more than this, in phase per
   // pixel over the block, since it was last synthesised; elsewhere the warped grid is kept
   // as it is (shaders/refine_flags.comp). 0 refines everywhere.
-  float refineThreshold = 0.2f;
+  float refineThreshold = 0.15f;
   // video: the match's weight per iteration on blocks flagged only by that rise (their
   // flow valid): below 1 they ease back over a few frames instead of popping, which costs
   // tone on fast motion (docs/coherence.md); 1 = the full match.

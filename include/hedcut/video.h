@@ -58,6 +58,12 @@ struct VideoJobOptions {
   // GPU thread (flow::GpuMotion); auto: gpu on a real GPU, medium-full on a software
   // renderer such as llvmpipe (where the GPU's flow runs on the CPU, and slower).
   std::string warmFlow = "auto";
+  // The warm start's consistency mask (docs/video.md item 1): inverse, the backward flow
+  // checked against its own inverse (temporal::invertFlow), which fails at disocclusions,
+  // folds and motion boundaries; or flows, against a second flow computed the other way,
+  // as the yardstick does, which fails also where the two flows' noise disagrees: the
+  // same coherence on the suite at twice the flow's cost (docs/coherence.md).
+  std::string warmMask = "inverse";
   int halfFlowFromWidth = 640;
   // Frames (and audio packets) in flight between the decoder and the GPU, and between
   // the GPU and the encoder: what keeps memory flat however long the clip.

@@ -1,14 +1,17 @@
 #include "flow/gpu_motion.h"
 
 #include "gpu/shaders.h"
+#include "temporal/motion.h"
 
 namespace hedcut::flow {
 
-GpuMotion::GpuMotion(const GpuFlowParams& params, float outsideReach)
+GpuMotion::GpuMotion(const GpuFlowParams& params, float outsideReach, bool invertForward)
     : flow_(params),
       consistency_("flow_consistency.comp", gpu::shaderSource("flow_consistency.comp")),
+      invert_("flow_invert.comp", gpu::shaderSource("flow_invert.comp")),
       count_(sizeof(GLuint)),
-      outsideReach_(outsideReach) {}
+      outsideReach_(outsideReach),
+      invertForward_(invertForward) {}
 
 void GpuMotion::setTimer(gpu::PassTimer* timer) {
   timer_ = timer;
@@ -31,8 +34,22 @@ bool GpuMotion::next(const cv::Mat& gray) {
   gpu::ensureTexture(valid_, w, h, GL_R32F);
   const gpu::Texture& b = flow_.compute(pyramids_[cur], pyramids_[prev]);
   glCopyImageSubData(b.id(), GL_TEXTURE_2D, 0, 0, 0, 0, backward_.id(), GL_TEXTURE_2D, 0, 0, 0, 0, w, h, 1);
-  const gpu::Texture& f = flow_.compute(pyramids_[prev], pyramids_[cur]);
-  forward_ = &f;
+  if (invertForward_) {
+    gpu::ScopedPass pass(timer_, "flow-invert");
+    invert_.sample("uBackward", backward_, gpu::Filter::Linear);
+    for (int k = 0; k < temporal::kFlowInversionSteps; ++k) {
+      gpu::Texture& out = inverted_[k % 2];
+      gpu::ensureTexture(out, w, h, GL_RG32F);
+      invert_.set("uFirst", k == 0 ? 1 : 0);
+      invert_.sample("uForward", inverted_[(k + 1) % 2]);
+      invert_.image("uOut", out, GL_WRITE_ONLY);
+      invert_.dispatch2D(w, h);
+      forward_ = &out;
+    }
+  } else {
+    forward_ = &flow_.compute(pyramids_[prev], pyramids_[cur]);
+  }
+  const gpu::Texture& f = *forward_;
   gpu::ScopedPass pass(timer_, "flow-mask");
   const GLuint zero = 0;
   count_.upload(&zero, sizeof(zero));

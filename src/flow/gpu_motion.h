@@ -1,6 +1,8 @@
 #pragma once
-// The warm start's motion computed on the GPU: for each new frame, the backward and
-// forward flows between it and the previous frame by flow::GpuFlow, and their consistency
+// The warm start's motion computed on the GPU: for each new frame, the backward flow
+// between it and the previous frame by flow::GpuFlow, the forward flow inverted from it
+// (shaders/flow_invert.comp, the GPU twin of temporal::invertFlow) or computed by GpuFlow
+// too (invertForward false: two flows, as the yardstick takes them), and their consistency
 // mask (shaders/flow_consistency.comp, the GPU twin of temporal::consistencyMask), left on
 // the GPU for the pipeline's warm start (Pipeline::Motion's textures). Each frame's pyramid
 // is built once and serves both its pairs, with the frame before and the frame after.
@@ -15,7 +17,7 @@ class GpuMotion {
  public:
   // outsideReach: how far past the previous frame's edge a source may lie and count as
   // valid (temporal::MotionEstimator::setOutsideReach).
-  explicit GpuMotion(const GpuFlowParams& params = {}, float outsideReach = 0.0f);
+  explicit GpuMotion(const GpuFlowParams& params = {}, float outsideReach = 0.0f, bool invertForward = true);
 
   // Takes the next frame (8-bit gray). When a previous frame is kept, computes the pair's
   // flows and mask and returns true; the first frame, and the first after forget(),
@@ -40,14 +42,16 @@ class GpuMotion {
 
  private:
   GpuFlow flow_;
-  gpu::ComputeProgram consistency_;
+  gpu::ComputeProgram consistency_, invert_;
   gpu::Buffer count_;
   FlowPyramid pyramids_[2];
   int current_ = 0;
   bool hasPrevious_ = false;
   float outsideReach_ = 0.0f;
+  bool invertForward_ = true;
   gpu::Texture backward_, valid_;
-  const gpu::Texture* forward_ = nullptr;  // the flow's own output texture
+  gpu::Texture inverted_[2];               // the inversion's steps, ping-ponged
+  const gpu::Texture* forward_ = nullptr;  // the flow's own output texture, or an inverted_
   double validFraction_ = 0.0;
   gpu::PassTimer* timer_ = nullptr;
 };

@@ -50,6 +50,14 @@ void checkVideoJob(const VideoJobOptions& opt, const video::VideoInfo& info) {
                                            " pixels a frame (--max-pixels)");
   if (const std::string why = gpu::textureLimitReason(info.width, info.height, opt.maxTextureSize); !why.empty())
     throw video::VideoError(opt.input, why);
+  // (The CLI checks these as it parses; a library caller may pass any string.)
+  const auto one = [](const std::string& v, std::initializer_list<const char*> all) {
+    return std::any_of(all.begin(), all.end(), [&](const char* a) { return v == a; });
+  };
+  if (!one(opt.warmFlow, {"auto", "medium", "medium-full", "fast", "fast-half", "gpu"}))
+    throw video::VideoError(opt.input, "--warm-flow \"" + opt.warmFlow + "\" is not a flow hedcut knows");
+  if (!one(opt.warmMask, {"inverse", "flows"}))
+    throw video::VideoError(opt.input, "--warm-mask \"" + opt.warmMask + "\" is not inverse or flows");
   if (opt.startSeconds > 0.0 && info.durationSeconds > 0.0 && opt.startSeconds >= info.durationSeconds) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "--start %.3g s is past the end of the clip (duration %.3g s)", opt.startSeconds,
@@ -196,6 +204,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
                                        : flowName == "medium-full" ? temporal::FlowMethod::DisMediumFull
                                                                        : temporal::FlowMethod::DisFast);
       motion.setOutsideReach(params.edgeReach * static_cast<float>(params.spacing));
+      motion.setForwardByInversion(opt.warmMask == "inverse");
       using clk = std::chrono::steady_clock;
       cv::Mat prevGray;
       int64_t written = 0;
@@ -279,7 +288,8 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
     std::optional<flow::GpuMotion> gpuMotion;
     gpu::PassTimer flowTimer;
     if (gpuFlow && !cold) {
-      gpuMotion.emplace(flow::GpuFlowParams{}, params.edgeReach * static_cast<float>(params.spacing));
+      gpuMotion.emplace(flow::GpuFlowParams{}, params.edgeReach * static_cast<float>(params.spacing),
+                        opt.warmMask == "inverse");
       flowTimer.setSynchronous(opt.timings);
       if (opt.timings) gpuMotion->setTimer(&flowTimer);
     }

@@ -84,6 +84,13 @@ cv::Mat consistencyMask(const cv::Mat& backward, const cv::Mat& forward, float o
   return valid;
 }
 
+cv::Mat invertFlow(const cv::Mat& backward, int iterations) {
+  CV_Assert(backward.type() == CV_32FC2);
+  cv::Mat forward = -backward;
+  for (int k = 0; k < iterations; ++k) forward = -warpBackward(backward, forward, cv::INTER_LINEAR);
+  return forward;
+}
+
 cv::Mat motionBoundaries(const cv::Mat& flow) {
   std::vector<cv::Mat> ch;
   cv::split(flow, ch);
@@ -113,14 +120,16 @@ MotionEstimate MotionEstimator::estimate(const cv::Mat& prevGray, const cv::Mat&
     cv::resize(prevGray, p, cv::Size(), scale_, scale_, cv::INTER_AREA);
     cv::resize(curGray, c, cv::Size(), scale_, scale_, cv::INTER_AREA);
     calc(c, p, b);
-    calc(p, c, f);
+    if (invertForward_) f = invertFlow(b, kFlowInversionSteps);
+    else calc(p, c, f);
     cv::resize(b, m.backward, curGray.size(), 0, 0, cv::INTER_LINEAR);
     cv::resize(f, m.forward, curGray.size(), 0, 0, cv::INTER_LINEAR);
     m.backward *= 1.0 / scale_;
     m.forward *= 1.0 / scale_;
   } else {
     calc(curGray, prevGray, m.backward);
-    calc(prevGray, curGray, m.forward);
+    if (invertForward_) m.forward = invertFlow(m.backward, kFlowInversionSteps);
+    else calc(prevGray, curGray, m.forward);
   }
   m.valid = consistencyMask(m.backward, m.forward, outsideReach_);
   m.validFraction = cv::mean(m.valid)[0];

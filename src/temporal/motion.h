@@ -27,6 +27,19 @@ struct MotionEstimate {
 // so content entering at a frame's edge slides in with the grid around it.
 cv::Mat consistencyMask(const cv::Mat& backward, const cv::Mat& forward, float outsideReach = 0.0f);
 
+// The forward flow (previous frame -> current) of a backward flow B (current -> previous)
+// by inverting its map: F(y) = -B(y + F(y)), solved by `iterations` fixed-point steps from
+// F = -B, each a bilinear lookup of B. It converges where the backward map is one to one
+// and smooth (a contraction wherever |grad B| < 1), so that consistencyMask(B, F) then
+// passes exactly there, and fails where two pixels of the current frame take their picture
+// from the same place of the previous one (a disocclusion's guessed flow, a fold) or the
+// steps have not settled (a motion boundary). The warm start's mask takes it in place of a
+// second optical flow the other way (docs/video.md item 1): on the coherence suite it
+// marks as much as needs refining, and not the places where two flows of the same method
+// merely disagree by their noise, at half the flow's cost (docs/coherence.md).
+cv::Mat invertFlow(const cv::Mat& backward, int iterations);
+inline constexpr int kFlowInversionSteps = 3;
+
 // Motion boundaries (Lai et al.): |grad F|^2 > 0.01 |F|^2 + 0.002, as a 0/1 CV_32FC1 map.
 cv::Mat motionBoundaries(const cv::Mat& flow);
 
@@ -61,6 +74,9 @@ class MotionEstimator {
   // How far past the previous frame's edge a source may lie and count as valid
   // (consistencyMask); 0, the default, is the yardstick's strict test.
   void setOutsideReach(float px) { outsideReach_ = px; }
+  // estimate()'s forward flow inverted from its backward one (invertFlow) instead of a
+  // second flow computed the other way: the warm start's mask; the yardstick keeps two.
+  void setForwardByInversion(bool on) { invertForward_ = on; }
   // One direction: the flow u with from(x) ~ to(x + u), at full resolution whatever the
   // scale (the GPU flow's benchmark compares the methods one flow at a time).
   void flow(const cv::Mat& from, const cv::Mat& to, cv::Mat& out) { calc(from, to, out); }
@@ -70,6 +86,7 @@ class MotionEstimator {
   cv::Ptr<cv::DISOpticalFlow> dis_;
   double scale_ = 1.0;
   float outsideReach_ = 0.0f;
+  bool invertForward_ = false;
   FlowMethod method_ = FlowMethod::DisFast;
 };
 

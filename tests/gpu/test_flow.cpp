@@ -91,7 +91,7 @@ TEST(GpuFlow, MaskIsTheCpuTestAndMarksTheUncoveredStrip) {
   g(square).copyTo(cur(square + cv::Point(12, 0)));  // the square moves right by 12 px
   cv::rectangle(prev, square, cv::Scalar(255), 2);
   cv::rectangle(cur, square + cv::Point(12, 0), cv::Scalar(255), 2);
-  flow::GpuMotion motion;
+  flow::GpuMotion motion(flow::GpuFlowParams{}, 0.0f, /*invertForward=*/false);
   EXPECT_FALSE(motion.next(prev));
   ASSERT_TRUE(motion.next(cur));
   const cv::Mat valid = motion.validMat();
@@ -107,6 +107,28 @@ TEST(GpuFlow, MaskIsTheCpuTestAndMarksTheUncoveredStrip) {
   // A cut: forget() starts a new chain, with no pair until the next frame.
   motion.forget();
   EXPECT_FALSE(motion.next(g));
+}
+
+// With the forward flow inverted from the backward one (the warm start's default), the
+// GPU's inverse is the CPU's (temporal::invertFlow) on the same backward flow, and the mask
+// is the CPU's test on the two; a photo turned and shifted is valid nearly everywhere.
+TEST(GpuFlow, InvertedForwardFlowIsTheCpuInverse) {
+  (void)test::context();
+  const cv::Mat g = photo();
+  cv::Matx23d m(cv::getRotationMatrix2D(cv::Point2f(g.cols * 0.5f, g.rows * 0.5f), 1.5, 1.0));
+  m(0, 2) += 1.3;
+  cv::Mat cur = moved(g, m);
+  flow::GpuMotion motion;
+  EXPECT_FALSE(motion.next(g));
+  ASSERT_TRUE(motion.next(cur));
+  const cv::Mat b = motion.backwardMat();
+  const cv::Mat cpu = temporal::invertFlow(b, temporal::kFlowInversionSteps);
+  EXPECT_LT(temporal::meanEndPointError(motion.forwardMat(), cpu, 2), 1e-3);
+  const cv::Mat valid = motion.validMat();
+  const double agree =
+      static_cast<double>(cv::countNonZero(valid == temporal::consistencyMask(b, cpu))) / static_cast<double>(valid.total());
+  EXPECT_GT(agree, 0.995);
+  EXPECT_GT(motion.validFraction(), 0.9);
 }
 
 // --warm-flow auto tells a software renderer by its GL_RENDERER string.

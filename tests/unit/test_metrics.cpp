@@ -203,6 +203,46 @@ TEST(ConsistencyMask, SourcesPastTheEdgeCountOnlyWithinTheReach) {
   EXPECT_EQ(cv::countNonZero(hedcut::temporal::consistencyMask(wrong, forward, 2.0f)), 0);
 }
 
+// The forward flow inverted from a backward one is the map's own inverse where the map is
+// one to one: a turn with a shift, checked against the map's forward flow.
+TEST(InvertFlow, InvertsAnAffineMap) {
+  const cv::Size size(64, 48);
+  cv::Matx23d m(cv::getRotationMatrix2D(cv::Point2f(30, 20), 1.5, 1.0));
+  m(0, 2) += 2.5;
+  m(1, 2) -= 1.5;
+  const cv::Mat backward = hedcut::temporal::affineBackwardFlow(m, size);
+  cv::Mat forward(size, CV_32FC2);  // y -> m y - y
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x)
+      forward.at<cv::Vec2f>(y, x) = {static_cast<float>(m(0, 0) * x + m(0, 1) * y + m(0, 2) - x),
+                                     static_cast<float>(m(1, 0) * x + m(1, 1) * y + m(1, 2) - y)};
+  // The start, -B taken at the wrong pixel, is off by the map's change over the motion.
+  EXPECT_GT(hedcut::temporal::meanEndPointError(-backward, forward, 4), 0.05);
+  EXPECT_LT(hedcut::temporal::meanEndPointError(hedcut::temporal::invertFlow(backward, 3), forward, 4), 1e-3);
+  // With its inverse the map passes the consistency test everywhere its sources lie inside.
+  const cv::Mat valid = hedcut::temporal::consistencyMask(backward, hedcut::temporal::invertFlow(backward, 3));
+  EXPECT_EQ(cv::countNonZero(valid(cv::Rect(8, 8, size.width - 16, size.height - 16))), (size.width - 16) * (size.height - 16));
+}
+
+// Where two pixels of the current frame take their picture from the same place of the
+// previous one (the right half slid 6 px over the left's edge), the inverse can serve
+// only one of them: the other fails the test, as it would against a forward flow.
+TEST(InvertFlow, ACollisionFailsTheTest) {
+  const cv::Size size(60, 20);
+  cv::Mat backward(size, CV_32FC2, cv::Scalar(0.0f, 0.0f));
+  backward(cv::Rect(30, 0, 30, size.height)).setTo(cv::Scalar(-6.0f, 0.0f));
+  const cv::Mat valid = hedcut::temporal::consistencyMask(backward, hedcut::temporal::invertFlow(backward, 3));
+  for (int y = 0; y < size.height; ++y) {
+    int invalid = 0;
+    for (int x = 0; x < size.width; ++x) invalid += valid.at<float>(y, x) == 0.0f;
+    // x 24..29 (static) and 30..35 (moved) both map onto 24..29 of the previous frame.
+    EXPECT_GE(invalid, 5) << "row " << y;
+    EXPECT_LE(invalid, 8) << "row " << y;
+    for (int x = 0; x < 22; ++x) EXPECT_EQ(valid.at<float>(y, x), 1.0f);
+    for (int x = 38; x < size.width; ++x) EXPECT_EQ(valid.at<float>(y, x), 1.0f);
+  }
+}
+
 namespace {
 // Discs of radius s at `centres`, antialiased by their covered area (16 x 16 samples a
 // pixel), ink dark on white: the sub-pixel position lives in the rim, as in hedcut's render.
