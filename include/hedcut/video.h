@@ -58,7 +58,7 @@ struct VideoJobOptions {
   // GPU thread (flow::GpuMotion); auto: gpu on a real GPU, medium-full on a software
   // renderer such as llvmpipe (where the GPU's flow runs on the CPU, and slower).
   std::string warmFlow = "auto";
-  // The warm start's consistency mask (docs/video.md item 1): inverse, the backward flow
+  // The warm start's consistency mask (docs/video.md item 2): inverse, the backward flow
   // checked against its own inverse (temporal::invertFlow), which fails at disocclusions,
   // folds and motion boundaries; or flows, against a second flow computed the other way,
   // as the yardstick does, which fails also where the two flows' noise disagrees: the
