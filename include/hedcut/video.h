@@ -87,6 +87,11 @@ inline bool isVideoPath(const std::string& path) {
 // Frames smaller than this on either side run cold (too small for the optical flow).
 inline constexpr int kMinFlowSide = 16;
 
+// The choices VideoJobOptions::warmFlow and ::warmMask take: the CLI offers these, and the
+// job refuses any other string a library caller passes.
+inline const std::vector<std::string> kWarmFlows{"auto", "medium", "medium-full", "fast", "fast-half", "gpu"};
+inline const std::vector<std::string> kWarmMasks{"inverse", "flows"};
+
 struct VideoJobResult {
   int64_t framesWritten = 0;
   int64_t framesExpected = 0;  // 0 if unknown

@@ -108,12 +108,12 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
                  "our own DIS in compute shaders with the medium-full settings, computed on the GPU and free of the "
                  "CPU; auto: gpu on a real GPU, medium-full on a software renderer such as llvmpipe (where the GPU's "
                  "flow runs on the CPU, and slower)")
-      ->check(CLI::IsMember({"auto", "medium", "medium-full", "fast", "fast-half", "gpu"}))->capture_default_str();
+      ->check(CLI::IsMember(hedcut::job::kWarmFlows))->capture_default_str();
   app.add_option("--warm-mask", o.video.warmMask,
                  "video: where the warm start trusts its flow: inverse (the backward flow checked against its own "
                  "inverse, which fails at disocclusions, folds and motion boundaries) or flows (against a second flow "
                  "computed the other way: the same coherence for twice the flow's time)")
-      ->check(CLI::IsMember({"inverse", "flows"}))->capture_default_str();
+      ->check(CLI::IsMember(hedcut::job::kWarmMasks))->capture_default_str();
   app.add_flag("--cold", o.video.cold, "video: process every frame independently (no warm start)");
   app.add_option("--frames", o.video.maxFrames, "video: stop after N frames")->check(CLI::Range(int64_t{1}, int64_t{1} << 40));
   app.add_option("--start", o.video.startSeconds, "video: begin at this time, seconds")

@@ -51,12 +51,12 @@ void checkVideoJob(const VideoJobOptions& opt, const video::VideoInfo& info) {
   if (const std::string why = gpu::textureLimitReason(info.width, info.height, opt.maxTextureSize); !why.empty())
     throw video::VideoError(opt.input, why);
   // (The CLI checks these as it parses; a library caller may pass any string.)
-  const auto one = [](const std::string& v, std::initializer_list<const char*> all) {
-    return std::any_of(all.begin(), all.end(), [&](const char* a) { return v == a; });
+  const auto known = [](const std::vector<std::string>& all, const std::string& v) {
+    return std::find(all.begin(), all.end(), v) != all.end();
   };
-  if (!one(opt.warmFlow, {"auto", "medium", "medium-full", "fast", "fast-half", "gpu"}))
+  if (!known(kWarmFlows, opt.warmFlow))
     throw video::VideoError(opt.input, "--warm-flow \"" + opt.warmFlow + "\" is not a flow hedcut knows");
-  if (!one(opt.warmMask, {"inverse", "flows"}))
+  if (!known(kWarmMasks, opt.warmMask))
     throw video::VideoError(opt.input, "--warm-mask \"" + opt.warmMask + "\" is not inverse or flows");
   if (opt.startSeconds > 0.0 && info.durationSeconds > 0.0 && opt.startSeconds >= info.durationSeconds) {
     char buf[160];

@@ -34,7 +34,7 @@ cv::Mat consistencyMask(const cv::Mat& backward, const cv::Mat& forward, float o
 // passes exactly there, and fails where two pixels of the current frame take their picture
 // from the same place of the previous one (a disocclusion's guessed flow, a fold) or the
 // steps have not settled (a motion boundary). The warm start's mask takes it in place of a
-// second optical flow the other way (docs/video.md item 1): on the coherence suite it
+// second optical flow the other way (docs/video.md item 2): on the coherence suite it
 // marks as much as needs refining, and not the places where two flows of the same method
 // merely disagree by their noise, at half the flow's cost (docs/coherence.md).
 cv::Mat invertFlow(const cv::Mat& backward, int iterations);

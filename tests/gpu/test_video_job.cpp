@@ -4,6 +4,8 @@
 // one error up.
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include <opencv2/imgproc.hpp>
 
 #include <atomic>
@@ -175,6 +177,26 @@ TEST(VideoJob, RunsAClipThroughTheCallbacks) {
   int frames = 0;
   while (check.read(f)) ++frames;
   EXPECT_EQ(frames, 12);
+}
+
+// A library caller's warmFlow and warmMask are strings: one the job does not know is
+// refused with the option named, before a frame is read or an output made.
+TEST(VideoJob, AnUnknownFlowOrMaskIsRefusedBeforeAnyWork) {
+  (void)test::context();
+  const std::string in = testClip(4);
+  for (const auto& [flow, mask, named] : {std::tuple<const char*, const char*, const char*>{"dis", "inverse", "--warm-flow"},
+                                          {"medium-full", "both", "--warm-mask"}}) {
+    const std::string out = freshOutput(in, std::string("unknown-") + mask);
+    job::VideoJobOptions o = options(in, out);
+    o.warmFlow = flow;
+    o.warmMask = mask;
+    std::atomic<bool> stop{false};
+    video::VideoReader reader(in);
+    const std::string error =
+        errorWithin<video::VideoError>([&] { job::runVideoJob(o, smallParams(), reader, stop, {}); });
+    EXPECT_NE(error.find(named), std::string::npos) << error;
+    EXPECT_TRUE(leftovers(fs::path(out).parent_path()).empty());
+  }
 }
 
 // --warm-flow gpu: the flow computed on the GPU thread (flow::GpuMotion) warm-starts every
