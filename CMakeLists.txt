@@ -88,6 +88,7 @@ add_library(hedcut_core STATIC
   src/metrics/dot_motion.cpp
   src/metrics/quality.cpp
   src/temporal/motion.cpp
+  src/temporal/contrib_flow.cpp
   src/flow/gpu_flow.cpp
   src/flow/gpu_motion.cpp
   src/metrics/temporal_metrics.cpp
@@ -101,8 +102,13 @@ target_include_directories(hedcut_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_
 # are the library's own business (a static library's private dependencies still reach the
 # link line, as $<LINK_ONLY:...>).
 target_link_libraries(hedcut_core PUBLIC OpenCVModules::OpenCV hedcut_files
-                      PRIVATE PkgConfig::EPOXY PkgConfig::EGL nlohmann_json::nlohmann_json $<BUILD_INTERFACE:glm::glm>)
+                      PRIVATE PkgConfig::EPOXY PkgConfig::EGL nlohmann_json::nlohmann_json $<BUILD_INTERFACE:glm::glm>
+                      ${CMAKE_DL_LIBS})
 target_compile_options(hedcut_core PRIVATE ${HEDCUT_WARNINGS})
+# Where an install puts libhedcut-optflow.so, relative to the prefix (temporal/contrib_flow.cpp).
+include(GNUInstallDirs)
+set_source_files_properties(src/temporal/contrib_flow.cpp PROPERTIES
+                            COMPILE_DEFINITIONS HEDCUT_MODULE_DIR="${CMAKE_INSTALL_LIBDIR}/hedcut")
 target_compile_definitions(hedcut_core PUBLIC HEDCUT_VERSION="${PROJECT_VERSION}")
 
 # --- the shader variants the pipeline really compiles (its generated defines and the
@@ -165,6 +171,23 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hedcutConfig.cmake ${CMAKE_CURRENT_BIN
               cmake/FindOpenCVModules.cmake DESTINATION ${HEDCUT_CMAKE_DIR})
 configure_file(cmake/hedcut.pc.in ${CMAKE_CURRENT_BINARY_DIR}/hedcut.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/hedcut.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# --- the yardstick's flows of another family (DeepFlow, TV-L1) from OpenCV's contrib
+# optflow module, as a module that `hedcut metrics` loads at first use
+# (src/yardstick/optflow_module.cpp says why); built where that module is installed. ---
+find_library(HEDCUT_OPTFLOW_LIBRARY opencv_optflow)
+find_path(HEDCUT_OPTFLOW_INCLUDE opencv2/optflow.hpp PATH_SUFFIXES opencv4)
+if(HEDCUT_OPTFLOW_LIBRARY AND HEDCUT_OPTFLOW_INCLUDE)
+  add_library(hedcut-optflow MODULE src/yardstick/optflow_module.cpp)
+  set_target_properties(hedcut-optflow PROPERTIES PREFIX lib OUTPUT_NAME hedcut-optflow
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  target_include_directories(hedcut-optflow SYSTEM PRIVATE ${HEDCUT_OPTFLOW_INCLUDE})
+  target_link_libraries(hedcut-optflow PRIVATE ${HEDCUT_OPTFLOW_LIBRARY} OpenCVModules::OpenCV)
+  target_compile_options(hedcut-optflow PRIVATE ${HEDCUT_WARNINGS})
+  install(TARGETS hedcut-optflow LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/hedcut)
+else()
+  message(STATUS "OpenCV's contrib optflow module not found: hedcut metrics --flow deepflow and tvl1 are unavailable")
+endif()
 
 add_executable(hedcut src/app/main.cpp src/app/subcommands.cpp src/app/segments.cpp src/app/heap_room.cpp)
 target_link_libraries(hedcut PRIVATE hedcut_internal CLI11::CLI11 Threads::Threads)

@@ -10,6 +10,7 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   build-essential cmake ninja-build pkg-config ca-certificates \
   libepoxy-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglvnd-dev \
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-video-dev \
+  libopencv-contrib-dev \
   libcli11-dev nlohmann-json3-dev libglm-dev \
   glslang-tools \
   libgtest-dev libgmock-dev libbenchmark-dev \

@@ -11,10 +11,11 @@
 vec4 texel(sampler2D s, ivec2 q) { return textureLod(s, (vec2(q) + 0.5) * (1.0 / vec2(textureSize(s, 0))), 0.0); }
 
 // Video warm frames refine the warped grid in blocks of REFINE_BLOCK x REFINE_BLOCK
-// pixels (refine_flags.comp; Pipeline's kRefineBlock is the same number): flagged blocks
-// are synthesised again, blocks up to REFINE_MARGIN blocks from them move part of the way,
-// and rows are averaged up to REFINE_ROWS blocks away (as far as those pixels' windows
-// reach: r = d px along a direction, at most 2 blocks of 4 px past the margin).
+// pixels (refine_flags.comp; pipeline/pass_util.h holds the same three numbers for the
+// host, and a unit test checks they agree): flagged blocks are synthesised again, blocks
+// up to REFINE_MARGIN blocks from them move part of the way, and rows are averaged up to
+// REFINE_ROWS blocks away (as far as those pixels' windows reach: r = d px along a
+// direction, at most 2 blocks of 4 px past the margin).
 #define REFINE_BLOCK 4
 #define REFINE_MARGIN 1
 #define REFINE_ROWS 3

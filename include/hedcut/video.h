@@ -106,8 +106,10 @@ struct VideoJobResult {
   // threads' work (decode, flow, encode, over every frame), in order.
   std::vector<std::pair<std::string, double>> meanMs;
   // With timings: the mean share of refine blocks flagged on warm frames (the rest of the
-  // warped grid is kept as it is), and the number of warm frames.
-  double refinedShare = 0.0;
+  // warped grid is kept as it is), the shares the stripe match and its row averages ran
+  // on (the flagged blocks with the margins their windows need), and the number of warm
+  // frames.
+  double refinedShare = 0.0, matchedShare = 0.0, rowShare = 0.0;
   int64_t warmFrames = 0;
 };
 

@@ -414,8 +414,11 @@ static int runCli(int argc, char** argv) {
                                   .c_str());
     for (const auto& [name, ms] : r.meanMs) std::fprintf(stderr, "  %-16s %8.2f ms/frame\n", name.c_str(), ms);
     if (r.warmFrames > 0)
-      std::fprintf(stderr, "  refined %.1f %% of the grid's blocks on %lld warm frames (the rest kept as warped)\n",
-                   100.0 * r.refinedShare, static_cast<long long>(r.warmFrames));
+      std::fprintf(stderr,
+                   "  refined %.1f %% of the grid's blocks on %lld warm frames (the rest kept as warped); the match ran "
+                   "on %.1f %%, the row averages on %.1f %%\n",
+                   100.0 * r.refinedShare, static_cast<long long>(r.warmFrames), 100.0 * r.matchedShare,
+                   100.0 * r.rowShare);
     if (r.interrupted) {
       if (gLog >= LogLevel::Error)
         std::fprintf(stderr, "hedcut: interrupted: wrote %lld of %s frames to %s\n", static_cast<long long>(r.framesWritten),

@@ -14,6 +14,7 @@
 #include "metrics/dot_motion.h"
 #include "metrics/quality.h"
 #include "metrics/temporal_metrics.h"
+#include "temporal/contrib_flow.h"
 #include "video/reader.h"
 
 namespace hedcut::app {
@@ -76,9 +77,11 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--flow", o->flow,
                   "the yardstick's optical flow, computed on the input at full resolution, both ways: dis-fine (DIS past "
-                  "its medium preset: stronger than the warm start's DIS medium), farneback (another method, a "
-                  "cross-check), or dis-medium (the warm start's own: for comparison only, it cannot see that flow's errors)")
-      ->check(CLI::IsMember({"dis-fine", "dis-medium", "farneback"}))->capture_default_str();
+                  "its medium preset: stronger than the warm start's DIS medium), deepflow or tvl1 (of another family "
+                  "than every DIS setting of the warm start, so favouring none of them; OpenCV's contrib optflow, "
+                  "many times slower than DIS), farneback (another method, a cross-check), or "
+                  "dis-medium (the warm start's own: for comparison only, it cannot see that flow's errors)")
+      ->check(CLI::IsMember({"dis-fine", "dis-medium", "farneback", "deepflow", "tvl1"}))->capture_default_str();
   cmd->add_option("--labels", o->labels, "names of the stylised clips in the JSON and the plot")->delimiter(',');
   cmd->add_option("--plot", o->plot, "write the per-frame warping-error curves as a PNG");
   cmd->add_option("--error-maps", o->errorMaps,
@@ -93,6 +96,10 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     const size_t n = o->outputs.size();
+    if (std::string why; (o->flow == "deepflow" || o->flow == "tvl1") && !temporal::contribFlowAvailable(&why)) {
+      std::fprintf(stderr, "hedcut: error: --flow %s: %s\n", o->flow.c_str(), why.c_str());
+      return 1;
+    }
     std::optional<metrics::KnownMotion> known;
     if (!o->motion.empty()) {
       try {
@@ -111,6 +118,8 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
     std::vector<std::unique_ptr<FrameSource>> outs;
     for (const auto& path : o->outputs) outs.push_back(std::make_unique<FrameSource>(path));
     const temporal::FlowMethod method = o->flow == "farneback"  ? temporal::FlowMethod::Farneback
+                                        : o->flow == "deepflow" ? temporal::FlowMethod::DeepFlow
+                                        : o->flow == "tvl1"     ? temporal::FlowMethod::TvL1
                                         : o->flow == "dis-fine" ? temporal::FlowMethod::DisFine
                                                                 : temporal::FlowMethod::DisMedium;
     metrics::WarpError warp(method, static_cast<int>(n));

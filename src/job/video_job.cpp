@@ -321,7 +321,10 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       if (!w.warm) pipeline.dropPrevious();
       const cv::Mat out = pipeline.runFrame(w.frame.bgr, w.warm ? &m : nullptr);
       if (opt.timings && w.warm) {
-        result.refinedShare += pipeline.refinedShare();
+        const detail::RefineShares s = pipeline.refineShares();
+        result.refinedShare += s.flagged;
+        result.matchedShare += s.matched;
+        result.rowShare += s.rows;
         ++result.warmFrames;
       }
       // The first frame (cold) and the second (the first warm one) include the driver's
@@ -346,7 +349,9 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       if (onFrame) onFrame(pipeline, progress);
     }
     result.framesWritten = done;
-    if (result.warmFrames > 0) result.refinedShare /= static_cast<double>(result.warmFrames);
+    if (result.warmFrames > 0)
+      for (double* s : {&result.refinedShare, &result.matchedShare, &result.rowShare})
+        *s /= static_cast<double>(result.warmFrames);
     if (opt.timings && framesRun > 0)
       for (const auto& [name, ms] : passSum)
         result.meanMs.emplace_back(name, framesRun > 2 ? ms.second / static_cast<double>(framesRun - 2)

@@ -12,8 +12,19 @@
 
 namespace hedcut::detail {
 
-// Side of a refine block in pixels; REFINE_BLOCK in the shaders (common.glsl).
+// Side of a refine block in pixels; REFINE_BLOCK in the shaders (common.glsl), as the
+// margins below are REFINE_MARGIN and REFINE_ROWS there (RefineConstants.MatchTheShaders
+// checks them against the embedded source).
 constexpr int kRefineBlock = 4;
+// Blocks within this many of a flagged one take the match; within kRefineRows, their rows
+// are averaged (the match's windows reach that far).
+constexpr int kRefineMargin = 1, kRefineRows = 3;
+
+// Per warm frame: the shares of refine blocks flagged, and those the masked stripe match
+// and its row averages ran on.
+struct RefineShares {
+  double flagged = 0.0, matched = 0.0, rows = 0.0;
+};
 
 // Every program of programVariants(params), compiled once, or taken from the programs an
 // earlier pipeline on this context gave back (gpu/program_pool.h). Stages look theirs up

@@ -311,7 +311,7 @@ void Pipeline::refineReferencePass(bool masked) {
   warm_.reference(grid_.grid, field_.field, masked);
 }
 
-double Pipeline::refinedShare() const { return warm_.refinedShare(); }
+detail::RefineShares Pipeline::refineShares() const { return warm_.refineShares(); }
 
 void Pipeline::keepForNextFrame() {
   ensureTemporal();

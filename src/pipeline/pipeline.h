@@ -160,8 +160,8 @@ class Pipeline {
   // After the stripe passes: the grid error of every pixel they updated (all when not
   // masked), the reference the next frame's refinePass measures against (refine_ref.comp).
   void refineReferencePass(bool masked);
-  // The share of blocks the last refinePass flagged.
-  double refinedShare() const;
+  // The shares of blocks the last refinePass flagged, and that the masked passes ran on.
+  detail::RefineShares refineShares() const;
   void keepForNextFrame();
 
   // After run(): the hedcut drawn again at width x height (the input's aspect; any size

@@ -238,7 +238,7 @@ class WarmStage {
   void flag(const gpu::Texture& grid, const gpu::Texture& field);
   // The grid error of every pixel synthesis updated (all when not masked).
   void reference(const gpu::Texture& grid, const gpu::Texture& field, bool masked);
-  double refinedShare() const;
+  RefineShares refineShares() const;
   void keep();
   FrameMotion motion() const { return {flow, valid}; }
   RefineMask mask() const { return {refineDist, refineStrength, rowBlocks_, matchBlocks_}; }

@@ -110,11 +110,22 @@ void WarmStage::reference(const gpu::Texture& grid, const gpu::Texture& field, b
   ref_.dispatchIndirect(matchBlocks_);
 }
 
-double WarmStage::refinedShare() const {
+RefineShares WarmStage::refineShares() const {
+  // The same distances the lists are made from (refine_lists.comp): flagged at 0, matched
+  // up to the margin, rows averaged up to REFINE_ROWS.
   const std::vector<float> d = refineDist.download(1);
-  size_t flagged = 0;
-  for (float v : d) flagged += v < 0.5f;
-  return d.empty() ? 0.0 : static_cast<double>(flagged) / static_cast<double>(d.size());
+  RefineShares s;
+  if (d.empty()) return s;
+  for (float v : d) {
+    s.flagged += v < 0.5f;
+    s.matched += v <= static_cast<float>(kRefineMargin);
+    s.rows += v <= static_cast<float>(kRefineRows);
+  }
+  const double n = static_cast<double>(d.size());
+  s.flagged /= n;
+  s.matched /= n;
+  s.rows /= n;
+  return s;
 }
 
 void WarmStage::keep() {

@@ -1,5 +1,7 @@
 #include "temporal/motion.h"
 
+#include "temporal/contrib_flow.h"
+
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -9,7 +11,7 @@
 namespace hedcut::temporal {
 
 MotionEstimator::MotionEstimator(double scale, FlowMethod method) : scale_(scale), method_(method) {
-  if (method != FlowMethod::Farneback)
+  if (method != FlowMethod::Farneback && method != FlowMethod::DeepFlow && method != FlowMethod::TvL1)
     dis_ = cv::DISOpticalFlow::create(method == FlowMethod::DisFast ? cv::DISOpticalFlow::PRESET_FAST
                                                                     : cv::DISOpticalFlow::PRESET_MEDIUM);
   // The medium preset searches its patches down to half resolution only and upsamples the
@@ -109,6 +111,8 @@ cv::Mat motionBoundaries(const cv::Mat& flow) {
 
 void MotionEstimator::calc(const cv::Mat& from, const cv::Mat& to, cv::Mat& flow) {
   if (dis_) dis_->calc(from, to, flow);
+  else if (method_ == FlowMethod::DeepFlow) contribFlow(ContribFlow::DeepFlow, from, to, flow);
+  else if (method_ == FlowMethod::TvL1) contribFlow(ContribFlow::TvL1, from, to, flow);
   // Farneback with a 5-level pyramid and a 15 px window: OpenCV's sample settings.
   else cv::calcOpticalFlowFarneback(from, to, flow, 0.5, 5, 15, 3, 7, 1.5, 0);
 }

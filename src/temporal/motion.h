@@ -60,8 +60,11 @@ cv::Mat warpBackward(const cv::Mat& image, const cv::Mat& backward, int interpol
 // DisFine is DIS past the medium preset: patches down to full resolution, a denser patch
 // grid and more iterations; too slow for the frame loop, meant for the yardstick.
 // DisMediumFull is the medium preset with its patches searched down to full resolution (the
-// preset stops at half resolution and upsamples the flow): the warm start's default.
-enum class FlowMethod { DisFast, DisMedium, DisMediumFull, DisFine, Farneback };
+// preset stops at half resolution and upsamples the flow).
+// DeepFlow and TvL1 are of another family than every DIS setting of the warm start, so a
+// yardstick with them favours none of those settings (temporal/contrib_flow.h: loaded at
+// first use, from OpenCV's contrib module).
+enum class FlowMethod { DisFast, DisMedium, DisMediumFull, DisFine, Farneback, DeepFlow, TvL1 };
 
 class MotionEstimator {
  public:

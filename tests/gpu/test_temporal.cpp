@@ -251,10 +251,10 @@ TEST(GpuTemporal, StillSceneKeepsItsGrid) {
         if (before.at<cv::Vec4f>(y, x) != after.at<cv::Vec4f>(y, x)) ++changedKept;
       }
     std::printf("[ temporal ] still scene, refresh period %d: refined %.3f of the blocks, %d of %d kept pixels changed\n",
-                period, p.refinedShare(), changedKept, kept);
+                period, p.refineShares().flagged, changedKept, kept);
     EXPECT_EQ(changedKept, 0);
-    if (period == 0) EXPECT_EQ(p.refinedShare(), 0.0);
-    else EXPECT_NEAR(p.refinedShare(), 1.0 / period, 0.03);
+    if (period == 0) EXPECT_EQ(p.refineShares().flagged, 0.0);
+    else EXPECT_NEAR(p.refineShares().flagged, 1.0 / period, 0.03);
     EXPECT_GT(kept, static_cast<int>(frame.total() / 2));
   }
 }

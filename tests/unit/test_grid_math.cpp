@@ -9,6 +9,8 @@
 
 #include "core/grid_math.h"
 #include "core/levels.h"
+#include "gpu/shaders.h"
+#include "pipeline/pass_util.h"
 
 using namespace hedcut;
 using namespace hedcut::core;
@@ -190,4 +192,14 @@ TEST(AutoLevels, StretchesALowKeyFrameAndLiftsItsMidTones) {
   const hedcut::core::Levels mid = hedcut::core::blend(full, lv, 0.5f);
   EXPECT_NEAR(mid.exponent, 0.5f * (full.exponent + 0.4f), 1e-6);
   EXPECT_NEAR(mid.white, 0.5f * (full.white + lv.white), 1e-6);
+}
+
+// The refine blocks' size and margins are written twice, as C++ constants (what the host
+// counts and allocates) and as the shaders' defines (what the passes run): they must agree.
+TEST(RefineConstants, MatchTheShaders) {
+  // (The embedded programs have common.glsl inlined.)
+  const std::string common = gpu::shaderSource("refine_lists.comp");
+  EXPECT_NE(common.find("#define REFINE_BLOCK " + std::to_string(detail::kRefineBlock) + "\n"), std::string::npos);
+  EXPECT_NE(common.find("#define REFINE_MARGIN " + std::to_string(detail::kRefineMargin) + "\n"), std::string::npos);
+  EXPECT_NE(common.find("#define REFINE_ROWS " + std::to_string(detail::kRefineRows) + "\n"), std::string::npos);
 }

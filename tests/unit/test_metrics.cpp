@@ -8,6 +8,7 @@
 #include "metrics/dot_motion.h"
 #include "metrics/quality.h"
 #include "metrics/temporal_metrics.h"
+#include "temporal/contrib_flow.h"
 
 using hedcut::metrics::measureDots;
 
@@ -340,4 +341,26 @@ TEST(FlowError, AffineFlowAndEndPointError) {
   EXPECT_DOUBLE_EQ(hedcut::temporal::meanEndPointError(turn, turn, 0), 0.0);
   const cv::Mat off = shift + cv::Scalar(3.0, 4.0);
   EXPECT_NEAR(hedcut::temporal::meanEndPointError(off, shift, 2), 5.0, 1e-6);
+}
+
+// The yardstick's flows of another family (DeepFlow, TV-L1) recover a known sub-pixel
+// shift of a textured frame; the module that holds them is SKIP where it was not built.
+TEST(ContribFlow, RecoversAShift) {
+  std::string why;
+  if (!hedcut::temporal::contribFlowAvailable(&why)) GTEST_SKIP() << why;
+  cv::Mat a(96, 128, CV_8UC1), b;
+  cv::RNG rng(5);
+  rng.fill(a, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(a, a, cv::Size(0, 0), 2.0);
+  cv::normalize(a, a, 0, 255, cv::NORM_MINMAX);
+  // b(x) = a(x - s): the flow from a to b is +s everywhere.
+  const cv::Matx23d shift(1, 0, 1.4, 0, 1, -0.6);
+  cv::warpAffine(a, b, shift, a.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
+  for (auto method : {hedcut::temporal::FlowMethod::DeepFlow, hedcut::temporal::FlowMethod::TvL1}) {
+    hedcut::temporal::MotionEstimator est(1.0, method);
+    const hedcut::temporal::MotionEstimate m = est.estimate(a, b);
+    const cv::Mat expected(a.size(), CV_32FC2, cv::Scalar(1.4f, -0.6f));
+    EXPECT_LT(hedcut::temporal::meanEndPointError(m.forward, expected, 12), 0.15) << static_cast<int>(method);
+    EXPECT_LT(hedcut::temporal::meanEndPointError(m.backward, -expected, 12), 0.15) << static_cast<int>(method);
+  }
 }
