@@ -131,7 +131,7 @@ add_custom_target(shader-variants ALL DEPENDS ${HEDCUT_VARIANTS_STAMP})
 
 # --- job/: the video frame loop (decode, flow, GPU, encode on three threads), on both ---
 find_package(Threads REQUIRED)
-add_library(hedcut_job STATIC src/job/video_job.cpp)
+add_library(hedcut_job STATIC src/job/video_job.cpp src/job/thread_cpu.cpp)
 target_link_libraries(hedcut_job PUBLIC hedcut_core
                       PRIVATE hedcut_video PkgConfig::EPOXY $<BUILD_INTERFACE:glm::glm> Threads::Threads)
 target_compile_options(hedcut_job PRIVATE ${HEDCUT_WARNINGS})

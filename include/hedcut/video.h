@@ -105,6 +105,14 @@ struct VideoJobResult {
   // first two, which include shader compilation, when there are more), and of the other
   // threads' work (decode, flow, encode, over every frame), in order.
   std::vector<std::pair<std::string, double>> meanMs;
+  // With timings, on Linux: the same passes' mean CPU milliseconds, of the GPU thread and
+  // a software renderer's threads together (a real GPU's work is not in them); and every
+  // thread's, summed by what it does ("hedcut-decode": decoding and the CPU's flow, with
+  // OpenCV's workers; "hedcut-encode": encoding and muxing, with the codec's workers;
+  // "gpu": this thread, the GPU's flow and the driver's), over the frames after the first
+  // two, with the wall milliseconds a frame those frames took.
+  std::vector<std::pair<std::string, double>> meanCpuMs, threadCpuMs;
+  double measuredWallMs = 0.0;
   // With timings: the mean share of refine blocks flagged on warm frames (the rest of the
   // warped grid is kept as it is), the shares the stripe match and its row averages ran
   // on (the flagged blocks with the margins their windows need), and the number of warm

@@ -412,7 +412,21 @@ static int runCli(int argc, char** argv) {
                             : (", " + std::to_string(r.sceneCuts) + " scene cut(s)" +
                                (r.warmFlow.empty() ? std::string() : ", flow " + r.warmFlow))
                                   .c_str());
-    for (const auto& [name, ms] : r.meanMs) std::fprintf(stderr, "  %-16s %8.2f ms/frame\n", name.c_str(), ms);
+    for (size_t i = 0; i < r.meanMs.size(); ++i) {
+      const double cpu = i < r.meanCpuMs.size() ? r.meanCpuMs[i].second : 0.0;
+      if (cpu > 0.0)
+        std::fprintf(stderr, "  %-16s %8.2f ms/frame  (CPU %7.2f ms)\n", r.meanMs[i].first.c_str(), r.meanMs[i].second,
+                     cpu);
+      else std::fprintf(stderr, "  %-16s %8.2f ms/frame\n", r.meanMs[i].first.c_str(), r.meanMs[i].second);
+    }
+    if (!r.threadCpuMs.empty()) {
+      double total = 0.0;
+      for (const auto& [name, ms] : r.threadCpuMs) total += ms;
+      std::fprintf(stderr, "  CPU by thread, ms/frame over %.1f ms of wall time a frame:", r.measuredWallMs);
+      for (const auto& [name, ms] : r.threadCpuMs)
+        std::fprintf(stderr, " %s %.1f (%.0f %%),", name.c_str(), ms, total > 0 ? 100.0 * ms / total : 0.0);
+      std::fprintf(stderr, " total %.1f (%.2f cores busy)\n", total, r.measuredWallMs > 0 ? total / r.measuredWallMs : 0.0);
+    }
     if (r.warmFrames > 0)
       std::fprintf(stderr,
                    "  refined %.1f %% of the grid's blocks on %lld warm frames (the rest kept as warped); the match ran "

@@ -258,6 +258,7 @@ void PassTimer::begin(const std::string& name) {
   if (sync_) {
     glFinish();
     wallStart_ = nowMs();
+    if (cpuClock_) cpuStart_ = cpuClock_();
   }
   glQueryCounter(q[0], GL_TIMESTAMP);
   entries_.push_back(std::move(e));
@@ -269,6 +270,7 @@ void PassTimer::end() {
   if (sync_) {
     glFinish();
     entries_.back().wallMs = nowMs() - wallStart_;
+    if (cpuClock_) entries_.back().cpuMs = cpuClock_() - cpuStart_;
   }
 }
 
@@ -280,10 +282,11 @@ std::vector<PassTime> PassTimer::collect() {
     glGetQueryObjectui64v(e.stop.id(), GL_QUERY_RESULT, &b);
     const double ms = b > a ? static_cast<double>(b - a) * 1e-6 : 0.0;
     auto it = std::find_if(out.begin(), out.end(), [&](const PassTime& t) { return t.name == e.name; });
-    if (it == out.end()) out.push_back({e.name, ms, e.wallMs});
+    if (it == out.end()) out.push_back({e.name, ms, e.wallMs, e.cpuMs});
     else {
       it->gpuMs += ms;
       it->wallMs += e.wallMs;
+      it->cpuMs += e.cpuMs;
     }
   }
   entries_.clear();

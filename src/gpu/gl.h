@@ -182,6 +182,7 @@ struct PassTime {
   std::string name;
   double gpuMs = 0.0;   // from GL_TIMESTAMP queries
   double wallMs = 0.0;  // wall clock between glFinish calls; 0 unless synchronous
+  double cpuMs = 0.0;   // the CPU clock's advance over the same span (setCpuClock); 0 without
 };
 
 // Times named passes: always with a pair of GL_TIMESTAMP queries, and, when synchronous,
@@ -196,6 +197,9 @@ class PassTimer {
     onBegin_ = std::move(f);
     if (onBegin_) sync_ = true;
   }
+  // When synchronous, each pass also takes this clock's advance, in milliseconds: the CPU
+  // time of the threads that do a software renderer's work (job/thread_cpu.h).
+  void setCpuClock(std::function<double()> clock) { cpuClock_ = std::move(clock); }
   void begin(const std::string& name);
   void end();
   // Waits for the results; returns the times in pass order, merged by name.
@@ -205,12 +209,13 @@ class PassTimer {
   struct Entry {
     std::string name;
     GlName<detail::deleteQuery> start, stop;
-    double wallMs = 0.0;
+    double wallMs = 0.0, cpuMs = 0.0;
   };
   std::vector<Entry> entries_;
   std::function<void(const std::string&)> onBegin_;
+  std::function<double()> cpuClock_;
   bool sync_ = false;
-  double wallStart_ = 0.0;
+  double wallStart_ = 0.0, cpuStart_ = 0.0;
 };
 
 // One pass: a name on the timer for as long as the scope lives. The pointer form times

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <future>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -14,6 +15,7 @@
 
 #include "flow/gpu_motion.h"
 #include "job/bounded_queue.h"
+#include "job/thread_cpu.h"
 #include "gpu/context.h"
 #include "io/image_io.h"
 #include "pipeline/pipeline.h"
@@ -23,6 +25,10 @@
 
 namespace hedcut::job {
 namespace {
+
+// --timings groups the threads' CPU time by these names (job/thread_cpu.h); every other
+// thread is the GPU thread's or the driver's.
+const std::string kDecodeThread = "hedcut-decode", kEncodeThread = "hedcut-encode";
 
 struct FrameWork {
   video::DecodedFrame frame;
@@ -165,11 +171,16 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   // A segment of a plan with fades (hedcut run-segment): its first and last frames go to
   // files of their own, for the join's cross-fades.
   const bool split = opt.segmentHeadFrames > 0 || opt.segmentTailFrames > 0;
+  // The encoder's own threads (x264's) start as the writer opens it, here: they take the
+  // encode thread's name for as long, so that --timings counts them with it.
+  const std::string callerName = thisThreadName();
+  nameThisThread(kEncodeThread);
   const std::unique_ptr<video::VideoWriter> writerPtr =
       opt.output.empty()     ? nullptr
       : split                ? std::make_unique<SegmentWriter>(opt, wc, warn)
       : callbacks.makeWriter ? callbacks.makeWriter(opt.output, wc, opt.noAudio ? nullptr : &reader, warn)
                              : std::make_unique<video::VideoWriter>(opt.output, wc, opt.noAudio ? nullptr : &reader, warn);
+  nameThisThread(callerName);
   video::VideoWriter* writer = writerPtr.get();
 
   const size_t depth = static_cast<size_t>(std::max(opt.queueDepth, 1));
@@ -178,6 +189,10 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   std::exception_ptr decodeError, encodeError;
   double decodeMs = 0.0, flowMs = 0.0, encodeMs = 0.0;
   std::atomic<bool> failed{false};  // no rename into place after an error
+  // --timings: the decoder, done reading, stays until the GPU loop has taken its last CPU
+  // sample, so that its CPU time (the flow's) is still there to read.
+  std::promise<void> gpuLoopDone;
+  std::shared_future<void> gpuLoopDoneFuture = gpuLoopDone.get_future().share();
 
   // --warm-flow gpu: the flow is computed on the GPU thread (flow::GpuMotion), from the
   // gray frames the decoder passes on. auto takes it on a real GPU; on a software
@@ -190,6 +205,9 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
 
   // Decode and optical flow.
   std::thread decoder([&] {
+    // Named, so that --timings counts this thread's CPU time (the flow's, with the OpenCV
+    // workers it starts) apart from the GPU thread's and the encoder's.
+    nameThisThread(kDecodeThread);
     try {
       if (!opt.noAudio) reader.setOtherPacketSink([&](const AVPacket& p) {
         video::PacketPtr c(av_packet_clone(&p));
@@ -253,10 +271,12 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       failed.store(true);
     }
     up.close();
+    if (opt.timings) gpuLoopDoneFuture.wait();
   });
 
   // Encode and mux.
   std::thread encoder([&] {
+    nameThisThread(kEncodeThread);
     try {
       while (auto item = down.pop()) {
         if (!writer) continue;  // (audio packets, with nothing to mux them into)
@@ -285,16 +305,30 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   try {
     Pipeline pipeline(params);
     pipeline.setSynchronousTiming(opt.timings);
+    // --timings: each pass's CPU time, that of this thread and of the driver's (a software
+    // renderer's work is theirs; none on a real GPU), and every thread's over the frames
+    // measured.
+    std::vector<pid_t> gpuThreads;
+    if (opt.timings) {
+      gpuThreads = threadsNotNamed({kDecodeThread, kEncodeThread});
+      pipeline.setCpuClock([&gpuThreads] { return threadCpuMs(gpuThreads); });
+    }
+    std::vector<std::pair<std::string, double>> cpuFirst, cpuLast;
+    std::chrono::steady_clock::time_point cpuFirstAt, cpuLastAt;
     std::optional<flow::GpuMotion> gpuMotion;
     gpu::PassTimer flowTimer;
     if (gpuFlow && !cold) {
       gpuMotion.emplace(flow::GpuFlowParams{}, params.edgeReach * static_cast<float>(params.spacing),
                         opt.warmMask == "inverse");
       flowTimer.setSynchronous(opt.timings);
+      if (opt.timings) flowTimer.setCpuClock([&gpuThreads] { return threadCpuMs(gpuThreads); });
       if (opt.timings) gpuMotion->setTimer(&flowTimer);
     }
     // Per pass: milliseconds summed over the first two frames, and over the rest.
-    std::vector<std::pair<std::string, std::pair<double, double>>> passSum;
+    struct Sums {
+      double wall[2] = {0.0, 0.0}, cpu[2] = {0.0, 0.0};
+    };
+    std::vector<std::pair<std::string, Sums>> passSum;
     int64_t framesRun = 0;
     int64_t done = 0;
     while (auto item = up.pop()) {
@@ -336,8 +370,14 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       for (auto& t : pipeline.takeTimings()) times.push_back(std::move(t));
       for (const auto& t : times) {
         auto it = std::find_if(passSum.begin(), passSum.end(), [&](const auto& e) { return e.first == t.name; });
-        if (it == passSum.end()) it = passSum.insert(passSum.end(), {t.name, {0.0, 0.0}});
-        (compiles ? it->second.first : it->second.second) += t.wallMs;
+        if (it == passSum.end()) it = passSum.insert(passSum.end(), {t.name, Sums{}});
+        it->second.wall[compiles ? 0 : 1] += t.wallMs;
+        it->second.cpu[compiles ? 0 : 1] += t.cpuMs;
+      }
+      // Every thread's CPU time over the frames the means are taken over.
+      if (opt.timings && framesRun >= 2) {
+        (framesRun == 2 ? cpuFirst : cpuLast) = threadCpuByPrefix({kDecodeThread, kEncodeThread}, "gpu");
+        (framesRun == 2 ? cpuFirstAt : cpuLastAt) = std::chrono::steady_clock::now();
       }
       if (!w.write) continue;
       if (writer && !down.push(Rendered{io::toOutput(out, params), w.frame.pts})) break;
@@ -352,10 +392,22 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
     if (result.warmFrames > 0)
       for (double* s : {&result.refinedShare, &result.matchedShare, &result.rowShare})
         *s /= static_cast<double>(result.warmFrames);
-    if (opt.timings && framesRun > 0)
-      for (const auto& [name, ms] : passSum)
-        result.meanMs.emplace_back(name, framesRun > 2 ? ms.second / static_cast<double>(framesRun - 2)
-                                                       : ms.first / static_cast<double>(framesRun));
+    if (opt.timings && framesRun > 0) {
+      const bool later = framesRun > 2;
+      const double n = static_cast<double>(later ? framesRun - 2 : framesRun);
+      for (const auto& [name, s] : passSum) {
+        result.meanMs.emplace_back(name, s.wall[later ? 1 : 0] / n);
+        result.meanCpuMs.emplace_back(name, s.cpu[later ? 1 : 0] / n);
+      }
+    }
+    if (opt.timings && framesRun > 2 && !cpuLast.empty()) {
+      const double n = static_cast<double>(framesRun - 2);
+      for (const auto& [name, ms] : cpuLast) {
+        auto it = std::find_if(cpuFirst.begin(), cpuFirst.end(), [&](const auto& e) { return e.first == name; });
+        result.threadCpuMs.emplace_back(name, (ms - (it == cpuFirst.end() ? 0.0 : it->second)) / n);
+      }
+      result.measuredWallMs = std::chrono::duration<double, std::milli>(cpuLastAt - cpuFirstAt).count() / n;
+    }
   } catch (...) {
     gpuError = std::current_exception();
     failed.store(true);
@@ -365,6 +417,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   // both wake and end: an encoder that failed used to leave the decoder waiting forever.
   up.close();
   down.close();
+  gpuLoopDone.set_value();
   decoder.join();
   encoder.join();
   result.sceneCuts += gpuCuts;

@@ -211,6 +211,7 @@ class Pipeline {
   std::vector<gpu::PassTime> takeTimings() { return timer_.collect(); }
   // When on, glFinish around every pass so wall-clock times per pass are exact.
   void setSynchronousTiming(bool on) { timer_.setSynchronous(on); }
+  void setCpuClock(std::function<double()> clock) { timer_.setCpuClock(std::move(clock)); }
   // Called with each pass's name as it begins (gpu::PassTimer::setOnBegin).
   void setProgress(std::function<void(const std::string&)> f) { timer_.setOnBegin(std::move(f)); }
   // Number of feature pixels found by the last featurePass / fieldPass.

@@ -179,6 +179,33 @@ TEST(VideoJob, RunsAClipThroughTheCallbacks) {
   EXPECT_EQ(frames, 12);
 }
 
+// --timings accounts the CPU a frame costs by what spends it: every pass's wall and CPU
+// time, and the threads' CPU by group, the decoder (with the flow) and the encoder apart
+// from the GPU thread and the driver's; each group did work, so each is above zero.
+TEST(VideoJob, TimingsAccountTheThreadsCpuByWhatTheyDo) {
+  (void)test::context();
+  const std::string in = testClip(12);
+  const std::string out = freshOutput(in, "timings");
+  std::atomic<bool> stop{false};
+  job::VideoJobResult r;
+  video::VideoReader reader(in);
+  job::VideoJobOptions o = options(in, out);
+  o.timings = true;
+  o.warmFlow = "medium";
+  runWithin(std::chrono::seconds(120), [&] { r = job::runVideoJob(o, smallParams(), reader, stop, {}); });
+  ASSERT_EQ(r.framesWritten, 12);
+  ASSERT_FALSE(r.meanCpuMs.empty());
+  ASSERT_LE(r.meanCpuMs.size(), r.meanMs.size());
+  for (size_t i = 0; i < r.meanCpuMs.size(); ++i) EXPECT_EQ(r.meanCpuMs[i].first, r.meanMs[i].first);
+  std::vector<std::string> groups;
+  for (const auto& [name, ms] : r.threadCpuMs) {
+    groups.push_back(name);
+    EXPECT_GT(ms, 0.0) << name;
+  }
+  EXPECT_EQ(groups, (std::vector<std::string>{"hedcut-decode", "hedcut-encode", "gpu"}));
+  EXPECT_GT(r.measuredWallMs, 0.0);
+}
+
 // A library caller's warmFlow and warmMask are strings: one the job does not know is
 // refused with the option named, before a frame is read or an output made.
 TEST(VideoJob, AnUnknownFlowOrMaskIsRefusedBeforeAnyWork) {
