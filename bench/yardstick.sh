@@ -3,21 +3,25 @@
 # and judged in one `hedcut metrics` call a clip, with a flow of another family than every
 # warm-start setting (DeepFlow by default, from OpenCV's contrib optflow): a DIS yardstick
 # favours the DIS setting nearest it (docs/coherence.md, "Judged by another family").
-#   bench/yardstick.sh [--flow deepflow|tvl1|dis-fine] [--build DIR] [--only CLIP,...] RUN...
+#   bench/yardstick.sh [--flow deepflow|tvl1|dis-fine] [--build DIR] [--only CLIP,...]
+#                      [--cold PROGRAM] RUN...
 # Each RUN is LABEL=PROGRAM [hedcut options]: e.g. base=/tmp/f5086b/hedcut, or
 # medium="build/hedcut --warm-flow medium". Each program's --cold run is the ratio's
-# denominator for its own warm runs. Prints one JSON line a clip and run, then a table.
+# denominator for its own warm runs, or with --cold that program's for all of them (for
+# changes that leave cold frames as they were; check that they do). Prints one JSON line a
+# clip and run, then a table.
 # Outputs are cached in DIR/coherence/yardstick/ by label: REUSE=1 keeps them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
-B=build FLOW=deepflow ONLY=""
+B=build FLOW=deepflow ONLY="" COLD=""
 RUNS=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --flow) FLOW=$2; shift 2 ;;
     --build) B=$2; shift 2 ;;
     --only) ONLY=$2; shift 2 ;;
+    --cold) COLD=$2; shift 2 ;;
     *=*) RUNS+=("$1"); shift ;;
     *) echo "bench/yardstick.sh: $1: expected LABEL=PROGRAM [options]" >&2; exit 2 ;;
   esac
@@ -40,7 +44,7 @@ for entry in "${CLIPS[@]}"; do
   for run in "${RUNS[@]}"; do
     label=${run%%=*}
     read -r -a cmd <<<"${run#*=}"
-    prog=${cmd[0]}
+    prog=${COLD:-${cmd[0]}}
     key=$(echo "$prog" | md5sum | cut -c1-8)
     cold="$Y/$name-cold-$key.mkv"
     if [ "${REUSE:-0}" != 1 ] || [ ! -f "$cold" ]; then "$prog" "$clip" -o "$cold" -y --quiet --cold; fi

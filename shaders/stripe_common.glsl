@@ -34,11 +34,12 @@ bool flatWindow(float w[kTaps]) {
   for (int k = 1; k < kTaps; ++k) { lo = min(lo, w[k]); hi = max(hi, w[k]); }
   return hi - lo < 0.02 * kSpacing;
 }
-// The new phase of pixel p (in [0, d]).
-float updatePhase(float w[kTaps], ivec2 p) {
-  if (uReseed != 0u && flatWindow(w)) return 0.5 * kSpacing * hash01(p + uOrigin, uReseed);
+// The new phase of pixel p (in [0, d]), with the iteration's hash salt (0: no restart).
+float updatePhaseSalted(float w[kTaps], ivec2 p, uint salt) {
+  if (salt != 0u && flatWindow(w)) return 0.5 * kSpacing * hash01(p + uOrigin, salt);
   return matchPhase(w);
 }
+float updatePhase(float w[kTaps], ivec2 p) { return updatePhaseSalted(w, p, uReseed); }
 
 // The grid texel (t0, t1, x0, x1) after pattern `pattern` moves from `old` towards the
 // matched phase by `alpha`, along the shorter way round the period.

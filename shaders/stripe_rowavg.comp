@@ -8,10 +8,20 @@
 // stripe_match.comp then samples this across the flow. The split averages each row along
 // the local flow at that row instead of along the centre pixel's straight tangent; see
 // docs/method.md for its measured effect.
+// BOTH_PATTERNS: both patterns' rows at once, t0's along the tangent into .r and t1's
+// along the normal into .g. The two syntheses never read each other's channels
+// (stripe_common.glsl: updatedTexel), so iteration k of both at once is iteration k of
+// each alone, to the bit, in half the dispatches and with one lookup of the field
+// (GridStage::synthesiseBoth; video frames, whose memory budget has room for the second
+// channel).
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uGrid;   // bilinear
 layout(binding = 1) uniform sampler2D uField;  // nearest
+#ifdef BOTH_PATTERNS
+layout(rg16f, binding = 0) uniform writeonly image2D uRows;
+#else
 layout(r16f, binding = 0) uniform writeonly image2D uRows;
+#endif
 uniform int uPattern;
 void main() {
   ivec2 p = invocationPixel();
@@ -20,10 +30,21 @@ void main() {
   // Warm frames: only rows that an updated pixel's window reads.
   if (blockDistance(p) > float(REFINE_ROWS)) return;
   vec2 t = texel(uField, p).xy;
-  // The window's scale factor sets the sample step, and so the stripes' period in pixels.
-  vec2 rowDir = (uPattern == 0 ? t : vec2(-t.y, t.x)) * windowScale(p);
   vec2 inv = 1.0 / vec2(size);
   vec2 pc = vec2(p) + 0.5;
+#ifdef BOTH_PATTERNS
+  float scale = windowScale(p);
+  vec2 dir0 = t * scale, dir1 = vec2(-t.y, t.x) * scale;
+  float sum0 = 0.0, sum1 = 0.0;
+  for (int j = -RADIUS; j <= RADIUS; ++j) {
+    sum0 += texture(uGrid, (pc + float(j) * dir0) * inv).x;
+    sum1 += texture(uGrid, (pc + float(j) * dir1) * inv).y;
+  }
+  imageStore(uRows, p, vec4(sum0 / float(kTaps), sum1 / float(kTaps), 0.0, 0.0));
+  return;
+#endif
+  // The window's scale factor sets the sample step, and so the stripes' period in pixels.
+  vec2 rowDir = (uPattern == 0 ? t : vec2(-t.y, t.x)) * windowScale(p);
   float sum = 0.0;
   for (int j = -RADIUS; j <= RADIUS; ++j) {
     vec2 g = texture(uGrid, (pc + float(j) * rowDir) * inv).xy;

@@ -55,7 +55,7 @@ struct VideoJobOptions {
   // patches searched down to full resolution (medium-full), the preset itself (medium, down
   // to half resolution), or the fast preset, on the frames or (fast-half) on frames halved
   // where they are at least halfFlowFromWidth wide; or gpu, DIS in compute shaders on the
-  // GPU thread (flow::GpuMotion); auto: gpu on a real GPU, medium-full on a software
+  // GPU thread (flow::GpuMotion); auto: gpu on a real GPU, medium on a software
   // renderer such as llvmpipe (where the GPU's flow runs on the CPU, and slower).
   std::string warmFlow = "auto";
   // The warm start's consistency mask (docs/video.md item 2): inverse, the backward flow

@@ -106,7 +106,7 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
                  "patches searched down to full resolution (medium-full), the preset as it is (medium: down to "
                  "half resolution, then upsampled), fast, or fast on frames halved from 640 px wide (fast-half); gpu: "
                  "our own DIS in compute shaders with the medium-full settings, computed on the GPU and free of the "
-                 "CPU; auto: gpu on a real GPU, medium-full on a software renderer such as llvmpipe (where the GPU's "
+                 "CPU; auto: gpu on a real GPU, medium on a software renderer such as llvmpipe (where the GPU's "
                  "flow runs on the CPU, and slower)")
       ->check(CLI::IsMember(hedcut::job::kWarmFlows))->capture_default_str();
   app.add_option("--warm-mask", o.video.warmMask,

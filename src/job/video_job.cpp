@@ -136,7 +136,7 @@ class SegmentWriter : public video::VideoWriter {
 
 std::string resolvedWarmFlow(const std::string& choice, const std::string& renderer) {
   if (choice != "auto") return choice;
-  return !renderer.empty() && !gpu::isSoftwareRenderer(renderer) ? "gpu" : "medium-full";
+  return !renderer.empty() && !gpu::isSoftwareRenderer(renderer) ? "gpu" : "medium";
 }
 
 VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& params, video::VideoReader& reader,
@@ -214,9 +214,9 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         if (c) up.push(AudioPacket{std::move(c)});
       });
       // fast-half: frames halfFlowFromWidth wide or more get their flow at half
-      // resolution (a quarter of the work), but its errors move a kept grid with them,
-      // which is why the default is the medium preset searched down to full resolution
-      // (medium-full; docs/video.md item 1).
+      // resolution (a quarter of the work), but its errors move a kept grid with them; the
+      // medium preset's own half-resolution end, upsampled, keeps the suite's coherence
+      // judged by a flow of another family (docs/video.md item 1).
       temporal::MotionEstimator motion(flowName == "fast-half" && info.width >= opt.halfFlowFromWidth ? 0.5 : 1.0,
                                        flowName == "medium"        ? temporal::FlowMethod::DisMedium
                                        : flowName == "medium-full" ? temporal::FlowMethod::DisMediumFull
@@ -247,6 +247,9 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
             const auto f0 = clk::now();
             w.motion = motion.estimate(prevGray, gray);
             flowMs += std::chrono::duration<double, std::milli>(clk::now() - f0).count();
+            // The forward flow served the mask alone: the queue need not hold 8 bytes a
+            // pixel more for each frame waiting in it.
+            w.motion.forward.release();
             validShare = w.motion.validFraction;
           }
           w.warm = !temporal::isSceneCut(prevGray, gray, validShare);

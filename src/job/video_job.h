@@ -36,7 +36,7 @@ void checkVideoJob(const VideoJobOptions& options, const video::VideoInfo& info)
 video::WriterConfig writerConfig(const VideoJobOptions& options, const video::VideoReader& reader, bool colour);
 
 // The warm start's flow a --warm-flow choice gives on a GPU whose GL_RENDERER is
-// `renderer`: auto becomes gpu on a real GPU and medium-full on a software renderer
+// `renderer`: auto becomes gpu on a real GPU and medium on a software renderer
 // (gpu::isSoftwareRenderer); any other choice stays as it is.
 std::string resolvedWarmFlow(const std::string& choice, const std::string& renderer);
 

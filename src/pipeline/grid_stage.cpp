@@ -11,12 +11,14 @@ GridStage::GridStage(const Programs& programs, const PipelineParams& params, gpu
       params_(params),
       timer_(timer),
       scale_(scale),
+      programs_(programs),
       jfaInit_(programs["jfa_init.comp"]),
       jfaStep_(programs["jfa_step.comp"]),
       init_(programs["grid_init.comp"]),
       paper_(programs["stripe_paper.comp"]),
       rowAvg_(programs["stripe_rowavg.comp"]),
       match_(programs["stripe_match.comp"]),
+
       smooth_(programs["phase_smooth.comp"]) {
   if (params.style == Style::Mosaic || params.enhanceDots) intersections_ = &programs["intersections.comp"];
   if (params.coarseStart()) {
@@ -39,7 +41,10 @@ void GridStage::resize(int w, int h, bool temporal) {
   // flood coarser cells (Pipeline::floodCell), so there only the intersections' cells
   // (mosaics, the dot-shape enhancement) need them; cold video frames flood pixels.
   for (gpu::Texture* t : {&grid, &gridTmp}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
-  if (temporal) gpu::ensureTexture(prevGrid, w, h, GL_RGBA32F);
+  if (temporal) {
+    gpu::ensureTexture(prevGrid, w, h, GL_RGBA32F);
+    gpu::ensureTexture(bothRows, w, h, GL_RG16F);
+  }
   if (intersections_) gpu::ensureTexture(marks, w, h, GL_RGBA32F);
   if (enhancePrime_)
     for (gpu::Texture* t : {&prime, &enhanced, &saved}) gpu::ensureTexture(*t, w, h, GL_RGBA32F);
@@ -48,7 +53,7 @@ void GridStage::resize(int w, int h, bool temporal) {
   // t = d/4 region, a fixed point of the update, spreads from the border; mirroring
   // continues the stripes instead.
   // (`saved` takes the grid's place while the enhancement synthesises on G'.)
-  for (gpu::Texture* t : {&grid, &gridTmp, &rows, &saved}) mirror(*t);
+  for (gpu::Texture* t : {&grid, &gridTmp, &rows, &saved, &bothRows}) mirror(*t);
 }
 
 void GridStage::mirror(const gpu::Texture& t) {
@@ -150,6 +155,24 @@ void GridStage::stripes(int pattern, int iterations, const gpu::Texture& field, 
   synthesise({rowAvg_, match_, grid, gridTmp, rows, field, w_, h_, origin}, pattern, iterations, restartFlat, mask);
 }
 
+void GridStage::stripesBoth(int iterations, const gpu::Texture& field, bool restartFlat, const RefineMask* mask) {
+  if (params_.window == StripeWindow::Paper) {
+    stripes(0, iterations, field, restartFlat, mask);
+    stripes(1, iterations, field, restartFlat, mask);
+    return;
+  }
+  if (bothRows.id() == 0) throw gpu::GlError("GridStage::stripesBoth: for video frames only (resize with temporal)");
+  ScopedPass pass(timer_, "stripes");
+  // Looked up (and so compiled: deferred) at the first video frame.
+  if (!rowAvgBoth_) {
+    rowAvgBoth_ = &programs_["stripe_rowavg.comp#both"];
+    matchBoth_ = &programs_["stripe_match.comp#both"];
+  }
+  if (mask && iterations > 0) copyGridToTmp();
+  synthesise({*rowAvgBoth_, *matchBoth_, grid, gridTmp, bothRows, field, w_, h_, origin}, -1, iterations, restartFlat,
+             mask);
+}
+
 // Flat windows restart from the hash in the first half of the iterations only, so the
 // restarted pixels have the second half to organise (stripe_common.glsl).
 unsigned GridStage::reseedSalt(int pattern, int it, int iterations, bool restartFlat) const {
@@ -190,7 +213,8 @@ void GridStage::synthesise(const Level& level, int pattern, int iterations, bool
     level.rowAvg.sample("uField", level.field);
     level.rowAvg.image("uRows", level.rows, GL_WRITE_ONLY);
     dispatch(level.rowAvg, mask ? &mask->rowBlocks : nullptr, level.w, level.h);
-    level.match.set("uReseed", reseedSalt(pattern, it, iterations, restartFlat));
+    level.match.set("uReseed", reseedSalt(std::max(pattern, 0), it, iterations, restartFlat));
+    if (pattern < 0) level.match.set("uReseed1", reseedSalt(1, it, iterations, restartFlat));
     level.match.sample("uRows", level.rows, gpu::Filter::Linear);
     level.match.sample("uField", level.field);
     level.match.sample("uGrid", level.grid);

@@ -7,12 +7,21 @@
 namespace hedcut::detail {
 
 Programs::Programs(const PipelineParams& params) {
-  for (ProgramVariant& v : programVariants(params)) list_.emplace_back(v.key, gpu::ProgramPool::take(v.key, v.source));
+  for (ProgramVariant& v : programVariants(params)) {
+    if (v.deferred) deferred_.emplace_back(v.key, std::move(v.source));
+    else list_.emplace_back(v.key, gpu::ProgramPool::take(v.key, v.source));
+  }
 }
 
 const gpu::ComputeProgram& Programs::operator[](std::string_view key) const {
   for (const auto& [k, prog] : list_)
     if (k == key) return *prog;
+  for (auto it = deferred_.begin(); it != deferred_.end(); ++it) {
+    if (it->first != key) continue;
+    list_.emplace_back(it->first, gpu::ProgramPool::take(it->first, it->second));
+    deferred_.erase(it);
+    return *list_.back().second;
+  }
   throw gpu::GlError("no program " + std::string(key));
 }
 

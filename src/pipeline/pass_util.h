@@ -28,7 +28,8 @@ struct RefineShares {
 
 // Every program of programVariants(params), compiled once, or taken from the programs an
 // earlier pipeline on this context gave back (gpu/program_pool.h). Stages look theirs up
-// by key when they are made, never per pass.
+// by key when they are made, never per pass; a deferred one is compiled at its first
+// lookup, which its stage makes at its first use.
 class Programs {
  public:
   explicit Programs(const PipelineParams& params);
@@ -38,7 +39,8 @@ class Programs {
   const gpu::ComputeProgram& operator[](std::string_view key) const;
 
  private:
-  std::vector<std::pair<std::string, gpu::ProgramPool::Handle>> list_;
+  mutable std::vector<std::pair<std::string, gpu::ProgramPool::Handle>> list_;
+  mutable std::vector<std::pair<std::string, std::string>> deferred_;  // key, source
 };
 
 using gpu::ScopedPass;  // one pass on the timer for as long as the scope lives

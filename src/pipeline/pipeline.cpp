@@ -77,11 +77,15 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
       {"stripe_match.comp", radius + ad},
   };
   std::vector<ProgramVariant> out;
-  auto add = [&out](const char* key, const std::string& defines) {
+  auto add = [&out](const char* key, const std::string& defines, bool deferred = false) {
     const std::string file = std::string(key).substr(0, std::string(key).find('#'));
-    out.push_back({key, gpu::shaderSource(file, defines)});
+    out.push_back({key, gpu::shaderSource(file, defines), deferred});
   };
   for (const auto& [key, defines] : programs) add(key, defines);
+  // Video frames synthesise both patterns at once (GridStage::stripesBoth).
+  const std::string both = radius + ad + "#define BOTH_PATTERNS 1\n";
+  add("stripe_rowavg.comp#both", both, true);
+  add("stripe_match.comp#both", both, true);
   // What only some settings run is compiled only for them (each program costs start-up
   // time on every run): --background paper and the mosaic style.
   if (params.tone.background == Background::Paper) {
@@ -265,6 +269,12 @@ void Pipeline::stripePass(int pattern, int iterations, bool restartFlat, bool ma
   grid_.stripes(pattern, iterations, field_.field, restartFlat, masked ? &m : nullptr);
 }
 
+void Pipeline::stripePassesBoth(int iterations, bool restartFlat, bool masked) {
+  ensureTemporal();
+  const detail::RefineMask m = refineMask();
+  grid_.stripesBoth(iterations, field_.field, restartFlat, masked ? &m : nullptr);
+}
+
 void Pipeline::coarseStartPass() { grid_.coarseStart(field_.field, params_.coarseIterations); }
 
 void Pipeline::phaseSmoothPass(bool masked) {
@@ -385,8 +395,14 @@ cv::Mat Pipeline::process(const cv::Mat& bgr, const Motion* motion, bool video) 
   const bool coarse = !video && params_.coarseStart();
   if (coarse) coarseStartPass();
   const int n = warm ? params_.warmIterations : coarse ? params_.fineIterations : params_.iterations;
-  stripePass(0, n, !warm, warm);
-  stripePass(1, n, !warm, warm);
+  // Video frames synthesise both patterns at once: the same grid in half the dispatches
+  // (GridStage::stripesBoth); stills keep one pattern at a time, whose rows take half the
+  // memory.
+  if (video) stripePassesBoth(n, !warm, warm);
+  else {
+    stripePass(0, n, !warm, warm);
+    stripePass(1, n, !warm, warm);
+  }
   phaseSmoothPass(warm);
   if (video) refineReferencePass(warm);
   if (params_.enhanceDots) enhancePass();

@@ -63,6 +63,9 @@ enum class Stage {
 struct ProgramVariant {
   const char* key;     // "file.comp" or "file.comp#variant"
   std::string source;
+  // Compiled at its first use instead of with the pipeline: what only video frames run,
+  // so that a still does not pay for compiling it.
+  bool deferred = false;
 };
 std::vector<ProgramVariant> programVariants(const PipelineParams& params);
 
@@ -137,6 +140,9 @@ class Pipeline {
   // restartFlat: let flat windows restart from the hash (cold starts; see stripe_common.glsl).
   // masked: update only the pixels near blocks refinePass flagged (video warm frames).
   void stripePass(int pattern, int iterations, bool restartFlat = true, bool masked = false);
+  // stripePass(0, ...) then stripePass(1, ...), to the bit, in half the dispatches: what
+  // video frames run (allocates what a video frame has).
+  void stripePassesBoth(int iterations, bool restartFlat = true, bool masked = false);
   // params.phaseSmoothing passes of the phase-preserving 3 x 3 mean
   // (shaders/phase_smooth.comp); masked: only the pixels the masked stripePass updated.
   // Stills with PipelineParams::coarseStart: synthesis at half the resolution first, as the

@@ -161,6 +161,10 @@ class GridStage {
   void init(const gpu::Texture& features);
   // mask: update only the pixels near flagged blocks (video warm frames).
   void stripes(int pattern, int iterations, const gpu::Texture& field, bool restartFlat, const RefineMask* mask);
+  // Both patterns' `iterations` at once (video frames, split window): the same grid as
+  // stripes(0, ...) then stripes(1, ...), to the bit, in half the dispatches
+  // (stripe_rowavg.comp, BOTH_PATTERNS). The paper's window takes the two in turn.
+  void stripesBoth(int iterations, const gpu::Texture& field, bool restartFlat, const RefineMask* mask);
   void phaseSmooth(const gpu::Texture& field, const RefineMask* mask);
   // Coarse-to-fine start on stills (PipelineParams::coarseStart): the grid start taken to
   // half the resolution, `iterations` of each pattern synthesised there at d / 2 and r / 2,
@@ -186,6 +190,7 @@ class GridStage {
   cv::Mat startSeeds;
   gpu::Texture &seedsTmp, &gridTmp;  // shared scratch
   gpu::Texture prevGrid;  // video
+  gpu::Texture bothRows;  // video: both patterns' rows (stripesBoth)
   gpu::Texture marks;                    // intersections (mosaic, enhancement)
   gpu::Texture prime, enhanced, saved;   // enhancement: G', the result, G set aside
 
@@ -198,11 +203,12 @@ class GridStage {
   // One resolution's split-window synthesis: its programs, grid ping-pong, rows, field, size.
   struct Level {
     const gpu::ComputeProgram &rowAvg, &match;
-    gpu::Texture &grid, &tmp, &rows;
+    gpu::Texture &grid, &tmp, &rows;  // rows: both patterns' where the programs are BOTH_PATTERNS
     const gpu::Texture& field;
     int w, h;
     glm::ivec2 origin;  // the level's top-left pixel in the whole picture, at its resolution
   };
+  // pattern -1: both at once, with the BOTH_PATTERNS programs.
   void synthesise(const Level& level, int pattern, int iterations, bool restartFlat, const RefineMask* mask);
   void paperStripes(int pattern, int iterations, const gpu::Texture& field, bool restartFlat, const RefineMask* mask);
   void bindStripeCommon(const gpu::ComputeProgram& p, int pattern, const RefineMask* mask, glm::ivec2 at) const;
@@ -213,7 +219,9 @@ class GridStage {
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
   const gpu::Texture& scale_;
+  const Programs& programs_;
   const gpu::ComputeProgram &jfaInit_, &jfaStep_, &init_, &paper_, &rowAvg_, &match_, &smooth_;
+  const gpu::ComputeProgram *rowAvgBoth_ = nullptr, *matchBoth_ = nullptr;  // stripesBoth, at its first use
   // Compiled only for the settings that run them (null otherwise): the mosaic and the
   // enhancement.
   const gpu::ComputeProgram *intersections_ = nullptr, *enhancePrime_ = nullptr, *enhanceBlend_ = nullptr;

@@ -52,7 +52,7 @@ check "--start output begins at 0" test "$(fact "$OUT/from.mkv" pts | awk '{prin
 check "--warm-flow gpu: runs, 4 frames" test "$(fact "$OUT/gpuflow.mkv" video_frames)" = 4
 check "--warm-flow gpu: said, no cut" grep -q "0 scene cut(s), flow gpu" "$OUT/gpuflow.err"
 "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/autoflow.mkv" --frames 2 -y 2> "$OUT/autoflow.err"
-if "$HEDCUT" --gpu-info | grep -Eq "^renderer: .*(llvmpipe|softpipe|swrast|SwiftShader)"; then want=medium-full; else want=gpu; fi
+if "$HEDCUT" --gpu-info | grep -Eq "^renderer: .*(llvmpipe|softpipe|swrast|SwiftShader)"; then want=medium; else want=gpu; fi
 check "--warm-flow auto: $want on this renderer" grep -q "flow $want\$" "$OUT/autoflow.err"
 check "--gpu-info says auto's choice" grep -qx "warm flow (auto): $want" <<<"$("$HEDCUT" --gpu-info)"
 
