@@ -32,7 +32,7 @@ const std::string kDecodeThread = "hedcut-decode", kEncodeThread = "hedcut-encod
 
 struct FrameWork {
   video::DecodedFrame frame;
-  temporal::MotionEstimate motion;  // empty for the first frame and after a cut
+  temporal::MotionEstimate motion;  // empty for the first frame and after a cut; valid as 8-bit
   cv::Mat gray;                     // --warm-flow gpu: the frame the GPU thread's flow takes
   bool warm = false;
   bool write = true;                // false for warm-up frames
@@ -247,9 +247,11 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
             const auto f0 = clk::now();
             w.motion = motion.estimate(prevGray, gray);
             flowMs += std::chrono::duration<double, std::milli>(clk::now() - f0).count();
-            // The forward flow served the mask alone: the queue need not hold 8 bytes a
-            // pixel more for each frame waiting in it.
+            // The forward flow served the mask alone, and the mask is 0 or 1: the queue
+            // holds neither as floats for each frame waiting in it (docs/benchmarks.md,
+            // memory).
             w.motion.forward.release();
+            w.motion.valid.convertTo(w.motion.valid, CV_8U);
             validShare = w.motion.validFraction;
           }
           w.warm = !temporal::isSceneCut(prevGray, gray, validShare);
@@ -353,7 +355,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         m.validTexture = &gpuMotion->valid();
       } else if (w.warm) {
         m.backwardFlow = w.motion.backward;
-        m.valid = w.motion.valid;
+        w.motion.valid.convertTo(m.valid, CV_32F);
       }
       if (!w.warm) pipeline.dropPrevious();
       const cv::Mat out = pipeline.runFrame(w.frame.bgr, w.warm ? &m : nullptr);

@@ -36,7 +36,9 @@ GridStage::GridStage(const Programs& programs, const PipelineParams& params, gpu
 void GridStage::resize(int w, int h, bool temporal) {
   w_ = w;
   h_ = h;
-  gpu::ensureTexture(rows, w, h, GL_R16F);
+  // One pattern's rows (stills); video frames take both patterns' (bothRows) instead.
+  if (!temporal) gpu::ensureTexture(rows, w, h, GL_R16F);
+  else if (rows.id() != 0 && (rows.width() != w || rows.height() != h)) rows = gpu::Texture();
   // The full-resolution seeds are allocated by the first one-pixel flood (jfa): stills
   // flood coarser cells (Pipeline::floodCell), so there only the intersections' cells
   // (mosaics, the dot-shape enhancement) need them; cold video frames flood pixels.
@@ -151,6 +153,10 @@ void GridStage::stripes(int pattern, int iterations, const gpu::Texture& field, 
   if (params_.window == StripeWindow::Paper) {
     paperStripes(pattern, iterations, field, restartFlat, mask);
     return;
+  }
+  if (rows.id() == 0) {  // a video pipeline asked for one pattern alone
+    gpu::ensureTexture(rows, w_, h_, GL_R16F);
+    mirror(rows);
   }
   synthesise({rowAvg_, match_, grid, gridTmp, rows, field, w_, h_, origin}, pattern, iterations, restartFlat, mask);
 }
