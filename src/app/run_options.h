@@ -68,7 +68,9 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
                  "stills: the GPU memory in MiB a still may take (about 100 bytes a pixel); a larger still is drawn "
                  "in tiles")
       ->check(finite())->check(CLI::Range(64.0, 1048576.0))->capture_default_str();
-  app.add_flag("--timings", o.timings, "print each pass's time to stderr (per frame on average for video)");
+  app.add_flag("--timings", o.timings,
+               "print each pass's time to stderr (per frame on average for video, with its CPU time and every "
+               "thread's CPU by what it does)");
   app.add_option("--loglevel", o.logLevel, "what reaches stderr: quiet (nothing), error, warning (no progress), info")
       ->check(CLI::IsMember({"quiet", "error", "warning", "info"}))->capture_default_str();
   app.add_option("--warm-iterations", o.params.warmIterations, "video: stripe iterations from the warped previous grid")
