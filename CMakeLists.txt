@@ -77,6 +77,7 @@ add_library(hedcut_core STATIC
   src/pipeline/tiled.cpp
   src/pipeline/pass_util.cpp
   src/pipeline/tone_stage.cpp
+  src/pipeline/carry_stage.cpp
   src/pipeline/line_stage.cpp
   src/pipeline/field_stage.cpp
   src/pipeline/grid_stage.cpp

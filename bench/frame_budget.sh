@@ -7,7 +7,8 @@
 # --cores N runs everything under `taskset` on the first N cores.
 # Cases: face-720 (a close-up head, handheld, 720 x 528, 60 frames), dog-1080 (a face,
 # phone video, 1920 x 1080, 16 frames), street-720 (a static camera, pedestrians) and
-# pan-720 (a handheld pan), from the coherence suite's sources (bench/suite_clips.sh).
+# pan-720 (a handheld pan), from the coherence suite's sources (bench/suite_clips.sh), and
+# still-720 (a static shot: a still held for 40 frames, encoded as the others are).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -36,6 +37,7 @@ CASES=(
   "dog-1080|$DOG|--width 1920 --height 1080 --frames 16 --fps 30"
   "street-720|$VTEST|--width 720 --height 528 --frames 40 --fps 10"
   "pan-720|$OFFICE|--width 720 --height 528 --frames 36 --fps 30"
+  "still-720|$ROOT/clips/chelsea.png|--width 720 --height 528 --frames 40 --fps 25 --scale 2 --dx 0 --dy 0"
 )
 info=$("$H" --gpu-info)
 renderer=$(sed -n 's/^renderer: *//p' <<<"$info")
@@ -45,8 +47,11 @@ for entry in "${CASES[@]}"; do
   IFS='|' read -r name src args <<<"$entry"
   if [ -n "$ONLY" ] && [[ ",$ONLY," != *",$name,"* ]]; then continue; fi
   clip="$C/clips/budget-$name.mkv"
+  # A clip is cut from its footage; the static shot is a still held (make-clip's own frames).
+  video=--video
+  [[ "$src" == *.png ]] && video=
   # shellcheck disable=SC2086
-  [ -f "$clip" ] || "$MK" "$src" "$clip" --video --crf 18 $args >/dev/null
+  [ -f "$clip" ] || "$MK" "$src" "$clip" $video --crf 18 $args >/dev/null
   progs=("$H")
   [ -n "$BASE" ] && progs+=("$BASE")
   for prog in "${progs[@]}"; do
@@ -71,11 +76,14 @@ if th:
     wall = float(th.group(1))
     for g, ms in re.findall(r"(\S+) ([\d.]+) \(\d+ %\)", th.group(2)): threads[g] = float(ms)
 ref = re.search(r"refined ([\d.]+) %.*?(?:match ran on ([\d.]+) %, the row averages on ([\d.]+) %)?$", timed, re.M)
+carry = re.search(r"tone changed in ([\d.]+) %.*?computed ([\d.]+) %.*?(\d+) were kept whole", timed)
 print(json.dumps({"case": name, "run": label, "program": prog, "cores": cores, "frames": int(m.group(1)),
                   "fps": float(m.group(3)), "wall_s": float(t.group(1)), "cpu_s": float(t.group(2)) + float(t.group(3)),
                   "peak_rss_kib": int(t.group(4)), "flow": (re.search(r"flow (\S+)", m.group(4)) or [None, None])[1],
                   "passes_ms": passes, "thread_cpu_ms": threads, "timed_wall_ms": wall,
-                  "refined_pct": [float(x) for x in ref.groups() if x] if ref else None, "renderer": renderer}))
+                  "refined_pct": [float(x) for x in ref.groups() if x] if ref else None,
+                  "carry_pct_kept": [float(carry.group(1)), float(carry.group(2)), int(carry.group(3))] if carry else None,
+                  "renderer": renderer}))
 PY
     tail -1 "$OUTJ"
   done

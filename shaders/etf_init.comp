@@ -1,5 +1,6 @@
 #version 450
 #include "common.glsl"
+#include "carry_common.glsl"
 // Edge tangent flow start (Kang, Lee, Chui 2007): the Sobel gradient rotated by 90
 // degrees, normalised, with the gradient magnitude kept for the magnitude weight. The
 // image-wide maximum magnitude goes to an SSBO (positive floats order like their bits).
@@ -7,6 +8,10 @@ layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uLum;
 layout(rgba16f, binding = 0) uniform writeonly image2D uEtf;  // (tx, ty, |g|, 0)
 layout(std430, binding = 0) buffer MaxMag { uint maxMagBits; };
+// Each block's (16 x 16, a group's) largest magnitude, blocks in rows: a carry computes
+// only some blocks, and the frame's maximum is then taken over these, the carried blocks'
+// as they were last computed (pipeline/line_stage.cpp).
+layout(std430, binding = 1) writeonly buffer BlockMax { uint blockMaxBits[]; };
 shared uint groupMax;
 // Only the pixels of [x0, x1) x [y0, y1) add to the maximum (tiles, pipeline/tiled.cpp:
 // a core's, whose gradient is the whole picture's); x1 <= x0: every pixel.
@@ -26,7 +31,7 @@ layout(binding = 3) uniform sampler2D uValid;    // 1 where the flow is consiste
 uniform float uBlend;
 #endif
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 p = carryPixel();
   ivec2 size = imageSize(uEtf);
   if (gl_LocalInvocationIndex == 0u) groupMax = 0u;
   barrier();
@@ -63,5 +68,9 @@ void main() {
   // One image-wide atomic per workgroup instead of one per pixel: on llvmpipe at
   // 720 x 528 the pass took 12.5 ms with per-pixel atomics on the one word, 8.7 ms so.
   barrier();
-  if (gl_LocalInvocationIndex == 0u) atomicMax(maxMagBits, groupMax);
+  if (gl_LocalInvocationIndex == 0u) {
+    ivec2 b = carryBlock();
+    blockMaxBits[b.y * ((size.x + 15) / 16) + b.x] = groupMax;
+    if (uCarryListed == 0) atomicMax(maxMagBits, groupMax);
+  }
 }

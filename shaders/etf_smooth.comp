@@ -1,5 +1,6 @@
 #version 450
 #include "common.glsl"
+#include "carry_common.glsl"
 // One 1D pass of ETF smoothing (Kang et al. 2007, Eq. 1-4), applied along x then along y
 // per iteration (the authors' separable speed-up):
 //   t'(x) = normalise( sum_y phi(x,y) t(y) w_s w_m w_d ),
@@ -24,7 +25,7 @@ uniform ivec2 uDir;
 #endif
 uniform float uEta;
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 p = carryPixel();
   ivec2 size = imageSize(uDst);
   if (p.x >= size.x || p.y >= size.y) return;
   float inv = 1.0 / max(uintBitsToFloat(maxMagBits), 1e-6);

@@ -1,5 +1,6 @@
 #version 450
 #include "common.glsl"
+#include "carry_common.glsl"
 // The line map, antialiased: a pixel's white share is the share of its footprint on the
 // non-line side of the contour m = 0 of the FDoG margin (fdog_flow.comp). The contour is
 // taken as straight across the pixel, its direction from the central differences of m,
@@ -13,7 +14,7 @@ layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uMargin;  // (m, H), nearest
 layout(rg16f, binding = 0) uniform writeonly image2D uLines;
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 p = carryPixel();
   ivec2 size = imageSize(uLines);
   if (p.x >= size.x || p.y >= size.y) return;
   vec2 c = texel(uMargin, p).rg;

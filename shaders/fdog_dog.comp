@@ -1,5 +1,6 @@
 #version 450
 #include "common.glsl"
+#include "carry_common.glsl"
 // FDoG, first stage (Kang et al. 2007, Eq. 6-7): a 1D DoG across the flow, sampled on the
 // line through x along the gradient direction, f = G_sc - rho G_ss, ss = 1.6 sc. The
 // kernel, both Gaussians normalised and combined, comes from the CPU (Pipeline::
@@ -14,7 +15,7 @@ layout(r32f, binding = 0) uniform writeonly image2D uDog;
 #endif
 uniform float uKernel[HALF + 1];
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 p = carryPixel();
   ivec2 size = imageSize(uDog);
   if (p.x >= size.x || p.y >= size.y) return;
   vec2 t = texel(uEtf, p).xy;

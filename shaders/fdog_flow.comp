@@ -1,5 +1,6 @@
 #version 450
 #include "common.glsl"
+#include "carry_common.glsl"
 // FDoG, second stage (Kang et al. 2007, Eq. 8-9): accumulate the DoG response along the
 // flow curve through x (unit steps following the ETF both ways, flipping the tangent
 // where it reverses), weighted by G_sm, then threshold: a line where H < 0 and
@@ -28,7 +29,7 @@ layout(binding = 4) uniform sampler2D uValid;      // 1 where the flow is consis
 uniform int uWarm;
 uniform float uHysteresis;
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 p = carryPixel();
   ivec2 size = imageSize(uLines);
   if (p.x >= size.x || p.y >= size.y) return;
   vec2 inv = 1.0 / vec2(size);

@@ -1,5 +1,6 @@
 #version 450
 #include "common.glsl"
+#include "carry_common.glsl"
 // Feature pixels (§4.1): FDoG line pixels, plus isophote pixels where the tone map
 // quantised to q levels changes. An isophote pixel is marked on the darker side of the
 // boundary only, so isophotes are one pixel wide. Tangents come from the ETF; where the
@@ -18,7 +19,7 @@ int level(ivec2 q, ivec2 size) {
   return min(int(floor(T * float(uLevels))), uLevels - 1);
 }
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 p = carryPixel();
   ivec2 size = imageSize(uFeatures);
   if (p.x >= size.x || p.y >= size.y) return;
   float kind = 0.0;

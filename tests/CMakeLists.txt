@@ -17,11 +17,11 @@ gtest_discover_tests(hedcut-unit-tests DISCOVERY_TIMEOUT 60)
 # GPU tests: need an EGL context; each reports SKIP (exit 77) when none can be made.
 add_executable(hedcut-gpu-tests gpu/gpu_main.cpp gpu/test_stripes.cpp gpu/test_jfa.cpp gpu/test_tone.cpp
   gpu/test_pipeline.cpp gpu/test_quality.cpp gpu/test_temporal.cpp gpu/test_video_job.cpp gpu/test_svg.cpp
-  gpu/test_flow.cpp gpu/test_tiles.cpp)
+  gpu/test_flow.cpp gpu/test_tiles.cpp gpu/test_carry.cpp)
 target_link_libraries(hedcut-gpu-tests PRIVATE hedcut_internal OpenCVModules::imgcodecs GTest::gtest)
 target_compile_definitions(hedcut-gpu-tests PRIVATE ${HEDCUT_TEST_DATA_DEFS})
 foreach(suite GpuStripes GpuJfa GpuTone GpuPipeline GpuProgram GpuGolden GpuQuality GpuTemporal VideoJob GpuSvg GpuTiles
-        GpuFlow)
+        GpuFlow GpuCarry)
   add_test(NAME ${suite} COMMAND hedcut-gpu-tests --gtest_filter=${suite}.*)
   set_tests_properties(${suite} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endforeach()

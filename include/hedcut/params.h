@@ -153,6 +153,12 @@ struct PipelineParams {
   float edgeReach = 1.0f;
   int refreshPeriod = 128;       // video: each block of a kept grid is synthesised again once
                                  // in this many warm frames (0: never; refine_flags.comp)
+  // video: a warm frame's ETF, FDoG line map and feature map are computed again only near
+  // the 16 x 16 blocks where the tone map T moved by more than this many grey levels (of
+  // 255) at some pixel since they were last computed; the rest keep their results
+  // (pipeline/carry_stage.cpp). No feature changed: the MBA is not run again either.
+  // 0: every block, every frame.
+  float carryTolerance = 2.0f;
   // Output colours, 8-bit RGB: the ink and the paper. Black on white gives 8-bit gray
   // output; any other pair gives colour (stills and video).
   std::array<std::uint8_t, 3> ink{0, 0, 0};

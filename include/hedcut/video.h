@@ -119,6 +119,13 @@ struct VideoJobResult {
   // frames.
   double refinedShare = 0.0, matchedShare = 0.0, rowShare = 0.0;
   int64_t warmFrames = 0;
+  // With timings, on warm frames: the mean shares of 16 x 16 blocks whose tone changed and
+  // of those the line passes computed (the rest carried, PipelineParams::carryTolerance),
+  // and the frames that kept the last MBA lattice or computed every block because the
+  // gradient's maximum moved.
+  double carryChangedShare = 0.0, carryComputedShare = 0.0;
+  int64_t latticeKeptFrames = 0, carryRefusedFrames = 0;
+  int64_t keptFrames = 0;  // of those, kept whole: nothing changed or moved (a static shot)
 };
 
 // After each written frame: how far the job is.

@@ -248,7 +248,7 @@ static int runCli(int argc, char** argv) {
   const bool anyVideo = std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) { return !isStill(j.first); });
   const bool anyStill = std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) { return isStill(j.first); });
   for (const char* name : {"--crf", "--x264-preset", "--no-audio", "--joinable", "--start", "--frames", "--warmup", "--cold", "--warm-flow",
-                           "--warm-iterations", "--field-blend", "--refine-threshold", "--refresh-period",
+                           "--warm-iterations", "--field-blend", "--refine-threshold", "--refresh-period", "--carry-tolerance",
                            "--etf-warm-iterations", "--style-hysteresis", "--line-hysteresis"})
     if (!anyVideo && app.count(name) > 0)
       return fail(name, "applies to video only, and " + (batch ? std::string("every input") : inputs[0]) + " is a still image", 2);
@@ -433,6 +433,13 @@ static int runCli(int argc, char** argv) {
                    "on %.1f %%, the row averages on %.1f %%\n",
                    100.0 * r.refinedShare, static_cast<long long>(r.warmFrames), 100.0 * r.matchedShare,
                    100.0 * r.rowShare);
+    if (r.warmFrames > 0 && o.params.carryTolerance > 0.0f)
+      std::fprintf(stderr,
+                   "  the tone changed in %.1f %% of the 16 x 16 blocks; the line passes computed %.1f %% and carried "
+                   "the rest; %lld frames kept the MBA lattice, %lld computed every block (the gradient's maximum "
+                   "moved), %lld were kept whole (nothing changed or moved)\n",
+                   100.0 * r.carryChangedShare, 100.0 * r.carryComputedShare, static_cast<long long>(r.latticeKeptFrames),
+                   static_cast<long long>(r.carryRefusedFrames), static_cast<long long>(r.keptFrames));
     if (r.interrupted) {
       if (gLog >= LogLevel::Error)
         std::fprintf(stderr, "hedcut: interrupted: wrote %lld of %s frames to %s\n", static_cast<long long>(r.framesWritten),

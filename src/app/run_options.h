@@ -103,6 +103,12 @@ inline void addRunOptions(CLI::App& app, RunOptions& o) {
   app.add_option("--refresh-period", o.params.refreshPeriod,
                  "video: each block of the kept grid is synthesised again once in this many frames (0 = never)")
       ->check(CLI::Range(0, 100000))->capture_default_str();
+  app.add_option("--carry-tolerance", o.params.carryTolerance,
+                 "video: compute the edge tangent flow, line map and feature map of a warm frame again only near the "
+                 "16 x 16 blocks where the tone changed by more than this many grey levels (of 255) since they were "
+                 "last computed, and the rest keep their results; a frame where no block changed and nothing moved "
+                 "keeps the last picture whole (0 = every block, every frame)")
+      ->check(finite())->check(CLI::Range(0.0f, 64.0f))->capture_default_str();
   app.add_option("--warm-flow", o.video.warmFlow,
                  "video: the warm start's optical flow between the input frames: DIS at its medium preset with "
                  "patches searched down to full resolution (medium-full), the preset as it is (medium: down to "

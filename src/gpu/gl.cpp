@@ -231,6 +231,14 @@ void ComputeProgram::dispatch2D(int width, int height) const {
   checkGl(label_.c_str());
 }
 
+void ComputeProgram::dispatchGroups(int groupsX, int groupsY) const {
+  use();
+  glDispatchCompute(static_cast<GLuint>(groupsX), static_cast<GLuint>(groupsY), 1);
+  glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT |
+                  GL_SHADER_STORAGE_BARRIER_BIT | GL_TEXTURE_UPDATE_BARRIER_BIT | GL_COMMAND_BARRIER_BIT);
+  checkGl(label_.c_str());
+}
+
 void ComputeProgram::dispatchIndirect(const Buffer& args, GLintptr offset) const {
   use();
   glBindBuffer(GL_DISPATCH_INDIRECT_BUFFER, args.id());

@@ -163,6 +163,8 @@ class ComputeProgram {
   // Dispatches enough 16x16 groups to cover width x height and inserts the barrier the
   // next pass needs (image and texture fetch).
   void dispatch2D(int width, int height) const;
+  // groupsX x groupsY work groups, whatever their size (a pass that maps groups to a list).
+  void dispatchGroups(int groupsX, int groupsY = 1) const;
   // Dispatches the group counts that `args` holds at byte `offset` (x, y, z, as a pass
   // on the GPU wrote them), with the same barrier.
   void dispatchIndirect(const Buffer& args, GLintptr offset = 0) const;

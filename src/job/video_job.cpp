@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <future>
 #include <optional>
@@ -356,6 +357,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       } else if (w.warm) {
         m.backwardFlow = w.motion.backward;
         w.motion.valid.convertTo(m.valid, CV_32F);
+        m.largest = w.motion.largest;
       }
       if (!w.warm) pipeline.dropPrevious();
       const cv::Mat out = pipeline.runFrame(w.frame.bgr, w.warm ? &m : nullptr);
@@ -364,6 +366,12 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         result.refinedShare += s.flagged;
         result.matchedShare += s.matched;
         result.rowShare += s.rows;
+        const detail::CarryShares c = pipeline.carryShares();
+        result.carryChangedShare += c.changed;
+        result.carryComputedShare += c.computed;
+        result.latticeKeptFrames += c.latticeKept ? 1 : 0;
+        result.carryRefusedFrames += c.refused ? 1 : 0;
+        result.keptFrames += c.frameKept ? 1 : 0;
         ++result.warmFrames;
       }
       // The first frame (cold) and the second (the first warm one) include the driver's
@@ -395,7 +403,8 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
     }
     result.framesWritten = done;
     if (result.warmFrames > 0)
-      for (double* s : {&result.refinedShare, &result.matchedShare, &result.rowShare})
+      for (double* s : {&result.refinedShare, &result.matchedShare, &result.rowShare, &result.carryChangedShare,
+                        &result.carryComputedShare})
         *s /= static_cast<double>(result.warmFrames);
     if (opt.timings && framesRun > 0) {
       const bool later = framesRun > 2;

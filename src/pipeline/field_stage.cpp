@@ -44,7 +44,8 @@ void FieldStage::resize(int w, int h, bool temporal) {
   gpu::ensureTexture(prevTensor, w, h, GL_RGBA16F);
 }
 
-void FieldStage::features(const gpu::Texture& lines, const gpu::Texture& tone, const gpu::Texture& etf) {
+void FieldStage::features(const gpu::Texture& lines, const gpu::Texture& tone, const gpu::Texture& etf,
+                          const CarryBlocks* carry, int margin) {
   ScopedPass pass(timer_, "features");
   features_.set("uLevels", params_.isophoteLevels);
   features_.set("uUseLines", 1);
@@ -52,7 +53,7 @@ void FieldStage::features(const gpu::Texture& lines, const gpu::Texture& tone, c
   features_.sample("uTone", tone);
   features_.sample("uEtf", etf);
   features_.image("uFeatures", featureMap, GL_WRITE_ONLY);
-  features_.dispatch2D(w_, h_);
+  dispatchCarried(features_, carry, margin, w_, h_);
 }
 
 void FieldStage::visitFeatures(const cv::Rect& region, const std::function<void(int, int, float, float)>& f) const {
@@ -74,8 +75,11 @@ void FieldStage::visitFeatures(const cv::Rect& region, const std::function<void(
   }
 }
 
-void FieldStage::start() {
+void FieldStage::start(bool keepLattice) {
   if (fixedLattice) return;  // a tile: the whole picture's lattice (finish())
+  // The same feature pixels give the same lattice: the last one, still uploaded, serves.
+  keepLattice_ = keepLattice && lattice;
+  if (keepLattice_) return;
   // §4.2 on the CPU, as in the paper: structure tensors (tx^2, tx ty, ty^2) at the
   // feature pixels, scanned in raster order so the result is deterministic.
   ScopedPass pass(timer_, "mba");
@@ -91,14 +95,19 @@ void FieldStage::start() {
 
 void FieldStage::finish() {
   ScopedPass pass(timer_, "field");
-  if (!fixedLattice && !mbaJob_.valid()) throw gpu::GlError("field: finish without start");
-  const core::MbaLattice m = fixedLattice ? *fixedLattice : mbaJob_.get();
-  std::vector<float> flat(static_cast<size_t>(m.cols) * m.rows * 4, 0.0f);
-  for (size_t i = 0; i < m.phi.size(); ++i)
-    for (int c = 0; c < 3; ++c) flat[i * 4 + static_cast<size_t>(c)] = m.phi[i][static_cast<size_t>(c)];
-  gpu::ensureTexture(lattice, m.cols, m.rows, GL_RGBA32F);
-  lattice.upload(flat.data(), 4);
-  eval_.set("uCell", m.cell);
+  if (keepLattice_) {
+    keepLattice_ = false;
+  } else {
+    if (!fixedLattice && !mbaJob_.valid()) throw gpu::GlError("field: finish without start");
+    const core::MbaLattice m = fixedLattice ? *fixedLattice : mbaJob_.get();
+    std::vector<float> flat(static_cast<size_t>(m.cols) * m.rows * 4, 0.0f);
+    for (size_t i = 0; i < m.phi.size(); ++i)
+      for (int c = 0; c < 3; ++c) flat[i * 4 + static_cast<size_t>(c)] = m.phi[i][static_cast<size_t>(c)];
+    gpu::ensureTexture(lattice, m.cols, m.rows, GL_RGBA32F);
+    lattice.upload(flat.data(), 4);
+    latticeCell_ = m.cell;
+  }
+  eval_.set("uCell", latticeCell_);
   eval_.set("uOrigin", origin);
   eval_.sample("uLattice", lattice);
   eval_.set("uWriteTensor", tensor.width() == w_ && tensor.height() == h_ ? 1 : 0);

@@ -55,15 +55,16 @@ std::vector<float> halfPixelGaussian(float sigma) {
 }
 
 void separable(const gpu::ComputeProgram& xProg, const gpu::ComputeProgram& yProg, const gpu::Texture& src,
-               const gpu::Texture& tmp, const gpu::Texture& dst, int width, int height) {
+               const gpu::Texture& tmp, const gpu::Texture& dst, int width, int height, const CarryBlocks* carry,
+               int marginX, int marginY) {
   xProg.set("uDir", glm::ivec2(1, 0));
   xProg.sample("uSrc", src);
   xProg.image("uDst", tmp, GL_WRITE_ONLY);
-  xProg.dispatch2D(width, height);
+  dispatchCarried(xProg, carry, marginX, width, height);
   yProg.set("uDir", glm::ivec2(0, 1));
   yProg.sample("uSrc", tmp);
   yProg.image("uDst", dst, GL_WRITE_ONLY);
-  yProg.dispatch2D(width, height);
+  dispatchCarried(yProg, carry, marginY, width, height);
 }
 
 void bindWindowScale(const gpu::ComputeProgram& prog, const PipelineParams& params, const gpu::Texture& scaleTone) {

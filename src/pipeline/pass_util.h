@@ -26,6 +26,32 @@ struct RefineShares {
   double flagged = 0.0, matched = 0.0, rows = 0.0;
 };
 
+// Per warm frame: the shares of carry blocks whose T changed and of those the line passes
+// computed (the changed ones with the widest pass's margin, the DoG's), whether the MBA
+// kept the last lattice, and whether the ETF refused the carry (its gradient maximum moved).
+struct CarryShares {
+  double changed = 1.0, computed = 1.0;
+  bool latticeKept = false, refused = false;
+  bool frameKept = false;  // no block changed and nothing moved: the last picture stands
+};
+
+// Video warm frames carry the line passes' results where the tone map did not change
+// (CarryStage, carry_common.glsl): which 16 x 16 blocks changed, out of how many; a pass
+// given none computes every block.
+class CarryStage;
+struct CarryBlocks {
+  const CarryStage& stage;
+  int changed, total;
+};
+constexpr int kCarryBlock = 16;  // a carry block's side: the line passes' work group
+// How many blocks a footprint of r px (Chebyshev) reaches past its own: a block k >= 1
+// blocks from another is (k - 1) x 16 + 1 px from it at least. Margins add up in blocks
+// (each pass's region, rounded to blocks, is what the next pass reads past).
+inline int carryBlocks(int radiusPx) { return (radiusPx + kCarryBlock - 1) / kCarryBlock; }
+// Runs `prog`, a pass that includes carry_common.glsl, over a width x height frame: every
+// block without a carry, else the blocks up to `margin` blocks from a changed one.
+void dispatchCarried(const gpu::ComputeProgram& prog, const CarryBlocks* carry, int margin, int width, int height);
+
 // Every program of programVariants(params), compiled once, or taken from the programs an
 // earlier pipeline on this context gave back (gpu/program_pool.h). Stages look theirs up
 // by key when they are made, never per pass; a deferred one is compiled at its first
@@ -59,9 +85,11 @@ std::vector<float> normalisedHalf(std::vector<float> w);
 std::vector<float> halfPixelGaussian(float sigma);
 
 // A separable pass over a width x height frame: `xProg` along x from src into tmp, then
-// `yProg` along y from tmp into dst (each samples uSrc and writes uDst).
+// `yProg` along y from tmp into dst (each samples uSrc and writes uDst). With a carry
+// (programs that include carry_common.glsl), each half runs the blocks of its margin.
 void separable(const gpu::ComputeProgram& xProg, const gpu::ComputeProgram& yProg, const gpu::Texture& src,
-               const gpu::Texture& tmp, const gpu::Texture& dst, int width, int height);
+               const gpu::Texture& tmp, const gpu::Texture& dst, int width, int height,
+               const CarryBlocks* carry = nullptr, int marginX = 0, int marginY = 0);  // margins in blocks
 
 // Tone-adaptive spacing (scale_common.glsl): the window-scale map and its range, bound
 // where `prog` reads them; nothing when the spacing is fixed (the shaders then have no

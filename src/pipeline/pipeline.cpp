@@ -14,6 +14,11 @@ namespace {
 
 // --auto-levels on video: the weight of each frame's own levels against those so far.
 constexpr float kLevelsFollow = 0.1f;
+// A warm frame none of whose carry blocks changed, and whose flow moves no pixel by this
+// much, keeps the last frame's grid and picture whole (a static shot): on a still held
+// for 40 frames (encoded at CRF 18), DIS's largest vector was 0.014 to 0.045 px on all
+// but two frames.
+constexpr float kStaticMotion = 0.1f;
 
 int channelsOf(GLenum fmt) {
   switch (fmt) {
@@ -86,6 +91,7 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   const std::string both = radius + ad + "#define BOTH_PATTERNS 1\n";
   add("stripe_rowavg.comp#both", both, true);
   add("stripe_match.comp#both", both, true);
+  add("carry_detect.comp", "", true);  // video frames (CarryStage)
   // What only some settings run is compiled only for them (each program costs start-up
   // time on every run): --background paper and the mosaic style.
   if (params.tone.background == Background::Paper) {
@@ -125,7 +131,8 @@ Pipeline::Pipeline(const PipelineParams& params)
       field_(programs_, params_, timer_),
       grid_(programs_, params_, timer_, tone_.spacing, shared_),
       warm_(programs_, params_, timer_, tone_.spacing),
-      render_(programs_, params_, timer_, tone_.spacing) {
+      render_(programs_, params_, timer_, tone_.spacing),
+      carry_(programs_, params_, timer_) {
   if (params_.style == Style::Mosaic) mosaic_.emplace(programs_, params_, timer_);
   // Asked once: resize() checks every frame against it.
   glGetIntegerv(GL_MAX_TEXTURE_SIZE, &maxTextureSize_);
@@ -146,6 +153,7 @@ void Pipeline::resize(int w, int h) {
   field_.resize(w, h, temporal_);
   grid_.resize(w, h, temporal_);
   if (temporal_) warm_.resize(w, h);
+  if (temporal_ && params_.carryTolerance > 0.0f) carry_.resize(w, h);
   render_.resize(w, h, temporal_);
   if (mosaic_) mosaic_->resize(w, h);
 }
@@ -235,22 +243,37 @@ void Pipeline::tonePass() { tone_.run(levels_); }
 
 void Pipeline::etfPass(int iterations, bool warm) {
   const detail::FrameMotion m = frameMotion();
-  lines_.etf(tone_.tone, iterations < 0 ? params_.etf.iterations : iterations, warm ? &m : nullptr);
+  const int n = iterations < 0 ? params_.etf.iterations : iterations;
+  carryEtfIterations_ = n;
+  if (lines_.etf(tone_.tone, n, warm ? &m : nullptr, carryNow_)) return;
+  // The largest gradient moved since the carried blocks were computed: every block again,
+  // and every block's reference this frame's T.
+  carryBlocks_.emplace(carry_.detect(tone_.tone, true));
+  carryNow_ = nullptr;
+  carryShares_.refused = true;
+  lines_.etf(tone_.tone, n, warm ? &m : nullptr, nullptr);
 }
 
 void Pipeline::lineMapPass(bool warm) {
   const detail::FrameMotion m = frameMotion();
-  lines_.lineMap(tone_.lum, warm ? &m : nullptr);
+  lines_.lineMap(tone_.lum, warm ? &m : nullptr, carryNow_, carryEtfIterations_);
 }
 
-void Pipeline::featurePass() { field_.features(lines_.lines, tone_.tone, lines_.etfMap); }
+void Pipeline::featurePass() {
+  field_.features(lines_.lines, tone_.tone, lines_.etfMap, carryNow_, lines_.lineReach(carryEtfIterations_));
+}
 
 void Pipeline::fieldPass() {
   fieldStart();
   fieldFinish();
 }
 
-void Pipeline::fieldStart() { field_.start(); }
+void Pipeline::fieldStart() {
+  // No block changed: the same feature map, so the same lattice.
+  const bool keep = carryNow_ && carryNow_->changed == 0;
+  carryShares_.latticeKept = keep;
+  field_.start(keep);
+}
 
 void Pipeline::fieldFinish() { field_.finish(); }
 
@@ -364,7 +387,28 @@ cv::Mat Pipeline::process(const cv::Mat& bgr, const Motion* motion, bool video) 
     levels_ = warm ? core::blend(levels_, now, kLevelsFollow) : now;
   }
   tonePass();
-  etfPass(warm ? params_.etf.warmIterations : params_.etf.iterations, warm);
+  // Video: the line passes run again only near the blocks whose T changed (CarryStage);
+  // cold frames compute every block, and every block's reference takes their T.
+  carryShares_ = {};
+  carryNow_ = nullptr;
+  if (video && params_.carryTolerance > 0.0f) {
+    ensureTemporal();
+    carryBlocks_.emplace(carry_.detect(tone_.tone, !warm));
+    if (warm) carryNow_ = &*carryBlocks_;
+    carryShares_.changed = static_cast<double>(carryBlocks_->changed) / static_cast<double>(std::max(carryBlocks_->total, 1));
+  }
+  const int etfIterations = warm ? params_.etf.warmIterations : params_.etf.iterations;
+  etfPass(etfIterations, warm);  // may refuse the carry
+  if (carryNow_) carryShares_.computed = carry_.computedShare(lines_.dogMargin(etfIterations));
+  if (carryNow_ && carryNow_->changed == 0 && motion->largest >= 0.0f && motion->largest < kStaticMotion && !mosaic_) {
+    // Nothing to draw again: the line passes ran on no block, and the grid, the field and
+    // the picture of the last frame are this one's (the kept state stays as it is). On
+    // video this is what coherence asks of a static shot, and it costs the tone and the
+    // flow alone.
+    carryNow_ = nullptr;
+    carryShares_.frameKept = true;
+    return download(Stage::Output);
+  }
   lineMapPass(warm);
   featurePass();
   fieldStart();
@@ -405,6 +449,7 @@ cv::Mat Pipeline::process(const cv::Mat& bgr, const Motion* motion, bool video) 
   }
   phaseSmoothPass(warm);
   if (video) refineReferencePass(warm);
+  carryNow_ = nullptr;  // the passes called on their own compute every block
   if (params_.enhanceDots) enhancePass();
   if (mosaic_) {
     // The tiles take the input's colours: neither the tone's background nor the hedcut

@@ -102,6 +102,9 @@ class Pipeline {
     cv::Mat valid;
     const gpu::Texture* backwardTexture = nullptr;
     const gpu::Texture* validTexture = nullptr;
+    // The largest |backward flow| over the frame, px; < 0: not known, and the frame is
+    // never kept whole (below).
+    float largest = -1.0f;
   };
   cv::Mat runFrame(const cv::Mat& bgr, const Motion* motion);
   // Forgets the kept frame, so the next runFrame starts cold (a scene cut).
@@ -168,6 +171,8 @@ class Pipeline {
   void refineReferencePass(bool masked);
   // The shares of blocks the last refinePass flagged, and that the masked passes ran on.
   detail::RefineShares refineShares() const;
+  // The last video frame's carry of the line passes (CarryStage; PipelineParams::carryTolerance).
+  detail::CarryShares carryShares() const { return carryShares_; }
   void keepForNextFrame();
 
   // After run(): the hedcut drawn again at width x height (the input's aspect; any size
@@ -250,6 +255,13 @@ class Pipeline {
   detail::GridStage grid_;
   detail::WarmStage warm_;
   detail::RenderStage render_;
+  detail::CarryStage carry_;
+  // This video frame's carried blocks (null: every block computed), and the ETF's
+  // iterations, which the line map's margins follow.
+  std::optional<detail::CarryBlocks> carryBlocks_;
+  const detail::CarryBlocks* carryNow_ = nullptr;
+  int carryEtfIterations_ = 0;
+  detail::CarryShares carryShares_;
   std::optional<detail::MosaicStage> mosaic_;  // the mosaic style only
   core::Levels levels_;  // --auto-levels: the frame's, smoothed over a clip
   std::optional<core::Levels> fixedLevels_;  // tiles: the whole picture's (setFixedLevels)

@@ -6,6 +6,7 @@
 // only when `temporal` is asked for.
 //
 //   ToneStage    upload, luminance, tone map T (§6)
+//   CarryStage   video: the blocks of T that changed, whose line passes run again
 //   LineStage    edge tangent flow and the FDoG line map (Kang et al. 2007; §3, §4.1)
 //   FieldStage   feature pixels, MBA and the feature vector field (§4.1, §4.2)
 //   GridStage    jump flooding, grid start, stripe synthesis, phase smoothing (§5), the
@@ -40,6 +41,10 @@ struct RefineMask {
   const gpu::Buffer& rowBlocks;
   const gpu::Buffer& matchBlocks;
 };
+
+// How far the frame's largest gradient may move, relative to it, before carried ETF blocks,
+// whose magnitude weights were relative to the old one, are computed again: every block.
+constexpr float kCarryGradientDrift = 0.1f;
 
 class ToneStage {
  public:
@@ -78,6 +83,42 @@ struct SharedScratch {
   gpu::Texture rgba, rg;
 };
 
+// Video: compares each frame's T with a reference, block by block (carry_detect.comp). A
+// block whose T moved by more than the tolerance at any pixel counts as changed, and its
+// reference takes this frame's T; the others keep the T their line results were computed
+// from, which stays within the tolerance of every frame since.
+class CarryStage {
+ public:
+  CarryStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer);
+  void resize(int w, int h);  // video only
+  // reset: every block counts as changed (a cold frame, or a carry the ETF refused).
+  CarryBlocks detect(const gpu::Texture& tone, bool reset);
+  // The blocks of the last detect() up to `margin` blocks from a changed one, packed
+  // x | y << 16 for carry_common.glsl, uploaded once a frame for each margin asked.
+  struct List {
+    const gpu::Buffer& blocks;
+    int count;
+  };
+  List list(int margin) const;
+  // The share of the last detect()'s blocks that a pass of this margin computes.
+  double computedShare(int margin) const;
+
+  gpu::Texture ref;
+
+ private:
+  const PipelineParams& params_;
+  gpu::PassTimer& timer_;
+  const gpu::ComputeProgram& detect_;
+  gpu::Buffer changed_;
+  std::vector<std::uint32_t> hostChanged_;
+  std::vector<int> hostDist_;  // Chebyshev distance in blocks to the nearest changed one
+  // By margin: the list's buffer and count, and the frame it was made for.
+  mutable std::vector<gpu::Buffer> lists_;
+  mutable std::vector<int> listCount_, listFrame_;
+  int frame_ = 0;
+  int w_ = 0, h_ = 0, bx_ = 0, by_ = 0;
+};
+
 class LineStage {
  public:
   // dog: the tone stage's scratch (the DoG lives from its pass to the next only).
@@ -85,9 +126,23 @@ class LineStage {
             gpu::Texture& dog);
   void resize(int w, int h, bool temporal);
   // warm: start from this frame's gradient blended with the previous frame's flow.
-  void etf(const gpu::Texture& tone, int iterations, const FrameMotion* warm);
+  // carry: compute only the blocks near a changed one. Returns false, having computed
+  // only the start, when the frame's largest gradient, which every block's magnitude
+  // weight is relative to, moved by more than kCarryGradientDrift since the carried
+  // blocks were computed: the caller then runs it again with every block.
+  bool etf(const gpu::Texture& tone, int iterations, const FrameMotion* warm, const CarryBlocks* carry = nullptr);
   // warm: threshold with hysteresis against the previous frame's line map.
-  void lineMap(const gpu::Texture& lum, const FrameMotion* warm);
+  // carry: compute only the blocks near those the ETF (of `etfIterations`) changed.
+  void lineMap(const gpu::Texture& lum, const FrameMotion* warm, const CarryBlocks* carry = nullptr,
+               int etfIterations = 0);
+  // How many blocks from a changed one the ETF of `iterations`, and the line map after it,
+  // can change: where the carried passes' final outputs are computed again.
+  int etfReach(int iterations) const;
+  int lineReach(int etfIterations) const;
+  // The widest margin of the line map's passes, in blocks: the DoG's, read along the flow
+  // curves of the margin map that the antialiasing reads a pixel round.
+  int dogMargin(int etfIterations) const;
+  int flowSteps() const;  // U, the flow curve's steps each way (fdog_flow.comp)
   void keep();
   // The largest gradient magnitude of the ETF's start over `region` (this frame's
   // pixels): the ETF's magnitude weight is relative to the image-wide maximum, which
@@ -95,6 +150,9 @@ class LineStage {
   float gradientMax(const gpu::Texture& tone, const cv::Rect& region);
 
   gpu::Texture etfMap, lines;
+  // Video: the ETF's start and the map between iterations, so that etfMap holds only
+  // final results (a carried block keeps its own; stills smooth in etfMap itself).
+  gpu::Texture etfStart;
   // > 0: the ETF's magnitude weight takes this maximum instead of the frame's own (tiles).
   float fixedGradientMax = 0.0f;
   gpu::Texture &etfTmp, &dog, &lineMargin;  // shared scratch
@@ -103,23 +161,30 @@ class LineStage {
  private:
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
-  // The ETF's start (etf_init.comp, `init` with its variant's own uniforms set) into etfMap,
+  // The ETF's start (etf_init.comp, `init` with its variant's own uniforms set) into `out`,
   // the largest gradient over maxRegion (all of it when empty) into maxMag_.
-  void start(const gpu::ComputeProgram& init, const gpu::Texture& tone, glm::ivec4 maxRegion);
+  void start(const gpu::ComputeProgram& init, const gpu::Texture& out, const gpu::Texture& tone, glm::ivec4 maxRegion,
+             const CarryBlocks* carry = nullptr, int margin = 0);
 
   const gpu::ComputeProgram &etfInit_, &etfInitWarm_, &etfSmooth_, &etfSmoothFirst_, &etfSmoothY_, &dog_, &flow_, &aa_;
-  gpu::Buffer maxMag_;
+  gpu::Buffer maxMag_, blockMax_;
+  std::vector<std::uint32_t> hostBlockMax_;
   int w_ = 0, h_ = 0;
+  bool temporal_ = false;
+  float carriedMax_ = 0.0f;  // video: the largest gradient when every block was last computed
 };
 
 class FieldStage {
  public:
   FieldStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer);
   void resize(int w, int h, bool temporal);
-  void features(const gpu::Texture& lines, const gpu::Texture& tone, const gpu::Texture& etf);
+  // carry: compute only the blocks up to `margin` blocks from a changed one.
+  void features(const gpu::Texture& lines, const gpu::Texture& tone, const gpu::Texture& etf,
+                const CarryBlocks* carry = nullptr, int margin = 0);
   // Reads the feature pixels back and starts the MBA on a worker thread; finish() waits
-  // for it and evaluates the field on the GPU.
-  void start();
+  // for it and evaluates the field on the GPU. keepLattice (video, when no block of the
+  // feature map changed): the last lattice is evaluated again, the MBA skipped.
+  void start(bool keepLattice = false);
   void finish();
   void keep();
   size_t featureCount() const { return featureCount_; }
@@ -140,6 +205,8 @@ class FieldStage {
   gpu::PassTimer& timer_;
   const gpu::ComputeProgram &features_, &eval_;
   std::future<core::MbaLattice> mbaJob_;
+  bool keepLattice_ = false;  // this frame's start() kept the last lattice
+  float latticeCell_ = 0.0f;  // the uploaded lattice's cell, px
   size_t featureCount_ = 0;
   int w_ = 0, h_ = 0;
 };

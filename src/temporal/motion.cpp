@@ -137,7 +137,17 @@ MotionEstimate MotionEstimator::estimate(const cv::Mat& prevGray, const cv::Mat&
   }
   m.valid = consistencyMask(m.backward, m.forward, outsideReach_);
   m.validFraction = cv::mean(m.valid)[0];
+  m.largest = largestMotion(m.backward);
   return m;
+}
+
+float largestMotion(const cv::Mat& flow) {
+  float best = 0.0f;
+  for (int y = 0; y < flow.rows; ++y) {
+    const cv::Vec2f* row = flow.ptr<cv::Vec2f>(y);
+    for (int x = 0; x < flow.cols; ++x) best = std::max(best, row[x][0] * row[x][0] + row[x][1] * row[x][1]);
+  }
+  return std::sqrt(best);
 }
 
 bool isSceneCut(const cv::Mat& prevGray, const cv::Mat& curGray, double validFraction, double histogramThreshold,

@@ -17,7 +17,11 @@ struct MotionEstimate {
   cv::Mat backward;       // CV_32FC2: current frame -> previous (what the warp samples)
   cv::Mat valid;          // CV_32FC1: 1 where backward and forward agree, else 0
   double validFraction = 0.0;
+  float largest = 0.0f;   // the largest |backward| over the frame, px
 };
+
+// The largest length of a CV_32FC2 flow's vectors, px.
+float largestMotion(const cv::Mat& flow);
 
 // Occlusion test of Lai et al. 2018 on the backward flow B and the forward flow F
 // sampled where B points: valid where |B + F(p + B)|^2 <= 0.01 (|B|^2 + |F(p + B)|^2) + 0.5.

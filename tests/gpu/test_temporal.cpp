@@ -126,7 +126,9 @@ double medianAngleDeg(const cv::Mat& a, const cv::Mat& b) {
 // would not.
 TEST(GpuTemporal, WarmEtfContinuesThePreviousFlow) {
   const cv::Mat frame = pannedFrames(1)[0];
+  // Every block computed: the same frame again would carry the cold ETF (GpuCarry).
   PipelineParams params;
+  params.carryTolerance = 0.0f;
   Pipeline p(params);
   p.runFrame(frame, nullptr);  // cold: 3 iterations, kept
   const cv::Mat converged = p.download(Stage::Etf);
@@ -144,7 +146,7 @@ TEST(GpuTemporal, WarmEtfContinuesThePreviousFlow) {
   EXPECT_LT(warmErr, 3.0);
   // The blend is the ETF's own weight (PipelineParams::etfBlend), not the field's: at 0 the
   // warm frame's one iteration starts from this frame's gradients alone, as from scratch.
-  PipelineParams unblended;
+  PipelineParams unblended = params;
   unblended.etfBlend = 0.0f;
   Pipeline q(unblended);
   q.runFrame(frame, nullptr);
