@@ -3,8 +3,8 @@
 // (carry_detect.comp, pipeline/carry_stage.cpp): each such pass then runs one work group
 // (16 x 16, a block) for each block of a list, those within its margin of a changed block,
 // and the others keep what they hold. Listing them rather than returning early in the
-// others: on llvmpipe a group that returns at once still cost about 3 us, a third of the
-// FDoG's time when a fifth of the blocks worked (docs/benchmarks.md).
+// others: on llvmpipe a group that returns at once still costs a good part of a working
+// one's time (docs/video.md, item 12).
 // uCarryListed 0: the groups cover the frame as gl_GlobalInvocationID does.
 layout(std430, binding = 6) readonly buffer CarryList { uint carryBlocks[]; };  // x | y << 16
 uniform int uCarryListed;

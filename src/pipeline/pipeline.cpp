@@ -15,9 +15,9 @@ namespace {
 // --auto-levels on video: the weight of each frame's own levels against those so far.
 constexpr float kLevelsFollow = 0.1f;
 // A warm frame none of whose carry blocks changed, and whose flow moves no pixel by this
-// much, keeps the last frame's grid and picture whole (a static shot): on a still held
-// for 40 frames (encoded at CRF 18), DIS's largest vector was 0.014 to 0.045 px on all
-// but two frames.
+// much, keeps the last frame's grid and picture whole (a static shot): well above DIS's
+// largest vector between the frames of a still held and encoded (docs/video.md, item 12),
+// and well below a motion that would move the grid visibly.
 constexpr float kStaticMotion = 0.1f;
 
 int channelsOf(GLenum fmt) {
