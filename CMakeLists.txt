@@ -69,6 +69,7 @@ add_library(hedcut_core STATIC
   src/core/grid_math.cpp
   src/core/mba.cpp
   src/core/levels.cpp
+  src/core/params.cpp
   src/gpu/context.cpp
   src/gpu/program_pool.cpp
   src/gpu/gl.cpp
@@ -224,7 +225,7 @@ foreach(h image video options)
 endforeach()
 target_link_libraries(hedcut-fuzz-image PRIVATE hedcut_files)
 target_link_libraries(hedcut-fuzz-video PRIVATE hedcut_video)
-target_link_libraries(hedcut-fuzz-options PRIVATE hedcut_files CLI11::CLI11)
+target_link_libraries(hedcut-fuzz-options PRIVATE hedcut_core hedcut_files CLI11::CLI11)
 target_compile_definitions(hedcut-fuzz-options PRIVATE HEDCUT_VERSION="${PROJECT_VERSION}")
 add_custom_target(fuzzers DEPENDS ${HEDCUT_FUZZ_TARGETS})
 

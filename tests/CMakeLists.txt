@@ -9,7 +9,7 @@ set(HEDCUT_TEST_DATA_DEFS
 # Unit tests: no GL needed.
 add_executable(hedcut-unit-tests
   unit/test_grid_math.cpp unit/test_mba.cpp unit/test_image_io.cpp unit/test_metrics.cpp unit/test_vector.cpp
-  unit/test_tiles.cpp)
+  unit/test_tiles.cpp unit/test_options.cpp)
 target_link_libraries(hedcut-unit-tests PRIVATE hedcut_internal OpenCVModules::imgcodecs GTest::gtest_main)
 target_compile_definitions(hedcut-unit-tests PRIVATE ${HEDCUT_TEST_DATA_DEFS})
 gtest_discover_tests(hedcut-unit-tests DISCOVERY_TIMEOUT 60)
@@ -30,6 +30,9 @@ endforeach()
 add_test(NAME CliErrors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_errors.sh $<TARGET_FILE:hedcut>
          ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
 set_tests_properties(CliErrors PROPERTIES TIMEOUT 300)
+add_test(NAME OptionTable COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_option_table.sh $<TARGET_FILE:hedcut>
+         ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/option-table ${PROJECT_SOURCE_DIR})
+set_tests_properties(OptionTable PROPERTIES TIMEOUT 300)
 add_test(NAME CliRun COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_run.sh $<TARGET_FILE:hedcut>
          ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/cli-run)
 set_tests_properties(CliRun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

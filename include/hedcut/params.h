@@ -4,6 +4,8 @@
 // the line drawing. Filled with designated initialisers; never global.
 #include <array>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 namespace hedcut {
 
@@ -189,6 +191,25 @@ struct PipelineParams {
   // ripple at period d).
   float toneFitSigma() const { return static_cast<float>(spacing) * 0.5f; }
 };
+
+// The range a numeric parameter takes, by its name in PipelineParams ("spacing",
+// "tone.gamma"): what validate() checks, and what the command line's option for it takes.
+struct ParamRange {
+  const char* field;
+  double lo, hi;
+};
+const std::vector<ParamRange>& paramRanges();
+// The range of `field`; throws std::out_of_range for a name paramRanges() lacks.
+const ParamRange& paramRange(const char* field);
+
+// A parameter that cannot be used: its name (as in paramRanges) and why.
+struct ParamError {
+  std::string field, reason;
+};
+// Every parameter out of its range or not finite, and the combinations that cannot go
+// together; empty when `p` can be drawn. Pipeline, Stylizer and convertVideo refuse
+// parameters that give any (std::invalid_argument, naming the first).
+std::vector<ParamError> validate(const PipelineParams& p);
 
 // The spacing that puts `dotsAcross` dots across the shorter side of a width x height
 // picture, within the spacings the pipeline takes (2 to 64 px): a 200-px thumbnail and a

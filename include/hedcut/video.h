@@ -147,10 +147,16 @@ struct VideoJobCallbacks {
       makeWriter;
 };
 
-// Opens options.input, checks it (size limits, --start), makes a headless GPU context on
-// this thread and runs the loop (its GPU work on this thread). Throws hedcut::PathError
-// (path() names the file) for bad input or output, and hedcut::GpuUnavailable when no GPU
-// context can be made or the GPU fails (hedcut/errors.h).
+// The options that cannot be used, by their names here ("warmFlow", "maxFrames"): an
+// unknown flow or mask, a frame count, start or warm-up out of range; empty when none.
+// (hedcut::validate(PipelineParams) checks the parameters.)
+std::vector<ParamError> validate(const VideoJobOptions& options);
+
+// Opens options.input, checks it (size limits, the start; validate() for both the options
+// and the parameters), makes a headless GPU context on this thread and runs the loop (its
+// GPU work on this thread). Throws hedcut::PathError (path() names the file) for bad input
+// or output or options, and hedcut::GpuUnavailable when no GPU context can be made or the
+// GPU fails (hedcut/errors.h).
 VideoJobResult convertVideo(const VideoJobOptions& options, const PipelineParams& params,
                             const std::atomic<bool>& stop, const VideoJobCallbacks& callbacks = {});
 

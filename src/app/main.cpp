@@ -167,7 +167,10 @@ static int runCli(int argc, char** argv) {
                "for dark tone, feature lines on top). Runs on the GPU through headless EGL + OpenGL 4.5; video\n"
                "frames are warm-started from the previous frame's grid warped by optical flow.",
                "hedcut"};
-  hedcut::app::addRunOptions(app, o);
+  const std::vector<hedcut::app::BoundOption> bound = hedcut::app::addRunOptions(app, o);
+  bool helpMarkdown = false;
+  app.add_flag("--help-markdown", helpMarkdown,
+               "print the options as a Markdown table (the README's is made from it), then exit");
 
   const auto metricsCommand = hedcut::app::addMetricsCommand(app);
   const auto diffCommand = hedcut::app::addDiffCommand(app);
@@ -190,6 +193,18 @@ static int runCli(int argc, char** argv) {
   if (vopt.quiet && gLog > LogLevel::Warning) gLog = LogLevel::Warning;
   vopt.quiet = gLog < LogLevel::Info;
 
+  if (helpMarkdown) {
+    std::fputs(hedcut::app::optionsMarkdown(bound).c_str(), stdout);
+    return 0;
+  }
+  // The library's own check, in its terms, told by the option the table binds to the
+  // field (the options' checks take the same ranges, so this is a backstop).
+  for (const auto& e : hedcut::validate(params)) {
+    std::string name = e.field;
+    for (const auto& b : bound)
+      if (b.field && e.field == b.field) name = b.option->get_name(false, false);
+    return fail(name, e.reason, 2);
+  }
   for (const auto& cmd : {metricsCommand, diffCommand, planCommand, runSegmentCommand, joinCommand})
     if (const int rc = guarded(input, cmd); rc >= 0) return rc;
   if (gpuInfo) return guarded(input, [&]() -> int {
@@ -247,14 +262,15 @@ static int runCli(int argc, char** argv) {
   // batch: when no input is of the kind they apply to).
   const bool anyVideo = std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) { return !isStill(j.first); });
   const bool anyStill = std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) { return isStill(j.first); });
-  for (const char* name : {"--crf", "--x264-preset", "--no-audio", "--joinable", "--start", "--frames", "--warmup", "--cold", "--warm-flow",
-                           "--warm-iterations", "--field-blend", "--refine-threshold", "--refresh-period", "--carry-tolerance",
-                           "--etf-warm-iterations", "--style-hysteresis", "--line-hysteresis"})
-    if (!anyVideo && app.count(name) > 0)
+  // What each option applies to is its row's (app/option_table.h).
+  for (const auto& b : bound) {
+    if (b.option->count() == 0) continue;
+    const std::string name = b.option->get_name(false, false);
+    if (b.applies == hedcut::app::kVideo && !anyVideo)
       return fail(name, "applies to video only, and " + (batch ? std::string("every input") : inputs[0]) + " is a still image", 2);
-  for (const char* name : {"--gpu-tile", "--gpu-memory"})
-    if (!anyStill && app.count(name) > 0)
+    if (b.applies == hedcut::app::kStill && !anyStill)
       return fail(name, "applies to stills only, and " + (batch ? std::string("every input") : inputs[0]) + " is a video", 2);
+  }
   // The output size and the plotter's options, against the outputs they apply to.
   const bool anyVector = std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) { return isVectorPath(j.second); });
   const bool sizeGiven = o.size.width > 0 || o.size.height > 0 || o.size.dpi > 0 || !o.size.printSize.empty();
@@ -262,8 +278,9 @@ static int runCli(int argc, char** argv) {
   auto sizeOption = [&]() -> std::string {
     return o.size.width > 0 ? "--width" : o.size.height > 0 ? "--height" : !o.size.printSize.empty() ? "--print-size" : "--dpi";
   };
-  for (const char* name : {"--plot-order", "--dot-style", "--pen-width"})
-    if (!anyVector && app.count(name) > 0) return fail(name, "applies to SVG and PDF output only", 2);
+  for (const auto& b : bound)
+    if (b.applies == hedcut::app::kVector && b.option->count() > 0 && !anyVector)
+      return fail(b.option->get_name(false, false), "applies to SVG and PDF output only", 2);
   if ((o.dotStyle == "spiral" || o.dotStyle == "hatch") && o.size.penWidth.empty())
     return fail("--dot-style", o.dotStyle + " draws dots with a pen: give its width (--pen-width)", 2);
   if (sizeGiven && anyVideo && std::any_of(jobs.begin(), jobs.end(), [&](const auto& j) {

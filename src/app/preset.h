@@ -52,39 +52,9 @@ class JsonPreset : public CLI::Config {
   }
 };
 
-// The settings hedcut-preview changes, as a preset that `hedcut --preset` reads back to
-// the same parameters.
-// A float as the shortest decimal that reads back to it (0.99, not 0.9900000095367432).
-inline double shortest(float v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::stod(std::string(buf, r.ptr));
-}
-
-inline nlohmann::json presetJson(const PipelineParams& p) {
-  nlohmann::json j = {{"spacing", p.spacing},          {"radius", p.radius},
-                      {"iterations", p.iterations},    {"coarse-iterations", p.coarseIterations},
-                      {"fine-iterations", p.fineIterations},      {"isophotes", p.isophoteLevels},
-                      {"smax-rel", shortest(p.sMaxRelative)},    {"delta", shortest(p.delta)},
-                      {"tone-sigma", shortest(p.toneSigma)},     {"seed", p.seed},
-                      {"no-lines", !p.drawLines},      {"etf-iterations", p.etf.iterations},
-                      {"fdog-tau", shortest(p.fdog.tau)},        {"mba-cell", p.mbaFinestCell},
-                      {"line-scale", shortest(p.lineScale)}};
-  if (p.sMax >= 0.0f) j["smax"] = shortest(p.sMax);  // an absolute s_max, when one was set
-  if (p.style == Style::Mosaic) {
-    j["style"] = "mosaic";
-    j["tile-gap"] = shortest(p.tileGap);
-  }
-  if (p.tone.contrast != 1.0f) j["contrast"] = shortest(p.tone.contrast);
-  if (p.tone.gamma != 1.0f) j["gamma"] = shortest(p.tone.gamma);
-  if (p.tone.autoLevels) j["auto-levels"] = true;
-  if (p.tone.background == Background::Paper) j["background"] = "paper";
-  if (!p.grayOutput()) {
-    j["ink"] = colourText(p.ink);
-    j["paper"] = colourText(p.paper);
-  }
-  return j;
-}
+// The settings of `p` as a preset that `hedcut --preset` reads back to the same
+// parameters: every pipeline option whose value differs from its default (pipelineRows()).
+inline nlohmann::json presetJson(const PipelineParams& p) { return presetOf(p, pipelineRows()); }
 
 // CLI11 words a preset key that names no option as an INI error; says it as ours.
 inline std::string presetErrorText(const std::string& what) {

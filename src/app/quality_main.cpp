@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   app.add_option("inputs", inputs, "input images")->required();
   std::string dotMapDir;
   app.add_option("--dot-map-dir", dotMapDir, "write each input's measured dots, coloured by deviation, as a PNG here");
-  hedcut::app::addPipelineOptions(app, params);
+  hedcut::app::addPipelineOptions(app, params, hedcut::app::kStill);  // stills: no video options
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -50,6 +50,22 @@ using Downstream = std::variant<Rendered, AudioPacket>;
 
 }  // namespace
 
+std::vector<ParamError> validate(const VideoJobOptions& opt) {
+  std::vector<ParamError> errors;
+  const auto known = [](const std::vector<std::string>& all, const std::string& v) {
+    return std::find(all.begin(), all.end(), v) != all.end();
+  };
+  if (!known(kWarmFlows, opt.warmFlow)) errors.push_back({"warmFlow", "\"" + opt.warmFlow + "\" is not a flow hedcut knows"});
+  if (!known(kWarmMasks, opt.warmMask)) errors.push_back({"warmMask", "\"" + opt.warmMask + "\" is not inverse or flows"});
+  if (opt.maxFrames == 0 || opt.maxFrames < -1) errors.push_back({"maxFrames", "a count of frames, or -1 for all"});
+  if (!std::isfinite(opt.startSeconds) || opt.startSeconds < 0.0)
+    errors.push_back({"startSeconds", "not a time from the start, in seconds"});
+  if (opt.warmupFrames < 0) errors.push_back({"warmupFrames", "a count of frames"});
+  if (opt.crf < 0 || opt.crf > 51) errors.push_back({"crf", std::to_string(opt.crf) + " is not in 0 to 51"});
+  if (opt.maxPixels == 0) errors.push_back({"maxPixels", "no frame could be read"});
+  return errors;
+}
+
 void checkVideoJob(const VideoJobOptions& opt, const video::VideoInfo& info) {
   const std::string size = std::to_string(info.width) + "x" + std::to_string(info.height);
   if (static_cast<std::uint64_t>(info.width) * static_cast<std::uint64_t>(info.height) > opt.maxPixels)
@@ -57,14 +73,9 @@ void checkVideoJob(const VideoJobOptions& opt, const video::VideoInfo& info) {
                                            " pixels a frame (--max-pixels)");
   if (const std::string why = gpu::textureLimitReason(info.width, info.height, opt.maxTextureSize); !why.empty())
     throw video::VideoError(opt.input, why);
-  // (The CLI checks these as it parses; a library caller may pass any string.)
-  const auto known = [](const std::vector<std::string>& all, const std::string& v) {
-    return std::find(all.begin(), all.end(), v) != all.end();
-  };
-  if (!known(kWarmFlows, opt.warmFlow))
-    throw video::VideoError(opt.input, "--warm-flow \"" + opt.warmFlow + "\" is not a flow hedcut knows");
-  if (!known(kWarmMasks, opt.warmMask))
-    throw video::VideoError(opt.input, "--warm-mask \"" + opt.warmMask + "\" is not inverse or flows");
+  // (The CLI checks these as it parses; a library caller may pass anything.)
+  if (const auto errors = validate(opt); !errors.empty())
+    throw video::VideoError(opt.input, errors.front().field + ": " + errors.front().reason);
   if (opt.startSeconds > 0.0 && info.durationSeconds > 0.0 && opt.startSeconds >= info.durationSeconds) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "--start %.3g s is past the end of the clip (duration %.3g s)", opt.startSeconds,

@@ -123,8 +123,18 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   return out;
 }
 
+namespace {
+// Parameters that cannot be drawn are refused before any program is made from them (a
+// spacing of 0 would divide by it in the shaders' generated sources).
+const PipelineParams& usable(const PipelineParams& p) {
+  if (const auto errors = validate(p); !errors.empty())
+    throw std::invalid_argument("PipelineParams: " + errors.front().field + ": " + errors.front().reason);
+  return p;
+}
+}  // namespace
+
 Pipeline::Pipeline(const PipelineParams& params)
-    : params_(params),
+    : params_(usable(params)),
       programs_(params_),
       tone_(programs_, params_, timer_),
       lines_(programs_, params_, timer_, shared_, tone_.scratch),

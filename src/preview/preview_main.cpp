@@ -199,7 +199,7 @@ int main(int argc, char** argv) {
                  "where the p key saves the settings as a JSON preset (hedcut --preset FILE loads it); with "
                  "--screenshot, given explicitly, the starting settings are saved there too")
       ->capture_default_str();
-  app::addPipelineOptions(app, params);
+  app::addPipelineOptions(app, params, app::kStill);  // a still: no video options
   app::addPresetOption(app);
   try {
     app.parse(argc, argv);

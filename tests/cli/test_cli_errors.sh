@@ -105,7 +105,7 @@ expect 2 "^hedcut: error: --gpu-tile: cannot be used here: --debug-dir" "$CLIPS/
 expect 2 "^hedcut: error: --gpu-tile: cannot be used here: the mosaic style" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gpu-tile 200 --style mosaic
 expect 2 "^hedcut: error: --gpu-tile: cannot be used here: a larger output size" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gpu-tile 200 --width 900
 expect 2 "^hedcut: error: --gpu-tile: applies to stills only" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --gpu-tile 200
-expect 2 "^hedcut: error: --gpu-tile: Value 8 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gpu-tile 8
+expect 2 "^hedcut: error: --gpu-tile: not 0 or 16 to 1048576: 8" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gpu-tile 8
 
 # Video limits before any allocation or GPU work.
 expect 1 "^hedcut: error: $CLIPS/city.mp4: 320x180 exceeds the limit of 1000 pixels a frame \(--max-pixels\)" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --max-pixels 1000

@@ -500,3 +500,16 @@ TEST(GpuPipeline, MosaicTilesDoNotOverlapAndTakeTheInputsColours) {
   EXPECT_GT(borders, static_cast<int>(cells.size()));
   EXPECT_LE(touching, borders / 100);  // at most 1 %
 }
+
+// A library caller's parameters are checked before any program is made from them.
+TEST(GpuPipeline, RefusesParametersItCannotDraw) {
+  try {
+    Pipeline p(PipelineParams{.spacing = 0});
+    FAIL() << "a spacing of 0 was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "PipelineParams: spacing: 0 is not in 2 to 64");
+  }
+  PipelineParams nan;
+  nan.toneSigma = std::nanf("");
+  EXPECT_THROW(Pipeline{nan}, std::invalid_argument);
+}

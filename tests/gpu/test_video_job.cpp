@@ -207,12 +207,13 @@ TEST(VideoJob, TimingsAccountTheThreadsCpuByWhatTheyDo) {
 }
 
 // A library caller's warmFlow and warmMask are strings: one the job does not know is
-// refused with the option named, before a frame is read or an output made.
+// refused with the field named in the library's terms (not the CLI's option), before a
+// frame is read or an output made.
 TEST(VideoJob, AnUnknownFlowOrMaskIsRefusedBeforeAnyWork) {
   (void)test::context();
   const std::string in = testClip(4);
-  for (const auto& [flow, mask, named] : {std::tuple<const char*, const char*, const char*>{"dis", "inverse", "--warm-flow"},
-                                          {"medium-full", "both", "--warm-mask"}}) {
+  for (const auto& [flow, mask, named] : {std::tuple<const char*, const char*, const char*>{"dis", "inverse", "warmFlow: "},
+                                          {"medium-full", "both", "warmMask: "}}) {
     const std::string out = freshOutput(in, std::string("unknown-") + mask);
     job::VideoJobOptions o = options(in, out);
     o.warmFlow = flow;

@@ -1,0 +1,208 @@
+#pragma once
+// The option table's machinery: an option is one row, which binds it to CLI11 (its names,
+// type, check, default and help, written once there), says which inputs and outputs it
+// applies to, and, for the pipeline's options, gives its value in a preset. From the
+// rows come every program's bindings (options.h: the pipeline's; run_options.h: the main
+// command's), the refusal of an option given where it does nothing (main.cpp), the preset
+// writer (preset.h; CLI11's config reads presets back through the same bindings) and
+// `hedcut --help-markdown`, which the README's option table is made from.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <charconv>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace hedcut::app {
+
+// What an option applies to. An option of one kind given where no input (or output) is of
+// that kind is refused rather than silently ignored.
+enum Applies : unsigned {
+  kAll = 0,         // every conversion
+  kStill = 1u,      // still images in
+  kVideo = 2u,      // video in
+  kVector = 4u,     // SVG or PDF out
+};
+
+inline std::string appliesText(unsigned a) {
+  switch (a) {
+    case kStill: return "stills";
+    case kVideo: return "video";
+    case kVector: return "SVG, PDF";
+    default: return "all";
+  }
+}
+
+// A float as the shortest decimal that reads back to it (0.99, not 0.9900000095367432).
+inline double shortest(float v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::stod(std::string(buf, r.ptr));
+}
+
+// An option's value as a preset holds it: numbers, true/false, or the text the option
+// takes (enums by name, colours as #rrggbb); null where it is unset.
+inline nlohmann::json presetValue(bool v) { return v; }
+inline nlohmann::json presetValue(float v) { return shortest(v); }
+inline nlohmann::json presetValue(double v) { return v; }
+inline nlohmann::json presetValue(const std::string& v) { return v; }
+template <class T>
+  requires std::is_integral_v<T>
+nlohmann::json presetValue(T v) {
+  return v;
+}
+// An enum by the name its option's transformer maps to it.
+template <class E>
+  requires std::is_enum_v<E>
+nlohmann::json enumName(E v, const std::map<std::string, E>& names) {
+  for (const auto& [name, e] : names)
+    if (e == v) return name;
+  return nullptr;
+}
+
+// One row for the options of a `Target` (PipelineParams, or the main command's RunOptions).
+template <class Target>
+struct OptionRow {
+  const char* field = nullptr;  // the member's name where the library names it (validate()), or null
+  unsigned applies = kAll;
+  // Adds the option to `app`, bound to its member of `t`.
+  std::function<CLI::Option*(CLI::App&, Target&)> bind;
+  // Its value in a preset; empty: the option goes into no preset.
+  std::function<nlohmann::json(const Target&)> value;
+};
+
+// A row whose option binds the member `get(t)` returns (`bind(app, member)` adds it), its
+// value in presets by presetValue; `field` is the member's name as the library's
+// validate() names it.
+template <class Target, class Get, class Bind>
+OptionRow<Target> row(const char* field, unsigned applies, Get get, Bind bind) {
+  return {field, applies, [get, bind](CLI::App& app, Target& t) { return bind(app, get(t)); },
+          [get](const Target& t) { return presetValue(get(t)); }};
+}
+
+// The same for an option that goes into no preset.
+template <class Target, class Get, class Bind>
+OptionRow<Target> plainRow(unsigned applies, Get get, Bind bind) {
+  return {nullptr, applies, [get, bind](CLI::App& app, Target& t) { return bind(app, get(t)); }, {}};
+}
+
+// The same with the value in a preset taken by `value(member)` (null: none).
+template <class Target, class Get, class Bind, class Value>
+OptionRow<Target> rowValued(const char* field, unsigned applies, Get get, Bind bind, Value value) {
+  return {field, applies, [get, bind](CLI::App& app, Target& t) { return bind(app, get(t)); },
+          [get, value](const Target& t) { return nlohmann::json(value(get(t))); }};
+}
+
+// An option as bound to a program: CLI11's, with its row's applies-to and field.
+struct BoundOption {
+  CLI::Option* option;
+  unsigned applies;
+  const char* field = nullptr;
+};
+
+// The long name CLI11 knows an option by, without dashes ("spacing", "no-lines").
+inline std::string longName(const CLI::Option& o) {
+  return o.get_lnames().empty() ? o.get_name() : o.get_lnames().front();
+}
+
+// Binds the rows that apply to any of `kinds` (kAll rows always).
+template <class Target>
+std::vector<BoundOption> bindRows(CLI::App& app, Target& t, const std::vector<OptionRow<Target>>& rows,
+                                  unsigned kinds) {
+  std::vector<BoundOption> out;
+  for (const auto& r : rows)
+    if (r.applies == kAll || (r.applies & kinds) != 0) out.push_back({r.bind(app, t), r.applies, r.field});
+  return out;
+}
+
+// The preset of `t`: every preset-able option whose value differs from its default's, by
+// long name.
+template <class Target>
+nlohmann::json presetOf(const Target& t, const std::vector<OptionRow<Target>>& rows) {
+  const Target defaults{};
+  CLI::App scratch;
+  Target bound{};
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& r : rows) {
+    if (!r.value) continue;
+    const nlohmann::json v = r.value(t);
+    if (v.is_null() || v == r.value(defaults)) continue;
+    j[longName(*r.bind(scratch, bound))] = v;
+  }
+  return j;
+}
+
+// An option's type and values as `--help-markdown` shows them, from CLI11's type name:
+// "INT:INT in [2 - 64]" is INT, 2 to 64; an enum's "ENUM:value in {keep->0,paper->1} OR
+// {0,1}" is keep, paper; "TEXT:{auto,frames}" is auto, frames.
+struct TypeText {
+  std::string type, values;
+  std::map<std::string, std::string> enumNames;  // the enum's value's text -> its name
+};
+inline TypeText typeText(const std::string& t) {
+  TypeText out;
+  const size_t colon = t.find(':');
+  out.type = t.substr(0, colon);
+  if (colon == std::string::npos) return out;
+  const std::string rest = t.substr(colon + 1);
+  if (const size_t in = rest.find(" in ["); in != std::string::npos) {
+    const size_t dash = rest.find(" - ", in), close = rest.find(']', in);
+    if (dash != std::string::npos && close != std::string::npos)
+      out.values = rest.substr(in + 5, dash - in - 5) + " to " + rest.substr(dash + 3, close - dash - 3);
+    return out;
+  }
+  const size_t open = rest.find('{'), close = rest.find('}');
+  if (open == std::string::npos || close == std::string::npos) {
+    if (out.type == "TEXT") out.type = rest;  // a named kind: COLOUR, MIN,MAX
+    else out.values = rest;                    // a check's own words: "0 or 16 to 1048576"
+    return out;
+  }
+  std::string list = rest.substr(open + 1, close - open - 1), shown;
+  for (size_t at = 0; at <= list.size();) {
+    size_t comma = list.find(',', at);
+    if (comma == std::string::npos) comma = list.size();
+    std::string item = list.substr(at, comma - at);
+    if (const size_t arrow = item.find("->"); arrow != std::string::npos) {
+      out.enumNames[item.substr(arrow + 2)] = item.substr(0, arrow);
+      item = item.substr(0, arrow);
+    }
+    shown += (shown.empty() ? "" : ", ") + item;
+    at = comma + 1;
+  }
+  out.values = shown;
+  if (!out.enumNames.empty()) out.type = "NAME";
+  return out;
+}
+
+// The bound options as a Markdown table (`hedcut --help-markdown`): names and type,
+// values, default, what it applies to, help. Hidden options (no group) are left out.
+inline std::string optionsMarkdown(const std::vector<BoundOption>& options) {
+  auto cell = [](std::string s) {
+    for (size_t at = s.find('|'); at != std::string::npos; at = s.find('|', at + 2)) s.replace(at, 1, "\\|");
+    return s;
+  };
+  std::string out =
+      "| option | values | default | applies to | what it does |\n| --- | --- | --- | --- | --- |\n";
+  for (const auto& b : options) {
+    const CLI::Option& o = *b.option;
+    if (o.get_group().empty()) continue;
+    std::string names;
+    for (const std::string& n : o.get_snames()) names += (names.empty() ? "-" : ", -") + n;
+    for (const std::string& n : o.get_lnames()) names += (names.empty() ? "--" : ", --") + n;
+    if (names.empty()) names = o.get_name();  // a positional
+    const TypeText t = typeText(o.get_type_name());
+    if (o.get_type_size() != 0 && !t.type.empty()) names += " " + t.type;
+    std::string def = o.get_default_str();
+    if (auto it = t.enumNames.find(def); it != t.enumNames.end()) def = it->second;
+    out += "| `" + cell(names) + "` | " + cell(t.values) + " | " + cell(def) + " | " + appliesText(b.applies) + " | " +
+           cell(o.get_description()) + " |\n";
+  }
+  return out;
+}
+
+}  // namespace hedcut::app
