@@ -3,9 +3,8 @@
 
 // Texel q of a texture bound with nearest filtering; q must lie inside it. The value is
 // texelFetch(s, q, 0)'s, but on llvmpipe a lookup at normalised coordinates can cost
-// far less (measured at 720 x 528, 16 r32f lookups a pixel: 3 ms against 6-10 ms for
-// texelFetch; in the jump-flooding step the two cost the same), and on a GPU both are
-// one texture read.
+// far less (docs/benchmarks.md, "texture paths on llvmpipe"; in the jump-flooding step
+// the two cost the same), and on a GPU both are one texture read.
 // The reciprocal of the size is the same for every lookup of a texture, so the compiler
 // computes it once instead of dividing per lookup.
 vec4 texel(sampler2D s, ivec2 q) { return textureLod(s, (vec2(q) + 0.5) * (1.0 / vec2(textureSize(s, 0))), 0.0); }

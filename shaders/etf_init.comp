@@ -65,8 +65,8 @@ void main() {
                    (all(greaterThanEqual(p, uMaxRegion.xy)) && all(lessThan(p, uMaxRegion.zw)));
     if (counted) atomicMax(groupMax, floatBitsToUint(mag));
   }
-  // One image-wide atomic per workgroup instead of one per pixel: on llvmpipe at
-  // 720 x 528 the pass took 12.5 ms with per-pixel atomics on the one word, 8.7 ms so.
+  // One image-wide atomic per workgroup instead of one per pixel: on llvmpipe the
+  // per-pixel atomics on the one word made the pass markedly slower.
   barrier();
   if (gl_LocalInvocationIndex == 0u) {
     ivec2 b = carryBlock();

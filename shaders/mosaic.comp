@@ -30,7 +30,7 @@ void main() {
     // to spare. The bound runs a quarter pixel past the cell's edge midpoints: the edges
     // of pixel-seeded cells are jagged by half a pixel, and the strict bound shrank every
     // tile well below sqrt(N) - s (GpuPipeline.MosaicTilesDoNotOverlapAndTakeTheInputsColours
-    // counts the borders where tiles touch: 0.8 % with this, 4 % with half a pixel).
+    // counts the borders where tiles touch, far fewer with this than with half a pixel).
     float half_ = max(min(0.5 * (sqrt(n) - uGap), uintBitsToFloat(inscribed[idx]) + 0.25 - 0.5 * uGap), 0.0);
     vec2 t = texel(uField, ivec2(s)).xy;
     vec2 nrm = vec2(-t.y, t.x);

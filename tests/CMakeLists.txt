@@ -12,7 +12,7 @@ add_executable(hedcut-unit-tests
   unit/test_tiles.cpp unit/test_options.cpp)
 target_link_libraries(hedcut-unit-tests PRIVATE hedcut_internal OpenCVModules::imgcodecs GTest::gtest_main)
 target_compile_definitions(hedcut-unit-tests PRIVATE ${HEDCUT_TEST_DATA_DEFS})
-gtest_discover_tests(hedcut-unit-tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(hedcut-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fast)
 
 # GPU tests: need an EGL context; each reports SKIP (exit 77) when none can be made.
 add_executable(hedcut-gpu-tests gpu/gpu_main.cpp gpu/test_stripes.cpp gpu/test_jfa.cpp gpu/test_tone.cpp
@@ -20,34 +20,42 @@ add_executable(hedcut-gpu-tests gpu/gpu_main.cpp gpu/test_stripes.cpp gpu/test_j
   gpu/test_flow.cpp gpu/test_tiles.cpp gpu/test_carry.cpp)
 target_link_libraries(hedcut-gpu-tests PRIVATE hedcut_internal OpenCVModules::imgcodecs GTest::gtest)
 target_compile_definitions(hedcut-gpu-tests PRIVATE ${HEDCUT_TEST_DATA_DEFS})
-foreach(suite GpuStripes GpuJfa GpuTone GpuPipeline GpuProgram GpuGolden GpuQuality GpuTemporal VideoJob GpuSvg GpuTiles
-        GpuFlow GpuCarry)
+# Each suite is a CTest test of its own (a mistyped name selects nothing, which fails:
+# gpu_main.cpp); GpuSuitesListed fails when the binary has a suite this list lacks. A
+# suite with a test skipped (rsvg-convert missing) is reported skipped, not passed.
+set(HEDCUT_GPU_SUITES GpuStripes GpuJfa GpuTone GpuPipeline GpuProgram GpuGolden GpuQuality GpuTemporal VideoJob GpuSvg
+    GpuTiles GpuFlow GpuCarry)
+foreach(suite ${HEDCUT_GPU_SUITES})
   add_test(NAME ${suite} COMMAND hedcut-gpu-tests --gtest_filter=${suite}.*)
-  set_tests_properties(${suite} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  set_tests_properties(${suite} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS gpu
+                       SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endforeach()
+add_test(NAME GpuSuitesListed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gpu/check_suites.sh $<TARGET_FILE:hedcut-gpu-tests>
+         ${HEDCUT_GPU_SUITES})
+set_tests_properties(GpuSuitesListed PROPERTIES LABELS fast TIMEOUT 60)
 
 # The command line: bad input and options give one clear line and the right exit code.
 add_test(NAME CliErrors COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_errors.sh $<TARGET_FILE:hedcut>
          ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
-set_tests_properties(CliErrors PROPERTIES TIMEOUT 300)
+set_tests_properties(CliErrors PROPERTIES LABELS "fast" TIMEOUT 300)
 add_test(NAME OptionTable COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_option_table.sh $<TARGET_FILE:hedcut>
          ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/option-table ${PROJECT_SOURCE_DIR})
-set_tests_properties(OptionTable PROPERTIES TIMEOUT 300)
+set_tests_properties(OptionTable PROPERTIES LABELS "fast" TIMEOUT 300)
 add_test(NAME CliRun COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_run.sh $<TARGET_FILE:hedcut>
          ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/cli-run)
-set_tests_properties(CliRun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(CliRun PROPERTIES LABELS "gpu" SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # The installed package: install into a temporary prefix, build examples/convert
 # against it, run it. Exit 77 without a GPU.
 add_test(NAME InstalledPackage COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install.sh ${PROJECT_BINARY_DIR}
          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:hedcut> ${CMAKE_CURRENT_BINARY_DIR}/install-out)
-set_tests_properties(InstalledPackage PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(InstalledPackage PROPERTIES LABELS "slow" SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # hedcut-preview under an Xvfb server the test starts: its screenshot against the CLI's
 # output. Exit 77 without Xvfb or a GL context for a window.
 add_test(NAME Preview COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/preview/test_preview.sh $<TARGET_FILE:hedcut-preview>
          $<TARGET_FILE:hedcut> ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/preview-out)
-set_tests_properties(Preview PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(Preview PROPERTIES LABELS "gpu" SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 # Makes clips with known motion for the video tests.
 add_executable(hedcut-make-clip tools/make_clip.cpp)
@@ -60,28 +68,28 @@ target_link_libraries(hedcut-probe PRIVATE hedcut_video)
 add_test(NAME VideoCli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/video/test_video_cli.sh $<TARGET_FILE:hedcut>
          $<TARGET_FILE:hedcut-make-clip> $<TARGET_FILE:hedcut-probe> ${PROJECT_SOURCE_DIR}/clips
          ${CMAKE_CURRENT_SOURCE_DIR}/golden ${CMAKE_CURRENT_BINARY_DIR}/video-out)
-set_tests_properties(VideoCli PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+set_tests_properties(VideoCli PROPERTIES LABELS "video;slow" SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # The run always ends, cleanly: write errors, missing folders, FIFOs, size changes,
 # signals, stale temporaries, odd sizes. Exit 77 without a GPU.
 add_test(NAME VideoReliability COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/video/test_reliability.sh $<TARGET_FILE:hedcut>
          $<TARGET_FILE:hedcut-make-clip> $<TARGET_FILE:hedcut-probe> ${PROJECT_SOURCE_DIR}/clips
          ${CMAKE_CURRENT_BINARY_DIR}/reliability-out)
-set_tests_properties(VideoReliability PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+set_tests_properties(VideoReliability PROPERTIES LABELS "video;slow" SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # A clip cut into segments, converted apart and joined (hedcut plan, run-segment, join).
 # Exit 77 without a GPU.
 add_test(NAME Segments COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/segments/test_segments.sh $<TARGET_FILE:hedcut>
          $<TARGET_FILE:hedcut-make-clip> $<TARGET_FILE:hedcut-probe> ${PROJECT_SOURCE_DIR}/clips
          ${CMAKE_CURRENT_BINARY_DIR}/segments-out)
-set_tests_properties(Segments PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+set_tests_properties(Segments PROPERTIES LABELS "video;slow" SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # The same on a real Slurm: a single-node cluster started by the test (as root), the job
 # array, a failed task named by join and rerun. Exit 77 without Slurm, munge, root or a GPU.
 add_test(NAME SegmentsSlurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/segments/test_slurm.sh $<TARGET_FILE:hedcut>
          $<TARGET_FILE:hedcut-make-clip> $<TARGET_FILE:hedcut-probe> ${PROJECT_SOURCE_DIR}/clips
          ${CMAKE_CURRENT_BINARY_DIR}/slurm-out)
-set_tests_properties(SegmentsSlurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+set_tests_properties(SegmentsSlurm PROPERTIES LABELS "video;slow" SKIP_RETURN_CODE 77 TIMEOUT 900)
 
 # The fuzzers' seed corpus and every input a fuzzing run found (fuzz/regressions/), run
 # once through each harness built as a plain program (docs/fuzzing.md).
@@ -89,6 +97,6 @@ if(NOT HEDCUT_FUZZ)
   foreach(h image video options)
     file(GLOB inputs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fuzz/corpus/${h}/* ${PROJECT_SOURCE_DIR}/fuzz/regressions/${h}/*)
     add_test(NAME FuzzRegressions.${h} COMMAND hedcut-fuzz-${h} ${inputs})
-    set_tests_properties(FuzzRegressions.${h} PROPERTIES TIMEOUT 120)
+    set_tests_properties(FuzzRegressions.${h} PROPERTIES LABELS fast TIMEOUT 120)
   endforeach()
 endif()

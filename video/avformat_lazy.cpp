@@ -1,9 +1,9 @@
 // libavformat, loaded at its first use instead of at start-up.
 //
 // Linked, libavformat and the three dozen libraries it brings (TLS, network protocols,
-// disc and stream readers) are loaded and relocated before main runs: about 20 ms of every
-// start on the development machine (docs/benchmarks.md, "Where a still's start-up goes"),
-// and a still, decoded and encoded by libavcodec alone, never calls it. So hedcut does
+// disc and stream readers) are loaded and relocated before main runs, a cost every start
+// pays (docs/benchmarks.md, "Where a still's start-up goes"), and a still, decoded and
+// encoded by libavcodec alone, never calls it. So hedcut does
 // not link it: these definitions of the few functions video/ calls open the library the
 // headers belong to on the first call and forward to it. Nothing else changes: the
 // types, the calls and their results are libavformat's own. Where the library cannot be

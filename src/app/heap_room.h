@@ -7,9 +7,9 @@
 namespace hedcut::app {
 
 // A software renderer (Mesa's llvmpipe) keeps every texture in ordinary memory and fills
-// each with zeros when it is made: a 450 x 600 still's 30 MB or so of textures cost one
-// page fault per 4 KiB on their first touch, about a tenth of a second of a half-second
-// run on a virtual machine, where each fault leaves the guest. Held while a still is
+// each with zeros when it is made: a still's textures cost one page fault per page on
+// their first touch, a noticeable share of a still's run on a virtual machine, where each
+// fault leaves the guest (docs/benchmarks.md). Held while a still is
 // drawn, a HeapRoom grows the heap once by `bytes` and asks the kernel for huge pages
 // there (madvise MADV_HUGEPAGE, honoured in the kernel's default "madvise" mode), and has
 // allocations up to glibc's largest mmap threshold (32 MB) come from it instead of from

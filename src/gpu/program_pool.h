@@ -2,8 +2,8 @@
 // Compiled programs kept for the next pipeline on the same context.
 //
 // A batch of stills makes a pipeline per input, and the preview one per change of
-// settings; compiling every program again cost each later input of a batch about 40 ms on
-// llvmpipe (docs/benchmarks.md, "Programs kept across a batch"), a tenth of its time. A
+// settings; compiling every program again cost each later input of a batch a good share
+// of its time on llvmpipe (docs/benchmarks.md, "Programs and pages kept across a batch"). A
 // pipeline takes its programs from the pool and gives them back when it goes. A program
 // has one holder at a time, and comes out of the pool as a fresh link leaves it: every
 // uniform of its default block zero (samplers, images and storage blocks keep the

@@ -283,8 +283,8 @@ cv::Mat decodeStill(const std::string& path, const ImageHeader& h, std::uint64_t
 }
 
 // Encodes 8-bit grey or BGR as PNG (zlib level 3, each row's filter chosen as libpng
-// does: on a hedcut half the time of level 6 for files about 3 % larger, which a still's
-// half-second run notices and its file hardly does) or JPEG (quantiser 2, about
+// does: on a hedcut much faster than level 6 for files hardly larger, docs/benchmarks.md)
+// or JPEG (quantiser 2, about
 // libjpeg's quality 95; 4:4:4, so thin coloured lines keep their colour).
 std::vector<uchar> encodeStill(const std::string& path, const cv::Mat& image, bool jpeg) {
   using namespace hedcut::video;

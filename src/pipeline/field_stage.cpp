@@ -7,9 +7,9 @@ namespace hedcut::detail {
 std::vector<core::MbaPoint> mbaPoints(const FieldStage& stage, const cv::Rect& region, glm::ivec2 origin,
                                       size_t& featureCount, const std::function<void(int, int)>& eachPixel) {
   // One point per 2 x 2 pixel block of the picture (the first feature pixel in raster
-  // order): the approximation's finest lattice is far coarser (28 px on a 450-px image), so
-  // the field hardly changes, and the CPU work falls to about a third (80 000 feature
-  // pixels at 720 x 528 took 49 ms); every line keeps points, being at least a pixel wide.
+  // order): the approximation's finest lattice is far coarser (mbaFinestCell), so the
+  // field hardly changes, and the CPU work falls to about a third (docs/benchmarks.md,
+  // "The MBA's time"); every line keeps points, being at least a pixel wide.
   // The blocks are the picture's (origin even), so tiles take the points the whole would.
   std::vector<core::MbaPoint> pts;
   const int x0 = region.x & ~1, y0 = region.y & ~1;

@@ -37,8 +37,7 @@ int channelsOf(GLenum fmt) {
 
 std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   // Loop lengths are compile-time defines, so the driver unrolls the loops: on llvmpipe
-  // the ETF smoothing with its loop bounded by a uniform took about 1.4 times as long
-  // (12 against 8.6 ms at 720 x 528, measured on its own).
+  // a loop bounded by a uniform is markedly slower (docs/benchmarks.md).
   auto define = [](const char* name, int v) { return "#define " + std::string(name) + " " + std::to_string(v) + "\n"; };
   const std::string radius = define("RADIUS", params.effectiveRadius()) + define("SPACING", params.spacing) +
                              unrolledMatchSource(params.spacing, params.effectiveRadius());
@@ -424,8 +423,7 @@ cv::Mat Pipeline::process(const cv::Mat& bgr, const Motion* motion, bool video) 
   fieldStart();
   // Warm frames keep the warped grid and refine its spoilt parts and disocclusions, which
   // border kept grid that pulls their phase in: their start is hashed, no jump flooding
-  // (measured on the coherence suite: the same warping error, tone within 0.5 dB, 30 ms a
-  // frame less at 720 x 528; docs/video.md).
+  // (as coherent on the coherence suite, and cheaper: docs/video.md, item 6).
   // Stills flood cells of a third of the spacing (the finest local spacing with
   // --adaptive-spacing): t0 = S(distance) is only synthesis's start, and its iterations
   // leave the same grid within the seeds' spread (alignment, spacing CV and tone on the

@@ -26,8 +26,8 @@ struct TileLayout {
   cv::Rect core;  // the part of them its output keeps; the cores cover the picture once
 };
 
-// GPU memory a still takes per pixel, rounded up from the 97 bytes measured
-// (docs/benchmarks.md, "Memory per pixel of a still").
+// GPU memory a still takes per pixel, rounded up from what docs/benchmarks.md, "Memory
+// per pixel of a still", measured.
 constexpr double kStillBytesPerPixel = 100.0;
 // The GPU memory a still may take before it is tiled, unless told otherwise (hedcut
 // --gpu-memory; the library's Stylizer).

@@ -276,7 +276,7 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
   // them, so each takes the area its tone asks of its own cell instead: the Voronoi cell
   // of its centre (N pixels, mean tone b), radius from §6.1 / Appendix B with the cell's
   // side sqrt(N) for d. With d for every cell, the circles of a compressed patch overlap
-  // and those of a stretched one leave paper: a flat 30 % grey came out 0.32.
+  // and those of a stretched one leave paper, and the tone came out wrong (docs/vector.md).
   {
     PointBuckets buckets(w, h, d);
     for (size_t i = 0; i < sites.size(); ++i) buckets.add(sites[i].c, static_cast<int>(i));

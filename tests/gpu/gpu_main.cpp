@@ -31,6 +31,8 @@ cv::Mat constantField(int w, int h, float radians) {
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
+  // Listing needs no GPU (tests/gpu/check_suites.sh reads the suites so).
+  if (GTEST_FLAG_GET(list_tests)) return RUN_ALL_TESTS();
   std::string why;
   hedcut::test::gContext = hedcut::gpu::GpuContext::create(why);
   if (!hedcut::test::gContext) {
@@ -41,5 +43,11 @@ int main(int argc, char** argv) {
               hedcut::test::gContext->info().platform.c_str());
   const int rc = RUN_ALL_TESTS();
   hedcut::test::gContext.reset();
+  // A filter that selects nothing (a suite's name mistyped in tests/CMakeLists.txt) fails
+  // rather than passing with no test run.
+  if (::testing::UnitTest::GetInstance()->test_to_run_count() == 0) {
+    std::printf("FAIL: the filter %s selects no test\n", GTEST_FLAG_GET(filter).c_str());
+    return 1;
+  }
   return rc;
 }
