@@ -49,7 +49,7 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libswscale libswresa
 # libavformat's headers only: video/avformat_lazy.cpp loads the library at its first use,
 # so that a still does not pay for loading it and what it links at every start.
 pkg_check_modules(LIBAVFORMAT REQUIRED libavformat)
-add_library(hedcut_files STATIC src/io/temp_name.cpp src/io/image_io.cpp video/av.cpp)
+add_library(hedcut_files STATIC src/io/temp_name.cpp src/io/image_io.cpp src/io/sequence_name.cpp video/av.cpp)
 target_include_directories(hedcut_files PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                            $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

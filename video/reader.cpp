@@ -1,4 +1,5 @@
 #include "reader.h"
+#include "io/sequence_name.h"
 
 #include <opencv2/core.hpp>
 
@@ -19,7 +20,7 @@ VideoReader::~VideoReader() = default;
 
 VideoReader::VideoReader(const std::string& path, double startSeconds) : path_(path) {
   std::error_code ec;
-  const bool pattern = path.find('%') != std::string::npos;
+  const bool pattern = io::isSequencePattern(path);
   if (!pattern && !std::filesystem::exists(path, ec)) throw VideoError(path, "no such file");
   if (!pattern && std::filesystem::is_regular_file(path, ec) && std::filesystem::file_size(path, ec) == 0)
     throw VideoError(path, "empty file (0 bytes)");

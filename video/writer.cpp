@@ -16,6 +16,7 @@ extern "C" {
 
 #include "io/temp_name.h"
 #include "reader.h"
+#include "io/sequence_name.h"
 
 namespace hedcut::video {
 
@@ -40,7 +41,7 @@ struct VideoWriter::AudioTranscode {
 VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, const VideoReader* audioSource,
                          std::function<void(const std::string&)> warn)
     : path_(path), config_(config), warn_(std::move(warn)) {
-  imageSequence_ = path.find('%') != std::string::npos;
+  imageSequence_ = io::isSequencePattern(path);
   if (imageSequence_) {
     // The image2 muxer would only say "Input/output error" at the first frame.
     const std::filesystem::path dir = std::filesystem::path(path).parent_path();

@@ -14,6 +14,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <future>
 #include <iostream>
 #include <signal.h>
@@ -34,6 +35,7 @@
 #include "vector/draw.h"
 #include "vector/plot.h"
 #include "vector/svg.h"
+#include "io/sequence_name.h"
 #include "io/temp_name.h"
 #include "pipeline/debug_views.h"
 #include "pipeline/pipeline.h"
@@ -110,22 +112,9 @@ std::string clockText(double s) {
   return buf;
 }
 
-// Frame n of a sequence name such as frames/%04d.png (%d, or %0Nd), or the name itself
-// when it holds no such number.
-std::string sequenceName(const std::string& pattern, long long n) {
-  const size_t pct = pattern.find('%');
-  size_t end = pct + 1;
-  while (end < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[end]))) ++end;
-  if (pct == std::string::npos || end >= pattern.size() || pattern[end] != 'd') return pattern;
-  const std::string width = pattern.substr(pct + 1, end - pct - 1);
-  std::string number = std::to_string(n);
-  const size_t w = width.empty() ? 0 : static_cast<size_t>(std::stoul(width));
-  if (number.size() < w) number.insert(0, w - number.size(), '0');
-  return pattern.substr(0, pct) + number + pattern.substr(end + 1);
-}
-
-// The first file an image-sequence pattern (frames/%04d.png) names, frame 1.
-std::string firstOfSequence(const std::string& pattern) { return sequenceName(pattern, 1); }
+// Frame n of a sequence name such as frames/%04d.png, or the name itself when it is none
+// (io/sequence_name.h decides).
+std::string sequenceName(const std::string& pattern, long long n) { return hedcut::io::sequenceFrame(pattern, n); }
 
 bool isVectorPath(const std::string& path) {
   const std::string ext = hedcut::io::lowerExtension(path);
@@ -243,17 +232,43 @@ static int runCli(int argc, char** argv) {
         files.push_back(in);
         continue;
       }
-      std::vector<std::string> found;  // a folder's stills and clips, sorted, not recursive
-      for (const auto& e : std::filesystem::directory_iterator(in, ec))
-        if (e.is_regular_file() && (isStill(e.path().string()) || hedcut::job::isVideoPath(e.path().string())))
-          found.push_back(e.path().string());
+      // A folder's stills and clips, sorted, not recursive. An entry the file system fails
+      // on (a symbolic-link loop, a vanished file, no permission) is said and passed over:
+      // the rest of the folder is still converted.
+      std::vector<std::string> found;
+      std::filesystem::directory_iterator it(in, ec), end;
+      if (ec) warnLine(in + ": cannot read the folder: " + ec.message());
+      for (; !ec && it != end; it.increment(ec)) {
+        const std::string path = it->path().string();
+        std::error_code entryEc;
+        const bool regular = it->is_regular_file(entryEc);
+        if (entryEc) {
+          warnLine(path + ": passed over: " + entryEc.message());
+          continue;
+        }
+        if (regular && (isStill(path) || hedcut::job::isVideoPath(path))) found.push_back(path);
+      }
+      if (ec) warnLine(in + ": the folder's listing stopped: " + ec.message());
       std::sort(found.begin(), found.end());
       if (found.empty()) warnLine(in + ": no stills or clips in this folder");
       files.insert(files.end(), found.begin(), found.end());
     }
-    for (const auto& in : files) {
+    // Each output is named after its input's stem; inputs whose stems meet (a.png and
+    // a.jpg) take their whole names instead (a.png.png, a.jpg.png), and any two that still
+    // meet (the same name in two folders) stop the batch before it starts.
+    auto named = [&](const std::string& in, bool whole) {
       const std::filesystem::path p(in);
-      jobs.emplace_back(in, (std::filesystem::path(output) / (p.stem().string() + (isStill(in) ? ".png" : ".mp4"))).string());
+      return (std::filesystem::path(output) /
+              ((whole ? p.filename() : p.stem()).string() + (isStill(in) ? ".png" : ".mp4"))).string();
+    };
+    std::map<std::string, int> uses;
+    for (const auto& in : files) ++uses[named(in, false)];
+    std::map<std::string, std::string> taken;
+    for (const auto& in : files) {
+      const std::string out = named(in, uses[named(in, false)] > 1);
+      if (const auto [it, fresh] = taken.emplace(out, in); !fresh)
+        return fail(out, "both " + it->second + " and " + in + " would be written here; convert them apart", 2);
+      jobs.emplace_back(in, out);
     }
     if (jobs.empty()) return fail(inputs[0], "no inputs to convert", 1);
   }
@@ -367,7 +382,7 @@ static int runCli(int argc, char** argv) {
     // Vector frames: one file per frame, written on the GPU thread as each is drawn (the
     // image2 muxer would write PNG data under any name).
     const bool vectorFrames = isVectorPath(out);
-    if (vectorFrames && firstOfSequence(out) == out)
+    if (vectorFrames && !hedcut::io::isSequencePattern(out))
       return fail(out, "a clip's SVG or PDF frames need a numbered name, such as frames/%04d.svg", 2);
     if (vectorFrames && params.style == hedcut::Style::Mosaic)
       return fail(out, "SVG and PDF output draw the hedcut style only, not --style mosaic", 2);
@@ -417,6 +432,16 @@ static int runCli(int argc, char** argv) {
     if (r.corruptPackets > 0)
       warnLine(in + ": " + std::to_string(r.corruptPackets) + " corrupt packet(s) or lost frame(s) skipped");
     if (r.truncated) warnLine(in + ": the file ends early (truncated?); wrote the frames that decoded");
+    // A rerun into a sequence with fewer frames: the earlier run's later frames are not
+    // this run's, and are named rather than left unsaid (or removed: they may be wanted).
+    if (hedcut::io::isSequencePattern(out)) {
+      const auto frames = hedcut::io::existingFrames(out);
+      const auto later = std::find_if(frames.begin(), frames.end(), [&](const auto& f) { return f.first > r.framesWritten; });
+      if (later != frames.end())
+        warnLine(later->second + ": " + std::to_string(frames.end() - later) + " frame file(s) from frame " +
+                 std::to_string(later->first) + " on are not this run's (it wrote " + std::to_string(r.framesWritten) +
+                 "); remove them if they belong to an earlier one");
+    }
     if (r.interrupted && r.framesWritten == 0) {
       if (gLog >= LogLevel::Error)
         std::fprintf(stderr, "hedcut: interrupted before the first frame; %s left as it was\n", out.c_str());
@@ -648,11 +673,16 @@ static int runCli(int argc, char** argv) {
       // Nothing lost: never the input, never an existing file without -y, and a killed
       // run's temporary of this output cleared once its process is gone.
       if (out != "-") {
-        const bool sequenceOut = out.find('%') != std::string::npos;
-        const std::string firstOut = sequenceOut ? firstOfSequence(out) : out;
+        const bool sequenceOut = hedcut::io::isSequencePattern(out);
+        const std::string firstOut = sequenceOut ? sequenceName(out, 1) : out;
         if (out == in || hedcut::io::sameFile(in, firstOut)) return fail(out, "is the input; choose another output name", 2);
-        if (std::filesystem::exists(firstOut, ec) && !overwrite)
-          return fail(firstOut, noOverwrite ? "exists, and -n never replaces it" : "exists (-y replaces it)");
+        // A sequence would replace every frame file already under its pattern, not only
+        // the first: -n and the default keep them all.
+        std::string existing = std::filesystem::exists(firstOut, ec) ? firstOut : std::string();
+        if (sequenceOut && existing.empty())
+          if (const auto frames = hedcut::io::existingFrames(out); !frames.empty()) existing = frames.front().second;
+        if (!existing.empty() && !overwrite)
+          return fail(existing, noOverwrite ? "exists, and -n never replaces it" : "exists (-y replaces it)");
         if (!sequenceOut) hedcut::io::removeStaleTemporaries(out);
       }
       return isStill(in) ? runStill(in, out) : runVideo(in, out);

@@ -137,6 +137,7 @@ struct Segment {
   int fadeIn = 0, tail = 0;
   std::string head, tailFile;
   int64_t startPts = 0, bodyStartPts = 0;  // from the clip's first frame, input time base
+  double startSeconds = 0.0;
   int64_t bodyFrames() const { return frames - fadeIn; }
 };
 
@@ -147,12 +148,48 @@ struct Manifest {
   int64_t inputBytes = 0;
   int64_t frames = 0;
   int width = 0, height = 0;
+  int crf = 18;
+  std::string preset, inputSha256;  // inputSha256 empty: not recorded
+  std::vector<std::string> args;    // the plan's conversion options
   std::vector<Segment> segments;
   fs::path folder() const { return path.parent_path(); }
   fs::path partPath(size_t i) const { return folder() / segments[i].part; }
   fs::path headPath(size_t i) const { return folder() / segments[i].head; }
   fs::path tailPath(size_t i) const { return folder() / segments[i].tailFile; }
 };
+
+namespace {
+
+// A manifest's key, read as T, or a PathError naming the manifest and the key ("segments[3].part")
+// in place of the JSON library's words.
+template <class T>
+T key(const nlohmann::json& obj, const std::string& name, const std::string& where, const std::string& path) {
+  const std::string shown = where.empty() ? name : where + "." + name;
+  if (!obj.is_object() || !obj.contains(name)) throw PathError(path, "not a hedcut manifest: no key \"" + shown + "\"");
+  try {
+    return obj.at(name).get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw PathError(path, "not a hedcut manifest: \"" + shown + "\" is not " +
+                              (std::is_same_v<T, std::string> ? "a string" : "a number"));
+  }
+}
+
+// A file a manifest names, relative to its folder: confined to it (no absolute path, no
+// "..", which could climb out and overwrite a file elsewhere), or a PathError.
+std::string confined(const std::string& name, const std::string& shown, const std::string& path, bool optional) {
+  if (name.empty()) {
+    if (optional) return name;
+    throw PathError(path, "not a hedcut manifest: \"" + shown + "\" is empty");
+  }
+  const fs::path p(name);
+  bool climbs = p.is_absolute() || p.has_root_name() || p.has_root_directory();
+  for (const auto& part : p.lexically_normal())
+    if (part == "..") climbs = true;
+  if (climbs) throw PathError(path, "\"" + shown + "\" names " + name + ", outside the plan's folder");
+  return name;
+}
+
+}  // namespace
 
 Manifest loadManifest(const std::string& path) {
   std::ifstream f(path);
@@ -161,32 +198,51 @@ Manifest loadManifest(const std::string& path) {
   m.path = fs::absolute(path);
   try {
     m.j = nlohmann::json::parse(f);
-    if (m.j.at("hedcut_manifest").get<int>() != kManifestVersion)
-      throw PathError(path, "a manifest of another hedcut version");
-    m.input = m.j.at("input").get<std::string>();
-    m.inputBytes = m.j.at("input_bytes").get<int64_t>();
-    m.frames = m.j.at("frames").get<int64_t>();
-    m.width = m.j.at("size").at(0).get<int>();
-    m.height = m.j.at("size").at(1).get<int>();
-    for (const auto& s : m.j.at("segments")) {
-      Segment g;
-      g.startFrame = s.at("start_frame").get<int64_t>();
-      g.frames = s.at("frames").get<int64_t>();
-      g.warmup = s.at("warmup").get<int>();
-      g.cut = s.at("cut").get<std::string>();
-      g.part = s.at("part").get<std::string>();
-      g.fadeIn = s.value("fade_in", 0);
-      g.tail = s.value("tail", 0);
-      g.head = s.value("head", std::string());
-      g.tailFile = s.value("tail_file", std::string());
-      g.startPts = s.at("start_pts").get<int64_t>();
-      g.bodyStartPts = s.value("body_start_pts", g.startPts);
-      m.segments.push_back(g);
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw PathError(path, std::string("not a hedcut manifest: ") + e.what());
+  } catch (const nlohmann::json::exception&) {
+    throw PathError(path, "not a hedcut manifest: not valid JSON");
+  }
+  if (key<int>(m.j, "hedcut_manifest", "", path) != kManifestVersion)
+    throw PathError(path, "a manifest of another hedcut version");
+  m.input = key<std::string>(m.j, "input", "", path);
+  m.inputBytes = key<int64_t>(m.j, "input_bytes", "", path);
+  m.frames = key<int64_t>(m.j, "frames", "", path);
+  const nlohmann::json size = m.j.contains("size") ? m.j.at("size") : nlohmann::json();
+  if (!size.is_array() || size.size() != 2 || !size[0].is_number_integer() || !size[1].is_number_integer())
+    throw PathError(path, "not a hedcut manifest: \"size\" is not [width, height]");
+  m.width = size[0].get<int>();
+  m.height = size[1].get<int>();
+  if (!m.j.contains("segments") || !m.j.at("segments").is_array())
+    throw PathError(path, "not a hedcut manifest: \"segments\" is not a list");
+  for (const auto& s : m.j.at("segments")) {
+    const std::string at = "segments[" + std::to_string(m.segments.size()) + "]";
+    Segment g;
+    g.startFrame = key<int64_t>(s, "start_frame", at, path);
+    g.frames = key<int64_t>(s, "frames", at, path);
+    g.warmup = key<int>(s, "warmup", at, path);
+    g.cut = key<std::string>(s, "cut", at, path);
+    g.part = confined(key<std::string>(s, "part", at, path), at + ".part", path, false);
+    g.fadeIn = s.contains("fade_in") ? key<int>(s, "fade_in", at, path) : 0;
+    g.tail = s.contains("tail") ? key<int>(s, "tail", at, path) : 0;
+    g.head = confined(s.contains("head") ? key<std::string>(s, "head", at, path) : std::string(), at + ".head", path, true);
+    g.tailFile = confined(s.contains("tail_file") ? key<std::string>(s, "tail_file", at, path) : std::string(),
+                          at + ".tail_file", path, true);
+    g.startPts = key<int64_t>(s, "start_pts", at, path);
+    g.bodyStartPts = s.contains("body_start_pts") ? key<int64_t>(s, "body_start_pts", at, path) : g.startPts;
+    g.startSeconds = key<double>(s, "start_seconds", at, path);
+    if (g.frames < 0 || g.startFrame < 0 || g.warmup < 0 || g.tail < 0 || g.fadeIn < 0)
+      throw PathError(path, "not a hedcut manifest: " + at + " has a negative count");
+    m.segments.push_back(g);
   }
   if (m.segments.empty()) throw PathError(path, "the manifest lists no segments");
+  const nlohmann::json enc = m.j.contains("encoder") ? m.j.at("encoder") : nlohmann::json();
+  m.crf = key<int>(enc, "crf", "encoder", path);
+  m.preset = key<std::string>(enc, "preset", "encoder", path);
+  if (!m.j.contains("args") || !m.j.at("args").is_array()) throw PathError(path, "not a hedcut manifest: \"args\" is not a list");
+  for (const auto& a : m.j.at("args")) {
+    if (!a.is_string()) throw PathError(path, "not a hedcut manifest: \"args\" holds a value that is not a string");
+    m.args.push_back(a.get<std::string>());
+  }
+  if (m.j.contains("input_sha256")) m.inputSha256 = key<std::string>(m.j, "input_sha256", "", path);
   return m;
 }
 
@@ -550,17 +606,16 @@ std::function<int()> addRunSegmentCommand(CLI::App& app, RunCommandLine run) {
     }
     fs::create_directories(part.parent_path(), ec);
     char start[64];
-    std::snprintf(start, sizeof start, "%.17g", m.j.at("segments").at(i).at("start_seconds").get<double>());
-    const auto& enc = m.j.at("encoder");
+    std::snprintf(start, sizeof start, "%.17g", s.startSeconds);
     std::vector<std::string> args{"hedcut",  m.input, "-o", part.string(), "-y", "--no-audio", "--joinable",
                                   "--start", start,   "--frames", std::to_string(s.frames + s.tail),
-                                  "--warmup", std::to_string(s.warmup), "--crf", std::to_string(enc.at("crf").get<int>()),
-                                  "--x264-preset", enc.at("preset").get<std::string>()};
+                                  "--warmup", std::to_string(s.warmup), "--crf", std::to_string(m.crf),
+                                  "--x264-preset", m.preset};
     if (s.fadeIn > 0)
       args.insert(args.end(), {"--segment-head", std::to_string(s.fadeIn), "--segment-head-file", m.headPath(i).string()});
     if (s.tail > 0)
       args.insert(args.end(), {"--segment-tail", std::to_string(s.tail), "--segment-tail-file", m.tailPath(i).string()});
-    for (const auto& a : m.j.at("args")) args.push_back(a.get<std::string>());
+    args.insert(args.end(), m.args.begin(), m.args.end());
     args.insert(args.end(), o->extra.begin(), o->extra.end());
     if (o->quiet) args.push_back("--quiet");
     const int rc = run(args);
@@ -620,7 +675,7 @@ std::function<int()> addJoinCommand(CLI::App& app) {
     std::error_code ec;
     if (fs::exists(o->output, ec) && !o->overwrite) throw PathError(o->output, "exists (-y replaces it)");
     if (!fs::is_regular_file(m.input, ec)) throw PathError(m.input, "the manifest's input (for its audio) is not there");
-    if (m.j.contains("input_sha256") && sha256File(m.input) != m.j.at("input_sha256").get<std::string>())
+    if (!m.inputSha256.empty() && sha256File(m.input) != m.inputSha256)
       throw PathError(m.input, "has changed since the plan (its SHA-256 differs from the manifest's)");
 
     // The input, for its audio streams (its video is skipped unread).
@@ -654,8 +709,8 @@ std::function<int()> addJoinCommand(CLI::App& app) {
       video::VideoReader src(m.input);
       const ClipScan clip = scanClip(m.input);
       job::VideoJobOptions jo;
-      jo.crf = m.j.at("encoder").at("crf").get<int>();
-      jo.preset = m.j.at("encoder").at("preset").get<std::string>();
+      jo.crf = m.crf;
+      jo.preset = m.preset;
       jo.joinable = true;
       for (size_t k = 1; k < m.segments.size(); ++k) {
         const Segment& g = m.segments[k];

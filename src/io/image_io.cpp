@@ -1,4 +1,5 @@
 #include "io/image_io.h"
+#include "io/sequence_name.h"
 #include "io/temp_name.h"
 
 #include "video/av.h"
@@ -246,7 +247,10 @@ cv::Mat decodeStill(const std::string& path, const ImageHeader& h, std::uint64_t
   CodecContextPtr ctx(avcodec_alloc_context3(codec));
   if (!ctx) throw std::bad_alloc();
   ctx->thread_count = 1;  // one picture, and the same bytes out every time
-  ctx->max_pixels = static_cast<int64_t>(std::min<std::uint64_t>(maxPixels, INT64_MAX));
+  // libav's own limit is a backstop for a header that lies (ours is checked before and
+  // after the decode): it refuses a picture of exactly max_pixels, so it gets one more,
+  // and a picture at the limit is decoded rather than called corrupt.
+  ctx->max_pixels = static_cast<int64_t>(std::min<std::uint64_t>(maxPixels, INT64_MAX - 1) + 1);
   if (id == AV_CODEC_ID_MJPEG) ctx->get_buffer2 = greyFilledBuffer;
   int r = avcodec_open2(ctx.get(), codec, nullptr);
   if (r < 0) throw IoError(path, "cannot decode: " + averr(r));
@@ -477,8 +481,9 @@ void writeBytesAtomic(const std::string& path, const void* data, size_t size) {
   if (!tmp.commit()) throw IoError(path, std::string("cannot rename into place: ") + std::strerror(errno));
 }
 
-bool isStillImagePath(const std::string& path) {
-  if (path.find('%') != std::string::npos) return false;
+bool isStillImagePath(const std::string& path) { return hasStillExtension(path) && !isSequencePattern(path); }
+
+bool hasStillExtension(const std::string& path) {
   const std::string ext = lowerExtension(path);
   for (const char* e : {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".webp", ".pgm", ".ppm", ".pnm"})
     if (ext == e) return true;

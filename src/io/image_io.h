@@ -57,8 +57,11 @@ void writeImageAtomic(const std::string& path, const cv::Mat& image);
 void writeBytesAtomic(const std::string& path, const void* data, size_t size);
 
 // True for a path hedcut treats as a still image by its extension (.png, .jpg, .bmp,
-// .tif, .webp, .pnm family); a name with %d is an image sequence, so a clip.
+// .tif, .webp, .pnm family), unless it is an image sequence's pattern
+// (io/sequence_name.h), which names a clip.
 bool isStillImagePath(const std::string& path);
+// The extension alone: the one list of still-image extensions.
+bool hasStillExtension(const std::string& path);
 
 // Converts a float image in [0, 1] to 8 bits with rounding.
 cv::Mat toU8(const cv::Mat& f);

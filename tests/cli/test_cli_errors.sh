@@ -149,6 +149,45 @@ echo "an earlier clip" >"$OUT/existing.mp4"
 keeps 1 "^hedcut: error: $OUT/existing.mp4: exists \(-y replaces it\)" "$OUT/existing.mp4" "$CLIPS/city.mp4" -o "$OUT/existing.mp4"
 mkdir -p "$OUT/seq"; echo "frame one" >"$OUT/seq/0001.png"
 keeps 1 "^hedcut: error: $OUT/seq/0001.png: exists \(-y replaces it\)" "$OUT/seq/0001.png" "$CLIPS/city.mp4" -o "$OUT/seq/%04d.png"
+# Every frame file under a sequence's pattern counts, not only the first; a % is a pattern
+# only as %d or %0Nd in an image's name (io/sequence_name.h): an .mp4 with "%d" in its name
+# is checked under its exact name, and "%%" is a literal %.
+mkdir -p "$OUT/seq3"; echo "frame three" >"$OUT/seq3/0003.png"
+keeps 1 "^hedcut: error: $OUT/seq3/0003.png: exists \(-y replaces it\)" "$OUT/seq3/0003.png" "$CLIPS/city.mp4" -o "$OUT/seq3/%04d.png"
+echo "a clip" >"$OUT/50%done.mp4"
+keeps 1 "^hedcut: error: $OUT/50%done.mp4: exists \(-y replaces it\)" "$OUT/50%done.mp4" "$CLIPS/city.mp4" -o "$OUT/50%done.mp4"
+echo "a frame" >"$OUT/seq/a%b0001.png"
+keeps 1 "^hedcut: error: $OUT/seq/a%b0001.png: exists \(-y replaces it\)" "$OUT/seq/a%b0001.png" "$CLIPS/city.mp4" -o "$OUT/seq/a%%b%04d.png"
+# A folder whose entries the file system fails on (a symbolic-link loop): each is said and
+# passed over, no crash (it was an uncaught std::filesystem_error, exit 134).
+mkdir -p "$OUT/loops"; ln -sf b "$OUT/loops/a"; ln -sf a "$OUT/loops/b"
+"$HEDCUT" "$OUT/loops" -o "$OUT/loops-out/" 2>"$OUT/stderr"; rc=$?
+if [ $rc -eq 1 ] && [ "$(grep -c 'passed over: Too many levels of symbolic links' "$OUT/stderr")" = 2 ] &&
+   grep -q "^hedcut: error: $OUT/loops: no inputs to convert" "$OUT/stderr"; then
+  echo "ok:   a folder of link loops: each passed over, exit 1"; passes=$((passes + 1))
+else echo "FAIL: a folder of link loops: exit $rc:"; sed 's/^/    /' "$OUT/stderr"; fails=$((fails + 1)); fi
+
+# A manifest's paths stay inside its plan's folder, and a missing key or a wrong type names
+# the manifest and the key (not the JSON library's words). Refused before any work.
+mkdir -p "$OUT/plan"
+manifest() {  # manifest SEGMENT-JSON: a plan's manifest with that one segment
+  printf '{"hedcut_manifest": 1, "input": "%s", "input_bytes": 1, "frames": 10, "size": [320, 180], "encoder": {"crf": 18, "preset": "fast"}, "args": [], "segments": [%s]}\n' \
+    "$CLIPS/city.mp4" "$1" >"$OUT/plan/manifest.json"
+}
+seg='"start_frame": 0, "frames": 10, "warmup": 0, "cut": "start", "start_pts": 0, "start_seconds": 0'
+for part in ../climbed.mp4 /tmp/absolute.mp4 parts/../../climbed.mp4; do
+  manifest "{$seg, \"part\": \"$part\"}"
+  expect 1 "^hedcut: error: $OUT/plan/manifest.json: \"segments\[0\]\.part\" names .*, outside the plan's folder" run-segment "$OUT/plan/manifest.json" --index 0
+done
+check_gone() { if [ ! -e "$OUT/climbed.mp4" ]; then passes=$((passes + 1)); else echo "FAIL: a part outside the plan was written"; fails=$((fails + 1)); fi; }
+check_gone
+manifest "{$seg, \"part\": \"parts/p.mp4\", \"head\": \"../h.mkv\"}"
+expect 1 "segments\[0\]\.head\" names \.\./h\.mkv, outside the plan's folder" run-segment "$OUT/plan/manifest.json" --index 0
+manifest "{$seg}"
+expect 1 "^hedcut: error: $OUT/plan/manifest.json: not a hedcut manifest: no key \"segments\[0\]\.part\"" run-segment "$OUT/plan/manifest.json" --index 0
+manifest "{$seg, \"part\": 7}"
+expect 1 "^hedcut: error: $OUT/plan/manifest.json: not a hedcut manifest: \"segments\[0\]\.part\" is not a string" join "$OUT/plan/manifest.json" -o "$OUT/joined.mp4"
+
 # --loglevel quiet says nothing, even the error; the exit code still tells.
 "$HEDCUT" "$OUT/missing.png" -o "$OUT/out.png" --loglevel quiet 2>"$OUT/stderr"; rc=$?
 if [ $rc -eq 1 ] && [ ! -s "$OUT/stderr" ]; then echo "ok:   --loglevel quiet: exit 1, silent"; passes=$((passes + 1))

@@ -1,0 +1,21 @@
+#pragma once
+// Image-sequence names (frames/%04d.png): the one parser that decides what is one, for
+// the command line, the libav reader and writer, and the batch. A sequence pattern is a
+// name with an image's or a vector's extension holding exactly one %d or %0Nd (N
+// digits); %% is a literal %, and so is any other %. So "50% off.png" is a still, and
+// "50%done.mp4" a clip: a container is never a sequence.
+#include <string>
+#include <vector>
+
+namespace hedcut::io {
+
+bool isSequencePattern(const std::string& name);
+
+// Frame n's file name under `pattern` (its %% become %); `pattern` itself if it is not one.
+std::string sequenceFrame(const std::string& pattern, long long n);
+
+// The files that exist under `pattern`, as (frame number, path), in number order: what a
+// sequence written there would replace. Empty for a name that is not a pattern.
+std::vector<std::pair<long long, std::string>> existingFrames(const std::string& pattern);
+
+}  // namespace hedcut::io
