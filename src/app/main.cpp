@@ -390,7 +390,12 @@ static int runCli(int argc, char** argv) {
       const std::filesystem::path dir = std::filesystem::path(out).parent_path();
       if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) return fail(dir.string(), "no such folder for the frames", 1);
     }
-    gGraceful.store(true);
+    // Graceful while this clip runs, whatever way it ends: a clip that fails must not leave
+    // the next input's first signal swallowed.
+    struct Graceful {
+      Graceful() { gGraceful.store(true); }
+      ~Graceful() { gGraceful.store(false); }
+    } graceful;
     hedcut::job::VideoJobOptions job = vopt;
     job.input = in;
     job.output = vectorFrames ? std::string() : out;
@@ -428,7 +433,6 @@ static int runCli(int argc, char** argv) {
       };
     const auto r = hedcut::job::runVideoJob(job, clipParams, reader, gStop, cb, onFrame);
     if (!job.quiet && tty && lastReport > -1e9) std::fprintf(stderr, "\r%60s\r", "");
-    gGraceful.store(false);
     if (r.corruptPackets > 0)
       warnLine(in + ": " + std::to_string(r.corruptPackets) + " corrupt packet(s) or lost frame(s) skipped");
     if (r.truncated) warnLine(in + ": the file ends early (truncated?); wrote the frames that decoded");
@@ -687,7 +691,8 @@ static int runCli(int argc, char** argv) {
       }
       return isStill(in) ? runStill(in, out) : runVideo(in, out);
     });
-    if (last == 130) return 130;  // interrupted: the batch stops too
+    // Interrupted: the batch stops too, even when the clip in hand ended some other way.
+    if (last == 130 || gStop.load()) return 130;
     if (last != 0) ++failed;
   }
   if (!batch) return last;

@@ -247,10 +247,12 @@ cv::Mat decodeStill(const std::string& path, const ImageHeader& h, std::uint64_t
   CodecContextPtr ctx(avcodec_alloc_context3(codec));
   if (!ctx) throw std::bad_alloc();
   ctx->thread_count = 1;  // one picture, and the same bytes out every time
-  // libav's own limit is a backstop for a header that lies (ours is checked before and
-  // after the decode): it refuses a picture of exactly max_pixels, so it gets one more,
-  // and a picture at the limit is decoded rather than called corrupt.
-  ctx->max_pixels = static_cast<int64_t>(std::min<std::uint64_t>(maxPixels, INT64_MAX - 1) + 1);
+  // libav's own limit is a backstop for a header that lies (ours is checked on the header
+  // before and on the picture after the decode). It counts the frame's buffer, whose rows
+  // are padded to the decoder's alignment, so a picture at our limit would be called
+  // corrupt under the same number: it gets room for the padding.
+  const std::uint64_t room = maxPixels > (INT64_MAX - (1u << 20)) / 2 ? INT64_MAX : 2 * maxPixels + (1u << 20);
+  ctx->max_pixels = static_cast<int64_t>(room);
   if (id == AV_CODEC_ID_MJPEG) ctx->get_buffer2 = greyFilledBuffer;
   int r = avcodec_open2(ctx.get(), codec, nullptr);
   if (r < 0) throw IoError(path, "cannot decode: " + averr(r));

@@ -151,4 +151,15 @@ for opt in "--contrast 1.5" "--gamma 1.8" "--auto-levels" "--background paper"; 
   "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/tone.png" $opt -y --loglevel warning
   check "$opt changes the output" bash -c "! cmp -s '$OUT/tone.png' '$OUT/a.png'"
 done
+# --max-pixels at exactly the picture's size takes it (it was called corrupt: libav counts
+# the decoder's padded rows against its own limit); one less refuses it.
+check "--max-pixels equal to the size converts it" "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/limit.png" -y --max-pixels 135300 --loglevel warning
+check "--max-pixels one less refuses it" bash -c "! '$HEDCUT' '$CLIPS/chelsea.png' -o '$OUT/limit.png' -y --max-pixels 135299 2>/dev/null"
+# A batch whose inputs share a stem writes each under its whole name, none lost.
+mkdir -p "$OUT/stems"; cp "$CLIPS/chelsea.png" "$OUT/stems/a.png"
+"$HEDCUT" "$OUT/stems/a.png" "$OUT/a.jpg" "$CLIPS/coffee.png" -o "$OUT/stems-out/" -y --loglevel warning
+check "a batch with stems that meet: every input its own output" bash -c "[ \$(ls '$OUT/stems-out' | wc -l) = 3 ] && [ -e '$OUT/stems-out/a.png.png' ] && [ -e '$OUT/stems-out/a.jpg.png' ] && [ -e '$OUT/stems-out/coffee.png' ]"
+mkdir -p "$OUT/two"; cp "$CLIPS/chelsea.png" "$OUT/two/x.png"; cp "$CLIPS/chelsea.png" "$OUT/x.png"
+"$HEDCUT" "$OUT/stems/a.png" "$OUT/two/x.png" "$OUT/x.png" -o "$OUT/collide/" -y --loglevel warning 2>"$OUT/collide.err"; rc=$?
+check "a batch whose names still meet is refused before it starts (rc $rc)" bash -c "[ $rc = 2 ] && grep -q 'would be written here' '$OUT/collide.err' && [ ! -e '$OUT/collide/a.png' ]"
 summary

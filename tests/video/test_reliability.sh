@@ -144,4 +144,16 @@ took=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
 check "second signal: exit 130 within 2 s (rc $rc, ${took} s)" awk -v r=$rc -v t="$took" 'BEGIN { exit !(r == 130 && t < 2) }'
 check "second signal: no output, no temporary" bash -c "[ ! -e '$OUT/twice.mkv' ] && ! ls -a '$OUT' | grep -q 'twice.tmp-'"
 
+# A signal stops a batch whatever happened to the inputs before: after a clip that failed
+# (it left the run marked graceful, and the stills after it swallowed SIGINT), SIGINT
+# during the stills stops the batch at once, exit 130.
+mkdir -p "$OUT/batch-int"
+echo "not a clip" >"$OUT/batch-int/0-garbage.mp4"
+for i in $(seq 1 30); do cp "$CLIPS/chelsea.png" "$OUT/batch-int/s$(printf %02d "$i").png"; done
+"$HEDCUT" "$OUT/batch-int" -o "$OUT/batch-int-out/" -y 2>"$OUT/batch-int.err" &
+pid=$!
+for _ in $(seq 1 600); do grep -q 's02.png ->' "$OUT/batch-int.err" && break; sleep 0.1; done
+kill -INT $pid; wait $pid; rc=$?
+n=$(ls "$OUT/batch-int-out" 2>/dev/null | grep -c 'png$')
+check "SIGINT after a failed clip stops the batch (rc $rc, $n of 30 stills written)" test $rc = 130 -a "$n" -lt 30
 summary
