@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 
@@ -37,12 +38,32 @@ int claim(const std::string& path) {
   return -1;  // more than kSlots at once: still removed by the destructor
 }
 
+// The stem a temporary of `path` carries: the output's own, or, where the temporary's
+// name (".STEM.tmp-PID.EXT") would pass the folder's limit on a name, as much of it as
+// fits with a hash of the whole after it: an output name at the limit is still written,
+// its temporary shortened, never the output.
+std::string temporaryStem(const std::filesystem::path& p) {
+  const std::string stem = p.stem().string(), ext = p.extension().string();
+  const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+  long limit = ::pathconf(dir.c_str(), _PC_NAME_MAX);
+  if (limit <= 0) limit = 255;
+  // ".", ".tmp-", a pid of at most 10 digits, the extension.
+  const size_t fixed = 1 + 5 + 10 + ext.size();
+  if (stem.size() + fixed <= static_cast<size_t>(limit)) return stem;
+  std::uint32_t h = 2166136261u;  // FNV-1a: the same stem, the same short name
+  for (unsigned char c : stem) h = (h ^ c) * 16777619u;
+  char hash[16];
+  std::snprintf(hash, sizeof hash, "~%08x", h);
+  const size_t keep = static_cast<size_t>(limit) > fixed + 9 ? static_cast<size_t>(limit) - fixed - 9 : 0;
+  return stem.substr(0, keep) + hash;
+}
+
 }  // namespace
 
 std::string temporarySibling(const std::string& path) {
   const std::filesystem::path p(path);
   std::string name = ".";
-  name += p.stem().string();
+  name += temporaryStem(p);
   name += ".tmp-";
   name += std::to_string(::getpid());
   name += p.extension().string();
@@ -100,7 +121,7 @@ int removeStaleTemporaries(const std::string& finalPath) {
   namespace fs = std::filesystem;
   const fs::path p(finalPath);
   std::string prefix = ".";  // built by appending: GCC 12 warns falsely on "." + string
-  prefix += p.stem().string();
+  prefix += temporaryStem(p);
   prefix += ".tmp-";
   const std::string ext = p.extension().string();
   const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();

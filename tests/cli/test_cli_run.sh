@@ -162,4 +162,9 @@ check "a batch with stems that meet: every input its own output" bash -c "[ \$(l
 mkdir -p "$OUT/two"; cp "$CLIPS/chelsea.png" "$OUT/two/x.png"; cp "$CLIPS/chelsea.png" "$OUT/x.png"
 "$HEDCUT" "$OUT/stems/a.png" "$OUT/two/x.png" "$OUT/x.png" -o "$OUT/collide/" -y --loglevel warning 2>"$OUT/collide.err"; rc=$?
 check "a batch whose names still meet is refused before it starts (rc $rc)" bash -c "[ $rc = 2 ] && grep -q 'would be written here' '$OUT/collide.err' && [ ! -e '$OUT/collide/a.png' ]"
+# An output name at the file system's limit on a name (255 bytes here) is written: its
+# temporary, longer by ".tmp-PID", is shortened instead (it failed: "File name too long").
+long=$(printf 'n%.0s' $(seq 1 251))
+check "an output name at the limit is written" "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/$long.png" -y --loglevel warning
+check "an output name at the limit: the file, no temporary" bash -c "[ -e '$OUT/$long.png' ] && ! ls -a '$OUT' | grep -q 'tmp-'"
 summary
