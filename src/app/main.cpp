@@ -13,6 +13,7 @@
 #include <cctype>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <future>
@@ -503,7 +504,14 @@ static int runCli(int argc, char** argv) {
     hedcut::io::TempFile stdinCopy;
     std::string path = in;
     if (in == "-") {
-      stdinCopy = hedcut::io::TempFile((std::filesystem::temp_directory_path() / "hedcut-stdin.img").string());
+      std::error_code tmpEc;
+      const std::filesystem::path tmpDir = std::filesystem::temp_directory_path(tmpEc);
+      if (tmpEc) {
+        const char* env = std::getenv("TMPDIR");
+        return fail("TMPDIR", std::string(env ? env : "") + ": not a folder hedcut can buffer stdin in (" +
+                                  tmpEc.message() + ")");
+      }
+      stdinCopy = hedcut::io::TempFile((tmpDir / "hedcut-stdin.img").string());
       path = stdinCopy.path();
       FILE* f = std::fopen(path.c_str(), "wb");
       if (!f) return fail("stdin", std::string("cannot buffer: ") + std::strerror(errno));
@@ -524,7 +532,14 @@ static int runCli(int argc, char** argv) {
       });
     });
     gpu();
-    const cv::Mat bgr = decoding.get();
+    cv::Mat bgr;
+    try {
+      bgr = decoding.get();
+    } catch (const hedcut::PathError& e) {
+      // The buffer is hedcut's own file: the input the user gave is "-".
+      if (in == "-" && e.path() == path) throw hedcut::PathError("-", e.what());
+      throw;
+    }
     if (out != "-") hedcut::io::checkWritable(out);  // before the work, so a typo costs nothing
     const bool vector = isVectorPath(out);
     if (vector && params.style == hedcut::Style::Mosaic)

@@ -188,6 +188,12 @@ expect 1 "^hedcut: error: $OUT/plan/manifest.json: not a hedcut manifest: no key
 manifest "{$seg, \"part\": 7}"
 expect 1 "^hedcut: error: $OUT/plan/manifest.json: not a hedcut manifest: \"segments\[0\]\.part\" is not a string" join "$OUT/plan/manifest.json" -o "$OUT/joined.mp4"
 
+# stdin's errors name "-", not hedcut's buffer of it; a TMPDIR that is no folder is said so.
+expect 1 "^hedcut: error: -: empty file \(0 bytes\)$" - -o "$OUT/out.png" </dev/null
+head -c 100 "$CLIPS/chelsea.png" >"$OUT/cut.png"
+expect 1 "^hedcut: error: -: cannot decode" - -o "$OUT/out.png" <"$OUT/cut.png"
+TMPDIR=/nonexistent expect 1 "^hedcut: error: TMPDIR: /nonexistent: not a folder hedcut can buffer stdin in" - -o "$OUT/out.png" <"$CLIPS/chelsea.png"
+
 # --loglevel quiet says nothing, even the error; the exit code still tells.
 "$HEDCUT" "$OUT/missing.png" -o "$OUT/out.png" --loglevel quiet 2>"$OUT/stderr"; rc=$?
 if [ $rc -eq 1 ] && [ ! -s "$OUT/stderr" ]; then echo "ok:   --loglevel quiet: exit 1, silent"; passes=$((passes + 1))
