@@ -41,6 +41,9 @@ set_tests_properties(CliErrors PROPERTIES LABELS "fast" TIMEOUT 300)
 add_test(NAME OptionTable COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_option_table.sh $<TARGET_FILE:hedcut>
          ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/option-table ${PROJECT_SOURCE_DIR})
 set_tests_properties(OptionTable PROPERTIES LABELS "fast" TIMEOUT 300)
+add_test(NAME Subcommands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_subcommands.sh $<TARGET_FILE:hedcut>
+         ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/subcommands-out)
+set_tests_properties(Subcommands PROPERTIES LABELS fast TIMEOUT 300)
 add_test(NAME CliRun COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_run.sh $<TARGET_FILE:hedcut>
          ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/cli-run)
 set_tests_properties(CliRun PROPERTIES LABELS "gpu" SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -56,10 +56,17 @@ class JsonPreset : public CLI::Config {
 // parameters: every pipeline option whose value differs from its default (pipelineRows()).
 inline nlohmann::json presetJson(const PipelineParams& p) { return presetOf(p, pipelineRows()); }
 
-// CLI11 words a preset key that names no option as an INI error; says it as ours.
+// CLI11's words, in hedcut's form "<option>: <reason>": a preset key that names no option
+// (an INI error), and a value that cannot be converted to its option's type.
 inline std::string presetErrorText(const std::string& what) {
   const std::string ini = "INI was not able to parse ";
   if (what.rfind(ini, 0) == 0) return "--preset: \"" + what.substr(ini.size()) + "\" is not an option";
+  const std::string conv = "Could not convert: ";
+  if (what.rfind(conv, 0) == 0) {
+    const std::string rest = what.substr(conv.size());
+    if (const size_t eq = rest.find(" = "); eq != std::string::npos)
+      return rest.substr(0, eq) + ": not a value it takes: " + rest.substr(eq + 3);
+  }
   return what;
 }
 

@@ -63,6 +63,9 @@ struct ClipScan {
 };
 
 ClipScan scanClip(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw VideoError(path, "no such file");
+  if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0) throw VideoError(path, "empty file (0 bytes)");
   video::InputFormatPtr fmt;
   int r = openContainer(path, fmt);
   if (r < 0) throw VideoError(path, "cannot open: " + video::averr(r));
@@ -397,7 +400,7 @@ std::function<int()> addPlanCommand(CLI::App& app) {
   cmd->add_option("-o,--output", o->dir, "the folder for the manifest, the scripts and the parts (default: INPUT.segments)");
   auto* nOpt = cmd->add_option("--segments", o->segments, "how many segments")->check(CLI::Range(1, 100000));
   cmd->add_option("--segment-seconds", o->segmentSeconds, "or: segments of about this length")
-      ->check(CLI::Range(0.1, 1e7))->excludes(nOpt);
+      ->check(finite())->check(CLI::Range(0.1, 1e7))->excludes(nOpt);
   cmd->add_option("--warmup", o->warmup,
                   "frames before each segment stylised to prime its grid, not written (none at a scene cut)")
       ->check(CLI::Range(0, 1000))->capture_default_str();
@@ -582,7 +585,7 @@ std::function<int()> addRunSegmentCommand(CLI::App& app, RunCommandLine run) {
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("manifest", o->manifest, "the plan's manifest.json")->required();
-  cmd->add_option("--index", o->index, "the segment, from 0")->required()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--index", o->index, "the segment, from 0")->required()->check(CLI::Range(0, 1 << 30));
   cmd->add_flag("--force", o->force, "make the part again even if it is whole");
   cmd->add_flag("--quiet", o->quiet, "no progress display");
   cmd->add_option("args", o->extra, "more conversion options after -- (--loglevel, --progress), added to the plan's");

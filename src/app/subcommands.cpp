@@ -10,6 +10,7 @@
 #include <iostream>
 #include <memory>
 
+#include "app/options.h"
 #include "io/image_io.h"
 #include "metrics/dot_motion.h"
 #include "metrics/quality.h"
@@ -262,10 +263,12 @@ std::function<int()> addDiffCommand(CLI::App& app) {
   auto o = std::make_shared<Opts>();
   cmd->add_option("expected", o->a)->required();
   cmd->add_option("actual", o->b)->required();
-  cmd->add_option("--max", o->maxDiff, "largest allowed per-pixel difference, 8-bit levels")->capture_default_str();
-  cmd->add_option("--mean", o->meanDiff, "largest allowed mean difference, 8-bit levels")->capture_default_str();
+  cmd->add_option("--max", o->maxDiff, "largest allowed per-pixel difference, 8-bit levels")
+      ->check(finite())->check(CLI::Range(0.0, 255.0))->capture_default_str();
+  cmd->add_option("--mean", o->meanDiff, "largest allowed mean difference, 8-bit levels")
+      ->check(finite())->check(CLI::Range(0.0, 255.0))->capture_default_str();
   cmd->add_option("--blur", o->blur, "Gaussian blur (sigma, px) on both before comparing, to tolerate small shifts")
-      ->capture_default_str();
+      ->check(finite())->check(CLI::Range(0.0, 64.0))->capture_default_str();
   cmd->add_option("--diff-dir", o->diffDir, "write actual and diff images of failing frames here");
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
