@@ -689,9 +689,16 @@ static int runCli(int argc, char** argv) {
   for (const auto& [in, out] : jobs) {
     if (batch && gLog >= LogLevel::Info) std::fprintf(stderr, "hedcut: %s -> %s\n", in.c_str(), out.c_str());
     last = guarded(in, [&]() -> int {
-      // Nothing lost: never the input, never an existing file without -y, and a killed
-      // run's temporary of this output cleared once its process is gone.
+      // Nothing lost: never the input, never an existing file without -y, never two runs
+      // writing one output at once, and a killed run's temporary of this output cleared
+      // once its process is gone.
+      std::optional<hedcut::io::OutputLock> lock;
       if (out != "-") {
+        lock.emplace(out);
+        if (lock->contended())
+          return fail(out, "another hedcut run is writing it" +
+                               (lock->holder().empty() ? std::string() : " (pid " + lock->holder() + ")") +
+                               "; wait for it, or choose another output");
         const bool sequenceOut = hedcut::io::isSequencePattern(out);
         const std::string firstOut = sequenceOut ? sequenceName(out, 1) : out;
         if (out == in || hedcut::io::sameFile(in, firstOut)) return fail(out, "is the input; choose another output name", 2);

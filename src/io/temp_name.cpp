@@ -9,6 +9,8 @@
 #include <filesystem>
 
 #include <signal.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -110,6 +112,36 @@ void TempFile::discard() {
   if (tmp_.empty()) return;
   ::unlink(tmp_.c_str());
   release();
+}
+
+OutputLock::OutputLock(const std::string& finalPath) {
+  const std::filesystem::path p(finalPath);
+  std::string name = ".";
+  name += temporaryStem(p);
+  name += p.extension().string();
+  name += ".lock";
+  path_ = (p.parent_path() / name).string();
+  const int fd = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    return;  // no lock file can be made (a read-only folder): the write itself will say why
+  }
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    char buf[32] = {};
+    const ssize_t n = ::pread(fd, buf, sizeof buf - 1, 0);
+    holder_ = n > 0 ? std::string(buf, static_cast<size_t>(n)) : std::string();
+    contended_ = true;
+    ::close(fd);
+    return;
+  }
+  const std::string pid = std::to_string(::getpid());
+  if (::ftruncate(fd, 0) == 0) [[maybe_unused]] const ssize_t w = ::pwrite(fd, pid.data(), pid.size(), 0);
+  fd_ = fd;
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ < 0) return;
+  ::unlink(path_.c_str());  // before the unlock: a run waiting on it makes a fresh one
+  ::close(fd_);
 }
 
 void removeAllTemporaries() noexcept {

@@ -41,6 +41,27 @@ class TempFile {
   int slot_ = -1;
 };
 
+// Held while a run writes `finalPath`: an exclusive flock on ".NAME.lock" beside it, so
+// that a second run writing the same output at once is told and stops, instead of both
+// succeeding and one result vanishing under the other's rename. The kernel drops the
+// lock when its process dies, so a killed run blocks nothing; the file goes with the
+// holder's end. contended(): another process holds it (its pid in holder(), if known); a
+// folder where no lock file can be made contends nothing (the write will say why).
+class OutputLock {
+ public:
+  explicit OutputLock(const std::string& finalPath);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+  bool contended() const { return contended_; }
+  const std::string& holder() const { return holder_; }
+
+ private:
+  std::string path_, holder_;
+  int fd_ = -1;
+  bool contended_ = false;
+};
+
 // Unlinks every live TempFile's file. Only async-signal-safe calls: for a signal handler
 // that is about to _exit.
 void removeAllTemporaries() noexcept;

@@ -156,4 +156,14 @@ for _ in $(seq 1 600); do grep -q 's02.png ->' "$OUT/batch-int.err" && break; sl
 kill -INT $pid; wait $pid; rc=$?
 n=$(ls "$OUT/batch-int-out" 2>/dev/null | grep -c 'png$')
 check "SIGINT after a failed clip stops the batch (rc $rc, $n of 30 stills written)" test $rc = 130 -a "$n" -lt 30
+# Two runs writing one output at once: the second is told and stops (both used to exit 0,
+# and one result vanished under the other's rename); the first finishes its file.
+"$HEDCUT" "$OUT/long.mkv" -o "$OUT/shared.mp4" -y --progress frames 2>"$OUT/shared1.err" &
+pid=$!
+for _ in $(seq 1 600); do grep -q '^frame 3/' "$OUT/shared1.err" && break; sleep 0.1; done
+"$HEDCUT" "$OUT/long.mkv" -o "$OUT/shared.mp4" -y 2>"$OUT/shared2.err"; rc2=$?
+kill -INT $pid; wait $pid; rc1=$?
+check "a second writer of one output is refused (rc $rc2)" bash -c "[ $rc2 = 1 ] && grep -q 'another hedcut run is writing it (pid $pid)' '$OUT/shared2.err'"
+n=$(fact "$OUT/shared.mp4" video_frames)
+check "the first writer's file is whole (rc $rc1, $n frames), its lock gone" bash -c "[ $rc1 = 130 ] && [ '${n:-0}' -gt 0 ] && ! ls -a '$OUT' | grep -q 'shared.*lock'"
 summary
