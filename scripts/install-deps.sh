@@ -18,4 +18,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libglfw3-dev xvfb xauth \
   librsvg2-bin libcairo2-dev poppler-utils \
   clang libclang-rt-14-dev \
-  parallel slurm-wlm munge
+  parallel slurm-wlm munge \
+  python3

@@ -228,8 +228,10 @@ cv::Mat applyOrientation(const cv::Mat& img, int orientation) {
 }
 
 // Decodes a still, whose header readImageHeader has read, with libav's decoder for its
-// format, to 8-bit BGR (alpha dropped, 16-bit samples rounded to 8).
-cv::Mat decodeStill(const std::string& path, const ImageHeader& h, std::uint64_t maxPixels) {
+// format, to 8-bit BGR (16-bit samples rounded to 8). A picture with alpha is flattened
+// onto white, the tone of paper: a transparent pixel's colour is whatever the file left
+// there (often black), and was drawn as ink. `flattened`: some pixel was not opaque.
+cv::Mat decodeStill(const std::string& path, const ImageHeader& h, std::uint64_t maxPixels, bool& flattened) {
   using namespace hedcut::video;
   std::ifstream f(path, std::ios::binary | std::ios::ate);
   if (!f) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
@@ -272,7 +274,11 @@ cv::Mat decodeStill(const std::string& path, const ImageHeader& h, std::uint64_t
 
   int fullRange = 0;
   const AVPixelFormat src = plainFormat(static_cast<AVPixelFormat>(frame->format), fullRange);
-  SwsPtr sws(sws_getContext(frame->width, frame->height, src, frame->width, frame->height, AV_PIX_FMT_BGR24,
+  const AVPixFmtDescriptor* desc = av_pix_fmt_desc_get(src);
+  const bool alpha = desc && (desc->flags & AV_PIX_FMT_FLAG_ALPHA) != 0;
+  flattened = false;
+  SwsPtr sws(sws_getContext(frame->width, frame->height, src, frame->width, frame->height,
+                            alpha ? AV_PIX_FMT_BGRA : AV_PIX_FMT_BGR24,
                             SWS_BILINEAR | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP, nullptr,
                             nullptr, nullptr));
   if (!sws) throw IoError(path, std::string("cannot convert its pixels (") + av_get_pix_fmt_name(src) + ")");
@@ -281,7 +287,20 @@ cv::Mat decodeStill(const std::string& path, const ImageHeader& h, std::uint64_t
     sws_setColorspaceDetails(sws.get(), coeffs, 1, coeffs, 1, 0, 1 << 16, 1 << 16);
   }
   cv::Mat scratch;  // swscale writes past a tight row's end (scaleToPacked, video/av.h)
-  cv::Mat img = scaleToPacked(sws.get(), *frame, frame->width, frame->height, 3, scratch).clone();
+  cv::Mat img = scaleToPacked(sws.get(), *frame, frame->width, frame->height, alpha ? 4 : 3, scratch).clone();
+  if (alpha) {
+    cv::Mat bgr(img.rows, img.cols, CV_8UC3);
+    for (int y = 0; y < img.rows; ++y) {
+      const cv::Vec4b* in = img.ptr<cv::Vec4b>(y);
+      cv::Vec3b* out = bgr.ptr<cv::Vec3b>(y);
+      for (int x = 0; x < img.cols; ++x) {
+        const int a = in[x][3];
+        flattened = flattened || a < 255;
+        for (int c = 0; c < 3; ++c) out[x][c] = static_cast<uchar>((in[x][c] * a + 255 * (255 - a) + 127) / 255);
+      }
+    }
+    img = bgr;
+  }
 
   if (const AVDictionaryEntry* e = av_dict_get(frame->metadata, "Orientation", nullptr, 0))
     img = applyOrientation(img, std::atoi(e->value));
@@ -429,11 +448,13 @@ cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels, const std::f
     throw IoError(path, std::to_string(h.width) + "x" + std::to_string(h.height) + " exceeds the limit of " +
                             std::to_string(maxPixels) + " pixels (--max-pixels)");
   cv::Mat img;
+  bool flattened = false;
   {
     // libav's decoders log their complaints; the user gets our one line instead.
     QuietStderr quiet;
-    img = decodeStill(path, h, maxPixels);
+    img = decodeStill(path, h, maxPixels, flattened);
   }
+  if (flattened && warn) warn(path + ": its transparent pixels are drawn as paper (flattened onto white)");
   if (img.empty()) throw IoError(path, "cannot decode (corrupt or unsupported image)");
   if (h.format == "jpeg" && warn && !jpegHasEnd(path))
     warn(path + ": the JPEG ends early (truncated?); its missing part is filled with grey");

@@ -167,4 +167,36 @@ check "a batch whose names still meet is refused before it starts (rc $rc)" bash
 long=$(printf 'n%.0s' $(seq 1 251))
 check "an output name at the limit is written" "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/$long.png" -y --loglevel warning
 check "an output name at the limit: the file, no temporary" bash -c "[ -e '$OUT/$long.png' ] && ! ls -a '$OUT' | grep -q 'tmp-'"
+# Transparent pixels are drawn as paper (flattened onto white), and said so; they were ink.
+python3 - "$OUT/alpha.png" <<'PY'
+import struct, sys, zlib
+w, h = 96, 64
+rows = b"".join(b"\0" + b"".join((bytes((0, 0, 0, 0)) if x < 48 else bytes(((x * 5) % 256, (y * 4) % 256, 128, 255))) for x in range(w)) for y in range(h))
+chunk = lambda t, d: struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
+open(sys.argv[1], "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 6, 0, 0, 0)) + chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
+PY
+"$HEDCUT" "$OUT/alpha.png" -o "$OUT/alpha-out.png" -y 2>"$OUT/alpha.err"
+check "transparent pixels: said so" grep -q "alpha.png: its transparent pixels are drawn as paper" "$OUT/alpha.err"
+python3 - "$OUT/alpha-out.png" >"$OUT/alpha-left.txt" <<'PY'
+import struct, sys, zlib
+d = open(sys.argv[1], "rb").read()
+w, h = struct.unpack(">II", d[16:24]); bitdepth, ctype = d[24], d[25]
+idat, i = b"", 8
+while i < len(d):
+    n = struct.unpack(">I", d[i:i + 4])[0]; t = d[i + 4:i + 8]
+    if t == b"IDAT": idat += d[i + 8:i + 8 + n]
+    i += 12 + n
+raw = zlib.decompress(idat); bpp = {0: 1, 2: 3}[ctype]; stride = w * bpp
+prev, dark = bytearray(stride), 0
+for y in range(h):
+    f, row = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+    for x in range(stride):
+        a = row[x - bpp] if x >= bpp else 0; b = prev[x]; c = prev[x - bpp] if x >= bpp else 0
+        p = a + b - c; pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+        row[x] = (row[x] + [0, a, b, (a + b) // 2, a if pa <= pb and pa <= pc else (b if pb <= pc else c)][f]) & 255
+    dark += sum(1 for x in range(0, 40 * bpp, bpp) if row[x] < 128)
+    prev = row
+print(dark)
+PY
+check "transparent pixels: the left half is paper ($(cat "$OUT/alpha-left.txt") dark pixels)" test "$(cat "$OUT/alpha-left.txt")" -lt 20
 summary
