@@ -89,10 +89,10 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
                      "stills: draw on the GPU in overlapping tiles of N x N px (plus margins each side) instead of all at once, "
                      "with no seam; 0: only when the still is over the GPU's texture limit or --gpu-memory")
           ->check(CLI::Validator(
-              [](std::string& v) -> std::string {
+              [](std::string& text) -> std::string {
                 // 0 (the default) leaves it to the still's size; a tile narrower than 16 px is all margin.
-                const long n = std::strtol(v.c_str(), nullptr, 10);
-                return v == "0" || (n >= 16 && n <= (1 << 20)) ? std::string() : "not 0 or 16 to 1048576: " + v;
+                const long n = std::strtol(text.c_str(), nullptr, 10);
+                return text == "0" || (n >= 16 && n <= (1 << 20)) ? std::string() : "not 0 or 16 to 1048576: " + text;
               },
               "0 or 16 to 1048576"))
           ->capture_default_str();
