@@ -710,6 +710,9 @@ static int runCli(int argc, char** argv) {
         if (!existing.empty() && !overwrite)
           return fail(existing, noOverwrite ? "exists, and -n never replaces it" : "exists (-y replaces it)");
         if (!sequenceOut) hedcut::io::removeStaleTemporaries(out);
+        // A segment's head and tail files (run-segment's) have temporaries of their own.
+        for (const std::string* side : {&vopt.segmentHeadPath, &vopt.segmentTailPath})
+          if (!side->empty()) hedcut::io::removeStaleTemporaries(*side);
       }
       return isStill(in) ? runStill(in, out) : runVideo(in, out);
     });

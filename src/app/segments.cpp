@@ -691,6 +691,7 @@ std::function<int()> addJoinCommand(CLI::App& app) {
     const int64_t origin = inVideo->start_time != AV_NOPTS_VALUE ? inVideo->start_time : 0;
     const AVRational inTb = inVideo->time_base;
 
+    io::removeStaleTemporaries(o->output);  // a killed join's
     io::TempFile tmp(o->output);
     AVFormatContext* oraw = nullptr;
     r = avformat_alloc_output_context2(&oraw, nullptr, nullptr, tmp.path().c_str());

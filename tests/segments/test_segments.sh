@@ -29,7 +29,18 @@ assert m['args'] == ['--seed', '3'] and len(m['input_sha256']) == 64"
 check "plan: the array runs one task per segment" grep -q '^#SBATCH --array=0-2$' "$OUT/plan/hedcut.sbatch"
 check "plan: each task reads its index from SLURM_ARRAY_TASK_ID" grep -q 'run-segment .* --index "$SLURM_ARRAY_TASK_ID"' "$OUT/plan/hedcut.sbatch"
 
+# A killed run-segment's or join's temporaries (a gone process's pid) are cleared by the
+# next run of the same file: the head and tail files' as well as the part's.
+dead=$(sh -c 'echo $$')
+mkdir -p "$OUT/plan/parts"
+stale=()
+for f in part-00001.head part-00000.tail part-00001.tail; do
+  [ -n "$(python3 -c "import json,sys; m=json.load(open('$M')); print(any(s.get('head','').endswith('${f}.mkv') or s.get('tail_file','').endswith('${f}.mkv') for s in m['segments']) or '')")" ] || continue
+  touch "$OUT/plan/parts/.$f.tmp-$dead.mkv"; stale+=("$OUT/plan/parts/.$f.tmp-$dead.mkv")
+done
+touch "$OUT/.joined.tmp-$dead.mp4"
 for i in 0 1 2; do "$HEDCUT" run-segment "$M" --index "$i" --quiet 2>"$OUT/seg$i.err" || echo "segment $i failed" >>"$OUT/seg.fail"; done
+check "run-segment clears a killed run's head and tail temporaries (${#stale[@]} of them)" bash -c "[ ${#stale[@]} -gt 0 ] && ! ls -a '$OUT/plan/parts' | grep -q 'tmp-$dead'"
 check "run-segment: every segment converts" test ! -e "$OUT/seg.fail"
 P1=$OUT/plan/parts/part-00001.mp4
 before=$(stat -c %Y.%s "$P1")
@@ -40,6 +51,7 @@ check "run-segment again: exit 0, said, not redone (rc $rc)" bash -c "[ $rc = 0 
 check "run-segment --index past the end: exit 1, named (rc $rc)" bash -c "[ $rc = 1 ] && grep -q '^hedcut: error: --index: 3 is past the last segment (2)' '$OUT/idx.err'"
 
 "$HEDCUT" join "$M" -o "$OUT/joined.mp4" 2>"$OUT/join.err"; rc=$?
+check "join clears a killed join's temporary" test ! -e "$OUT/.joined.tmp-$dead.mp4"
 check "join: exit 0 (rc $rc)" test $rc = 0
 jp=$(fact "$OUT/joined.mp4" pts) ip=$(fact "$OUT/in.mp4" pts)
 check "join: the fades' own files are gone" bash -c "! ls '$OUT/plan/parts' | grep -q fade"
