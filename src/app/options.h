@@ -11,7 +11,9 @@
 #include <cstdio>
 #include <map>
 #include <optional>
+#include <algorithm>
 #include <sstream>
+#include <type_traits>
 #include <string>
 
 #include "app/option_table.h"
@@ -81,12 +83,25 @@ inline std::optional<std::pair<float, float>> parseScaleRange(const std::string&
   }
 }
 
-// The check of an option bound to PipelineParams' numeric `field`: its range is the
-// library's (paramRanges(), the one place ranges are written), in the option's own type.
-template <class T>
-CLI::Range paramCheck(const char* field) {
-  const ParamRange& r = paramRange(field);
-  return CLI::Range(static_cast<T>(r.lo), static_cast<T>(r.hi));
+// `bind`, with the library's checks of PipelineParams' `field` added to the option it makes
+// when the library gives the field a range (paramRanges(), the one place ranges are
+// written): that range, in the option's own type, and for a float a finite value first
+// (NaN passes every range check).
+template <class Bind>
+auto withLibraryChecks(const char* field, Bind bind) {
+  return [field, bind](CLI::App& app, auto& v) {
+    CLI::Option* o = bind(app, v);
+    using T = std::remove_reference_t<decltype(v)>;
+    if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+      const auto& all = paramRanges();
+      const auto r = std::find_if(all.begin(), all.end(), [&](const ParamRange& x) { return std::string(x.field) == field; });
+      if (r != all.end()) {
+        if constexpr (std::is_floating_point_v<T>) o->check(finite());
+        o->check(CLI::Range(static_cast<T>(r->lo), static_cast<T>(r->hi)));
+      }
+    }
+    return o;
+  };
 }
 
 // The enums' names, for their options' transformers and their preset values alike.
@@ -122,56 +137,63 @@ inline const std::vector<OptionRow<PipelineParams>>& pipelineRows() {
         },
         [names](E v) { return enumName(v, names()); });
   };
+  // A row of a PipelineParams field: the library's checks come with it (withLibraryChecks).
+  auto prow = [](const char* field, unsigned applies, auto get, auto bind) {
+    return row<P>(field, applies, get, withLibraryChecks(field, bind));
+  };
+  auto prowValued = [](const char* field, unsigned applies, auto get, auto bind, auto value) {
+    return rowValued<P>(field, applies, get, withLibraryChecks(field, bind), value);
+  };
   static const std::vector<R> rows{
-      row<P>("spacing", kAll, [](auto& p) -> auto& { return p.spacing; }, [](CLI::App& app, int& v) {
+      prow("spacing", kAll, [](auto& p) -> auto& { return p.spacing; }, [](CLI::App& app, int& v) {
         return app.add_option("-d,--spacing", v, "grid spacing d in pixels (paper: 6)")
-            ->check(paramCheck<int>("spacing"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("radius", kAll, [](auto& p) -> auto& { return p.radius; }, [](CLI::App& app, int& v) {
+      prow("radius", kAll, [](auto& p) -> auto& { return p.radius; }, [](CLI::App& app, int& v) {
         return app.add_option("-r,--radius", v, "stripe window radius r; 0 means r = d")
-            ->check(paramCheck<int>("radius"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("iterations", kAll, [](auto& p) -> auto& { return p.iterations; }, [](CLI::App& app, int& v) {
+      prow("iterations", kAll, [](auto& p) -> auto& { return p.iterations; }, [](CLI::App& app, int& v) {
         return app.add_option("--iterations", v,
                               "stripe-synthesis iterations per pattern (video frames; stills without the coarse start)")
-            ->check(paramCheck<int>("iterations"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("coarseIterations", kStill, [](auto& p) -> auto& { return p.coarseIterations; }, [](CLI::App& app, int& v) {
+      prow("coarseIterations", kStill, [](auto& p) -> auto& { return p.coarseIterations; }, [](CLI::App& app, int& v) {
         return app.add_option("--coarse-iterations", v,
                  "stills: stripe-synthesis iterations per pattern at half the resolution first, then --fine-iterations "
                  "at full resolution in place of --iterations: better aligned grids, truer flat tone, in less time (not in "
                  "the paper; taken where d and r are even and at least 6, with the split window and a fixed spacing; "
                  "0 = off: --iterations at full resolution, as video frames)")
-            ->check(paramCheck<int>("coarseIterations"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("fineIterations", kStill, [](auto& p) -> auto& { return p.fineIterations; }, [](CLI::App& app, int& v) {
+      prow("fineIterations", kStill, [](auto& p) -> auto& { return p.fineIterations; }, [](CLI::App& app, int& v) {
         return app.add_option("--fine-iterations", v,
                  "stills: stripe-synthesis iterations per pattern at full resolution after the coarse ones")
-            ->check(paramCheck<int>("fineIterations"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("phaseSmoothing", kAll, [](auto& p) -> auto& { return p.phaseSmoothing; }, [](CLI::App& app, int& v) {
+      prow("phaseSmoothing", kAll, [](auto& p) -> auto& { return p.phaseSmoothing; }, [](CLI::App& app, int& v) {
         return app.add_option("--phase-smoothing", v,
                  "passes of a phase-preserving 3 x 3 mean of the grid's phases after synthesis: rounder dots, truer "
                  "tone, steadier video (not in the paper; 0 = off)")
-            ->check(paramCheck<int>("phaseSmoothing"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("enhanceDots", kAll, [](auto& p) -> auto& { return p.enhanceDots; }, [](CLI::App& app, bool& v) {
+      prow("enhanceDots", kAll, [](auto& p) -> auto& { return p.enhanceDots; }, [](CLI::App& app, bool& v) {
         return app.add_flag("--enhance-dots", v,
                "dot-shape enhancement (paper 6.4): dots re-centred in the Voronoi cells of the grid's intersections, "
                "rounder and more evenly spaced where the grid is deformed, as near the flow's singularities");
       }),
-      row<P>("enhanceIterations", kAll, [](auto& p) -> auto& { return p.enhanceIterations; }, [](CLI::App& app, int& v) {
+      prow("enhanceIterations", kAll, [](auto& p) -> auto& { return p.enhanceIterations; }, [](CLI::App& app, int& v) {
         return app.add_option("--enhance-iterations", v,
                  "dot-shape enhancement: stripe-synthesis passes per pattern that join the re-centred cells")
-            ->check(paramCheck<int>("enhanceIterations"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("enhanceReach", kAll, [](auto& p) -> auto& { return p.enhanceReach; }, [](CLI::App& app, float& v) {
+      prow("enhanceReach", kAll, [](auto& p) -> auto& { return p.enhanceReach; }, [](CLI::App& app, float& v) {
         return app.add_option("--enhance-reach", v,
                  "dot-shape enhancement: the re-centred phases weigh 1 at a cell's centre, falling to 0 at this share "
                  "of d from it")
-            ->check(finite())->check(paramCheck<float>("enhanceReach"))->capture_default_str();
+            ->capture_default_str();
       }),
-      rowValued<P>("adaptive", kAll, [](auto& p) -> auto& { return p.adaptive; }, [](CLI::App& app, AdaptiveSpacing& a) {
+      prowValued("adaptive", kAll, [](auto& p) -> auto& { return p.adaptive; }, [](CLI::App& app, AdaptiveSpacing& a) {
         return app.add_option_function<std::string>(
                "--adaptive-spacing",
                [&a](const std::string& v) {
@@ -195,56 +217,55 @@ inline const std::vector<OptionRow<PipelineParams>>& pipelineRows() {
         t << shortest(a.minScale) << "," << shortest(a.maxScale);
         return t.str();
       }),
-      row<P>("isophoteLevels", kAll, [](auto& p) -> auto& { return p.isophoteLevels; }, [](CLI::App& app, int& v) {
+      prow("isophoteLevels", kAll, [](auto& p) -> auto& { return p.isophoteLevels; }, [](CLI::App& app, int& v) {
         return app.add_option("-q,--isophotes", v, "isophote quantisation levels q (0 = none)")
-            ->check(paramCheck<int>("isophoteLevels"))->capture_default_str();
+            ->capture_default_str();
       }),
-      rowValued<P>("sMax", kAll, [](auto& p) -> auto& { return p.sMax; }, [](CLI::App& app, float& v) {
+      prowValued("sMax", kAll, [](auto& p) -> auto& { return p.sMax; }, [](CLI::App& app, float& v) {
         return app.add_option("--smax", v,
                  "hatch where the dot radius exceeds this many pixels; 0 = pure hatching. Given, it wins over "
-                 "--smax-rel (default: --smax-rel x d)")
-            ->check(finite())->check(paramCheck<float>("sMax"));
+                 "--smax-rel (default: --smax-rel x d)");
       }, [](float v) -> nlohmann::json { return v >= 0.0f ? nlohmann::json(shortest(v)) : nlohmann::json(nullptr); }),
-      row<P>("sMaxRelative", kAll, [](auto& p) -> auto& { return p.sMaxRelative; }, [](CLI::App& app, float& v) {
+      prow("sMaxRelative", kAll, [](auto& p) -> auto& { return p.sMaxRelative; }, [](CLI::App& app, float& v) {
         return app.add_option("--smax-rel", v,
                  "s_max as a share of the spacing d, the same look at every d (the paper's 3 px at d = 6)")
-            ->check(finite())->check(paramCheck<float>("sMaxRelative"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("lineScale", kAll, [](auto& p) -> auto& { return p.lineScale; }, [](CLI::App& app, float& v) {
+      prow("lineScale", kAll, [](auto& p) -> auto& { return p.lineScale; }, [](CLI::App& app, float& v) {
         return app.add_option("--line-scale", v,
                  "feature-line width: a factor on FDoG's sigmas; 0 = d / 6, lines that keep their weight at every d")
-            ->check(finite())->check(paramCheck<float>("lineScale"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("delta", kAll, [](auto& p) -> auto& { return p.delta; }, [](CLI::App& app, float& v) {
+      prow("delta", kAll, [](auto& p) -> auto& { return p.delta; }, [](CLI::App& app, float& v) {
         return app.add_option("--delta", v,
                  "antialiasing: ink is the covered share of a delta x delta px square about each pixel (0 = hard)")
-            ->check(finite())->check(paramCheck<float>("delta"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("toneSigma", kAll, [](auto& p) -> auto& { return p.toneSigma; }, [](CLI::App& app, float& v) {
+      prow("toneSigma", kAll, [](auto& p) -> auto& { return p.toneSigma; }, [](CLI::App& app, float& v) {
         return app.add_option("--tone-sigma", v, "Gaussian smoothing of the tone map, pixels")
-            ->check(finite())->check(paramCheck<float>("toneSigma"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("toneFitRounds", kAll, [](auto& p) -> auto& { return p.toneFitRounds; }, [](CLI::App& app, int& v) {
+      prow("toneFitRounds", kAll, [](auto& p) -> auto& { return p.toneFitRounds; }, [](CLI::App& app, int& v) {
         return app.add_option("--tone-fit", v,
                  "rounds of tone feedback: the render compared with the tone map a few dots wide and the primitives' "
                  "sizes corrected (0 = the paper's render as is)")
-            ->check(paramCheck<int>("toneFitRounds"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("seed", kAll, [](auto& p) -> auto& { return p.seed; }, [](CLI::App& app, std::uint32_t& v) {
+      prow("seed", kAll, [](auto& p) -> auto& { return p.seed; }, [](CLI::App& app, std::uint32_t& v) {
         return app.add_option("--seed", v, "seed of the hashed t1 start")->capture_default_str();
       }),
-      rowValued<P>("drawLines", kAll, [](auto& p) -> auto& { return p.drawLines; }, [](CLI::App& app, bool& v) {
+      prowValued("drawLines", kAll, [](auto& p) -> auto& { return p.drawLines; }, [](CLI::App& app, bool& v) {
         return app.add_flag("!--no-lines", v, "leave the feature lines out of the output");
       }, [](bool draw) { return !draw; }),
-      row<P>("tone.contrast", kAll, [](auto& p) -> auto& { return p.tone.contrast; }, [](CLI::App& app, float& v) {
+      prow("tone.contrast", kAll, [](auto& p) -> auto& { return p.tone.contrast; }, [](CLI::App& app, float& v) {
         return app.add_option("--contrast", v, "tone control before the pipeline: contrast about mid-grey (1 = as is)")
-            ->check(finite())->check(paramCheck<float>("tone.contrast"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("tone.gamma", kAll, [](auto& p) -> auto& { return p.tone.gamma; }, [](CLI::App& app, float& v) {
+      prow("tone.gamma", kAll, [](auto& p) -> auto& { return p.tone.gamma; }, [](CLI::App& app, float& v) {
         return app.add_option("--gamma", v, "tone control: luminance^(1/gamma); above 1 lightens the mid-tones")
-            ->check(finite())->check(paramCheck<float>("tone.gamma"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("tone.autoLevels", kAll, [](auto& p) -> auto& { return p.tone.autoLevels; }, [](CLI::App& app, bool& v) {
+      prow("tone.autoLevels", kAll, [](auto& p) -> auto& { return p.tone.autoLevels; }, [](CLI::App& app, bool& v) {
         return app.add_flag("--auto-levels", v,
                "stretch the luminance between its 0.5 % and 99.5 % points and lift or lower the mid-tones to 0.45, "
                "for low-key footage (video: smoothed over frames, reset at scene cuts)");
@@ -255,102 +276,102 @@ inline const std::vector<OptionRow<PipelineParams>>& pipelineRows() {
       enumRow("style", kAll, [](auto& p) -> auto& { return p.style; }, "--style",
               "hedcut: dots, hatching and lines; mosaic: the paper's tile mosaics, a square per grid cell in the "
               "input's colour (colour output)", &styleNames),
-      row<P>("tileGap", kAll, [](auto& p) -> auto& { return p.tileGap; }, [](CLI::App& app, float& v) {
+      prow("tileGap", kAll, [](auto& p) -> auto& { return p.tileGap; }, [](CLI::App& app, float& v) {
         return app.add_option("--tile-gap", v, "mosaic: the gap s between neighbouring tiles, px (side sqrt(N) - s)")
-            ->check(finite())->check(paramCheck<float>("tileGap"))->capture_default_str();
+            ->capture_default_str();
       }),
-      rowValued<P>("ink", kAll, [](auto& p) -> auto& { return p.ink; }, [](CLI::App& app, std::array<std::uint8_t, 3>& v) {
+      prowValued("ink", kAll, [](auto& p) -> auto& { return p.ink; }, [](CLI::App& app, std::array<std::uint8_t, 3>& v) {
         return addColourOption(app, "--ink", v, "ink colour; with anything but black ink on white paper the output is colour");
       }, [](const std::array<std::uint8_t, 3>& c) { return colourText(c); }),
-      rowValued<P>("paper", kAll, [](auto& p) -> auto& { return p.paper; }, [](CLI::App& app, std::array<std::uint8_t, 3>& v) {
+      prowValued("paper", kAll, [](auto& p) -> auto& { return p.paper; }, [](CLI::App& app, std::array<std::uint8_t, 3>& v) {
         return addColourOption(app, "--paper", v, "paper colour");
       }, [](const std::array<std::uint8_t, 3>& c) { return colourText(c); }),
       enumRow("window", kAll, [](auto& p) -> auto& { return p.window; }, "--window",
               "stripe window: split (fast) or paper (full oriented window)", &windowNames),
       enumRow("dotModel", kAll, [](auto& p) -> auto& { return p.dotModel; }, "--dot-model", "dot radius above d/2: appendix-b or exact",
               &dotModelNames),
-      row<P>("mbaFinestCell", kAll, [](auto& p) -> auto& { return p.mbaFinestCell; }, [](CLI::App& app, int& v) {
+      prow("mbaFinestCell", kAll, [](auto& p) -> auto& { return p.mbaFinestCell; }, [](CLI::App& app, int& v) {
         return app.add_option("--mba-cell", v, "finest MBA lattice spacing in pixels (larger: smoother field)")
-            ->check(paramCheck<int>("mbaFinestCell"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("etf.iterations", kAll, [](auto& p) -> auto& { return p.etf.iterations; }, [](CLI::App& app, int& v) {
+      prow("etf.iterations", kAll, [](auto& p) -> auto& { return p.etf.iterations; }, [](CLI::App& app, int& v) {
         return app.add_option("--etf-iterations", v, "edge-tangent-flow smoothing iterations (Kang et al.: 2 to 3)")
-            ->check(paramCheck<int>("etf.iterations"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("etf.warmIterations", kVideo, [](auto& p) -> auto& { return p.etf.warmIterations; }, [](CLI::App& app, int& v) {
+      prow("etf.warmIterations", kVideo, [](auto& p) -> auto& { return p.etf.warmIterations; }, [](CLI::App& app, int& v) {
         return app.add_option("--etf-warm-iterations", v,
                  "video: edge-tangent-flow iterations on frames warm-started from the previous one")
-            ->check(paramCheck<int>("etf.warmIterations"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("fdog.tau", kAll, [](auto& p) -> auto& { return p.fdog.tau; }, [](CLI::App& app, float& v) {
+      prow("fdog.tau", kAll, [](auto& p) -> auto& { return p.fdog.tau; }, [](CLI::App& app, float& v) {
         return app.add_option("--fdog-tau", v, "FDoG threshold tau on 1 + tanh(H)")
-            ->check(finite())->check(paramCheck<float>("fdog.tau"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("styleHysteresis", kVideo, [](auto& p) -> auto& { return p.styleHysteresis; }, [](CLI::App& app, float& v) {
+      prow("styleHysteresis", kVideo, [](auto& p) -> auto& { return p.styleHysteresis; }, [](CLI::App& app, float& v) {
         return app.add_option("--style-hysteresis", v,
                  "video: where the previous frame hatched, hatching goes on while the dot radius exceeds s_max minus "
                  "this (px); elsewhere it starts at s_max")
-            ->check(finite())->check(paramCheck<float>("styleHysteresis"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("fdog.hysteresis", kVideo, [](auto& p) -> auto& { return p.fdog.hysteresis; }, [](CLI::App& app, float& v) {
+      prow("fdog.hysteresis", kVideo, [](auto& p) -> auto& { return p.fdog.hysteresis; }, [](CLI::App& app, float& v) {
         return app.add_option("--line-hysteresis", v,
                  "video: a line of the previous frame stays while H < (1 - this) x the threshold's H; a new one needs "
                  "(1 + this) x it")
-            ->check(finite())->check(paramCheck<float>("fdog.hysteresis"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("warmIterations", kVideo, [](auto& p) -> auto& { return p.warmIterations; }, [](CLI::App& app, int& v) {
+      prow("warmIterations", kVideo, [](auto& p) -> auto& { return p.warmIterations; }, [](CLI::App& app, int& v) {
         return app.add_option("--warm-iterations", v, "video: stripe iterations from the warped previous grid")
-            ->check(paramCheck<int>("warmIterations"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("fieldBlend", kVideo, [](auto& p) -> auto& { return p.fieldBlend; }, [](CLI::App& app, float& v) {
+      prow("fieldBlend", kVideo, [](auto& p) -> auto& { return p.fieldBlend; }, [](CLI::App& app, float& v) {
         return app.add_option("--field-blend", v, "video: weight of the warped previous field tensors (0 = none)")
-            ->check(finite())->check(paramCheck<float>("fieldBlend"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("etfBlend", kVideo, [](auto& p) -> auto& { return p.etfBlend; }, [](CLI::App& app, float& v) {
+      prow("etfBlend", kVideo, [](auto& p) -> auto& { return p.etfBlend; }, [](CLI::App& app, float& v) {
         return app.add_option("--etf-blend", v,
                  "video: weight of the warped previous edge tangent flow in each frame's start (0 = none)")
-            ->check(finite())->check(paramCheck<float>("etfBlend"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("fieldTurnReach", kVideo, [](auto& p) -> auto& { return p.fieldTurnReach; }, [](CLI::App& app, int& v) {
+      prow("fieldTurnReach", kVideo, [](auto& p) -> auto& { return p.fieldTurnReach; }, [](CLI::App& app, int& v) {
         return app.add_option("--field-turn", v,
                  "video: turn the warped previous field by the flow's local rotation, measured over this many px "
                  "(0 = off): a turning picture's field then turns with it, so that the heavy --field-blend does "
                  "not make it lag")
-            ->check(paramCheck<int>("fieldTurnReach"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("refineThreshold", kVideo, [](auto& p) -> auto& { return p.refineThreshold; }, [](CLI::App& app, float& v) {
+      prow("refineThreshold", kVideo, [](auto& p) -> auto& { return p.refineThreshold; }, [](CLI::App& app, float& v) {
         return app.add_option("--refine-threshold", v,
                  "video: re-synthesise a 4 x 4 block of the warped grid only where its phase-gradient error rose by "
                  "more than this (phase per pixel, block mean) since it was last synthesised, or its flow is not "
                  "valid; the rest is kept as warped; 0 = everywhere")
-            ->check(finite())->check(paramCheck<float>("refineThreshold"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("refineRiseWeight", kVideo, [](auto& p) -> auto& { return p.refineRiseWeight; }, [](CLI::App& app, float& v) {
+      prow("refineRiseWeight", kVideo, [](auto& p) -> auto& { return p.refineRiseWeight; }, [](CLI::App& app, float& v) {
         return app.add_option("--refine-rise-weight", v,
                  "video: weight of the match per stripe iteration on blocks re-synthesised because their error rose "
                  "(flow valid): below 1 they ease back into a good grid over a few frames instead of popping; "
                  "disocclusions take the full match")
-            ->check(finite())->check(paramCheck<float>("refineRiseWeight"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("edgeReach", kVideo, [](auto& p) -> auto& { return p.edgeReach; }, [](CLI::App& app, float& v) {
+      prow("edgeReach", kVideo, [](auto& p) -> auto& { return p.edgeReach; }, [](CLI::App& app, float& v) {
         return app.add_option("--edge-reach", v,
                  "video: content entering at the frame's edge, up to this many spacings d a frame, takes the "
                  "previous grid continued past the edge, eased in by a damped refinement, instead of a new "
                  "synthesis (0 = a new synthesis)")
-            ->check(finite())->check(paramCheck<float>("edgeReach"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("refreshPeriod", kVideo, [](auto& p) -> auto& { return p.refreshPeriod; }, [](CLI::App& app, int& v) {
+      prow("refreshPeriod", kVideo, [](auto& p) -> auto& { return p.refreshPeriod; }, [](CLI::App& app, int& v) {
         return app.add_option("--refresh-period", v,
                  "video: each block of the kept grid is synthesised again once in this many frames (0 = never)")
-            ->check(paramCheck<int>("refreshPeriod"))->capture_default_str();
+            ->capture_default_str();
       }),
-      row<P>("carryTolerance", kVideo, [](auto& p) -> auto& { return p.carryTolerance; }, [](CLI::App& app, float& v) {
+      prow("carryTolerance", kVideo, [](auto& p) -> auto& { return p.carryTolerance; }, [](CLI::App& app, float& v) {
         return app.add_option("--carry-tolerance", v,
                  "video: compute the edge tangent flow, line map and feature map of a warm frame again only near the "
                  "16 x 16 blocks where the tone changed by more than this many grey levels (of 255) since they were "
                  "last computed, and the rest keep their results; a frame where no block changed and nothing moved "
                  "keeps the last picture whole (0 = every block, every frame)")
-            ->check(finite())->check(paramCheck<float>("carryTolerance"))->capture_default_str();
+            ->capture_default_str();
       }),
   };
   return rows;
