@@ -113,14 +113,8 @@ std::string clockText(double s) {
   return buf;
 }
 
-// Frame n of a sequence name such as frames/%04d.png, or the name itself when it is none
-// (io/sequence_name.h decides).
-std::string sequenceName(const std::string& pattern, long long n) { return hedcut::io::sequenceFrame(pattern, n); }
-
-bool isVectorPath(const std::string& path) {
-  const std::string ext = hedcut::io::lowerExtension(path);
-  return ext == ".svg" || ext == ".pdf";
-}
+using hedcut::io::isVectorPath;
+using hedcut::io::sequenceFrame;
 
 }  // namespace
 
@@ -429,7 +423,7 @@ static int runCli(int argc, char** argv) {
     std::function<void(const hedcut::Pipeline&, const hedcut::job::VideoJobProgress&)> onFrame;
     if (vectorFrames)
       onFrame = [&](const hedcut::Pipeline& pl, const hedcut::job::VideoJobProgress& p) {
-        writeVector(pl, clipParams, sequenceName(out, static_cast<long long>(p.done)), reader.info().width,
+        writeVector(pl, clipParams, sequenceFrame(out, static_cast<long long>(p.done)), reader.info().width,
                     reader.info().height, p.done == 1);
       };
     const auto r = hedcut::job::runVideoJob(job, clipParams, reader, gStop, cb, onFrame);
@@ -700,7 +694,7 @@ static int runCli(int argc, char** argv) {
                                (lock->holder().empty() ? std::string() : " (pid " + lock->holder() + ")") +
                                "; wait for it, or choose another output");
         const bool sequenceOut = hedcut::io::isSequencePattern(out);
-        const std::string firstOut = sequenceOut ? sequenceName(out, 1) : out;
+        const std::string firstOut = sequenceOut ? sequenceFrame(out, 1) : out;
         if (out == in || hedcut::io::sameFile(in, firstOut)) return fail(out, "is the input; choose another output name", 2);
         // A sequence would replace every frame file already under its pattern, not only
         // the first: -n and the default keep them all.

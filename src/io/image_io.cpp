@@ -467,7 +467,7 @@ cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels, const std::f
 
 void checkWritable(const std::string& path) {
   const std::string ext = lowerExtension(path);
-  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".svg" && ext != ".pdf")
+  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && !isVectorPath(path))
     throw IoError(path, "unsupported output type '" + ext + "' (use .png, .jpg, .jpeg, .svg or .pdf)");
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a folder");
@@ -505,6 +505,11 @@ void writeBytesAtomic(const std::string& path, const void* data, size_t size) {
 }
 
 bool isStillImagePath(const std::string& path) { return hasStillExtension(path) && !isSequencePattern(path); }
+
+bool isVectorPath(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  return ext == ".svg" || ext == ".pdf";
+}
 
 bool hasStillExtension(const std::string& path) {
   const std::string ext = lowerExtension(path);

@@ -62,6 +62,8 @@ void writeBytesAtomic(const std::string& path, const void* data, size_t size);
 bool isStillImagePath(const std::string& path);
 // The extension alone: the one list of still-image extensions.
 bool hasStillExtension(const std::string& path);
+// .svg or .pdf: the vector outputs (stills, or a clip's frames under a sequence pattern).
+bool isVectorPath(const std::string& path);
 
 // Converts a float image in [0, 1] to 8 bits with rounding.
 cv::Mat toU8(const cv::Mat& f);

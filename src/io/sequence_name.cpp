@@ -43,10 +43,7 @@ std::optional<Token> frameToken(const std::string& name) {
   return found;
 }
 
-bool sequenceExtension(const std::string& name) {
-  const std::string ext = lowerExtension(name);
-  return hasStillExtension(name) || ext == ".svg" || ext == ".pdf";
-}
+bool sequenceExtension(const std::string& name) { return hasStillExtension(name) || isVectorPath(name); }
 
 // The name's text with its %% made %.
 std::string literal(const std::string& s) {
@@ -81,21 +78,32 @@ std::vector<std::pair<long long, std::string>> existingFrames(const std::string&
   if (!t) return out;
   const std::string prefix = literal(file.substr(0, t->begin)), suffix = literal(file.substr(t->end));
   const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+  for (const auto& [digits, path] : numberedFiles(dir, prefix, suffix, 18)) {
+    // The frame's own name under the pattern: 7 is 0007 under %04d, not 07.
+    const long long n = std::stoll(digits);
+    if (sequenceFrame(file, n) != path.filename().string()) continue;
+    out.emplace_back(n, (p.parent_path() / path.filename()).string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::pair<std::string, std::filesystem::path>> numberedFiles(const std::filesystem::path& dir,
+                                                                         const std::string& prefix,
+                                                                         const std::string& suffix, size_t maxDigits) {
+  std::vector<std::pair<std::string, std::filesystem::path>> out;
   std::error_code ec;
   for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
     if (name.size() <= prefix.size() + suffix.size() || name.compare(0, prefix.size(), prefix) != 0 ||
         name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
       continue;
-    const std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
-    if (digits.size() > 18 || !std::all_of(digits.begin(), digits.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }))
+    std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+    if (digits.size() > maxDigits ||
+        !std::all_of(digits.begin(), digits.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }))
       continue;
-    // The frame's own name under the pattern: 7 is 0007 under %04d, not 07.
-    const long long n = std::stoll(digits);
-    if (sequenceFrame(file, n) != name) continue;
-    out.emplace_back(n, (p.parent_path() / name).string());
+    out.emplace_back(std::move(digits), it->path());
   }
-  std::sort(out.begin(), out.end());
   return out;
 }
 

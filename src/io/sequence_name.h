@@ -4,6 +4,7 @@
 // name with an image's or a vector's extension holding exactly one %d or %0Nd (N
 // digits); %% is a literal %, and so is any other %. So "50% off.png" is a still, and
 // "50%done.mp4" a clip: a container is never a sequence.
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -17,5 +18,12 @@ std::string sequenceFrame(const std::string& pattern, long long n);
 // The files that exist under `pattern`, as (frame number, path), in number order: what a
 // sequence written there would replace. Empty for a name that is not a pattern.
 std::vector<std::pair<long long, std::string>> existingFrames(const std::string& pattern);
+
+// The files of `dir` named prefix + digits + suffix, with 1 to maxDigits digits, as (the
+// digits, the file's path): the frames under a pattern, and the temporaries of an output
+// (io/temp_name.h), are both named so.
+std::vector<std::pair<std::string, std::filesystem::path>> numberedFiles(const std::filesystem::path& dir,
+                                                                         const std::string& prefix,
+                                                                         const std::string& suffix, size_t maxDigits);
 
 }  // namespace hedcut::io

@@ -1,5 +1,7 @@
 #include "io/temp_name.h"
 
+#include "io/sequence_name.h"
+
 #include <array>
 #include <atomic>
 #include <cerrno>
@@ -155,23 +157,15 @@ int removeStaleTemporaries(const std::string& finalPath) {
   std::string prefix = ".";  // built by appending: GCC 12 warns falsely on "." + string
   prefix += temporaryStem(p);
   prefix += ".tmp-";
-  const std::string ext = p.extension().string();
   const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-  std::error_code ec;
   int removed = 0;
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.size() <= prefix.size() + ext.size() || name.compare(0, prefix.size(), prefix) != 0 ||
-        name.compare(name.size() - ext.size(), ext.size(), ext) != 0)
-      continue;
-    const std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - ext.size());
-    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) continue;
+  for (const auto& [digits, file] : numberedFiles(dir, prefix, p.extension().string(), 9)) {
     const pid_t pid = static_cast<pid_t>(std::stol(digits));
     if (pid == ::getpid()) continue;
     // Another live run of the same output keeps its file; a gone one's is stale.
     if (pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH) {
       std::error_code rmEc;
-      if (fs::remove(it->path(), rmEc)) ++removed;
+      if (fs::remove(file, rmEc)) ++removed;
     }
   }
   return removed;
