@@ -81,11 +81,12 @@ bool LineStage::etf(const gpu::Texture& tone, int iterations, const FrameMotion*
     init.sample("uValid", warm->valid);
   }
   start(init, work, tone, glm::ivec4(0), carry, reach + carryBlocks(halves * mu));
-  if (temporal_ && fixedGradientMax <= 0.0f) {
+  if (temporal_ && params_.carryTolerance > 0.0f && fixedGradientMax <= 0.0f) {
     // The frame's largest gradient, over the blocks just computed and the carried ones as
     // they were (read back: a word a block, after a pass that had to finish before the
     // smoothing anyway). The carried blocks' magnitude weights were relative to the
-    // maximum of the frame that last computed every block.
+    // maximum of the frame that last computed every block. Without a carry (its tolerance
+    // 0) nothing reads it, and the GPU is not waited for.
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);
     blockMax_.download(hostBlockMax_.data(), hostBlockMax_.size() * sizeof(std::uint32_t));
     const GLuint bits = *std::max_element(hostBlockMax_.begin(), hostBlockMax_.end());
@@ -149,9 +150,9 @@ float LineStage::gradientMax(const gpu::Texture& tone, const cv::Rect& region) {
 void LineStage::lineMap(const gpu::Texture& lum, const FrameMotion* warm, const CarryBlocks* carry,
                         int etfIterations) {
   ScopedPass pass(timer_, "fdog");
-  // The line map changes up to `reach` px from a changed block; the antialiasing reads the
-  // margin map a pixel round, which reads the DoG along flow curves of `steps` (both only
-  // this frame's scratch).
+  // The line map changes up to `reach` blocks from a changed one; the antialiasing reads
+  // the margin map a pixel round, which reads the DoG along the flow curves (both only this
+  // frame's scratch), each a margin past it (dogMargin).
   const int reach = lineReach(etfIterations);
   // f = G_sc - rho G_ss over the taps of the wider one, ss = 1.6 sc (Kang et al. 2007,
   // Eq. 7), each normalised over them.
