@@ -347,8 +347,6 @@ static int runCli(int argc, char** argv) {
     hedcut::io::writeBytesAtomic(path, doc.data(), doc.size());
   };
 
-  if (!anyStill && !debugDir.empty())
-    return fail("--debug-dir", "applies to stills only, and " + (batch ? std::string("every input") : inputs[0]) + " is a video", 2);
   if (batch && !debugDir.empty()) return fail("--debug-dir", "takes one still, not a batch", 2);
 
   // One GPU context for every job, made at the first that needs it.
