@@ -152,9 +152,6 @@ static int runCli(int argc, char** argv) {
                "frames are warm-started from the previous frame's grid warped by optical flow.",
                "hedcut"};
   const std::vector<hedcut::app::BoundOption> bound = hedcut::app::addRunOptions(app, o);
-  bool helpMarkdown = false;
-  app.add_flag("--help-markdown", helpMarkdown,
-               "print the options as a Markdown table (the README's is made from it), then exit");
 
   const auto metricsCommand = hedcut::app::addMetricsCommand(app);
   const auto diffCommand = hedcut::app::addDiffCommand(app);
@@ -177,7 +174,7 @@ static int runCli(int argc, char** argv) {
   if (vopt.quiet && gLog > LogLevel::Warning) gLog = LogLevel::Warning;
   vopt.quiet = gLog < LogLevel::Info;
 
-  if (helpMarkdown) {
+  if (o.helpMarkdown) {
     std::fputs(hedcut::app::optionsMarkdown(bound).c_str(), stdout);
     return 0;
   }

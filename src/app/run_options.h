@@ -28,7 +28,7 @@ struct RunOptions {
   int tile = 0;                 // stills: > 0 draws in tiles with cores this wide (pipeline/tiled.h)
   double gpuMemoryMiB = 4096;  // stills: a larger one is drawn in tiles (kDefaultStillBudgetBytes)
   int dotsAcross = 0;  // > 0: the spacing from each input's size (spacingForDotsAcross)
-  bool gpuInfo = false, timings = false, overwrite = false, noOverwrite = false;
+  bool gpuInfo = false, timings = false, overwrite = false, noOverwrite = false, helpMarkdown = false;
   job::VideoJobOptions video;
   OutputSizeOptions size;
   bool plotOrder = false;
@@ -182,6 +182,10 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
                      "video: the progress display: auto (a line redrawn on a terminal, a line every 5 s into a file or "
                      "pipe), frames (a line \"frame N/M\" for every frame written, for a program reading stderr)")
           ->check(CLI::IsMember({"auto", "frames"}))->capture_default_str();
+      }),
+      plainRow<O>(kAll, [](auto& o) -> auto& { return o.helpMarkdown; }, [](CLI::App& app, auto& v) {
+        return app.add_flag("--help-markdown", v,
+                            "print the options as a Markdown table (the README's is made from it), then exit");
       }),
       plainRow<O>(kAll, [](auto& o) -> auto& { return o.gpuInfo; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--gpu-info", v, "print the GPU platform, vendor and renderer, then exit");
