@@ -109,13 +109,14 @@ void main() {
     ink = discCoverage(c, s, delta);
     // Past d/2 - (half the footprint's diagonal) the neighbouring dots reach the pixel
     // too: the three on its side of the nearest one.
+    // Up to d/2 the discs are disjoint and their shares add; past it they overlap, and
+    // the shares combine as if independent (the overlap a product), which undercounts
+    // disjoint ones: flat tones of nearly touching dots came out up to 0.006 lighter.
     if (s > 0.5 * d - 0.71 * delta) {
       vec2 sn = (u0 >= 0.0 ? 1.0 : -1.0) * d * n, st = (u1 >= 0.0 ? 1.0 : -1.0) * d * t;
-      float keep = 1.0 - ink;
-      keep *= 1.0 - discCoverage(c + sn, s, delta);
-      keep *= 1.0 - discCoverage(c + st, s, delta);
-      keep *= 1.0 - discCoverage(c + sn + st, s, delta);
-      ink = 1.0 - keep;
+      float a1 = discCoverage(c + sn, s, delta), a2 = discCoverage(c + st, s, delta),
+            a3 = discCoverage(c + sn + st, s, delta);
+      ink = s <= 0.5 * d ? min(ink + a1 + a2 + a3, 1.0) : 1.0 - (1.0 - ink) * (1.0 - a1) * (1.0 - a2) * (1.0 - a3);
     }
   }
   float v = 1.0 - ink;
