@@ -145,10 +145,17 @@ add_library(hedcut_vector STATIC src/vector/svg.cpp src/vector/draw.cpp src/vect
 target_link_libraries(hedcut_vector PUBLIC hedcut_core PRIVATE PkgConfig::CAIRO)
 target_compile_options(hedcut_vector PRIVATE ${HEDCUT_WARNINGS})
 
+# --- still/: the still conversion as a job (output size, tiles, raster and vector output),
+# for this build's programs, beside vector/ (not installed: the library's API for stills is
+# include/hedcut/stylizer.h) ---
+add_library(hedcut_still STATIC src/still/still_job.cpp src/still/heap_room.cpp)
+target_link_libraries(hedcut_still PUBLIC hedcut_core hedcut_vector PRIVATE PkgConfig::EPOXY $<BUILD_INTERFACE:glm::glm>)
+target_compile_options(hedcut_still PRIVATE ${HEDCUT_WARNINGS})
+
 # This build's own programs and tests reach inside (src/, video/): they get what the
 # internal headers include. Not installed.
 add_library(hedcut_internal INTERFACE)
-target_link_libraries(hedcut_internal INTERFACE hedcut_vector hedcut_job hedcut_video PkgConfig::EPOXY PkgConfig::EGL
+target_link_libraries(hedcut_internal INTERFACE hedcut_still hedcut_vector hedcut_job hedcut_video PkgConfig::EPOXY PkgConfig::EGL
                       nlohmann_json::nlohmann_json glm::glm)
 
 # --- the installed package: find_package(hedcut) gives hedcut::hedcut (stills,
@@ -191,7 +198,7 @@ else()
   message(STATUS "OpenCV's contrib optflow module not found: hedcut metrics --flow deepflow and tvl1 are unavailable")
 endif()
 
-add_executable(hedcut src/app/main.cpp src/app/subcommands.cpp src/app/segments.cpp src/app/heap_room.cpp)
+add_executable(hedcut src/app/main.cpp src/app/subcommands.cpp src/app/segments.cpp)
 target_link_libraries(hedcut PRIVATE hedcut_internal CLI11::CLI11 Threads::Threads)
 target_compile_options(hedcut PRIVATE ${HEDCUT_WARNINGS})
 

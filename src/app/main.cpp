@@ -22,7 +22,6 @@
 #include <unistd.h>
 #include <string>
 
-#include "app/heap_room.h"
 #include "app/run_options.h"
 #include "app/segments.h"
 #include "app/subcommands.h"
@@ -32,13 +31,9 @@
 #include "gpu/context.h"
 #include "gpu/gl.h"
 #include "io/image_io.h"
-#include "pipeline/tiled.h"
-#include "vector/draw.h"
-#include "vector/plot.h"
-#include "vector/svg.h"
+#include "still/still_job.h"
 #include "io/sequence_name.h"
 #include "io/temp_name.h"
-#include "pipeline/debug_views.h"
 #include "pipeline/pipeline.h"
 
 namespace {
@@ -180,12 +175,13 @@ static int runCli(int argc, char** argv) {
   }
   // The library's own check, in its terms, told by the option the table binds to the
   // field (the options' checks take the same ranges, so this is a backstop).
-  for (const auto& e : hedcut::validate(params)) {
-    std::string name = e.field;
+  // The option the table binds to a field the library names (validate()'s, a job's).
+  auto optionNamed = [&](const std::string& field) -> std::string {
     for (const auto& b : bound)
-      if (b.field && e.field == b.field) name = b.option->get_name(false, false);
-    return fail(name, e.reason, 2);
-  }
+      if (b.field && field == b.field) return b.option->get_name(false, false);
+    return field;
+  };
+  for (const auto& e : hedcut::validate(params)) return fail(optionNamed(e.field), e.reason, 2);
   for (const auto& cmd : {metricsCommand, diffCommand, planCommand, runSegmentCommand, joinCommand})
     if (const int rc = guarded(input, cmd); rc >= 0) return rc;
   if (gpuInfo) return guarded(input, [&]() -> int {
@@ -300,48 +296,38 @@ static int runCli(int argc, char** argv) {
   // when it is read).
   try {
     if (sizeGiven || !o.size.penWidth.empty()) {
-      const auto r = hedcut::app::resolveOutputSize(100, 100, o.size, anyVector);
-      hedcut::app::penWidthInputPx(o.size, r, 100);
+      const auto r = hedcut::still::resolveOutputSize(100, 100, o.size, anyVector);
+      hedcut::still::penWidthInputPx(o.size, r, 100);
     }
-  } catch (const hedcut::app::OutputSizeError& e) {
-    return fail(e.option, e.what(), 2);
+  } catch (const hedcut::still::OutputSizeError& e) {
+    return fail(optionNamed(e.field), e.what(), 2);
   }
 
-  // The hedcut as shapes: read back from the pipeline that has just drawn it, dots drawn
-  // by the pen if one is given, ordered for a plotter if asked, written whole or not at all.
-  auto writeVector = [&](const hedcut::Pipeline& pipeline, const hedcut::PipelineParams& p, const std::string& path,
-                         int inW, int inH, bool report) {
-    const auto size = hedcut::app::resolveOutputSize(inW, inH, o.size, true);
-    auto scene = hedcut::vector::extractScene(hedcut::vector::sceneInputs(pipeline, p), p);
-    const hedcut::vector::DotStyle style = o.dotStyle == "spiral"  ? hedcut::vector::DotStyle::Spiral
-                                           : o.dotStyle == "hatch" ? hedcut::vector::DotStyle::Hatch
-                                                                   : hedcut::vector::DotStyle::Circle;
-    hedcut::vector::applyPen(scene, style, hedcut::app::penWidthInputPx(o.size, size, inW));
-    if (o.plotOrder) {
-      const auto travel = hedcut::vector::orderForPlotter(scene);
-      if (report && gLog >= LogLevel::Info) {
-        // In output pixels, and in centimetres on paper when a print size is given.
-        auto length = [&](double inputPx) {
-          char buf[64];
-          if (size.widthMm > 0) std::snprintf(buf, sizeof buf, "%.1f cm", inputPx * size.widthMm / inW / 10.0);
-          else std::snprintf(buf, sizeof buf, "%.0f px", inputPx * size.scale);
-          return std::string(buf);
-        };
-        double before = 0, after = 0;
-        for (const auto& t : travel) {
-          std::fprintf(stderr, "  pen-up travel, %-8s %6zu shapes: %12s -> %s\n", t.group.c_str(), t.shapes,
-                       length(t.before).c_str(), length(t.after).c_str());
-          before += t.before;
-          after += t.after;
-        }
-        std::fprintf(stderr, "  pen-up travel, in all:         %12s -> %s (%.1f %% less)\n", length(before).c_str(),
-                     length(after).c_str(), before > 0 ? 100.0 * (1.0 - after / before) : 0.0);
-      }
+  // The hedcut as shapes (still/still_job.h), and the pen-up travel its ordering saved.
+  const hedcut::still::VectorOptions vectorOptions{
+      o.dotStyle == "spiral"  ? hedcut::vector::DotStyle::Spiral
+      : o.dotStyle == "hatch" ? hedcut::vector::DotStyle::Hatch
+                              : hedcut::vector::DotStyle::Circle,
+      o.plotOrder};
+  auto reportTravel = [&](const std::vector<hedcut::vector::TravelReport>& travel, const hedcut::still::ResolvedSize& size,
+                          int inW) {
+    if (travel.empty() || gLog < LogLevel::Info) return;
+    // In output pixels, and in centimetres on paper when a print size is given.
+    auto length = [&](double inputPx) {
+      char buf[64];
+      if (size.widthMm > 0) std::snprintf(buf, sizeof buf, "%.1f cm", inputPx * size.widthMm / inW / 10.0);
+      else std::snprintf(buf, sizeof buf, "%.0f px", inputPx * size.scale);
+      return std::string(buf);
+    };
+    double before = 0, after = 0;
+    for (const auto& t : travel) {
+      std::fprintf(stderr, "  pen-up travel, %-8s %6zu shapes: %12s -> %s\n", t.group.c_str(), t.shapes,
+                   length(t.before).c_str(), length(t.after).c_str());
+      before += t.before;
+      after += t.after;
     }
-    const hedcut::vector::Page page{size.width, size.height, size.widthMm, size.heightMm};
-    const std::string doc = hedcut::io::lowerExtension(path) == ".pdf" ? hedcut::vector::toPdf(scene, p, page)
-                                                                       : hedcut::vector::toSvg(scene, p, page);
-    hedcut::io::writeBytesAtomic(path, doc.data(), doc.size());
+    std::fprintf(stderr, "  pen-up travel, in all:         %12s -> %s (%.1f %% less)\n", length(before).c_str(),
+                 length(after).c_str(), before > 0 ? 100.0 * (1.0 - after / before) : 0.0);
   };
 
   if (batch && !debugDir.empty()) return fail("--debug-dir", "takes one still, not a batch", 2);
@@ -418,8 +404,11 @@ static int runCli(int argc, char** argv) {
     std::function<void(const hedcut::Pipeline&, const hedcut::job::VideoJobProgress&)> onFrame;
     if (vectorFrames)
       onFrame = [&](const hedcut::Pipeline& pl, const hedcut::job::VideoJobProgress& p) {
-        writeVector(pl, clipParams, sequenceFrame(out, static_cast<long long>(p.done)), reader.info().width,
-                    reader.info().height, p.done == 1);
+        const int inW = reader.info().width;
+        const auto travel = hedcut::still::writeVector(pl, clipParams, sequenceFrame(out, static_cast<long long>(p.done)),
+                                                       inW, reader.info().height, o.size, vectorOptions);
+        if (p.done == 1)
+          reportTravel(travel, hedcut::still::resolveOutputSize(inW, reader.info().height, o.size, true), inW);
       };
     const auto r = hedcut::job::runVideoJob(job, clipParams, reader, gStop, cb, onFrame);
     if (!job.quiet && tty && lastReport > -1e9) std::fprintf(stderr, "\r%60s\r", "");
@@ -487,7 +476,7 @@ static int runCli(int argc, char** argv) {
 
   // A batch keeps one heap room for all its stills (app/heap_room.h): the pages the first
   // still's textures faulted in stay, and the next still's textures reuse them.
-  std::optional<hedcut::app::HeapRoom> batchRoom;
+  std::optional<hedcut::still::HeapRoom> batchRoom;
   auto runStill = [&](const std::string& in, const std::string& out) -> int {
     // "-": the still comes on stdin, kept in a temporary file for the header checks.
     hedcut::io::TempFile stdinCopy;
@@ -530,141 +519,48 @@ static int runCli(int argc, char** argv) {
       throw;
     }
     if (out != "-") hedcut::io::checkWritable(out);  // before the work, so a typo costs nothing
-    const bool vector = isVectorPath(out);
-    if (vector && params.style == hedcut::Style::Mosaic)
-      return fail(out, "SVG and PDF output draw the hedcut style only, not --style mosaic", 2);
-    // A raster at another size: checked against --max-pixels and the GPU before the work.
-    const auto size = hedcut::app::resolveOutputSize(bgr.cols, bgr.rows, o.size, vector);
-    if (!vector && size.changed() &&
-        static_cast<std::uint64_t>(size.width) * static_cast<std::uint64_t>(size.height) > maxPixels)
-      return fail(sizeOption(), std::to_string(size.width) + " x " + std::to_string(size.height) + " is over --max-pixels (" +
-                      std::to_string(maxPixels) + ")", 2);
-    if (!debugDir.empty()) {
-      std::filesystem::create_directories(debugDir, ec);
-      if (ec) return fail(debugDir, "cannot create folder: " + ec.message());
-    }
-    const hedcut::PipelineParams stillParams = paramsFor(bgr.cols, bgr.rows);
-    // Tiles (pipeline/tiled.h), asked for or for a still over the GPU's texture limit or
-    // --gpu-memory, draw the still's parts apart: what needs it whole is refused.
-    auto tileConflict = [&]() -> const char* {
-      if (vector) return "SVG and PDF output draw the whole still at once";
-      if (!debugDir.empty()) return "--debug-dir shows the whole still's stages";
-      if (size.scale > 1.0) return "a larger output size draws the whole still again";
-      if (stillParams.style == hedcut::Style::Mosaic) return "the mosaic style is drawn whole";
-      return nullptr;
-    };
-    if (o.tile > 0)
-      if (const char* why = tileConflict()) return fail("--gpu-tile", std::string("cannot be used here: ") + why, 2);
     if (!gpu()) return fail("GPU", gpuWhy);
-    int tileCore = o.tile;
-    if (tileCore == 0 && stillParams.style != hedcut::Style::Mosaic) {
-      try {
-        tileCore = hedcut::autoTileCore(stillParams, bgr.cols, bgr.rows, ctx->info().maxTextureSize,
-                                        o.gpuMemoryMiB * 1024.0 * 1024.0);
-      } catch (const std::invalid_argument& e) {
-        return fail("--gpu-memory", e.what(), 2);
-      }
-      if (tileCore > 0)
-        if (const char* why = tileConflict())
-          return fail(in, std::string("is over the GPU's texture limit or --gpu-memory, so it is drawn in tiles, and ") +
-                              why);
-    }
-    if (tileCore == 0)
-      if (const std::string why = hedcut::gpu::textureLimitReason(bgr.cols, bgr.rows, ctx->info().maxTextureSize);
-          !why.empty())
-        return fail(in, why);
-    if (o.tile > 0) {
-      // The largest tile the asked-for cores make, margins included, must fit the GPU.
-      const int margin = hedcut::tileMargin(stillParams), align = hedcut::tileAlign(hedcut::floodCellFor(stillParams));
-      int side = 0;
-      for (const hedcut::TileLayout& t : hedcut::planTiles(bgr.cols, bgr.rows, o.tile, margin, align))
-        side = std::max({side, t.tile.width, t.tile.height});
-      if (side > ctx->info().maxTextureSize)
-        return fail("--gpu-tile", std::to_string(o.tile) + "-px tiles with their margins are " + std::to_string(side) +
-                                      " px a side, over this GPU's largest texture (" +
-                                      std::to_string(ctx->info().maxTextureSize) + " px)", 2);
-    }
-    if (!vector && size.changed())
-      if (const std::string why = hedcut::gpu::textureLimitReason(size.width, size.height, ctx->info().maxTextureSize);
-          !why.empty())
-        return fail(sizeOption(), "the output size: " + why);
-    // Room on the heap for the textures, whole stills only (a tile's textures are a
-    // tile's size). Its peak use is about 100 bytes a pixel; the room takes a little more,
-    // for what else the run allocates. A single still gives it back before the encode
-    // (below), a batch at its end.
-    std::optional<hedcut::app::HeapRoom> room;
-    if (tileCore == 0) {
-      const std::size_t bytes = static_cast<std::size_t>(bgr.cols) * static_cast<std::size_t>(bgr.rows) * 120;
-      if (!batch) room.emplace(bytes);
-      else if (!batchRoom) batchRoom.emplace(bytes);
-    }
-    // Held in an optional so that a plain raster output can give the GPU textures back
-    // before it is encoded (below).
-    std::optional<hedcut::Pipeline> held(std::in_place, stillParams);
-    hedcut::Pipeline& pipeline = *held;
-    pipeline.setSynchronousTiming(timings);
+    hedcut::still::StillJobOptions job;
+    job.input = in;
+    job.output = out;
+    job.size = o.size;
+    job.vector = vectorOptions;
+    job.tile = o.tile;
+    job.gpuMemoryMiB = o.gpuMemoryMiB;
+    job.maxPixels = maxPixels;
+    job.debugDir = debugDir;
+    job.timings = timings;
     // A progress line once a still takes more than a second (a large scan), on a terminal.
-    const auto t0 = std::chrono::steady_clock::now();
     bool progressShown = false;
+    hedcut::still::StillJobCallbacks cb;
     if (gLog >= LogLevel::Info && ::isatty(2))
-      pipeline.setProgress([&](const std::string& pass) {
-        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (el < 1.0) return;
+      cb.progress = [&](const hedcut::still::StillJobProgress& p) {
+        if (p.elapsedSeconds < 1.0) return;
         progressShown = true;
-        std::fprintf(stderr, "\rhedcut: %s: %-12s %5.1f s", in.c_str(), pass.c_str(), el);
-      });
-    cv::Mat drawn;
-    if (tileCore > 0) {
-      int tileNow = 0, tiles = 0;
-      pipeline.setProgress([&](const std::string& pass) {
-        const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (gLog < LogLevel::Info || !::isatty(2) || el < 1.0 || tiles < 2) return;
-        progressShown = true;
-        std::fprintf(stderr, "\rhedcut: %s: tile %d of %d (%s) %-12s %5.1f s", in.c_str(), tileNow % (tiles / 2) + 1,
-                     tiles / 2, tileNow < tiles / 2 ? "features" : "drawing", pass.c_str(), el);
-      });
-      drawn = hedcut::runTiled(pipeline, bgr, tileCore, [&](int k, int n) {
-        tileNow = k;
-        tiles = n;
-      });
-    } else {
-      drawn = pipeline.run(bgr);
+        if (p.tiles > 1)
+          std::fprintf(stderr, "\rhedcut: %s: tile %d of %d (%s) %-12s %5.1f s", in.c_str(), p.tile, p.tiles,
+                       p.drawing ? "drawing" : "features", p.pass.c_str(), p.elapsedSeconds);
+        else if (p.tiles == 0)
+          std::fprintf(stderr, "\rhedcut: %s: %-12s %5.1f s", in.c_str(), p.pass.c_str(), p.elapsedSeconds);
+      };
+    hedcut::still::StillJobResult r;
+    try {
+      r = hedcut::still::convertStill(job, paramsFor(bgr.cols, bgr.rows), bgr, *ctx, batch ? &batchRoom : nullptr, cb);
+    } catch (const hedcut::still::StillJobError& e) {
+      if (progressShown) std::fprintf(stderr, "\r%*s\r", static_cast<int>(in.size()) + 64, "");
+      // The output size as a whole is told by the first of its options given, the input
+      // and output by their files.
+      const std::string name = e.field == "size"     ? sizeOption()
+                               : e.field == "output" ? out
+                               : e.field == "input"  ? in
+                                                     : optionNamed(e.field);
+      return fail(name, e.what(), e.usage ? 2 : 1);
     }
-    // Larger: drawn at that size. Smaller: the frame area-averaged down, since an output
-    // pixel then spans several dots, more than the render's one lattice cell reaches.
-    if (!vector && size.scale > 1.0) drawn = pipeline.renderAt(size.width, size.height);
-    else if (!vector && size.changed()) cv::resize(drawn.clone(), drawn, cv::Size(size.width, size.height), 0, 0, cv::INTER_AREA);
-    const cv::Mat result = hedcut::io::toOutput(drawn, stillParams);
     if (progressShown) std::fprintf(stderr, "\r%*s\r", static_cast<int>(in.size()) + 64, "");
-    // Nothing below reads the pipeline for a raster without debug views: its textures go
-    // before the encoder's buffers and the 8-bit copy are made, which would otherwise
-    // add to the peak memory on top of them (docs/benchmarks.md, memory).
-    std::vector<hedcut::gpu::PassTime> passTimes;
-    if (!vector && debugDir.empty()) {
-      if (timings) passTimes = pipeline.takeTimings();
-      drawn.release();
-      held.reset();
-      room.reset();
-    }
-    if (vector) {
-      // The primitives as shapes, from the grid and tone the raster was drawn from.
-      writeVector(pipeline, stillParams, out, bgr.cols, bgr.rows, true);
-    } else if (out == "-") {
-      const std::vector<uchar> png = hedcut::io::encodeImage("-", result);
-      if (std::fwrite(png.data(), 1, png.size(), stdout) != png.size() || std::fflush(stdout) != 0)
-        return fail("stdout", std::string("write failed: ") + std::strerror(errno));
-    } else {
-      hedcut::io::writeImageAtomic(out, result);
-    }
-
-    if (!debugDir.empty())
-      for (const auto& v : hedcut::debugViews(pipeline))
-        hedcut::io::writeImageAtomic((std::filesystem::path(debugDir) / v.name).string(), v.image);
-
+    reportTravel(r.travel, r.size, bgr.cols);
     if (timings) {
       double total = 0.0;
-      if (held) passTimes = held->takeTimings();
-      for (const auto& t : passTimes) {
+      for (const auto& t : r.passTimes) {
         std::fprintf(stderr, "  %-10s %8.2f ms\n", t.name.c_str(), t.wallMs);
         total += t.wallMs;
       }

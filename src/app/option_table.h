@@ -90,6 +90,11 @@ template <class Target, class Get, class Bind>
 OptionRow<Target> plainRow(unsigned applies, Get get, Bind bind) {
   return {nullptr, applies, [get, bind](CLI::App& app, Target& t) { return bind(app, get(t)); }, {}};
 }
+// ... whose member a library job names `field` in its errors (still/still_job.h).
+template <class Target, class Get, class Bind>
+OptionRow<Target> plainRow(const char* field, unsigned applies, Get get, Bind bind) {
+  return {field, applies, [get, bind](CLI::App& app, Target& t) { return bind(app, get(t)); }, {}};
+}
 
 // The same with the value in a preset taken by `value(member)` (null: none).
 template <class Target, class Get, class Bind, class Value>

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "app/options.h"
-#include "app/output_size.h"
+#include "still/output_size.h"
 #include "app/preset.h"
 #include "job/video_job.h"
 #include "core/params.h"
@@ -30,7 +30,7 @@ struct RunOptions {
   int dotsAcross = 0;  // > 0: the spacing from each input's size (spacingForDotsAcross)
   bool gpuInfo = false, timings = false, overwrite = false, noOverwrite = false, helpMarkdown = false;
   job::VideoJobOptions video;
-  OutputSizeOptions size;
+  still::OutputSizeOptions size;
   bool plotOrder = false;
   std::string dotStyle = "circle";
 };
@@ -46,7 +46,7 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsFirst() {
                      "input image (PNG, JPEG, BMP, TIFF, WebP, PNM; - for stdin) or video (anything libav reads; image "
                      "sequences as frames/%04d.png); several, or a folder, convert into the -o folder");
       }),
-      plainRow<O>(kAll, [](auto& o) -> auto& { return o.output; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("output", kAll, [](auto& o) -> auto& { return o.output; }, [](CLI::App& app, auto& v) {
         return app.add_option("-o,--output", v,
                      "output: .png/.jpg/.jpeg for an image, .svg or .pdf for its vector shapes (- for PNG on stdout); .mp4, .mkv, "
                      "frames/%04d.png, or frames/%04d.svg or .pdf (vector frames) for a video; a folder (ending in / to "
@@ -79,12 +79,12 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
       plainRow<O>(kStill, [](auto& o) -> auto& { return o.debugDir; }, [](CLI::App& app, auto& v) {
         return app.add_option("--debug-dir", v, "stills: write every intermediate stage as a PNG into this folder");
       }),
-      plainRow<O>(kAll, [](auto& o) -> auto& { return o.maxPixels; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("maxPixels", kAll, [](auto& o) -> auto& { return o.maxPixels; }, [](CLI::App& app, auto& v) {
         return app.add_option("--max-pixels", v, "refuse a still, or a video's frames, with more pixels than this (checked "
                                                 "from the file's header, before decoding)")
           ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 32))->capture_default_str();
       }),
-      plainRow<O>(kStill, [](auto& o) -> auto& { return o.tile; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("tile", kStill, [](auto& o) -> auto& { return o.tile; }, [](CLI::App& app, auto& v) {
         return app.add_option("--gpu-tile", v,
                      "stills: draw on the GPU in overlapping tiles of N x N px (plus margins each side) instead of all at once, "
                      "with no seam; 0: only when the still is over the GPU's texture limit or --gpu-memory")
@@ -97,7 +97,7 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
               "0 or 16 to 1048576"))
           ->capture_default_str();
       }),
-      plainRow<O>(kStill, [](auto& o) -> auto& { return o.gpuMemoryMiB; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("gpuMemoryMiB", kStill, [](auto& o) -> auto& { return o.gpuMemoryMiB; }, [](CLI::App& app, auto& v) {
         return app.add_option("--gpu-memory", v,
                      "stills: the GPU memory in MiB a still may take (about 100 bytes a pixel); a larger still is drawn "
                      "in tiles")
@@ -190,22 +190,22 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
       plainRow<O>(kAll, [](auto& o) -> auto& { return o.gpuInfo; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--gpu-info", v, "print the GPU platform, vendor and renderer, then exit");
       }),
-      plainRow<O>(kAll, [](auto& o) -> auto& { return o.size.width; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("size.width", kAll, [](auto& o) -> auto& { return o.size.width; }, [](CLI::App& app, auto& v) {
         return app.add_option("--width", v,
                      "output width in pixels (the input's aspect kept): a larger raster is drawn at that size from the "
                      "grid, not enlarged; an SVG or PDF takes it as its page size")
           ->check(CLI::Range(1, 65536));
       }),
-      plainRow<O>(kAll, [](auto& o) -> auto& { return o.size.height; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("size.height", kAll, [](auto& o) -> auto& { return o.size.height; }, [](CLI::App& app, auto& v) {
         return app.add_option("--height", v, "output height in pixels (with --width: the largest size inside both)")
           ->check(CLI::Range(1, 65536));
       }),
-      plainRow<O>(kAll, [](auto& o) -> auto& { return o.size.printSize; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("size.printSize", kAll, [](auto& o) -> auto& { return o.size.printSize; }, [](CLI::App& app, auto& v) {
         return app.add_option("--print-size", v,
                      "the printed size, such as 10cm, 4in or 150x100mm (the largest inside both): an SVG's or PDF's page, "
                      "and with --dpi (300 if not given) a raster's pixels");
       }),
-      plainRow<O>(kAll, [](auto& o) -> auto& { return o.size.dpi; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("size.dpi", kAll, [](auto& o) -> auto& { return o.size.dpi; }, [](CLI::App& app, auto& v) {
         return app.add_option("--dpi", v, "pixels per inch of a raster printed at --print-size")
           ->check(finite())->check(CLI::Range(1.0, 10000.0));
       }),
@@ -220,7 +220,7 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
                      "hatch (one pen stroke each; need --pen-width)")
           ->check(CLI::IsMember({"circle", "spiral", "hatch"}))->capture_default_str();
       }),
-      plainRow<O>(kVector, [](auto& o) -> auto& { return o.size.penWidth; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("size.penWidth", kVector, [](auto& o) -> auto& { return o.size.penWidth; }, [](CLI::App& app, auto& v) {
         return app.add_option("--pen-width", v,
                      "SVG/PDF: the plotter pen's width, in output pixels (2) or with a unit and --print-size (0.3mm): dots "
                      "are drawn as strokes of this pen (--dot-style), hatching as strokes of it side by side");

@@ -84,13 +84,13 @@ expect 2 "^hedcut: error: .*x.svg: a clip's SVG or PDF frames need a numbered na
 expect 1 "^hedcut: error: .*nowhere: no such folder for the frames" "$CLIPS/city.mp4" -o "$OUT/nowhere/%04d.svg"
 # Vector and output-size options: each bad one named, before any work.
 expect 2 "^hedcut: error: --dot-style: spiral draws dots with a pen: give its width \(--pen-width\)" "$CLIPS/chelsea.png" -o "$OUT/x.svg" --dot-style spiral
-expect 2 "^hedcut: error: --pen-width: in mm needs --print-size" "$CLIPS/chelsea.png" -o "$OUT/x.svg" --pen-width 0.3mm
+expect 2 "^hedcut: error: --pen-width: in mm needs a print size" "$CLIPS/chelsea.png" -o "$OUT/x.svg" --pen-width 0.3mm
 expect 2 "^hedcut: error: --pen-width: '0' is not a width" "$CLIPS/chelsea.png" -o "$OUT/x.svg" --pen-width 0
 expect 2 "^hedcut: error: --plot-order: applies to SVG and PDF output only" "$CLIPS/chelsea.png" -o "$OUT/out.png" --plot-order
-expect 2 "^hedcut: error: --dpi: needs --print-size" "$CLIPS/chelsea.png" -o "$OUT/out.png" --dpi 300
+expect 2 "^hedcut: error: --dpi: needs a print size" "$CLIPS/chelsea.png" -o "$OUT/out.png" --dpi 300
 expect 2 "^hedcut: error: --print-size: '10' needs a unit: mm, cm or in" "$CLIPS/chelsea.png" -o "$OUT/out.png" --print-size 10
 expect 2 "^hedcut: error: --width: applies to stills and to a clip's SVG or PDF frames" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --width 640
-expect 2 "^hedcut: error: --width: 20000 x 13304 is over --max-pixels" "$CLIPS/chelsea.png" -o "$OUT/out.png" --width 20000
+expect 2 "^hedcut: error: --width: 20000 x 13304 is over the limit of 40000000 pixels" "$CLIPS/chelsea.png" -o "$OUT/out.png" --width 20000
 expect 2 "^hedcut: error: --style: mosaic is drawn at the input's size only" "$CLIPS/chelsea.png" -o "$OUT/out.png" --style mosaic --width 900
 expect 2 "^hedcut: error: --width: Value 0 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --width 0
 expect 1 "^hedcut: error: .*x.eps: unsupported output type '.eps' \(use .png, .jpg, .jpeg, .svg or .pdf\)" "$CLIPS/chelsea.png" -o "$OUT/x.eps"
@@ -101,7 +101,7 @@ expect 2 "^hedcut: error: --gamma: Value 0 not in range" "$CLIPS/chelsea.png" -o
 expect 2 "^hedcut: error: --background: " "$CLIPS/chelsea.png" -o "$OUT/out.png" --background grey
 # Tiles (--gpu-tile) where the still must be drawn whole, or on video.
 expect 2 "^hedcut: error: --gpu-tile: cannot be used here: SVG and PDF output" "$CLIPS/chelsea.png" -o "$OUT/out.svg" --gpu-tile 200
-expect 2 "^hedcut: error: --gpu-tile: cannot be used here: --debug-dir" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gpu-tile 200 --debug-dir "$OUT/dbg"
+expect 2 "^hedcut: error: --gpu-tile: cannot be used here: the debug views" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gpu-tile 200 --debug-dir "$OUT/dbg"
 expect 2 "^hedcut: error: --gpu-tile: cannot be used here: the mosaic style" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gpu-tile 200 --style mosaic
 expect 2 "^hedcut: error: --gpu-tile: cannot be used here: a larger output size" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gpu-tile 200 --width 900
 expect 2 "^hedcut: error: --gpu-tile: applies to stills only" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --gpu-tile 200

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "app/output_size.h"
+#include "still/output_size.h"
 #include "vector/draw.h"
 #include "vector/plot.h"
 #include "vector/svg.h"
@@ -167,49 +167,49 @@ TEST(VectorPlot, PenStylesCoverTheDots) {
   EXPECT_EQ(tiny.dotStrokes[0].points.size(), 1u);
 }
 
-// --- output size (app/output_size.h) ---------------------------------------------------
+// --- output size (still/output_size.h) ---------------------------------------------------
 
 TEST(OutputSize, ResolvesPixelsAndPages) {
-  using app::OutputSizeOptions;
-  auto r = app::resolveOutputSize(400, 300, OutputSizeOptions{.width = 1200}, false);
+  using still::OutputSizeOptions;
+  auto r = still::resolveOutputSize(400, 300, OutputSizeOptions{.width = 1200}, false);
   EXPECT_EQ(r.width, 1200);
   EXPECT_EQ(r.height, 900);
   EXPECT_DOUBLE_EQ(r.scale, 3.0);
-  r = app::resolveOutputSize(400, 300, OutputSizeOptions{.width = 1200, .height = 600}, false);  // fits inside
+  r = still::resolveOutputSize(400, 300, OutputSizeOptions{.width = 1200, .height = 600}, false);  // fits inside
   EXPECT_EQ(r.width, 800);
   EXPECT_EQ(r.height, 600);
-  r = app::resolveOutputSize(400, 300, OutputSizeOptions{.dpi = 254, .printSize = "10cm"}, false);
+  r = still::resolveOutputSize(400, 300, OutputSizeOptions{.dpi = 254, .printSize = "10cm"}, false);
   EXPECT_EQ(r.width, 1000);  // 100 mm at 10 px/mm
   EXPECT_EQ(r.height, 750);
   EXPECT_DOUBLE_EQ(r.heightMm, 75.0);
-  r = app::resolveOutputSize(400, 300, OutputSizeOptions{.printSize = "200x100mm"}, true);  // a page: pixels kept
+  r = still::resolveOutputSize(400, 300, OutputSizeOptions{.printSize = "200x100mm"}, true);  // a page: pixels kept
   EXPECT_EQ(r.width, 400);
   EXPECT_NEAR(r.widthMm, 133.33, 0.01);
   EXPECT_DOUBLE_EQ(r.heightMm, 100.0);
-  r = app::resolveOutputSize(400, 300, OutputSizeOptions{.printSize = "4in"}, false);  // 300 dpi by default
+  r = still::resolveOutputSize(400, 300, OutputSizeOptions{.printSize = "4in"}, false);  // 300 dpi by default
   EXPECT_EQ(r.width, 1200);
-  EXPECT_NEAR(app::penWidthInputPx(OutputSizeOptions{.printSize = "4in", .penWidth = "0.254mm"}, r, 400), 1.0, 1e-4);
-  EXPECT_NEAR(app::penWidthInputPx(OutputSizeOptions{.penWidth = "3"}, r, 400), 1.0, 1e-6);  // output px
+  EXPECT_NEAR(still::penWidthInputPx(OutputSizeOptions{.printSize = "4in", .penWidth = "0.254mm"}, r, 400), 1.0, 1e-4);
+  EXPECT_NEAR(still::penWidthInputPx(OutputSizeOptions{.penWidth = "3"}, r, 400), 1.0, 1e-6);  // output px
 }
 
-TEST(OutputSize, BadSizesNameTheirOption) {
-  using app::OutputSizeOptions;
+TEST(OutputSize, BadSizesNameTheirField) {
+  using still::OutputSizeOptions;
   auto option = [](const OutputSizeOptions& o) {
     try {
-      const auto r = app::resolveOutputSize(400, 300, o, false);
-      app::penWidthInputPx(o, r, 400);
-    } catch (const app::OutputSizeError& e) {
-      return e.option;
+      const auto r = still::resolveOutputSize(400, 300, o, false);
+      still::penWidthInputPx(o, r, 400);
+    } catch (const still::OutputSizeError& e) {
+      return e.field;
     }
     return std::string("none");
   };
-  EXPECT_EQ(option({.printSize = "10"}), "--print-size");       // no unit
-  EXPECT_EQ(option({.printSize = "10furlongs"}), "--print-size");
-  EXPECT_EQ(option({.printSize = "-3cm"}), "--print-size");
-  EXPECT_EQ(option({.dpi = 300}), "--dpi");                      // no print size
-  EXPECT_EQ(option({.width = 100, .dpi = 300, .printSize = "1in"}), "--dpi");
-  EXPECT_EQ(option({.penWidth = "0.3mm"}), "--pen-width");       // mm without a print size
-  EXPECT_EQ(option({.penWidth = "0"}), "--pen-width");
+  EXPECT_EQ(option({.printSize = "10"}), "size.printSize");       // no unit
+  EXPECT_EQ(option({.printSize = "10furlongs"}), "size.printSize");
+  EXPECT_EQ(option({.printSize = "-3cm"}), "size.printSize");
+  EXPECT_EQ(option({.dpi = 300}), "size.dpi");                      // no print size
+  EXPECT_EQ(option({.width = 100, .dpi = 300, .printSize = "1in"}), "size.dpi");
+  EXPECT_EQ(option({.penWidth = "0.3mm"}), "size.penWidth");       // mm without a print size
+  EXPECT_EQ(option({.penWidth = "0"}), "size.penWidth");
   EXPECT_EQ(option({.printSize = "10cm", .penWidth = "0.3mm"}), "none");
 }
 

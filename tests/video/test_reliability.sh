@@ -80,7 +80,7 @@ if [ -n "$max" ] && [ "$max" -lt 30000 ]; then
   # A still that wide is drawn in tiles (pipeline/tiled.h); as shapes it cannot be.
   check "still past the texture size: drawn in tiles (rc $rc)" bash -c "[ $rc = 0 ] && [ \"\$(od -An -tu1 -j16 -N4 '$OUT/wide.png' | awk '{print \$1*16777216+\$2*65536+\$3*256+\$4}')\" = $w ]"
   timeout -k 5 $T "$HEDCUT" "$OUT/wide/0001.png" -o "$OUT/wide.svg" 2>"$OUT/wide-svg.err"; rc=$?
-  check "still past the texture size as SVG: exit 1, named (rc $rc)" bash -c "[ $rc = 1 ] && grep -q '^hedcut: error: $OUT/wide/0001.png: is over the GPU.s texture limit or --gpu-memory, so it is drawn in tiles, and SVG' '$OUT/wide-svg.err'"
+  check "still past the texture size as SVG: exit 1, named (rc $rc)" bash -c "[ $rc = 1 ] && grep -q '^hedcut: error: $OUT/wide/0001.png: is over the GPU.s texture limit or its memory budget, so it is drawn in tiles, and SVG' '$OUT/wide-svg.err'"
   timeout -k 5 $T "$HEDCUT" "$OUT/wide/0001.png" -o "$OUT/wide-tile.png" --gpu-tile $max 2>"$OUT/wide-tile.err"; rc=$?
   check "--gpu-tile past the texture size: exit 2, named (rc $rc)" bash -c "[ $rc = 2 ] && grep -q '^hedcut: error: --gpu-tile: $max-px tiles with their margins are $w px a side, over this GPU' '$OUT/wide-tile.err'"
   timeout -k 5 $T "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/wide-out.png" --width $w --max-pixels 4000000000 2>"$OUT/wide-out.err"; rc=$?

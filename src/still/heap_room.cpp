@@ -1,4 +1,4 @@
-#include "app/heap_room.h"
+#include "still/heap_room.h"
 
 #include <climits>
 #include <cstdint>
@@ -18,7 +18,7 @@
 #endif
 #endif
 
-namespace hedcut::app {
+namespace hedcut::still {
 
 #if defined(__GLIBC__) && !defined(HEDCUT_FOREIGN_ALLOCATOR)
 namespace {
@@ -65,4 +65,4 @@ void HeapRoom::release() {}
 
 HeapRoom::~HeapRoom() { release(); }
 
-}  // namespace hedcut::app
+}  // namespace hedcut::still

@@ -4,7 +4,7 @@
 
 #include <cstddef>
 
-namespace hedcut::app {
+namespace hedcut::still {
 
 // A software renderer (Mesa's llvmpipe) keeps every texture in ordinary memory and fills
 // each with zeros when it is made: a still's textures cost one page fault per page on
@@ -32,4 +32,4 @@ class HeapRoom {
   bool active_ = false;
 };
 
-}  // namespace hedcut::app
+}  // namespace hedcut::still
