@@ -249,23 +249,68 @@ Manifest loadManifest(const std::string& path) {
   return m;
 }
 
-std::string sha256File(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw PathError(path, std::string("cannot open: ") + std::strerror(errno));
+namespace {
+
+// SHA-256 of what `feed` gives it (a callback that calls its argument with each piece),
+// as 64 hex digits.
+template <class Feed>
+std::string sha256Of(Feed feed) {
   std::unique_ptr<AVSHA, decltype(&av_free)> sha(av_sha_alloc(), &av_free);
   if (!sha) throw std::bad_alloc();
   av_sha_init(sha.get(), 256);
-  std::vector<char> buf(1 << 20);
-  while (f) {
-    f.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-    if (f.gcount() > 0) av_sha_update(sha.get(), reinterpret_cast<const uint8_t*>(buf.data()), static_cast<size_t>(f.gcount()));
-  }
-  if (f.bad()) throw PathError(path, "read error");
+  feed([&](const void* data, size_t n) { av_sha_update(sha.get(), static_cast<const uint8_t*>(data), n); });
   uint8_t digest[32];
   av_sha_final(sha.get(), digest);
   char hex[65];
   for (int i = 0; i < 32; ++i) std::snprintf(hex + 2 * i, 3, "%02x", digest[i]);
   return hex;
+}
+
+}  // namespace
+
+std::string sha256File(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw PathError(path, std::string("cannot open: ") + std::strerror(errno));
+  const std::string hex = sha256Of([&](auto update) {
+    std::vector<char> buf(1 << 20);
+    while (f) {
+      f.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+      if (f.gcount() > 0) update(buf.data(), static_cast<size_t>(f.gcount()));
+    }
+  });
+  if (f.bad()) throw PathError(path, "read error");
+  return hex;
+}
+
+// What a segment's part is made from, beside the frames its check counts: the input, the
+// conversion options and the encoder's, and the segment's place in the clip. A part is
+// stamped with its hash when run-segment has made it (stampPath), and a part whose stamp
+// differs from its manifest's (a folder planned again with other options, a part copied
+// from another plan, or one made before stamps) is not whole: it is made again, and join
+// refuses it, instead of mixing two conversions in one clip.
+std::string segmentStamp(const Manifest& m, size_t i) {
+  const Segment& s = m.segments[i];
+  const nlohmann::json j{{"input", m.input},
+                         {"input_bytes", m.inputBytes},
+                         {"input_sha256", m.inputSha256},
+                         {"args", m.args},
+                         {"crf", m.crf},
+                         {"preset", m.preset},
+                         {"size", {m.width, m.height}},
+                         {"start_frame", s.startFrame},
+                         {"frames", s.frames},
+                         {"warmup", s.warmup},
+                         {"fade_in", s.fadeIn},
+                         {"tail", s.tail},
+                         {"start_seconds", s.startSeconds}};
+  const std::string text = j.dump();
+  return sha256Of([&](auto update) { update(text.data(), text.size()); });
+}
+
+fs::path stampPath(const Manifest& m, size_t i) {
+  fs::path p = m.partPath(i);
+  p += ".options";
+  return p;
 }
 
 void writeTextAtomic(const fs::path& p, const std::string& text, bool executable = false) {
@@ -355,6 +400,16 @@ std::vector<std::pair<fs::path, PartCheck>> checkSegment(const Manifest& m, size
   const Segment& s = m.segments[i];
   std::vector<std::pair<fs::path, PartCheck>> out;
   out.emplace_back(m.partPath(i), checkPart(m.partPath(i), s.bodyFrames(), w, h, extradata));
+  if (PartCheck& c = out.back().second; c.ok) {
+    std::ifstream f(stampPath(m, i));
+    std::string stamp;
+    std::getline(f, stamp);
+    if (stamp != segmentStamp(m, i)) {
+      c.ok = false;
+      c.why = stamp.empty() ? "has no stamp of the options it was made with (made by another hedcut, or not by run-segment)"
+                            : "was made with other conversion options, input or encoder settings than this manifest's";
+    }
+  }
   if (s.fadeIn > 0) out.emplace_back(m.headPath(i), checkPart(m.headPath(i), s.fadeIn, w, h, nullptr));
   if (s.tail > 0) out.emplace_back(m.tailPath(i), checkPart(m.tailPath(i), s.tail, w, h, nullptr));
   return out;
@@ -602,11 +657,20 @@ std::function<int()> addRunSegmentCommand(CLI::App& app, RunCommandLine run) {
     const size_t i = static_cast<size_t>(o->index);
     const Segment& s = m.segments[i];
     const fs::path part = m.partPath(i);
-    if (!o->force && whole(checkSegment(m, i, nullptr))) {
-      std::fprintf(stderr, "hedcut: %s: already whole (%lld frames); not made again\n", part.c_str(),
-                   static_cast<long long>(s.frames));
-      return 0;
+    if (!o->force) {
+      const auto checks = checkSegment(m, i, nullptr);
+      if (whole(checks)) {
+        std::fprintf(stderr, "hedcut: %s: already whole (%lld frames); not made again\n", part.c_str(),
+                     static_cast<long long>(s.frames));
+        return 0;
+      }
+      // Said when a part that plays is made again for its options: a rerun that takes
+      // minutes should say why.
+      if (!o->quiet && fs::exists(part, ec) && checks.front().second.why.find("options") != std::string::npos)
+        std::fprintf(stderr, "hedcut: %s: %s; made again\n", part.c_str(), checks.front().second.why.c_str());
     }
+    // The old stamp goes first: a run that fails leaves no part that claims the options.
+    fs::remove(stampPath(m, i), ec);
     fs::create_directories(part.parent_path(), ec);
     char start[64];
     std::snprintf(start, sizeof start, "%.17g", s.startSeconds);
@@ -623,6 +687,7 @@ std::function<int()> addRunSegmentCommand(CLI::App& app, RunCommandLine run) {
     if (o->quiet) args.push_back("--quiet");
     const int rc = run(args);
     if (rc != 0) return rc;
+    writeTextAtomic(stampPath(m, i), segmentStamp(m, i) + "\n");
     for (const auto& [file, c] : checkSegment(m, i, nullptr))
       if (!c.ok) throw PathError(file.string(), "written but not whole: " + c.why);
     return 0;

@@ -110,6 +110,22 @@ for i in 0 1; do "$HEDCUT" run-segment "$OUT/navy/manifest.json" --index "$i" --
 "$HEDCUT" join "$OUT/navy/manifest.json" -o "$OUT/navy.mp4" 2>>"$OUT/navy.err"; rc=$?
 check "coloured ink: joined with its fade (rc $rc)" bash -c "[ $rc = 0 ] && [ '$(fact "$OUT/navy.mp4" video_frames)' = 48 ]"
 
+# The folder planned again with other conversion options: its parts were made with the
+# old ones, so they are not whole for the new plan: join names them and writes nothing,
+# and run-segment makes them again (not "already whole") and says why.
+# (A copy of the plan's folder, parts and all, so that the plan itself stays as it was.)
+cp -r "$OUT/plan" "$OUT/replan"
+RM=$OUT/replan/manifest.json
+"$HEDCUT" plan "$OUT/in.mp4" --segments 3 -o "$OUT/replan" -- --seed 4 >"$OUT/replan.out" 2>"$OUT/replan.err"; rc=$?
+check "plan again into the same folder with other options (rc $rc)" test $rc = 0
+"$HEDCUT" join "$RM" -o "$OUT/stale.mp4" 2>"$OUT/stale.err"; rc=$?
+check "replanned: join refuses the parts made with the old options (rc $rc)" bash -c "[ $rc = 1 ] && grep -q 'segment 0: was made with other conversion options' '$OUT/stale.err' && [ ! -e '$OUT/stale.mp4' ]"
+"$HEDCUT" run-segment "$RM" --index 0 2>"$OUT/stale0.err"; rc=$?
+check "replanned: run-segment makes the part again and says why (rc $rc)" bash -c "[ $rc = 0 ] && grep -q 'other conversion options.*; made again' '$OUT/stale0.err' && ! grep -q 'already whole' '$OUT/stale0.err'"
+check "replanned: the part is the new options' (it differs from the old one's frames)" bash -c "! '$HEDCUT' diff '$OUT/first.mkv' '$OUT/replan/parts/part-00000.mp4' --max 0 --mean 0 >/dev/null 2>&1"
+"$HEDCUT" run-segment "$RM" --index 0 2>"$OUT/stale1.err"; rc=$?
+check "replanned: that part run again is whole now (rc $rc)" bash -c "[ $rc = 0 ] && grep -q 'already whole' '$OUT/stale1.err'"
+
 # A bad conversion option is told by plan, not by every task.
 "$HEDCUT" plan "$OUT/in.mp4" --segments 2 -o "$OUT/badplan" -- --spacing 999 2>"$OUT/badplan.err"; rc=$?
 check "plan with a bad conversion option: exit 2, named (rc $rc)" bash -c "[ $rc = 2 ] && grep -q '^hedcut: error: plan: a conversion option after --: --spacing: Value 999 not in range' '$OUT/badplan.err'"
