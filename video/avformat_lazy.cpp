@@ -98,6 +98,12 @@ HEDCUT_FORWARD(int, avformat_write_header, (AVFormatContext * s, AVDictionary** 
 HEDCUT_FORWARD(int, av_interleaved_write_frame, (AVFormatContext * s, AVPacket* pkt), (s, pkt), AVERROR(ENOSYS))
 HEDCUT_FORWARD(int, av_write_trailer, (AVFormatContext * s), (s), AVERROR(ENOSYS))
 HEDCUT_FORWARD(void, avformat_free_context, (AVFormatContext * s), (s), void())
+HEDCUT_FORWARD(AVFormatContext*, avformat_alloc_context, (void), (), nullptr)
+HEDCUT_FORWARD(AVIOContext*, avio_alloc_context,
+               (unsigned char* buffer, int size, int write, void* opaque, int (*read)(void*, uint8_t*, int),
+                int (*writePacket)(void*, uint8_t*, int), int64_t (*seek)(void*, int64_t, int)),
+               (buffer, size, write, opaque, read, writePacket, seek), nullptr)
+HEDCUT_FORWARD(void, avio_context_free, (AVIOContext * *s), (s), void())
 HEDCUT_FORWARD(int, avio_open, (AVIOContext * *s, const char* url, int flags), (s, url, flags), AVERROR(ENOSYS))
 HEDCUT_FORWARD(int, avio_closep, (AVIOContext * *s), (s), AVERROR(ENOSYS))
 HEDCUT_FORWARD(void, avio_flush, (AVIOContext * s), (s), void())

@@ -3,6 +3,11 @@
 
 #include <opencv2/core.hpp>
 
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <utility>
@@ -16,9 +21,55 @@ extern "C" {
 
 namespace hedcut::video {
 
+// A pipe, FIFO or character device: read by a poll with a timeout and then a read, so
+// that a writer that stalls (no data, the write end still open) does not hold a stop
+// request: libav's own file reading blocks in read(2), which a signal interrupts only on
+// the thread that takes it, and then retries.
+struct VideoReader::PolledInput {
+  int fd = -1;
+  const std::atomic<bool>* stop = nullptr;
+  bool interrupted = false;
+  AVIOContext* io = nullptr;
+};
+
+void VideoReader::PolledInputDeleter::operator()(PolledInput* p) const {
+  if (p->io) {
+    av_freep(&p->io->buffer);
+    avio_context_free(&p->io);
+  }
+  if (p->fd >= 0) ::close(p->fd);
+  delete p;
+}
+
+namespace {
+
+constexpr int kPollMs = 100;  // how long a wait for data goes before the stop is looked at again
+
+int polledRead(void* opaque, uint8_t* buf, int size) {
+  auto* in = static_cast<VideoReader::PolledInput*>(opaque);
+  for (;;) {
+    if (in->stop && in->stop->load()) {
+      in->interrupted = true;
+      return AVERROR_EXIT;
+    }
+    pollfd p{in->fd, POLLIN, 0};
+    const int r = ::poll(&p, 1, kPollMs);
+    if (r < 0 && errno != EINTR) return AVERROR(errno);
+    if (r <= 0) continue;  // nothing yet, or a signal: the stop again
+    const ssize_t n = ::read(in->fd, buf, static_cast<size_t>(size));
+    if (n > 0) return static_cast<int>(n);
+    if (n == 0) return AVERROR_EOF;  // every writer gone
+    if (errno != EINTR && errno != EAGAIN) return AVERROR(errno);
+  }
+}
+
+}  // namespace
+
 VideoReader::~VideoReader() = default;
 
-VideoReader::VideoReader(const std::string& path, double startSeconds) : path_(path) {
+bool VideoReader::interrupted() const { return polled_ && polled_->interrupted; }
+
+VideoReader::VideoReader(const std::string& path, double startSeconds, const std::atomic<bool>* stop) : path_(path) {
   std::error_code ec;
   const bool pattern = io::isSequencePattern(path);
   if (!pattern && !std::filesystem::exists(path, ec)) throw VideoError(path, "no such file");
@@ -26,10 +77,35 @@ VideoReader::VideoReader(const std::string& path, double startSeconds) : path_(p
     throw VideoError(path, "empty file (0 bytes)");
   AVFormatContext* raw = nullptr;
   if (const std::string why = formatLibraryError(); !why.empty()) throw VideoError(path, why);
-  int r = avformat_open_input(&raw, path.c_str(), nullptr, nullptr);
+  struct stat node{};
+  if (stop && !pattern && ::stat(path.c_str(), &node) == 0 &&
+      (S_ISFIFO(node.st_mode) || S_ISCHR(node.st_mode) || S_ISSOCK(node.st_mode))) {
+    polled_.reset(new PolledInput);
+    polled_->stop = stop;
+    // Opened without waiting for a writer (a FIFO's open blocks until one comes), then
+    // read blocking again: the poll does the waiting.
+    polled_->fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (polled_->fd < 0) throw VideoError(path, std::string("cannot open: ") + std::strerror(errno));
+    ::fcntl(polled_->fd, F_SETFL, ::fcntl(polled_->fd, F_GETFL) & ~O_NONBLOCK);
+    constexpr int kBuffer = 1 << 16;
+    auto* buffer = static_cast<unsigned char*>(av_malloc(kBuffer));
+    if (!buffer) throw std::bad_alloc();
+    polled_->io = avio_alloc_context(buffer, kBuffer, 0, polled_.get(), polledRead, nullptr, nullptr);
+    if (!polled_->io) {
+      av_free(buffer);
+      throw std::bad_alloc();
+    }
+    raw = avformat_alloc_context();
+    if (!raw) throw std::bad_alloc();
+    raw->pb = polled_->io;
+    raw->flags |= AVFMT_FLAG_CUSTOM_IO;
+  }
+  int r = avformat_open_input(&raw, path.c_str(), nullptr, nullptr);  // frees raw when it fails
+  if (r < 0 && interrupted()) throw VideoError(path, "interrupted while waiting for its first data");
   if (r < 0) throw VideoError(path, "cannot open as video: " + averr(r));
   fmt_.reset(raw);
   r = avformat_find_stream_info(fmt_.get(), nullptr);
+  if (r < 0 && interrupted()) throw VideoError(path, "interrupted while waiting for its first data");
   if (r < 0) throw VideoError(path, "cannot read stream info: " + averr(r));
 
   // The best video stream that is not an attached picture (cover art).
@@ -196,7 +272,7 @@ bool VideoReader::read(DecodedFrame& out) {
           ++corrupt_;  // damaged data mid-file: the demuxer resynchronises on the next read
           continue;
         }
-        if (r != AVERROR_EOF) truncated_ = true;  // the data stops inside a packet
+        if (r != AVERROR_EOF && !interrupted()) truncated_ = true;  // the data stops inside a packet
         avcodec_send_packet(dec_.get(), nullptr);  // drain
         flushing_ = true;
         continue;

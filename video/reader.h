@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -50,7 +51,9 @@ class VideoReader {
  public:
   // Opens `path`; when startSeconds > 0, seeks there (to the key frame before it) and
   // drops the frames before startSeconds.
-  explicit VideoReader(const std::string& path, double startSeconds = 0.0);
+  // `stop`, if given, is polled while a pipe, FIFO or device waits for data (a stalled
+  // writer): set, the wait ends, the open throws and a read ends the stream (interrupted()).
+  explicit VideoReader(const std::string& path, double startSeconds = 0.0, const std::atomic<bool>* stop = nullptr);
   // Virtual so that a program (or a test) can stand in another frame source, or one that
   // fails, for the frame loop (job/video_job.h).
   virtual ~VideoReader();
@@ -75,6 +78,9 @@ class VideoReader {
   // sequence where damaged data was skipped.
   int64_t corruptPackets() const { return corrupt_ + lost_; }
   bool truncated() const { return truncated_; }
+  // The stream ended because `stop` was set while the input waited for data.
+  bool interrupted() const;
+  struct PolledInput;  // (reader.cpp's; named here for its read callback)
   // Frames decoded at another size than the stream's first, and scaled to it.
   int64_t resizedFrames() const { return resized_; }
 
@@ -83,6 +89,12 @@ class VideoReader {
   void convert(const AVFrame& f, DecodedFrame& out);
 
   std::string path_;
+  // A pipe, FIFO or device is read through hedcut's own I/O, which polls (PolledInput in
+  // reader.cpp); declared before fmt_, so that it outlives the demuxer that reads it.
+  struct PolledInputDeleter {
+    void operator()(PolledInput* p) const;
+  };
+  std::unique_ptr<PolledInput, PolledInputDeleter> polled_;
   InputFormatPtr fmt_;
   CodecContextPtr dec_;
   SwsPtr sws_;

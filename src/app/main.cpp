@@ -377,7 +377,18 @@ static int runCli(int argc, char** argv) {
     job.output = vectorFrames ? std::string() : out;
     job.timings = timings;
     job.maxPixels = maxPixels;
-    hedcut::video::VideoReader reader(in);  // bad input is told before any GPU work
+    // Bad input is told before any GPU work. A pipe or FIFO whose writer stalls is waited
+    // on only until a signal asks to stop (video/reader.h).
+    std::optional<hedcut::video::VideoReader> opened;
+    try {
+      opened.emplace(in, 0.0, &gStop);
+    } catch (const hedcut::video::VideoError&) {
+      if (!gStop.load()) throw;
+      if (gLog >= LogLevel::Error)
+        std::fprintf(stderr, "hedcut: interrupted before the first frame; %s left as it was\n", out.c_str());
+      return 130;
+    }
+    hedcut::video::VideoReader& reader = *opened;
     hedcut::job::checkVideoJob(job, reader.info());
     if (!gpu()) return fail("GPU", gpuWhy);
     job.maxTextureSize = ctx->info().maxTextureSize;

@@ -132,6 +132,54 @@ for _ in $(seq 1 600); do grep -q '^frame 3/' "$OUT/hup.err" && break; sleep 0.1
 kill -HUP $pid; wait $pid; rc=$?
 n=$(fact "$OUT/hup.mkv" video_frames)
 check "SIGHUP: exit 130, a playable file of $n frames (rc $rc)" test $rc = 130 -a "${n:-0}" -gt 0
+# A pipe whose writer stalls (no data, its end held open): SIGTERM stops the run at once
+# with the frames done, instead of waiting for data that does not come; and a stall
+# before the first frame leaves the output as it was. (The old reader's read(2) went
+# on waiting: a signal interrupts it only on the thread that takes the signal.)
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/stall-src.mkv" --width 192 --height 128 --frames 300 --dx 0.7 >/dev/null
+size=$(stat -c %s "$OUT/stall-src.mkv")
+mkfifo "$OUT/stall.fifo"
+( exec 3>"$OUT/stall.fifo"; head -c $((size * 2 / 3)) "$OUT/stall-src.mkv" >&3; exec sleep 120 ) &
+writer=$!
+"$HEDCUT" "$OUT/stall.fifo" -o "$OUT/stall.mkv" --progress frames 2>"$OUT/stall.err" &
+pid=$!
+# Stalled: progress lines came, then none for a second.
+last="" same=0
+for _ in $(seq 1 600); do
+  now=$(grep '^frame ' "$OUT/stall.err" | tail -1)
+  if [ -n "$now" ] && [ "$now" = "$last" ]; then same=$((same + 1)); else same=0; fi
+  last=$now
+  [ $same -ge 10 ] && break
+  sleep 0.1
+done
+kill -TERM $pid
+gone=no
+for _ in $(seq 1 50); do kill -0 $pid 2>/dev/null || { gone=yes; break; }; sleep 0.1; done
+[ $gone = no ] && kill -KILL $pid
+wait $pid; rc=$?
+n=$(fact "$OUT/stall.mkv" video_frames)
+check "stalled pipe: SIGTERM ends the run within 5 s (exit 130), a playable file of $n frames (rc $rc)" \
+  bash -c "[ $gone = yes ] && [ $rc = 130 ] && [ '${n:-0}' -gt 0 ] && grep -q 'interrupted: wrote' '$OUT/stall.err'"
+check "stalled pipe: not called truncated" bash -c "! grep -q 'ends early' '$OUT/stall.err'"
+kill $writer 2>/dev/null; wait $writer 2>/dev/null
+mkfifo "$OUT/stall0.fifo"
+( exec 3>"$OUT/stall0.fifo"; exec sleep 120 ) &
+writer=$!
+cp "$OUT/pan-out.mkv" "$OUT/stall0.mkv"; before=$(md5sum <"$OUT/stall0.mkv")
+"$HEDCUT" "$OUT/stall0.fifo" -o "$OUT/stall0.mkv" -y 2>"$OUT/stall0.err" &
+pid=$!
+# Waiting: it has the FIFO open and catches signals.
+for _ in $(seq 1 100); do ls -l "/proc/$pid/fd" 2>/dev/null | grep -q stall0.fifo && break; sleep 0.1; done
+catching $pid
+kill -TERM $pid
+gone=no
+for _ in $(seq 1 50); do kill -0 $pid 2>/dev/null || { gone=yes; break; }; sleep 0.1; done
+[ $gone = no ] && kill -KILL $pid
+wait $pid; rc=$?
+check "pipe stalled before its first data: SIGTERM ends it within 5 s (exit 130), the output as it was (rc $rc)" \
+  bash -c "[ $gone = yes ] && [ $rc = 130 ] && grep -q 'interrupted before the first frame' '$OUT/stall0.err' && [ \"\$(md5sum <'$OUT/stall0.mkv')\" = '$before' ]"
+kill $writer 2>/dev/null; wait $writer 2>/dev/null
+
 # A second signal stops at once and removes the temporary. (Larger frames, so that the
 # first signal's orderly stop is still finishing its frame when the second comes.)
 "$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/big.mkv" --width 448 --height 296 --frames 60 --dx 0.5
