@@ -165,6 +165,22 @@ VideoReader::VideoReader(const std::string& path, double startSeconds, const std
   }
   storedWidth_ = info_.width;
   storedHeight_ = info_.height;
+  info_.storedWidth = storedWidth_;
+  // Non-square pixels (anamorphic DVD and broadcast video: 720 x 576 at 16:11 shows as
+  // 1048 x 576): drawn at the display width, as ffmpeg's scale=iw*sar:ih does, since dots
+  // and lines drawn on the stored grid would show stretched. Kept even, as H.264 wants.
+  AVRational sar = st->sample_aspect_ratio.num > 0 && st->sample_aspect_ratio.den > 0 ? st->sample_aspect_ratio
+                                                                                      : st->codecpar->sample_aspect_ratio;
+  squareWidth_ = storedWidth_;
+  if (sar.num > 0 && sar.den > 0 && av_cmp_q(sar, AVRational{1, 1}) != 0) {
+    av_reduce(&sar.num, &sar.den, sar.num, sar.den, 1 << 20);
+    const double w = static_cast<double>(storedWidth_) * av_q2d(sar);
+    if (w >= 2.0 && w <= 65536.0) {
+      info_.sampleAspect = sar;
+      squareWidth_ = std::max(2, 2 * static_cast<int>(std::lround(w / 2.0)));
+      info_.width = squareWidth_;
+    }
+  }
   if (info_.rotation == 90 || info_.rotation == 270) std::swap(info_.width, info_.height);
   info_.imageSequence = std::strstr(fmt_->iformat->name, "image2") != nullptr;
 
@@ -192,7 +208,7 @@ void VideoReader::convert(const AVFrame& f, DecodedFrame& out) {
   // frames that follow stay one clip for the flow, the warm start and the encoder.
   if (f.width != storedWidth_ || f.height != storedHeight_) ++resized_;
   if (!sws_ || swsW_ != f.width || swsH_ != f.height || swsFmt_ != f.format) {
-    sws_.reset(sws_getContext(f.width, f.height, static_cast<AVPixelFormat>(f.format), storedWidth_, storedHeight_,
+    sws_.reset(sws_getContext(f.width, f.height, static_cast<AVPixelFormat>(f.format), squareWidth_, storedHeight_,
                               AV_PIX_FMT_BGR24, SWS_BILINEAR, nullptr, nullptr, nullptr));
     if (!sws_) throw VideoError(path_, "cannot convert the decoded pixel format");
     swsW_ = f.width;
@@ -200,7 +216,7 @@ void VideoReader::convert(const AVFrame& f, DecodedFrame& out) {
     swsFmt_ = f.format;
   }
   // Through padded rows (scaleToPacked, av.h), and the frame is copied out below.
-  const cv::Mat stored = scaleToPacked(sws_.get(), f, storedWidth_, storedHeight_, 3, scratch_);
+  const cv::Mat stored = scaleToPacked(sws_.get(), f, squareWidth_, storedHeight_, 3, scratch_);
   if (info_.rotation == 90) cv::rotate(stored, out.bgr, cv::ROTATE_90_CLOCKWISE);
   else if (info_.rotation == 180) cv::rotate(stored, out.bgr, cv::ROTATE_180);
   else if (info_.rotation == 270) cv::rotate(stored, out.bgr, cv::ROTATE_90_COUNTERCLOCKWISE);

@@ -38,6 +38,11 @@ struct VideoInfo {
   AVColorPrimaries colorPrimaries = AVCOL_PRI_UNSPECIFIED;
   AVColorTransferCharacteristic colorTransfer = AVCOL_TRC_UNSPECIFIED;
   AVColorSpace colorSpace = AVCOL_SPC_UNSPECIFIED;
+  // The stored pixels' shape, width over height ({1, 1}: square, also when the file says
+  // nothing). Frames of other pixels are scaled to their display width, so that read()
+  // returns square pixels and width above is that display width.
+  AVRational sampleAspect{1, 1};
+  int storedWidth = 0;  // the stored frames' width, before that scaling (and the rotation)
 };
 
 struct DecodedFrame {
@@ -109,6 +114,7 @@ class VideoReader {
   int64_t corrupt_ = 0;
   int64_t resized_ = 0;
   int storedWidth_ = 0, storedHeight_ = 0;  // the frames' size as stored, before the rotation
+  int squareWidth_ = 0;  // the width they are scaled to for square pixels (storedWidth_ when square)
   bool truncated_ = false;
   bool flushing_ = false;
   bool pending_ = false;  // pkt_ holds a video packet the decoder refused with EAGAIN

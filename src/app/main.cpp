@@ -389,6 +389,9 @@ static int runCli(int argc, char** argv) {
       return 130;
     }
     hedcut::video::VideoReader& reader = *opened;
+    if (const AVRational sar = reader.info().sampleAspect; sar.num != sar.den && !vopt.quiet)
+      std::fprintf(stderr, "hedcut: %s: its pixels are %d:%d, not square: drawn at the display size, %d x %d\n",
+                   in.c_str(), sar.num, sar.den, reader.info().width, reader.info().height);
     hedcut::job::checkVideoJob(job, reader.info());
     if (!gpu()) return fail("GPU", gpuWhy);
     job.maxTextureSize = ctx->info().maxTextureSize;

@@ -76,8 +76,13 @@ ClipScan scanClip(const std::string& path) {
   c.timeBase = st->time_base;
   c.frameRate = st->avg_frame_rate.num > 0 ? st->avg_frame_rate : st->r_frame_rate;
   c.startTime = st->start_time != AV_NOPTS_VALUE ? st->start_time : 0;
-  c.width = st->codecpar->width;
-  c.height = st->codecpar->height;
+  // The size the parts are drawn at: upright and of square pixels, as the reader gives
+  // the frames (a phone clip's rotation, an anamorphic clip's display width), not as stored.
+  {
+    const video::VideoReader frames(path);
+    c.width = frames.info().width;
+    c.height = frames.info().height;
+  }
   for (unsigned i = 0; i < fmt->nb_streams; ++i)
     if (static_cast<int>(i) != vs) fmt->streams[i]->discard = AVDISCARD_ALL;
   std::vector<std::pair<int64_t, char>> frames;

@@ -36,6 +36,7 @@ namespace {
 struct Tags {
   int rotate = 0;             // display matrix: a player turns the frames by this, clockwise
   bool fullRange = false;     // tagged full range (and BT.709)
+  std::string sar;            // "N:D": the pixels' shape, width over height (anamorphic video)
   std::string title, language;
   double videoDelay = 0.0;    // video timestamps start this many seconds after the audio's
 };
@@ -68,6 +69,11 @@ int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps
     venc->color_primaries = AVCOL_PRI_BT709;
     venc->color_trc = AVCOL_TRC_BT709;
   }
+  if (!tags.sar.empty()) {
+    const size_t colon = tags.sar.find(':');
+    if (colon == std::string::npos) return 1;
+    venc->sample_aspect_ratio = {std::stoi(tags.sar.substr(0, colon)), std::stoi(tags.sar.substr(colon + 1))};
+  }
   if (fmt->oformat->flags & AVFMT_GLOBALHEADER) venc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   AVDictionary* o = nullptr;
   av_dict_set(&o, "crf", std::to_string(crf).c_str(), 0);
@@ -79,6 +85,7 @@ int makeClip(const std::string& out, const std::vector<cv::Mat>& frames, int fps
     vs = avformat_new_stream(fmt.get(), nullptr);
     vs->time_base = venc->time_base;
     avcodec_parameters_from_context(vs->codecpar, venc.get());
+    vs->sample_aspect_ratio = venc->sample_aspect_ratio;
     if (tags.rotate != 0) {
       auto* m = reinterpret_cast<int32_t*>(av_stream_new_side_data(vs, AV_PKT_DATA_DISPLAYMATRIX, 9 * sizeof(int32_t)));
       if (m) av_display_rotation_set(m, tags.rotate);  // takes clockwise degrees
@@ -210,6 +217,7 @@ int main(int argc, char** argv) {
   Tags tags;
   app.add_option("--rotate", tags.rotate, "display matrix: players turn the frames by this many degrees clockwise");
   app.add_flag("--full-range", tags.fullRange, "tag the video full range, BT.709");
+  app.add_option("--sar", tags.sar, "the pixels' shape N:D, width over height (anamorphic video)");
   app.add_option("--title", tags.title, "container title (and a creation time)");
   app.add_option("--language", tags.language, "the video stream's language tag");
   app.add_option("--video-delay", tags.videoDelay, "video timestamps start this many seconds after the audio's");

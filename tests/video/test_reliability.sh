@@ -47,6 +47,24 @@ kill %1 2>/dev/null; wait 2>/dev/null
 check "FIFO input: exit 0 (rc $rc)" test $rc = 0
 check "FIFO input: all frames" test "$(fact "$OUT/fifo-out.mkv" video_frames)" = 24
 
+# Non-square pixels (an anamorphic clip, 160 x 120 stored at 2:1): drawn at the display
+# size, 320 x 120, and said; a plan's parts are that size too, as they are upright for a
+# rotated clip (the plan took the stored size, and join then refused every part).
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/sar.mp4" --width 160 --height 120 --frames 6 --dx 0.5 --sar 2:1 >/dev/null
+timeout -k 5 $T "$HEDCUT" "$OUT/sar.mp4" -o "$OUT/sar-out.mkv" 2>"$OUT/sar.err"; rc=$?
+size=$(fact "$OUT/sar-out.mkv" size)
+check "non-square pixels: drawn at the display size, $size (rc $rc)" test "$rc $size" = "0 320x120"
+check "non-square pixels: said" grep -q "its pixels are 2:1, not square: drawn at the display size, 320 x 120" "$OUT/sar.err"
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/turned.mp4" --width 160 --height 96 --frames 6 --dx 0.5 --rotate 90 >/dev/null
+for clip in sar turned; do
+  timeout -k 5 $T "$HEDCUT" plan "$OUT/$clip.mp4" --segments 2 -o "$OUT/$clip-plan" >/dev/null 2>&1
+  for i in 0 1; do timeout -k 5 $T "$HEDCUT" run-segment "$OUT/$clip-plan/manifest.json" --index $i --quiet 2>>"$OUT/$clip-plan.err"; done
+  timeout -k 5 $T "$HEDCUT" join "$OUT/$clip-plan/manifest.json" -o "$OUT/$clip-joined.mp4" 2>>"$OUT/$clip-plan.err"; rc=$?
+  want=$([ $clip = sar ] && echo 320x120 || echo 96x160)
+  size=$(fact "$OUT/$clip-joined.mp4" size)
+  check "$clip clip planned, run and joined at $want: $size (rc $rc)" test "$rc $size" = "0 $want"
+done
+
 # The frame size changes midway (an image sequence of two sizes): scaled to the first,
 # said once, warm and --cold alike.
 mkdir -p "$OUT/mixed"
