@@ -63,7 +63,38 @@ int polledRead(void* opaque, uint8_t* buf, int size) {
   }
 }
 
+// HDR to SDR (an HDR input's frames, mapped as they are read). Each code value's display
+// light in nits, by BT.2100's PQ EOTF, or for HLG its inverse OETF and the OOTF of a
+// 1000-nit display (system gamma 1.2); then BT.2408's reference white (203 nits) to SDR's
+// white with an extended Reinhard curve that reaches SDR's peak at 1000 nits, and BT.1886's
+// gamma 2.4 back to a code value. Per channel, on the decoded R'G'B' (a 256-entry table).
+double pqNits(double v) {
+  const double m1 = 2610.0 / 16384.0, m2 = 2523.0 / 4096.0 * 128.0;
+  const double c1 = 3424.0 / 4096.0, c2 = 2413.0 / 4096.0 * 32.0, c3 = 2392.0 / 4096.0 * 32.0;
+  const double p = std::pow(v, 1.0 / m2);
+  return 10000.0 * std::pow(std::max(p - c1, 0.0) / (c2 - c3 * p), 1.0 / m1);
+}
+
+double hlgNits(double v) {
+  const double a = 0.17883277, b = 1.0 - 4.0 * a, c = 0.5 - a * std::log(4.0 * a);
+  const double e = v <= 0.5 ? v * v / 3.0 : (std::exp((v - c) / a) + b) / 12.0;
+  return 1000.0 * std::pow(e, 1.2);
+}
+
+cv::Mat hdrToSdrTable(bool pq) {
+  cv::Mat lut(1, 256, CV_8U);
+  for (int k = 0; k < 256; ++k) lut.at<uchar>(k) = cv::saturate_cast<uchar>(255.0 * hdrToSdr(k / 255.0, pq));
+  return lut;
+}
+
 }  // namespace
+
+double hdrToSdr(double code, bool pq) {
+  const double white = 203.0, peak = 1000.0 / 203.0;
+  const double x = (pq ? pqNits(code) : hlgNits(code)) / white;
+  const double y = std::min(x * (1.0 + x / (peak * peak)) / (1.0 + x), 1.0);
+  return std::pow(y, 1.0 / 2.4);
+}
 
 VideoReader::~VideoReader() = default;
 
@@ -155,6 +186,22 @@ VideoReader::VideoReader(const std::string& path, double startSeconds, const std
   info_.colorPrimaries = st->codecpar->color_primaries;
   info_.colorTransfer = st->codecpar->color_trc;
   info_.colorSpace = st->codecpar->color_space;
+  // 8-bit SDR out, whatever came in: an HDR transfer is mapped to SDR as the frames are
+  // read, and a wide-gamut (BT.2020) description is not kept, since the output is
+  // written and tagged as BT.709 (its gamut is not converted: hedcut draws in tone).
+  const AVColorTransferCharacteristic trc = info_.colorTransfer;
+  bt2020Matrix_ = info_.colorSpace == AVCOL_SPC_BT2020_NCL || info_.colorSpace == AVCOL_SPC_BT2020_CL;
+  if (trc == AVCOL_TRC_SMPTE2084 || trc == AVCOL_TRC_ARIB_STD_B67) {
+    info_.hdr = trc == AVCOL_TRC_SMPTE2084 ? "PQ" : "HLG";
+    hdrLut_ = hdrToSdrTable(trc == AVCOL_TRC_SMPTE2084);
+  }
+  if (!info_.hdr.empty() || trc == AVCOL_TRC_BT2020_10 || trc == AVCOL_TRC_BT2020_12 ||
+      info_.colorPrimaries == AVCOL_PRI_BT2020 || info_.colorSpace == AVCOL_SPC_BT2020_NCL ||
+      info_.colorSpace == AVCOL_SPC_BT2020_CL) {
+    info_.colorPrimaries = AVCOL_PRI_BT709;
+    info_.colorTransfer = AVCOL_TRC_BT709;
+    info_.colorSpace = AVCOL_SPC_BT709;
+  }
   // The display matrix says how a player turns the stored frames; hedcut turns them
   // itself, so that every output (PNG frames too) is upright and players agree. As in
   // ffmpeg's autorotate: the clockwise angle is minus the matrix's rotation.
@@ -211,6 +258,14 @@ void VideoReader::convert(const AVFrame& f, DecodedFrame& out) {
     sws_.reset(sws_getContext(f.width, f.height, static_cast<AVPixelFormat>(f.format), squareWidth_, storedHeight_,
                               AV_PIX_FMT_BGR24, SWS_BILINEAR, nullptr, nullptr, nullptr));
     if (!sws_) throw VideoError(path_, "cannot convert the decoded pixel format");
+    if (bt2020Matrix_) {
+      // BT.2020's YCbCr to R'G'B' (swscale assumes BT.601's unless told).
+      int *inv = nullptr, *table = nullptr, srcRange = 0, dstRange = 0, brightness = 0, contrast = 0, saturation = 0;
+      if (sws_getColorspaceDetails(sws_.get(), &inv, &srcRange, &table, &dstRange, &brightness, &contrast,
+                                   &saturation) >= 0)
+        sws_setColorspaceDetails(sws_.get(), sws_getCoefficients(SWS_CS_BT2020), srcRange, table, dstRange, brightness,
+                                 contrast, saturation);
+    }
     swsW_ = f.width;
     swsH_ = f.height;
     swsFmt_ = f.format;
@@ -221,6 +276,7 @@ void VideoReader::convert(const AVFrame& f, DecodedFrame& out) {
   else if (info_.rotation == 180) cv::rotate(stored, out.bgr, cv::ROTATE_180);
   else if (info_.rotation == 270) cv::rotate(stored, out.bgr, cv::ROTATE_90_COUNTERCLOCKWISE);
   else stored.copyTo(out.bgr);
+  if (!hdrLut_.empty()) cv::LUT(out.bgr, hdrLut_, out.bgr);
 }
 
 bool VideoReader::receive(DecodedFrame& out) {

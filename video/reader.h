@@ -42,8 +42,16 @@ struct VideoInfo {
   // nothing). Frames of other pixels are scaled to their display width, so that read()
   // returns square pixels and width above is that display width.
   AVRational sampleAspect{1, 1};
+  // An HDR input's transfer ("PQ" or "HLG"; empty for SDR): its frames are mapped to SDR
+  // BT.709 as they are read (hedcut draws and writes 8-bit SDR), and the colour
+  // description above is then BT.709's, which the output is tagged with.
+  std::string hdr;
   int storedWidth = 0;  // the stored frames' width, before that scaling (and the rotation)
 };
+
+// An HDR code value in [0, 1] (PQ, or HLG) as SDR BT.709 shows it, in [0, 1]: the
+// mapping a reader of an HDR input applies to its frames (reader.cpp says how).
+double hdrToSdr(double code, bool pq);
 
 struct DecodedFrame {
   cv::Mat bgr;          // CV_8UC3
@@ -115,6 +123,8 @@ class VideoReader {
   int64_t resized_ = 0;
   int storedWidth_ = 0, storedHeight_ = 0;  // the frames' size as stored, before the rotation
   int squareWidth_ = 0;  // the width they are scaled to for square pixels (storedWidth_ when square)
+  cv::Mat hdrLut_;       // an HDR input's code values to SDR BT.709's, per channel (empty: none)
+  bool bt2020Matrix_ = false;  // the input's YCbCr is BT.2020's
   bool truncated_ = false;
   bool flushing_ = false;
   bool pending_ = false;  // pkt_ holds a video packet the decoder refused with EAGAIN

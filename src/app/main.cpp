@@ -389,6 +389,9 @@ static int runCli(int argc, char** argv) {
       return 130;
     }
     hedcut::video::VideoReader& reader = *opened;
+    if (!reader.info().hdr.empty() && !vopt.quiet)
+      std::fprintf(stderr, "hedcut: %s: HDR (%s): mapped to SDR BT.709 as it is read, and written as SDR\n", in.c_str(),
+                   reader.info().hdr.c_str());
     if (const AVRational sar = reader.info().sampleAspect; sar.num != sar.den && !vopt.quiet)
       std::fprintf(stderr, "hedcut: %s: its pixels are %d:%d, not square: drawn at the display size, %d x %d\n",
                    in.c_str(), sar.num, sar.den, reader.info().width, reader.info().height);

@@ -394,3 +394,63 @@ TEST(VideoJob, AStopRequestLeavesAPlayableFile) {
   while (check.read(f)) ++frames;
   EXPECT_EQ(frames, r.framesWritten);
 }
+
+// 8-bit SDR out, whatever came in: an HDR clip's frames are mapped to SDR as they are
+// read (BT.2100's PQ or HLG to display light, BT.2408's 203-nit white, a curve to SDR),
+// and its colour description becomes BT.709's, which the output is tagged with. The
+// mapping's values are the formulas worked by hand for code 128: PQ 94 nits, which SDR
+// shows at code 159; HLG 51 nits, at 131 (HLG is made to look right on SDR).
+TEST(VideoJob, HdrInputIsReadAsSdrBt709) {
+  EXPECT_NEAR(255.0 * video::hdrToSdr(128.0 / 255.0, true), 159.2, 0.5);
+  EXPECT_NEAR(255.0 * video::hdrToSdr(128.0 / 255.0, false), 131.3, 0.5);
+  EXPECT_DOUBLE_EQ(video::hdrToSdr(0.0, true), 0.0);
+  EXPECT_LE(video::hdrToSdr(1.0, true), 1.0);
+  av_log_set_level(AV_LOG_QUIET);
+  const fs::path dir = fs::path(HEDCUT_TEST_OUT_DIR) / "video-job";
+  fs::create_directories(dir);
+  struct Case {
+    const char* name;
+    AVColorTransferCharacteristic trc;
+    AVColorPrimaries primaries;
+    AVColorSpace space;
+    const char* hdr;
+  };
+  const Case cases[] = {
+      {"sdr", AVCOL_TRC_UNSPECIFIED, AVCOL_PRI_UNSPECIFIED, AVCOL_SPC_UNSPECIFIED, ""},
+      {"pq", AVCOL_TRC_SMPTE2084, AVCOL_PRI_BT2020, AVCOL_SPC_BT2020_NCL, "PQ"},
+      {"hlg", AVCOL_TRC_ARIB_STD_B67, AVCOL_PRI_BT2020, AVCOL_SPC_BT2020_NCL, "HLG"},
+  };
+  // The same grey written under each tag: the SDR clip's reads as the code the encoder
+  // and decoder leave, and the HDR clips' as that code mapped.
+  double sdr = 0.0;
+  for (const Case& c : cases) {
+    const std::string path = (dir / (std::string("hdr-") + c.name + ".mkv")).string();
+    video::WriterConfig wc;
+    wc.width = 64;
+    wc.height = 48;
+    wc.colorTransfer = c.trc;
+    wc.colorPrimaries = c.primaries;
+    wc.colorSpace = c.space;
+    {
+      video::VideoWriter w(path, wc, nullptr, [](const std::string&) {});
+      for (int k = 0; k < 3; ++k) w.write(cv::Mat(wc.height, wc.width, CV_8UC3, cv::Scalar::all(128)), k);
+      w.finish();
+    }
+    video::VideoReader r(path);
+    EXPECT_EQ(r.info().hdr, c.hdr) << c.name;
+    if (*c.hdr) {
+      EXPECT_EQ(r.info().colorTransfer, AVCOL_TRC_BT709) << c.name;
+      EXPECT_EQ(r.info().colorPrimaries, AVCOL_PRI_BT709) << c.name;
+      EXPECT_EQ(r.info().colorSpace, AVCOL_SPC_BT709) << c.name;
+      const video::WriterConfig out = job::writerConfig(job::VideoJobOptions{}, r, false);
+      EXPECT_EQ(out.colorTransfer, AVCOL_TRC_BT709) << c.name << ": the output is tagged SDR";
+      EXPECT_EQ(out.colorPrimaries, AVCOL_PRI_BT709) << c.name;
+    }
+    video::DecodedFrame f;
+    ASSERT_TRUE(r.read(f)) << c.name;
+    const double mean = cv::mean(f.bgr)[0];
+    std::printf("[ hdr      ] %s: grey 128 written, read as %.1f\n", c.name, mean);
+    if (!*c.hdr) sdr = mean;
+    else EXPECT_NEAR(mean, 255.0 * video::hdrToSdr(sdr / 255.0, c.trc == AVCOL_TRC_SMPTE2084), 1.5) << c.name;
+  }
+}
