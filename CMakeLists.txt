@@ -214,13 +214,13 @@ target_compile_options(hedcut-preview PRIVATE ${HEDCUT_WARNINGS})
 install(TARGETS hedcut hedcut-quality hedcut-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # --- fuzzing (docs/fuzzing.md): libFuzzer harnesses for the image-header path, the video
-# reader and option parsing. With HEDCUT_FUZZ (clang, usually with ASan and UBSan in
+# reader, option parsing, the segments' manifest and the subcommands' options. With HEDCUT_FUZZ (clang, usually with ASan and UBSan in
 # CMAKE_CXX_FLAGS and -fsanitize=fuzzer-no-link for coverage) they are fuzzers; without,
 # each is a plain program that runs the seed corpus and the kept regression inputs once,
 # in the test suite (FuzzRegressions). ---
 option(HEDCUT_FUZZ "build the libFuzzer harnesses (needs clang)" OFF)
 set(HEDCUT_FUZZ_TARGETS)
-foreach(h image video options)
+foreach(h image video options manifest subcommands)
   add_executable(hedcut-fuzz-${h} fuzz/fuzz_${h}.cpp)
   if(HEDCUT_FUZZ)
     target_compile_options(hedcut-fuzz-${h} PRIVATE -fsanitize=fuzzer)
@@ -234,6 +234,11 @@ target_link_libraries(hedcut-fuzz-image PRIVATE hedcut_files)
 target_link_libraries(hedcut-fuzz-video PRIVATE hedcut_video)
 target_link_libraries(hedcut-fuzz-options PRIVATE hedcut_core hedcut_files CLI11::CLI11)
 target_compile_definitions(hedcut-fuzz-options PRIVATE HEDCUT_VERSION="${PROJECT_VERSION}")
+# The manifest and the subcommands' options: the program's own sources (src/app/ is no library).
+foreach(h manifest subcommands)
+  target_sources(hedcut-fuzz-${h} PRIVATE src/app/segments.cpp src/app/subcommands.cpp)
+  target_link_libraries(hedcut-fuzz-${h} PRIVATE hedcut_internal CLI11::CLI11 Threads::Threads)
+endforeach()
 add_custom_target(fuzzers DEPENDS ${HEDCUT_FUZZ_TARGETS})
 
 if(HEDCUT_BUILD_TESTS)

@@ -3,11 +3,11 @@
 # runs each for SECONDS (default 60) from the seed corpus and the kept regression inputs.
 # Exits 1 if a harness found a crash, a sanitizer report or a timeout; the input that
 # did it is in build-fuzz/findings/HARNESS/. docs/fuzzing.md says how to keep it.
-#   scripts/fuzz.sh [SECONDS] [HARNESS...]     (harnesses: image video options)
+#   scripts/fuzz.sh [SECONDS] [HARNESS...]     (harnesses: image video options manifest subcommands)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_EACH=${1:-60}; shift || true
-HARNESSES=("${@:-image video options}")
+HARNESSES=("${@:-image video options manifest subcommands}")
 read -r -a HARNESSES <<<"${HARNESSES[*]}"
 B=build-fuzz
 cmake -S . -B "$B" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \

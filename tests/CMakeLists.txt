@@ -97,7 +97,7 @@ set_tests_properties(SegmentsSlurm PROPERTIES LABELS "video;slow" SKIP_RETURN_CO
 # The fuzzers' seed corpus and every input a fuzzing run found (fuzz/regressions/), run
 # once through each harness built as a plain program (docs/fuzzing.md).
 if(NOT HEDCUT_FUZZ)
-  foreach(h image video options)
+  foreach(h image video options manifest subcommands)
     file(GLOB inputs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/fuzz/corpus/${h}/* ${PROJECT_SOURCE_DIR}/fuzz/regressions/${h}/*)
     add_test(NAME FuzzRegressions.${h} COMMAND hedcut-fuzz-${h} ${inputs})
     set_tests_properties(FuzzRegressions.${h} PROPERTIES LABELS fast TIMEOUT 120)

@@ -440,6 +440,15 @@ std::string arrayList(const std::vector<size_t>& missing) {
 
 }  // namespace
 
+std::vector<std::string> manifestFiles(const std::string& path) {
+  const Manifest m = loadManifest(path);
+  std::vector<std::string> files;
+  for (const Segment& s : m.segments)
+    for (const std::string* f : {&s.part, &s.head, &s.tailFile})
+      if (!f->empty()) files.push_back(*f);
+  return files;
+}
+
 // --- hedcut plan ---------------------------------------------------------------------------
 
 std::function<int()> addPlanCommand(CLI::App& app) {

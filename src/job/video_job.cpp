@@ -426,9 +426,9 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
     }
     if (opt.timings && framesRun > 2 && !cpuLast.empty()) {
       const double n = static_cast<double>(framesRun - 2);
-      for (const auto& [name, ms] : cpuLast) {
-        auto it = std::find_if(cpuFirst.begin(), cpuFirst.end(), [&](const auto& e) { return e.first == name; });
-        result.threadCpuMs.emplace_back(name, (ms - (it == cpuFirst.end() ? 0.0 : it->second)) / n);
+      for (const auto& last : cpuLast) {
+        auto it = std::find_if(cpuFirst.begin(), cpuFirst.end(), [&](const auto& e) { return e.first == last.first; });
+        result.threadCpuMs.emplace_back(last.first, (last.second - (it == cpuFirst.end() ? 0.0 : it->second)) / n);
       }
       result.measuredWallMs = std::chrono::duration<double, std::milli>(cpuLastAt - cpuFirstAt).count() / n;
     }
