@@ -301,10 +301,20 @@ bool VideoReader::receive(DecodedFrame& out) {
       av_frame_unref(frame_.get());
       continue;
     }
+    const int64_t nominal = av_rescale_q(1, av_inv_q(info_.frameRate), info_.timeBase);
+    // Timestamps that go back (streams spliced together, each from its own clock; a
+    // clock that wrapped): the frames from there on follow the last one at the nominal
+    // rate, shifted by as much as it takes, instead of being squeezed after it by the
+    // writer (which needs rising timestamps) a tick apart.
+    pts += ptsShift_;
+    if (lastPts_ != AV_NOPTS_VALUE && pts <= lastPts_) {
+      ptsShift_ += lastPts_ + std::max<int64_t>(nominal, 1) - pts;
+      pts = lastPts_ + std::max<int64_t>(nominal, 1);
+      ++jumps_;
+    }
     // Damaged data the demuxer resynchronised past shows as a gap in the timestamps:
     // count the frames it swallowed (a variable-rate stream's longer gaps, over 2.5
     // nominal frames, count too; it is only a warning).
-    const int64_t nominal = av_rescale_q(1, av_inv_q(info_.frameRate), info_.timeBase);
     if (lastPts_ != AV_NOPTS_VALUE && nominal > 0 && pts - lastPts_ > (5 * nominal) / 2)
       lost_ += (pts - lastPts_) / nominal - 1;
     lastPts_ = pts;

@@ -94,6 +94,8 @@ class VideoReader {
   // The stream ended because `stop` was set while the input waited for data.
   bool interrupted() const;
   struct PolledInput;  // (reader.cpp's; named here for its read callback)
+  // Times the timestamps went back (a spliced stream), each then continued after the last.
+  int64_t timestampJumps() const { return jumps_; }
   // Frames decoded at another size than the stream's first, and scaled to it.
   int64_t resizedFrames() const { return resized_; }
 
@@ -133,6 +135,7 @@ class VideoReader {
   double lastSeconds_ = 0.0;
   double endSeconds_ = 0.0;  // the stated end, absolute stream time (0: unknown)
   int64_t lastPts_ = AV_NOPTS_VALUE;
+  int64_t ptsShift_ = 0, jumps_ = 0;  // added to every pts since the timestamps last went back
   int64_t lost_ = 0;
   bool done_ = false;
   int swsW_ = 0, swsH_ = 0, swsFmt_ = -1;

@@ -345,9 +345,28 @@ void VideoWriter::writeOtherPacket(const AVPacket& in) {
   // With --start, audio before it is dropped and the rest shifted to begin at 0. Without,
   // everything before the video's start is kept (AAC's first packet has a negative pts:
   // encoder priming; a .ts's audio may start before its video).
-  if (config_.startSeconds > 0.0 && packetSeconds(in) < 0.0) return;
   PacketPtr p(av_packet_clone(&in));
   if (!p) throw std::bad_alloc();
+  // Timestamps that go back (streams spliced together, as the reader's video: its
+  // frames then follow the last one): the packets from there on follow the last one's
+  // end, so that the muxer, which needs rising timestamps, takes them.
+  Continuity& c = continuity_[in.stream_index];
+  const int64_t t = p->dts != AV_NOPTS_VALUE ? p->dts : p->pts;
+  if (t != AV_NOPTS_VALUE) {
+    int64_t shifted = t + c.shift;
+    if (c.lastEnd != AV_NOPTS_VALUE && shifted < c.last + 1) {
+      c.shift += c.lastEnd - shifted;
+      shifted = c.lastEnd;
+      if (!c.said && warn_)
+        warn_("the audio's timestamps go back (streams spliced together?); its packets from there on follow the last one");
+      c.said = true;
+    }
+    if (p->pts != AV_NOPTS_VALUE) p->pts += c.shift;
+    if (p->dts != AV_NOPTS_VALUE) p->dts += c.shift;
+    c.last = shifted;
+    c.lastEnd = shifted + std::max<int64_t>(p->duration, 1);
+  }
+  if (config_.startSeconds > 0.0 && packetSeconds(*p) < 0.0) return;
   if (packetSeconds(*p) < videoEnd_) writeOtherNow(*p);
   else held_.push_back(std::move(p));
 }

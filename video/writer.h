@@ -13,6 +13,7 @@
 
 #include <deque>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -92,6 +93,13 @@ class VideoWriter {
   FramePtr frame_;
   PacketPtr pkt_;
   AVStream* videoStream_ = nullptr;
+  // Per input stream of the other packets: the shift that keeps their timestamps rising
+  // across a splice (writeOtherPacket).
+  struct Continuity {
+    int64_t shift = 0, last = AV_NOPTS_VALUE, lastEnd = AV_NOPTS_VALUE;
+    bool said = false;
+  };
+  std::map<int, Continuity> continuity_;
   struct AudioTranscode;  // one input audio stream converted to AAC
   void transcodePacket(AudioTranscode& t, const AVPacket* pkt);
   void encodeAudio(AudioTranscode& t, bool flush);

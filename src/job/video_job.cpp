@@ -238,6 +238,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       cv::Mat prevGray;
       int64_t written = 0;
       bool sizeChangeSaid = false;
+      int64_t jumpsSaid = 0;
       video::DecodedFrame f;
       for (;;) {
         if (stop.load()) break;
@@ -270,6 +271,13 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         }
         if (gpuFlow && !cold) w.gray = gray;
         prevGray = gray;
+        if (reader.timestampJumps() > jumpsSaid) {
+          // Said as it happens, once a jump: a spliced stream, whose parts each start their
+          // own clock.
+          jumpsSaid = reader.timestampJumps();
+          warn(opt.input + ": the timestamps go back at frame " + std::to_string(f.index + 1) +
+               " (streams spliced together?); the frames from there on follow the last one at the frame rate");
+        }
         if (reader.resizedFrames() > 0 && !sizeChangeSaid) {
           sizeChangeSaid = true;
           warn(opt.input + ": the frame size changes at frame " + std::to_string(f.index + 1) + "; scaled to the first, " +

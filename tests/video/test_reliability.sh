@@ -65,6 +65,21 @@ for clip in sar turned; do
   check "$clip clip planned, run and joined at $want: $size (rc $rc)" test "$rc $size" = "0 $want"
 done
 
+# Two transport streams spliced together (cat), each from its own clock: the timestamps
+# go back at the splice. The frames after it follow the last one at the frame rate, the
+# audio's packets after it follow the last one, and it is said in those words (the
+# second part's frames were squeezed a tick apart, and its audio dropped a packet at a
+# time with libav's own words).
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/splice-a.ts" --width 160 --height 96 --frames 12 --dx 0.7 --audio >/dev/null
+"$MAKECLIP" "$CLIPS/coffee.png" "$OUT/splice-b.ts" --width 160 --height 96 --frames 12 --dx 0.7 --audio >/dev/null
+cat "$OUT/splice-a.ts" "$OUT/splice-b.ts" >"$OUT/spliced.ts"
+timeout -k 5 $T "$HEDCUT" "$OUT/spliced.ts" -o "$OUT/spliced.mkv" 2>"$OUT/spliced.err"; rc=$?
+pts=$(fact "$OUT/spliced.mkv" pts)
+check "spliced stream: every frame, one frame apart across the splice (rc $rc)" \
+  test "$rc $pts" = "0 $(seq -s ' ' 0 40 920)"
+check "spliced stream: its audio kept past the splice" test "$(fact "$OUT/spliced.mkv" audio_packets)" -ge 40
+check "spliced stream: said so, in those words, and no packet refused" bash -c "grep -q 'the timestamps go back at frame 13 (streams spliced together?)' '$OUT/spliced.err' && grep -q \"the audio's timestamps go back\" '$OUT/spliced.err' && ! grep -q 'could not be written' '$OUT/spliced.err'"
+
 # The frame size changes midway (an image sequence of two sizes): scaled to the first,
 # said once, warm and --cold alike.
 mkdir -p "$OUT/mixed"
