@@ -17,6 +17,7 @@ extern "C" {
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -174,8 +175,21 @@ template <class T>
 T key(const nlohmann::json& obj, const std::string& name, const std::string& where, const std::string& path) {
   const std::string shown = where.empty() ? name : where + "." + name;
   if (!obj.is_object() || !obj.contains(name)) throw PathError(path, "not a hedcut manifest: no key \"" + shown + "\"");
+  const nlohmann::json& v = obj.at(name);
+  if constexpr (std::is_integral_v<T>) {
+    // A count or a time stamp: a whole number that T holds. (The JSON library converts a
+    // number of any size or kind: 5e96 into an integer is undefined, which the manifest
+    // fuzzer found.)
+    if (!v.is_number_integer()) throw PathError(path, "not a hedcut manifest: \"" + shown + "\" is not a whole number");
+    const bool fits = v.is_number_unsigned()
+                          ? v.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<T>::max())
+                          : v.get<std::int64_t>() >= static_cast<std::int64_t>(std::numeric_limits<T>::min()) &&
+                                v.get<std::int64_t>() <= static_cast<std::int64_t>(std::numeric_limits<T>::max());
+    if (!fits) throw PathError(path, "not a hedcut manifest: \"" + shown + "\" is out of range");
+    return static_cast<T>(v.is_number_unsigned() ? static_cast<std::int64_t>(v.get<std::uint64_t>()) : v.get<std::int64_t>());
+  }
   try {
-    return obj.at(name).get<T>();
+    return v.get<T>();
   } catch (const nlohmann::json::exception&) {
     throw PathError(path, "not a hedcut manifest: \"" + shown + "\" is not " +
                               (std::is_same_v<T, std::string> ? "a string" : "a number"));
@@ -215,10 +229,12 @@ Manifest loadManifest(const std::string& path) {
   m.inputBytes = key<int64_t>(m.j, "input_bytes", "", path);
   m.frames = key<int64_t>(m.j, "frames", "", path);
   const nlohmann::json size = m.j.contains("size") ? m.j.at("size") : nlohmann::json();
-  if (!size.is_array() || size.size() != 2 || !size[0].is_number_integer() || !size[1].is_number_integer())
-    throw PathError(path, "not a hedcut manifest: \"size\" is not [width, height]");
-  m.width = size[0].get<int>();
-  m.height = size[1].get<int>();
+  if (!size.is_array() || size.size() != 2 || !size[0].is_number_integer() || !size[1].is_number_integer() ||
+      size[0].get<std::int64_t>() < 1 || size[0].get<std::int64_t>() > 65536 || size[1].get<std::int64_t>() < 1 ||
+      size[1].get<std::int64_t>() > 65536)
+    throw PathError(path, "not a hedcut manifest: \"size\" is not [width, height] of 1 to 65536 px");
+  m.width = static_cast<int>(size[0].get<std::int64_t>());
+  m.height = static_cast<int>(size[1].get<std::int64_t>());
   if (!m.j.contains("segments") || !m.j.at("segments").is_array())
     throw PathError(path, "not a hedcut manifest: \"segments\" is not a list");
   for (const auto& s : m.j.at("segments")) {
