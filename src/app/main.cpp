@@ -74,7 +74,13 @@ enum class LogLevel { Quiet, Error, Warning, Info };
 LogLevel gLog = LogLevel::Info;
 
 int fail(const std::string& what, const std::string& why, int code = 1) {
-  if (gLog >= LogLevel::Error) std::fprintf(stderr, "hedcut: error: %s: %s\n", what.c_str(), why.c_str());
+  // One line: a library's text may run on (OpenCV's ends in a newline), and a message
+  // without a file or option to name has no empty field.
+  std::string line = why.substr(0, why.find('\n'));
+  if (gLog >= LogLevel::Error) {
+    if (what.empty()) std::fprintf(stderr, "hedcut: error: %s\n", line.c_str());
+    else std::fprintf(stderr, "hedcut: error: %s: %s\n", what.c_str(), line.c_str());
+  }
   return code;
 }
 
@@ -94,6 +100,9 @@ int guarded(const std::string& input, Body&& body) {
     return fail("GPU", e.what());
   } catch (const std::bad_alloc&) {
     return fail(input, "out of memory");
+  } catch (const cv::Exception& e) {
+    // OpenCV's own words without its file and line: what went wrong, in one line.
+    return fail(input, e.err.empty() ? std::string(e.what()) : e.err);
   } catch (const std::exception& e) {
     return fail(input, e.what());
   }

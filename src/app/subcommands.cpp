@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "app/options.h"
+#include "hedcut/errors.h"
 #include "io/image_io.h"
 #include "metrics/dot_motion.h"
 #include "metrics/quality.h"
@@ -176,7 +177,15 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
       if (grid) ++gridFrames;
       cv::Mat inGray;
       cv::cvtColor(inBgr, inGray, cv::COLOR_BGR2GRAY);
-      if (!prevIn.empty() && warp.add(prevIn, inGray, prevOut, curOut) && !o->errorMaps.empty()) {
+      // The flow's own limits (DIS takes no frame under 12 px on both sides) are told by the
+      // input, in OpenCV's words without its file and line.
+      bool added = false;
+      try {
+        added = !prevIn.empty() && warp.add(prevIn, inGray, prevOut, curOut);
+      } catch (const cv::Exception& e) {
+        throw PathError(o->input, "the --flow " + o->flow + " yardstick cannot be taken on its frames: " + e.err);
+      }
+      if (added && !o->errorMaps.empty()) {
         std::vector<cv::Mat> rows;
         for (size_t k = 0; k < n; ++k) {
           cv::Mat row;

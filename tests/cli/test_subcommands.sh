@@ -28,6 +28,12 @@ C=$CLIPS
 refused "$OUT/nope.mp4: no such file" metrics "$OUT/nope.mp4" "$C/city.mp4"
 refused "$OUT/empty.mp4: empty file" metrics "$OUT/empty.mp4" "$C/city.mp4"
 refused "$OUT/text.mp4: " metrics "$OUT/text.mp4" "$C/city.mp4"
+# Frames too small for the flow (DIS takes none under 12 px on both sides): the input
+# named, OpenCV's reason in one line (it was "hedcut: error: : OpenCV(4.6.0) ...dis_flow.cpp...").
+mkdir -p "$OUT/tiny"
+for i in 1 2 3; do printf 'P5\n4 4\n255\n%s' "$(head -c 16 /dev/zero | tr '\0' 'A')" >"$OUT/tiny/$i.pgm"; done
+refused "$OUT/tiny/%d.pgm: the --flow dis-fine yardstick cannot be taken on its frames: The input image must have" \
+  metrics "$OUT/tiny/%d.pgm" "$OUT/tiny/%d.pgm"
 refused "(--spacing|-d): " metrics "$C/city.mp4" "$C/city.mp4" -d nan
 refused "--every: " metrics "$C/city.mp4" "$C/city.mp4" --every 0
 # diff
