@@ -9,34 +9,15 @@
 #include <filesystem>
 
 extern "C" {
-#include <libavutil/audio_fifo.h>
 #include <libavutil/opt.h>
-#include <libswresample/swresample.h>
 }
 
+#include "audio_convert.h"
 #include "io/temp_name.h"
 #include "reader.h"
 #include "io/sequence_name.h"
 
 namespace hedcut::video {
-
-struct VideoWriter::AudioTranscode {
-  struct SwrDeleter {
-    void operator()(SwrContext* s) const { swr_free(&s); }
-  };
-  struct FifoDeleter {
-    void operator()(AVAudioFifo* f) const { av_audio_fifo_free(f); }
-  };
-  int input = -1;
-  AVStream* out = nullptr;
-  CodecContextPtr dec, enc;
-  std::unique_ptr<SwrContext, SwrDeleter> swr;
-  std::unique_ptr<AVAudioFifo, FifoDeleter> fifo;
-  FramePtr decoded = makeFrame(), converted = makeFrame(), chunk = makeFrame();
-  PacketPtr pkt = makePacket();
-  int64_t nextPts = AV_NOPTS_VALUE;  // in 1 / sample_rate
-};
-
 
 VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, const VideoReader* audioSource,
                          std::function<void(const std::string&)> warn)
@@ -136,47 +117,18 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
       const AVStream* s = in->streams[i];
       inputTimeBases_[i] = s->time_base;
       if (s->codecpar->codec_type != AVMEDIA_TYPE_AUDIO) continue;
-      if (avformat_query_codec(fmt_->oformat, s->codecpar->codec_id, FF_COMPLIANCE_NORMAL) != 1) {
-        if (avformat_query_codec(fmt_->oformat, AV_CODEC_ID_AAC, FF_COMPLIANCE_NORMAL) != 1) {
-          if (warn_) warn_(std::string("audio stream ") + std::to_string(i) + " (" + avcodec_get_name(s->codecpar->codec_id) +
-                           ") fits neither as it is nor as AAC in this container; left out");
-          continue;
-        }
+      const AudioPlan plan = audioPlan(fmt_->oformat, s->codecpar->codec_id);
+      if (plan == AudioPlan::LeaveOut) {
+        if (warn_) warn_(std::string("audio stream ") + std::to_string(i) + " (" + avcodec_get_name(s->codecpar->codec_id) +
+                         ") fits neither as it is nor as AAC in this container; left out");
+        continue;
+      }
+      if (plan == AudioPlan::ToAac) {
         // The container cannot hold this codec: convert to AAC.
-        auto t = std::make_unique<AudioTranscode>();
-        t->input = static_cast<int>(i);
-        const AVCodec* dc = avcodec_find_decoder(s->codecpar->codec_id);
-        const AVCodec* ec = avcodec_find_encoder(AV_CODEC_ID_AAC);
-        if (!dc || !ec) throw VideoError(path, std::string("no codec to convert ") + avcodec_get_name(s->codecpar->codec_id) + " to AAC");
-        t->dec.reset(avcodec_alloc_context3(dc));
-        avcodec_parameters_to_context(t->dec.get(), s->codecpar);
-        t->dec->pkt_timebase = s->time_base;
-        if ((r = avcodec_open2(t->dec.get(), dc, nullptr)) < 0) throw VideoError(path, "audio decoder: " + averr(r));
-        if (t->dec->ch_layout.order == AV_CHANNEL_ORDER_UNSPEC)
-          av_channel_layout_default(&t->dec->ch_layout, t->dec->ch_layout.nb_channels);
-        t->enc.reset(avcodec_alloc_context3(ec));
-        t->enc->sample_fmt = AV_SAMPLE_FMT_FLTP;
-        t->enc->sample_rate = t->dec->sample_rate;
-        av_channel_layout_copy(&t->enc->ch_layout, &t->dec->ch_layout);
-        t->enc->bit_rate = 64000 * std::min(t->dec->ch_layout.nb_channels, 6);
-        t->enc->time_base = {1, t->enc->sample_rate};
-        if (fmt_->oformat->flags & AVFMT_GLOBALHEADER) t->enc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-        if ((r = avcodec_open2(t->enc.get(), ec, nullptr)) < 0) throw VideoError(path, "AAC encoder: " + averr(r));
-        SwrContext* swr = nullptr;
-        r = swr_alloc_set_opts2(&swr, &t->enc->ch_layout, t->enc->sample_fmt, t->enc->sample_rate, &t->dec->ch_layout,
-                                t->dec->sample_fmt, t->dec->sample_rate, 0, nullptr);
-        t->swr.reset(swr);
-        if (r < 0 || (r = swr_init(swr)) < 0) throw VideoError(path, "audio resampler: " + averr(r));
-        t->fifo.reset(av_audio_fifo_alloc(t->enc->sample_fmt, t->enc->ch_layout.nb_channels, 1));
-        t->out = avformat_new_stream(fmt_.get(), nullptr);
-        if (!t->out || !t->fifo) throw std::bad_alloc();
-        avcodec_parameters_from_context(t->out->codecpar, t->enc.get());
-        t->out->time_base = t->enc->time_base;
-        av_dict_copy(&t->out->metadata, s->metadata, 0);
+        transcodes_.emplace_back(static_cast<int>(i), std::make_unique<AacConverter>(fmt_.get(), *s, path));
         if (warn_)
           warn_(std::string("audio stream ") + std::to_string(i) + " (" + avcodec_get_name(s->codecpar->codec_id) +
                 ") cannot be copied into this container; converting it to AAC");
-        transcodes_.push_back(std::move(t));
         continue;
       }
       AVStream* o = avformat_new_stream(fmt_.get(), nullptr);
@@ -269,65 +221,8 @@ void VideoWriter::drain(bool flush) {
   }
 }
 
-void VideoWriter::encodeAudio(AudioTranscode& t, bool flush) {
-  const auto writePackets = [&] {
-    while (avcodec_receive_packet(t.enc.get(), t.pkt.get()) == 0) {
-      av_packet_rescale_ts(t.pkt.get(), t.enc->time_base, t.out->time_base);
-      t.pkt->stream_index = t.out->index;
-      const int w = av_interleaved_write_frame(fmt_.get(), t.pkt.get());
-      if (w < 0) throw VideoError(path_, "write failed: " + averr(w));
-    }
-  };
-  const int size = t.enc->frame_size > 0 ? t.enc->frame_size : 1024;
-  while (av_audio_fifo_size(t.fifo.get()) >= size || (flush && av_audio_fifo_size(t.fifo.get()) > 0)) {
-    const int n = std::min(size, av_audio_fifo_size(t.fifo.get()));
-    av_frame_unref(t.chunk.get());
-    t.chunk->nb_samples = n;
-    t.chunk->format = t.enc->sample_fmt;
-    t.chunk->sample_rate = t.enc->sample_rate;
-    av_channel_layout_copy(&t.chunk->ch_layout, &t.enc->ch_layout);
-    int r = av_frame_get_buffer(t.chunk.get(), 0);
-    if (r < 0) throw VideoError(path_, "audio buffer: " + averr(r));
-    av_audio_fifo_read(t.fifo.get(), reinterpret_cast<void**>(t.chunk->data), n);
-    t.chunk->pts = t.nextPts;
-    t.nextPts += n;
-    r = avcodec_send_frame(t.enc.get(), t.chunk.get());
-    if (r < 0) throw VideoError(path_, "AAC encoding: " + averr(r));
-    writePackets();
-  }
-  if (flush) {
-    avcodec_send_frame(t.enc.get(), nullptr);
-    writePackets();
-  }
-}
-
-void VideoWriter::resampleIntoFifo(AudioTranscode& t, const AVFrame* in) {
-  av_frame_unref(t.converted.get());
-  t.converted->format = t.enc->sample_fmt;
-  t.converted->sample_rate = t.enc->sample_rate;
-  av_channel_layout_copy(&t.converted->ch_layout, &t.enc->ch_layout);
-  const int r = swr_convert_frame(t.swr.get(), t.converted.get(), in);
-  if (r < 0) throw VideoError(path_, "audio resampling: " + averr(r));
-  if (t.converted->nb_samples > 0)
-    av_audio_fifo_write(t.fifo.get(), reinterpret_cast<void**>(t.converted->extended_data), t.converted->nb_samples);
-}
-
 int64_t VideoWriter::startIn(AVRational tb) const {
   return static_cast<int64_t>(std::llround((config_.originSeconds + config_.startSeconds) / av_q2d(tb)));
-}
-
-void VideoWriter::transcodePacket(AudioTranscode& t, const AVPacket* pkt) {
-  if (avcodec_send_packet(t.dec.get(), pkt) < 0) return;  // a damaged packet: skip it
-  const AVRational itb = inputTimeBases_[static_cast<size_t>(t.input)];
-  while (avcodec_receive_frame(t.dec.get(), t.decoded.get()) == 0) {
-    if (t.nextPts == AV_NOPTS_VALUE) {
-      const int64_t first = t.decoded->pts == AV_NOPTS_VALUE ? 0 : t.decoded->pts - startIn(itb);
-      t.nextPts = std::max<int64_t>(0, av_rescale_q(first, itb, t.enc->time_base));
-    }
-    resampleIntoFifo(t, t.decoded.get());
-    av_frame_unref(t.decoded.get());
-    encodeAudio(t, false);
-  }
 }
 
 double VideoWriter::packetSeconds(const AVPacket& p) const {
@@ -340,7 +235,7 @@ double VideoWriter::packetSeconds(const AVPacket& p) const {
 void VideoWriter::writeOtherPacket(const AVPacket& in) {
   if (in.stream_index < 0 || in.stream_index >= static_cast<int>(streamMap_.size())) return;
   bool used = streamMap_[static_cast<size_t>(in.stream_index)] >= 0;
-  for (auto& t : transcodes_) used = used || t->input == in.stream_index;
+  for (auto& [input, t] : transcodes_) used = used || input == in.stream_index;
   if (!used) return;
   // With --start, audio before it is dropped and the rest shifted to begin at 0. Without,
   // everything before the video's start is kept (AAC's first packet has a negative pts:
@@ -382,9 +277,9 @@ void VideoWriter::writeOtherNow(const AVPacket& in) {
   const AVRational itb = inputTimeBases_[static_cast<size_t>(in.stream_index)];
   // The one time origin: the source's video start, plus --start.
   const int64_t start = static_cast<int64_t>(std::llround((config_.originSeconds + config_.startSeconds) / av_q2d(itb)));
-  for (auto& t : transcodes_)
-    if (t->input == in.stream_index) {
-      transcodePacket(*t, &in);
+  for (auto& [input, t] : transcodes_)
+    if (input == in.stream_index) {
+      t->write(in, startIn(itb));
       return;
     }
   const int out = streamMap_[static_cast<size_t>(in.stream_index)];
@@ -405,12 +300,7 @@ void VideoWriter::finish() {
   if (frames_ == 0) throw VideoError(path_, "no frames were written");
   releaseHeld(videoEnd_);  // what starts after the last frame's end is cut
   held_.clear();
-  for (auto& t : transcodes_) {
-    transcodePacket(*t, nullptr);   // drain the decoder
-    resampleIntoFifo(*t, nullptr);  // and the resampler
-    if (t->nextPts == AV_NOPTS_VALUE) t->nextPts = 0;
-    encodeAudio(*t, true);
-  }
+  for (auto& [input, t] : transcodes_) t->finish();
   int r = avcodec_send_frame(enc_.get(), nullptr);
   if (r < 0 && r != AVERROR_EOF) throw VideoError(path_, "flushing the encoder: " + averr(r));
   drain(true);

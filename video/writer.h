@@ -23,6 +23,8 @@
 
 namespace hedcut::video {
 
+class AacConverter;
+
 class VideoReader;
 
 struct WriterConfig {
@@ -100,14 +102,10 @@ class VideoWriter {
     bool said = false;
   };
   std::map<int, Continuity> continuity_;
-  struct AudioTranscode;  // one input audio stream converted to AAC
-  void transcodePacket(AudioTranscode& t, const AVPacket* pkt);
-  void encodeAudio(AudioTranscode& t, bool flush);
-  // Resamples `in` (nullptr: what the resampler still holds) into the frame FIFO.
-  void resampleIntoFifo(AudioTranscode& t, const AVFrame* in);
   // The time origin (config_.originSeconds + startSeconds) in time base tb.
   int64_t startIn(AVRational tb) const;
-  std::vector<std::unique_ptr<AudioTranscode>> transcodes_;
+  // Input audio streams converted to AAC (audio_convert.h), by input stream index.
+  std::vector<std::pair<int, std::unique_ptr<AacConverter>>> transcodes_;
   std::vector<int> streamMap_;                 // input stream -> output stream, -1 unmapped
   std::vector<AVRational> inputTimeBases_;
   int padW_ = 0, padH_ = 0;

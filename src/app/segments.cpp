@@ -25,6 +25,7 @@ extern "C" {
 #include "hedcut/errors.h"
 #include "io/image_io.h"
 #include "io/temp_name.h"
+#include "video/audio_convert.h"
 #include "video/av.h"
 #include "job/video_job.h"
 #include "video/reader.h"
@@ -870,19 +871,29 @@ std::function<int()> addJoinCommand(CLI::App& app) {
     ov->time_base = first->streams[0]->time_base;
     ov->avg_frame_rate = first->streams[0]->avg_frame_rate;
     av_dict_copy(&ov->metadata, inVideo->metadata, 0);
-    // The input's audio, copied where the container holds its codec.
+    // The input's audio, by the conversion's own policy (video/audio_convert.h): copied
+    // where the container holds its codec, else converted to AAC, else left out.
     std::vector<int> map(in->nb_streams, -1);
+    std::vector<std::unique_ptr<video::AacConverter>> converters(in->nb_streams);
     for (unsigned s = 0; s < in->nb_streams; ++s) {
       const AVStream* ist = in->streams[s];
       if (ist->codecpar->codec_type != AVMEDIA_TYPE_AUDIO) {
         in->streams[s]->discard = AVDISCARD_ALL;
         continue;
       }
-      if (avformat_query_codec(out->oformat, ist->codecpar->codec_id, FF_COMPLIANCE_NORMAL) != 1) {
-        std::fprintf(stderr, "hedcut: warning: %s: audio stream %u (%s) cannot be copied into %s; it is left out "
-                     "(join into .mkv to keep it)\n", m.input.c_str(), s, avcodec_get_name(ist->codecpar->codec_id),
-                     ext.c_str());
+      const video::AudioPlan plan = video::audioPlan(out->oformat, ist->codecpar->codec_id);
+      if (plan == video::AudioPlan::LeaveOut) {
+        std::fprintf(stderr, "hedcut: warning: %s: audio stream %u (%s) fits neither as it is nor as AAC in %s; it is "
+                     "left out (join into .mkv to keep it)\n", m.input.c_str(), s,
+                     avcodec_get_name(ist->codecpar->codec_id), ext.c_str());
         in->streams[s]->discard = AVDISCARD_ALL;
+        continue;
+      }
+      if (plan == video::AudioPlan::ToAac) {
+        converters[s] = std::make_unique<video::AacConverter>(out.get(), *ist, o->output);
+        std::fprintf(stderr, "hedcut: warning: %s: audio stream %u (%s) cannot be copied into %s; converting it to AAC\n",
+                     m.input.c_str(), s, avcodec_get_name(ist->codecpar->codec_id), ext.c_str());
+        map[s] = converters[s]->outputIndex();
         continue;
       }
       AVStream* os = avformat_new_stream(out.get(), nullptr);
@@ -922,6 +933,8 @@ std::function<int()> addJoinCommand(CLI::App& app) {
       }
       return false;
     };
+    video::AacConverter* apConverter = nullptr;  // the converter of the audio packet in hand, if any
+    int64_t apShift = 0;
     auto nextAudio = [&]() {
       while (!audioDone) {
         if (av_read_frame(in.get(), ap.get()) < 0) {
@@ -934,10 +947,14 @@ std::function<int()> addJoinCommand(CLI::App& app) {
         }
         const AVStream* ist = in->streams[ap->stream_index];
         const int64_t shift = av_rescale_q(origin, inVideo->time_base, ist->time_base);
+        const int64_t t = ap->pts != AV_NOPTS_VALUE ? ap->pts : ap->dts;
+        aTime = static_cast<double>(t - shift) * av_q2d(ist->time_base);
+        // A converted stream's packets go to its converter as they are, with the origin.
+        apConverter = converters[static_cast<size_t>(ap->stream_index)].get();
+        apShift = shift;
+        if (apConverter) return true;
         if (ap->pts != AV_NOPTS_VALUE) ap->pts -= shift;
         if (ap->dts != AV_NOPTS_VALUE) ap->dts -= shift;
-        const int64_t t = ap->pts != AV_NOPTS_VALUE ? ap->pts : ap->dts;
-        aTime = static_cast<double>(t) * av_q2d(ist->time_base);
         av_packet_rescale_ts(ap.get(), ist->time_base, out->streams[map[static_cast<size_t>(ap->stream_index)]]->time_base);
         ap->stream_index = map[static_cast<size_t>(ap->stream_index)];
         return true;
@@ -959,11 +976,17 @@ std::function<int()> addJoinCommand(CLI::App& app) {
           haveA = false;
           break;
         }
-        if ((r = av_interleaved_write_frame(out.get(), ap.get())) < 0)
+        if (apConverter) {
+          apConverter->write(*ap, apShift);
+          av_packet_unref(ap.get());
+        } else if ((r = av_interleaved_write_frame(out.get(), ap.get())) < 0) {
           throw VideoError(o->output, "write failed: " + video::averr(r));
+        }
         haveA = nextAudio();
       }
     }
+    for (auto& c : converters)
+      if (c) c->finish();
     if ((r = av_write_trailer(out.get())) < 0) throw VideoError(o->output, "cannot finish: " + video::averr(r));
     if ((r = avio_closep(&out->pb)) < 0) throw VideoError(o->output, "cannot finish: " + video::averr(r));
     if (written != m.frames)

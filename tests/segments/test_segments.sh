@@ -142,6 +142,15 @@ echo '{}' >"$OUT/bad.json"
 "$HEDCUT" join "$OUT/bad.json" -o "$OUT/x.mp4" 2>"$OUT/bad.err"; rc=$?
 check "join of a non-manifest: exit 1, named (rc $rc)" bash -c "[ $rc = 1 ] && grep -q '^hedcut: error: $OUT/bad.json: not a hedcut manifest' '$OUT/bad.err'"
 
+# Audio the output container cannot hold (PCM into .mp4): join converts it to AAC, as
+# the conversion's own writer does (video/audio_convert.h), instead of leaving it out.
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/pcm.mkv" --width 192 --height 128 --frames 24 --dx 0.7 --audio --pcm >/dev/null
+"$HEDCUT" plan "$OUT/pcm.mkv" --segments 2 -o "$OUT/pcmplan" >/dev/null 2>&1
+for i in 0 1; do "$HEDCUT" run-segment "$OUT/pcmplan/manifest.json" --index "$i" --quiet 2>>"$OUT/pcm.err"; done
+"$HEDCUT" join "$OUT/pcmplan/manifest.json" -o "$OUT/pcm-joined.mp4" 2>>"$OUT/pcm.err"; rc=$?
+"$HEDCUT" "$OUT/pcm.mkv" -o "$OUT/pcm-direct.mp4" --quiet 2>/dev/null
+check "PCM audio joined into .mp4: converted to AAC, as the conversion does (rc $rc)" bash -c "[ $rc = 0 ] && [ '$(fact "$OUT/pcm-joined.mp4" audio_codec)' = aac ] && [ '$(fact "$OUT/pcm-joined.mp4" audio_packets)' = '$(fact "$OUT/pcm-direct.mp4" audio_packets)' ] && grep -q 'converting it to AAC' '$OUT/pcm.err'"
+
 # The same plan on one machine through GNU parallel.
 if command -v parallel >/dev/null; then
   rm -f "$OUT"/plan/parts/*.mp4
