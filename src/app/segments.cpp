@@ -797,13 +797,13 @@ std::function<int()> addJoinCommand(CLI::App& app) {
 
     // The cross-fades, encoded as the parts are (the same settings give the same codec
     // set-up, so they join by copy): into a temporary file each, beside the parts.
-    struct Removed {  // the fades' files go when the join ends, whole or not
+    // Each fade's file is a temporary of the registry (io/temp_name.h), never committed:
+    // it goes when the join ends, whole or not, and a signal's handler removes it too.
+    struct Fades {
+      std::vector<io::TempFile> files;
       std::vector<std::string> paths;
-      ~Removed() {
-        std::error_code e;
-        for (const auto& p : paths) fs::remove(p, e);
-      }
     } fades;
+    fades.files.resize(m.segments.size());
     fades.paths.resize(m.segments.size());
     {
       video::VideoReader src(m.input);
@@ -820,7 +820,8 @@ std::function<int()> addJoinCommand(CLI::App& app) {
         bool grey = true;  // black ink on white: grey frames, as the parts were encoded from
         char name[64];
         std::snprintf(name, sizeof name, "fade-%05zu.mp4", k);
-        fades.paths[k] = (m.folder() / "parts" / name).string();
+        fades.files[k] = io::TempFile((m.folder() / "parts" / name).string());
+        fades.paths[k] = fades.files[k].path();
         for (int j = 0; j < g.fadeIn; ++j) {
           video::DecodedFrame a, b;
           if (!from.read(a)) throw PathError(m.tailPath(k - 1).string(), "ends before its fade's frames");

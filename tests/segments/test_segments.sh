@@ -54,7 +54,7 @@ check "run-segment --index past the end: exit 1, named (rc $rc)" bash -c "[ $rc 
 check "join clears a killed join's temporary" test ! -e "$OUT/.joined.tmp-$dead.mp4"
 check "join: exit 0 (rc $rc)" test $rc = 0
 jp=$(fact "$OUT/joined.mp4" pts) ip=$(fact "$OUT/in.mp4" pts)
-check "join: the fades' own files are gone" bash -c "! ls '$OUT/plan/parts' | grep -q fade"
+check "join: the fades' own files are gone (hidden temporaries too)" bash -c "! ls -a '$OUT/plan/parts' | grep -q fade"
 check "join: every frame once, the input's timestamps" bash -c "[ '$jp' = '$ip' ] && [ '$(fact "$OUT/joined.mp4" video_frames)' = 48 ]"
 check "join: the input's audio, once, whole" bash -c "[ '$(fact "$OUT/joined.mp4" audio_codec)' = aac ] && [ '$(fact "$OUT/joined.mp4" audio_packets)' = '$(fact "$OUT/in.mp4" audio_packets)' ]"
 
