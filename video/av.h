@@ -68,6 +68,12 @@ PacketPtr makePacket();
 // Converts `frame` (all its rows) with `sws` into `width` x `height` packed pixels of
 // `channels` bytes; the result is a view of `scratch`.
 cv::Mat scaleToPacked(SwsContext* sws, const AVFrame& frame, int width, int height, int channels, cv::Mat& scratch);
+
+// The flags of every swscale context that converts between hedcut's 8-bit BGR or grey and
+// a codec's YUV (the stills' decoder, the video reader and writer): bilinear where the size
+// changes, and exact rounding with full chroma: swscale's fast paths read a flat grey of
+// 128 written by hedcut's writer back as 123, every grey 4 to 5 levels dark.
+constexpr int kSwsFlags = SWS_BILINEAR | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP;
 // Converts packed 8-bit `image` (its rows copied into `scratch` first) with `sws` into
 // the planes `dst`.
 void scaleFromPacked(SwsContext* sws, const cv::Mat& image, cv::Mat& scratch, uint8_t* const dst[], const int dstStride[]);

@@ -256,7 +256,7 @@ void VideoReader::convert(const AVFrame& f, DecodedFrame& out) {
   if (f.width != storedWidth_ || f.height != storedHeight_) ++resized_;
   if (!sws_ || swsW_ != f.width || swsH_ != f.height || swsFmt_ != f.format) {
     sws_.reset(sws_getContext(f.width, f.height, static_cast<AVPixelFormat>(f.format), squareWidth_, storedHeight_,
-                              AV_PIX_FMT_BGR24, SWS_BILINEAR, nullptr, nullptr, nullptr));
+                              AV_PIX_FMT_BGR24, kSwsFlags, nullptr, nullptr, nullptr));
     if (!sws_) throw VideoError(path_, "cannot convert the decoded pixel format");
     if (bt2020Matrix_) {
       // BT.2020's YCbCr to R'G'B' (swscale assumes BT.601's unless told).

@@ -168,7 +168,7 @@ void VideoWriter::write(const cv::Mat& in, int64_t pts) {
   const AVPixelFormat src = in.type() == CV_8UC1 ? AV_PIX_FMT_GRAY8 : AV_PIX_FMT_BGR24;
   if (!sws_ || swsFormat_ != src) {
     sws_.reset(sws_getContext(padW_, padH_, src, padW_, padH_, static_cast<AVPixelFormat>(frame_->format),
-                              SWS_BILINEAR, nullptr, nullptr, nullptr));
+                              kSwsFlags, nullptr, nullptr, nullptr));
     if (!sws_) throw VideoError(path_, "cannot convert frames for the encoder");
     if (!imageSequence_) {  // the range the stream is tagged with
       int* inv = nullptr;

@@ -279,8 +279,7 @@ cv::Mat decodeStill(const std::string& path, const ImageHeader& h, std::uint64_t
   flattened = false;
   SwsPtr sws(sws_getContext(frame->width, frame->height, src, frame->width, frame->height,
                             alpha ? AV_PIX_FMT_BGRA : AV_PIX_FMT_BGR24,
-                            SWS_BILINEAR | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP, nullptr,
-                            nullptr, nullptr));
+                            video::kSwsFlags, nullptr, nullptr, nullptr));
   if (!sws) throw IoError(path, std::string("cannot convert its pixels (") + av_get_pix_fmt_name(src) + ")");
   if (fullRange) {
     const int* coeffs = sws_getCoefficients(SWS_CS_ITU601);  // JFIF: BT.601, full range

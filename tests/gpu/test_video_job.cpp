@@ -454,3 +454,41 @@ TEST(VideoJob, HdrInputIsReadAsSdrBt709) {
     else EXPECT_NEAR(mean, 255.0 * video::hdrToSdr(sdr / 255.0, c.trc == AVCOL_TRC_SMPTE2084), 1.5) << c.name;
   }
 }
+
+// The writer and the reader convert exactly: a flat grey, and a flat colour, written and
+// read back come out within a level or two (H.264's own rounding). swscale's fast paths
+// read every grey 4 to 5 levels dark (128 as 123), a tone shift in every clip.
+TEST(VideoJob, WrittenFramesReadBackAsWritten) {
+  av_log_set_level(AV_LOG_QUIET);
+  const fs::path dir = fs::path(HEDCUT_TEST_OUT_DIR) / "video-job";
+  fs::create_directories(dir);
+  struct Case {
+    cv::Scalar bgr;
+    bool colour;
+  };
+  const Case cases[] = {{cv::Scalar::all(16), false},  {cv::Scalar::all(128), false}, {cv::Scalar::all(235), false},
+                        {cv::Scalar::all(128), true},  {cv::Scalar(40, 120, 200), true}};
+  int k = 0;
+  for (const Case& c : cases) {
+    const std::string path = (dir / ("round-trip-" + std::to_string(k++) + ".mkv")).string();
+    video::WriterConfig wc;
+    wc.width = 64;
+    wc.height = 48;
+    wc.colour = c.colour;
+    {
+      video::VideoWriter w(path, wc, nullptr, [](const std::string&) {});
+      for (int i = 0; i < 3; ++i) w.write(cv::Mat(wc.height, wc.width, CV_8UC3, c.bgr), i);
+      w.finish();
+    }
+    video::VideoReader r(path);
+    video::DecodedFrame f;
+    ASSERT_TRUE(r.read(f));
+    const cv::Scalar m = cv::mean(f.bgr);
+    std::printf("[ convert  ] (%.0f %.0f %.0f) read back as (%.1f %.1f %.1f)\n", c.bgr[0], c.bgr[1], c.bgr[2], m[0], m[1],
+                m[2]);
+    // Grey output is written as grey (luma only): exact to a level. Colour goes through
+    // 4:2:0 chroma, whose quantisation leaves a little more.
+    const double tolerance = c.colour ? 2.5 : 1.0;
+    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(m[ch], c.bgr[ch], tolerance) << "channel " << ch;
+  }
+}
