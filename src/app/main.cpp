@@ -500,7 +500,7 @@ static int runCli(int argc, char** argv) {
     return 0;
   };
 
-  // A batch keeps one heap room for all its stills (app/heap_room.h): the pages the first
+  // A batch keeps one heap room for all its stills (still/heap_room.h): the pages the first
   // still's textures faulted in stay, and the next still's textures reuse them.
   std::optional<hedcut::still::HeapRoom> batchRoom;
   auto runStill = [&](const std::string& in, const std::string& out) -> int {
