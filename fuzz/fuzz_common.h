@@ -36,6 +36,23 @@ inline bool writeFile(const std::string& path, const uint8_t* data, size_t size)
   return std::fclose(f) == 0 && ok;
 }
 
+// The bytes as a command line: "hedcut", then the bytes split at NUL into up to 24
+// arguments (the option harnesses').
+inline std::vector<std::string> commandLine(const uint8_t* data, size_t size) {
+  std::vector<std::string> args{"hedcut"};
+  std::string cur;
+  for (size_t i = 0; i < size && args.size() < 25; ++i) {
+    if (data[i] == 0) {
+      args.push_back(cur);
+      cur.clear();
+    } else {
+      cur.push_back(static_cast<char>(data[i]));
+    }
+  }
+  if (!cur.empty() && args.size() < 25) args.push_back(cur);
+  return args;
+}
+
 }  // namespace hedcut::fuzz
 
 #ifdef HEDCUT_FUZZ_STANDALONE

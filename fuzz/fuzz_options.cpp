@@ -8,17 +8,7 @@
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  std::vector<std::string> args{"hedcut"};
-  std::string cur;
-  for (size_t i = 0; i < size && args.size() < 25; ++i) {
-    if (data[i] == 0) {
-      args.push_back(cur);
-      cur.clear();
-    } else {
-      cur.push_back(static_cast<char>(data[i]));
-    }
-  }
-  if (!cur.empty() && args.size() < 25) args.push_back(cur);
+  const std::vector<std::string> args = hedcut::fuzz::commandLine(data, size);
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
   hedcut::app::RunOptions o;

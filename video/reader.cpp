@@ -195,9 +195,8 @@ VideoReader::VideoReader(const std::string& path, double startSeconds, const std
     info_.hdr = trc == AVCOL_TRC_SMPTE2084 ? "PQ" : "HLG";
     hdrLut_ = hdrToSdrTable(trc == AVCOL_TRC_SMPTE2084);
   }
-  if (!info_.hdr.empty() || trc == AVCOL_TRC_BT2020_10 || trc == AVCOL_TRC_BT2020_12 ||
-      info_.colorPrimaries == AVCOL_PRI_BT2020 || info_.colorSpace == AVCOL_SPC_BT2020_NCL ||
-      info_.colorSpace == AVCOL_SPC_BT2020_CL) {
+  if (!info_.hdr.empty() || bt2020Matrix_ || trc == AVCOL_TRC_BT2020_10 || trc == AVCOL_TRC_BT2020_12 ||
+      info_.colorPrimaries == AVCOL_PRI_BT2020) {
     info_.colorPrimaries = AVCOL_PRI_BT709;
     info_.colorTransfer = AVCOL_TRC_BT709;
     info_.colorSpace = AVCOL_SPC_BT709;
@@ -212,7 +211,6 @@ VideoReader::VideoReader(const std::string& path, double startSeconds, const std
   }
   storedWidth_ = info_.width;
   storedHeight_ = info_.height;
-  info_.storedWidth = storedWidth_;
   // Non-square pixels (anamorphic DVD and broadcast video: 720 x 576 at 16:11 shows as
   // 1048 x 576): drawn at the display width, as ffmpeg's scale=iw*sar:ih does, since dots
   // and lines drawn on the stored grid would show stretched. Kept even, as H.264 wants.

@@ -46,7 +46,6 @@ struct VideoInfo {
   // BT.709 as they are read (hedcut draws and writes 8-bit SDR), and the colour
   // description above is then BT.709's, which the output is tagged with.
   std::string hdr;
-  int storedWidth = 0;  // the stored frames' width, before that scaling (and the rotation)
 };
 
 // An HDR code value in [0, 1] (PQ, or HLG) as SDR BT.709 shows it, in [0, 1]: the

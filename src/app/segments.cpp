@@ -352,6 +352,7 @@ std::string shq(const std::string& s) {
 struct PartCheck {
   bool ok = false;
   std::string why;  // when not ok
+  bool stale = false;  // whole, but made from other options than the manifest's (segmentStamp)
   int64_t frames = 0;
   std::vector<uint8_t> extradata;  // its codec set-up, when it opened
 };
@@ -428,6 +429,7 @@ std::vector<std::pair<fs::path, PartCheck>> checkSegment(const Manifest& m, size
     std::getline(f, stamp);
     if (stamp != segmentStamp(m, i)) {
       c.ok = false;
+      c.stale = true;
       c.why = stamp.empty() ? "has no stamp of the options it was made with (made by another hedcut, or not by run-segment)"
                             : "was made with other conversion options, input or encoder settings than this manifest's";
     }
@@ -697,7 +699,7 @@ std::function<int()> addRunSegmentCommand(CLI::App& app, RunCommandLine run) {
       }
       // Said when a part that plays is made again for its options: a rerun that takes
       // minutes should say why.
-      if (!o->quiet && fs::exists(part, ec) && checks.front().second.why.find("options") != std::string::npos)
+      if (!o->quiet && checks.front().second.stale)
         std::fprintf(stderr, "hedcut: %s: %s; made again\n", part.c_str(), checks.front().second.why.c_str());
     }
     // The old stamp goes first: a run that fails leaves no part that claims the options.
