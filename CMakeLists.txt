@@ -198,7 +198,10 @@ else()
   message(STATUS "OpenCV's contrib optflow module not found: hedcut metrics --flow deepflow and tvl1 are unavailable")
 endif()
 
-add_executable(hedcut src/app/main.cpp src/app/subcommands.cpp src/app/segments.cpp)
+# The program's parts beside main.cpp: the console, the jobs, the subcommands (src/app/ is
+# no library; the manifest and subcommand fuzzers build them in as well).
+set(HEDCUT_APP_SOURCES src/app/console.cpp src/app/convert.cpp src/app/subcommands.cpp src/app/segments.cpp)
+add_executable(hedcut src/app/main.cpp ${HEDCUT_APP_SOURCES})
 target_link_libraries(hedcut PRIVATE hedcut_internal CLI11::CLI11 Threads::Threads)
 target_compile_options(hedcut PRIVATE ${HEDCUT_WARNINGS})
 
@@ -236,7 +239,7 @@ target_link_libraries(hedcut-fuzz-options PRIVATE hedcut_core hedcut_files CLI11
 target_compile_definitions(hedcut-fuzz-options PRIVATE HEDCUT_VERSION="${PROJECT_VERSION}")
 # The manifest and the subcommands' options: the program's own sources (src/app/ is no library).
 foreach(h manifest subcommands)
-  target_sources(hedcut-fuzz-${h} PRIVATE src/app/segments.cpp src/app/subcommands.cpp)
+  target_sources(hedcut-fuzz-${h} PRIVATE ${HEDCUT_APP_SOURCES})
   target_link_libraries(hedcut-fuzz-${h} PRIVATE hedcut_internal CLI11::CLI11 Threads::Threads)
 endforeach()
 add_custom_target(fuzzers DEPENDS ${HEDCUT_FUZZ_TARGETS})

@@ -17,7 +17,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // Held for as long as the parse: each holds the options its subcommand is bound to.
   const std::function<int()> commands[] = {
       hedcut::app::addMetricsCommand(app), hedcut::app::addDiffCommand(app), hedcut::app::addPlanCommand(app),
-      hedcut::app::addRunSegmentCommand(app, [](const std::vector<std::string>&) { return 0; }),
+      hedcut::app::addRunSegmentCommand(app),
       hedcut::app::addJoinCommand(app)};
   app.require_subcommand(0, 1);
   try {

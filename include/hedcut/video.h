@@ -91,6 +91,9 @@ inline constexpr int kMinFlowSide = 16;
 // job refuses any other string a library caller passes.
 inline const std::vector<std::string> kWarmFlows{"auto", "medium", "medium-full", "fast", "fast-half", "gpu"};
 inline const std::vector<std::string> kWarmMasks{"inverse", "flows"};
+// libx264's presets, fastest first (VideoJobOptions::preset).
+inline const std::vector<std::string> kX264Presets{"ultrafast", "superfast", "veryfast", "faster", "fast",
+                                                   "medium",    "slow",      "slower",   "veryslow", "placebo"};
 
 struct VideoJobResult {
   int64_t framesWritten = 0;

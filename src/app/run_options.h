@@ -16,9 +16,7 @@
 
 namespace hedcut::app {
 
-// libx264's presets, fastest first (--x264-preset, and hedcut plan's).
-inline const std::vector<std::string> kX264Presets{"ultrafast", "superfast", "veryfast", "faster", "fast",
-                                                   "medium",    "slow",      "slower",   "veryslow", "placebo"};
+using job::kX264Presets;
 
 struct RunOptions {
   PipelineParams params;
@@ -159,20 +157,6 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
         return app.add_flag("--joinable", v,
                    "video: H.264 without B-frames, so that parts made apart join by stream copy (what hedcut run-segment "
                    "writes)");
-      }),
-      plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.segmentHeadFrames; }, [](CLI::App& app, auto& v) {
-        // hedcut run-segment's: a segment's first and last frames into files of their own,
-        // for the join's cross-fades (docs/segments.md). Not in --help: run-segment sets them.
-        return app.add_option("--segment-head", v)->check(CLI::Range(0, 100000))->group("");
-      }),
-      plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.segmentTailFrames; }, [](CLI::App& app, auto& v) {
-        return app.add_option("--segment-tail", v)->check(CLI::Range(0, 100000))->group("");
-      }),
-      plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.segmentHeadPath; }, [](CLI::App& app, auto& v) {
-        return app.add_option("--segment-head-file", v)->group("");
-      }),
-      plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.segmentTailPath; }, [](CLI::App& app, auto& v) {
-        return app.add_option("--segment-tail-file", v)->group("");
       }),
       plainRow<O>(kAll, [](auto& o) -> auto& { return o.video.quiet; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--quiet", v, "no progress display (--loglevel warning)");

@@ -1,5 +1,6 @@
 #include "app/segments.h"
 
+#include "app/convert.h"
 #include "app/run_options.h"
 
 #include <nlohmann/json.hpp>
@@ -660,7 +661,7 @@ std::function<int()> addPlanCommand(CLI::App& app) {
 
 // --- hedcut run-segment --------------------------------------------------------------------
 
-std::function<int()> addRunSegmentCommand(CLI::App& app, RunCommandLine run) {
+std::function<int()> addRunSegmentCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "run-segment",
       "convert one segment of a plan into its part (its warm-up frames first, unwritten); a part already whole is "
@@ -677,7 +678,7 @@ std::function<int()> addRunSegmentCommand(CLI::App& app, RunCommandLine run) {
   cmd->add_flag("--force", o->force, "make the part again even if it is whole");
   cmd->add_flag("--quiet", o->quiet, "no progress display");
   cmd->add_option("args", o->extra, "more conversion options after -- (--loglevel, --progress), added to the plan's");
-  return [cmd, o, run]() -> int {
+  return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     const Manifest m = loadManifest(o->manifest);
     if (o->index >= static_cast<int>(m.segments.size()))
@@ -705,20 +706,44 @@ std::function<int()> addRunSegmentCommand(CLI::App& app, RunCommandLine run) {
     // The old stamp goes first: a run that fails leaves no part that claims the options.
     fs::remove(stampPath(m, i), ec);
     fs::create_directories(part.parent_path(), ec);
-    char start[64];
-    std::snprintf(start, sizeof start, "%.17g", s.startSeconds);
-    std::vector<std::string> args{"hedcut",  m.input, "-o", part.string(), "-y", "--no-audio", "--joinable",
-                                  "--start", start,   "--frames", std::to_string(s.frames + s.tail),
-                                  "--warmup", std::to_string(s.warmup), "--crf", std::to_string(m.crf),
-                                  "--x264-preset", m.preset};
-    if (s.fadeIn > 0)
-      args.insert(args.end(), {"--segment-head", std::to_string(s.fadeIn), "--segment-head-file", m.headPath(i).string()});
-    if (s.tail > 0)
-      args.insert(args.end(), {"--segment-tail", std::to_string(s.tail), "--segment-tail-file", m.tailPath(i).string()});
-    args.insert(args.end(), m.args.begin(), m.args.end());
-    args.insert(args.end(), o->extra.begin(), o->extra.end());
-    if (o->quiet) args.push_back("--quiet");
-    const int rc = run(args);
+    // The plan's conversion options and the run's own (after --) through the main
+    // command's table, then the segment's own settings filled in.
+    RunOptions ro;
+    CLI::App conversion{"hedcut"};
+    const std::vector<BoundOption> bound = addRunOptions(conversion, ro);
+    std::vector<std::string> line = m.args;
+    line.insert(line.end(), o->extra.begin(), o->extra.end());
+    std::reverse(line.begin(), line.end());  // CLI11 takes a vector in reverse order
+    try {
+      conversion.parse(line);
+    } catch (const CLI::ParseError& e) {
+      std::fprintf(stderr, "hedcut: error: run-segment: a conversion option: %s\n", e.what());
+      return 2;
+    }
+    if (!ro.inputs.empty() || !ro.output.empty())
+      throw PathError(o->manifest, "its conversion options name an input or an output; plan again");
+    ro.inputs = {m.input};
+    ro.output = part.string();
+    ro.overwrite = true;
+    job::VideoJobOptions& v = ro.video;
+    v.noAudio = true;
+    v.joinable = true;
+    v.startSeconds = s.startSeconds;
+    v.maxFrames = s.frames + s.tail;
+    v.warmupFrames = s.warmup;
+    v.crf = m.crf;
+    v.preset = m.preset;
+    if (s.fadeIn > 0) {
+      v.segmentHeadFrames = s.fadeIn;
+      v.segmentHeadPath = m.headPath(i).string();
+    }
+    if (s.tail > 0) {
+      v.segmentTailFrames = s.tail;
+      v.segmentTailPath = m.tailPath(i).string();
+    }
+    if (o->quiet) v.quiet = true;
+    applyLogLevel(ro);
+    const int rc = runJobs(ro, bound);
     if (rc != 0) return rc;
     writeTextAtomic(stampPath(m, i), segmentStamp(m, i) + "\n");
     for (const auto& [file, c] : checkSegment(m, i, nullptr))

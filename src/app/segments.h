@@ -12,13 +12,10 @@
 
 namespace hedcut::app {
 
-// What run-segment hands to the ordinary conversion: a command line, argv[0] first.
-using RunCommandLine = std::function<int(const std::vector<std::string>& args)>;
-
 // Each adds its subcommand to `app`; after parsing, if it was chosen, the function
 // returned runs it and gives its exit code (-1 when another command was chosen).
 std::function<int()> addPlanCommand(CLI::App& app);
-std::function<int()> addRunSegmentCommand(CLI::App& app, RunCommandLine run);
+std::function<int()> addRunSegmentCommand(CLI::App& app);
 std::function<int()> addJoinCommand(CLI::App& app);
 
 // Reads a manifest as run-segment and join do (the manifest fuzzer's entry): throws

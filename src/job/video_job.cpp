@@ -61,6 +61,9 @@ std::vector<ParamError> validate(const VideoJobOptions& opt) {
     errors.push_back({"startSeconds", "not a time from the start, in seconds"});
   if (opt.warmupFrames < 0) errors.push_back({"warmupFrames", "a count of frames"});
   if (opt.crf < 0 || opt.crf > 51) errors.push_back({"crf", std::to_string(opt.crf) + " is not in 0 to 51"});
+  if (!known(kX264Presets, opt.preset)) errors.push_back({"preset", "\"" + opt.preset + "\" is not a libx264 preset"});
+  if (opt.segmentHeadFrames < 0 || opt.segmentTailFrames < 0)
+    errors.push_back({opt.segmentHeadFrames < 0 ? "segmentHeadFrames" : "segmentTailFrames", "a count of frames"});
   if (opt.maxPixels == 0) errors.push_back({"maxPixels", "no frame could be read"});
   return errors;
 }
