@@ -4,6 +4,7 @@
 // file of the frames done; anything else at once, its temporary output removed).
 #include <atomic>
 #include <exception>
+#include <functional>
 #include <new>
 #include <string>
 
@@ -42,12 +43,15 @@ struct GracefulStop {
 std::string clockText(double seconds);
 
 // Runs `body`, turning what it throws into the one error line: a file's error names the
-// file, a GL error the GPU, anything else the input.
+// file (and, where a limit refused it, the option `optionOf` names for the limit's
+// field), a GL error the GPU, anything else the input.
 template <typename Body>
-int guarded(const std::string& input, Body&& body) {
+int guarded(const std::string& input, Body&& body,
+            const std::function<std::string(const std::string&)>& optionOf = {}) {
   try {
     return body();
   } catch (const PathError& e) {
+    if (!e.field().empty() && optionOf) return fail(e.path(), std::string(e.what()) + " (" + optionOf(e.field()) + ")");
     return fail(e.path(), e.what());
   } catch (const gpu::GlError& e) {
     return fail("GPU", e.what());

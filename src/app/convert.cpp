@@ -274,7 +274,7 @@ int Conversion::run(const Job& job) {
         if (!side->empty()) io::removeStaleTemporaries(*side);
     }
     return isStill(in) ? runStill(in, out) : runVideo(in, out);
-  });
+  }, [this](const std::string& field) { return optionNamed(bound_, field); });
 }
 
 int Conversion::runVideo(const std::string& in, const std::string& out) {

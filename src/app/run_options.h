@@ -110,7 +110,7 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
         return app.add_option("--loglevel", v, "what reaches stderr: quiet (nothing), error, warning (no progress), info")
           ->check(CLI::IsMember({"quiet", "error", "warning", "info"}))->capture_default_str();
       }),
-      plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.warmFlow; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("warmFlow", kVideo, [](auto& o) -> auto& { return o.video.warmFlow; }, [](CLI::App& app, auto& v) {
         return app.add_option("--warm-flow", v,
                      "video: the warm start's optical flow between the input frames: DIS at its medium preset with "
                      "patches searched down to full resolution (medium-full), the preset as it is (medium: down to "
@@ -120,7 +120,7 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
                      "flow runs on the CPU, and slower)")
           ->check(CLI::IsMember(hedcut::job::kWarmFlows))->capture_default_str();
       }),
-      plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.warmMask; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("warmMask", kVideo, [](auto& o) -> auto& { return o.video.warmMask; }, [](CLI::App& app, auto& v) {
         return app.add_option("--warm-mask", v,
                      "video: where the warm start trusts its flow: inverse (the backward flow checked against its own "
                      "inverse, which fails at disocclusions, folds and motion boundaries) or flows (against a second flow "
@@ -130,22 +130,22 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
       plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.cold; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--cold", v, "video: process every frame independently (no warm start)");
       }),
-      plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.maxFrames; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("maxFrames", kVideo, [](auto& o) -> auto& { return o.video.maxFrames; }, [](CLI::App& app, auto& v) {
         return app.add_option("--frames", v, "video: stop after N frames")->check(CLI::Range(int64_t{1}, int64_t{1} << 40));
       }),
-      plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.startSeconds; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("startSeconds", kVideo, [](auto& o) -> auto& { return o.video.startSeconds; }, [](CLI::App& app, auto& v) {
         return app.add_option("--start", v, "video: begin at this time, seconds")
           ->check(finite())->check(CLI::Range(0.0, 1e9));
       }),
-      plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.warmupFrames; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("warmupFrames", kVideo, [](auto& o) -> auto& { return o.video.warmupFrames; }, [](CLI::App& app, auto& v) {
         return app.add_option("--warmup", v, "video: frames before --start stylised to prime the grid, not written")
           ->check(CLI::Range(0, 1000))->capture_default_str();
       }),
-      plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.crf; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("crf", kVideo, [](auto& o) -> auto& { return o.video.crf; }, [](CLI::App& app, auto& v) {
         return app.add_option("--crf", v, "video: libx264 quality (0 best .. 51 worst)")->check(CLI::Range(0, 51))
           ->capture_default_str();
       }),
-      plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.preset; }, [](CLI::App& app, auto& v) {
+      plainRow<O>("preset", kVideo, [](auto& o) -> auto& { return o.video.preset; }, [](CLI::App& app, auto& v) {
         return app.add_option("--x264-preset", v, "video: libx264 preset (speed against size)")
           ->check(CLI::IsMember(kX264Presets))
           ->capture_default_str();

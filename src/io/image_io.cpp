@@ -445,7 +445,7 @@ cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels, const std::f
   const std::uint64_t px = std::uint64_t(h.width) * std::uint64_t(h.height);
   if (px > maxPixels)
     throw IoError(path, std::to_string(h.width) + "x" + std::to_string(h.height) + " exceeds the limit of " +
-                            std::to_string(maxPixels) + " pixels (--max-pixels)");
+                            std::to_string(maxPixels) + " pixels", "maxPixels");
   cv::Mat img;
   bool flattened = false;
   {
@@ -459,7 +459,7 @@ cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels, const std::f
     warn(path + ": the JPEG ends early (truncated?); its missing part is filled with grey");
   if (std::uint64_t(img.cols) * std::uint64_t(img.rows) > maxPixels)
     throw IoError(path, std::to_string(img.cols) + "x" + std::to_string(img.rows) + " exceeds the limit of " +
-                            std::to_string(maxPixels) + " pixels (--max-pixels)");
+                            std::to_string(maxPixels) + " pixels", "maxPixels");
   return img;
 }
 

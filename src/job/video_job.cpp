@@ -71,18 +71,18 @@ std::vector<ParamError> validate(const VideoJobOptions& opt) {
 void checkVideoJob(const VideoJobOptions& opt, const video::VideoInfo& info) {
   const std::string size = std::to_string(info.width) + "x" + std::to_string(info.height);
   if (static_cast<std::uint64_t>(info.width) * static_cast<std::uint64_t>(info.height) > opt.maxPixels)
-    throw video::VideoError(opt.input, size + " exceeds the limit of " + std::to_string(opt.maxPixels) +
-                                           " pixels a frame (--max-pixels)");
+    throw video::VideoError(opt.input, size + " exceeds the limit of " + std::to_string(opt.maxPixels) + " pixels a frame",
+                            "maxPixels");
   if (const std::string why = gpu::textureLimitReason(info.width, info.height, opt.maxTextureSize); !why.empty())
     throw video::VideoError(opt.input, why);
   // (The CLI checks these as it parses; a library caller may pass anything.)
   if (const auto errors = validate(opt); !errors.empty())
-    throw video::VideoError(opt.input, errors.front().field + ": " + errors.front().reason);
+    throw video::VideoError(opt.input, errors.front().reason, errors.front().field);
   if (opt.startSeconds > 0.0 && info.durationSeconds > 0.0 && opt.startSeconds >= info.durationSeconds) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, "--start %.3g s is past the end of the clip (duration %.3g s)", opt.startSeconds,
+    std::snprintf(buf, sizeof buf, "the start, %.3g s, is past the end of the clip (duration %.3g s)", opt.startSeconds,
                   info.durationSeconds);
-    throw video::VideoError(opt.input, buf);
+    throw video::VideoError(opt.input, buf, "startSeconds");
   }
 }
 

@@ -193,10 +193,10 @@ const gpu::Texture& Pipeline::tex(Stage s) const {
     case Stage::RenderGrid: return renderGrid();
     case Stage::LineShade: return render_.lineShade;
     case Stage::SpacingTone:
-      if (!params_.adaptive.enabled) throw gpu::GlError("Stage::SpacingTone: not --adaptive-spacing");
+      if (!params_.adaptive.enabled) throw gpu::GlError("Stage::SpacingTone: the adaptive spacing is off (PipelineParams::adaptive)");
       return tone_.spacing;
     case Stage::ToneFix:
-      if (params_.toneFitRounds <= 0) throw gpu::GlError("Stage::ToneFix: no tone feedback (--tone-fit 0)");
+      if (params_.toneFitRounds <= 0) throw gpu::GlError("Stage::ToneFix: no tone feedback (PipelineParams::toneFitRounds is 0)");
       return render_.toneFix;
   }
   return render_.output;

@@ -34,7 +34,7 @@ expect 1 "^hedcut: error: $OUT/empty.png: empty file" "$OUT/empty.png" -o "$OUT/
 expect 1 "^hedcut: error: $OUT/text.jpg: not an image" "$OUT/text.jpg" -o "$OUT/out.png"
 expect 1 "^hedcut: error: $OUT/truncated.png: cannot decode" "$OUT/truncated.png" -o "$OUT/out.png"
 expect 1 "^hedcut: error: $OUT/huge.png: 65536x65536 exceeds the limit" "$OUT/huge.png" -o "$OUT/out.png"
-expect 1 "^hedcut: error: $CLIPS/chelsea.png: 451x300 exceeds the limit of 1000 pixels" "$CLIPS/chelsea.png" -o "$OUT/out.png" --max-pixels 1000
+expect 1 "^hedcut: error: $CLIPS/chelsea.png: 451x300 exceeds the limit of 1000 pixels \(--max-pixels\)$" "$CLIPS/chelsea.png" -o "$OUT/out.png" --max-pixels 1000
 expect 2 "^hedcut: error: $OUT/out.png: a folder of inputs needs an output folder" "$OUT" -o "$OUT/out.png"
 expect 1 "^hedcut: error: $OUT/missing.mp4: no such file" "$OUT/missing.mp4" -o "$OUT/out.mp4"
 expect 2 "^hedcut: error: $OUT/out.png: a video input needs a video output" "$CLIPS/city.mp4" -o "$OUT/out.png"
@@ -109,7 +109,7 @@ expect 2 "^hedcut: error: --gpu-tile: not 0 or 16 to 1048576: 8" "$CLIPS/chelsea
 
 # Video limits before any allocation or GPU work.
 expect 1 "^hedcut: error: $CLIPS/city.mp4: 320x180 exceeds the limit of 1000 pixels a frame \(--max-pixels\)" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --max-pixels 1000
-expect 1 "^hedcut: error: $CLIPS/city.mp4: --start 99 s is past the end of the clip \(duration [0-9.]+ s\)" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --start 99
+expect 1 "^hedcut: error: $CLIPS/city.mp4: the start, 99 s, is past the end of the clip \(duration [0-9.]+ s\) \(--start\)" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --start 99
 # Headers of every still format give the size before decoding.
 printf 'BM\0\0\0\0\0\0\0\0\x36\0\0\0\x28\0\0\0\0\0\1\0\0\0\1\0\1\0\x18\0\0\0\0\0' >"$OUT/huge.bmp"   # 65536 x 65536
 printf 'RIFF\0\0\0\0WEBPVP8X\x0a\0\0\0\0\0\0\0\xff\xff\0\xff\xff\0' >"$OUT/huge.webp"            # 65536 x 65536

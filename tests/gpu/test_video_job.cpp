@@ -207,22 +207,30 @@ TEST(VideoJob, TimingsAccountTheThreadsCpuByWhatTheyDo) {
 }
 
 // A library caller's warmFlow and warmMask are strings: one the job does not know is
-// refused with the field named in the library's terms (not the CLI's option), before a
-// frame is read or an output made.
+// refused with the field named in the library's terms (not the CLI's option) as the
+// error's field(), before a frame is read or an output made.
 TEST(VideoJob, AnUnknownFlowOrMaskIsRefusedBeforeAnyWork) {
   (void)test::context();
   const std::string in = testClip(4);
-  for (const auto& [flow, mask, named] : {std::tuple<const char*, const char*, const char*>{"dis", "inverse", "warmFlow: "},
-                                          {"medium-full", "both", "warmMask: "}}) {
+  for (const auto& [flow, mask, named] : {std::tuple<const char*, const char*, const char*>{"dis", "inverse", "warmFlow"},
+                                          {"medium-full", "both", "warmMask"}}) {
     const std::string out = freshOutput(in, std::string("unknown-") + mask);
     job::VideoJobOptions o = options(in, out);
     o.warmFlow = flow;
     o.warmMask = mask;
     std::atomic<bool> stop{false};
     video::VideoReader reader(in);
-    const std::string error =
-        errorWithin<video::VideoError>([&] { job::runVideoJob(o, smallParams(), reader, stop, {}); });
-    EXPECT_NE(error.find(named), std::string::npos) << error;
+    std::string field;
+    const std::string error = errorWithin<video::VideoError>([&] {
+      try {
+        job::runVideoJob(o, smallParams(), reader, stop, {});
+      } catch (const video::VideoError& e) {
+        field = e.field();
+        throw;
+      }
+    });
+    EXPECT_EQ(field, named) << error;
+    EXPECT_EQ(error.find("--"), std::string::npos) << error;
     EXPECT_TRUE(leftovers(fs::path(out).parent_path()).empty());
   }
 }
