@@ -58,7 +58,8 @@ target_link_libraries(hedcut_files PUBLIC OpenCVModules::OpenCV PRIVATE PkgConfi
 target_compile_options(hedcut_files PRIVATE ${HEDCUT_WARNINGS})
 
 # --- video/: the libav layer, frames in and frames out, knowing nothing of stylization ---
-add_library(hedcut_video STATIC video/reader.cpp video/writer.cpp video/audio_convert.cpp video/avformat_lazy.cpp)
+add_library(hedcut_video STATIC video/reader.cpp video/writer.cpp video/audio_convert.cpp video/segment_media.cpp
+            video/avformat_lazy.cpp)
 target_include_directories(hedcut_video PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                            $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(hedcut_video PUBLIC PkgConfig::LIBAV OpenCVModules::OpenCV hedcut_files ${CMAKE_DL_LIBS})

@@ -1,5 +1,6 @@
 #include "app/segments.h"
 
+#include "app/console.h"
 #include "app/convert.h"
 #include "app/run_options.h"
 
@@ -30,6 +31,7 @@ extern "C" {
 #include "video/av.h"
 #include "job/video_job.h"
 #include "video/reader.h"
+#include "video/segment_media.h"
 #include "video/writer.h"
 
 namespace fs = std::filesystem;
@@ -40,101 +42,6 @@ namespace {
 using video::VideoError;
 
 constexpr int kManifestVersion = 1;
-
-// Opens a container and reads its streams' set-up: 0, or libav's error code.
-int openContainer(const std::string& path, video::InputFormatPtr& fmt) {
-  AVFormatContext* raw = nullptr;
-  int r = avformat_open_input(&raw, path.c_str(), nullptr, nullptr);
-  if (r < 0) return r;
-  fmt.reset(raw);
-  return avformat_find_stream_info(fmt.get(), nullptr);
-}
-
-// --- the clip's frames, from its packets alone -----------------------------------------
-
-struct ClipScan {
-  AVRational timeBase{1, 25}, frameRate{25, 1};
-  int64_t startTime = 0;          // the video stream's, in timeBase
-  std::vector<int64_t> pts;       // every frame's, in display order
-  std::vector<char> key;          // key frame?
-  int width = 0, height = 0;
-  double seconds(size_t frame) const {
-    // As the reader computes a frame's time (video/reader.cpp), so that run-segment's
-    // --start selects exactly this frame.
-    return static_cast<double>(pts[frame]) * av_q2d(timeBase) - static_cast<double>(startTime) * av_q2d(timeBase);
-  }
-};
-
-ClipScan scanClip(const std::string& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw VideoError(path, "no such file");
-  if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0) throw VideoError(path, "empty file (0 bytes)");
-  video::InputFormatPtr fmt;
-  int r = openContainer(path, fmt);
-  if (r < 0) throw VideoError(path, "cannot open: " + video::averr(r));
-  const int vs = av_find_best_stream(fmt.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
-  if (vs < 0) throw VideoError(path, "no video stream");
-  const AVStream* st = fmt->streams[vs];
-  ClipScan c;
-  c.timeBase = st->time_base;
-  c.frameRate = st->avg_frame_rate.num > 0 ? st->avg_frame_rate : st->r_frame_rate;
-  c.startTime = st->start_time != AV_NOPTS_VALUE ? st->start_time : 0;
-  // The size the parts are drawn at: upright and of square pixels, as the reader gives
-  // the frames (a phone clip's rotation, an anamorphic clip's display width), not as stored.
-  {
-    const video::VideoReader frames(path);
-    c.width = frames.info().width;
-    c.height = frames.info().height;
-  }
-  for (unsigned i = 0; i < fmt->nb_streams; ++i)
-    if (static_cast<int>(i) != vs) fmt->streams[i]->discard = AVDISCARD_ALL;
-  std::vector<std::pair<int64_t, char>> frames;
-  video::PacketPtr pkt = video::makePacket();
-  while ((r = av_read_frame(fmt.get(), pkt.get())) >= 0) {
-    if (pkt->stream_index == vs) {
-      const int64_t t = pkt->pts != AV_NOPTS_VALUE ? pkt->pts : pkt->dts;
-      if (t != AV_NOPTS_VALUE) frames.emplace_back(t, (pkt->flags & AV_PKT_FLAG_KEY) ? 1 : 0);
-    }
-    av_packet_unref(pkt.get());
-  }
-  if (r != AVERROR_EOF) throw VideoError(path, "cannot read to the end: " + video::averr(r));
-  std::sort(frames.begin(), frames.end());
-  for (const auto& [t, k] : frames) {
-    c.pts.push_back(t);
-    c.key.push_back(k);
-  }
-  if (c.pts.empty()) throw VideoError(path, "no video frames");
-  return c;
-}
-
-// Frame-to-frame change of tiny grey thumbnails over frames [from, to) of the clip
-// (decoded from the key frame before `from`): change[i] is between frame from+i-1 and
-// from+i (change[0] is 0).
-std::vector<double> thumbnailChanges(const std::string& path, const ClipScan& clip, size_t from, size_t to) {
-  video::VideoReader reader(path);
-  if (from > 0) reader.seek(clip.seconds(from - 1));
-  std::vector<double> change(to - from, 0.0);
-  cv::Mat prev;
-  video::DecodedFrame f;
-  size_t frame = from > 0 ? from - 1 : 0;
-  while (frame < to && reader.read(f)) {
-    // The reader drops the frames before the seek; map this one to its index by time.
-    const double s = f.seconds;
-    while (frame + 1 < clip.pts.size() && clip.seconds(frame) + 1e-9 < s) ++frame;
-    cv::Mat g, small;
-    cv::cvtColor(f.bgr, g, cv::COLOR_BGR2GRAY);
-    cv::resize(g, small, cv::Size(48, 27), 0, 0, cv::INTER_AREA);
-    small.convertTo(small, CV_32F, 1.0 / 255.0);
-    if (!prev.empty() && frame >= from && frame < to) {
-      cv::Mat d;
-      cv::absdiff(small, prev, d);
-      change[frame - from] = cv::mean(d)[0];
-    }
-    prev = small;
-    ++frame;
-  }
-  return change;
-}
 
 // --- the manifest ------------------------------------------------------------------------
 
@@ -350,72 +257,12 @@ std::string shq(const std::string& s) {
 
 // --- a part's check ------------------------------------------------------------------------
 
-struct PartCheck {
-  bool ok = false;
-  std::string why;  // when not ok
+// A segment's file checked: joinable, and for its part, made with this manifest's options.
+struct PartCheck : video::PartCheck {
   bool stale = false;  // whole, but made from other options than the manifest's (segmentStamp)
-  int64_t frames = 0;
-  std::vector<uint8_t> extradata;  // its codec set-up, when it opened
 };
-
-// A part is whole when it opens, holds one video stream of the clip's size whose packets
-// are `frames` frames with rising timestamps from 0, decode order = display order (it was
-// made --joinable), and carries the same codec set-up (extradata) as the first part.
-PartCheck checkPart(const fs::path& part, int64_t frames, int width, int height, const std::vector<uint8_t>* extradata) {
-  PartCheck c;
-  std::error_code ec;
-  if (!fs::exists(part, ec)) {
-    c.why = "missing";
-    return c;
-  }
-  video::InputFormatPtr fmt;
-  const int opened = openContainer(part.string(), fmt);
-  if (!fmt) {
-    c.why = "cannot be opened (not a whole video file)";
-    return c;
-  }
-  if (opened < 0 || fmt->nb_streams != 1 || fmt->streams[0]->codecpar->codec_type != AVMEDIA_TYPE_VIDEO) {
-    c.why = "not a part hedcut run-segment writes (one video stream)";
-    return c;
-  }
-  const AVCodecParameters* par = fmt->streams[0]->codecpar;
-  c.extradata.assign(par->extradata, par->extradata + par->extradata_size);
-  if (par->width != width || par->height != height) {
-    c.why = std::to_string(par->width) + "x" + std::to_string(par->height) + ", the clip is " + std::to_string(width) +
-            "x" + std::to_string(height);
-    return c;
-  }
-  if (extradata && c.extradata != *extradata) {
-    c.why = "encoded with other settings than the first part (it cannot join by stream copy)";
-    return c;
-  }
-  video::PacketPtr pkt = video::makePacket();
-  int64_t last = AV_NOPTS_VALUE;
-  int r;
-  while ((r = av_read_frame(fmt.get(), pkt.get())) >= 0) {
-    const int64_t pts = pkt->pts, dts = pkt->dts;
-    av_packet_unref(pkt.get());
-    if (pts == AV_NOPTS_VALUE || (dts != AV_NOPTS_VALUE && dts != pts)) {
-      c.why = "frames out of display order (not made --joinable)";
-      return c;
-    }
-    if ((last == AV_NOPTS_VALUE && pts != 0) || (last != AV_NOPTS_VALUE && pts <= last)) {
-      c.why = "its timestamps do not rise from 0";
-      return c;
-    }
-    last = pts;
-    ++c.frames;
-  }
-  if (r != AVERROR_EOF) {
-    c.why = "damaged after frame " + std::to_string(c.frames);
-    return c;
-  }
-  if (c.frames != frames) {
-    c.why = std::to_string(c.frames) + " frames, the manifest expects " + std::to_string(frames);
-    return c;
-  }
-  c.ok = true;
-  return c;
+PartCheck checked(const fs::path& file, int64_t frames, int width, int height, const std::vector<uint8_t>* extradata) {
+  return PartCheck{video::checkPart(file.string(), frames, width, height, extradata)};
 }
 
 // Segment i's files, each checked: the part, and the head and tail files of its fades.
@@ -423,7 +270,7 @@ std::vector<std::pair<fs::path, PartCheck>> checkSegment(const Manifest& m, size
   const int w = m.width, h = m.height;
   const Segment& s = m.segments[i];
   std::vector<std::pair<fs::path, PartCheck>> out;
-  out.emplace_back(m.partPath(i), checkPart(m.partPath(i), s.bodyFrames(), w, h, extradata));
+  out.emplace_back(m.partPath(i), checked(m.partPath(i), s.bodyFrames(), w, h, extradata));
   if (PartCheck& c = out.back().second; c.ok) {
     std::ifstream f(stampPath(m, i));
     std::string stamp;
@@ -435,8 +282,8 @@ std::vector<std::pair<fs::path, PartCheck>> checkSegment(const Manifest& m, size
                             : "was made with other conversion options, input or encoder settings than this manifest's";
     }
   }
-  if (s.fadeIn > 0) out.emplace_back(m.headPath(i), checkPart(m.headPath(i), s.fadeIn, w, h, nullptr));
-  if (s.tail > 0) out.emplace_back(m.tailPath(i), checkPart(m.tailPath(i), s.tail, w, h, nullptr));
+  if (s.fadeIn > 0) out.emplace_back(m.headPath(i), checked(m.headPath(i), s.fadeIn, w, h, nullptr));
+  if (s.tail > 0) out.emplace_back(m.tailPath(i), checked(m.tailPath(i), s.tail, w, h, nullptr));
   return out;
 }
 
@@ -527,7 +374,7 @@ std::function<int()> addPlanCommand(CLI::App& app) {
         return 2;  // a usage error, as on the conversion's own command line
       }
     }
-    const ClipScan clip = scanClip(input);
+    const video::ClipScan clip = video::scanClip(input);
     const int64_t total = static_cast<int64_t>(clip.pts.size());
     const double rate = av_q2d(clip.frameRate) > 0 ? av_q2d(clip.frameRate) : 25.0;
     int n = o->segments > 0 ? o->segments
@@ -548,7 +395,7 @@ std::function<int()> addPlanCommand(CLI::App& app) {
       int64_t best = -1;
       std::string kind = "frame";
       if (hi > lo) {
-        const std::vector<double> change = thumbnailChanges(input, clip, static_cast<size_t>(lo), static_cast<size_t>(hi + 1));
+        const std::vector<double> change = video::thumbnailChanges(input, clip, static_cast<size_t>(lo), static_cast<size_t>(hi + 1));
         std::vector<double> sorted(change.begin() + 1, change.end());
         std::sort(sorted.begin(), sorted.end());
         const double median = sorted.empty() ? 0.0 : sorted[sorted.size() / 2];
@@ -804,219 +651,47 @@ std::function<int()> addJoinCommand(CLI::App& app) {
     if (!m.inputSha256.empty() && sha256File(m.input) != m.inputSha256)
       throw PathError(m.input, "has changed since the plan (its SHA-256 differs from the manifest's)");
 
-    // The input, for its audio streams (its video is skipped unread).
-    video::InputFormatPtr in;
-    int r = openContainer(m.input, in);
-    if (r < 0) throw VideoError(m.input, "cannot open: " + video::averr(r));
-    const int vs = av_find_best_stream(in.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
-    if (vs < 0) throw VideoError(m.input, "no video stream");
-    const AVStream* inVideo = in->streams[vs];
-    const int64_t origin = inVideo->start_time != AV_NOPTS_VALUE ? inVideo->start_time : 0;
-    const AVRational inTb = inVideo->time_base;
-
     io::removeStaleTemporaries(o->output);  // a killed join's
     io::TempFile tmp(o->output);
-    AVFormatContext* oraw = nullptr;
-    r = avformat_alloc_output_context2(&oraw, nullptr, nullptr, tmp.path().c_str());
-    if (r < 0 || !oraw) throw VideoError(o->output, "cannot make the output: " + video::averr(r));
-    video::OutputFormatPtr out(oraw);
-    av_dict_copy(&out->metadata, in->metadata, 0);
-
     // The cross-fades, encoded as the parts are (the same settings give the same codec
     // set-up, so they join by copy): into a temporary file each, beside the parts.
     // Each fade's file is a temporary of the registry (io/temp_name.h), never committed:
     // it goes when the join ends, whole or not, and a signal's handler removes it too.
-    struct Fades {
-      std::vector<io::TempFile> files;
-      std::vector<std::string> paths;
-    } fades;
-    fades.files.resize(m.segments.size());
-    fades.paths.resize(m.segments.size());
+    std::vector<io::TempFile> fades(m.segments.size());
     {
-      video::VideoReader src(m.input);
-      const ClipScan clip = scanClip(m.input);
+      const video::VideoReader src(m.input);
+      const video::ClipScan clip = video::scanClip(m.input);
       job::VideoJobOptions jo;
       jo.crf = m.crf;
       jo.preset = m.preset;
       jo.joinable = true;
+      auto configFor = [&](bool colour) {
+        video::WriterConfig wc = job::writerConfig(jo, src, colour);
+        wc.ptsOffset = 0;
+        return wc;
+      };
       for (size_t k = 1; k < m.segments.size(); ++k) {
         const Segment& g = m.segments[k];
         if (g.fadeIn <= 0) continue;
-        video::VideoReader from(m.tailPath(k - 1).string()), to(m.headPath(k).string());
-        std::unique_ptr<video::VideoWriter> fw;
-        bool grey = true;  // black ink on white: grey frames, as the parts were encoded from
         char name[64];
         std::snprintf(name, sizeof name, "fade-%05zu.mp4", k);
-        fades.files[k] = io::TempFile((m.folder() / "parts" / name).string());
-        fades.paths[k] = fades.files[k].path();
-        for (int j = 0; j < g.fadeIn; ++j) {
-          video::DecodedFrame a, b;
-          if (!from.read(a)) throw PathError(m.tailPath(k - 1).string(), "ends before its fade's frames");
-          if (!to.read(b)) throw PathError(m.headPath(k).string(), "ends before its fade's frames");
-          // The next segment's render rises from 1 / (F + 1) to F / (F + 1).
-          const double wb = static_cast<double>(j + 1) / (g.fadeIn + 1);
-          cv::Mat mix;
-          cv::addWeighted(a.bgr, 1.0 - wb, b.bgr, wb, 0.0, mix);
-          std::vector<cv::Mat> ch;
-          cv::split(mix, ch);
-          if (!fw) {
-            grey = cv::countNonZero(ch[0] != ch[1]) == 0 && cv::countNonZero(ch[1] != ch[2]) == 0;
-            video::WriterConfig wc = job::writerConfig(jo, src, !grey);
-            wc.ptsOffset = 0;
-            fw = std::make_unique<video::VideoWriter>(fades.paths[k], wc, nullptr, [](const std::string&) {});
-          }
-          const size_t f = static_cast<size_t>(g.startFrame + j);
-          fw->write(grey ? ch[0] : mix, clip.pts[f] - clip.pts[static_cast<size_t>(g.startFrame)]);
-        }
-        fw->finish();
-        if (const PartCheck c = checkPart(fades.paths[k], g.fadeIn, m.width, m.height, &extradata); !c.ok)
-          throw PathError(fades.paths[k], "the fade cannot join the parts by copy: " + c.why);
+        fades[k] = io::TempFile((m.folder() / "parts" / name).string());
+        std::vector<int64_t> pts;
+        for (int j = 0; j < g.fadeIn; ++j)
+          pts.push_back(clip.pts[static_cast<size_t>(g.startFrame + j)] - clip.pts[static_cast<size_t>(g.startFrame)]);
+        video::writeCrossFade(m.tailPath(k - 1).string(), m.headPath(k).string(), pts, configFor, fades[k].path());
+        if (const video::PartCheck c = video::checkPart(fades[k].path(), g.fadeIn, m.width, m.height, &extradata); !c.ok)
+          throw PathError(fades[k].path(), "the fade cannot join the parts by copy: " + c.why);
       }
     }
-
     // The video: per segment its fade (if any), then its part, each shifted to where its
-    // first frame is in the input.
-    struct Source {
-      video::InputFormatPtr fmt;
-      int64_t shift = 0;  // input time base
-      std::string path;
-    };
-    std::vector<Source> sources;
-    auto open = [&](const std::string& path, int64_t shift) {
-      video::InputFormatPtr p;
-      if ((r = openContainer(path, p)) < 0) throw VideoError(path, "cannot open: " + video::averr(r));
-      sources.push_back(Source{std::move(p), shift, path});
-    };
+    // first frame is in the input; the input's audio by the conversion's own policy.
+    std::vector<video::ConcatPiece> pieces;
     for (size_t k = 0; k < m.segments.size(); ++k) {
-      if (m.segments[k].fadeIn > 0) open(fades.paths[k], m.segments[k].startPts);
-      open(m.partPath(k).string(), m.segments[k].bodyStartPts);
+      if (m.segments[k].fadeIn > 0) pieces.push_back({fades[k].path(), m.segments[k].startPts});
+      pieces.push_back({m.partPath(k).string(), m.segments[k].bodyStartPts});
     }
-    AVFormatContext* first = sources[m.segments[0].fadeIn > 0 ? 1 : 0].fmt.get();
-    AVStream* ov = avformat_new_stream(out.get(), nullptr);
-    if (!ov) throw std::bad_alloc();
-    avcodec_parameters_copy(ov->codecpar, first->streams[0]->codecpar);
-    ov->codecpar->codec_tag = 0;
-    ov->time_base = first->streams[0]->time_base;
-    ov->avg_frame_rate = first->streams[0]->avg_frame_rate;
-    av_dict_copy(&ov->metadata, inVideo->metadata, 0);
-    // The input's audio, by the conversion's own policy (video/audio_convert.h): copied
-    // where the container holds its codec, else converted to AAC, else left out.
-    std::vector<int> map(in->nb_streams, -1);
-    std::vector<std::unique_ptr<video::AacConverter>> converters(in->nb_streams);
-    for (unsigned s = 0; s < in->nb_streams; ++s) {
-      const AVStream* ist = in->streams[s];
-      if (ist->codecpar->codec_type != AVMEDIA_TYPE_AUDIO) {
-        in->streams[s]->discard = AVDISCARD_ALL;
-        continue;
-      }
-      const video::AudioPlan plan = video::audioPlan(out->oformat, ist->codecpar->codec_id);
-      if (plan == video::AudioPlan::LeaveOut) {
-        std::fprintf(stderr, "hedcut: warning: %s: audio stream %u (%s) fits neither as it is nor as AAC in %s; it is "
-                     "left out (join into .mkv to keep it)\n", m.input.c_str(), s,
-                     avcodec_get_name(ist->codecpar->codec_id), ext.c_str());
-        in->streams[s]->discard = AVDISCARD_ALL;
-        continue;
-      }
-      if (plan == video::AudioPlan::ToAac) {
-        converters[s] = std::make_unique<video::AacConverter>(out.get(), *ist, o->output);
-        std::fprintf(stderr, "hedcut: warning: %s: audio stream %u (%s) cannot be copied into %s; converting it to AAC\n",
-                     m.input.c_str(), s, avcodec_get_name(ist->codecpar->codec_id), ext.c_str());
-        map[s] = converters[s]->outputIndex();
-        continue;
-      }
-      AVStream* os = avformat_new_stream(out.get(), nullptr);
-      if (!os) throw std::bad_alloc();
-      avcodec_parameters_copy(os->codecpar, ist->codecpar);
-      os->codecpar->codec_tag = 0;
-      os->time_base = ist->time_base;
-      av_dict_copy(&os->metadata, ist->metadata, 0);
-      map[s] = os->index;
-    }
-    if ((r = avio_open(&out->pb, tmp.path().c_str(), AVIO_FLAG_WRITE)) < 0)
-      throw VideoError(o->output, "cannot write: " + video::averr(r));
-    if ((r = avformat_write_header(out.get(), nullptr)) < 0)
-      throw VideoError(o->output, "cannot write the header: " + video::averr(r));
-
-    // The two sources merged in time order: the parts one after another, each shifted to
-    // its segment's start, and the input's audio from the first frame's time.
-    video::PacketPtr vp = video::makePacket(), ap = video::makePacket();
-    size_t part = 0;
-    bool haveV = false, haveA = false, audioDone = false;
-    double vTime = 0, aTime = 0, videoEnd = 0;
-    int64_t written = 0;
-    auto nextVideo = [&]() {
-      while (part < sources.size()) {
-        if (av_read_frame(sources[part].fmt.get(), vp.get()) >= 0) {
-          const AVStream* ps = sources[part].fmt->streams[0];
-          const int64_t shift = av_rescale_q(sources[part].shift, inTb, ov->time_base);
-          av_packet_rescale_ts(vp.get(), ps->time_base, ov->time_base);
-          vp->pts += shift;
-          vp->dts += shift;
-          vp->stream_index = ov->index;
-          vTime = static_cast<double>(vp->pts) * av_q2d(ov->time_base);
-          videoEnd = std::max(videoEnd, vTime + static_cast<double>(vp->duration) * av_q2d(ov->time_base));
-          return true;
-        }
-        ++part;
-      }
-      return false;
-    };
-    video::AacConverter* apConverter = nullptr;  // the converter of the audio packet in hand, if any
-    int64_t apShift = 0;
-    auto nextAudio = [&]() {
-      while (!audioDone) {
-        if (av_read_frame(in.get(), ap.get()) < 0) {
-          audioDone = true;
-          return false;
-        }
-        if (ap->stream_index < 0 || map[static_cast<size_t>(ap->stream_index)] < 0) {
-          av_packet_unref(ap.get());
-          continue;
-        }
-        const AVStream* ist = in->streams[ap->stream_index];
-        const int64_t shift = av_rescale_q(origin, inVideo->time_base, ist->time_base);
-        const int64_t t = ap->pts != AV_NOPTS_VALUE ? ap->pts : ap->dts;
-        aTime = static_cast<double>(t - shift) * av_q2d(ist->time_base);
-        // A converted stream's packets go to its converter as they are, with the origin.
-        apConverter = converters[static_cast<size_t>(ap->stream_index)].get();
-        apShift = shift;
-        if (apConverter) return true;
-        if (ap->pts != AV_NOPTS_VALUE) ap->pts -= shift;
-        if (ap->dts != AV_NOPTS_VALUE) ap->dts -= shift;
-        av_packet_rescale_ts(ap.get(), ist->time_base, out->streams[map[static_cast<size_t>(ap->stream_index)]]->time_base);
-        ap->stream_index = map[static_cast<size_t>(ap->stream_index)];
-        return true;
-      }
-      return false;
-    };
-    haveV = nextVideo();
-    haveA = nextAudio();
-    while (haveV || haveA) {
-      if (haveV && (!haveA || vTime <= aTime)) {
-        if ((r = av_interleaved_write_frame(out.get(), vp.get())) < 0)
-          throw VideoError(o->output, "write failed: " + video::averr(r));
-        ++written;
-        haveV = nextVideo();
-      } else {
-        // Audio past the last frame's end is dropped, as the conversion does.
-        if (!haveV && aTime >= videoEnd) {
-          av_packet_unref(ap.get());
-          haveA = false;
-          break;
-        }
-        if (apConverter) {
-          apConverter->write(*ap, apShift);
-          av_packet_unref(ap.get());
-        } else if ((r = av_interleaved_write_frame(out.get(), ap.get())) < 0) {
-          throw VideoError(o->output, "write failed: " + video::averr(r));
-        }
-        haveA = nextAudio();
-      }
-    }
-    for (auto& c : converters)
-      if (c) c->finish();
-    if ((r = av_write_trailer(out.get())) < 0) throw VideoError(o->output, "cannot finish: " + video::averr(r));
-    if ((r = avio_closep(&out->pb)) < 0) throw VideoError(o->output, "cannot finish: " + video::averr(r));
+    const int64_t written = video::concatenate(pieces, m.input, tmp.path(), o->output, warnLine);
     if (written != m.frames)
       throw VideoError(o->output, std::to_string(written) + " frames joined, the manifest lists " + std::to_string(m.frames));
     if (!tmp.commit()) throw PathError(o->output, std::string("cannot rename into place: ") + std::strerror(errno));
