@@ -90,10 +90,10 @@ add_library(hedcut_core STATIC
   src/pipeline/stripe_source.cpp
   src/metrics/dot_motion.cpp
   src/metrics/quality.cpp
-  src/temporal/motion.cpp
-  src/temporal/contrib_flow.cpp
-  src/flow/gpu_flow.cpp
-  src/flow/gpu_motion.cpp
+  src/motion/motion.cpp
+  src/motion/contrib_flow.cpp
+  src/motion/gpu_flow.cpp
+  src/motion/gpu_motion.cpp
   src/metrics/temporal_metrics.cpp
   src/api/stylizer.cpp
   ${HEDCUT_SHADER_CPP})
@@ -108,9 +108,9 @@ target_link_libraries(hedcut_core PUBLIC OpenCVModules::OpenCV hedcut_files
                       PRIVATE PkgConfig::EPOXY PkgConfig::EGL nlohmann_json::nlohmann_json $<BUILD_INTERFACE:glm::glm>
                       ${CMAKE_DL_LIBS})
 target_compile_options(hedcut_core PRIVATE ${HEDCUT_WARNINGS})
-# Where an install puts libhedcut-optflow.so, relative to the prefix (temporal/contrib_flow.cpp).
+# Where an install puts libhedcut-optflow.so, relative to the prefix (motion/contrib_flow.cpp).
 include(GNUInstallDirs)
-set_source_files_properties(src/temporal/contrib_flow.cpp PROPERTIES
+set_source_files_properties(src/motion/contrib_flow.cpp PROPERTIES
                             COMPILE_DEFINITIONS HEDCUT_MODULE_DIR="${CMAKE_INSTALL_LIBDIR}/hedcut")
 target_compile_definitions(hedcut_core PUBLIC HEDCUT_VERSION="${PROJECT_VERSION}")
 

@@ -1,4 +1,4 @@
-// The GPU optical flow (src/flow/gpu_flow.h) against the CPU's DIS, for docs/benchmarks.md
+// The GPU optical flow (src/motion/gpu_flow.h) against the CPU's DIS, for docs/benchmarks.md
 // and docs/coherence.md: per frame pair of a clip, the backward flow (frame t to t - 1, what
 // the warm start samples) by
 //   cpu-medium-full  OpenCV's DIS, medium preset searched to full resolution (the default),
@@ -21,10 +21,10 @@
 #include <string>
 #include <vector>
 
-#include "flow/gpu_flow.h"
+#include "motion/gpu_flow.h"
 #include "gpu/context.h"
 #include "metrics/dot_motion.h"
-#include "temporal/motion.h"
+#include "motion/motion.h"
 #include "video/reader.h"
 
 using namespace hedcut;
@@ -37,7 +37,7 @@ double photometric(const cv::Mat& cur, const cv::Mat& prev, const cv::Mat& backw
   cv::Mat p32, c32;
   prev.convertTo(p32, CV_32F);
   cur.convertTo(c32, CV_32F);
-  const cv::Mat warped = temporal::warpBackward(p32, backward, cv::INTER_LINEAR);
+  const cv::Mat warped = motion::warpBackward(p32, backward, cv::INTER_LINEAR);
   const cv::Rect inner(margin, margin, cur.cols - 2 * margin, cur.rows - 2 * margin);
   return cv::mean(cv::abs(c32(inner) - warped(inner)))[0];
 }
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   std::string clip = argv[1], motionPath, synthetic, cpuList = "medium-full";
   int pairs = 12;
   bool json = false, timings = false;
-  flow::GpuFlowParams gp;
+  motion::GpuFlowParams gp;
   for (int i = 2; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--motion") && i + 1 < argc) motionPath = argv[++i];
     else if (!std::strcmp(argv[i], "--pairs") && i + 1 < argc) pairs = std::atoi(argv[++i]);
@@ -131,58 +131,58 @@ int main(int argc, char** argv) {
     rot.at<double>(1, 2) += dy;
     const cv::Matx23d M(rot);
     cv::warpAffine(gray[0], moved, rot, gray[0].size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
-    const cv::Mat ex = temporal::affineBackwardFlow(M, gray[0].size());
-    flow::GpuFlow g(gp);
-    flow::FlowPyramid a, b;
+    const cv::Mat ex = motion::affineBackwardFlow(M, gray[0].size());
+    motion::GpuFlow g(gp);
+    motion::FlowPyramid a, b;
     g.build(gray[0], a);
     g.build(moved, b);
     const cv::Mat u = g.computeMat(b, a);
     cv::Mat c;
-    temporal::MotionEstimator(1.0, temporal::FlowMethod::DisMediumFull).flow(moved, gray[0], c);
+    motion::MotionEstimator(1.0, motion::FlowMethod::DisMediumFull).flow(moved, gray[0], c);
     const cv::Rect inner(24, 24, u.cols - 48, u.rows - 48);
     const cv::Scalar mg = cv::mean(u(inner)), mc = cv::mean(c(inner));
     std::printf("moved by (%.2f, %.2f), %.2f deg, x %.3f: mean flow gpu (%.3f, %.3f), cpu (%.3f, %.3f); "
                 "EPE exact gpu %.4f, cpu-medium-full %.4f px\n",
-                dx, dy, angle, scale, mg[0], mg[1], mc[0], mc[1], temporal::meanEndPointError(u, ex, 24), temporal::meanEndPointError(c, ex, 24));
+                dx, dy, angle, scale, mg[0], mg[1], mc[0], mc[1], motion::meanEndPointError(u, ex, 24), motion::meanEndPointError(c, ex, 24));
     return 0;
   }
-  temporal::MotionEstimator farneback(1.0, temporal::FlowMethod::Farneback);
-  temporal::MotionEstimator fine(1.0, temporal::FlowMethod::DisFine);
+  motion::MotionEstimator farneback(1.0, motion::FlowMethod::Farneback);
+  motion::MotionEstimator fine(1.0, motion::FlowMethod::DisFine);
   // The CPU flows compared (--cpu, comma-separated): the warm start's choices.
-  std::vector<std::unique_ptr<temporal::MotionEstimator>> cpus;
+  std::vector<std::unique_ptr<motion::MotionEstimator>> cpus;
   std::vector<Tally> tallies;
   for (size_t a = 0; a <= cpuList.size();) {
     const size_t comma = std::min(cpuList.find(',', a), cpuList.size());
     const std::string name = cpuList.substr(a, comma - a);
     a = comma + 1;
     if (name.empty()) continue;
-    temporal::FlowMethod m;
-    if (name == "medium-full") m = temporal::FlowMethod::DisMediumFull;
-    else if (name == "medium") m = temporal::FlowMethod::DisMedium;
-    else if (name == "fast") m = temporal::FlowMethod::DisFast;
+    motion::FlowMethod m;
+    if (name == "medium-full") m = motion::FlowMethod::DisMediumFull;
+    else if (name == "medium") m = motion::FlowMethod::DisMedium;
+    else if (name == "fast") m = motion::FlowMethod::DisFast;
     else {
       std::fprintf(stderr, "hedcut-flow-bench: unknown --cpu flow %s\n", name.c_str());
       return 2;
     }
-    cpus.push_back(std::make_unique<temporal::MotionEstimator>(1.0, m));
+    cpus.push_back(std::make_unique<motion::MotionEstimator>(1.0, m));
     tallies.push_back({"cpu-" + name});
   }
   tallies.push_back({"gpu"});
-  flow::GpuFlow gpuFlow(gp);
+  motion::GpuFlow gpuFlow(gp);
   gpu::PassTimer timer;
   timer.setSynchronous(true);
   if (timings) gpuFlow.setTimer(&timer);
-  flow::FlowPyramid prevPyr, curPyr;
+  motion::FlowPyramid prevPyr, curPyr;
   auto add = [&](Tally& tally, const cv::Mat& flowMat, double ms, size_t t, const cv::Mat& ref, const cv::Mat& fb,
                  const cv::Mat& cur, const cv::Mat& prev, const cv::Mat& exact) {
     if (t > 1) {
       tally.ms += ms;
       ++tally.timed;
     }
-    tally.fine += temporal::meanEndPointError(flowMat, ref, margin);
-    tally.farneback += temporal::meanEndPointError(flowMat, fb, margin);
+    tally.fine += motion::meanEndPointError(flowMat, ref, margin);
+    tally.farneback += motion::meanEndPointError(flowMat, fb, margin);
     tally.photo += photometric(cur, prev, flowMat, margin);
-    if (!exact.empty()) tally.exact += temporal::meanEndPointError(flowMat, exact, margin);
+    if (!exact.empty()) tally.exact += motion::meanEndPointError(flowMat, exact, margin);
     ++tally.n;
   };
   for (size_t t = 1; t < gray.size(); ++t) {
@@ -191,7 +191,7 @@ int main(int argc, char** argv) {
     fine.flow(cur, prev, ref);
     farneback.flow(cur, prev, fb);
     if (!known.sourceToFrame.empty() && t < known.sourceToFrame.size())
-      exact = temporal::affineBackwardFlow(known.pairMap(t), cur.size());
+      exact = motion::affineBackwardFlow(known.pairMap(t), cur.size());
     for (size_t k = 0; k < cpus.size(); ++k) {
       cv::Mat bc;
       const double t0 = now();

@@ -55,11 +55,11 @@ struct VideoJobOptions {
   // patches searched down to full resolution (medium-full), the preset itself (medium, down
   // to half resolution), or the fast preset, on the frames or (fast-half) on frames halved
   // where they are at least halfFlowFromWidth wide; or gpu, DIS in compute shaders on the
-  // GPU thread (flow::GpuMotion); auto: gpu on a real GPU, medium on a software
+  // GPU thread (motion::GpuMotion); auto: gpu on a real GPU, medium on a software
   // renderer such as llvmpipe (where the GPU's flow runs on the CPU, and slower).
   std::string warmFlow = "auto";
   // The warm start's consistency mask (docs/video.md item 2): inverse, the backward flow
-  // checked against its own inverse (temporal::invertFlow), which fails at disocclusions,
+  // checked against its own inverse (motion::invertFlow), which fails at disocclusions,
   // folds and motion boundaries; or flows, against a second flow computed the other way,
   // as the yardstick does, which fails also where the two flows' noise disagrees: the
   // same coherence on the suite at twice the flow's cost (docs/coherence.md).

@@ -16,7 +16,7 @@
 #include "metrics/dot_motion.h"
 #include "metrics/quality.h"
 #include "metrics/temporal_metrics.h"
-#include "temporal/contrib_flow.h"
+#include "motion/contrib_flow.h"
 #include "video/reader.h"
 
 namespace hedcut::app {
@@ -98,7 +98,7 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     const size_t n = o->outputs.size();
-    if (std::string why; (o->flow == "deepflow" || o->flow == "tvl1") && !temporal::contribFlowAvailable(&why)) {
+    if (std::string why; (o->flow == "deepflow" || o->flow == "tvl1") && !motion::contribFlowAvailable(&why)) {
       std::fprintf(stderr, "hedcut: error: --flow %s: %s\n", o->flow.c_str(), why.c_str());
       return 1;
     }
@@ -119,11 +119,11 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
     FrameSource in(o->input);
     std::vector<std::unique_ptr<FrameSource>> outs;
     for (const auto& path : o->outputs) outs.push_back(std::make_unique<FrameSource>(path));
-    const temporal::FlowMethod method = o->flow == "farneback"  ? temporal::FlowMethod::Farneback
-                                        : o->flow == "deepflow" ? temporal::FlowMethod::DeepFlow
-                                        : o->flow == "tvl1"     ? temporal::FlowMethod::TvL1
-                                        : o->flow == "dis-fine" ? temporal::FlowMethod::DisFine
-                                                                : temporal::FlowMethod::DisMedium;
+    const motion::FlowMethod method = o->flow == "farneback"  ? motion::FlowMethod::Farneback
+                                        : o->flow == "deepflow" ? motion::FlowMethod::DeepFlow
+                                        : o->flow == "tvl1"     ? motion::FlowMethod::TvL1
+                                        : o->flow == "dis-fine" ? motion::FlowMethod::DisFine
+                                                                : motion::FlowMethod::DisMedium;
     metrics::WarpError warp(method, static_cast<int>(n));
     warp.keepMaps(!o->errorMaps.empty());
     struct PerOutput {

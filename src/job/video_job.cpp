@@ -13,13 +13,13 @@
 #include <thread>
 #include <variant>
 
-#include "flow/gpu_motion.h"
+#include "motion/gpu_motion.h"
 #include "job/bounded_queue.h"
 #include "job/thread_cpu.h"
 #include "gpu/context.h"
 #include "io/image_io.h"
 #include "pipeline/pipeline.h"
-#include "temporal/motion.h"
+#include "motion/motion.h"
 #include "video/reader.h"
 #include "video/writer.h"
 
@@ -32,7 +32,7 @@ const std::string kDecodeThread = "hedcut-decode", kEncodeThread = "hedcut-encod
 
 struct FrameWork {
   video::DecodedFrame frame;
-  temporal::MotionEstimate motion;  // empty for the first frame and after a cut; valid as 8-bit
+  motion::MotionEstimate motion;  // empty for the first frame and after a cut; valid as 8-bit
   cv::Mat gray;                     // --warm-flow gpu: the frame the GPU thread's flow takes
   bool warm = false;
   bool write = true;                // false for warm-up frames
@@ -208,7 +208,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   std::promise<void> gpuLoopDone;
   std::shared_future<void> gpuLoopDoneFuture = gpuLoopDone.get_future().share();
 
-  // --warm-flow gpu: the flow is computed on the GPU thread (flow::GpuMotion), from the
+  // --warm-flow gpu: the flow is computed on the GPU thread (motion::GpuMotion), from the
   // gray frames the decoder passes on. auto takes it on a real GPU; on a software
   // renderer the GPU's flow runs on the CPU, slower than the CPU's own.
   const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
@@ -231,10 +231,10 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       // resolution (a quarter of the work), but its errors move a kept grid with them; the
       // medium preset's own half-resolution end, upsampled, keeps the suite's coherence
       // judged by a flow of another family (docs/video.md item 1).
-      temporal::MotionEstimator motion(flowName == "fast-half" && info.width >= opt.halfFlowFromWidth ? 0.5 : 1.0,
-                                       flowName == "medium"        ? temporal::FlowMethod::DisMedium
-                                       : flowName == "medium-full" ? temporal::FlowMethod::DisMediumFull
-                                                                       : temporal::FlowMethod::DisFast);
+      motion::MotionEstimator motion(flowName == "fast-half" && info.width >= opt.halfFlowFromWidth ? 0.5 : 1.0,
+                                       flowName == "medium"        ? motion::FlowMethod::DisMedium
+                                       : flowName == "medium-full" ? motion::FlowMethod::DisMediumFull
+                                                                       : motion::FlowMethod::DisFast);
       motion.setOutsideReach(params.edgeReach * static_cast<float>(params.spacing));
       motion.setForwardByInversion(opt.warmMask == "inverse");
       using clk = std::chrono::steady_clock;
@@ -269,7 +269,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
             w.motion.valid.convertTo(w.motion.valid, CV_8U);
             validShare = w.motion.validFraction;
           }
-          w.warm = !temporal::isSceneCut(prevGray, gray, validShare);
+          w.warm = !motion::isSceneCut(prevGray, gray, validShare);
           if (!w.warm) ++result.sceneCuts;
         }
         if (gpuFlow && !cold) w.gray = gray;
@@ -342,10 +342,10 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
     }
     std::vector<std::pair<std::string, double>> cpuFirst, cpuLast;
     std::chrono::steady_clock::time_point cpuFirstAt, cpuLastAt;
-    std::optional<flow::GpuMotion> gpuMotion;
+    std::optional<motion::GpuMotion> gpuMotion;
     gpu::PassTimer flowTimer;
     if (gpuFlow && !cold) {
-      gpuMotion.emplace(flow::GpuFlowParams{}, params.edgeReach * static_cast<float>(params.spacing),
+      gpuMotion.emplace(motion::GpuFlowParams{}, params.edgeReach * static_cast<float>(params.spacing),
                         opt.warmMask == "inverse");
       flowTimer.setSynchronous(opt.timings);
       if (opt.timings) flowTimer.setCpuClock([&gpuThreads] { return threadCpuMs(gpuThreads); });
@@ -368,7 +368,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       if (gpuMotion) {
         if (!w.warm) gpuMotion->forget();
         const bool paired = gpuMotion->next(w.gray);
-        if (paired && gpuMotion->validFraction() < temporal::kMinValidShare) {
+        if (paired && gpuMotion->validFraction() < motion::kMinValidShare) {
           w.warm = false;
           ++gpuCuts;
         }

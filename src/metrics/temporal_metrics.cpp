@@ -25,28 +25,28 @@ WarpFigures warpFigures(const cv::Mat& cur, const cv::Mat& warped, const cv::Mat
   return f;
 }
 
-WarpError::WarpError(temporal::FlowMethod flow, int outputs)
+WarpError::WarpError(motion::FlowMethod flow, int outputs)
     : flow_(1.0, flow), out_(static_cast<size_t>(std::max(outputs, 1))) {}
 
 bool WarpError::add(const cv::Mat& inPrevGray, const cv::Mat& inCurGray, const std::vector<cv::Mat>& outPrev,
                     const std::vector<cv::Mat>& outCur) {
   ++seen_;
-  const temporal::MotionEstimate m = flow_.estimate(inPrevGray, inCurGray);
-  if (temporal::isSceneCut(inPrevGray, inCurGray, m.validFraction)) {
+  const motion::MotionEstimate m = flow_.estimate(inPrevGray, inCurGray);
+  if (motion::isSceneCut(inPrevGray, inCurGray, m.validFraction)) {
     ++cuts_;
     return false;
   }
   cv::Mat mask = m.valid.clone();
-  mask.setTo(0.0f, temporal::motionBoundaries(m.backward) > 0.5f);
+  mask.setTo(0.0f, motion::motionBoundaries(m.backward) > 0.5f);
   cv::Mat p32, c32;
   inPrevGray.convertTo(p32, CV_32F, 1.0 / 255.0);
   inCurGray.convertTo(c32, CV_32F, 1.0 / 255.0);
-  input_.push_back(warpFigures(c32, temporal::warpBackward(p32, m.backward, cv::INTER_LINEAR), mask));
+  input_.push_back(warpFigures(c32, motion::warpBackward(p32, m.backward, cv::INTER_LINEAR), mask));
   maps_.resize(out_.size());
   for (size_t k = 0; k < out_.size() && k < outPrev.size() && k < outCur.size(); ++k) {
-    const cv::Mat warped = temporal::warpBackward(outPrev[k], m.backward, cv::INTER_LINEAR);
+    const cv::Mat warped = motion::warpBackward(outPrev[k], m.backward, cv::INTER_LINEAR);
     WarpFigures f = warpFigures(outCur[k], warped, mask, keepMaps_ ? &maps_[k] : nullptr);
-    const WarpFigures floor = warpFigures(temporal::warpBackward(outPrev[k], m.backward, cv::INTER_CUBIC), warped, mask);
+    const WarpFigures floor = warpFigures(motion::warpBackward(outPrev[k], m.backward, cv::INTER_CUBIC), warped, mask);
     f.floorMaeRaw = floor.maeRaw;
     f.floorMaeBlurred = floor.maeBlurred;
     out_[k].push_back(f);

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "temporal/motion.h"
+#include "motion/motion.h"
 
 namespace hedcut::metrics {
 
@@ -39,7 +39,7 @@ WarpFigures warpFigures(const cv::Mat& cur, const cv::Mat& warped, const cv::Mat
 class WarpError {
  public:
   // `outputs` stylised clips are compared over the same input frames.
-  explicit WarpError(temporal::FlowMethod flow = temporal::FlowMethod::DisMedium, int outputs = 1);
+  explicit WarpError(motion::FlowMethod flow = motion::FlowMethod::DisMedium, int outputs = 1);
 
   // One frame pair: input frames as 8-bit gray, outputs as CV_32FC1 in [0, 1], one per
   // stylised clip. Returns false (and counts it) where the pair is a scene cut.
@@ -70,7 +70,7 @@ class WarpError {
 
  private:
   static WarpFigures meanOf(const std::vector<WarpFigures>& v);
-  temporal::MotionEstimator flow_;
+  motion::MotionEstimator flow_;
   std::vector<WarpFigures> input_;
   std::vector<std::vector<WarpFigures>> out_;
   std::vector<int> frames_;

@@ -95,7 +95,7 @@ class Pipeline {
   // (CV_32FC2) maps each pixel of this frame to its position in the previous one;
   // `valid` (CV_32FC1, 1 or 0) marks where that flow is consistent. Keeps this frame's
   // grid and field for the next call. Or, when the motion was computed on the GPU
-  // (flow::GpuMotion), the same two as textures of the frame's size (RG32F, R32F), copied
+  // (motion::GpuMotion), the same two as textures of the frame's size (RG32F, R32F), copied
   // on the GPU with no trip through the CPU; the Mats are then ignored.
   struct Motion {
     cv::Mat backwardFlow;

@@ -1,7 +1,7 @@
 // libhedcut-optflow.so: the yardstick's flows of another family than the warm start's DIS
 // (DeepFlow, Weinzaepfel et al. 2013; TV-L1, Zach et al. 2007), from OpenCV's contrib
 // optflow module. A module of its own, loaded by `hedcut metrics` at first use
-// (src/temporal/contrib_flow.cpp): the contrib library links some 150 others, whose loading
+// (src/motion/contrib_flow.cpp): the contrib library links some 150 others, whose loading
 // every run of hedcut would otherwise pay for, stills included.
 #include <opencv2/optflow.hpp>
 

@@ -1,6 +1,6 @@
-// The GPU optical flow (src/flow/gpu_flow.h, gpu_motion.h), judged by motion it does not
+// The GPU optical flow (src/motion/gpu_flow.h, gpu_motion.h), judged by motion it does not
 // share: a photo moved by a known affine map, where the exact flow is known, and the CPU's
-// own forward-backward test (temporal::consistencyMask) for its mask.
+// own forward-backward test (motion::consistencyMask) for its mask.
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
@@ -8,10 +8,10 @@
 
 #include <cstdio>
 
-#include "flow/gpu_flow.h"
-#include "flow/gpu_motion.h"
+#include "motion/gpu_flow.h"
+#include "motion/gpu_motion.h"
 #include "gpu_test.h"
-#include "temporal/motion.h"
+#include "motion/motion.h"
 
 using namespace hedcut;
 
@@ -38,8 +38,8 @@ cv::Matx23d turnAndShift(cv::Size size, double degrees, double scale, double dx,
 }
 
 cv::Mat gpuBackward(const cv::Mat& prev, const cv::Mat& cur) {
-  flow::GpuFlow f;
-  flow::FlowPyramid a, b;
+  motion::GpuFlow f;
+  motion::FlowPyramid a, b;
   f.build(prev, a);
   f.build(cur, b);
   return f.computeMat(b, a);
@@ -55,11 +55,11 @@ TEST(GpuFlow, RecoversAKnownMotionOfAPhoto) {
   const cv::Mat g = photo();
   for (const cv::Matx23d& m : {turnAndShift(g.size(), 1.5, 1.02, 5.3, -2.7), turnAndShift(g.size(), -3.0, 0.98, -9.6, 4.2),
                                turnAndShift(g.size(), 0.5, 1.0, 24.6, -13.2)}) {
-    const cv::Mat cur = moved(g, m), exact = temporal::affineBackwardFlow(m, g.size());
-    const double gpu = temporal::meanEndPointError(gpuBackward(g, cur), exact, 16);
+    const cv::Mat cur = moved(g, m), exact = motion::affineBackwardFlow(m, g.size());
+    const double gpu = motion::meanEndPointError(gpuBackward(g, cur), exact, 16);
     cv::Mat cpu;
-    temporal::MotionEstimator(1.0, temporal::FlowMethod::DisMediumFull).flow(cur, g, cpu);
-    const double cpuEpe = temporal::meanEndPointError(cpu, exact, 16);
+    motion::MotionEstimator(1.0, motion::FlowMethod::DisMediumFull).flow(cur, g, cpu);
+    const double cpuEpe = motion::meanEndPointError(cpu, exact, 16);
     std::printf("GPU flow EPE %.4f px, CPU DIS medium-full %.4f px\n", gpu, cpuEpe);
     EXPECT_LT(gpu, 0.1);
     EXPECT_LT(gpu, 1.25 * cpuEpe + 0.01);
@@ -74,7 +74,7 @@ TEST(GpuFlow, HoldsUnderABrightnessChange) {
   const cv::Matx23d m = turnAndShift(g.size(), 1.0, 1.0, 3.4, 2.2);
   cv::Mat cur;
   moved(g, m).convertTo(cur, CV_8U, 0.75, 20.0);
-  const double epe = temporal::meanEndPointError(gpuBackward(g, cur), temporal::affineBackwardFlow(m, g.size()), 16);
+  const double epe = motion::meanEndPointError(gpuBackward(g, cur), motion::affineBackwardFlow(m, g.size()), 16);
   std::printf("GPU flow EPE under a fade %.4f px\n", epe);
   EXPECT_LT(epe, 0.2);
 }
@@ -91,11 +91,11 @@ TEST(GpuFlow, MaskIsTheCpuTestAndMarksTheUncoveredStrip) {
   g(square).copyTo(cur(square + cv::Point(12, 0)));  // the square moves right by 12 px
   cv::rectangle(prev, square, cv::Scalar(255), 2);
   cv::rectangle(cur, square + cv::Point(12, 0), cv::Scalar(255), 2);
-  flow::GpuMotion motion(flow::GpuFlowParams{}, 0.0f, /*invertForward=*/false);
+  motion::GpuMotion motion(motion::GpuFlowParams{}, 0.0f, /*invertForward=*/false);
   EXPECT_FALSE(motion.next(prev));
   ASSERT_TRUE(motion.next(cur));
   const cv::Mat valid = motion.validMat();
-  const cv::Mat cpu = temporal::consistencyMask(motion.backwardMat(), motion.forwardMat());
+  const cv::Mat cpu = motion::consistencyMask(motion.backwardMat(), motion.forwardMat());
   EXPECT_DOUBLE_EQ(motion.validFraction(), cv::mean(valid)[0]);
   const double agree = static_cast<double>(cv::countNonZero(valid == cpu)) / static_cast<double>(valid.total());
   EXPECT_GT(agree, 0.995);
@@ -110,7 +110,7 @@ TEST(GpuFlow, MaskIsTheCpuTestAndMarksTheUncoveredStrip) {
 }
 
 // With the forward flow inverted from the backward one (the warm start's default), the
-// GPU's inverse is the CPU's (temporal::invertFlow) on the same backward flow, and the mask
+// GPU's inverse is the CPU's (motion::invertFlow) on the same backward flow, and the mask
 // is the CPU's test on the two; a photo turned and shifted is valid nearly everywhere.
 TEST(GpuFlow, InvertedForwardFlowIsTheCpuInverse) {
   (void)test::context();
@@ -118,15 +118,15 @@ TEST(GpuFlow, InvertedForwardFlowIsTheCpuInverse) {
   cv::Matx23d m(cv::getRotationMatrix2D(cv::Point2f(g.cols * 0.5f, g.rows * 0.5f), 1.5, 1.0));
   m(0, 2) += 1.3;
   cv::Mat cur = moved(g, m);
-  flow::GpuMotion motion;
+  motion::GpuMotion motion;
   EXPECT_FALSE(motion.next(g));
   ASSERT_TRUE(motion.next(cur));
   const cv::Mat b = motion.backwardMat();
-  const cv::Mat cpu = temporal::invertFlow(b, temporal::kFlowInversionSteps);
-  EXPECT_LT(temporal::meanEndPointError(motion.forwardMat(), cpu, 2), 1e-3);
+  const cv::Mat cpu = motion::invertFlow(b, motion::kFlowInversionSteps);
+  EXPECT_LT(motion::meanEndPointError(motion.forwardMat(), cpu, 2), 1e-3);
   const cv::Mat valid = motion.validMat();
   const double agree =
-      static_cast<double>(cv::countNonZero(valid == temporal::consistencyMask(b, cpu))) / static_cast<double>(valid.total());
+      static_cast<double>(cv::countNonZero(valid == motion::consistencyMask(b, cpu))) / static_cast<double>(valid.total());
   EXPECT_GT(agree, 0.995);
   EXPECT_GT(motion.validFraction(), 0.9);
 }

@@ -11,7 +11,7 @@
 #include "metrics/quality.h"
 #include "metrics/temporal_metrics.h"
 #include "pipeline/pipeline.h"
-#include "temporal/motion.h"
+#include "motion/motion.h"
 
 using namespace hedcut;
 
@@ -28,7 +28,7 @@ std::vector<cv::Mat> pannedFrames(int count) {
 // Renders the frames warm (or cold) with pure stippling.
 std::vector<cv::Mat> render(const std::vector<cv::Mat>& frames, bool warm) {
   Pipeline p(PipelineParams{.sMax = 100.0f, .drawLines = false});
-  temporal::MotionEstimator flow;
+  motion::MotionEstimator flow;
   std::vector<cv::Mat> out;
   cv::Mat prevGray;
   for (const cv::Mat& f : frames) {

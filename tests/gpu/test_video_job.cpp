@@ -235,7 +235,7 @@ TEST(VideoJob, AnUnknownFlowOrMaskIsRefusedBeforeAnyWork) {
   }
 }
 
-// --warm-flow gpu: the flow computed on the GPU thread (flow::GpuMotion) warm-starts every
+// --warm-flow gpu: the flow computed on the GPU thread (motion::GpuMotion) warm-starts every
 // frame after the first, and the same clip gives the same frames twice over.
 TEST(VideoJob, TheGpuFlowWarmStartsEveryFrameAndRepeatsItself) {
   (void)test::context();

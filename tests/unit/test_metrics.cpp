@@ -8,7 +8,7 @@
 #include "metrics/dot_motion.h"
 #include "metrics/quality.h"
 #include "metrics/temporal_metrics.h"
-#include "temporal/contrib_flow.h"
+#include "motion/contrib_flow.h"
 
 using hedcut::metrics::measureDots;
 
@@ -81,7 +81,7 @@ cv::Mat texture(cv::Size size, unsigned seed) {
 // counted instead of measured.
 TEST(WarpError, FollowsContentSkipsCutsAndReportsTheInputsOwnError) {
   using hedcut::metrics::WarpError;
-  for (auto flow : {hedcut::temporal::FlowMethod::DisMedium, hedcut::temporal::FlowMethod::Farneback}) {
+  for (auto flow : {hedcut::motion::FlowMethod::DisMedium, hedcut::motion::FlowMethod::Farneback}) {
     const cv::Mat big = texture({260, 200}, 3);
     const cv::Mat a = big(cv::Rect(20, 20, 200, 150)).clone(), b = big(cv::Rect(22, 21, 200, 150)).clone();
     cv::Mat fa, fb, noisy;
@@ -133,7 +133,7 @@ TEST(WarpError, ReportsTheResamplingFloorOfSharpOutputs) {
   };
   for (auto [dx, dy] : {std::pair{0.5, 0.25}, std::pair{2.0, 1.0}}) {
     const cv::Mat a = shifted(0, 0), b = shifted(dx, dy);
-    WarpError e(hedcut::temporal::FlowMethod::DisMedium, 2);
+    WarpError e(hedcut::motion::FlowMethod::DisMedium, 2);
     ASSERT_TRUE(e.add(a, b, std::vector<cv::Mat>{sharp(a), smooth(a)}, std::vector<cv::Mat>{sharp(b), smooth(b)}));
     const auto s = e.mean(0), m = e.mean(1);
     EXPECT_LE(s.floorMaeRaw, s.maeRaw * 1.5 + 1e-3);  // a floor, not above the error itself
@@ -188,9 +188,9 @@ TEST(FieldSingularities, DotsNearKeepsTheDotsWithinTheRadius) {
 TEST(ConsistencyMask, SourcesPastTheEdgeCountOnlyWithinTheReach) {
   const cv::Size size(40, 30);
   const cv::Mat backward(size, CV_32FC2, cv::Scalar(-1.5f, 0.0f)), forward(size, CV_32FC2, cv::Scalar(1.5f, 0.0f));
-  const cv::Mat strict = hedcut::temporal::consistencyMask(backward, forward);
-  const cv::Mat one = hedcut::temporal::consistencyMask(backward, forward, 1.0f);
-  const cv::Mat two = hedcut::temporal::consistencyMask(backward, forward, 2.0f);
+  const cv::Mat strict = hedcut::motion::consistencyMask(backward, forward);
+  const cv::Mat one = hedcut::motion::consistencyMask(backward, forward, 1.0f);
+  const cv::Mat two = hedcut::motion::consistencyMask(backward, forward, 2.0f);
   for (int y = 0; y < size.height; ++y) {
     EXPECT_EQ(strict.at<float>(y, 0), 0.0f);  // its source at x = -1.5
     EXPECT_EQ(strict.at<float>(y, 1), 0.0f);  // at -0.5
@@ -201,7 +201,7 @@ TEST(ConsistencyMask, SourcesPastTheEdgeCountOnlyWithinTheReach) {
   }
   // An inconsistent pair stays invalid however far the reach.
   const cv::Mat wrong(size, CV_32FC2, cv::Scalar(-1.5f, 3.0f));
-  EXPECT_EQ(cv::countNonZero(hedcut::temporal::consistencyMask(wrong, forward, 2.0f)), 0);
+  EXPECT_EQ(cv::countNonZero(hedcut::motion::consistencyMask(wrong, forward, 2.0f)), 0);
 }
 
 // The forward flow inverted from a backward one is the map's own inverse where the map is
@@ -211,17 +211,17 @@ TEST(InvertFlow, InvertsAnAffineMap) {
   cv::Matx23d m(cv::getRotationMatrix2D(cv::Point2f(30, 20), 1.5, 1.0));
   m(0, 2) += 2.5;
   m(1, 2) -= 1.5;
-  const cv::Mat backward = hedcut::temporal::affineBackwardFlow(m, size);
+  const cv::Mat backward = hedcut::motion::affineBackwardFlow(m, size);
   cv::Mat forward(size, CV_32FC2);  // y -> m y - y
   for (int y = 0; y < size.height; ++y)
     for (int x = 0; x < size.width; ++x)
       forward.at<cv::Vec2f>(y, x) = {static_cast<float>(m(0, 0) * x + m(0, 1) * y + m(0, 2) - x),
                                      static_cast<float>(m(1, 0) * x + m(1, 1) * y + m(1, 2) - y)};
   // The start, -B taken at the wrong pixel, is off by the map's change over the motion.
-  EXPECT_GT(hedcut::temporal::meanEndPointError(-backward, forward, 4), 0.05);
-  EXPECT_LT(hedcut::temporal::meanEndPointError(hedcut::temporal::invertFlow(backward, 3), forward, 4), 1e-3);
+  EXPECT_GT(hedcut::motion::meanEndPointError(-backward, forward, 4), 0.05);
+  EXPECT_LT(hedcut::motion::meanEndPointError(hedcut::motion::invertFlow(backward, 3), forward, 4), 1e-3);
   // With its inverse the map passes the consistency test everywhere its sources lie inside.
-  const cv::Mat valid = hedcut::temporal::consistencyMask(backward, hedcut::temporal::invertFlow(backward, 3));
+  const cv::Mat valid = hedcut::motion::consistencyMask(backward, hedcut::motion::invertFlow(backward, 3));
   EXPECT_EQ(cv::countNonZero(valid(cv::Rect(8, 8, size.width - 16, size.height - 16))), (size.width - 16) * (size.height - 16));
 }
 
@@ -232,7 +232,7 @@ TEST(InvertFlow, ACollisionFailsTheTest) {
   const cv::Size size(60, 20);
   cv::Mat backward(size, CV_32FC2, cv::Scalar(0.0f, 0.0f));
   backward(cv::Rect(30, 0, 30, size.height)).setTo(cv::Scalar(-6.0f, 0.0f));
-  const cv::Mat valid = hedcut::temporal::consistencyMask(backward, hedcut::temporal::invertFlow(backward, 3));
+  const cv::Mat valid = hedcut::motion::consistencyMask(backward, hedcut::motion::invertFlow(backward, 3));
   for (int y = 0; y < size.height; ++y) {
     int invalid = 0;
     for (int x = 0; x < size.width; ++x) invalid += valid.at<float>(y, x) == 0.0f;
@@ -330,24 +330,24 @@ TEST(DotMotion, DotsCarriedByTheMapStayPutAndOutliersShowInTheTail) {
 // with the distance from it, and a flow off by (3, 4) everywhere is off by 5.
 TEST(FlowError, AffineFlowAndEndPointError) {
   const cv::Size size(40, 30);
-  const cv::Mat shift = hedcut::temporal::affineBackwardFlow(cv::Matx23d(1, 0, 2.5, 0, 1, -1.5), size);
+  const cv::Mat shift = hedcut::motion::affineBackwardFlow(cv::Matx23d(1, 0, 2.5, 0, 1, -1.5), size);
   EXPECT_FLOAT_EQ(shift.at<cv::Vec2f>(7, 11)[0], -2.5f);
   EXPECT_FLOAT_EQ(shift.at<cv::Vec2f>(7, 11)[1], 1.5f);
   const cv::Mat r = cv::getRotationMatrix2D(cv::Point2f(20, 15), 10.0, 1.0);
-  const cv::Mat turn = hedcut::temporal::affineBackwardFlow(cv::Matx23d(r), size);
+  const cv::Mat turn = hedcut::motion::affineBackwardFlow(cv::Matx23d(r), size);
   EXPECT_NEAR(cv::norm(turn.at<cv::Vec2f>(15, 20)), 0.0, 1e-4);
   // A turn by 10 degrees moves a point 10 px from the centre by 2 * 10 * sin(5 deg).
   EXPECT_NEAR(cv::norm(turn.at<cv::Vec2f>(15, 30)), 20.0 * std::sin(5.0 * CV_PI / 180.0), 1e-4);
-  EXPECT_DOUBLE_EQ(hedcut::temporal::meanEndPointError(turn, turn, 0), 0.0);
+  EXPECT_DOUBLE_EQ(hedcut::motion::meanEndPointError(turn, turn, 0), 0.0);
   const cv::Mat off = shift + cv::Scalar(3.0, 4.0);
-  EXPECT_NEAR(hedcut::temporal::meanEndPointError(off, shift, 2), 5.0, 1e-6);
+  EXPECT_NEAR(hedcut::motion::meanEndPointError(off, shift, 2), 5.0, 1e-6);
 }
 
 // The yardstick's flows of another family (DeepFlow, TV-L1) recover a known sub-pixel
 // shift of a textured frame; the module that holds them is SKIP where it was not built.
 TEST(ContribFlow, RecoversAShift) {
   std::string why;
-  if (!hedcut::temporal::contribFlowAvailable(&why)) GTEST_SKIP() << why;
+  if (!hedcut::motion::contribFlowAvailable(&why)) GTEST_SKIP() << why;
   cv::Mat a(96, 128, CV_8UC1), b;
   cv::RNG rng(5);
   rng.fill(a, cv::RNG::UNIFORM, 0, 256);
@@ -356,11 +356,11 @@ TEST(ContribFlow, RecoversAShift) {
   // b(x) = a(x - s): the flow from a to b is +s everywhere.
   const cv::Matx23d shift(1, 0, 1.4, 0, 1, -0.6);
   cv::warpAffine(a, b, shift, a.size(), cv::INTER_CUBIC, cv::BORDER_REFLECT);
-  for (auto method : {hedcut::temporal::FlowMethod::DeepFlow, hedcut::temporal::FlowMethod::TvL1}) {
-    hedcut::temporal::MotionEstimator est(1.0, method);
-    const hedcut::temporal::MotionEstimate m = est.estimate(a, b);
+  for (auto method : {hedcut::motion::FlowMethod::DeepFlow, hedcut::motion::FlowMethod::TvL1}) {
+    hedcut::motion::MotionEstimator est(1.0, method);
+    const hedcut::motion::MotionEstimate m = est.estimate(a, b);
     const cv::Mat expected(a.size(), CV_32FC2, cv::Scalar(1.4f, -0.6f));
-    EXPECT_LT(hedcut::temporal::meanEndPointError(m.forward, expected, 12), 0.15) << static_cast<int>(method);
-    EXPECT_LT(hedcut::temporal::meanEndPointError(m.backward, -expected, 12), 0.15) << static_cast<int>(method);
+    EXPECT_LT(hedcut::motion::meanEndPointError(m.forward, expected, 12), 0.15) << static_cast<int>(method);
+    EXPECT_LT(hedcut::motion::meanEndPointError(m.backward, -expected, 12), 0.15) << static_cast<int>(method);
   }
 }

@@ -1,22 +1,22 @@
 #pragma once
 // The warm start's motion computed on the GPU: for each new frame, the backward flow
-// between it and the previous frame by flow::GpuFlow, the forward flow inverted from it
-// (shaders/flow_invert.comp, the GPU twin of temporal::invertFlow) or computed by GpuFlow
+// between it and the previous frame by motion::GpuFlow, the forward flow inverted from it
+// (shaders/flow_invert.comp, the GPU twin of motion::invertFlow) or computed by GpuFlow
 // too (invertForward false: two flows, as the yardstick takes them), and their consistency
-// mask (shaders/flow_consistency.comp, the GPU twin of temporal::consistencyMask), left on
+// mask (shaders/flow_consistency.comp, the GPU twin of motion::consistencyMask), left on
 // the GPU for the pipeline's warm start (Pipeline::Motion's textures). Each frame's pyramid
 // is built once and serves both its pairs, with the frame before and the frame after.
 // `hedcut --warm-flow gpu` (docs/video.md).
 #include <opencv2/core.hpp>
 
-#include "flow/gpu_flow.h"
+#include "motion/gpu_flow.h"
 
-namespace hedcut::flow {
+namespace hedcut::motion {
 
 class GpuMotion {
  public:
   // outsideReach: how far past the previous frame's edge a source may lie and count as
-  // valid (temporal::MotionEstimator::setOutsideReach).
+  // valid (motion::MotionEstimator::setOutsideReach).
   explicit GpuMotion(const GpuFlowParams& params = {}, float outsideReach = 0.0f, bool invertForward = true);
 
   // Takes the next frame (8-bit gray). When a previous frame is kept, computes the pair's
@@ -56,4 +56,4 @@ class GpuMotion {
   gpu::PassTimer* timer_ = nullptr;
 };
 
-}  // namespace hedcut::flow
+}  // namespace hedcut::motion

@@ -1,9 +1,9 @@
-#include "flow/gpu_motion.h"
+#include "motion/gpu_motion.h"
 
 #include "gpu/shaders.h"
-#include "temporal/motion.h"
+#include "motion/motion.h"
 
-namespace hedcut::flow {
+namespace hedcut::motion {
 
 GpuMotion::GpuMotion(const GpuFlowParams& params, float outsideReach, bool invertForward)
     : flow_(params),
@@ -37,7 +37,7 @@ bool GpuMotion::next(const cv::Mat& gray) {
   if (invertForward_) {
     gpu::ScopedPass pass(timer_, "flow-invert");
     invert_.sample("uBackward", backward_, gpu::Filter::Linear);
-    for (int k = 0; k < temporal::kFlowInversionSteps; ++k) {
+    for (int k = 0; k < motion::kFlowInversionSteps; ++k) {
       gpu::Texture& out = inverted_[k % 2];
       gpu::ensureTexture(out, w, h, GL_RG32F);
       invert_.set("uFirst", k == 0 ? 1 : 0);
@@ -69,4 +69,4 @@ cv::Mat GpuMotion::backwardMat() const { return readTexture(backward_, 2); }
 cv::Mat GpuMotion::validMat() const { return readTexture(valid_, 1); }
 cv::Mat GpuMotion::forwardMat() const { return readTexture(*forward_, 2); }
 
-}  // namespace hedcut::flow
+}  // namespace hedcut::motion

@@ -1,4 +1,4 @@
-#include "flow/gpu_flow.h"
+#include "motion/gpu_flow.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "gpu/shaders.h"
 
-namespace hedcut::flow {
+namespace hedcut::motion {
 
 namespace {
 gpu::ComputeProgram program(const char* file, int patchSize) {
@@ -185,4 +185,4 @@ cv::Mat readTexture(const gpu::Texture& t, int channels) {
 
 cv::Mat GpuFlow::computeMat(const FlowPyramid& ref, const FlowPyramid& other) { return readTexture(compute(ref, other), 2); }
 
-}  // namespace hedcut::flow
+}  // namespace hedcut::motion

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace hedcut::temporal {
+namespace hedcut::motion {
 
 // The module is missing or failed to load, or the flow failed: the message says which.
 class ContribFlowError : public std::runtime_error {
@@ -22,4 +22,4 @@ void contribFlow(ContribFlow method, const cv::Mat& from, const cv::Mat& to, cv:
 // Whether the module can be loaded here (a test that needs it reports SKIP otherwise).
 bool contribFlowAvailable(std::string* why = nullptr);
 
-}  // namespace hedcut::temporal
+}  // namespace hedcut::motion

@@ -11,7 +11,7 @@
 // the frames are already on the GPU, and the flow stays there for the warm start.
 //
 // The parameters default to OpenCV's medium preset searched down to full resolution (the
-// CPU flow the frame loop uses by default, temporal::FlowMethod::DisMediumFull), so that
+// CPU flow the frame loop uses by default, motion::FlowMethod::DisMediumFull), so that
 // the two can be compared like for like. Needs a current GL 4.5 context (gpu::GpuContext).
 #include <opencv2/core.hpp>
 
@@ -19,7 +19,7 @@
 
 #include "gpu/gl.h"
 
-namespace hedcut::flow {
+namespace hedcut::motion {
 
 struct GpuFlowParams {
   int patchSize = 8;         // side of a patch, pixels (4, 8 or 12: a define of the shaders)
@@ -91,4 +91,4 @@ class GpuFlow {
   std::vector<gpu::Texture> patches_, patchesB_, dense_, delta_, coefA_, coefB_, refined_;
 };
 
-}  // namespace hedcut::flow
+}  // namespace hedcut::motion

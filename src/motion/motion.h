@@ -10,7 +10,7 @@ namespace cv {
 class DISOpticalFlow;
 }
 
-namespace hedcut::temporal {
+namespace hedcut::motion {
 
 struct MotionEstimate {
   cv::Mat forward;        // CV_32FC2: previous frame -> current
@@ -66,7 +66,7 @@ cv::Mat warpBackward(const cv::Mat& image, const cv::Mat& backward, int interpol
 // DisMediumFull is the medium preset with its patches searched down to full resolution (the
 // preset stops at half resolution and upsamples the flow).
 // DeepFlow and TvL1 are of another family than every DIS setting of the warm start, so a
-// yardstick with them favours none of those settings (temporal/contrib_flow.h: loaded at
+// yardstick with them favours none of those settings (motion/contrib_flow.h: loaded at
 // first use, from OpenCV's contrib module).
 enum class FlowMethod { DisFast, DisMedium, DisMediumFull, DisFine, Farneback, DeepFlow, TvL1 };
 
@@ -106,4 +106,4 @@ inline constexpr double kMinValidShare = 0.3;
 bool isSceneCut(const cv::Mat& prevGray, const cv::Mat& curGray, double validFraction,
                 double histogramThreshold = 0.5, double minValid = kMinValidShare);
 
-}  // namespace hedcut::temporal
+}  // namespace hedcut::motion

@@ -1,6 +1,6 @@
-#include "temporal/motion.h"
+#include "motion/motion.h"
 
-#include "temporal/contrib_flow.h"
+#include "motion/contrib_flow.h"
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdint>
 
-namespace hedcut::temporal {
+namespace hedcut::motion {
 
 MotionEstimator::MotionEstimator(double scale, FlowMethod method) : scale_(scale), method_(method) {
   if (method != FlowMethod::Farneback && method != FlowMethod::DeepFlow && method != FlowMethod::TvL1)
@@ -164,4 +164,4 @@ bool isSceneCut(const cv::Mat& prevGray, const cv::Mat& curGray, double validFra
   return l1 > histogramThreshold || validFraction < minValid;
 }
 
-}  // namespace hedcut::temporal
+}  // namespace hedcut::motion

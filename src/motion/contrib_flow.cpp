@@ -1,4 +1,4 @@
-#include "temporal/contrib_flow.h"
+#include "motion/contrib_flow.h"
 
 #include <dlfcn.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace hedcut::temporal {
+namespace hedcut::motion {
 namespace {
 
 using CalcFn = int (*)(int, const cv::Mat*, const cv::Mat*, cv::Mat*, char*, size_t);
@@ -73,4 +73,4 @@ void contribFlow(ContribFlow method, const cv::Mat& from, const cv::Mat& to, cv:
     throw ContribFlowError(std::string(method == ContribFlow::DeepFlow ? "DeepFlow" : "TV-L1") + ": " + why);
 }
 
-}  // namespace hedcut::temporal
+}  // namespace hedcut::motion
