@@ -49,20 +49,20 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libswscale libswresa
 # libavformat's headers only: video/avformat_lazy.cpp loads the library at its first use,
 # so that a still does not pay for loading it and what it links at every start.
 pkg_check_modules(LIBAVFORMAT REQUIRED libavformat)
-add_library(hedcut_files STATIC src/io/temp_name.cpp src/io/image_io.cpp src/io/sequence_name.cpp video/av.cpp)
-target_include_directories(hedcut_files PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+add_library(hedcut_io STATIC src/io/temp_name.cpp src/io/image_io.cpp src/io/sequence_name.cpp video/av.cpp)
+target_include_directories(hedcut_io PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                            $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(hedcut_files SYSTEM PUBLIC ${LIBAVFORMAT_INCLUDE_DIRS})
-target_link_libraries(hedcut_files PUBLIC OpenCVModules::OpenCV PRIVATE PkgConfig::LIBAV)
-target_compile_options(hedcut_files PRIVATE ${HEDCUT_WARNINGS})
+target_include_directories(hedcut_io SYSTEM PUBLIC ${LIBAVFORMAT_INCLUDE_DIRS})
+target_link_libraries(hedcut_io PUBLIC OpenCVModules::OpenCV PRIVATE PkgConfig::LIBAV)
+target_compile_options(hedcut_io PRIVATE ${HEDCUT_WARNINGS})
 
 # --- video/: the libav layer, frames in and frames out, knowing nothing of stylization ---
 add_library(hedcut_video STATIC video/reader.cpp video/writer.cpp video/audio_convert.cpp video/segment_media.cpp
             video/avformat_lazy.cpp)
 target_include_directories(hedcut_video PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
                            $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
-target_link_libraries(hedcut_video PUBLIC PkgConfig::LIBAV OpenCVModules::OpenCV hedcut_files ${CMAKE_DL_LIBS})
+target_link_libraries(hedcut_video PUBLIC PkgConfig::LIBAV OpenCVModules::OpenCV hedcut_io ${CMAKE_DL_LIBS})
 target_compile_options(hedcut_video PRIVATE ${HEDCUT_WARNINGS})
 
 # --- the library ----------------------------------------------------------------------
@@ -104,7 +104,7 @@ target_include_directories(hedcut_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_
 # The public headers use OpenCV's Mat and nothing else: the GL loader, EGL, JSON and GLM
 # are the library's own business (a static library's private dependencies still reach the
 # link line, as $<LINK_ONLY:...>).
-target_link_libraries(hedcut_core PUBLIC OpenCVModules::OpenCV hedcut_files
+target_link_libraries(hedcut_core PUBLIC OpenCVModules::OpenCV hedcut_io
                       PRIVATE PkgConfig::EPOXY PkgConfig::EGL nlohmann_json::nlohmann_json $<BUILD_INTERFACE:glm::glm>
                       ${CMAKE_DL_LIBS})
 target_compile_options(hedcut_core PRIVATE ${HEDCUT_WARNINGS})
@@ -160,15 +160,17 @@ target_link_libraries(hedcut_internal INTERFACE hedcut_still hedcut_vector hedcu
                       nlohmann_json::nlohmann_json glm::glm)
 
 # --- the installed package: find_package(hedcut) gives hedcut::hedcut (stills,
-# include/hedcut/stylizer.h) and hedcut::video (clips, include/hedcut/video.h); also a
-# pkg-config file. Static libraries, so the config finds their dependencies again. ---
+# include/hedcut/stylizer.h) and hedcut::job (clips, include/hedcut/video.h); also a
+# pkg-config file. Static libraries, so the config finds their dependencies again. Each
+# part is exported by its folder's and namespace's name (src/job, hedcut::job: the frame
+# loop; video/, hedcut::video: the libav layer). ---
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 set_target_properties(hedcut_core PROPERTIES EXPORT_NAME hedcut)
-set_target_properties(hedcut_job PROPERTIES EXPORT_NAME video)
-set_target_properties(hedcut_video PROPERTIES EXPORT_NAME libav)
-set_target_properties(hedcut_files PROPERTIES EXPORT_NAME files)
-install(TARGETS hedcut_files hedcut_core hedcut_video hedcut_job EXPORT hedcutTargets
+set_target_properties(hedcut_job PROPERTIES EXPORT_NAME job)
+set_target_properties(hedcut_video PROPERTIES EXPORT_NAME video)
+set_target_properties(hedcut_io PROPERTIES EXPORT_NAME io)
+install(TARGETS hedcut_io hedcut_core hedcut_video hedcut_job EXPORT hedcutTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/hedcut DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(HEDCUT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hedcut)
@@ -234,9 +236,9 @@ foreach(h image video options manifest subcommands)
   endif()
   list(APPEND HEDCUT_FUZZ_TARGETS hedcut-fuzz-${h})
 endforeach()
-target_link_libraries(hedcut-fuzz-image PRIVATE hedcut_files)
+target_link_libraries(hedcut-fuzz-image PRIVATE hedcut_io)
 target_link_libraries(hedcut-fuzz-video PRIVATE hedcut_video)
-target_link_libraries(hedcut-fuzz-options PRIVATE hedcut_core hedcut_files CLI11::CLI11)
+target_link_libraries(hedcut-fuzz-options PRIVATE hedcut_core hedcut_io CLI11::CLI11)
 target_compile_definitions(hedcut-fuzz-options PRIVATE HEDCUT_VERSION="${PROJECT_VERSION}")
 # The manifest and the subcommands' options: the program's own sources (src/app/ is no library).
 foreach(h manifest subcommands)

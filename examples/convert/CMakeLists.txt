@@ -7,4 +7,4 @@ find_package(hedcut 0.1 REQUIRED)
 add_executable(hedcut-convert-example main.cpp)
 # The example reads and writes its pictures with OpenCV's imgcodecs, which the hedcut
 # package finds (OpenCVModules::imgcodecs) but does not itself link.
-target_link_libraries(hedcut-convert-example PRIVATE hedcut::video OpenCVModules::imgcodecs)
+target_link_libraries(hedcut-convert-example PRIVATE hedcut::job OpenCVModules::imgcodecs)

@@ -1,5 +1,5 @@
 #pragma once
-// hedcut's public API for clips (the CMake target hedcut::video): the video frame loop,
+// hedcut's public API for clips (the CMake target hedcut::job): the video frame loop,
 // decode -> optical flow -> GPU pipeline -> encode on three threads through bounded
 // queues, each frame's stripe synthesis warm-started from the previous frame's grid.
 // Progress and warnings reach the caller through VideoJobCallbacks, never stderr; the
