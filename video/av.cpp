@@ -22,6 +22,30 @@ PacketPtr makePacket() {
   return p;
 }
 
+int swsMatrix(AVColorSpace space, int height) {
+  switch (space) {
+    case AVCOL_SPC_BT709: return SWS_CS_ITU709;
+    case AVCOL_SPC_BT2020_NCL:
+    case AVCOL_SPC_BT2020_CL: return SWS_CS_BT2020;
+    case AVCOL_SPC_SMPTE240M: return SWS_CS_SMPTE240M;
+    case AVCOL_SPC_FCC: return SWS_CS_FCC;
+    case AVCOL_SPC_BT470BG:
+    case AVCOL_SPC_SMPTE170M: return SWS_CS_ITU601;
+    default: return height > 576 ? SWS_CS_ITU709 : SWS_CS_ITU601;
+  }
+}
+
+void setSwsYuv(SwsContext* sws, int matrix, int range, bool yuvIsSource) {
+  int *inv = nullptr, *table = nullptr, srcRange = 0, dstRange = 0, brightness = 0, contrast = 0, saturation = 0;
+  if (sws_getColorspaceDetails(sws, &inv, &srcRange, &table, &dstRange, &brightness, &contrast, &saturation) < 0) return;
+  const int* coefficients = sws_getCoefficients(matrix);
+  if (yuvIsSource)
+    sws_setColorspaceDetails(sws, coefficients, range < 0 ? srcRange : range, table, dstRange, brightness, contrast,
+                             saturation);
+  else  // hedcut's packed BGR or grey: full range
+    sws_setColorspaceDetails(sws, inv, 1, coefficients, range < 0 ? dstRange : range, brightness, contrast, saturation);
+}
+
 namespace {
 int paddedStride(int rowBytes) { return (rowBytes + 63) / 64 * 64; }
 }  // namespace

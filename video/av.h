@@ -74,6 +74,15 @@ cv::Mat scaleToPacked(SwsContext* sws, const AVFrame& frame, int width, int heig
 // changes, and exact rounding with full chroma: swscale's fast paths read a flat grey of
 // 128 written by hedcut's writer back as 123, every grey 4 to 5 levels dark.
 constexpr int kSwsFlags = SWS_BILINEAR | SWS_ACCURATE_RND | SWS_FULL_CHR_H_INT | SWS_FULL_CHR_H_INP;
+// The YCbCr matrix (SWS_CS_*) of a stream described as `space`: BT.709's, BT.2020's,
+// SMPTE 240M's or FCC's as tagged, BT.601's for the 601 tags; untagged, BT.709's above
+// 576 rows and BT.601's up to them, as players guess and as the writer tags its own
+// output. One choice for the reader and the writer, so that a colour frame read back
+// goes through the matrix it was written with.
+int swsMatrix(AVColorSpace space, int height);
+// Sets `sws`'s YCbCr side to `matrix` and `range` (1 full, 0 studio, -1 as swscale chose
+// for the pixel format: full for the yuvj ones); the other side is kept as it is.
+void setSwsYuv(SwsContext* sws, int matrix, int range, bool yuvIsSource);
 // Converts packed 8-bit `image` (its rows copied into `scratch` first) with `sws` into
 // the planes `dst`.
 void scaleFromPacked(SwsContext* sws, const cv::Mat& image, cv::Mat& scratch, uint8_t* const dst[], const int dstStride[]);

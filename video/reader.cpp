@@ -89,9 +89,11 @@ cv::Mat hdrToSdrTable(bool pq) {
 
 }  // namespace
 
+double hdrLinear(double code, bool pq) { return (pq ? pqNits(code) : hlgNits(code)) / 203.0; }
+
 double hdrToSdr(double code, bool pq) {
-  const double white = 203.0, peak = 1000.0 / 203.0;
-  const double x = (pq ? pqNits(code) : hlgNits(code)) / white;
+  const double peak = 1000.0 / 203.0;
+  const double x = hdrLinear(code, pq);
   const double y = std::min(x * (1.0 + x / (peak * peak)) / (1.0 + x), 1.0);
   return std::pow(y, 1.0 / 2.4);
 }
@@ -186,16 +188,25 @@ VideoReader::VideoReader(const std::string& path, double startSeconds, const std
   info_.colorPrimaries = st->codecpar->color_primaries;
   info_.colorTransfer = st->codecpar->color_trc;
   info_.colorSpace = st->codecpar->color_space;
-  // 8-bit SDR out, whatever came in: an HDR transfer is mapped to SDR as the frames are
-  // read, and a wide-gamut (BT.2020) description is not kept, since the output is
-  // written and tagged as BT.709 (its gamut is not converted: hedcut draws in tone).
+  // 8-bit SDR BT.709 out, whatever came in: an HDR transfer is mapped to SDR and a wide
+  // gamut (BT.2020's primaries) to BT.709's as the frames are read, and the description
+  // becomes BT.709's, which the output is written and tagged with.
   const AVColorTransferCharacteristic trc = info_.colorTransfer;
-  bt2020Matrix_ = info_.colorSpace == AVCOL_SPC_BT2020_NCL || info_.colorSpace == AVCOL_SPC_BT2020_CL;
-  if (trc == AVCOL_TRC_SMPTE2084 || trc == AVCOL_TRC_ARIB_STD_B67) {
-    info_.hdr = trc == AVCOL_TRC_SMPTE2084 ? "PQ" : "HLG";
-    hdrLut_ = hdrToSdrTable(trc == AVCOL_TRC_SMPTE2084);
+  const bool bt2020Matrix = info_.colorSpace == AVCOL_SPC_BT2020_NCL || info_.colorSpace == AVCOL_SPC_BT2020_CL;
+  yuvMatrix_ = swsMatrix(info_.colorSpace, info_.height);
+  fullRange_ = info_.colorRange == AVCOL_RANGE_JPEG;
+  const bool pq = trc == AVCOL_TRC_SMPTE2084;
+  if (pq || trc == AVCOL_TRC_ARIB_STD_B67) info_.hdr = pq ? "PQ" : "HLG";
+  wideGamut_ = info_.colorPrimaries == AVCOL_PRI_BT2020;
+  if (wideGamut_) {
+    codeToLinear_.resize(256);
+    for (int k = 0; k < 256; ++k)
+      codeToLinear_[static_cast<size_t>(k)] =
+          static_cast<float>(info_.hdr.empty() ? std::pow(k / 255.0, 2.4) : hdrLinear(k / 255.0, pq));
+  } else if (!info_.hdr.empty()) {
+    hdrLut_ = hdrToSdrTable(pq);
   }
-  if (!info_.hdr.empty() || bt2020Matrix_ || trc == AVCOL_TRC_BT2020_10 || trc == AVCOL_TRC_BT2020_12 ||
+  if (!info_.hdr.empty() || bt2020Matrix || trc == AVCOL_TRC_BT2020_10 || trc == AVCOL_TRC_BT2020_12 ||
       info_.colorPrimaries == AVCOL_PRI_BT2020) {
     info_.colorPrimaries = AVCOL_PRI_BT709;
     info_.colorTransfer = AVCOL_TRC_BT709;
@@ -256,14 +267,9 @@ void VideoReader::convert(const AVFrame& f, DecodedFrame& out) {
     sws_.reset(sws_getContext(f.width, f.height, static_cast<AVPixelFormat>(f.format), squareWidth_, storedHeight_,
                               AV_PIX_FMT_BGR24, kSwsFlags, nullptr, nullptr, nullptr));
     if (!sws_) throw VideoError(path_, "cannot convert the decoded pixel format");
-    if (bt2020Matrix_) {
-      // BT.2020's YCbCr to R'G'B' (swscale assumes BT.601's unless told).
-      int *inv = nullptr, *table = nullptr, srcRange = 0, dstRange = 0, brightness = 0, contrast = 0, saturation = 0;
-      if (sws_getColorspaceDetails(sws_.get(), &inv, &srcRange, &table, &dstRange, &brightness, &contrast,
-                                   &saturation) >= 0)
-        sws_setColorspaceDetails(sws_.get(), sws_getCoefficients(SWS_CS_BT2020), srcRange, table, dstRange, brightness,
-                                 contrast, saturation);
-    }
+    // The stream's YCbCr matrix and range (swscale assumes BT.601's studio range unless
+    // told; a yuvj format is full range whatever it is told).
+    setSwsYuv(sws_.get(), yuvMatrix_, fullRange_ || f.color_range == AVCOL_RANGE_JPEG ? 1 : -1, true);
     swsW_ = f.width;
     swsH_ = f.height;
     swsFmt_ = f.format;
@@ -275,6 +281,37 @@ void VideoReader::convert(const AVFrame& f, DecodedFrame& out) {
   else if (info_.rotation == 270) cv::rotate(stored, out.bgr, cv::ROTATE_90_COUNTERCLOCKWISE);
   else stored.copyTo(out.bgr);
   if (!hdrLut_.empty()) cv::LUT(out.bgr, hdrLut_, out.bgr);
+  if (wideGamut_) toBt709(out.bgr);
+}
+
+void VideoReader::toBt709(cv::Mat& bgr) const {
+  // BT.2020's primaries to BT.709's in linear light (ITU-R BT.2087's matrix), rows and
+  // columns in BGR order; a colour outside BT.709's gamut is clipped to it.
+  static const float m[3][3] = {{1.1187f, -0.1006f, -0.0182f}, {-0.0083f, 1.1329f, -0.1246f}, {-0.0728f, -0.5876f, 1.6605f}};
+  // Back to code values through a table over the square root of the light: fine near
+  // black, where BT.1886's curve is steep.
+  constexpr int kSteps = 4096;
+  static const std::vector<uchar> encode = [] {
+    std::vector<uchar> t(kSteps);
+    for (int i = 0; i < kSteps; ++i)
+      t[static_cast<size_t>(i)] = cv::saturate_cast<uchar>(255.0 * std::pow(i / double(kSteps - 1), 2.0 / 2.4));
+    return t;
+  }();
+  const bool hdr = !info_.hdr.empty();
+  const float peak2 = static_cast<float>((1000.0 / 203.0) * (1000.0 / 203.0));
+  for (int y = 0; y < bgr.rows; ++y) {
+    uchar* p = bgr.ptr<uchar>(y);
+    for (int x = 0; x < bgr.cols; ++x, p += 3) {
+      const float c[3] = {codeToLinear_[p[0]], codeToLinear_[p[1]], codeToLinear_[p[2]]};
+      for (int ch = 0; ch < 3; ++ch) {
+        float v = std::max(m[ch][0] * c[0] + m[ch][1] * c[1] + m[ch][2] * c[2], 0.0f);
+        // HDR: the same curve to SDR's white as hdrToSdr's.
+        if (hdr) v = v * (1.0f + v / peak2) / (1.0f + v);
+        v = std::min(v, 1.0f);
+        p[ch] = encode[static_cast<size_t>(std::lround(std::sqrt(v) * (kSteps - 1)))];
+      }
+    }
+  }
 }
 
 bool VideoReader::receive(DecodedFrame& out) {

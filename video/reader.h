@@ -51,6 +51,8 @@ struct VideoInfo {
 // An HDR code value in [0, 1] (PQ, or HLG) as SDR BT.709 shows it, in [0, 1]: the
 // mapping a reader of an HDR input applies to its frames (reader.cpp says how).
 double hdrToSdr(double code, bool pq);
+// Its light relative to SDR's white (BT.2408's 203 nits), before the curve to SDR.
+double hdrLinear(double code, bool pq);
 
 struct DecodedFrame {
   cv::Mat bgr;          // CV_8UC3
@@ -125,7 +127,13 @@ class VideoReader {
   int storedWidth_ = 0, storedHeight_ = 0;  // the frames' size as stored, before the rotation
   int squareWidth_ = 0;  // the width they are scaled to for square pixels (storedWidth_ when square)
   cv::Mat hdrLut_;       // an HDR input's code values to SDR BT.709's, per channel (empty: none)
-  bool bt2020Matrix_ = false;  // the input's YCbCr is BT.2020's
+  int yuvMatrix_ = 0;    // the input's YCbCr matrix (SWS_CS_*, swsMatrix)
+  bool fullRange_ = false;  // its YCbCr is full range (JPEG's), not studio
+  // A BT.2020 input's R'G'B' to BT.709's in linear light (toBt709); with `hdr`, each code
+  // value's light relative to SDR white, else BT.1886's gamma.
+  bool wideGamut_ = false;
+  std::vector<float> codeToLinear_;
+  void toBt709(cv::Mat& bgr) const;
   bool truncated_ = false;
   bool flushing_ = false;
   bool pending_ = false;  // pkt_ holds a video packet the decoder refused with EAGAIN

@@ -170,18 +170,10 @@ void VideoWriter::write(const cv::Mat& in, int64_t pts) {
     sws_.reset(sws_getContext(padW_, padH_, src, padW_, padH_, static_cast<AVPixelFormat>(frame_->format),
                               kSwsFlags, nullptr, nullptr, nullptr));
     if (!sws_) throw VideoError(path_, "cannot convert frames for the encoder");
-    if (!imageSequence_) {  // the range the stream is tagged with
-      int* inv = nullptr;
-      int* table = nullptr;
-      int srcRange = 0, dstRange = 0, brightness = 0, contrast = 0, saturation = 0;
-      if (sws_getColorspaceDetails(sws_.get(), &inv, &srcRange, &table, &dstRange, &brightness, &contrast, &saturation) >= 0) {
-        // Colour frames (--ink, --paper) go through the matrix the stream is tagged with
-        // (gray ones have the same Y under every matrix).
-        const int* matrix = sws_getCoefficients(enc_->colorspace == AVCOL_SPC_BT709 ? SWS_CS_ITU709 : SWS_CS_ITU601);
-        sws_setColorspaceDetails(sws_.get(), inv, 1, matrix, enc_->color_range == AVCOL_RANGE_JPEG ? 1 : 0, brightness,
-                                 contrast, saturation);
-      }
-    }
+    // Colour frames (--ink, --paper) go through the matrix and range the stream is tagged
+    // with (grey ones have the same Y under every matrix).
+    if (!imageSequence_)
+      setSwsYuv(sws_.get(), swsMatrix(enc_->colorspace, enc_->height), enc_->color_range == AVCOL_RANGE_JPEG ? 1 : 0, false);
     swsFormat_ = src;
   }
   int r = av_frame_make_writable(frame_.get());

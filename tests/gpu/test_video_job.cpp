@@ -466,6 +466,47 @@ TEST(VideoJob, HdrInputIsReadAsSdrBt709) {
 // The writer and the reader convert exactly: a flat grey, and a flat colour, written and
 // read back come out within a level or two (H.264's own rounding). swscale's fast paths
 // read every grey 4 to 5 levels dark (128 as 123), a tone shift in every clip.
+// A BT.2020 clip's colours are read in BT.709's gamut, converted in linear light: a
+// colour written under BT.2020's tags (SDR transfer) reads back as the same light in
+// BT.709's primaries, worked by hand: R'G'B' (0.5, 0.5, 0.8) is linear (0.189, 0.189,
+// 0.586), in BT.709 (0.160, 0.186, 0.633), R'G'B' (0.466, 0.496, 0.827). Unconverted, it
+// would read as written. A grey is the same in both.
+TEST(VideoJob, WideGamutInputIsReadInBt709) {
+  av_log_set_level(AV_LOG_QUIET);
+  const fs::path dir = fs::path(HEDCUT_TEST_OUT_DIR) / "video-job";
+  fs::create_directories(dir);
+  struct Case {
+    cv::Scalar written, expected;
+  };
+  const Case cases[] = {{cv::Scalar(204, 128, 128), cv::Scalar(0.827 * 255, 0.496 * 255, 0.466 * 255)},
+                        {cv::Scalar::all(128), cv::Scalar::all(128)}};
+  int k = 0;
+  for (const Case& c : cases) {
+    const std::string path = (dir / ("bt2020-" + std::to_string(k++) + ".mkv")).string();
+    video::WriterConfig wc;
+    wc.width = 64;
+    wc.height = 48;
+    wc.colour = true;
+    wc.colorTransfer = AVCOL_TRC_BT2020_10;
+    wc.colorPrimaries = AVCOL_PRI_BT2020;
+    wc.colorSpace = AVCOL_SPC_BT2020_NCL;
+    {
+      video::VideoWriter w(path, wc, nullptr, [](const std::string&) {});
+      for (int i = 0; i < 3; ++i) w.write(cv::Mat(wc.height, wc.width, CV_8UC3, c.written), i);
+      w.finish();
+    }
+    video::VideoReader r(path);
+    EXPECT_EQ(r.info().colorPrimaries, AVCOL_PRI_BT709);
+    EXPECT_EQ(r.info().colorSpace, AVCOL_SPC_BT709);
+    video::DecodedFrame f;
+    ASSERT_TRUE(r.read(f));
+    const cv::Scalar m = cv::mean(f.bgr);
+    std::printf("[ gamut    ] BT.2020 (%.0f %.0f %.0f) read as BT.709 (%.1f %.1f %.1f), expected (%.1f %.1f %.1f)\n",
+                c.written[0], c.written[1], c.written[2], m[0], m[1], m[2], c.expected[0], c.expected[1], c.expected[2]);
+    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(m[ch], c.expected[ch], 3.0) << "channel " << ch;
+  }
+}
+
 TEST(VideoJob, WrittenFramesReadBackAsWritten) {
   av_log_set_level(AV_LOG_QUIET);
   const fs::path dir = fs::path(HEDCUT_TEST_OUT_DIR) / "video-job";
@@ -473,15 +514,17 @@ TEST(VideoJob, WrittenFramesReadBackAsWritten) {
   struct Case {
     cv::Scalar bgr;
     bool colour;
+    int height = 48;  // above 576 rows the stream is BT.709's, below BT.601's
   };
   const Case cases[] = {{cv::Scalar::all(16), false},  {cv::Scalar::all(128), false}, {cv::Scalar::all(235), false},
-                        {cv::Scalar::all(128), true},  {cv::Scalar(40, 120, 200), true}};
+                        {cv::Scalar::all(128), true},  {cv::Scalar(40, 120, 200), true},
+                        {cv::Scalar(40, 120, 200), true, 720}};
   int k = 0;
   for (const Case& c : cases) {
     const std::string path = (dir / ("round-trip-" + std::to_string(k++) + ".mkv")).string();
     video::WriterConfig wc;
     wc.width = 64;
-    wc.height = 48;
+    wc.height = c.height;
     wc.colour = c.colour;
     {
       video::VideoWriter w(path, wc, nullptr, [](const std::string&) {});
@@ -492,8 +535,8 @@ TEST(VideoJob, WrittenFramesReadBackAsWritten) {
     video::DecodedFrame f;
     ASSERT_TRUE(r.read(f));
     const cv::Scalar m = cv::mean(f.bgr);
-    std::printf("[ convert  ] (%.0f %.0f %.0f) read back as (%.1f %.1f %.1f)\n", c.bgr[0], c.bgr[1], c.bgr[2], m[0], m[1],
-                m[2]);
+    std::printf("[ convert  ] (%.0f %.0f %.0f) at %d rows read back as (%.1f %.1f %.1f)\n", c.bgr[0], c.bgr[1], c.bgr[2],
+                c.height, m[0], m[1], m[2]);
     // Grey output is written as grey (luma only): exact to a level. Colour goes through
     // 4:2:0 chroma, whose quantisation leaves a little more.
     const double tolerance = c.colour ? 2.5 : 1.0;
