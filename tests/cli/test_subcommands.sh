@@ -55,6 +55,21 @@ for sub in run-segment join; do
   refused "$OUT/empty.json: " $sub "$OUT/empty.json" "${extra[@]}"
   refused "$OUT/text.json: not a hedcut manifest" $sub "$OUT/text.json" "${extra[@]}"
 done
+# A plan's conversion options are read through the option table when a segment runs (no
+# command line is rebuilt): an option edited into a manifest is refused as on the command
+# line, and one naming an input or output is not taken.
+"$HEDCUT" plan "$C/city.mp4" --segments 2 -o "$OUT/plan" -- --spacing 7 >/dev/null 2>&1
+python3 - "$OUT/plan/manifest.json" "$OUT/plan/bad.json" "$OUT/plan/named.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+m["args"] = ["--spacing", "nan"]
+json.dump(m, open(sys.argv[2], "w"))
+m["args"] = ["other.mp4"]
+json.dump(m, open(sys.argv[3], "w"))
+PY
+refused "run-segment: a conversion option: " run-segment "$OUT/plan/bad.json" --index 0
+refused "$OUT/plan/named.json: its conversion options name an input or an output" run-segment "$OUT/plan/named.json" --index 0
+test ! -e "$OUT/plan/parts/part-00000.mp4" || { echo "FAIL: a refused segment wrote its part"; fails=$((fails + 1)); }
 refused "--index: " run-segment "$OUT/text.json" --index nan
 refused "--index: " run-segment "$OUT/text.json" --index -1
 echo "$passes passed, $fails failed"
