@@ -36,10 +36,30 @@ void main() {
   float scale = windowScale(p);
   vec2 dir0 = t * scale, dir1 = vec2(-t.y, t.x) * scale;
   float sum0 = 0.0, sum1 = 0.0;
+#ifdef PAIRED_ROWS
+  // The taps j and j + 1 (j = 1, 3, ...) as one bilinear sample at j + 1/2 of twice the
+  // weight, on both sides, with the centre (and for an odd radius the last tap) alone:
+  // 2 ceil(r / 2) + 1 samples instead of 2r + 1, over the same support. A row runs along
+  // its pattern's stripes, where the grid changes slowly, so the midpoint's sample is the
+  // two taps' mean to within the bilinear interpolation's curvature.
+  vec2 centre = texture(uGrid, pc * inv).xy;
+  sum0 = centre.x;
+  sum1 = centre.y;
+  for (int j = 1; j + 1 <= RADIUS; j += 2) {
+    float s = float(j) + 0.5;
+    sum0 += 2.0 * (texture(uGrid, (pc + s * dir0) * inv).x + texture(uGrid, (pc - s * dir0) * inv).x);
+    sum1 += 2.0 * (texture(uGrid, (pc + s * dir1) * inv).y + texture(uGrid, (pc - s * dir1) * inv).y);
+  }
+  if (RADIUS % 2 == 1) {
+    sum0 += texture(uGrid, (pc + float(RADIUS) * dir0) * inv).x + texture(uGrid, (pc - float(RADIUS) * dir0) * inv).x;
+    sum1 += texture(uGrid, (pc + float(RADIUS) * dir1) * inv).y + texture(uGrid, (pc - float(RADIUS) * dir1) * inv).y;
+  }
+#else
   for (int j = -RADIUS; j <= RADIUS; ++j) {
     sum0 += texture(uGrid, (pc + float(j) * dir0) * inv).x;
     sum1 += texture(uGrid, (pc + float(j) * dir1) * inv).y;
   }
+#endif
   imageStore(uRows, p, vec4(sum0 / float(kTaps), sum1 / float(kTaps), 0.0, 0.0));
   return;
 #endif

@@ -172,11 +172,14 @@ void GridStage::stripesBoth(int iterations, const gpu::Texture& field, bool rest
   // Looked up (and so compiled: deferred) at the first video frame.
   if (!rowAvgBoth_) {
     rowAvgBoth_ = &programs_["stripe_rowavg.comp#both"];
+    rowAvgPaired_ = &programs_["stripe_rowavg.comp#both-paired"];
     matchBoth_ = &programs_["stripe_match.comp#both"];
   }
   if (mask && iterations > 0) copyGridToTmp();
-  synthesise({*rowAvgBoth_, *matchBoth_, grid, gridTmp, bothRows, field, w_, h_, origin}, -1, iterations, restartFlat,
-             mask);
+  // A warm frame's refinement averages its rows from pairs of taps (stripe_rowavg.comp:
+  // nearly half the samples, the same support); a frame synthesised whole keeps every tap.
+  synthesise({mask ? *rowAvgPaired_ : *rowAvgBoth_, *matchBoth_, grid, gridTmp, bothRows, field, w_, h_, origin}, -1,
+             iterations, restartFlat, mask);
 }
 
 // Flat windows restart from the hash in the first half of the iterations only, so the

@@ -89,6 +89,8 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   // Video frames synthesise both patterns at once (GridStage::stripesBoth).
   const std::string both = radius + ad + "#define BOTH_PATTERNS 1\n";
   add("stripe_rowavg.comp#both", both, true);
+  // Warm frames' masked passes: each row from pairs of its taps (stripe_rowavg.comp).
+  add("stripe_rowavg.comp#both-paired", both + "#define PAIRED_ROWS 1\n", true);
   add("stripe_match.comp#both", both, true);
   add("carry_detect.comp", "", true);  // video frames (CarryStage)
   // What only some settings run is compiled only for them (each program costs start-up

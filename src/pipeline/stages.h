@@ -288,7 +288,7 @@ class GridStage {
   const gpu::Texture& scale_;
   const Programs& programs_;
   const gpu::ComputeProgram &jfaInit_, &jfaStep_, &init_, &paper_, &rowAvg_, &match_, &smooth_;
-  const gpu::ComputeProgram *rowAvgBoth_ = nullptr, *matchBoth_ = nullptr;  // stripesBoth, at its first use
+  const gpu::ComputeProgram *rowAvgBoth_ = nullptr, *rowAvgPaired_ = nullptr, *matchBoth_ = nullptr;  // stripesBoth, at its first use
   // Compiled only for the settings that run them (null otherwise): the mosaic and the
   // enhancement.
   const gpu::ComputeProgram *intersections_ = nullptr, *enhancePrime_ = nullptr, *enhanceBlend_ = nullptr;
