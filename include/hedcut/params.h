@@ -165,6 +165,10 @@ struct PipelineParams {
   // output; any other pair gives colour (stills and video).
   std::array<std::uint8_t, 3> ink{0, 0, 0};
   std::array<std::uint8_t, 3> paper{255, 255, 255};
+  // No paper: the picture is the ink alone, for compositing or a plotter's own paper. A
+  // PNG gets an alpha channel (the ink's cover, in the ink's colour), an SVG or PDF no
+  // paper rectangle. JPEG and video, which hold no transparency, refuse it.
+  bool paperNone = false;
   Style style = Style::Hedcut;
   float tileGap = 1.0f;  // mosaic: s, the gap between neighbouring tiles (px); side sqrt(N) - s
   StripeWindow window = StripeWindow::Split;
@@ -173,8 +177,10 @@ struct PipelineParams {
   FdogParams fdog;
   ToneParams tone;
 
-  bool grayOutput() const { return ink == std::array<std::uint8_t, 3>{0, 0, 0} && paper == std::array<std::uint8_t, 3>{255, 255, 255}; }
-  bool colourOutput() const { return style == Style::Mosaic || !grayOutput(); }
+  bool grayOutput() const {
+    return ink == std::array<std::uint8_t, 3>{0, 0, 0} && paper == std::array<std::uint8_t, 3>{255, 255, 255} && !paperNone;
+  }
+  bool colourOutput() const { return style == Style::Mosaic || !grayOutput() || paperNone; }
   int effectiveRadius() const { return radius > 0 ? radius : spacing; }
   bool coarseStart() const {
     const int r = effectiveRadius();

@@ -193,6 +193,8 @@ int checkOptions(const std::vector<BoundOption>& bound, const RunOptions& o, con
   for (const auto& b : bound)
     if (b.applies == kVector && b.option->count() > 0 && !anyVector)
       return fail(b.option->get_name(false, false), "applies to SVG and PDF output only", 2);
+  if (!o.layers.empty() && !layersNamed(o.layers))
+    return fail("--layers", "'" + o.layers + "' is not a comma list of paper, dots, hatching and lines", 2);
   if ((o.dotStyle == "spiral" || o.dotStyle == "hatch") && o.size.penWidth.empty())
     return fail("--dot-style", o.dotStyle + " draws dots with a pen: give its width (--pen-width)", 2);
   if (sizeGiven && anyVideo && std::any_of(jobs.begin(), jobs.end(), [&](const Job& j) {
@@ -204,7 +206,7 @@ int checkOptions(const std::vector<BoundOption>& bound, const RunOptions& o, con
   // One line per bad size option, before any work (each input's own size is checked again
   // when it is read).
   try {
-    if (sizeGiven || !o.size.penWidth.empty()) {
+    if (sizeGiven || !o.size.penWidth.empty() || !o.size.page.empty() || !o.size.margin.empty() || o.size.landscape) {
       const auto r = still::resolveOutputSize(100, 100, o.size, anyVector);
       still::penWidthInputPx(o.size, r, 100);
     }
@@ -212,6 +214,17 @@ int checkOptions(const std::vector<BoundOption>& bound, const RunOptions& o, con
     return fail(optionNamed(bound, e.field), e.what(), 2);
   }
   if (batch && !o.debugDir.empty()) return fail("--debug-dir", "takes one still, not a batch", 2);
+  // No paper: only outputs that hold transparency, or have no paper to leave out.
+  if (o.params.paperNone) {
+    if (o.params.style == Style::Mosaic) return fail("--paper", "none draws the hedcut style only, not --style mosaic", 2);
+    for (const Job& j : jobs) {
+      const std::string ext = io::lowerExtension(j.output);
+      if (ext == ".jpg" || ext == ".jpeg")
+        return fail("--paper", "none needs a PNG, SVG or PDF output: " + j.output + " is a JPEG, which holds no transparency", 2);
+      if (!isStill(j.input) && !io::isVectorPath(j.output))
+        return fail("--paper", "none needs a clip's SVG or PDF frames: its video and PNG frames hold no transparency", 2);
+    }
+  }
   return 0;
 }
 
@@ -241,7 +254,7 @@ still::VectorOptions Conversion::vectorOptions() const {
   return {o_.dotStyle == "spiral"  ? vector::DotStyle::Spiral
           : o_.dotStyle == "hatch" ? vector::DotStyle::Hatch
                                    : vector::DotStyle::Circle,
-          o_.plotOrder};
+          o_.plotOrder, o_.layers.empty() ? std::nullopt : layersNamed(o_.layers)};
 }
 
 int Conversion::run(const Job& job) {

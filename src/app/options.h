@@ -67,6 +67,30 @@ inline CLI::Option* addColourOption(CLI::App& app, const char* name, std::array<
       ->default_str(colourText(target));
 }
 
+// --paper: a colour, or none (PipelineParams::paperNone).
+inline CLI::Option* addPaperOption(CLI::App& app, PipelineParams& p) {
+  return app.add_option_function<std::string>(
+                "--paper",
+                [&p](const std::string& v) {
+                  std::string lower = v;
+                  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+                  p.paperNone = lower == "none";
+                  if (!p.paperNone) p.paper = *parseColour(v);
+                },
+                "paper colour, or none: no paper (a PNG transparent where there is no ink, an SVG or PDF without its "
+                "paper rectangle; not for JPEG or video)")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            std::string lower = v;
+            for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+            return lower == "none" || parseColour(v) ? std::string()
+                                                     : "not a colour (#rrggbb, #rgb, or black, white, cream, sepia, "
+                                                       "navy, red, blue, green) or none: " + v;
+          },
+          "COLOUR|none"))
+      ->default_str(p.paperNone ? "none" : colourText(p.paper));
+}
+
 // "MIN,MAX" of --adaptive-spacing, each in [0.25, 1] and MIN <= MAX; empty: the defaults.
 inline std::optional<std::pair<float, float>> parseScaleRange(const std::string& v) {
   if (v.empty()) return std::pair{AdaptiveSpacing{}.minScale, AdaptiveSpacing{}.maxScale};
@@ -283,9 +307,9 @@ inline const std::vector<OptionRow<PipelineParams>>& pipelineRows() {
       prowValued("ink", kAll, [](auto& p) -> auto& { return p.ink; }, [](CLI::App& app, std::array<std::uint8_t, 3>& v) {
         return addColourOption(app, "--ink", v, "ink colour; with anything but black ink on white paper the output is colour");
       }, [](const std::array<std::uint8_t, 3>& c) { return colourText(c); }),
-      prowValued("paper", kAll, [](auto& p) -> auto& { return p.paper; }, [](CLI::App& app, std::array<std::uint8_t, 3>& v) {
-        return addColourOption(app, "--paper", v, "paper colour");
-      }, [](const std::array<std::uint8_t, 3>& c) { return colourText(c); }),
+      prowValued("paper", kAll, [](auto& p) -> auto& { return p; }, [](CLI::App& app, PipelineParams& p) {
+        return addPaperOption(app, p);
+      }, [](const PipelineParams& p) { return p.paperNone ? std::string("none") : colourText(p.paper); }),
       enumRow("window", kAll, [](auto& p) -> auto& { return p.window; }, "--window",
               "stripe window: split (fast) or paper (full oriented window)", &windowNames),
       enumRow("dotModel", kAll, [](auto& p) -> auto& { return p.dotModel; }, "--dot-model", "dot radius above d/2: appendix-b or exact",

@@ -4,12 +4,15 @@
 // (fuzz/fuzz_options.cpp), the refusals, presets and --help-markdown agree.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "app/options.h"
 #include "still/output_size.h"
+#include "vector/svg.h"
 #include "app/preset.h"
 #include "job/video_job.h"
 #include "core/params.h"
@@ -31,7 +34,27 @@ struct RunOptions {
   still::OutputSizeOptions size;
   bool plotOrder = false;
   std::string dotStyle = "circle";
+  std::string layers;  // --layers; empty: the job's default
 };
+
+// "dots,lines" as the layers it names; nullopt when a name is not a layer or none is given.
+inline std::optional<::hedcut::vector::Layers> layersNamed(const std::string& list) {
+  ::hedcut::vector::Layers l{false, false, false, false};
+  size_t at = 0;
+  bool any = false;
+  while (at <= list.size()) {
+    const size_t comma = std::min(list.find(',', at), list.size());
+    const std::string name = list.substr(at, comma - at);
+    if (name == "paper") l.paper = true;
+    else if (name == "dots") l.dots = true;
+    else if (name == "hatching") l.hatching = true;
+    else if (name == "lines") l.lines = true;
+    else return std::nullopt;
+    any = true;
+    at = comma + 1;
+  }
+  return any ? std::optional<::hedcut::vector::Layers>(l) : std::nullopt;
+}
 
 // The main command's own options, one row each (option_table.h; the pipeline's are
 // pipelineRows()), none of them in presets, which hold the picture's settings: those
@@ -206,8 +229,27 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
       }),
       plainRow<O>("size.penWidth", kVector, [](auto& o) -> auto& { return o.size.penWidth; }, [](CLI::App& app, auto& v) {
         return app.add_option("--pen-width", v,
-                     "SVG/PDF: the plotter pen's width, in output pixels (2) or with a unit and --print-size (0.3mm): dots "
-                     "are drawn as strokes of this pen (--dot-style), hatching as strokes of it side by side");
+                     "SVG/PDF: the plotter pen's width, in output pixels (2) or with a unit and --print-size or --page "
+                     "(0.3mm): dots are drawn as strokes of this pen (--dot-style), hatching as strokes of it side by "
+                     "side, and the paper is left out (a plotter draws on the paper itself; --layers keeps it)");
+      }),
+      plainRow<O>("size.page", kVector, [](auto& o) -> auto& { return o.size.page; }, [](CLI::App& app, auto& v) {
+        return app.add_option("--page", v,
+                     "SVG/PDF: the sheet the picture is centred on, inside --margin, its aspect kept: A5, A4, A3, A2, "
+                     "Letter, Legal, Tabloid, or WxH with a unit (210x297mm); --print-size is then the picture's own "
+                     "size, which must fit");
+      }),
+      plainRow<O>("size.margin", kVector, [](auto& o) -> auto& { return o.size.margin; }, [](CLI::App& app, auto& v) {
+        return app.add_option("--margin", v, "SVG/PDF: the page's margin on every side, a length (default 10mm)");
+      }),
+      plainRow<O>("size.landscape", kVector, [](auto& o) -> auto& { return o.size.landscape; }, [](CLI::App& app, auto& v) {
+        return app.add_flag("--landscape", v, "SVG/PDF: the page turned, its long side across");
+      }),
+      plainRow<O>(kVector, [](auto& o) -> auto& { return o.layers; }, [](CLI::App& app, auto& v) {
+        return app.add_option("--layers", v,
+                     "SVG/PDF: the layers to write, a comma list of paper, dots, hatching and lines (default: all, "
+                     "without paper when a pen draws)")
+          ->type_name("LIST");
       }),
   };
   return rows;

@@ -306,19 +306,23 @@ cv::Mat decodeStill(const std::string& path, const ImageHeader& h, std::uint64_t
   return img;
 }
 
-// Encodes 8-bit grey or BGR as PNG (zlib level 3, each row's filter chosen as libpng
+// Encodes 8-bit grey, BGR or BGRA (PNG only) as PNG (zlib level 3, each row's filter chosen as libpng
 // does: on a hedcut much faster than level 6 for files hardly larger, docs/benchmarks.md)
 // or JPEG (quantiser 2, about
 // libjpeg's quality 95; 4:4:4, so thin coloured lines keep their colour).
 std::vector<uchar> encodeStill(const std::string& path, const cv::Mat& image, bool jpeg) {
   using namespace hedcut::video;
-  if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
+  if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3 && image.channels() != 4))
     throw IoError(path, "cannot encode image: not 8-bit grey or colour");
+  if (jpeg && image.channels() == 4) throw IoError(path, "JPEG holds no transparency (--paper none needs PNG)");
   const AVCodecID id = jpeg ? AV_CODEC_ID_MJPEG : AV_CODEC_ID_PNG;
   const AVCodec* codec = avcodec_find_encoder(id);
   if (!codec) throw IoError(path, std::string("this libav has no ") + avcodec_get_name(id) + " encoder");
-  const AVPixelFormat in = image.channels() == 1 ? AV_PIX_FMT_GRAY8 : AV_PIX_FMT_BGR24;
-  const AVPixelFormat out = jpeg ? AV_PIX_FMT_YUVJ444P : image.channels() == 1 ? AV_PIX_FMT_GRAY8 : AV_PIX_FMT_RGB24;
+  const AVPixelFormat in = image.channels() == 1 ? AV_PIX_FMT_GRAY8 : image.channels() == 4 ? AV_PIX_FMT_BGRA : AV_PIX_FMT_BGR24;
+  const AVPixelFormat out = jpeg                    ? AV_PIX_FMT_YUVJ444P
+                            : image.channels() == 1 ? AV_PIX_FMT_GRAY8
+                            : image.channels() == 4 ? AV_PIX_FMT_RGBA
+                                                    : AV_PIX_FMT_RGB24;
   CodecContextPtr ctx(avcodec_alloc_context3(codec));
   if (!ctx) throw std::bad_alloc();
   ctx->width = image.cols;
@@ -527,6 +531,16 @@ cv::Mat toOutput(const cv::Mat& f, const PipelineParams& params) {
   if (f.type() == CV_32FC3 || params.grayOutput()) return toU8(f);  // the mosaic is colour already
   CV_Assert(f.type() == CV_32FC1);
   const std::array<std::uint8_t, 3>&inkRgb = params.ink, &paperRgb = params.paper;
+  if (params.paperNone) {  // the ink's colour everywhere, its cover as the alpha
+    cv::Mat out(f.size(), CV_8UC4);
+    for (int y = 0; y < f.rows; ++y) {
+      const float* v = f.ptr<float>(y);
+      cv::Vec4b* o = out.ptr<cv::Vec4b>(y);
+      for (int x = 0; x < f.cols; ++x)
+        o[x] = cv::Vec4b(inkRgb[2], inkRgb[1], inkRgb[0], cv::saturate_cast<uchar>(255.0f * (1.0f - std::clamp(v[x], 0.0f, 1.0f))));
+    }
+    return out;
+  }
   cv::Mat out(f.size(), CV_8UC3);
   for (int y = 0; y < f.rows; ++y) {
     const float* v = f.ptr<float>(y);

@@ -46,11 +46,11 @@ std::string lowerExtension(const std::string& path);
 // accepts a new file, by creating and removing the temporary file. Throws IoError.
 void checkWritable(const std::string& path);
 
-// Encodes `image` (8-bit gray or BGR) by the extension of `path` ("-": PNG), as
+// Encodes `image` (8-bit gray, BGR, or BGRA for a PNG) by the extension of `path` ("-": PNG), as
 // writeImageAtomic writes it.
 std::vector<uchar> encodeImage(const std::string& path, const cv::Mat& image);
 
-// Encodes `image` (8-bit gray or BGR) by the extension of `path` and writes it to a
+// Encodes `image` (8-bit gray, BGR, or BGRA for a PNG) by the extension of `path` and writes it to a
 // temporary name beside it, then renames. Nothing is left at `path` on failure.
 void writeImageAtomic(const std::string& path, const cv::Mat& image);
 // The same for bytes already encoded (an SVG document, say).

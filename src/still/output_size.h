@@ -3,8 +3,11 @@
 // the pen's width, resolved for one input: pixels for a raster, a page for a vector.
 // Errors throw OutputSizeError naming the member at fault ("size.width", "size.dpi", ...),
 // which a program maps to its own option.
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <utility>
 #include <stdexcept>
 #include <string>
 
@@ -15,6 +18,13 @@ struct OutputSizeOptions {
   double dpi = 0.0;           // with a print size: the raster's pixels per inch
   std::string printSize;      // "10cm", "4in", "100x80mm", "10cmx8cm"; empty: none
   std::string penWidth;       // "0.3mm" (needs a print size) or output pixels, "2"
+  // Vector output on a sheet: "A4", "A3", "A5", "Letter", "Legal", "Tabloid" or "WxH" with
+  // a unit ("200x300mm", "8.5x11in"); empty: the sheet is the picture. The picture is
+  // centred inside the margins, its aspect kept (printSize, when given, is its own size
+  // and must fit there).
+  std::string page;
+  std::string margin;      // a length ("10mm"); empty: 10 mm on a page
+  bool landscape = false;  // the page's long side across
 };
 
 struct OutputSizeError : std::runtime_error {
@@ -25,6 +35,8 @@ struct OutputSizeError : std::runtime_error {
 struct ResolvedSize {
   int width = 0, height = 0;         // output pixels (a raster's size; a vector's page in px)
   double widthMm = 0, heightMm = 0;  // the print size, or 0
+  // On a page: the sheet's size and the picture's top-left corner on it, mm (else 0).
+  double sheetWidthMm = 0, sheetHeightMm = 0, offsetXMm = 0, offsetYMm = 0;
   double scale = 1.0;                // output pixels per input pixel
   bool changed() const { return scale != 1.0; }
 };
@@ -45,6 +57,25 @@ inline double parseLengthMm(const std::string& text, const std::string& field, c
   else throw OutputSizeError(field, "'" + text + "' needs a unit: mm, cm or in (such as 10cm)");
   if (mm > 100000.0) throw OutputSizeError(field, "'" + text + "' is over 100 m");
   return mm;
+}
+
+// A page's size in mm, portrait (width <= height) for the named sizes; "WxH" as given.
+inline std::pair<double, double> parsePageMm(const std::string& text) {
+  std::string lower;
+  for (char c : text) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  static const std::pair<const char*, std::pair<double, double>> named[] = {
+      {"a5", {148, 210}},         {"a4", {210, 297}},           {"a3", {297, 420}},         {"a2", {420, 594}},
+      {"letter", {215.9, 279.4}}, {"legal", {215.9, 355.6}}, {"tabloid", {279.4, 431.8}}};
+  for (const auto& [name, mm] : named)
+    if (lower == name) return mm;
+  const size_t x = lower.find('x');
+  if (x == std::string::npos || x == 0 || x + 1 >= lower.size())
+    throw OutputSizeError("size.page", "'" + text + "' is not a page: A5, A4, A3, A2, Letter, Legal, Tabloid, or WxH with a unit (210x297mm)");
+  const std::string a = lower.substr(0, x), b = lower.substr(x + 1);
+  std::string unit;
+  for (const char* u : {"mm", "cm", "in"})
+    if (b.size() > 2 && b.compare(b.size() - 2, 2, u) == 0) unit = u;
+  return {parseLengthMm(a, "size.page", unit), parseLengthMm(b, "size.page")};
 }
 
 // Output pixels and page for an input of inW x inH. The aspect is always the input's:
@@ -75,6 +106,27 @@ inline ResolvedSize resolveOutputSize(int inW, int inH, const OutputSizeOptions&
     }
     r.widthMm = w;
     r.heightMm = h;
+  }
+  if (o.page.empty() && !o.margin.empty()) throw OutputSizeError("size.margin", "needs a page (the margin is the page's)");
+  if (o.page.empty() && o.landscape) throw OutputSizeError("size.landscape", "needs a page to turn");
+  if (!o.page.empty()) {
+    if (!vector) throw OutputSizeError("size.page", "is for SVG and PDF output (a raster's size is its pixels)");
+    auto [pw, ph] = parsePageMm(o.page);
+    if (o.landscape && pw < ph) std::swap(pw, ph);
+    const double m = o.margin.empty() ? 10.0 : parseLengthMm(o.margin, "size.margin");
+    const double boxW = pw - 2 * m, boxH = ph - 2 * m;
+    if (boxW <= 0 || boxH <= 0) throw OutputSizeError("size.margin", "leaves no room on the page");
+    if (r.widthMm > 0) {
+      if (r.widthMm > boxW + 1e-6 || r.heightMm > boxH + 1e-6)
+        throw OutputSizeError("size.printSize", "does not fit inside the page's margins");
+    } else {
+      r.widthMm = std::min(boxW, boxH / aspect);
+      r.heightMm = r.widthMm * aspect;
+    }
+    r.sheetWidthMm = pw;
+    r.sheetHeightMm = ph;
+    r.offsetXMm = (pw - r.widthMm) / 2;
+    r.offsetYMm = (ph - r.heightMm) / 2;
   }
   double outW = inW;
   if (o.width > 0 && o.height > 0) outW = std::min<double>(o.width, o.height / aspect);

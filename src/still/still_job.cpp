@@ -26,12 +26,15 @@ std::vector<vector::TravelReport> writeVector(const Pipeline& pipeline, const Pi
                                               const OutputSizeOptions& size, const VectorOptions& options) {
   const ResolvedSize r = resolveOutputSize(inW, inH, size, true);
   auto scene = vector::extractScene(vector::sceneInputs(pipeline, params), params);
-  vector::applyPen(scene, options.dotStyle, penWidthInputPx(size, r, inW));
+  const float penPx = penWidthInputPx(size, r, inW);
+  vector::applyPen(scene, options.dotStyle, penPx);
   std::vector<vector::TravelReport> travel;
   if (options.plotOrder) travel = vector::orderForPlotter(scene);
-  const vector::Page page{r.width, r.height, r.widthMm, r.heightMm};
-  const std::string doc =
-      io::lowerExtension(path) == ".pdf" ? vector::toPdf(scene, params, page) : vector::toSvg(scene, params, page);
+  const vector::Page page{r.width, r.height, r.widthMm, r.heightMm, r.sheetWidthMm, r.sheetHeightMm, r.offsetXMm, r.offsetYMm};
+  vector::Layers layers = options.layers.value_or(vector::Layers{});
+  if (!options.layers && penPx > 0) layers.paper = false;
+  const std::string doc = io::lowerExtension(path) == ".pdf" ? vector::toPdf(scene, params, page, layers)
+                                                            : vector::toSvg(scene, params, page, layers);
   io::writeBytesAtomic(path, doc.data(), doc.size());
   return travel;
 }

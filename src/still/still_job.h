@@ -33,6 +33,9 @@ namespace hedcut::still {
 struct VectorOptions {
   vector::DotStyle dotStyle = vector::DotStyle::Circle;
   bool plotOrder = false;  // shapes ordered to shorten a plotter's pen-up travel
+  // The layers written; unset: all of them, but for the paper when a pen draws (a pen
+  // width given), since a plotter draws on the paper itself.
+  std::optional<vector::Layers> layers;
 };
 
 struct StillJobOptions {

@@ -37,39 +37,44 @@ void polyline(cairo_t* cr, const Polyline& pl) {
   for (size_t i = 1; i < pl.points.size(); ++i) cairo_line_to(cr, pl.points[i].x, pl.points[i].y);
 }
 
-// The groups in the SVG's order: hatching, dots, lines on top.
-void drawScene(cairo_t* cr, const Scene& scene, Rgb ink, Rgb paper) {
-  cairo_set_source_rgb(cr, paper.r, paper.g, paper.b);
-  cairo_paint(cr);
+// The layers in the SVG's order: dots, hatching, lines on top (each `layers` keeps), over
+// a paper already painted. One colour of ink: the order changes nothing of the look.
+void drawScene(cairo_t* cr, const Scene& scene, Rgb ink, const Layers& layers = {}) {
   cairo_set_source_rgb(cr, ink.r, ink.g, ink.b);
   cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
-  for (const Polyline& pl : scene.hatching) {
-    cairo_set_line_width(cr, pl.width);
-    polyline(cr, pl);
-    cairo_stroke(cr);
+  if (layers.dots) {
+    // Circles as one path: with every circle turning the same way the non-zero fill is
+    // their union, as separate SVG circles are.
+    for (const cv::Vec3f& c : scene.dots) {
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, c[0], c[1], c[2], 0.0, 2.0 * CV_PI);
+    }
+    cairo_fill(cr);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    for (const Polyline& pl : scene.dotStrokes) {
+      cairo_set_line_width(cr, pl.width);
+      polyline(cr, pl);
+      cairo_stroke(cr);
+    }
   }
-  // Circles as one path: with every circle turning the same way the non-zero fill is
-  // their union, as separate SVG circles are.
-  for (const cv::Vec3f& c : scene.dots) {
-    cairo_new_sub_path(cr);
-    cairo_arc(cr, c[0], c[1], c[2], 0.0, 2.0 * CV_PI);
+  if (layers.hatching) {
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+    for (const Polyline& pl : scene.hatching) {
+      cairo_set_line_width(cr, pl.width);
+      polyline(cr, pl);
+      cairo_stroke(cr);
+    }
   }
-  cairo_fill(cr);
-  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-  for (const Polyline& pl : scene.dotStrokes) {
-    cairo_set_line_width(cr, pl.width);
-    polyline(cr, pl);
-    cairo_stroke(cr);
+  if (layers.lines) {
+    cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
+    for (const auto& loop : scene.lineLoops) {
+      if (loop.empty()) continue;
+      cairo_move_to(cr, loop[0].x, loop[0].y);
+      for (size_t i = 1; i < loop.size(); ++i) cairo_line_to(cr, loop[i].x, loop[i].y);
+      cairo_close_path(cr);
+    }
+    cairo_fill(cr);
   }
-  cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
-  for (const auto& loop : scene.lineLoops) {
-    if (loop.empty()) continue;
-    cairo_move_to(cr, loop[0].x, loop[0].y);
-    for (size_t i = 1; i < loop.size(); ++i) cairo_line_to(cr, loop[i].x, loop[i].y);
-    cairo_close_path(cr);
-  }
-  cairo_fill(cr);
 }
 
 }  // namespace
@@ -83,7 +88,9 @@ cv::Mat rasterise(const Scene& scene, double scale) {
   ContextPtr cr(cairo_create(surface.get()));
   cairo_scale(cr.get(), s, s);
   cairo_set_tolerance(cr.get(), 0.02);
-  drawScene(cr.get(), scene, {0, 0, 0}, {1, 1, 1});
+  cairo_set_source_rgb(cr.get(), 1, 1, 1);
+  cairo_paint(cr.get());
+  drawScene(cr.get(), scene, {0, 0, 0});
   check(cairo_status(cr.get()), "cairo drawing");
   cairo_surface_flush(surface.get());
   // RGB24 is 32 bits a pixel, the gray in every channel: take the blue byte.
@@ -96,19 +103,23 @@ cv::Mat rasterise(const Scene& scene, double scale) {
   return small;
 }
 
-std::string toPdf(const Scene& scene, const PipelineParams& params, const Page& page) {
+std::string toPdf(const Scene& scene, const PipelineParams& params, const Page& page, const Layers& layers) {
   const int wPx = page.widthPx > 0 ? page.widthPx : scene.width;
   const int hPx = page.heightPx > 0 ? page.heightPx : scene.height;
-  // PDF points are 1/72 inch; pixels without a print size are 1/96 inch (CSS's).
-  const double wPt = page.widthMm > 0 ? page.widthMm / 25.4 * 72.0 : wPx * 0.75;
-  const double hPt = page.heightMm > 0 ? page.heightMm / 25.4 * 72.0 : hPx * 0.75;
+  // PDF points are 1/72 inch; pixels without a print size are 1/96 inch (CSS's). The
+  // picture's size, and the sheet's, which is the picture's unless it sits on a page.
+  constexpr double kPtPerMm = 72.0 / 25.4;
+  const double wPt = page.widthMm > 0 ? page.widthMm * kPtPerMm : wPx * 0.75;
+  const double hPt = page.heightMm > 0 ? page.heightMm * kPtPerMm : hPx * 0.75;
+  const double sheetW = page.onSheet() ? page.sheetWidthMm * kPtPerMm : wPt;
+  const double sheetH = page.onSheet() ? page.sheetHeightMm * kPtPerMm : hPt;
   std::string bytes;
   SurfacePtr surface(cairo_pdf_surface_create_for_stream(
       [](void* closure, const unsigned char* data, unsigned int length) {
         static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
         return CAIRO_STATUS_SUCCESS;
       },
-      &bytes, wPt, hPt));
+      &bytes, sheetW, sheetH));
   check(cairo_surface_status(surface.get()), "cairo PDF surface");
   // Metadata that would change from run to run (the creation date) is left out, so that
   // the same input gives the same bytes.
@@ -116,8 +127,14 @@ std::string toPdf(const Scene& scene, const PipelineParams& params, const Page& 
   cairo_pdf_surface_set_metadata(surface.get(), CAIRO_PDF_METADATA_CREATE_DATE, "");
   {
     ContextPtr cr(cairo_create(surface.get()));
+    if (layers.paper && !params.paperNone) {
+      const Rgb paper = rgb(params.paper);
+      cairo_set_source_rgb(cr.get(), paper.r, paper.g, paper.b);
+      cairo_paint(cr.get());
+    }
+    if (page.onSheet()) cairo_translate(cr.get(), page.offsetXMm * kPtPerMm, page.offsetYMm * kPtPerMm);
     cairo_scale(cr.get(), wPt / scene.width, hPt / scene.height);
-    drawScene(cr.get(), scene, rgb(params.ink), rgb(params.paper));
+    drawScene(cr.get(), scene, rgb(params.ink), layers);
     check(cairo_status(cr.get()), "cairo drawing");
   }
   cairo_surface_finish(surface.get());

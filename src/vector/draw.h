@@ -21,6 +21,6 @@ cv::Mat rasterise(const Scene& scene, double scale = 1.0);
 // The scene as a one-page PDF document in the colours of `params`, the page the
 // `page`'s physical size (default: its pixels at 96 per inch). Throws std::runtime_error
 // with cairo's reason if cairo fails.
-std::string toPdf(const Scene& scene, const PipelineParams& params, const Page& page = {});
+std::string toPdf(const Scene& scene, const PipelineParams& params, const Page& page = {}, const Layers& layers = {});
 
 }  // namespace hedcut::vector

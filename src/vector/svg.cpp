@@ -432,7 +432,7 @@ SceneInputs sceneInputs(const Pipeline& pipeline, const PipelineParams& params) 
   return in;
 }
 
-std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& page) {
+std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& page, const Layers& layers) {
   auto colour = [](const std::array<std::uint8_t, 3>& c) {
     char buf[8];
     std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c[0], c[1], c[2]);
@@ -449,61 +449,88 @@ std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& 
   const std::string ink = colour(params.ink);
   std::string out;
   out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  // The size: a print size in millimetres, or the output's pixels; the shapes stay in
-  // the scene's pixels (the viewBox).
+  // The size: a sheet or a print size in millimetres, or the output's pixels; the shapes
+  // stay in the scene's pixels (the viewBox), which on a sheet reaches past the picture
+  // to the sheet's edges.
   std::string sw, sh;
-  if (page.widthMm > 0 && page.heightMm > 0) {
+  float vx = 0, vy = 0, vw = static_cast<float>(scene.width), vh = static_cast<float>(scene.height);
+  if (page.onSheet()) {
+    const double pxPerMm = scene.width / page.widthMm;
+    sw = num(static_cast<float>(page.sheetWidthMm)) + "mm";
+    sh = num(static_cast<float>(page.sheetHeightMm)) + "mm";
+    vx = static_cast<float>(-page.offsetXMm * pxPerMm);
+    vy = static_cast<float>(-page.offsetYMm * pxPerMm);
+    vw = static_cast<float>(page.sheetWidthMm * pxPerMm);
+    vh = static_cast<float>(page.sheetHeightMm * pxPerMm);
+  } else if (page.widthMm > 0 && page.heightMm > 0) {
     sw = num(static_cast<float>(page.widthMm)) + "mm";
     sh = num(static_cast<float>(page.heightMm)) + "mm";
   } else {
     sw = std::to_string(page.widthPx > 0 ? page.widthPx : scene.width);
     sh = std::to_string(page.heightPx > 0 ? page.heightPx : scene.height);
   }
-  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + sw + "\" height=\"" + sh + "\" viewBox=\"0 0 " +
-         std::to_string(scene.width) + " " + std::to_string(scene.height) + "\">\n";
-  out += "<rect id=\"paper\" width=\"100%\" height=\"100%\" fill=\"" + colour(params.paper) + "\"/>\n";
-  out += "<g id=\"hatching\" fill=\"none\" stroke=\"" + ink + "\" stroke-linecap=\"butt\" stroke-linejoin=\"round\">\n";
-  for (const Polyline& pl : scene.hatching) {
-    out += "<polyline stroke-width=\"" + num(pl.width) + "\" points=\"";
-    for (size_t i = 0; i < pl.points.size(); ++i) {
-      if (i) out += ' ';
-      out += num(pl.points[i].x);
-      out += ',';
-      out += num(pl.points[i].y);
-    }
-    out += "\"/>\n";
-  }
-  out += "</g>\n<g id=\"dots\" fill=\"" + ink + "\">\n";
-  for (const cv::Vec3f& c : scene.dots)
-    out += "<circle cx=\"" + num(c[0]) + "\" cy=\"" + num(c[1]) + "\" r=\"" + num(c[2]) + "\"/>\n";
-  // Pen-drawn dots: strokes with round caps (a single point is one touch of the pen).
-  for (const Polyline& pl : scene.dotStrokes) {
-    out += "<path fill=\"none\" stroke=\"" + ink + "\" stroke-linecap=\"round\" stroke-linejoin=\"round\" stroke-width=\"" +
-           num(pl.width) + "\" d=\"M";
-    for (size_t i = 0; i < pl.points.size(); ++i) {
-      if (i) out += ' ';
-      out += num(pl.points[i].x);
-      out += ',';
-      out += num(pl.points[i].y);
-    }
-    if (pl.points.size() == 1) out += " h0";  // a zero-length segment: the caps draw it
-    out += "\"/>\n";
-  }
-  out += "</g>\n<g id=\"lines\" fill=\"" + ink + "\" fill-rule=\"evenodd\">\n";
-  if (!scene.lineLoops.empty()) {
-    out += "<path d=\"";
-    for (const auto& loop : scene.lineLoops) {
-      for (size_t i = 0; i < loop.size(); ++i) {
-        out += i ? " L" : "M";
-        out += num(loop[i].x);
+  out += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" "
+         "width=\"" + sw + "\" height=\"" + sh + "\" viewBox=\"" + num(vx) + " " + num(vy) + " " + num(vw) + " " + num(vh) + "\">\n";
+  // Each group an Inkscape layer, labelled in pen order (AxiDraw's layer plotting and
+  // vpype read the labels).
+  auto layer = [](const char* id, const char* label, const std::string& attributes) {
+    return std::string("<g id=\"") + id + "\" inkscape:groupmode=\"layer\" inkscape:label=\"" + label + "\"" +
+           (attributes.empty() ? "" : " " + attributes) + ">\n";
+  };
+  if (layers.paper && !params.paperNone)
+    out += layer("paper", "0-paper", "") + "<rect x=\"" + num(vx) + "\" y=\"" + num(vy) + "\" width=\"" + num(vw) +
+           "\" height=\"" + num(vh) + "\" fill=\"" + colour(params.paper) + "\"/>\n</g>\n";
+  if (layers.dots) {
+    out += layer("dots", "1-dots", "fill=\"" + ink + "\"");
+    for (const cv::Vec3f& c : scene.dots)
+      out += "<circle cx=\"" + num(c[0]) + "\" cy=\"" + num(c[1]) + "\" r=\"" + num(c[2]) + "\"/>\n";
+    // Pen-drawn dots: strokes with round caps (a single point is one touch of the pen).
+    for (const Polyline& pl : scene.dotStrokes) {
+      out += "<path fill=\"none\" stroke=\"" + ink + "\" stroke-linecap=\"round\" stroke-linejoin=\"round\" stroke-width=\"" +
+             num(pl.width) + "\" d=\"M";
+      for (size_t i = 0; i < pl.points.size(); ++i) {
+        if (i) out += ' ';
+        out += num(pl.points[i].x);
         out += ',';
-        out += num(loop[i].y);
+        out += num(pl.points[i].y);
       }
-      out += " Z ";
+      if (pl.points.size() == 1) out += " h0";  // a zero-length segment: the caps draw it
+      out += "\"/>\n";
     }
-    out += "\"/>\n";
+    out += "</g>\n";
   }
-  out += "</g>\n</svg>\n";
+  if (layers.hatching) {
+    out += layer("hatching", "2-hatching", "fill=\"none\" stroke=\"" + ink + "\" stroke-linecap=\"butt\" stroke-linejoin=\"round\"");
+    for (const Polyline& pl : scene.hatching) {
+      out += "<polyline stroke-width=\"" + num(pl.width) + "\" points=\"";
+      for (size_t i = 0; i < pl.points.size(); ++i) {
+        if (i) out += ' ';
+        out += num(pl.points[i].x);
+        out += ',';
+        out += num(pl.points[i].y);
+      }
+      out += "\"/>\n";
+    }
+    out += "</g>\n";
+  }
+  if (layers.lines) {
+    out += layer("lines", "3-lines", "fill=\"" + ink + "\" fill-rule=\"evenodd\"");
+    if (!scene.lineLoops.empty()) {
+      out += "<path d=\"";
+      for (const auto& loop : scene.lineLoops) {
+        for (size_t i = 0; i < loop.size(); ++i) {
+          out += i ? " L" : "M";
+          out += num(loop[i].x);
+          out += ',';
+          out += num(loop[i].y);
+        }
+        out += " Z ";
+      }
+      out += "\"/>\n";
+    }
+    out += "</g>\n";
+  }
+  out += "</svg>\n";
   return out;
 }
 

@@ -10,8 +10,10 @@
 //    nearly one width h = d (1 - sqrt b) (§6.2);
 //  - feature lines: the outlines of the line map at half its ink, traced by marching
 //    squares (sub-pixel, so not a staircase), filled even-odd, on top (§3).
-// Each kind in its own group (<g id="dots">, "hatching", "lines"), so that a plotter can
-// give each its own pen; the viewBox is in input pixels.
+// Each kind in its own Inkscape layer (<g id="dots" inkscape:groupmode="layer"
+// inkscape:label="1-dots">, then "2-hatching", "3-lines": the labels give the pen order),
+// so that a plotter can give each its own pen, and the paper in a layer of its own
+// ("0-paper") that can be left out; the viewBox is in input pixels.
 #include <opencv2/core.hpp>
 
 #include <array>
@@ -61,7 +63,16 @@ struct Scene {
 // CSS pixels (SVG) or at 96 per inch (PDF).
 struct Page {
   int widthPx = 0, heightPx = 0;     // the output size in pixels (the scene's, scaled)
-  double widthMm = 0, heightMm = 0;  // a print size, or 0
+  double widthMm = 0, heightMm = 0;  // the picture's print size, or 0
+  // A sheet the picture sits on (--page), mm: its size, and the picture's top-left corner
+  // on it. Zero: the sheet is the picture.
+  double sheetWidthMm = 0, sheetHeightMm = 0, offsetXMm = 0, offsetYMm = 0;
+  bool onSheet() const { return sheetWidthMm > 0 && sheetHeightMm > 0 && widthMm > 0; }
+};
+
+// Which layers a vector output holds (--layers; the paper also leaves with --paper none).
+struct Layers {
+  bool paper = true, dots = true, hatching = true, lines = true;
 };
 
 // The level set f = level of a CV_32FC1 field by marching squares over its pixel centres
@@ -76,6 +87,6 @@ SceneInputs sceneInputs(const Pipeline& pipeline, const PipelineParams& params);
 
 // The scene as an SVG document in the ink and paper colours of `params`; the viewBox is
 // the scene's pixels, the size the page's (default: the scene's size in px).
-std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& page = {});
+std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& page = {}, const Layers& layers = {});
 
 }  // namespace hedcut::vector

@@ -128,6 +128,26 @@ check "--plot-order reports the pen-up travel" grep -q "pen-up travel, in all" "
 check "--plot-order never lengthens the travel" awk '/pen-up travel/ { n++; b = $(NF-4); a = $(NF-1); if (/in all/) { b = $(NF-6); a = $(NF-3) } if (a + 0 > b + 0) bad = 1 } END { exit !(n == 4 && !bad) }' "$OUT/plot.err"
 check "--dot-style spiral draws dots as pen strokes, not circles" bash -c "grep -q 'stroke-linecap=\"round\"' '$OUT/plot.svg' && ! grep -q '<circle' '$OUT/plot.svg'"
 check "the plot's SVG has the same groups" bash -c "grep -q '<g id=\"dots\"' '$OUT/plot.svg' && grep -q '<g id=\"hatching\"' '$OUT/plot.svg' && grep -q '<g id=\"lines\"' '$OUT/plot.svg'"
+# For a plotter: on an A4 page with a 0.3 mm pen, the SVG parses, its groups are Inkscape
+# layers labelled in pen order, it has no paper rectangle (the pen draws on the paper),
+# and the picture sits inside the page's 10 mm margins.
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/a4.svg" --page A4 --pen-width 0.3mm --plot-order --loglevel warning
+check "--page A4 --pen-width 0.3mm --plot-order: labelled layers, no paper, the picture inside the margins" python3 - "$OUT/a4.svg" <<'PY'
+import sys, xml.etree.ElementTree as ET
+S, I = "{http://www.w3.org/2000/svg}", "{http://www.inkscape.org/namespaces/inkscape}"
+root = ET.parse(sys.argv[1]).getroot()
+assert root.get("width") == "210mm" and root.get("height") == "297mm", (root.get("width"), root.get("height"))
+layers = [(g.get(I + "groupmode"), g.get(I + "label")) for g in root.findall(S + "g")]
+assert layers == [("layer", "1-dots"), ("layer", "2-hatching"), ("layer", "3-lines")], layers
+assert not list(root.iter(S + "rect")), "a paper rectangle"
+x, y, w, h = map(float, root.get("viewBox").split())
+mm = w / 210.0  # viewBox units a millimetre
+assert abs(-x / mm - 10.0) < 0.05 and -y / mm > 10.0, (x / mm, y / mm)
+PY
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/layers.svg" --layers dots,lines --loglevel warning
+check "--layers dots,lines writes those layers alone" bash -c "grep -q 'inkscape:label=\"1-dots\"' '$OUT/layers.svg' && grep -q 'inkscape:label=\"3-lines\"' '$OUT/layers.svg' && ! grep -q 'hatching\|<rect' '$OUT/layers.svg'"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/clear.png" --paper none --loglevel warning
+check "--paper none: an RGBA PNG (colour type 6)" python3 -c "import sys; d = open('$OUT/clear.png', 'rb').read(26); sys.exit(0 if d[25] == 6 else 1)"
 # Output size: a raster drawn at the size asked.
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/big.png" --width 1353 --loglevel warning
 check "--width 1353 gives 1353 x 900" test "$(pngsize "$OUT/big.png")" = "1353 900"

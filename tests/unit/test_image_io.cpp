@@ -97,6 +97,18 @@ TEST(ImageIo, OutputColoursMixInkAndPaper) {
   EXPECT_EQ(c.at<cv::Vec3b>(0, 0), cv::Vec3b(68, 42, 31));     // BGR
   EXPECT_EQ(c.at<cv::Vec3b>(0, 2), cv::Vec3b(215, 236, 245));
   EXPECT_EQ(c.at<cv::Vec3b>(0, 1), cv::Vec3b(142, 139, 138));  // half way, rounded
+  // No paper: the ink's colour everywhere, its cover as the alpha.
+  const cv::Mat a = hedcut::io::toOutput(f, hedcut::PipelineParams{.ink = {31, 42, 68}, .paperNone = true});
+  ASSERT_EQ(a.type(), CV_8UC4);
+  EXPECT_EQ(a.at<cv::Vec4b>(0, 0), cv::Vec4b(68, 42, 31, 255));
+  EXPECT_EQ(a.at<cv::Vec4b>(0, 1), cv::Vec4b(68, 42, 31, 128));
+  EXPECT_EQ(a.at<cv::Vec4b>(0, 2), cv::Vec4b(68, 42, 31, 0));
+  // It encodes as an RGBA PNG that reads back with its alpha, and a JPEG refuses it.
+  const std::vector<uchar> png = hedcut::io::encodeImage("t.png", a);
+  const cv::Mat back = cv::imdecode(png, cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(back.type(), CV_8UC4);
+  EXPECT_EQ(cv::norm(back, a, cv::NORM_INF), 0.0);
+  EXPECT_THROW(hedcut::io::encodeImage("t.jpg", a), hedcut::PathError);
 }
 
 namespace {

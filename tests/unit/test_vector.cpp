@@ -37,13 +37,19 @@ TEST(VectorSvg, WritesTheGroupsInOrder) {
   hedcut::PipelineParams p;
   p.ink = {0x12, 0x34, 0x56};
   const std::string svg = hedcut::vector::toSvg(s, p);
-  const size_t hatching = svg.find("<g id=\"hatching\""), dots = svg.find("<g id=\"dots\""),
-               lines = svg.find("<g id=\"lines\"");
+  // Inkscape layers, labelled in pen order, the paper first in a layer of its own.
+  const size_t paper = svg.find("<g id=\"paper\" inkscape:groupmode=\"layer\" inkscape:label=\"0-paper\""),
+               dots = svg.find("<g id=\"dots\" inkscape:groupmode=\"layer\" inkscape:label=\"1-dots\""),
+               hatching = svg.find("<g id=\"hatching\" inkscape:groupmode=\"layer\" inkscape:label=\"2-hatching\""),
+               lines = svg.find("<g id=\"lines\" inkscape:groupmode=\"layer\" inkscape:label=\"3-lines\"");
+  ASSERT_NE(paper, std::string::npos);
   ASSERT_NE(hatching, std::string::npos);
   ASSERT_NE(dots, std::string::npos);
   ASSERT_NE(lines, std::string::npos);
-  EXPECT_LT(hatching, dots);
-  EXPECT_LT(dots, lines);  // the feature lines on top
+  EXPECT_NE(svg.find("xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\""), std::string::npos);
+  EXPECT_LT(paper, dots);
+  EXPECT_LT(dots, hatching);
+  EXPECT_LT(hatching, lines);  // the feature lines on top
   EXPECT_NE(svg.find("viewBox=\"0 0 20 10\""), std::string::npos);
   EXPECT_NE(svg.find("<circle cx=\"11\" cy=\"5\" r=\"2\"/>"), std::string::npos);
   EXPECT_NE(svg.find("stroke-width=\"1.25\" points=\"0,1 20,1\""), std::string::npos);
@@ -51,6 +57,30 @@ TEST(VectorSvg, WritesTheGroupsInOrder) {
   size_t circles = 0;
   for (size_t at = svg.find("<circle"); at != std::string::npos; at = svg.find("<circle", at + 1)) ++circles;
   EXPECT_EQ(circles, 2u);
+}
+
+// The paper leaves with --paper none or the layers' choice, and any layer can be left
+// out; on a sheet the viewBox reaches the sheet's edges around the picture.
+TEST(VectorSvg, LayersAndSheet) {
+  hedcut::vector::Scene s;
+  s.width = 20;
+  s.height = 10;
+  s.dots = {{5.0f, 5.0f, 1.5f}};
+  s.hatching = {{{{0.0f, 1.0f}, {20.0f, 1.0f}}, 1.25f}};
+  hedcut::PipelineParams p;
+  p.paperNone = true;
+  EXPECT_EQ(hedcut::vector::toSvg(s, p).find("<rect"), std::string::npos);
+  p.paperNone = false;
+  const std::string some = hedcut::vector::toSvg(s, p, {}, {.paper = false, .dots = true, .hatching = false, .lines = true});
+  EXPECT_EQ(some.find("<rect"), std::string::npos);
+  EXPECT_EQ(some.find("id=\"hatching\""), std::string::npos);
+  EXPECT_EQ(some.find("<polyline"), std::string::npos);
+  EXPECT_NE(some.find("<circle"), std::string::npos);
+  // A 100 x 50 mm picture on a 200 x 100 mm sheet, its corner at (50, 25) mm: 5 mm a pixel.
+  hedcut::vector::Page sheet{20, 10, 100, 50, 200, 100, 50, 25};
+  const std::string on = hedcut::vector::toSvg(s, p, sheet);
+  EXPECT_NE(on.find("width=\"200mm\" height=\"100mm\" viewBox=\"-10 -5 40 20\""), std::string::npos) << on.substr(0, 300);
+  EXPECT_NE(on.find("<rect x=\"-10\" y=\"-5\" width=\"40\" height=\"20\""), std::string::npos);
 }
 
 // --- pen-plotter order and pens (vector/plot.h) ------------------------------------------
@@ -190,6 +220,42 @@ TEST(OutputSize, ResolvesPixelsAndPages) {
   EXPECT_EQ(r.width, 1200);
   EXPECT_NEAR(still::penWidthInputPx(OutputSizeOptions{.printSize = "4in", .penWidth = "0.254mm"}, r, 400), 1.0, 1e-4);
   EXPECT_NEAR(still::penWidthInputPx(OutputSizeOptions{.penWidth = "3"}, r, 400), 1.0, 1e-6);  // output px
+}
+
+// A page: the picture centred inside the margins, its aspect kept; turned with landscape;
+// a print size is the picture's own and must fit.
+TEST(OutputSize, PagesCentreThePicture) {
+  using still::OutputSizeOptions;
+  auto r = still::resolveOutputSize(400, 300, OutputSizeOptions{.page = "A4"}, true);
+  EXPECT_DOUBLE_EQ(r.sheetWidthMm, 210.0);
+  EXPECT_DOUBLE_EQ(r.sheetHeightMm, 297.0);
+  EXPECT_DOUBLE_EQ(r.widthMm, 190.0);  // 10 mm margins, the width limits
+  EXPECT_DOUBLE_EQ(r.heightMm, 142.5);
+  EXPECT_DOUBLE_EQ(r.offsetXMm, 10.0);
+  EXPECT_DOUBLE_EQ(r.offsetYMm, (297.0 - 142.5) / 2);
+  r = still::resolveOutputSize(300, 400, OutputSizeOptions{.page = "a4", .margin = "2cm", .landscape = true}, true);
+  EXPECT_DOUBLE_EQ(r.sheetWidthMm, 297.0);
+  EXPECT_DOUBLE_EQ(r.heightMm, 170.0);  // 210 - 40, the height limits
+  EXPECT_DOUBLE_EQ(r.widthMm, 127.5);
+  EXPECT_DOUBLE_EQ(r.offsetYMm, 20.0);
+  r = still::resolveOutputSize(400, 300, OutputSizeOptions{.printSize = "10cm", .page = "8.5x11in"}, true);
+  EXPECT_DOUBLE_EQ(r.widthMm, 100.0);
+  EXPECT_NEAR(r.sheetWidthMm, 215.9, 1e-9);
+  EXPECT_NEAR(r.offsetXMm, (215.9 - 100.0) / 2, 1e-9);
+  auto refused = [](const OutputSizeOptions& o, bool vector = true) {
+    try {
+      still::resolveOutputSize(400, 300, o, vector);
+    } catch (const still::OutputSizeError& e) {
+      return e.field;
+    }
+    return std::string("none");
+  };
+  EXPECT_EQ(refused({.page = "B9"}), "size.page");
+  EXPECT_EQ(refused({.page = "A4"}, false), "size.page");  // a raster
+  EXPECT_EQ(refused({.margin = "1cm"}), "size.margin");     // no page
+  EXPECT_EQ(refused({.landscape = true}), "size.landscape");
+  EXPECT_EQ(refused({.page = "A5", .margin = "80mm"}), "size.margin");
+  EXPECT_EQ(refused({.printSize = "20cm", .page = "A5"}), "size.printSize");  // does not fit
 }
 
 TEST(OutputSize, BadSizesNameTheirField) {
