@@ -28,9 +28,16 @@ namespace fs = std::filesystem;
 
 bool isStill(const std::string& in) { return in == "-" || io::isStillImagePath(in); }
 
-// The pen-up travel the plotter's ordering saved, in output pixels, and in centimetres on
-// paper when a print size is given.
-void reportTravel(const std::vector<vector::TravelReport>& travel, const still::ResolvedSize& size, int inW) {
+// Each pen-down is taken to cost this long besides its moves: the pen lifted and lowered
+// (a plotter's servo; --pen-speed's estimate says it).
+constexpr double kPenLiftSeconds = 0.25;
+
+// What the plotter's ordering saved: each group's pen-up travel, then the plot's
+// pen-downs, pen-down length and pen-up travel before and after the joins and the order,
+// in output pixels, or in centimetres on paper when a print size is given; with a pen
+// speed (mm/s), the plot's time.
+void reportPlot(const still::PlotReport& plot, const still::ResolvedSize& size, int inW, double penSpeed) {
+  const auto& travel = plot.travel;
   if (travel.empty() || logLevel() < LogLevel::Info) return;
   auto length = [&](double inputPx) {
     char buf[64];
@@ -47,6 +54,24 @@ void reportTravel(const std::vector<vector::TravelReport>& travel, const still::
   }
   std::fprintf(stderr, "  pen-up travel, in all:         %12s -> %s (%.1f %% less)\n", length(before).c_str(),
                length(after).c_str(), before > 0 ? 100.0 * (1.0 - after / before) : 0.0);
+  const vector::PenStats &b = plot.before, &a = plot.after;
+  std::fprintf(stderr, "  plot: %zu pen-downs -> %zu (strokes joined where they meet), drawn %s -> %s, moved %s -> %s\n",
+               b.penDowns, a.penDowns, length(b.downLength).c_str(), length(a.downLength).c_str(),
+               length(b.upTravel).c_str(), length(a.upTravel).c_str());
+  if (penSpeed > 0 && size.widthMm > 0) {
+    const double mmPerPx = size.widthMm / inW;
+    auto seconds = [&](const vector::PenStats& s) {
+      return (s.downLength + s.upTravel) * mmPerPx / penSpeed + static_cast<double>(s.penDowns) * kPenLiftSeconds;
+    };
+    auto hours = [](double s) {
+      char buf[32];
+      const long t = std::lround(s);
+      std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+      return std::string(buf);
+    };
+    std::fprintf(stderr, "  plot time at %g mm/s (and %.2f s a pen-down): %s -> %s\n", penSpeed, kPenLiftSeconds,
+                 hours(seconds(b)).c_str(), hours(seconds(a)).c_str());
+  }
 }
 
 // A clip's closing lines: the count and rate, then with --timings each pass, the threads'
@@ -193,6 +218,9 @@ int checkOptions(const std::vector<BoundOption>& bound, const RunOptions& o, con
   for (const auto& b : bound)
     if (b.applies == kVector && b.option->count() > 0 && !anyVector)
       return fail(b.option->get_name(false, false), "applies to SVG and PDF output only", 2);
+  if (o.penSpeed > 0 && o.size.printSize.empty() && o.size.page.empty())
+    return fail("--pen-speed", "needs a print size or a page (--print-size, --page): the plot's length in mm", 2);
+  if (o.penSpeed > 0 && !o.plotOrder) return fail("--pen-speed", "is read with --plot-order, which counts the plot", 2);
   if (!o.layers.empty() && !layersNamed(o.layers))
     return fail("--layers", "'" + o.layers + "' is not a comma list of paper, dots, hatching and lines", 2);
   if ((o.dotStyle == "spiral" || o.dotStyle == "hatch") && o.size.penWidth.empty())
@@ -357,9 +385,10 @@ int Conversion::runVideo(const std::string& in, const std::string& out) {
   std::function<void(const Pipeline&, const job::VideoJobProgress&)> onFrame;
   if (vectorFrames)
     onFrame = [&](const Pipeline& pl, const job::VideoJobProgress& p) {
-      const auto travel = still::writeVector(pl, clipParams, io::sequenceFrame(out, static_cast<long long>(p.done)),
+      const auto plot = still::writeVector(pl, clipParams, io::sequenceFrame(out, static_cast<long long>(p.done)),
                                              info.width, info.height, o_.size, shapes);
-      if (p.done == 1) reportTravel(travel, still::resolveOutputSize(info.width, info.height, o_.size, true), info.width);
+      if (p.done == 1)
+        reportPlot(plot, still::resolveOutputSize(info.width, info.height, o_.size, true), info.width, o_.penSpeed);
     };
   const auto r = job::runVideoJob(job, clipParams, reader, stopRequested(), cb, onFrame);
   if (!job.quiet && tty && lastReport > -1e9) std::fprintf(stderr, "\r%60s\r", "");
@@ -469,7 +498,7 @@ int Conversion::runStill(const std::string& in, const std::string& out) {
     return fail(name, e.what(), e.usage ? 2 : 1);
   }
   clearProgress();
-  reportTravel(r.travel, r.size, bgr.cols);
+  reportPlot(r.plot, r.size, bgr.cols, o_.penSpeed);
   if (o_.timings) {
     double total = 0.0;
     for (const auto& t : r.passTimes) {

@@ -35,6 +35,7 @@ struct RunOptions {
   bool plotOrder = false;
   std::string dotStyle = "circle";
   std::string layers;  // --layers; empty: the job's default
+  double penSpeed = 0.0;  // --pen-speed, mm/s; 0: no plot-time estimate
 };
 
 // "dots,lines" as the layers it names; nullopt when a name is not a layer or none is given.
@@ -244,6 +245,13 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
       }),
       plainRow<O>("size.landscape", kVector, [](auto& o) -> auto& { return o.size.landscape; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--landscape", v, "SVG/PDF: the page turned, its long side across");
+      }),
+      plainRow<O>(kVector, [](auto& o) -> auto& { return o.penSpeed; }, [](CLI::App& app, auto& v) {
+        return app.add_option("--pen-speed", v,
+                     "SVG/PDF with --plot-order and a print size or page: the plotter's speed in mm/s, for an estimate of "
+                     "the plot's time before and after the order (pen-up moves at the same speed, each pen-down 0.25 s "
+                     "more for the lift)")
+          ->check(finite())->check(CLI::Range(0.1, 10000.0));
       }),
       plainRow<O>(kVector, [](auto& o) -> auto& { return o.layers; }, [](CLI::App& app, auto& v) {
         return app.add_option("--layers", v,

@@ -21,22 +21,29 @@
 
 namespace hedcut::still {
 
-std::vector<vector::TravelReport> writeVector(const Pipeline& pipeline, const PipelineParams& params,
-                                              const std::string& path, int inW, int inH,
-                                              const OutputSizeOptions& size, const VectorOptions& options) {
+PlotReport writeVector(const Pipeline& pipeline, const PipelineParams& params, const std::string& path, int inW, int inH,
+                       const OutputSizeOptions& size, const VectorOptions& options) {
   const ResolvedSize r = resolveOutputSize(inW, inH, size, true);
   auto scene = vector::extractScene(vector::sceneInputs(pipeline, params), params);
   const float penPx = penWidthInputPx(size, r, inW);
   vector::applyPen(scene, options.dotStyle, penPx);
-  std::vector<vector::TravelReport> travel;
-  if (options.plotOrder) travel = vector::orderForPlotter(scene);
+  PlotReport plot;
+  if (options.plotOrder) {
+    plot.before = vector::penStats(scene);
+    const float tolerance = penPx > 0 ? penPx : 0.5f;
+    vector::mergeStrokes(scene.hatching, tolerance);
+    vector::mergeStrokes(scene.dotStrokes, tolerance);
+    plot.travel = vector::orderForPlotter(scene);
+    vector::reloop(scene);
+    plot.after = vector::penStats(scene);
+  }
   const vector::Page page{r.width, r.height, r.widthMm, r.heightMm, r.sheetWidthMm, r.sheetHeightMm, r.offsetXMm, r.offsetYMm};
   vector::Layers layers = options.layers.value_or(vector::Layers{});
   if (!options.layers && penPx > 0) layers.paper = false;
   const std::string doc = io::lowerExtension(path) == ".pdf" ? vector::toPdf(scene, params, page, layers)
                                                             : vector::toSvg(scene, params, page, layers);
   io::writeBytesAtomic(path, doc.data(), doc.size());
-  return travel;
+  return plot;
 }
 
 StillJobResult convertStill(const StillJobOptions& o, const PipelineParams& params, const cv::Mat& bgr,
@@ -156,7 +163,7 @@ StillJobResult convertStill(const StillJobOptions& o, const PipelineParams& para
   }
   if (vector) {
     // The primitives as shapes, from the grid and tone the raster was drawn from.
-    result.travel = writeVector(pipeline, params, o.output, bgr.cols, bgr.rows, o.size, o.vector);
+    result.plot = writeVector(pipeline, params, o.output, bgr.cols, bgr.rows, o.size, o.vector);
   } else if (o.output == "-") {
     const std::vector<uchar> png = io::encodeImage("-", picture);
     if (std::fwrite(png.data(), 1, png.size(), stdout) != png.size() || std::fflush(stdout) != 0)

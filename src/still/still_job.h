@@ -73,11 +73,19 @@ struct StillJobCallbacks {
   std::function<void(const StillJobProgress&)> progress;
 };
 
+// What vector.plotOrder did: each group's pen-up travel before and after its order, and
+// the plot's cost (pen-downs, pen-down length, pen-up travel; scene pixels) as the pen
+// would draw it before the strokes were joined and ordered, and after.
+struct PlotReport {
+  std::vector<vector::TravelReport> travel;  // empty: not ordered
+  vector::PenStats before, after;
+};
+
 struct StillJobResult {
   ResolvedSize size;                         // the output's
   bool tiled = false;
   std::vector<gpu::PassTime> passTimes;      // options.timings
-  std::vector<vector::TravelReport> travel;  // a vector output with vector.plotOrder
+  PlotReport plot;                           // a vector output with vector.plotOrder
 };
 
 // Draws `bgr` (8-bit BGR, as io::loadImage gives it) with `params` on `context` and
@@ -91,9 +99,10 @@ StillJobResult convertStill(const StillJobOptions& options, const PipelineParams
 
 // The hedcut `pipeline` has just drawn (of an inW x inH input), as shapes into `path`
 // (.svg or .pdf), dots drawn by the pen if `size` gives one, written whole or not at all.
-// Returns the pen-up travel before and after ordering, with vector.plotOrder.
-std::vector<vector::TravelReport> writeVector(const Pipeline& pipeline, const PipelineParams& params,
-                                              const std::string& path, int inW, int inH,
-                                              const OutputSizeOptions& size, const VectorOptions& vector);
+// With vector.plotOrder the strokes are joined where their ends meet within the pen's
+// width (0.5 px without a pen), each group ordered, and closed strokes started where the
+// pen arrives (vector/plot.h); the report says what that saved.
+PlotReport writeVector(const Pipeline& pipeline, const PipelineParams& params, const std::string& path, int inW, int inH,
+                       const OutputSizeOptions& size, const VectorOptions& vector);
 
 }  // namespace hedcut::still

@@ -390,4 +390,105 @@ std::vector<TravelReport> orderForPlotter(Scene& scene) {
   return out;
 }
 
+namespace {
+
+double strokeLength(const std::vector<cv::Point2f>& p, bool closed) {
+  double l = 0.0;
+  for (size_t i = 1; i < p.size(); ++i) l += dist(p[i - 1], p[i]);
+  if (closed && p.size() > 2) l += dist(p.back(), p.front());
+  return l;
+}
+
+bool isClosed(const std::vector<cv::Point2f>& p) { return p.size() > 2 && dist(p.front(), p.back()) < 1e-3f; }
+
+// Rotates closed `p` (its last point repeating its first when `repeated`) to begin at its
+// point nearest `from`.
+void startNearest(std::vector<cv::Point2f>& p, cv::Point2f from, bool repeated) {
+  const size_t n = repeated ? p.size() - 1 : p.size();
+  if (n < 2) return;
+  size_t best = 0;
+  float bestD = dist(p[0], from);
+  for (size_t i = 1; i < n; ++i)
+    if (const float d = dist(p[i], from); d < bestD) bestD = d, best = i;
+  if (best == 0) return;
+  if (repeated) p.pop_back();
+  std::rotate(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(best), p.end());
+  if (repeated) p.push_back(p.front());
+}
+
+}  // namespace
+
+size_t mergeStrokes(std::vector<Polyline>& strokes, float tolerance) {
+  if (strokes.size() < 2 || !(tolerance > 0.0f)) return 0;
+  std::vector<Ends> e = endsOf(strokes);
+  const Grid grid(e, std::max(tolerance, 1e-3f));
+  std::vector<char> used(strokes.size(), 0);
+  // The nearest stroke not yet used, of `width`, with an end within the tolerance of p:
+  // its index and whether its end (rather than its start) is the near one; -1: none.
+  auto nearest = [&](cv::Point2f p, float width, size_t self, bool& atEnd) {
+    int best = -1;
+    float bestD = tolerance;
+    for (int r = 0; r <= 1; ++r)
+      grid.ring(p, r, [&](int id) {
+        if (used[static_cast<size_t>(id)] || static_cast<size_t>(id) == self) return;
+        if (std::abs(strokes[static_cast<size_t>(id)].width - width) > 1e-4f) return;
+        for (const bool end : {false, true}) {
+          const float d = dist(p, end ? e[static_cast<size_t>(id)].end : e[static_cast<size_t>(id)].start);
+          if (d <= bestD && (best < 0 || d < bestD || id < best)) bestD = d, best = id, atEnd = end;
+        }
+      });
+    return best;
+  };
+  size_t joins = 0;
+  std::vector<Polyline> out;
+  for (size_t i = 0; i < strokes.size(); ++i) {
+    if (used[i]) continue;
+    used[i] = 1;
+    Polyline cur = std::move(strokes[i]);
+    // Forward from its end, then (reversed) from its start.
+    for (int side = 0; side < 2; ++side) {
+      for (;;) {
+        bool atEnd = false;
+        const int j = nearest(cur.points.back(), cur.width, i, atEnd);
+        if (j < 0) break;
+        used[static_cast<size_t>(j)] = 1;
+        std::vector<cv::Point2f>& add = strokes[static_cast<size_t>(j)].points;
+        if (atEnd) std::reverse(add.begin(), add.end());
+        cur.points.insert(cur.points.end(), add.begin(), add.end());
+        ++joins;
+      }
+      std::reverse(cur.points.begin(), cur.points.end());
+    }
+    out.push_back(std::move(cur));
+  }
+  strokes = std::move(out);
+  return joins;
+}
+
+void reloop(Scene& scene) {
+  for (std::vector<Polyline>* group : {&scene.hatching, &scene.dotStrokes}) {
+    cv::Point2f at(0.0f, 0.0f);  // each group's pen starts at the origin
+    for (Polyline& p : *group) {
+      if (isClosed(p.points)) startNearest(p.points, at, true);
+      if (!p.points.empty()) at = p.points.back();
+    }
+  }
+  cv::Point2f at(0.0f, 0.0f);
+  for (auto& loop : scene.lineLoops) {
+    if (loop.size() > 2) startNearest(loop, at, isClosed(loop));
+    if (!loop.empty()) at = loop.front();
+  }
+}
+
+PenStats penStats(const Scene& scene) {
+  PenStats s;
+  s.penDowns = scene.dots.size() + scene.dotStrokes.size() + scene.hatching.size() + scene.lineLoops.size();
+  for (const cv::Vec3f& d : scene.dots) s.downLength += 2.0 * static_cast<double>(kPi) * d[2];  // its outline
+  for (const auto* group : {&scene.dotStrokes, &scene.hatching})
+    for (const Polyline& p : *group) s.downLength += strokeLength(p.points, false);
+  for (const auto& loop : scene.lineLoops) s.downLength += strokeLength(loop, !isClosed(loop));
+  s.upTravel = penUpTravel(scene);
+  return s;
+}
+
 }  // namespace hedcut::vector

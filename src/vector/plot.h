@@ -38,4 +38,23 @@ double penUpTravel(const Scene& scene);
 // longer is not taken). Deterministic.
 std::vector<TravelReport> orderForPlotter(Scene& scene);
 
+// Joins strokes whose ends meet within `tolerance` px into one, as vpype's linemerge does:
+// a stroke's end to another's start, or to its end with that one reversed, for strokes of
+// one width only (a pen's), both ways from each stroke, until no two ends meet. Returns
+// the joins made. Deterministic.
+size_t mergeStrokes(std::vector<Polyline>& strokes, float tolerance);
+
+// Starts every closed stroke (its ends within 1e-3 px) and every feature-line loop at its
+// point nearest where the pen left the shape before it, in each group's order, as vpype's
+// reloop does: the same drawing, less pen-up travel.
+void reloop(Scene& scene);
+
+// What a plot of the scene costs, px: one pen-down a shape (a filled circle, a stroke, a
+// loop), the pen-down length drawn, and the pen-up travel (penUpTravel).
+struct PenStats {
+  size_t penDowns = 0;
+  double downLength = 0.0, upTravel = 0.0;
+};
+PenStats penStats(const Scene& scene);
+
 }  // namespace hedcut::vector

@@ -144,6 +144,14 @@ x, y, w, h = map(float, root.get("viewBox").split())
 mm = w / 210.0  # viewBox units a millimetre
 assert abs(-x / mm - 10.0) < 0.05 and -y / mm > 10.0, (x / mm, y / mm)
 PY
+# The pen's strokes joined where they meet: at least half the pen-downs gone on each
+# bundled still, and with a pen speed a plot time before and after.
+for still in chelsea coffee; do
+  "$HEDCUT" "$CLIPS/$still.png" -o "$OUT/joined-$still.svg" --page A4 --pen-width 0.3mm --plot-order --pen-speed 25 2>"$OUT/joined.err"
+  check "$still: --plot-order joins the strokes: half the pen-downs or fewer ($(grep -o '[0-9]* pen-downs -> [0-9]*' "$OUT/joined.err"))" \
+    awk '/^  plot: / { b = $2; a = $5; ok = (a > 0 && 2 * a <= b) } END { exit !ok }' "$OUT/joined.err"
+  check "$still: --pen-speed gives the plot time" grep -qE '^  plot time at 25 mm/s .*: [0-9]+:[0-9]{2}:[0-9]{2} -> [0-9]+:[0-9]{2}:[0-9]{2}$' "$OUT/joined.err"
+done
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/layers.svg" --layers dots,lines --loglevel warning
 check "--layers dots,lines writes those layers alone" bash -c "grep -q 'inkscape:label=\"1-dots\"' '$OUT/layers.svg' && grep -q 'inkscape:label=\"3-lines\"' '$OUT/layers.svg' && ! grep -q 'hatching\|<rect' '$OUT/layers.svg'"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/clear.png" --paper none --loglevel warning

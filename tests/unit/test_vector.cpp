@@ -155,6 +155,59 @@ TEST(VectorPlot, OrderKeepsEveryShapeAndReversesStrokes) {
   }
 }
 
+// Strokes of one width whose ends meet within the tolerance become one, the second
+// reversed where its end is the near one; other widths and farther ends stay apart, and
+// no point is lost.
+TEST(VectorPlot, MergeJoinsStrokesWhoseEndsMeet) {
+  using vector::Polyline;
+  std::vector<Polyline> s{
+      {{{0, 0}, {10, 0}}, 1.0f},
+      {{{20, 0}, {10.4f, 0.2f}}, 1.0f},  // its end meets the first's end: joined reversed
+      {{{20.5f, 0}, {30, 0}}, 1.0f},     // then its start meets that one's end
+      {{{30.2f, 0}, {40, 0}}, 2.0f},     // another width: apart
+      {{{0, 5}, {10, 5}}, 1.0f},         // 5 px away: apart
+  };
+  const size_t points = 10;
+  EXPECT_EQ(vector::mergeStrokes(s, 0.75f), 2u);
+  ASSERT_EQ(s.size(), 3u);
+  size_t total = 0;
+  for (const auto& p : s) total += p.points.size();
+  EXPECT_EQ(total, points);
+  const Polyline& joined = s[0];
+  ASSERT_EQ(joined.points.size(), 6u);
+  EXPECT_EQ(joined.points.front(), cv::Point2f(0, 0));
+  EXPECT_EQ(joined.points[2], cv::Point2f(10.4f, 0.2f));
+  EXPECT_EQ(joined.points.back(), cv::Point2f(30, 0));
+  EXPECT_FLOAT_EQ(s[1].width, 2.0f);
+  std::vector<Polyline> again = {{{{0, 0}, {10, 0}}, 1.0f}, {{{20, 0}, {10.4f, 0.2f}}, 1.0f}};
+  EXPECT_EQ(vector::mergeStrokes(again, 0.1f), 0u);  // beyond the tolerance
+}
+
+// A closed stroke and a line loop begin where the pen arrives; the counts add up.
+TEST(VectorPlot, ReloopStartsClosedShapesWhereThePenArrives) {
+  vector::Scene s;
+  s.width = s.height = 100;
+  s.dotStrokes = {{{{10, 10}, {20, 10}}, 1.0f},                                     // ends at (20, 10)
+                  {{{30, 30}, {40, 30}, {40, 40}, {30, 40}, {30, 30}}, 1.0f}};  // closed
+  s.lineLoops = {{{60, 60}, {70, 60}, {70, 70}, {60, 60}}};
+  const vector::PenStats before = vector::penStats(s);
+  EXPECT_EQ(before.penDowns, 3u);
+  vector::reloop(s);
+  const auto& ring = s.dotStrokes[1].points;
+  ASSERT_EQ(ring.size(), 5u);
+  EXPECT_EQ(ring.front(), cv::Point2f(30, 30));  // nearest (20, 10) already
+  EXPECT_EQ(ring.back(), ring.front());
+  vector::Scene t = s;
+  t.dotStrokes[0].points = {{10, 10}, {45, 45}};  // now (40, 40) is nearest
+  vector::reloop(t);
+  EXPECT_EQ(t.dotStrokes[1].points.front(), cv::Point2f(40, 40));
+  EXPECT_EQ(t.dotStrokes[1].points.back(), cv::Point2f(40, 40));
+  EXPECT_EQ(t.dotStrokes[1].points.size(), 5u);
+  const vector::PenStats after = vector::penStats(t);
+  EXPECT_EQ(after.penDowns, 3u);
+  EXPECT_NEAR(after.downLength, std::sqrt(2.0) * 35 + 40 + (10 + 10 + std::sqrt(200.0)), 1e-3);
+}
+
 // A pen of width w covers each dot's disc: the strokes drawn (cairo) ink the same area
 // as the filled circles within 15 % for every style, and a dot smaller than the pen is
 // one touch of it.
