@@ -67,6 +67,12 @@ for style in filled circle spiral hatch; do
   "$MK" "$T/$style-4x.png" "$T/$style-crop%04d.png" --width 240 --height 160 --x0 360 --y0 200 --frames 1 --dx 0 >/dev/null
   mv "$T/$style-crop0001.png" "$V/$style.png"
 done
+# A plot on an A4 sheet with a 0.3 mm pen (docs/vector.md, the plotter's workflow): the
+# whole sheet, its margins white, and a close-up of the joined strokes.
+"$H" clips/chelsea.png -o "$T/a4.svg" -y --quiet --page A4 --pen-width 0.3mm --plot-order
+rsvg-convert -w 300 -b white "$T/a4.svg" -o "$V/a4-sheet.png"
+sed -E 's/viewBox="[^"]*"/viewBox="150 100 80 50"/; s/width="210mm" height="297mm"/width="480" height="300"/' "$T/a4.svg" >"$T/a4-crop.svg"
+rsvg-convert -b white "$T/a4-crop.svg" -o "$V/a4-closeup.png"
 
 {
   echo "# Gallery"

@@ -478,7 +478,7 @@ std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& 
            (attributes.empty() ? "" : " " + attributes) + ">\n";
   };
   if (layers.paper && !params.paperNone)
-    out += layer("paper", "0-paper", "") + "<rect x=\"" + num(vx) + "\" y=\"" + num(vy) + "\" width=\"" + num(vw) +
+    out += layer("paper", "%paper", "") + "<rect x=\"" + num(vx) + "\" y=\"" + num(vy) + "\" width=\"" + num(vw) +
            "\" height=\"" + num(vh) + "\" fill=\"" + colour(params.paper) + "\"/>\n</g>\n";
   if (layers.dots) {
     out += layer("dots", "1-dots", "fill=\"" + ink + "\"");

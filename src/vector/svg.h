@@ -13,7 +13,8 @@
 // Each kind in its own Inkscape layer (<g id="dots" inkscape:groupmode="layer"
 // inkscape:label="1-dots">, then "2-hatching", "3-lines": the labels give the pen order),
 // so that a plotter can give each its own pen, and the paper in a layer of its own
-// ("0-paper") that can be left out; the viewBox is in input pixels.
+// ("%paper": AxiDraw plots no layer whose name begins with %) that can be left out; the
+// viewBox is in input pixels.
 #include <opencv2/core.hpp>
 
 #include <array>

@@ -38,7 +38,7 @@ TEST(VectorSvg, WritesTheGroupsInOrder) {
   p.ink = {0x12, 0x34, 0x56};
   const std::string svg = hedcut::vector::toSvg(s, p);
   // Inkscape layers, labelled in pen order, the paper first in a layer of its own.
-  const size_t paper = svg.find("<g id=\"paper\" inkscape:groupmode=\"layer\" inkscape:label=\"0-paper\""),
+  const size_t paper = svg.find("<g id=\"paper\" inkscape:groupmode=\"layer\" inkscape:label=\"%paper\""),
                dots = svg.find("<g id=\"dots\" inkscape:groupmode=\"layer\" inkscape:label=\"1-dots\""),
                hatching = svg.find("<g id=\"hatching\" inkscape:groupmode=\"layer\" inkscape:label=\"2-hatching\""),
                lines = svg.find("<g id=\"lines\" inkscape:groupmode=\"layer\" inkscape:label=\"3-lines\"");
