@@ -142,7 +142,7 @@ target_compile_options(hedcut_job PRIVATE ${HEDCUT_WARNINGS})
 # --- vector/: the hedcut as shapes (SVG, PDF through cairo), pen-plotter order; for this
 # build's programs, not installed (the library's API is rasters) ---
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-pdf)
-add_library(hedcut_vector STATIC src/vector/svg.cpp src/vector/draw.cpp src/vector/plot.cpp)
+add_library(hedcut_vector STATIC src/vector/svg.cpp src/vector/draw.cpp src/vector/plot.cpp src/vector/centreline.cpp)
 target_link_libraries(hedcut_vector PUBLIC hedcut_core PRIVATE PkgConfig::CAIRO)
 target_compile_options(hedcut_vector PRIVATE ${HEDCUT_WARNINGS})
 

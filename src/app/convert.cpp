@@ -282,7 +282,8 @@ still::VectorOptions Conversion::vectorOptions() const {
   return {o_.dotStyle == "spiral"  ? vector::DotStyle::Spiral
           : o_.dotStyle == "hatch" ? vector::DotStyle::Hatch
                                    : vector::DotStyle::Circle,
-          o_.plotOrder, o_.layers.empty() ? std::nullopt : layersNamed(o_.layers)};
+          o_.plotOrder, o_.layers.empty() ? std::nullopt : layersNamed(o_.layers),
+          o_.lineStyle.empty() ? std::nullopt : std::optional<bool>(o_.lineStyle == "centreline")};
 }
 
 int Conversion::run(const Job& job) {

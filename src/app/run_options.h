@@ -36,6 +36,7 @@ struct RunOptions {
   std::string dotStyle = "circle";
   std::string layers;  // --layers; empty: the job's default
   double penSpeed = 0.0;  // --pen-speed, mm/s; 0: no plot-time estimate
+  std::string lineStyle;  // --line-style; empty: the job's default
 };
 
 // "dots,lines" as the layers it names; nullopt when a name is not a layer or none is given.
@@ -252,6 +253,13 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
                      "the plot's time before and after the order (pen-up moves at the same speed, each pen-down 0.25 s "
                      "more for the lift)")
           ->check(finite())->check(CLI::Range(0.1, 10000.0));
+      }),
+      plainRow<O>(kVector, [](auto& o) -> auto& { return o.lineStyle; }, [](CLI::App& app, auto& v) {
+        return app.add_option("--line-style", v,
+                     "SVG/PDF: the feature lines as centreline strokes of their widths (what a pen draws; the default "
+                     "with --pen-width, where a wide line is several strokes of the pen) or as filled outlines (the "
+                     "default without)")
+          ->check(CLI::IsMember({"centreline", "outline"}));
       }),
       plainRow<O>(kVector, [](auto& o) -> auto& { return o.layers; }, [](CLI::App& app, auto& v) {
         return app.add_option("--layers", v,

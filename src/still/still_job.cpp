@@ -16,6 +16,7 @@
 #include "pipeline/debug_views.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/tiled.h"
+#include "vector/centreline.h"
 #include "vector/draw.h"
 #include "vector/svg.h"
 
@@ -24,8 +25,10 @@ namespace hedcut::still {
 PlotReport writeVector(const Pipeline& pipeline, const PipelineParams& params, const std::string& path, int inW, int inH,
                        const OutputSizeOptions& size, const VectorOptions& options) {
   const ResolvedSize r = resolveOutputSize(inW, inH, size, true);
-  auto scene = vector::extractScene(vector::sceneInputs(pipeline, params), params);
+  const vector::SceneInputs inputs = vector::sceneInputs(pipeline, params);
+  auto scene = vector::extractScene(inputs, params);
   const float penPx = penWidthInputPx(size, r, inW);
+  if (options.centrelines.value_or(penPx > 0)) vector::useCentrelines(scene, inputs.lines);
   vector::applyPen(scene, options.dotStyle, penPx);
   PlotReport plot;
   if (options.plotOrder) {
@@ -33,6 +36,7 @@ PlotReport writeVector(const Pipeline& pipeline, const PipelineParams& params, c
     const float tolerance = penPx > 0 ? penPx : 0.5f;
     vector::mergeStrokes(scene.hatching, tolerance);
     vector::mergeStrokes(scene.dotStrokes, tolerance);
+    vector::mergeStrokes(scene.lineStrokes, tolerance);
     plot.travel = vector::orderForPlotter(scene);
     vector::reloop(scene);
     plot.after = vector::penStats(scene);

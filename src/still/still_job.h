@@ -36,6 +36,9 @@ struct VectorOptions {
   // The layers written; unset: all of them, but for the paper when a pen draws (a pen
   // width given), since a plotter draws on the paper itself.
   std::optional<vector::Layers> layers;
+  // The feature lines as strokes along their centres (what a pen draws) or as filled
+  // outlines (for screen and print); unset: centrelines when a pen draws, else outlines.
+  std::optional<bool> centrelines;
 };
 
 struct StillJobOptions {

@@ -74,6 +74,12 @@ void drawScene(cairo_t* cr, const Scene& scene, Rgb ink, const Layers& layers = 
       cairo_close_path(cr);
     }
     cairo_fill(cr);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+    for (const Polyline& pl : scene.lineStrokes) {
+      cairo_set_line_width(cr, pl.width);
+      polyline(cr, pl);
+      cairo_stroke(cr);
+    }
   }
 }
 

@@ -308,12 +308,22 @@ void applyPen(Scene& scene, DotStyle style, float w) {
   }
   scene.dots.clear();
 
-  // Hatching: a run of width h becomes ceil(h / w) strokes of the pen side by side, their
-  // centres spread over the band the pen's centre may reach (h - w wide), so together
-  // they cover the run's width and no gap is wider than nothing (they overlap where
-  // h / w is not whole). A run narrower than the pen is one stroke of it.
+  scene.hatching = penStrokes(scene.hatching, w);
+  scene.lineStrokes = penStrokes(scene.lineStrokes, w);
+}
+
+// A run of width h becomes ceil(h / w) strokes of the pen side by side, their centres
+// spread over the band the pen's centre may reach (h - w wide), so together they cover
+// the run's width and no gap is wider than nothing (they overlap where h / w is not
+// whole). A run narrower than the pen is one stroke of it; a single point stays one
+// touch of the pen.
+std::vector<Polyline> penStrokes(const std::vector<Polyline>& runs, float w) {
   std::vector<Polyline> strokes;
-  for (const Polyline& run : scene.hatching) {
+  for (const Polyline& run : runs) {
+    if (run.points.size() == 1) {
+      strokes.push_back({run.points, w});
+      continue;
+    }
     const size_t m = run.points.size();
     if (m < 2) continue;
     const int n = std::max(1, static_cast<int>(std::ceil(run.width / w - 1e-3f)));
@@ -336,7 +346,7 @@ void applyPen(Scene& scene, DotStyle style, float w) {
       strokes.push_back(std::move(pl));
     }
   }
-  scene.hatching = std::move(strokes);
+  return strokes;
 }
 
 double penUpTravel(const Scene& scene) {
@@ -354,6 +364,7 @@ double penUpTravel(const Scene& scene) {
   std::vector<Ends> loops;
   for (const auto& l : scene.lineLoops) loops.push_back({l.front(), l.front()});
   add(loops);
+  add(endsOf(scene.lineStrokes));
   return t;
 }
 
@@ -380,11 +391,16 @@ std::vector<TravelReport> orderForPlotter(Scene& scene) {
     out.push_back(r);
   }
   {
-    TravelReport r{"lines", scene.lineLoops.size()};
+    TravelReport r{"lines", scene.lineLoops.size() + scene.lineStrokes.size()};
     std::vector<Ends> loops;
     for (const auto& l : scene.lineLoops) loops.push_back({l.front(), l.front()});
-    const auto tour = plan(loops, r.before, r.after);
+    double b1 = 0, a1 = 0, b2 = 0, a2 = 0;
+    const auto tour = plan(loops, b1, a1);
     reorder<std::vector<cv::Point2f>>(scene.lineLoops, tour, nullptr);
+    const auto tourStrokes = plan(endsOf(scene.lineStrokes), b2, a2);
+    reorder<Polyline>(scene.lineStrokes, tourStrokes, flipPolyline);
+    r.before = b1 + b2;
+    r.after = a1 + a2;
     out.push_back(r);
   }
   return out;
@@ -466,7 +482,7 @@ size_t mergeStrokes(std::vector<Polyline>& strokes, float tolerance) {
 }
 
 void reloop(Scene& scene) {
-  for (std::vector<Polyline>* group : {&scene.hatching, &scene.dotStrokes}) {
+  for (std::vector<Polyline>* group : {&scene.hatching, &scene.dotStrokes, &scene.lineStrokes}) {
     cv::Point2f at(0.0f, 0.0f);  // each group's pen starts at the origin
     for (Polyline& p : *group) {
       if (isClosed(p.points)) startNearest(p.points, at, true);
@@ -482,9 +498,10 @@ void reloop(Scene& scene) {
 
 PenStats penStats(const Scene& scene) {
   PenStats s;
-  s.penDowns = scene.dots.size() + scene.dotStrokes.size() + scene.hatching.size() + scene.lineLoops.size();
+  s.penDowns = scene.dots.size() + scene.dotStrokes.size() + scene.hatching.size() + scene.lineLoops.size() +
+               scene.lineStrokes.size();
   for (const cv::Vec3f& d : scene.dots) s.downLength += 2.0 * static_cast<double>(kPi) * d[2];  // its outline
-  for (const auto* group : {&scene.dotStrokes, &scene.hatching})
+  for (const auto* group : {&scene.dotStrokes, &scene.hatching, &scene.lineStrokes})
     for (const Polyline& p : *group) s.downLength += strokeLength(p.points, false);
   for (const auto& loop : scene.lineLoops) s.downLength += strokeLength(loop, !isClosed(loop));
   s.upTravel = penUpTravel(scene);

@@ -18,9 +18,13 @@ enum class DotStyle {
 // Replaces the scene's filled dots by strokes of a pen `penWidth` px wide (in the scene's
 // pixels) that cover the same discs: each dot one pen-down (Spiral, Hatch) or one per
 // ring (Circle). A dot smaller than the pen is one touch of the pen, a dot of the pen's
-// width. Each hatching run becomes ceil(width / pen) strokes of the pen side by side,
-// covering its width. penWidth <= 0 leaves the scene as it is.
+// width. Each hatching run and each centreline becomes penStrokes' strokes of the pen.
+// penWidth <= 0 leaves the scene as it is.
 void applyPen(Scene& scene, DotStyle style, float penWidth);
+
+// A run of some width as ceil(width / pen) strokes of the pen side by side, covering its
+// width, drawn alternately forwards and backwards (a zigzag).
+std::vector<Polyline> penStrokes(const std::vector<Polyline>& runs, float penWidth);
 
 // Pen-up travel, px: from the page's origin to each group's first shape and between the
 // end of each shape and the start of the next, summed over the groups (each group is

@@ -528,6 +528,19 @@ std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& 
       }
       out += "\"/>\n";
     }
+    // Centrelines: strokes of each line's width, round at the ends and the joins.
+    for (const Polyline& pl : scene.lineStrokes) {
+      out += "<path fill=\"none\" stroke=\"" + ink + "\" stroke-linecap=\"round\" stroke-linejoin=\"round\" stroke-width=\"" +
+             num(pl.width) + "\" d=\"M";
+      for (size_t i = 0; i < pl.points.size(); ++i) {
+        if (i) out += ' ';
+        out += num(pl.points[i].x);
+        out += ',';
+        out += num(pl.points[i].y);
+      }
+      if (pl.points.size() == 1) out += " h0";
+      out += "\"/>\n";
+    }
     out += "</g>\n";
   }
   out += "</svg>\n";

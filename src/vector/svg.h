@@ -58,6 +58,9 @@ struct Scene {
   std::vector<Polyline> dotStrokes;
   std::vector<Polyline> hatching;                    // open polylines with a width
   std::vector<std::vector<cv::Point2f>> lineLoops;   // closed outlines of the lines
+  // Or the lines as strokes along their centres, of their widths (vector/centreline.h):
+  // what a pen draws.
+  std::vector<Polyline> lineStrokes;
 };
 
 // The physical size a vector output declares: its page. Zero: the output's pixels, as

@@ -140,6 +140,10 @@ assert root.get("width") == "210mm" and root.get("height") == "297mm", (root.get
 layers = [(g.get(I + "groupmode"), g.get(I + "label")) for g in root.findall(S + "g")]
 assert layers == [("layer", "1-dots"), ("layer", "2-hatching"), ("layer", "3-lines")], layers
 assert not list(root.iter(S + "rect")), "a paper rectangle"
+# The feature lines as centreline strokes, not filled outlines.
+lines = [g for g in root.findall(S + "g") if g.get(I + "label") == "3-lines"][0]
+paths = list(lines.iter(S + "path"))
+assert paths and all(p.get("fill") == "none" and p.get("stroke") for p in paths), "filled lines"
 x, y, w, h = map(float, root.get("viewBox").split())
 mm = w / 210.0  # viewBox units a millimetre
 assert abs(-x / mm - 10.0) < 0.05 and -y / mm > 10.0, (x / mm, y / mm)

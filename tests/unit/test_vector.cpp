@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/imgproc.hpp>
+
 #include "still/output_size.h"
 #include "vector/draw.h"
+#include "vector/centreline.h"
 #include "vector/plot.h"
 #include "vector/svg.h"
 
@@ -81,6 +84,29 @@ TEST(VectorSvg, LayersAndSheet) {
   const std::string on = hedcut::vector::toSvg(s, p, sheet);
   EXPECT_NE(on.find("width=\"200mm\" height=\"100mm\" viewBox=\"-10 -5 40 20\""), std::string::npos) << on.substr(0, 300);
   EXPECT_NE(on.find("<rect x=\"-10\" y=\"-5\" width=\"40\" height=\"20\""), std::string::npos);
+}
+
+// A line's centre, stroked at its width: a bar 5 px wide is one stroke along its middle,
+// about 5 px wide; a ring is one closed stroke round its middle; a blank map none.
+TEST(VectorCentreline, TracesTheRidgeAtTheLinesWidth) {
+  cv::Mat bar(40, 60, CV_32FC1, cv::Scalar(1.0f));
+  bar(cv::Rect(10, 18, 40, 5)).setTo(0.0f);  // rows 18..22: centre y = 20.5
+  const auto strokes = hedcut::vector::centrelines(bar);
+  ASSERT_EQ(strokes.size(), 1u);
+  const auto& p = strokes[0].points;
+  ASSERT_GT(p.size(), 20u);
+  for (const auto& q : p) EXPECT_NEAR(q.y, 20.5f, 0.6f);
+  EXPECT_NEAR(strokes[0].width, 5.0f, 1.0f);
+  const float length = std::abs(p.back().x - p.front().x);
+  EXPECT_GT(length, 30.0f);
+  EXPECT_LT(length, 41.0f);
+  cv::Mat ring(60, 60, CV_32FC1, cv::Scalar(1.0f));
+  cv::circle(ring, {30, 30}, 20, cv::Scalar(0.0f), 3);
+  const auto loops = hedcut::vector::centrelines(ring);
+  ASSERT_EQ(loops.size(), 1u);
+  EXPECT_LT(cv::norm(loops[0].points.front() - loops[0].points.back()), 1e-3);
+  for (const auto& q : loops[0].points) EXPECT_NEAR(cv::norm(q - cv::Point2f(30.5f, 30.5f)), 20.0, 1.5);
+  EXPECT_TRUE(hedcut::vector::centrelines(cv::Mat(10, 10, CV_32FC1, cv::Scalar(1.0f))).empty());
 }
 
 // --- pen-plotter order and pens (vector/plot.h) ------------------------------------------
