@@ -37,8 +37,15 @@ constexpr double kPenLiftSeconds = 0.25;
 // in output pixels, or in centimetres on paper when a print size is given; with a pen
 // speed (mm/s), the plot's time.
 void reportPlot(const still::PlotReport& plot, const still::ResolvedSize& size, int inW, double penSpeed) {
+  if (logLevel() < LogLevel::Info) return;
+  if (plot.ink)
+    std::fprintf(stderr, "  ink: %.0f %% of the dark areas (tone below 0.25, %.0f %% of the picture) inked by the pen%s\n",
+                 100.0 * plot.ink->dark, 100.0 * plot.ink->area,
+                 plot.inkTrim < 1.0 ? (" (dark shapes trimmed to " + std::to_string(static_cast<int>(std::lround(100.0 * plot.inkTrim))) +
+                                       " % by --max-ink)").c_str()
+                                    : "");
   const auto& travel = plot.travel;
-  if (travel.empty() || logLevel() < LogLevel::Info) return;
+  if (travel.empty()) return;
   auto length = [&](double inputPx) {
     char buf[64];
     if (size.widthMm > 0) std::snprintf(buf, sizeof buf, "%.1f cm", inputPx * size.widthMm / inW / 10.0);
@@ -283,7 +290,7 @@ still::VectorOptions Conversion::vectorOptions() const {
           : o_.dotStyle == "hatch" ? vector::DotStyle::Hatch
                                    : vector::DotStyle::Circle,
           o_.plotOrder, o_.layers.empty() ? std::nullopt : layersNamed(o_.layers),
-          o_.lineStyle.empty() ? std::nullopt : std::optional<bool>(o_.lineStyle == "centreline")};
+          o_.lineStyle.empty() ? std::nullopt : std::optional<bool>(o_.lineStyle == "centreline"), o_.maxInk};
 }
 
 int Conversion::run(const Job& job) {

@@ -37,6 +37,7 @@ struct RunOptions {
   std::string layers;  // --layers; empty: the job's default
   double penSpeed = 0.0;  // --pen-speed, mm/s; 0: no plot-time estimate
   std::string lineStyle;  // --line-style; empty: the job's default
+  double maxInk = 1.0;    // --max-ink
 };
 
 // "dots,lines" as the layers it names; nullopt when a name is not a layer or none is given.
@@ -260,6 +261,13 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
                      "with --pen-width, where a wide line is several strokes of the pen) or as filled outlines (the "
                      "default without)")
           ->check(CLI::IsMember({"centreline", "outline"}));
+      }),
+      plainRow<O>(kVector, [](auto& o) -> auto& { return o.maxInk; }, [](CLI::App& app, auto& v) {
+        return app.add_option("--max-ink", v,
+                     "SVG/PDF: at most this share of the dark areas (tone below 0.25) inked: the dots and hatching there "
+                     "trimmed until it holds, so that a broad pen does not flood them (with a pen width, the share is "
+                     "reported)")
+          ->check(finite())->check(CLI::Range(0.05, 1.0))->capture_default_str();
       }),
       plainRow<O>(kVector, [](auto& o) -> auto& { return o.layers; }, [](CLI::App& app, auto& v) {
         return app.add_option("--layers", v,

@@ -29,8 +29,11 @@ PlotReport writeVector(const Pipeline& pipeline, const PipelineParams& params, c
   auto scene = vector::extractScene(inputs, params);
   const float penPx = penWidthInputPx(size, r, inW);
   if (options.centrelines.value_or(penPx > 0)) vector::useCentrelines(scene, inputs.lines);
-  vector::applyPen(scene, options.dotStyle, penPx);
   PlotReport plot;
+  const auto drawWithPen = [&](vector::Scene& s) { vector::applyPen(s, options.dotStyle, penPx); };
+  if (options.maxInk < 1.0) plot.inkTrim = vector::capInk(scene, inputs.tone, options.maxInk, drawWithPen);
+  else drawWithPen(scene);
+  if (penPx > 0) plot.ink = vector::inkShare(scene, inputs.tone);
   if (options.plotOrder) {
     plot.before = vector::penStats(scene);
     const float tolerance = penPx > 0 ? penPx : 0.5f;

@@ -39,6 +39,9 @@ struct VectorOptions {
   // The feature lines as strokes along their centres (what a pen draws) or as filled
   // outlines (for screen and print); unset: centrelines when a pen draws, else outlines.
   std::optional<bool> centrelines;
+  // At most this share of the dark areas inked (vector::capInk: dark dots and hatching
+  // trimmed); 1: as drawn.
+  double maxInk = 1.0;
 };
 
 struct StillJobOptions {
@@ -82,6 +85,10 @@ struct StillJobCallbacks {
 struct PlotReport {
   std::vector<vector::TravelReport> travel;  // empty: not ordered
   vector::PenStats before, after;
+  // With a pen: the dark areas' inked share as drawn, and the factor vector.maxInk
+  // trimmed the dark shapes by (1: none).
+  std::optional<vector::InkShare> ink;
+  double inkTrim = 1.0;
 };
 
 struct StillJobResult {

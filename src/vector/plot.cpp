@@ -4,6 +4,10 @@
 #include <cmath>
 #include <numeric>
 
+#include <opencv2/imgproc.hpp>
+
+#include "vector/draw.h"
+
 namespace hedcut::vector {
 namespace {
 
@@ -506,6 +510,60 @@ PenStats penStats(const Scene& scene) {
   for (const auto& loop : scene.lineLoops) s.downLength += strokeLength(loop, !isClosed(loop));
   s.upTravel = penUpTravel(scene);
   return s;
+}
+
+InkShare inkShare(const Scene& scene, const cv::Mat& tone, float darkBelow) {
+  const cv::Mat drawn = rasterise(scene);  // 1 = paper
+  cv::Mat t;
+  cv::resize(tone, t, drawn.size(), 0, 0, cv::INTER_AREA);
+  double ink = 0.0;
+  size_t n = 0;
+  for (int y = 0; y < t.rows; ++y)
+    for (int x = 0; x < t.cols; ++x)
+      if (t.at<float>(y, x) < darkBelow) {
+        ink += 1.0 - static_cast<double>(drawn.at<float>(y, x));
+        ++n;
+      }
+  InkShare r;
+  r.area = static_cast<double>(n) / static_cast<double>(std::max(1, t.rows * t.cols));
+  r.dark = n > 0 ? ink / static_cast<double>(n) : 0.0;
+  return r;
+}
+
+double capInk(Scene& scene, const cv::Mat& tone, double maxInk, const std::function<void(Scene&)>& draw, float darkBelow) {
+  auto dark = [&](cv::Point2f p) {
+    const int x = std::clamp(static_cast<int>(p.x), 0, tone.cols - 1), y = std::clamp(static_cast<int>(p.y), 0, tone.rows - 1);
+    return tone.at<float>(y, x) < darkBelow;
+  };
+  auto trimmed = [&](double k) {
+    Scene s = scene;
+    for (cv::Vec3f& d : s.dots)
+      if (dark({d[0], d[1]})) d[2] *= static_cast<float>(std::sqrt(k));
+    for (Polyline& run : s.hatching)
+      if (!run.points.empty() && dark(run.points[run.points.size() / 2])) run.width *= static_cast<float>(k);
+    draw(s);
+    return s;
+  };
+  Scene drawn = trimmed(1.0);
+  if (inkShare(drawn, tone, darkBelow).dark <= maxInk) {
+    scene = std::move(drawn);
+    return 1.0;
+  }
+  // The largest factor whose drawing keeps to the budget, to within 1/64.
+  double lo = 0.0, hi = 1.0;
+  Scene best = trimmed(0.0);
+  for (int i = 0; i < 6; ++i) {
+    const double k = 0.5 * (lo + hi);
+    Scene s = trimmed(k);
+    if (inkShare(s, tone, darkBelow).dark <= maxInk) {
+      lo = k;
+      best = std::move(s);
+    } else {
+      hi = k;
+    }
+  }
+  scene = std::move(best);
+  return lo;
 }
 
 }  // namespace hedcut::vector

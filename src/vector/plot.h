@@ -2,6 +2,7 @@
 // The scene for a pen plotter: dots drawn by a pen that cannot fill (--dot-style,
 // --pen-width), and each group's shapes ordered to cut the pen-up travel between them
 // (--plot-order).
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -60,5 +61,21 @@ struct PenStats {
   double downLength = 0.0, upTravel = 0.0;
 };
 PenStats penStats(const Scene& scene);
+
+// The ink budget. The share of the dark areas (tone below `darkBelow`) a scene inks, as
+// cairo draws it (rasterise), and the dark areas' share of the picture.
+struct InkShare {
+  double dark = 0.0;   // of the dark areas' pixels, the mean ink
+  double area = 0.0;   // the dark areas' share of the picture
+};
+InkShare inkShare(const Scene& scene, const cv::Mat& tone, float darkBelow = 0.25f);
+
+// Trims the scene, drawn by `draw` (which turns a scene of filled shapes into what the pen
+// draws, as applyPen does), until its dark areas' ink is at most `maxInk`: the dots whose
+// centre and the hatching runs whose middle lie in the dark areas shrink by one factor,
+// found by bisection (their area for dots, their width for runs). Returns the factor (1:
+// nothing trimmed). The scene is left as drawn.
+double capInk(Scene& scene, const cv::Mat& tone, double maxInk, const std::function<void(Scene&)>& draw,
+              float darkBelow = 0.25f);
 
 }  // namespace hedcut::vector

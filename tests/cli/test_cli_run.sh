@@ -156,6 +156,10 @@ for still in chelsea coffee; do
     awk '/^  plot: / { b = $2; a = $5; ok = (a > 0 && 2 * a <= b) } END { exit !ok }' "$OUT/joined.err"
   check "$still: --pen-speed gives the plot time" grep -qE '^  plot time at 25 mm/s .*: [0-9]+:[0-9]{2}:[0-9]{2} -> [0-9]+:[0-9]{2}:[0-9]{2}$' "$OUT/joined.err"
 done
+# The ink budget: with a pen the dark areas' ink is said, and --max-ink keeps it under.
+"$HEDCUT" "$CLIPS/coffee.png" -o "$OUT/ink.svg" --page A4 --pen-width 0.3mm --max-ink 0.7 2>"$OUT/ink.err"
+check "--max-ink 0.7: the dark areas inked 70 % or less ($(grep -o '[0-9]* % of the dark' "$OUT/ink.err"))" \
+  awk '/^  ink: / { ok = ($2 + 0 <= 70 && /trimmed/) } END { exit !ok }' "$OUT/ink.err"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/layers.svg" --layers dots,lines --loglevel warning
 check "--layers dots,lines writes those layers alone" bash -c "grep -q 'inkscape:label=\"1-dots\"' '$OUT/layers.svg' && grep -q 'inkscape:label=\"3-lines\"' '$OUT/layers.svg' && ! grep -q 'hatching\|<rect' '$OUT/layers.svg'"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/clear.png" --paper none --loglevel warning

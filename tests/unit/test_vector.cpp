@@ -234,6 +234,38 @@ TEST(VectorPlot, ReloopStartsClosedShapesWhereThePenArrives) {
   EXPECT_NEAR(after.downLength, std::sqrt(2.0) * 35 + 40 + (10 + 10 + std::sqrt(200.0)), 1e-3);
 }
 
+// The ink budget: dark dots that ink most of a dark patch are trimmed until the patch's
+// ink is at most the cap, as the pen draws them; light areas and a cap already kept are
+// left alone.
+TEST(VectorPlot, CapInkTrimsTheDarkShapesToTheBudget) {
+  vector::Scene s;
+  s.width = 60;
+  s.height = 30;
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 10; ++x) s.dots.emplace_back(3.0f + 6.0f * x, 3.0f + 6.0f * y, 3.2f);  // merged, nearly solid
+  cv::Mat tone(30, 60, CV_32FC1, cv::Scalar(0.9f));
+  tone(cv::Rect(0, 0, 30, 30)).setTo(0.05f);  // the left half dark
+  const auto pen = [](vector::Scene& sc) { vector::applyPen(sc, vector::DotStyle::Circle, 1.0f); };
+  vector::Scene kept = s;
+  EXPECT_DOUBLE_EQ(vector::capInk(kept, tone, 1.0, pen), 1.0);
+  const double full = vector::inkShare(kept, tone).dark;
+  EXPECT_GT(full, 0.8);
+  EXPECT_NEAR(vector::inkShare(kept, tone).area, 0.5, 0.02);
+  vector::Scene capped = s;
+  const double k = vector::capInk(capped, tone, 0.6, pen);
+  EXPECT_LT(k, 1.0);
+  EXPECT_GT(k, 0.2);
+  const double after = vector::inkShare(capped, tone).dark;
+  EXPECT_LE(after, 0.6);
+  EXPECT_GT(after, 0.5);  // as much as the budget allows, to the bisection's step
+  EXPECT_TRUE(capped.dots.empty());  // drawn by the pen
+  // The light half's dots keep their size: its ink is unchanged.
+  cv::Mat light = 1.0f - tone;
+  light.setTo(0.05f, tone > 0.5f);
+  light.setTo(0.9f, tone < 0.5f);
+  EXPECT_NEAR(vector::inkShare(capped, light).dark, vector::inkShare(kept, light).dark, 0.01);
+}
+
 // A pen of width w covers each dot's disc: the strokes drawn (cairo) ink the same area
 // as the filled circles within 15 % for every style, and a dot smaller than the pen is
 // one touch of it.
