@@ -53,6 +53,7 @@ render cup cup "the cup, defaults"
 render cuppaper cup "the cup, --background paper: the flat, light table left white" --background paper
 render cuplevels cup "the cup, --auto-levels" --auto-levels
 render cupacross cup "the cup, --dots-across 25 (d from the picture's size)" --dots-across 25
+render cupalong cup "the cup, --hatching along: one family of lines along the flow, as engravings" --hatching along
 
 # The vector output (docs/vector.md): the eyes as SVG, and a 4 x close-up of one patch of
 # them for each way of drawing the dots with a pen, rasterised by librsvg.

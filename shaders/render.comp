@@ -49,7 +49,8 @@ uniform float uStyleHysteresis;
 uniform float uSpacing;
 uniform float uSMax;
 uniform float uDelta;
-uniform int uDotModel;   // 0 Appendix B, 1 exact clipped-disc area
+uniform int uDotModel;
+uniform int uHatchAlong;  // 1: one family of hatching, along the flow (PipelineParams::hatching)   // 0 Appendix B, 1 exact clipped-disc area
 uniform int uDrawLines;
 uniform int uSMaxFollowsSpacing;  // s_max given relative to d: it follows the local spacing
 // Output size (--width, --print-size): the output is uOutScale times the input's size.
@@ -101,9 +102,15 @@ void main() {
   if (!scaled) imageStore(uStyle, p, vec4(hatch ? 1.0 : 0.0));
   float ink;
   if (hatch) {
-    float e = 0.5 * hatchWidth(b, d);
-    float a0 = stripCoverage(-u0, e, n, d, delta), a1 = stripCoverage(-u1, e, t, d, delta);
-    ink = a0 + a1 - a0 * a1;  // the two families cross; their overlap counted once
+    if (uHatchAlong != 0) {
+      // One family, along the flow (the lines where x0 = 0), as wide as the tone asks:
+      // its strips of width h over the period d ink h / d = 1 - b.
+      ink = stripCoverage(-u0, 0.5 * d * (1.0 - b), n, d, delta);
+    } else {
+      float e = 0.5 * hatchWidth(b, d);
+      float a0 = stripCoverage(-u0, e, n, d, delta), a1 = stripCoverage(-u1, e, t, d, delta);
+      ink = a0 + a1 - a0 * a1;  // the two families cross; their overlap counted once
+    }
   } else {
     vec2 c = -(u0 * n + u1 * t);
     ink = discCoverage(c, s, delta);

@@ -27,6 +27,12 @@ enum class Background {
 };
 
 // Tone controls, applied to the luminance before the pipeline.
+// How dark tone is hatched (§6.2).
+enum class Hatching {
+  Cross,  // the paper's: both grid-line families, each of width d (1 - sqrt b)
+  Along,  // engraving's: the family along the flow alone, of width d (1 - b)
+};
+
 struct ToneParams {
   float contrast = 1.0f;   // l' = 0.5 + contrast (l - 0.5)
   float gamma = 1.0f;      // l' = l^(1 / gamma): above 1 lightens the mid-tones
@@ -173,6 +179,7 @@ struct PipelineParams {
   float tileGap = 1.0f;  // mosaic: s, the gap between neighbouring tiles (px); side sqrt(N) - s
   StripeWindow window = StripeWindow::Split;
   DotModel dotModel = DotModel::AppendixB;
+  Hatching hatching = Hatching::Cross;
   EtfParams etf;
   FdogParams fdog;
   ToneParams tone;

@@ -146,6 +146,11 @@ inline const std::map<std::string, DotModel>& dotModelNames() {
   return m;
 }
 
+inline const std::map<std::string, Hatching>& hatchingNames() {
+  static const std::map<std::string, Hatching> m{{"cross", Hatching::Cross}, {"along", Hatching::Along}};
+  return m;
+}
+
 // The pipeline's options: one row each (option_table.h), every one of them in presets.
 // The defaults are PipelineParams' own (capture_default_str reads them from the member).
 inline const std::vector<OptionRow<PipelineParams>>& pipelineRows() {
@@ -314,6 +319,10 @@ inline const std::vector<OptionRow<PipelineParams>>& pipelineRows() {
               "stripe window: split (fast) or paper (full oriented window)", &windowNames),
       enumRow("dotModel", kAll, [](auto& p) -> auto& { return p.dotModel; }, "--dot-model", "dot radius above d/2: appendix-b or exact",
               &dotModelNames),
+      enumRow("hatching", kAll, [](auto& p) -> auto& { return p.hatching; }, "--hatching",
+              "dark tone hatched as cross (the paper's two families of grid lines) or along (one family along the "
+              "flow, its width carrying the tone, as engravings do)",
+              &hatchingNames),
       prow("mbaFinestCell", kAll, [](auto& p) -> auto& { return p.mbaFinestCell; }, [](CLI::App& app, int& v) {
         return app.add_option("--mba-cell", v, "finest MBA lattice spacing in pixels (larger: smoother field)")
             ->capture_default_str();

@@ -31,6 +31,7 @@ void RenderStage::bindInputs(const gpu::Texture& tone, const gpu::Texture& grid,
   bindWindowScale(render_, params_, scale_);
   render_.set("uDelta", params_.delta);
   render_.set("uDotModel", params_.dotModel == DotModel::Exact ? 1 : 0);
+  render_.set("uHatchAlong", params_.hatching == Hatching::Along ? 1 : 0);
   render_.set("uDrawLines", params_.drawLines ? 1 : 0);
   render_.set("uOutScale", outScale);
   render_.set("uStyleHysteresis", params_.styleHysteresis);

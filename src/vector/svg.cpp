@@ -166,7 +166,7 @@ void smoothLoop(std::vector<cv::Point2f>& loop) {
 // each run's ink scaled by the ratio of the raster's local ink to the scene's there; a
 // few rounds, since overlapping shapes share their gain. The positions never move:
 // only sizes change, so a dot stays where the grid put it.
-void fitTone(Scene& scene, const cv::Mat& render, float d) {
+void fitTone(Scene& scene, const cv::Mat& render, float d, bool along) {
   const double sigma = 0.5 * d;
   cv::Mat targetInk = 1.0 - render, target;
   cv::GaussianBlur(targetInk, target, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
@@ -182,6 +182,11 @@ void fitTone(Scene& scene, const cv::Mat& render, float d) {
       for (const cv::Point2f& p : pl.points) f += ratioAt(p);
       f /= static_cast<float>(pl.points.size());
       // A run's family and the crossing one ink 1 - (1 - h/d)^2 together; scale that.
+      // Along the flow, one family inks h/d.
+      if (along) {
+        pl.width = d * std::clamp(pl.width / d * f, 0.0f, 0.99f);
+        continue;
+      }
       const float a = 1.0f - pl.width / d;
       const float ink = std::clamp((1.0f - a * a) * f, 0.0f, 0.99f);
       pl.width = d * (1.0f - std::sqrt(1.0f - ink));
@@ -350,7 +355,9 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
   // over cells of which at least two of the four pixels hatch. The phases are turned to the cell's first pixel's
   // tangent (the field's sign is free) and unwrapped to it; a cell across the wrap seam
   // (the phase jumps by d there, half a period from any line) is skipped.
-  for (int fam = 0; fam < 2; ++fam) {
+  // Along the flow: the first family alone (the lines where x0 = 0 run along the tangent).
+  const bool along = params.hatching == Hatching::Along;
+  for (int fam = 0; fam < (along ? 1 : 2); ++fam) {
     const auto polylines = trace(w, h, 0.0f, [&](int x, int y, float* v) {
       const int px[4] = {x, x + 1, x + 1, x}, py[4] = {y, y, y + 1, y + 1};
       const cv::Point2f ta = tangent(x, y);
@@ -373,7 +380,8 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
       Polyline run;
       auto widthAt = [&](cv::Point2f p) {
         const int x = std::clamp(static_cast<int>(p.x), 0, w - 1), y = std::clamp(static_cast<int>(p.y), 0, h - 1);
-        return core::hatchWidth(bilinear(b, p), d * scale.at<float>(y, x));
+        const float bp = bilinear(b, p), dp = d * scale.at<float>(y, x);
+        return along ? dp * (1.0f - std::clamp(bp, 0.0f, 1.0f)) : core::hatchWidth(bp, dp);
       };
       // A run is stroked at the mean of its points' widths.
       float first = 0.0f, sum = 0.0f;
@@ -412,7 +420,7 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
       scene.lineLoops.push_back(std::move(loop));
     }
   }
-  if (!in.render.empty()) fitTone(scene, in.render, d);
+  if (!in.render.empty()) fitTone(scene, in.render, d, along);
   return scene;
 }
 

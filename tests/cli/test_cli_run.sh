@@ -156,6 +156,19 @@ for still in chelsea coffee; do
     awk '/^  plot: / { b = $2; a = $5; ok = (a > 0 && 2 * a <= b) } END { exit !ok }' "$OUT/joined.err"
   check "$still: --pen-speed gives the plot time" grep -qE '^  plot time at 25 mm/s .*: [0-9]+:[0-9]{2}:[0-9]{2} -> [0-9]+:[0-9]{2}:[0-9]{2}$' "$OUT/joined.err"
 done
+# Engraving's hatching: one family along the flow, whose width carries the tone: a
+# different picture of the same tone (within 1 dB of the crossed), and in the SVG under
+# half the hatching runs.
+"$HEDCUT" "$CLIPS/coffee.png" -o "$OUT/cross.png" --loglevel warning
+"$HEDCUT" "$CLIPS/coffee.png" -o "$OUT/along.png" --hatching along --loglevel warning
+check "--hatching along draws another picture" bash -c "! cmp -s '$OUT/cross.png' '$OUT/along.png'"
+tone() { "$HEDCUT" metrics "$CLIPS/coffee.png" "$1" 2>/dev/null | sed -n 's/.*"tone_psnr_db": \([0-9.]*\).*/\1/p' | head -1; }
+tc=$(tone "$OUT/cross.png"); ta=$(tone "$OUT/along.png")
+check "--hatching along keeps the tone: $ta dB against $tc dB" awk -v a="$ta" -v c="$tc" 'BEGIN { exit !(a > 0 && c - a < 1.0) }'
+"$HEDCUT" "$CLIPS/coffee.png" -o "$OUT/cross.svg" --loglevel warning
+"$HEDCUT" "$CLIPS/coffee.png" -o "$OUT/along.svg" --hatching along --loglevel warning
+nc=$(grep -c '<polyline' "$OUT/cross.svg"); na=$(grep -c '<polyline' "$OUT/along.svg")
+check "--hatching along: one family in the SVG ($na runs against $nc)" test "$na" -gt 0 -a $((2 * na)) -lt "$nc"
 # The ink budget: with a pen the dark areas' ink is said, and --max-ink keeps it under.
 "$HEDCUT" "$CLIPS/coffee.png" -o "$OUT/ink.svg" --page A4 --pen-width 0.3mm --max-ink 0.7 2>"$OUT/ink.err"
 check "--max-ink 0.7: the dark areas inked 70 % or less ($(grep -o '[0-9]* % of the dark' "$OUT/ink.err"))" \
