@@ -54,6 +54,10 @@ render cuppaper cup "the cup, --background paper: the flat, light table left whi
 render cuplevels cup "the cup, --auto-levels" --auto-levels
 render cupacross cup "the cup, --dots-across 25 (d from the picture's size)" --dots-across 25
 render cupalong cup "the cup, --hatching along: one family of lines along the flow, as engravings" --hatching along
+# The single-line style is a pen's path (SVG): drawn by librsvg for its row.
+"$H" "$T/eyes0001.png" -o "$T/tsp.svg" -y --quiet --style tsp
+rsvg-convert -b white "$T/tsp.svg" -o "$G/tsp.png"
+rows+=("tsp|the single-line style (SVG, drawn by librsvg): one pen line through every dot's centre, a loop of its size at each|--style tsp")
 
 # The vector output (docs/vector.md): the eyes as SVG, and a 4 x close-up of one patch of
 # them for each way of drawing the dots with a pen, rasterised by librsvg.

@@ -18,6 +18,8 @@ enum class StripeWindow {
 enum class Style {
   Hedcut,  // dots, hatching and feature lines (§6, §3): gray, or ink on paper
   Mosaic,  // tile mosaics (§7.3): a square per grid cell in the input's colour
+  Tsp,     // for a pen (SVG, PDF): the dots as one continuous line through their centres,
+           // each dot a loop of its size on the way (StippleGen's single-line style)
 };
 
 // What flat or near-white regions become (§6 tone, before the primitives).

@@ -236,6 +236,10 @@ int checkOptions(const std::vector<BoundOption>& bound, const RunOptions& o, con
         return !isStill(j.input) && !io::isVectorPath(j.output);
       }))
     return fail(sizeOption, "applies to stills and to a clip's SVG or PDF frames; a clip's video is written at its own size", 2);
+  if (o.params.style == Style::Tsp)
+    for (const Job& j : jobs)
+      if (!io::isVectorPath(j.output))
+        return fail("--style", "tsp draws the dots as a pen's one line: it needs an SVG or PDF output, and " + j.output + " is not", 2);
   if (sizeGiven && o.params.style == Style::Mosaic)
     return fail("--style", "mosaic is drawn at the input's size only (no --width, --height or --print-size)", 2);
   // One line per bad size option, before any work (each input's own size is checked again

@@ -134,7 +134,7 @@ inline const std::map<std::string, Background>& backgroundNames() {
   return m;
 }
 inline const std::map<std::string, Style>& styleNames() {
-  static const std::map<std::string, Style> m{{"hedcut", Style::Hedcut}, {"mosaic", Style::Mosaic}};
+  static const std::map<std::string, Style> m{{"hedcut", Style::Hedcut}, {"mosaic", Style::Mosaic}, {"tsp", Style::Tsp}};
   return m;
 }
 inline const std::map<std::string, StripeWindow>& windowNames() {
@@ -304,7 +304,8 @@ inline const std::vector<OptionRow<PipelineParams>>& pipelineRows() {
               "them like the rest", &backgroundNames),
       enumRow("style", kAll, [](auto& p) -> auto& { return p.style; }, "--style",
               "hedcut: dots, hatching and lines; mosaic: the paper's tile mosaics, a square per grid cell in the "
-              "input's colour (colour output)", &styleNames),
+              "input's colour (colour output); tsp (SVG/PDF): the dots as one continuous pen line through their "
+              "centres, each a loop of its size on the way", &styleNames),
       prow("tileGap", kAll, [](auto& p) -> auto& { return p.tileGap; }, [](CLI::App& app, float& v) {
         return app.add_option("--tile-gap", v, "mosaic: the gap s between neighbouring tiles, px (side sqrt(N) - s)")
             ->capture_default_str();

@@ -30,7 +30,11 @@ PlotReport writeVector(const Pipeline& pipeline, const PipelineParams& params, c
   const float penPx = penWidthInputPx(size, r, inW);
   if (options.centrelines.value_or(penPx > 0)) vector::useCentrelines(scene, inputs.lines);
   PlotReport plot;
-  const auto drawWithPen = [&](vector::Scene& s) { vector::applyPen(s, options.dotStyle, penPx); };
+  // The single-line style draws its dots as one stroke of the pen (1 px without one).
+  const auto drawWithPen = [&](vector::Scene& s) {
+    if (params.style == Style::Tsp) vector::singleLineDots(s, penPx > 0 ? penPx : 1.0f);
+    vector::applyPen(s, options.dotStyle, penPx);  // the hatching and lines (the dots are drawn)
+  };
   if (options.maxInk < 1.0) plot.inkTrim = vector::capInk(scene, inputs.tone, options.maxInk, drawWithPen);
   else drawWithPen(scene);
   if (penPx > 0) plot.ink = vector::inkShare(scene, inputs.tone);
@@ -63,6 +67,8 @@ StillJobResult convertStill(const StillJobOptions& o, const PipelineParams& para
   if (o.maxPixels == 0) throw StillJobError("maxPixels", "must be at least 1", true);
   if (bgr.empty() || bgr.type() != CV_8UC3) throw StillJobError("input", "expected an 8-bit, 3-channel picture", true);
   const bool vector = io::isVectorPath(o.output);
+  if (!vector && params.style == Style::Tsp)
+    throw StillJobError("output", "the single-line style (--style tsp) is a pen's path: give an SVG or PDF output", true);
   if (vector && params.style == Style::Mosaic)
     throw StillJobError("output", "SVG and PDF output draw the hedcut style only, not the mosaic style", true);
   StillJobResult result;

@@ -566,4 +566,26 @@ double capInk(Scene& scene, const cv::Mat& tone, double maxInk, const std::funct
   return lo;
 }
 
+void singleLineDots(Scene& scene, float width, bool loops) {
+  if (scene.dots.empty()) return;
+  std::vector<Ends> e;
+  for (const cv::Vec3f& d : scene.dots) e.push_back({{d[0], d[1]}, {d[0], d[1]}});
+  double before = 0, after = 0;
+  const std::vector<Step> tour = plan(e, before, after);
+  Polyline path{{}, width};
+  for (const Step& st : tour) {
+    const cv::Vec3f& d = scene.dots[static_cast<size_t>(st.id)];
+    const cv::Point2f c(d[0], d[1]);
+    path.points.push_back(c);
+    const float rho = d[2] - 0.5f * width;
+    if (loops && rho > 0.25f * width) {
+      // Out to the loop, once round it, and back to the centre before the next dot.
+      ring(path.points, c, rho);
+      path.points.push_back(c);
+    }
+  }
+  scene.dots.clear();
+  scene.dotStrokes.push_back(std::move(path));
+}
+
 }  // namespace hedcut::vector

@@ -62,6 +62,13 @@ struct PenStats {
 };
 PenStats penStats(const Scene& scene);
 
+// StippleGen's single-line style: the dots as one stroke of `width` px through their
+// centres in a nearest-neighbour then 2-opt order from the origin (as orderForPlotter
+// orders them), each dot wider than the stroke drawn on the way as a loop round its
+// centre at its radius less half the stroke (its size kept), or left out (loops false).
+// Replaces the scene's dots; hatching and lines stay as they are.
+void singleLineDots(Scene& scene, float width, bool loops = true);
+
 // The ink budget. The share of the dark areas (tone below `darkBelow`) a scene inks, as
 // cairo draws it (rasterise), and the dark areas' share of the picture.
 struct InkShare {

@@ -169,6 +169,17 @@ check "--hatching along keeps the tone: $ta dB against $tc dB" awk -v a="$ta" -v
 "$HEDCUT" "$CLIPS/coffee.png" -o "$OUT/along.svg" --hatching along --loglevel warning
 nc=$(grep -c '<polyline' "$OUT/cross.svg"); na=$(grep -c '<polyline' "$OUT/along.svg")
 check "--hatching along: one family in the SVG ($na runs against $nc)" test "$na" -gt 0 -a $((2 * na)) -lt "$nc"
+# The single-line style: the dots as one stroke in the dots layer; a raster refuses it.
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/tsp.svg" --style tsp --loglevel warning
+check "--style tsp: the dots layer is one stroke" python3 - "$OUT/tsp.svg" <<'PY'
+import sys, xml.etree.ElementTree as ET
+S, I = "{http://www.w3.org/2000/svg}", "{http://www.inkscape.org/namespaces/inkscape}"
+dots = [g for g in ET.parse(sys.argv[1]).getroot().findall(S + "g") if g.get(I + "label") == "1-dots"][0]
+assert not list(dots.iter(S + "circle")), "circles"
+assert len(list(dots.iter(S + "path"))) == 1, len(list(dots.iter(S + "path")))
+PY
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/tsp.png" --style tsp 2>"$OUT/tsp.err"; rc=$?
+check "--style tsp on a PNG: exit 2, one line naming --style" bash -c "[ $rc = 2 ] && [ \$(wc -l <'$OUT/tsp.err') = 1 ] && grep -q '^hedcut: error: --style: tsp' '$OUT/tsp.err' && [ ! -e '$OUT/tsp.png' ]"
 # The ink budget: with a pen the dark areas' ink is said, and --max-ink keeps it under.
 "$HEDCUT" "$CLIPS/coffee.png" -o "$OUT/ink.svg" --page A4 --pen-width 0.3mm --max-ink 0.7 2>"$OUT/ink.err"
 check "--max-ink 0.7: the dark areas inked 70 % or less ($(grep -o '[0-9]* % of the dark' "$OUT/ink.err"))" \

@@ -234,6 +234,32 @@ TEST(VectorPlot, ReloopStartsClosedShapesWhereThePenArrives) {
   EXPECT_NEAR(after.downLength, std::sqrt(2.0) * 35 + 40 + (10 + 10 + std::sqrt(200.0)), 1e-3);
 }
 
+// The single-line style: every dot's centre on one stroke, in an order shorter than the
+// given one; with loops each dot wider than the stroke is a closed loop round its centre
+// at its radius less half the stroke; without, the centres alone.
+TEST(VectorPlot, SingleLineDotsVisitsEveryCentreOnce) {
+  vector::Scene s = scatteredScene(300, 0, 5);
+  const std::vector<cv::Vec3f> dots = s.dots;
+  double given = 0.0;
+  for (size_t i = 1; i < dots.size(); ++i) given += cv::norm(cv::Point2f(dots[i][0], dots[i][1]) - cv::Point2f(dots[i - 1][0], dots[i - 1][1]));
+  vector::Scene bare = s;
+  vector::singleLineDots(bare, 1.0f, false);
+  ASSERT_TRUE(bare.dots.empty());
+  ASSERT_EQ(bare.dotStrokes.size(), 1u);
+  const auto& path = bare.dotStrokes[0].points;
+  ASSERT_EQ(path.size(), dots.size());
+  for (const cv::Vec3f& d : dots)
+    EXPECT_NE(std::find(path.begin(), path.end(), cv::Point2f(d[0], d[1])), path.end());
+  double tour = 0.0;
+  for (size_t i = 1; i < path.size(); ++i) tour += cv::norm(path[i] - path[i - 1]);
+  EXPECT_LT(tour, 0.5 * given);
+  vector::Scene looped = s;
+  vector::singleLineDots(looped, 1.0f, true);
+  ASSERT_EQ(looped.dotStrokes.size(), 1u);
+  EXPECT_GT(looped.dotStrokes[0].points.size(), 10 * dots.size());  // loops of many points
+  EXPECT_FLOAT_EQ(looped.dotStrokes[0].width, 1.0f);
+}
+
 // The ink budget: dark dots that ink most of a dark patch are trimmed until the patch's
 // ink is at most the cap, as the pen draws them; light areas and a cap already kept are
 // left alone.
