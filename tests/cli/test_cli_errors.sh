@@ -92,6 +92,16 @@ expect 2 "^hedcut: error: --print-size: '10' needs a unit: mm, cm or in" "$CLIPS
 expect 2 "^hedcut: error: --width: applies to stills and to a clip's SVG or PDF frames" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --width 640
 expect 2 "^hedcut: error: --width: 20000 x 13304 is over the limit of 40000000 pixels" "$CLIPS/chelsea.png" -o "$OUT/out.png" --width 20000
 expect 2 "^hedcut: error: --style: mosaic is drawn at the input's size only" "$CLIPS/chelsea.png" -o "$OUT/out.png" --style mosaic --width 900
+# Vector and plotter options (docs/vector.md), refused before any work.
+expect 2 "^hedcut: error: --paper: none needs a PNG, SVG or PDF output: $OUT/out.jpg is a JPEG" "$CLIPS/chelsea.png" -o "$OUT/out.jpg" --paper none
+expect 2 "^hedcut: error: --paper: none needs a clip's SVG or PDF frames" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --paper none
+expect 2 "^hedcut: error: --page: 'B9' is not a page" "$CLIPS/chelsea.png" -o "$OUT/out.svg" --page B9
+expect 2 "^hedcut: error: --margin: needs a page" "$CLIPS/chelsea.png" -o "$OUT/out.svg" --margin 1cm
+expect 2 "^hedcut: error: --margin: leaves no room on the page" "$CLIPS/chelsea.png" -o "$OUT/out.svg" --page A5 --margin 80mm
+expect 2 "^hedcut: error: --print-size: does not fit inside the page's margins" "$CLIPS/chelsea.png" -o "$OUT/out.svg" --page A5 --print-size 20cm
+expect 2 "^hedcut: error: --pen-speed: needs a print size or a page" "$CLIPS/chelsea.png" -o "$OUT/out.svg" --plot-order --pen-speed 25
+expect 2 "^hedcut: error: --layers: 'dots,ink' is not a comma list" "$CLIPS/chelsea.png" -o "$OUT/out.svg" --layers dots,ink
+expect 2 "^hedcut: error: --style: tsp draws the dots as a pen's one line" "$CLIPS/chelsea.png" -o "$OUT/out.png" --style tsp
 expect 2 "^hedcut: error: --width: Value 0 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --width 0
 expect 1 "^hedcut: error: .*x.eps: unsupported output type '.eps' \(use .png, .jpg, .jpeg, .svg or .pdf\)" "$CLIPS/chelsea.png" -o "$OUT/x.eps"
 expect 2 "^hedcut: error: --enhance-iterations: Value 21 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --enhance-dots --enhance-iterations 21
