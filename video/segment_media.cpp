@@ -3,11 +3,11 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <memory>
 
 #include "audio_convert.h"
+#include "io/image_io.h"
 #include "reader.h"
 #include "writer.h"
 
@@ -24,15 +24,19 @@ int openContainer(const std::string& path, InputFormatPtr& fmt) {
 }
 
 
+int openVideo(const std::string& path, InputFormatPtr& fmt) {
+  if (const int r = openContainer(path, fmt); r < 0) throw VideoError(path, "cannot open: " + averr(r));
+  const int vs = av_find_best_stream(fmt.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
+  if (vs < 0) throw VideoError(path, "no video stream");
+  return vs;
+}
+
 ClipScan scanClip(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw VideoError(path, "no such file");
   if (fs::is_regular_file(path, ec) && fs::file_size(path, ec) == 0) throw VideoError(path, "empty file (0 bytes)");
   InputFormatPtr fmt;
-  int r = openContainer(path, fmt);
-  if (r < 0) throw VideoError(path, "cannot open: " + averr(r));
-  const int vs = av_find_best_stream(fmt.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
-  if (vs < 0) throw VideoError(path, "no video stream");
+  const int vs = openVideo(path, fmt);
   const AVStream* st = fmt->streams[vs];
   ClipScan c;
   c.timeBase = st->time_base;
@@ -49,6 +53,7 @@ ClipScan scanClip(const std::string& path) {
     if (static_cast<int>(i) != vs) fmt->streams[i]->discard = AVDISCARD_ALL;
   std::vector<std::pair<int64_t, char>> frames;
   PacketPtr pkt = makePacket();
+  int r = 0;
   while ((r = av_read_frame(fmt.get(), pkt.get())) >= 0) {
     if (pkt->stream_index == vs) {
       const int64_t t = pkt->pts != AV_NOPTS_VALUE ? pkt->pts : pkt->dts;
@@ -177,14 +182,11 @@ void writeCrossFade(const std::string& fromPath, const std::string& toPath, cons
 int64_t concatenate(const std::vector<ConcatPiece>& pieces, const std::string& audioSource, const std::string& tmpPath,
                   const std::string& output, const std::function<void(const std::string&)>& warn) {
   if (pieces.empty()) throw VideoError(output, "nothing to join");
-  std::string ext = fs::path(output).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string ext = io::lowerExtension(output);
   // The input, for its audio streams (its video is skipped unread).
   InputFormatPtr in;
-  int r = openContainer(audioSource, in);
-  if (r < 0) throw VideoError(audioSource, "cannot open: " + averr(r));
-  const int vs = av_find_best_stream(in.get(), AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
-  if (vs < 0) throw VideoError(audioSource, "no video stream");
+  const int vs = openVideo(audioSource, in);
+  int r = 0;
   const AVStream* inVideo = in->streams[vs];
   const int64_t origin = inVideo->start_time != AV_NOPTS_VALUE ? inVideo->start_time : 0;
   const AVRational inTb = inVideo->time_base;

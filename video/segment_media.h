@@ -17,6 +17,8 @@ struct WriterConfig;
 
 // Opens a container and reads its streams' set-up: 0, or libav's error code.
 int openContainer(const std::string& path, InputFormatPtr& fmt);
+// Opens a clip and returns its best video stream's index; throws VideoError naming it.
+int openVideo(const std::string& path, InputFormatPtr& fmt);
 
 // A clip's frames, from its packets alone (no decoding but for its upright size).
 struct ClipScan {

@@ -121,6 +121,11 @@ void reportClip(const job::VideoJobResult& r, const job::VideoJobOptions& job, f
                  static_cast<long long>(r.carryRefusedFrames), static_cast<long long>(r.keptFrames));
 }
 
+// The option an error about the output size as a whole names: the first of them given.
+std::string sizeOptionOf(const still::OutputSizeOptions& size) {
+  return size.width > 0 ? "--width" : size.height > 0 ? "--height" : !size.printSize.empty() ? "--print-size" : "--dpi";
+}
+
 int interruptedBeforeFirstFrame(const std::string& out) {
   if (logLevel() >= LogLevel::Error)
     std::fprintf(stderr, "hedcut: interrupted before the first frame; %s left as it was\n", out.c_str());
@@ -220,8 +225,6 @@ int checkOptions(const std::vector<BoundOption>& bound, const RunOptions& o, con
   // The output size and the plotter's options, against the outputs they apply to.
   const bool anyVector = std::any_of(jobs.begin(), jobs.end(), [&](const Job& j) { return io::isVectorPath(j.output); });
   const bool sizeGiven = o.size.width > 0 || o.size.height > 0 || o.size.dpi > 0 || !o.size.printSize.empty();
-  const std::string sizeOption = o.size.width > 0 ? "--width" : o.size.height > 0 ? "--height"
-                                 : !o.size.printSize.empty() ? "--print-size" : "--dpi";
   for (const auto& b : bound)
     if (b.applies == kVector && b.option->count() > 0 && !anyVector)
       return fail(b.option->get_name(false, false), "applies to SVG and PDF output only", 2);
@@ -235,7 +238,7 @@ int checkOptions(const std::vector<BoundOption>& bound, const RunOptions& o, con
   if (sizeGiven && anyVideo && std::any_of(jobs.begin(), jobs.end(), [&](const Job& j) {
         return !isStill(j.input) && !io::isVectorPath(j.output);
       }))
-    return fail(sizeOption, "applies to stills and to a clip's SVG or PDF frames; a clip's video is written at its own size", 2);
+    return fail(sizeOptionOf(o.size), "applies to stills and to a clip's SVG or PDF frames; a clip's video is written at its own size", 2);
   if (o.params.style == Style::Tsp)
     for (const Job& j : jobs)
       if (!io::isVectorPath(j.output))
@@ -281,11 +284,6 @@ PipelineParams Conversion::paramsFor(int width, int height) const {
   PipelineParams p = o_.params;
   if (o_.dotsAcross > 0) p.spacing = spacingForDotsAcross(width, height, o_.dotsAcross);
   return p;
-}
-
-// The option an error about the output size as a whole names: the first of them given.
-std::string Conversion::sizeOption() const {
-  return o_.size.width > 0 ? "--width" : o_.size.height > 0 ? "--height" : !o_.size.printSize.empty() ? "--print-size" : "--dpi";
 }
 
 // The hedcut as shapes (still/still_job.h).
@@ -503,7 +501,7 @@ int Conversion::runStill(const std::string& in, const std::string& out) {
     clearProgress();
     // The output size as a whole is told by the first of its options given, the input
     // and output by their files.
-    const std::string name = e.field == "size"     ? sizeOption()
+    const std::string name = e.field == "size"     ? sizeOptionOf(o_.size)
                              : e.field == "output" ? out
                              : e.field == "input"  ? in
                                                    : optionNamed(bound_, e.field);

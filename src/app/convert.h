@@ -53,7 +53,6 @@ class Conversion {
   int runVideo(const std::string& in, const std::string& out);
   bool gpu();
   PipelineParams paramsFor(int width, int height) const;
-  std::string sizeOption() const;
   still::VectorOptions vectorOptions() const;
 
   const RunOptions& o_;

@@ -291,4 +291,14 @@ inline std::vector<BoundOption> addRunOptions(CLI::App& app, RunOptions& o) {
   return all;
 }
 
+// A command line of the main command's (no program name: a plan's conversion options, a
+// segment's) parsed into `o` through `app`, which must outlive the returned bindings.
+// Throws CLI::ParseError.
+inline std::vector<BoundOption> parseRunOptions(CLI::App& app, RunOptions& o, std::vector<std::string> args) {
+  std::vector<BoundOption> bound = addRunOptions(app, o);
+  std::reverse(args.begin(), args.end());  // CLI11 takes a vector in reverse order
+  app.parse(args);
+  return bound;
+}
+
 }  // namespace hedcut::app

@@ -363,12 +363,10 @@ std::function<int()> addPlanCommand(CLI::App& app) {
     {
       CLI::App check{"hedcut"};
       RunOptions ro;
-      addRunOptions(check, ro);
       std::vector<std::string> line{input, "-o", "check.mp4"};
       line.insert(line.end(), o->args.begin(), o->args.end());
-      std::reverse(line.begin(), line.end());  // CLI11 takes a vector in reverse order
       try {
-        check.parse(line);
+        parseRunOptions(check, ro, line);
       } catch (const CLI::ParseError& e) {
         std::fprintf(stderr, "hedcut: error: plan: a conversion option after --: %s\n", e.what());
         return 2;  // a usage error, as on the conversion's own command line
@@ -557,12 +555,11 @@ std::function<int()> addRunSegmentCommand(CLI::App& app) {
     // command's table, then the segment's own settings filled in.
     RunOptions ro;
     CLI::App conversion{"hedcut"};
-    const std::vector<BoundOption> bound = addRunOptions(conversion, ro);
+    std::vector<BoundOption> bound;
     std::vector<std::string> line = m.args;
     line.insert(line.end(), o->extra.begin(), o->extra.end());
-    std::reverse(line.begin(), line.end());  // CLI11 takes a vector in reverse order
     try {
-      conversion.parse(line);
+      bound = parseRunOptions(conversion, ro, line);
     } catch (const CLI::ParseError& e) {
       std::fprintf(stderr, "hedcut: error: run-segment: a conversion option: %s\n", e.what());
       return 2;

@@ -67,25 +67,6 @@ bool isEnd(const cv::Mat& m, cv::Point q) {
   return false;
 }
 
-// Open polylines (ends kept) smoothed as the outlines are (svg.cpp's smoothLoop: a step
-// to the neighbours' mean, one back past it); closed ones all round.
-void smooth(std::vector<cv::Point2f>& p) {
-  const bool closed = p.size() > 3 && cv::norm(p.front() - p.back()) < 1e-3;
-  const size_t n = closed ? p.size() - 1 : p.size();
-  if (n < 3) return;
-  std::vector<cv::Point2f> next(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(n));
-  for (int pass = 0; pass < 2; ++pass)
-    for (const float k : {0.5f, -0.53f}) {
-      for (size_t i = 0; i < n; ++i) {
-        if (!closed && (i == 0 || i + 1 == n)) continue;
-        const cv::Point2f mean = 0.5f * (p[(i + n - 1) % n] + p[(i + 1) % n]);
-        next[i] = p[i] + k * (mean - p[i]);
-      }
-      std::copy(next.begin(), next.end(), p.begin());
-      if (closed) p[n] = p[0];
-    }
-}
-
 }  // namespace
 
 std::vector<Polyline> centrelines(const cv::Mat& lines, float minLength) {
@@ -165,7 +146,7 @@ std::vector<Polyline> centrelines(const cv::Mat& lines, float minLength) {
       width += 2.0 * dist.at<float>(q) - 1.0;
     }
     pl.width = static_cast<float>(std::max(1.0, width / static_cast<double>(c.size())));
-    smooth(pl.points);
+    smoothPolyline(pl.points);
     out.push_back(std::move(pl));
   }
   return out;

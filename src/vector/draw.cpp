@@ -37,6 +37,15 @@ void polyline(cairo_t* cr, const Polyline& pl) {
   for (size_t i = 1; i < pl.points.size(); ++i) cairo_line_to(cr, pl.points[i].x, pl.points[i].y);
 }
 
+// Each polyline stroked at its own width, with the context's cap.
+void strokeAll(cairo_t* cr, const std::vector<Polyline>& strokes) {
+  for (const Polyline& pl : strokes) {
+    cairo_set_line_width(cr, pl.width);
+    polyline(cr, pl);
+    cairo_stroke(cr);
+  }
+}
+
 // The layers in the SVG's order: dots, hatching, lines on top (each `layers` keeps), over
 // a paper already painted. One colour of ink: the order changes nothing of the look.
 void drawScene(cairo_t* cr, const Scene& scene, Rgb ink, const Layers& layers = {}) {
@@ -51,19 +60,11 @@ void drawScene(cairo_t* cr, const Scene& scene, Rgb ink, const Layers& layers = 
     }
     cairo_fill(cr);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-    for (const Polyline& pl : scene.dotStrokes) {
-      cairo_set_line_width(cr, pl.width);
-      polyline(cr, pl);
-      cairo_stroke(cr);
-    }
+    strokeAll(cr, scene.dotStrokes);
   }
   if (layers.hatching) {
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
-    for (const Polyline& pl : scene.hatching) {
-      cairo_set_line_width(cr, pl.width);
-      polyline(cr, pl);
-      cairo_stroke(cr);
-    }
+    strokeAll(cr, scene.hatching);
   }
   if (layers.lines) {
     cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
@@ -75,11 +76,7 @@ void drawScene(cairo_t* cr, const Scene& scene, Rgb ink, const Layers& layers = 
     }
     cairo_fill(cr);
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
-    for (const Polyline& pl : scene.lineStrokes) {
-      cairo_set_line_width(cr, pl.width);
-      polyline(cr, pl);
-      cairo_stroke(cr);
-    }
+    strokeAll(cr, scene.lineStrokes);
   }
 }
 

@@ -445,12 +445,12 @@ size_t mergeStrokes(std::vector<Polyline>& strokes, float tolerance) {
   std::vector<char> used(strokes.size(), 0);
   // The nearest stroke not yet used, of `width`, with an end within the tolerance of p:
   // its index and whether its end (rather than its start) is the near one; -1: none.
-  auto nearest = [&](cv::Point2f p, float width, size_t self, bool& atEnd) {
+  auto nearest = [&](cv::Point2f p, float width, bool& atEnd) {
     int best = -1;
     float bestD = tolerance;
     for (int r = 0; r <= 1; ++r)
       grid.ring(p, r, [&](int id) {
-        if (used[static_cast<size_t>(id)] || static_cast<size_t>(id) == self) return;
+        if (used[static_cast<size_t>(id)]) return;  // the stroke in hand among them
         if (std::abs(strokes[static_cast<size_t>(id)].width - width) > 1e-4f) return;
         for (const bool end : {false, true}) {
           const float d = dist(p, end ? e[static_cast<size_t>(id)].end : e[static_cast<size_t>(id)].start);
@@ -469,7 +469,7 @@ size_t mergeStrokes(std::vector<Polyline>& strokes, float tolerance) {
     for (int side = 0; side < 2; ++side) {
       for (;;) {
         bool atEnd = false;
-        const int j = nearest(cur.points.back(), cur.width, i, atEnd);
+        const int j = nearest(cur.points.back(), cur.width, atEnd);
         if (j < 0) break;
         used[static_cast<size_t>(j)] = 1;
         std::vector<cv::Point2f>& add = strokes[static_cast<size_t>(j)].points;

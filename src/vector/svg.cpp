@@ -137,26 +137,6 @@ float bilinear(const cv::Mat& m, cv::Point2f p) {
          fy * ((1 - fx) * m.at<float>(y1, x0) + fx * m.at<float>(y1, x1));
 }
 
-// Taubin's smoothing of a closed outline (its last point its first): a step towards the
-// neighbours' mean (lambda), then one back past it (mu), so that the corners marching
-// squares leaves at each pixel cell are rounded off without the loop shrinking, as a
-// plain mean would shrink a thin line's outline and thin the line.
-void smoothLoop(std::vector<cv::Point2f>& loop) {
-  const bool closed = loop.size() > 3 && cv::norm(loop.front() - loop.back()) < 1e-3;
-  if (!closed) return;
-  const size_t n = loop.size() - 1;  // the distinct points
-  std::vector<cv::Point2f> next(n);
-  for (int pass = 0; pass < 2; ++pass)
-    for (const float k : {0.5f, -0.53f}) {
-      for (size_t i = 0; i < n; ++i) {
-        const cv::Point2f mean = 0.5f * (loop[(i + n - 1) % n] + loop[(i + 1) % n]);
-        next[i] = loop[i] + k * (mean - loop[i]);
-      }
-      std::copy(next.begin(), next.end(), loop.begin());
-      loop[n] = loop[0];
-    }
-}
-
 // The shapes' sizes fitted to the raster renderer's tone. The circles and strokes sized
 // above agree with the raster over flat tone, but not where the grid is deformed: at
 // dark, merged dots and lattice defects the raster's per-pixel test inks what separate
@@ -195,6 +175,25 @@ void fitTone(Scene& scene, const cv::Mat& render, float d, bool along) {
 }
 
 }  // namespace
+
+bool isClosedPolyline(const std::vector<cv::Point2f>& p) { return p.size() > 3 && cv::norm(p.front() - p.back()) < 1e-3; }
+
+void smoothPolyline(std::vector<cv::Point2f>& p) {
+  const bool closed = isClosedPolyline(p);
+  const size_t n = closed ? p.size() - 1 : p.size();  // the distinct points
+  if (n < 3) return;
+  std::vector<cv::Point2f> next(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(n));
+  for (int pass = 0; pass < 2; ++pass)
+    for (const float k : {0.5f, -0.53f}) {
+      for (size_t i = 0; i < n; ++i) {
+        if (!closed && (i == 0 || i + 1 == n)) continue;
+        const cv::Point2f mean = 0.5f * (p[(i + n - 1) % n] + p[(i + 1) % n]);
+        next[i] = p[i] + k * (mean - p[i]);
+      }
+      std::copy(next.begin(), next.end(), p.begin());
+      if (closed) p[n] = p[0];
+    }
+}
 
 std::vector<std::vector<cv::Point2f>> isolines(const cv::Mat& f, float level) {
   CV_Assert(f.type() == CV_32FC1);
@@ -416,7 +415,7 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
     for (auto& loop : isolines(padded, 0.5f)) {
       for (auto& p : loop) p -= cv::Point2f(1.0f, 1.0f);
       if (loop.size() < 3) continue;
-      smoothLoop(loop);
+      if (isClosedPolyline(loop)) smoothPolyline(loop);
       scene.lineLoops.push_back(std::move(loop));
     }
   }
@@ -456,6 +455,23 @@ std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& 
   };
   const std::string ink = colour(params.ink);
   std::string out;
+  auto points = [&](const std::vector<cv::Point2f>& p) {
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (i) out += ' ';
+      out += num(p[i].x);
+      out += ',';
+      out += num(p[i].y);
+    }
+  };
+  // A pen's stroke with round caps and joins (a single point is one touch of the pen: a
+  // zero-length segment, which the caps draw).
+  auto roundStroke = [&](const Polyline& pl) {
+    out += "<path fill=\"none\" stroke=\"" + ink + "\" stroke-linecap=\"round\" stroke-linejoin=\"round\" stroke-width=\"" +
+           num(pl.width) + "\" d=\"M";
+    points(pl.points);
+    if (pl.points.size() == 1) out += " h0";
+    out += "\"/>\n";
+  };
   out += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   // The size: a sheet or a print size in millimetres, or the output's pixels; the shapes
   // stay in the scene's pixels (the viewBox), which on a sheet reaches past the picture
@@ -492,31 +508,14 @@ std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& 
     out += layer("dots", "1-dots", "fill=\"" + ink + "\"");
     for (const cv::Vec3f& c : scene.dots)
       out += "<circle cx=\"" + num(c[0]) + "\" cy=\"" + num(c[1]) + "\" r=\"" + num(c[2]) + "\"/>\n";
-    // Pen-drawn dots: strokes with round caps (a single point is one touch of the pen).
-    for (const Polyline& pl : scene.dotStrokes) {
-      out += "<path fill=\"none\" stroke=\"" + ink + "\" stroke-linecap=\"round\" stroke-linejoin=\"round\" stroke-width=\"" +
-             num(pl.width) + "\" d=\"M";
-      for (size_t i = 0; i < pl.points.size(); ++i) {
-        if (i) out += ' ';
-        out += num(pl.points[i].x);
-        out += ',';
-        out += num(pl.points[i].y);
-      }
-      if (pl.points.size() == 1) out += " h0";  // a zero-length segment: the caps draw it
-      out += "\"/>\n";
-    }
+    for (const Polyline& pl : scene.dotStrokes) roundStroke(pl);  // pen-drawn dots
     out += "</g>\n";
   }
   if (layers.hatching) {
     out += layer("hatching", "2-hatching", "fill=\"none\" stroke=\"" + ink + "\" stroke-linecap=\"butt\" stroke-linejoin=\"round\"");
     for (const Polyline& pl : scene.hatching) {
       out += "<polyline stroke-width=\"" + num(pl.width) + "\" points=\"";
-      for (size_t i = 0; i < pl.points.size(); ++i) {
-        if (i) out += ' ';
-        out += num(pl.points[i].x);
-        out += ',';
-        out += num(pl.points[i].y);
-      }
+      points(pl.points);
       out += "\"/>\n";
     }
     out += "</g>\n";
@@ -536,19 +535,7 @@ std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& 
       }
       out += "\"/>\n";
     }
-    // Centrelines: strokes of each line's width, round at the ends and the joins.
-    for (const Polyline& pl : scene.lineStrokes) {
-      out += "<path fill=\"none\" stroke=\"" + ink + "\" stroke-linecap=\"round\" stroke-linejoin=\"round\" stroke-width=\"" +
-             num(pl.width) + "\" d=\"M";
-      for (size_t i = 0; i < pl.points.size(); ++i) {
-        if (i) out += ' ';
-        out += num(pl.points[i].x);
-        out += ',';
-        out += num(pl.points[i].y);
-      }
-      if (pl.points.size() == 1) out += " h0";
-      out += "\"/>\n";
-    }
+    for (const Polyline& pl : scene.lineStrokes) roundStroke(pl);  // centrelines, each of its line's width
     out += "</g>\n";
   }
   out += "</svg>\n";

@@ -84,6 +84,14 @@ struct Layers {
 // it began. Saddles are split by the cell's mean.
 std::vector<std::vector<cv::Point2f>> isolines(const cv::Mat& f, float level);
 
+// Taubin's smoothing of a traced outline or centreline: a step towards the neighbours'
+// mean (lambda 0.5), then one back past it (mu -0.53), twice, so that the corners a trace
+// leaves at each pixel are rounded off without the shape shrinking, as a plain mean would
+// shrink a thin line's outline and thin the line. A closed one (its last point its first,
+// isClosedPolyline) all round; an open one keeps its ends.
+bool isClosedPolyline(const std::vector<cv::Point2f>& p);
+void smoothPolyline(std::vector<cv::Point2f>& p);
+
 Scene extractScene(const SceneInputs& in, const PipelineParams& params);
 
 // The inputs read back from a pipeline that has just run a frame with `params`.
