@@ -235,4 +235,13 @@ inline int spacingForDotsAcross(int width, int height, int dotsAcross) {
   return d < 2 ? 2 : (d > 64 ? 64 : d);
 }
 
+// The spacing a program gives a picture when none is asked for: max(6, shorter side / 100),
+// the paper's d = 6 at its figures' sizes and a hundred dots across a larger picture's
+// shorter side, so that a large photo reads as a newspaper hedcut rather than a photo
+// halftone of hairlines.
+inline int spacingForPicture(int width, int height) {
+  const int d = spacingForDotsAcross(width, height, 100);
+  return d < 6 ? 6 : d;
+}
+
 }  // namespace hedcut

@@ -280,11 +280,7 @@ bool Conversion::gpu() {
 }
 
 // The parameters for an input of this size: --dots-across sets its spacing.
-PipelineParams Conversion::paramsFor(int width, int height) const {
-  PipelineParams p = o_.params;
-  if (o_.dotsAcross > 0) p.spacing = spacingForDotsAcross(width, height, o_.dotsAcross);
-  return p;
-}
+PipelineParams Conversion::paramsFor(int width, int height) const { return paramsForPicture(o_, width, height); }
 
 // The hedcut as shapes (still/still_job.h).
 still::VectorOptions Conversion::vectorOptions() const {

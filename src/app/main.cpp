@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hedcut: error: %s\n", presetErrorText(e.what()).c_str());
     return 2;
   }
+  finishRunOptions(app, o);
   applyLogLevel(o);
   if (o.helpMarkdown) {
     std::fputs(optionsMarkdown(bound).c_str(), stdout);

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cstdint>
@@ -101,6 +102,31 @@ template <class Target, class Get, class Bind, class Value>
 OptionRow<Target> rowValued(const char* field, unsigned applies, Get get, Bind bind, Value value) {
   return {field, applies, [get, bind](CLI::App& app, Target& t) { return bind(app, get(t)); },
           [get, value](const Target& t) { return nlohmann::json(value(get(t))); }};
+}
+
+// The name of `names` nearest to `typed` by edit distance (a letter added, dropped,
+// changed, or two swapped), for "did you mean"; empty when none is near: within a third of
+// the typed name's length, at least 2.
+inline std::string nearestName(const std::string& typed, const std::vector<std::string>& names) {
+  auto distance = [](const std::string& a, const std::string& b) {
+    std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+    for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (size_t i = 1; i <= a.size(); ++i)
+      for (size_t j = 1; j <= b.size(); ++j) {
+        d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+        if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    return d[a.size()][b.size()];
+  };
+  std::string best;
+  size_t bestD = std::max<size_t>(2, typed.size() / 3) + 1;
+  for (const std::string& n : names)
+    if (const size_t dn = distance(typed, n); dn < bestD) {
+      bestD = dn;
+      best = n;
+    }
+  return best;
 }
 
 // An option as bound to a program: CLI11's, with its row's applies-to and field.

@@ -175,7 +175,8 @@ inline const std::vector<OptionRow<PipelineParams>>& pipelineRows() {
   };
   static const std::vector<R> rows{
       prow("spacing", kAll, [](auto& p) -> auto& { return p.spacing; }, [](CLI::App& app, int& v) {
-        return app.add_option("-d,--spacing", v, "grid spacing d in pixels (paper: 6)")
+        return app.add_option("-d,--spacing", v, "grid spacing d in pixels; default: max(6, the picture's shorter side / 100), the "
+                                  "paper's 6 up to about 650 px and a hundred dots across a larger one")
             ->capture_default_str();
       }),
       prow("radius", kAll, [](auto& p) -> auto& { return p.radius; }, [](CLI::App& app, int& v) {
@@ -413,6 +414,13 @@ inline const std::vector<OptionRow<PipelineParams>>& pipelineRows() {
 
 // Binds the pipeline's options that apply to any of `kinds` (a still-only program leaves
 // the video ones out, rather than take them and ignore them).
+// Whether --spacing was given, on the command line or by a preset: if not, a program takes
+// spacingForPicture of each picture.
+inline bool spacingGiven(const CLI::App& app) {
+  const CLI::Option* o = app.get_option_no_throw("--spacing");
+  return o != nullptr && o->count() > 0;
+}
+
 inline std::vector<BoundOption> addPipelineOptions(CLI::App& app, PipelineParams& p,
                                                    unsigned kinds = kStill | kVideo | kVector) {
   return bindRows(app, p, pipelineRows(), kinds);

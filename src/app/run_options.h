@@ -29,6 +29,9 @@ struct RunOptions {
   int tile = 0;                 // stills: > 0 draws in tiles with cores this wide (pipeline/tiled.h)
   double gpuMemoryMiB = 4096;  // stills: a larger one is drawn in tiles (kDefaultStillBudgetBytes)
   int dotsAcross = 0;  // > 0: the spacing from each input's size (spacingForDotsAcross)
+  // No --spacing or --dots-across: the spacing from each input's size (spacingForPicture).
+  // Set by finishRunOptions once the command line is parsed.
+  bool autoSpacing = false;
   bool gpuInfo = false, timings = false, overwrite = false, noOverwrite = false, helpMarkdown = false;
   job::VideoJobOptions video;
   still::OutputSizeOptions size;
@@ -291,6 +294,19 @@ inline std::vector<BoundOption> addRunOptions(CLI::App& app, RunOptions& o) {
   return all;
 }
 
+// What the parse leaves to be worked out from the options given (call after app.parse).
+inline void finishRunOptions(const CLI::App& app, RunOptions& o) {
+  o.autoSpacing = o.dotsAcross == 0 && !spacingGiven(app);
+}
+
+// The parameters for one input of width x height: the spacing from its size unless given.
+inline PipelineParams paramsForPicture(const RunOptions& o, int width, int height) {
+  PipelineParams p = o.params;
+  if (o.dotsAcross > 0) p.spacing = spacingForDotsAcross(width, height, o.dotsAcross);
+  else if (o.autoSpacing) p.spacing = spacingForPicture(width, height);
+  return p;
+}
+
 // A command line of the main command's (no program name: a plan's conversion options, a
 // segment's) parsed into `o` through `app`, which must outlive the returned bindings.
 // Throws CLI::ParseError.
@@ -298,6 +314,7 @@ inline std::vector<BoundOption> parseRunOptions(CLI::App& app, RunOptions& o, st
   std::vector<BoundOption> bound = addRunOptions(app, o);
   std::reverse(args.begin(), args.end());  // CLI11 takes a vector in reverse order
   app.parse(args);
+  finishRunOptions(app, o);
   return bound;
 }
 

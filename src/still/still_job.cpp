@@ -22,14 +22,16 @@
 
 namespace hedcut::still {
 
-PlotReport writeVector(const Pipeline& pipeline, const PipelineParams& params, const std::string& path, int inW, int inH,
-                       const OutputSizeOptions& size, const VectorOptions& options) {
+VectorDrawing drawVector(const Pipeline& pipeline, const PipelineParams& params, int inW, int inH,
+                         const OutputSizeOptions& size, const VectorOptions& options) {
   const ResolvedSize r = resolveOutputSize(inW, inH, size, true);
   const vector::SceneInputs inputs = vector::sceneInputs(pipeline, params);
-  auto scene = vector::extractScene(inputs, params);
+  VectorDrawing d;
+  vector::Scene& scene = d.scene;
+  scene = vector::extractScene(inputs, params);
   const float penPx = penWidthInputPx(size, r, inW);
   if (options.centrelines.value_or(penPx > 0)) vector::useCentrelines(scene, inputs.lines);
-  PlotReport plot;
+  PlotReport& plot = d.plot;
   // The single-line style draws its dots as one stroke of the pen (1 px without one).
   const auto drawWithPen = [&](vector::Scene& s) {
     if (params.style == Style::Tsp) vector::singleLineDots(s, penPx > 0 ? penPx : 1.0f);
@@ -48,13 +50,19 @@ PlotReport writeVector(const Pipeline& pipeline, const PipelineParams& params, c
     vector::reloop(scene);
     plot.after = vector::penStats(scene);
   }
-  const vector::Page page{r.width, r.height, r.widthMm, r.heightMm, r.sheetWidthMm, r.sheetHeightMm, r.offsetXMm, r.offsetYMm};
-  vector::Layers layers = options.layers.value_or(vector::Layers{});
-  if (!options.layers && penPx > 0) layers.paper = false;
-  const std::string doc = io::lowerExtension(path) == ".pdf" ? vector::toPdf(scene, params, page, layers)
-                                                            : vector::toSvg(scene, params, page, layers);
+  d.page = {r.width, r.height, r.widthMm, r.heightMm, r.sheetWidthMm, r.sheetHeightMm, r.offsetXMm, r.offsetYMm};
+  d.layers = options.layers.value_or(vector::Layers{});
+  if (!options.layers && penPx > 0) d.layers.paper = false;
+  return d;
+}
+
+PlotReport writeVector(const Pipeline& pipeline, const PipelineParams& params, const std::string& path, int inW, int inH,
+                       const OutputSizeOptions& size, const VectorOptions& options) {
+  const VectorDrawing d = drawVector(pipeline, params, inW, inH, size, options);
+  const std::string doc = io::lowerExtension(path) == ".pdf" ? vector::toPdf(d.scene, params, d.page, d.layers)
+                                                            : vector::toSvg(d.scene, params, d.page, d.layers);
   io::writeBytesAtomic(path, doc.data(), doc.size());
-  return plot;
+  return d.plot;
 }
 
 StillJobResult convertStill(const StillJobOptions& o, const PipelineParams& params, const cv::Mat& bgr,
@@ -66,7 +74,8 @@ StillJobResult convertStill(const StillJobOptions& o, const PipelineParams& para
   if (o.tile < 0) throw StillJobError("tile", "must be 0 (tiles only where needed) or a core width in px", true);
   if (o.maxPixels == 0) throw StillJobError("maxPixels", "must be at least 1", true);
   if (bgr.empty() || bgr.type() != CV_8UC3) throw StillJobError("input", "expected an 8-bit, 3-channel picture", true);
-  const bool vector = io::isVectorPath(o.output);
+  const bool inMemory = o.output.empty();
+  const bool vector = inMemory ? o.shapesInMemory : io::isVectorPath(o.output);
   if (!vector && params.style == Style::Tsp)
     throw StillJobError("output", "the single-line style (--style tsp) is a pen's path: give an SVG or PDF output", true);
   if (vector && params.style == Style::Mosaic)
@@ -168,15 +177,22 @@ StillJobResult convertStill(const StillJobOptions& o, const PipelineParams& para
   // Nothing below reads the pipeline for a raster without debug views: its textures go
   // before the encoder's buffers and the 8-bit copy are made, which would otherwise
   // add to the peak memory on top of them (docs/benchmarks.md, memory).
-  if (!vector && o.debugDir.empty()) {
+  if (!vector && o.debugDir.empty() && !inMemory) {
     if (o.timings) result.passTimes = pipeline.takeTimings();
     drawn.release();
     held.reset();
     room.reset();
   }
-  if (vector) {
+  if (vector && inMemory) {
+    VectorDrawing d = drawVector(pipeline, params, bgr.cols, bgr.rows, o.size, o.vector);
+    result.document = vector::toSvg(d.scene, params, d.page, d.layers);
+    result.plot = std::move(d.plot);
+    result.scene = std::move(d.scene);
+  } else if (vector) {
     // The primitives as shapes, from the grid and tone the raster was drawn from.
     result.plot = writeVector(pipeline, params, o.output, bgr.cols, bgr.rows, o.size, o.vector);
+  } else if (inMemory) {
+    result.picture = picture;
   } else if (o.output == "-") {
     const std::vector<uchar> png = io::encodeImage("-", picture);
     if (std::fwrite(png.data(), 1, png.size(), stdout) != png.size() || std::fflush(stdout) != 0)

@@ -46,7 +46,10 @@ struct VectorOptions {
 
 struct StillJobOptions {
   std::string input;   // the input's name in messages ("-" for stdin)
-  std::string output;  // a raster (.png, .jpg, .jpeg), a vector (.svg, .pdf), or "-": PNG on stdout
+  // A raster (.png, .jpg, .jpeg), a vector (.svg, .pdf), or "-": PNG on stdout; empty: kept in
+  // memory (StillJobResult::picture, or with shapesInMemory the shapes and their SVG).
+  std::string output;
+  bool shapesInMemory = false;
   OutputSizeOptions size;
   VectorOptions vector;
   int tile = 0;                         // > 0: drawn in tiles with cores this wide; 0: only when it must be
@@ -96,6 +99,11 @@ struct StillJobResult {
   bool tiled = false;
   std::vector<gpu::PassTime> passTimes;      // options.timings
   PlotReport plot;                           // a vector output with vector.plotOrder
+  // An output kept in memory: the raster as it would be written (8-bit gray, BGR with
+  // colours, BGRA on no paper), or the shapes and their SVG.
+  cv::Mat picture;
+  vector::Scene scene;
+  std::string document;
 };
 
 // Draws `bgr` (8-bit BGR, as io::loadImage gives it) with `params` on `context` and
@@ -107,7 +115,18 @@ StillJobResult convertStill(const StillJobOptions& options, const PipelineParams
                             const gpu::GpuContext& context, std::optional<HeapRoom>* batchRoom = nullptr,
                             const StillJobCallbacks& callbacks = {});
 
-// The hedcut `pipeline` has just drawn (of an inW x inH input), as shapes into `path`
+// The hedcut `pipeline` has just drawn (of an inW x inH input), as shapes on their page, the
+// pen's order and the report (below).
+struct VectorDrawing {
+  vector::Scene scene;
+  vector::Page page;
+  vector::Layers layers;
+  PlotReport plot;
+};
+VectorDrawing drawVector(const Pipeline& pipeline, const PipelineParams& params, int inW, int inH,
+                         const OutputSizeOptions& size, const VectorOptions& vector);
+
+// The same drawing written into `path`
 // (.svg or .pdf), dots drawn by the pen if `size` gives one, written whole or not at all.
 // With vector.plotOrder the strokes are joined where their ends meet within the pen's
 // width (0.5 px without a pen), each group ordered, and closed strokes started where the

@@ -66,6 +66,18 @@ check "--dots-across 50 on a 300-px side is -d 6" cmp -s "$OUT/across50.png" "$O
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/across25.png" --dots-across 25 --loglevel warning
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/d12.png" -d 12 --loglevel warning
 check "--dots-across 25 on a 300-px side is -d 12" cmp -s "$OUT/across25.png" "$OUT/d12.png"
+# The default spacing follows the picture: max(6, shorter side / 100). A 1400 x 933 picture
+# (chelsea's hedcut drawn larger) gets d = 9; a preset's spacing counts as given.
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/large.png" --width 1400 --loglevel warning
+"$HEDCUT" "$OUT/large.png" -o "$OUT/big-default.png" --loglevel warning
+"$HEDCUT" "$OUT/large.png" -o "$OUT/big-d9.png" -d 9 --loglevel warning
+"$HEDCUT" "$OUT/large.png" -o "$OUT/big-d6.png" -d 6 --loglevel warning
+check "the default spacing of a 933-px side is 9" cmp -s "$OUT/big-default.png" "$OUT/big-d9.png"
+check "  ... not the paper's 6" bash -c "! cmp -s '$OUT/big-default.png' '$OUT/big-d6.png'"
+echo '{"spacing": 6}' >"$OUT/d6.json"
+"$HEDCUT" "$OUT/large.png" -o "$OUT/big-preset6.png" --preset "$OUT/d6.json" --loglevel warning
+check "  ... a preset's spacing is kept" cmp -s "$OUT/big-preset6.png" "$OUT/big-d6.png"
+check "--help says the rule" bash -c "'$HEDCUT' --help | grep -q 'shorter side / 100'"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/d12abs.png" -d 12 --smax 3 --loglevel warning
 check "an absolute --smax wins over the relative default" bash -c "! cmp -s '$OUT/d12abs.png' '$OUT/d12.png'"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/d12rel.png" -d 12 --smax 6 --loglevel warning
