@@ -10,6 +10,9 @@ endif()
 
 option(HEDCUT_BUILD_TESTS "Build the test suite" ON)
 option(HEDCUT_BUILD_BENCH "Build the benchmark" ON)
+option(HEDCUT_PYTHON "Build the Python module (import hedcut; pybind11)" ON)
+# The Python module is a shared object that links the static libraries below.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(PkgConfig REQUIRED)
@@ -218,6 +221,32 @@ add_executable(hedcut-preview src/preview/preview_main.cpp)
 target_link_libraries(hedcut-preview PRIVATE hedcut_internal glfw CLI11::CLI11)
 target_compile_options(hedcut-preview PRIVATE ${HEDCUT_WARNINGS})
 install(TARGETS hedcut hedcut-quality hedcut-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# --- python/: `import hedcut` (pybind11), the library and the option table for Python
+# (docs/python.md). Built for the system's python3 (Debian's, where pybind11-dev and
+# python3-numpy are), not a python3 that comes first on PATH from elsewhere, and installed
+# where that python3 finds it under the prefix. ---
+if(HEDCUT_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the python3 the module is built for")
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(hedcut_python MODULE src/python/module.cpp)
+  set_target_properties(hedcut_python PROPERTIES OUTPUT_NAME hedcut LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python)
+  target_link_libraries(hedcut_python PRIVATE hedcut_internal CLI11::CLI11 Threads::Threads)
+  target_compile_options(hedcut_python PRIVATE ${HEDCUT_WARNINGS})
+  # Debian's python3 reads /usr/lib/python3/dist-packages and, under any other prefix,
+  # PREFIX/lib/python3.X/dist-packages (/usr/local's is on its path).
+  if(CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+    set(HEDCUT_PYTHON_DIR_DEFAULT lib/python3/dist-packages)
+  else()
+    set(HEDCUT_PYTHON_DIR_DEFAULT lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages)
+  endif()
+  set(HEDCUT_PYTHON_DIR ${HEDCUT_PYTHON_DIR_DEFAULT} CACHE STRING "where the Python module is installed, under the prefix")
+  install(TARGETS hedcut_python LIBRARY DESTINATION ${HEDCUT_PYTHON_DIR})
+endif()
 
 # --- fuzzing (docs/fuzzing.md): libFuzzer harnesses for the image-header path, the video
 # reader, option parsing, the segments' manifest and the subcommands' options. With HEDCUT_FUZZ (clang, usually with ASan and UBSan in

@@ -60,6 +60,22 @@ add_test(NAME Preview COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/preview/test_preview.s
          $<TARGET_FILE:hedcut> ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/preview-out)
 set_tests_properties(Preview PROPERTIES LABELS "gpu" SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# `import hedcut` from the build tree, by the python3 the module is built for. Exit 77
+# without a GPU. A sanitized module needs its runtimes loaded before python3's own code.
+if(TARGET hedcut_python)
+  add_test(NAME Python COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_hedcut.py
+           $<TARGET_FILE_DIR:hedcut_python> ${PROJECT_SOURCE_DIR}/clips $<TARGET_FILE:hedcut>
+           ${CMAKE_CURRENT_BINARY_DIR}/python-out)
+  set_tests_properties(Python PROPERTIES LABELS "gpu" SKIP_RETURN_CODE 77 TIMEOUT 300)
+  if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE HEDCUT_ASAN_LIB
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE HEDCUT_UBSAN_LIB
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set_tests_properties(Python PROPERTIES ENVIRONMENT "LD_PRELOAD=${HEDCUT_ASAN_LIB}:${HEDCUT_UBSAN_LIB}")
+  endif()
+endif()
+
 # Makes clips with known motion for the video tests.
 add_executable(hedcut-make-clip tools/make_clip.cpp)
 target_link_libraries(hedcut-make-clip PRIVATE hedcut_video OpenCVModules::imgcodecs CLI11::CLI11 nlohmann_json::nlohmann_json)

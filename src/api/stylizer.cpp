@@ -39,6 +39,8 @@ cv::Mat Stylizer::stylize(const cv::Mat& picture) {
   cv::Mat bgr = picture;
   if (picture.channels() == 1) cv::cvtColor(picture, bgr, cv::COLOR_GRAY2BGR);
   try {
+    // Another context made or ended on this thread since leaves this one not current.
+    impl_->context.makeCurrent();
     // A picture over the GPU's texture limit or the default memory budget is drawn in
     // tiles (pipeline/tiled.h), with no seam.
     Pipeline& p = impl_->pipeline;

@@ -134,12 +134,6 @@ int interruptedBeforeFirstFrame(const std::string& out) {
 
 }  // namespace
 
-std::string optionNamed(const std::vector<BoundOption>& bound, const std::string& field) {
-  for (const auto& b : bound)
-    if (b.field && field == b.field) return b.option->get_name(false, false);
-  return field;
-}
-
 int listJobs(const RunOptions& o, std::vector<Job>& jobs, bool& batch) {
   const auto& inputs = o.inputs;
   const std::string& output = o.output;
@@ -297,6 +291,23 @@ int Conversion::run(const Job& job) {
     // Nothing lost: never the input, never an existing file without -y, never two runs
     // writing one output at once, and a killed run's temporary of this output cleared
     // once its process is gone.
+    // A file whose name makes it neither a still nor a clip is opened first, so that a
+    // text file is told as what it is rather than by what its output is. (Not a pipe:
+    // what a probe reads from it would be lost to the run.)
+    std::error_code kindEc;
+    if (!isStill(in) && !io::isSequencePattern(in) && !job::isVideoPath(in) && fs::is_regular_file(in, kindEc)) {
+      static const std::string unreadable = "cannot open as video: ";
+      std::string why;
+      try {
+        video::VideoReader probe(in, 0.0, &stopRequested());
+      } catch (const video::VideoError& e) {
+        const std::string what = e.what();
+        if (what.rfind(unreadable, 0) != 0) throw;  // libav reads it, and says what is wrong
+        why = what.substr(unreadable.size());
+      }
+      if (!why.empty())
+        return fail(in, "is neither a picture (PNG, JPEG, BMP, TIFF, WebP, PNM) nor a video libav can read (" + why + ")");
+    }
     std::optional<io::OutputLock> lock;
     if (out != "-") {
       lock.emplace(out);

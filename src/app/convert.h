@@ -36,10 +36,6 @@ int checkParams(const std::vector<BoundOption>& bound, const PipelineParams& par
 // after the one line.
 int checkOptions(const std::vector<BoundOption>& bound, const RunOptions& o, const std::vector<Job>& jobs, bool batch);
 
-// The option the table binds to a field the library names (validate()'s, a job's), or the
-// field itself.
-std::string optionNamed(const std::vector<BoundOption>& bound, const std::string& field);
-
 // Runs the jobs one at a time with one GPU context, made at the first that needs it.
 class Conversion {
  public:

@@ -57,7 +57,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "hedcut: error: %s\n", presetErrorText(e.what()).c_str());
+    const std::string unknown = unknownOptionText(app, e);
+    std::fprintf(stderr, "hedcut: error: %s\n", unknown.empty() ? presetErrorText(e.what()).c_str() : unknown.c_str());
     return 2;
   }
   finishRunOptions(app, o);

@@ -75,7 +75,23 @@ struct OptionRow {
   std::function<CLI::Option*(CLI::App&, Target&)> bind;
   // Its value in a preset; empty: the option goes into no preset.
   std::function<nlohmann::json(const Target&)> value;
+  const char* group = nullptr;  // its section of --help (below); null: CLI11's default
 };
+
+// The sections of --help, in the order they first appear.
+inline constexpr const char* kInputOutput = "Input and output";
+inline constexpr const char* kLook = "The look";
+inline constexpr const char* kMethod = "The paper's method";
+inline constexpr const char* kVideoGroup = "Video";
+inline constexpr const char* kVectorGroup = "SVG, PDF and pen plotters";
+inline constexpr const char* kDiagnostics = "Diagnostics and resources";
+
+// `r` in the section `group` of --help.
+template <class Target>
+OptionRow<Target> inGroup(const char* group, OptionRow<Target> r) {
+  r.group = group;
+  return r;
+}
 
 // A row whose option binds the member `get(t)` returns (`bind(app, member)` adds it), its
 // value in presets by presetValue; `field` is the member's name as the library's
@@ -129,12 +145,66 @@ inline std::string nearestName(const std::string& typed, const std::vector<std::
   return best;
 }
 
+// For an option no program knows ("The following argument was not expected: --spaceing"):
+// "--spaceing: no such option (did you mean --spacing?)", with the nearest long name of
+// `app`'s and its subcommands'; empty for any other error.
+inline std::string unknownOptionText(const CLI::App& app, const CLI::ParseError& e) {
+  if (dynamic_cast<const CLI::ExtrasError*>(&e) == nullptr) return {};
+  // "...not expected: 2 --blurr": the first of the extras that is an option.
+  const std::string what = e.what();
+  size_t at = what.find(": ");
+  if (at == std::string::npos) return {};
+  at = what.find("--", at);
+  if (at == std::string::npos || (what[at - 1] != ' ')) return {};
+  std::string typed = what.substr(at);
+  typed = typed.substr(0, typed.find_first_of(" =,"));
+  std::vector<std::string> names;
+  auto collect = [&names](const CLI::App& a) {
+    for (const CLI::Option* o : a.get_options())
+      for (const std::string& n : o->get_lnames()) names.push_back(n);
+  };
+  collect(app);
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) collect(*sub);
+  const std::string near = nearestName(typed.substr(2), names);
+  return typed + ": no such option" + (near.empty() ? std::string() : " (did you mean --" + near + "?)");
+}
+
+// One of `names` (case aside), as --help shows it ({keep|paper}) and says when it is not:
+// "grey is not one of keep|paper". `as` turns the name into the text the option's member
+// takes (an enum's number); the default keeps the name.
+inline CLI::Validator oneOf(std::vector<std::string> names,
+                            std::function<std::string(const std::string&)> as = {}) {
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : "|") + n;
+  return CLI::Validator(
+      [names, list, as](std::string& s) -> std::string {
+        std::string lower = s;
+        for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        for (const auto& n : names)
+          if (n == lower) {
+            s = as ? as(n) : n;
+            return {};
+          }
+        const std::string near = nearestName(lower, names);
+        return s + " is not one of " + list + (near.empty() ? "" : " (did you mean " + near + "?)");
+      },
+      "{" + list + "}");
+}
+
 // An option as bound to a program: CLI11's, with its row's applies-to and field.
 struct BoundOption {
   CLI::Option* option;
   unsigned applies;
   const char* field = nullptr;
 };
+
+// The option the table binds to a field the library names (validate()'s, a job's), as
+// "--name", or the field itself.
+inline std::string optionNamed(const std::vector<BoundOption>& bound, const std::string& field) {
+  for (const auto& b : bound)
+    if (b.field && field == b.field) return b.option->get_name(false, false);
+  return field;
+}
 
 // The long name CLI11 knows an option by, without dashes ("spacing", "no-lines").
 inline std::string longName(const CLI::Option& o) {
@@ -147,7 +217,11 @@ std::vector<BoundOption> bindRows(CLI::App& app, Target& t, const std::vector<Op
                                   unsigned kinds) {
   std::vector<BoundOption> out;
   for (const auto& r : rows)
-    if (r.applies == kAll || (r.applies & kinds) != 0) out.push_back({r.bind(app, t), r.applies, r.field});
+    if (r.applies == kAll || (r.applies & kinds) != 0) {
+      CLI::Option* o = r.bind(app, t);
+      if (r.group) o->group(r.group);
+      out.push_back({o, r.applies, r.field});
+    }
   return out;
 }
 
@@ -194,6 +268,11 @@ inline TypeText typeText(const std::string& t) {
     return out;
   }
   std::string list = rest.substr(open + 1, close - open - 1), shown;
+  if (list.find('|') != std::string::npos) {  // oneOf's {a|b}
+    for (char& c : list)
+      if (c == '|') c = ',';
+    out.type = "NAME";
+  }
   for (size_t at = 0; at <= list.size();) {
     size_t comma = list.find(',', at);
     if (comma == std::string::npos) comma = list.size();

@@ -161,8 +161,13 @@ inline const std::vector<OptionRow<PipelineParams>>& pipelineRows() {
     return rowValued<P>(
         field, applies, get,
         [name, help, names](CLI::App& app, E& v) {
-          return app.add_option(name, v, help)->transform(CLI::CheckedTransformer(names(), CLI::ignore_case))
-              ->capture_default_str();
+          std::vector<std::string> list;
+          for (const auto& [n, e] : names()) list.push_back(n);
+          return app.add_option(name, v, help)
+              ->transform(oneOf(list, [names](const std::string& n) {
+                return std::to_string(static_cast<std::underlying_type_t<E>>(names().at(n)));
+              }))
+              ->default_str(enumName(v, names()).template get<std::string>());
         },
         [names](E v) { return enumName(v, names()); });
   };
@@ -174,56 +179,56 @@ inline const std::vector<OptionRow<PipelineParams>>& pipelineRows() {
     return rowValued<P>(field, applies, get, withLibraryChecks(field, bind), value);
   };
   static const std::vector<R> rows{
-      prow("spacing", kAll, [](auto& p) -> auto& { return p.spacing; }, [](CLI::App& app, int& v) {
+      inGroup(kLook, prow("spacing", kAll, [](auto& p) -> auto& { return p.spacing; }, [](CLI::App& app, int& v) {
         return app.add_option("-d,--spacing", v, "grid spacing d in pixels; default: max(6, the picture's shorter side / 100), the "
                                   "paper's 6 up to about 650 px and a hundred dots across a larger one")
-            ->capture_default_str();
-      }),
-      prow("radius", kAll, [](auto& p) -> auto& { return p.radius; }, [](CLI::App& app, int& v) {
+            ->default_str("auto");
+      })),
+      inGroup(kMethod, prow("radius", kAll, [](auto& p) -> auto& { return p.radius; }, [](CLI::App& app, int& v) {
         return app.add_option("-r,--radius", v, "stripe window radius r; 0 means r = d")
             ->capture_default_str();
-      }),
-      prow("iterations", kAll, [](auto& p) -> auto& { return p.iterations; }, [](CLI::App& app, int& v) {
+      })),
+      inGroup(kMethod, prow("iterations", kAll, [](auto& p) -> auto& { return p.iterations; }, [](CLI::App& app, int& v) {
         return app.add_option("--iterations", v,
                               "stripe-synthesis iterations per pattern (video frames; stills without the coarse start)")
             ->capture_default_str();
-      }),
-      prow("coarseIterations", kStill, [](auto& p) -> auto& { return p.coarseIterations; }, [](CLI::App& app, int& v) {
+      })),
+      inGroup(kMethod, prow("coarseIterations", kStill, [](auto& p) -> auto& { return p.coarseIterations; }, [](CLI::App& app, int& v) {
         return app.add_option("--coarse-iterations", v,
                  "stills: stripe-synthesis iterations per pattern at half the resolution first, then --fine-iterations "
                  "at full resolution in place of --iterations: better aligned grids, truer flat tone, in less time (not in "
                  "the paper; taken where d and r are even and at least 6, with the split window and a fixed spacing; "
                  "0 = off: --iterations at full resolution, as video frames)")
             ->capture_default_str();
-      }),
-      prow("fineIterations", kStill, [](auto& p) -> auto& { return p.fineIterations; }, [](CLI::App& app, int& v) {
+      })),
+      inGroup(kMethod, prow("fineIterations", kStill, [](auto& p) -> auto& { return p.fineIterations; }, [](CLI::App& app, int& v) {
         return app.add_option("--fine-iterations", v,
                  "stills: stripe-synthesis iterations per pattern at full resolution after the coarse ones")
             ->capture_default_str();
-      }),
-      prow("phaseSmoothing", kAll, [](auto& p) -> auto& { return p.phaseSmoothing; }, [](CLI::App& app, int& v) {
+      })),
+      inGroup(kMethod, prow("phaseSmoothing", kAll, [](auto& p) -> auto& { return p.phaseSmoothing; }, [](CLI::App& app, int& v) {
         return app.add_option("--phase-smoothing", v,
                  "passes of a phase-preserving 3 x 3 mean of the grid's phases after synthesis: rounder dots, truer "
                  "tone, steadier video (not in the paper; 0 = off)")
             ->capture_default_str();
-      }),
-      prow("enhanceDots", kAll, [](auto& p) -> auto& { return p.enhanceDots; }, [](CLI::App& app, bool& v) {
+      })),
+      inGroup(kLook, prow("enhanceDots", kAll, [](auto& p) -> auto& { return p.enhanceDots; }, [](CLI::App& app, bool& v) {
         return app.add_flag("--enhance-dots", v,
                "dot-shape enhancement (paper 6.4): dots re-centred in the Voronoi cells of the grid's intersections, "
                "rounder and more evenly spaced where the grid is deformed, as near the flow's singularities");
-      }),
-      prow("enhanceIterations", kAll, [](auto& p) -> auto& { return p.enhanceIterations; }, [](CLI::App& app, int& v) {
+      })),
+      inGroup(kMethod, prow("enhanceIterations", kAll, [](auto& p) -> auto& { return p.enhanceIterations; }, [](CLI::App& app, int& v) {
         return app.add_option("--enhance-iterations", v,
                  "dot-shape enhancement: stripe-synthesis passes per pattern that join the re-centred cells")
             ->capture_default_str();
-      }),
-      prow("enhanceReach", kAll, [](auto& p) -> auto& { return p.enhanceReach; }, [](CLI::App& app, float& v) {
+      })),
+      inGroup(kMethod, prow("enhanceReach", kAll, [](auto& p) -> auto& { return p.enhanceReach; }, [](CLI::App& app, float& v) {
         return app.add_option("--enhance-reach", v,
                  "dot-shape enhancement: the re-centred phases weigh 1 at a cell's centre, falling to 0 at this share "
                  "of d from it")
             ->capture_default_str();
-      }),
-      prowValued("adaptive", kAll, [](auto& p) -> auto& { return p.adaptive; }, [](CLI::App& app, AdaptiveSpacing& a) {
+      })),
+      inGroup(kLook, prowValued("adaptive", kAll, [](auto& p) -> auto& { return p.adaptive; }, [](CLI::App& app, AdaptiveSpacing& a) {
         return app.add_option_function<std::string>(
                "--adaptive-spacing",
                [&a](const std::string& v) {
@@ -246,174 +251,172 @@ inline const std::vector<OptionRow<PipelineParams>>& pipelineRows() {
         std::ostringstream t;
         t << shortest(a.minScale) << "," << shortest(a.maxScale);
         return t.str();
-      }),
-      prow("isophoteLevels", kAll, [](auto& p) -> auto& { return p.isophoteLevels; }, [](CLI::App& app, int& v) {
+      })),
+      inGroup(kLook, prow("isophoteLevels", kAll, [](auto& p) -> auto& { return p.isophoteLevels; }, [](CLI::App& app, int& v) {
         return app.add_option("-q,--isophotes", v, "isophote quantisation levels q (0 = none)")
             ->capture_default_str();
-      }),
-      prowValued("sMax", kAll, [](auto& p) -> auto& { return p.sMax; }, [](CLI::App& app, float& v) {
+      })),
+      inGroup(kLook, prowValued("sMax", kAll, [](auto& p) -> auto& { return p.sMax; }, [](CLI::App& app, float& v) {
         return app.add_option("--smax", v,
                  "hatch where the dot radius exceeds this many pixels; 0 = pure hatching. Given, it wins over "
                  "--smax-rel (default: --smax-rel x d)");
-      }, [](float v) -> nlohmann::json { return v >= 0.0f ? nlohmann::json(shortest(v)) : nlohmann::json(nullptr); }),
-      prow("sMaxRelative", kAll, [](auto& p) -> auto& { return p.sMaxRelative; }, [](CLI::App& app, float& v) {
+      }, [](float v) -> nlohmann::json { return v >= 0.0f ? nlohmann::json(shortest(v)) : nlohmann::json(nullptr); })),
+      inGroup(kLook, prow("sMaxRelative", kAll, [](auto& p) -> auto& { return p.sMaxRelative; }, [](CLI::App& app, float& v) {
         return app.add_option("--smax-rel", v,
                  "s_max as a share of the spacing d, the same look at every d (the paper's 3 px at d = 6)")
             ->capture_default_str();
-      }),
-      prow("lineScale", kAll, [](auto& p) -> auto& { return p.lineScale; }, [](CLI::App& app, float& v) {
+      })),
+      inGroup(kLook, prow("lineScale", kAll, [](auto& p) -> auto& { return p.lineScale; }, [](CLI::App& app, float& v) {
         return app.add_option("--line-scale", v,
                  "feature-line width: a factor on FDoG's sigmas; 0 = d / 6, lines that keep their weight at every d")
             ->capture_default_str();
-      }),
-      prow("delta", kAll, [](auto& p) -> auto& { return p.delta; }, [](CLI::App& app, float& v) {
+      })),
+      inGroup(kLook, prow("delta", kAll, [](auto& p) -> auto& { return p.delta; }, [](CLI::App& app, float& v) {
         return app.add_option("--delta", v,
                  "antialiasing: ink is the covered share of a delta x delta px square about each pixel (0 = hard)")
             ->capture_default_str();
-      }),
-      prow("toneSigma", kAll, [](auto& p) -> auto& { return p.toneSigma; }, [](CLI::App& app, float& v) {
+      })),
+      inGroup(kLook, prow("toneSigma", kAll, [](auto& p) -> auto& { return p.toneSigma; }, [](CLI::App& app, float& v) {
         return app.add_option("--tone-sigma", v, "Gaussian smoothing of the tone map, pixels")
             ->capture_default_str();
-      }),
-      prow("toneFitRounds", kAll, [](auto& p) -> auto& { return p.toneFitRounds; }, [](CLI::App& app, int& v) {
+      })),
+      inGroup(kLook, prow("toneFitRounds", kAll, [](auto& p) -> auto& { return p.toneFitRounds; }, [](CLI::App& app, int& v) {
         return app.add_option("--tone-fit", v,
                  "rounds of tone feedback: the render compared with the tone map a few dots wide and the primitives' "
                  "sizes corrected (0 = the paper's render as is)")
             ->capture_default_str();
-      }),
-      prow("seed", kAll, [](auto& p) -> auto& { return p.seed; }, [](CLI::App& app, std::uint32_t& v) {
+      })),
+      inGroup(kLook, prow("seed", kAll, [](auto& p) -> auto& { return p.seed; }, [](CLI::App& app, std::uint32_t& v) {
         return app.add_option("--seed", v, "seed of the hashed t1 start")->capture_default_str();
-      }),
-      prowValued("drawLines", kAll, [](auto& p) -> auto& { return p.drawLines; }, [](CLI::App& app, bool& v) {
+      })),
+      inGroup(kLook, prowValued("drawLines", kAll, [](auto& p) -> auto& { return p.drawLines; }, [](CLI::App& app, bool& v) {
         return app.add_flag("!--no-lines", v, "leave the feature lines out of the output");
-      }, [](bool draw) { return !draw; }),
-      prow("tone.contrast", kAll, [](auto& p) -> auto& { return p.tone.contrast; }, [](CLI::App& app, float& v) {
+      }, [](bool draw) { return !draw; })),
+      inGroup(kLook, prow("tone.contrast", kAll, [](auto& p) -> auto& { return p.tone.contrast; }, [](CLI::App& app, float& v) {
         return app.add_option("--contrast", v, "tone control before the pipeline: contrast about mid-grey (1 = as is)")
             ->capture_default_str();
-      }),
-      prow("tone.gamma", kAll, [](auto& p) -> auto& { return p.tone.gamma; }, [](CLI::App& app, float& v) {
+      })),
+      inGroup(kLook, prow("tone.gamma", kAll, [](auto& p) -> auto& { return p.tone.gamma; }, [](CLI::App& app, float& v) {
         return app.add_option("--gamma", v, "tone control: luminance^(1/gamma); above 1 lightens the mid-tones")
             ->capture_default_str();
-      }),
-      prow("tone.autoLevels", kAll, [](auto& p) -> auto& { return p.tone.autoLevels; }, [](CLI::App& app, bool& v) {
+      })),
+      inGroup(kLook, prow("tone.autoLevels", kAll, [](auto& p) -> auto& { return p.tone.autoLevels; }, [](CLI::App& app, bool& v) {
         return app.add_flag("--auto-levels", v,
                "stretch the luminance between its 0.5 % and 99.5 % points and lift or lower the mid-tones to 0.45, "
                "for low-key footage (video: smoothed over frames, reset at scene cuts)");
-      }),
-      enumRow("tone.background", kAll, [](auto& p) -> auto& { return p.tone.background; }, "--background",
+      })),
+      inGroup(kLook, enumRow("tone.background", kAll, [](auto& p) -> auto& { return p.tone.background; }, "--background",
               "paper: leave flat or near-white regions white paper (features inside are still drawn); keep: render "
-              "them like the rest", &backgroundNames),
-      enumRow("style", kAll, [](auto& p) -> auto& { return p.style; }, "--style",
+              "them like the rest", &backgroundNames)),
+      inGroup(kLook, enumRow("style", kAll, [](auto& p) -> auto& { return p.style; }, "--style",
               "hedcut: dots, hatching and lines; mosaic: the paper's tile mosaics, a square per grid cell in the "
               "input's colour (colour output); tsp (SVG/PDF): the dots as one continuous pen line through their "
-              "centres, each a loop of its size on the way", &styleNames),
-      prow("tileGap", kAll, [](auto& p) -> auto& { return p.tileGap; }, [](CLI::App& app, float& v) {
+              "centres, each a loop of its size on the way", &styleNames)),
+      inGroup(kLook, prow("tileGap", kAll, [](auto& p) -> auto& { return p.tileGap; }, [](CLI::App& app, float& v) {
         return app.add_option("--tile-gap", v, "mosaic: the gap s between neighbouring tiles, px (side sqrt(N) - s)")
             ->capture_default_str();
-      }),
-      prowValued("ink", kAll, [](auto& p) -> auto& { return p.ink; }, [](CLI::App& app, std::array<std::uint8_t, 3>& v) {
+      })),
+      inGroup(kLook, prowValued("ink", kAll, [](auto& p) -> auto& { return p.ink; }, [](CLI::App& app, std::array<std::uint8_t, 3>& v) {
         return addColourOption(app, "--ink", v, "ink colour; with anything but black ink on white paper the output is colour");
-      }, [](const std::array<std::uint8_t, 3>& c) { return colourText(c); }),
-      prowValued("paper", kAll, [](auto& p) -> auto& { return p; }, [](CLI::App& app, PipelineParams& p) {
+      }, [](const std::array<std::uint8_t, 3>& c) { return colourText(c); })),
+      inGroup(kLook, prowValued("paper", kAll, [](auto& p) -> auto& { return p; }, [](CLI::App& app, PipelineParams& p) {
         return addPaperOption(app, p);
-      }, [](const PipelineParams& p) { return p.paperNone ? std::string("none") : colourText(p.paper); }),
-      enumRow("window", kAll, [](auto& p) -> auto& { return p.window; }, "--window",
-              "stripe window: split (fast) or paper (full oriented window)", &windowNames),
-      enumRow("dotModel", kAll, [](auto& p) -> auto& { return p.dotModel; }, "--dot-model", "dot radius above d/2: appendix-b or exact",
-              &dotModelNames),
-      enumRow("hatching", kAll, [](auto& p) -> auto& { return p.hatching; }, "--hatching",
+      }, [](const PipelineParams& p) { return p.paperNone ? std::string("none") : colourText(p.paper); })),
+      inGroup(kMethod, enumRow("window", kAll, [](auto& p) -> auto& { return p.window; }, "--window",
+              "stripe window: split (fast) or paper (full oriented window)", &windowNames)),
+      inGroup(kMethod, enumRow("dotModel", kAll, [](auto& p) -> auto& { return p.dotModel; }, "--dot-model", "dot radius above d/2: appendix-b or exact",
+              &dotModelNames)),
+      inGroup(kLook, enumRow("hatching", kAll, [](auto& p) -> auto& { return p.hatching; }, "--hatching",
               "dark tone hatched as cross (the paper's two families of grid lines) or along (one family along the "
               "flow, its width carrying the tone, as engravings do)",
-              &hatchingNames),
-      prow("mbaFinestCell", kAll, [](auto& p) -> auto& { return p.mbaFinestCell; }, [](CLI::App& app, int& v) {
+              &hatchingNames)),
+      inGroup(kMethod, prow("mbaFinestCell", kAll, [](auto& p) -> auto& { return p.mbaFinestCell; }, [](CLI::App& app, int& v) {
         return app.add_option("--mba-cell", v, "finest MBA lattice spacing in pixels (larger: smoother field)")
             ->capture_default_str();
-      }),
-      prow("etf.iterations", kAll, [](auto& p) -> auto& { return p.etf.iterations; }, [](CLI::App& app, int& v) {
+      })),
+      inGroup(kMethod, prow("etf.iterations", kAll, [](auto& p) -> auto& { return p.etf.iterations; }, [](CLI::App& app, int& v) {
         return app.add_option("--etf-iterations", v, "edge-tangent-flow smoothing iterations (Kang et al.: 2 to 3)")
             ->capture_default_str();
-      }),
-      prow("etf.warmIterations", kVideo, [](auto& p) -> auto& { return p.etf.warmIterations; }, [](CLI::App& app, int& v) {
+      })),
+      inGroup(kVideoGroup, prow("etf.warmIterations", kVideo, [](auto& p) -> auto& { return p.etf.warmIterations; }, [](CLI::App& app, int& v) {
         return app.add_option("--etf-warm-iterations", v,
                  "video: edge-tangent-flow iterations on frames warm-started from the previous one")
             ->capture_default_str();
-      }),
-      prow("fdog.tau", kAll, [](auto& p) -> auto& { return p.fdog.tau; }, [](CLI::App& app, float& v) {
+      })),
+      inGroup(kMethod, prow("fdog.tau", kAll, [](auto& p) -> auto& { return p.fdog.tau; }, [](CLI::App& app, float& v) {
         return app.add_option("--fdog-tau", v, "FDoG threshold tau on 1 + tanh(H)")
             ->capture_default_str();
-      }),
-      prow("styleHysteresis", kVideo, [](auto& p) -> auto& { return p.styleHysteresis; }, [](CLI::App& app, float& v) {
+      })),
+      inGroup(kVideoGroup, prow("styleHysteresis", kVideo, [](auto& p) -> auto& { return p.styleHysteresis; }, [](CLI::App& app, float& v) {
         return app.add_option("--style-hysteresis", v,
                  "video: where the previous frame hatched, hatching goes on while the dot radius exceeds s_max minus "
                  "this (px); elsewhere it starts at s_max")
             ->capture_default_str();
-      }),
-      prow("fdog.hysteresis", kVideo, [](auto& p) -> auto& { return p.fdog.hysteresis; }, [](CLI::App& app, float& v) {
+      })),
+      inGroup(kVideoGroup, prow("fdog.hysteresis", kVideo, [](auto& p) -> auto& { return p.fdog.hysteresis; }, [](CLI::App& app, float& v) {
         return app.add_option("--line-hysteresis", v,
                  "video: a line of the previous frame stays while H < (1 - this) x the threshold's H; a new one needs "
                  "(1 + this) x it")
             ->capture_default_str();
-      }),
-      prow("warmIterations", kVideo, [](auto& p) -> auto& { return p.warmIterations; }, [](CLI::App& app, int& v) {
+      })),
+      inGroup(kVideoGroup, prow("warmIterations", kVideo, [](auto& p) -> auto& { return p.warmIterations; }, [](CLI::App& app, int& v) {
         return app.add_option("--warm-iterations", v, "video: stripe iterations from the warped previous grid")
             ->capture_default_str();
-      }),
-      prow("fieldBlend", kVideo, [](auto& p) -> auto& { return p.fieldBlend; }, [](CLI::App& app, float& v) {
+      })),
+      inGroup(kVideoGroup, prow("fieldBlend", kVideo, [](auto& p) -> auto& { return p.fieldBlend; }, [](CLI::App& app, float& v) {
         return app.add_option("--field-blend", v, "video: weight of the warped previous field tensors (0 = none)")
             ->capture_default_str();
-      }),
-      prow("etfBlend", kVideo, [](auto& p) -> auto& { return p.etfBlend; }, [](CLI::App& app, float& v) {
+      })),
+      inGroup(kVideoGroup, prow("etfBlend", kVideo, [](auto& p) -> auto& { return p.etfBlend; }, [](CLI::App& app, float& v) {
         return app.add_option("--etf-blend", v,
                  "video: weight of the warped previous edge tangent flow in each frame's start (0 = none)")
             ->capture_default_str();
-      }),
-      prow("fieldTurnReach", kVideo, [](auto& p) -> auto& { return p.fieldTurnReach; }, [](CLI::App& app, int& v) {
+      })),
+      inGroup(kVideoGroup, prow("fieldTurnReach", kVideo, [](auto& p) -> auto& { return p.fieldTurnReach; }, [](CLI::App& app, int& v) {
         return app.add_option("--field-turn", v,
                  "video: turn the warped previous field by the flow's local rotation, measured over this many px "
                  "(0 = off): a turning picture's field then turns with it, so that the heavy --field-blend does "
                  "not make it lag")
             ->capture_default_str();
-      }),
-      prow("refineThreshold", kVideo, [](auto& p) -> auto& { return p.refineThreshold; }, [](CLI::App& app, float& v) {
+      })),
+      inGroup(kVideoGroup, prow("refineThreshold", kVideo, [](auto& p) -> auto& { return p.refineThreshold; }, [](CLI::App& app, float& v) {
         return app.add_option("--refine-threshold", v,
                  "video: re-synthesise a 4 x 4 block of the warped grid only where its phase-gradient error rose by "
                  "more than this (phase per pixel, block mean) since it was last synthesised, or its flow is not "
                  "valid; the rest is kept as warped; 0 = everywhere")
             ->capture_default_str();
-      }),
-      prow("refineRiseWeight", kVideo, [](auto& p) -> auto& { return p.refineRiseWeight; }, [](CLI::App& app, float& v) {
+      })),
+      inGroup(kVideoGroup, prow("refineRiseWeight", kVideo, [](auto& p) -> auto& { return p.refineRiseWeight; }, [](CLI::App& app, float& v) {
         return app.add_option("--refine-rise-weight", v,
                  "video: weight of the match per stripe iteration on blocks re-synthesised because their error rose "
                  "(flow valid): below 1 they ease back into a good grid over a few frames instead of popping; "
                  "disocclusions take the full match")
             ->capture_default_str();
-      }),
-      prow("edgeReach", kVideo, [](auto& p) -> auto& { return p.edgeReach; }, [](CLI::App& app, float& v) {
+      })),
+      inGroup(kVideoGroup, prow("edgeReach", kVideo, [](auto& p) -> auto& { return p.edgeReach; }, [](CLI::App& app, float& v) {
         return app.add_option("--edge-reach", v,
                  "video: content entering at the frame's edge, up to this many spacings d a frame, takes the "
                  "previous grid continued past the edge, eased in by a damped refinement, instead of a new "
                  "synthesis (0 = a new synthesis)")
             ->capture_default_str();
-      }),
-      prow("refreshPeriod", kVideo, [](auto& p) -> auto& { return p.refreshPeriod; }, [](CLI::App& app, int& v) {
+      })),
+      inGroup(kVideoGroup, prow("refreshPeriod", kVideo, [](auto& p) -> auto& { return p.refreshPeriod; }, [](CLI::App& app, int& v) {
         return app.add_option("--refresh-period", v,
                  "video: each block of the kept grid is synthesised again once in this many frames (0 = never)")
             ->capture_default_str();
-      }),
-      prow("carryTolerance", kVideo, [](auto& p) -> auto& { return p.carryTolerance; }, [](CLI::App& app, float& v) {
+      })),
+      inGroup(kVideoGroup, prow("carryTolerance", kVideo, [](auto& p) -> auto& { return p.carryTolerance; }, [](CLI::App& app, float& v) {
         return app.add_option("--carry-tolerance", v,
                  "video: compute the edge tangent flow, line map and feature map of a warm frame again only near the "
                  "16 x 16 blocks where the tone changed by more than this many grey levels (of 255) since they were "
                  "last computed, and the rest keep their results; a frame where no block changed and nothing moved "
                  "keeps the last picture whole (0 = every block, every frame)")
             ->capture_default_str();
-      }),
+      })),
   };
   return rows;
 }
 
-// Binds the pipeline's options that apply to any of `kinds` (a still-only program leaves
-// the video ones out, rather than take them and ignore them).
 // Whether --spacing was given, on the command line or by a preset: if not, a program takes
 // spacingForPicture of each picture.
 inline bool spacingGiven(const CLI::App& app) {
@@ -421,6 +424,8 @@ inline bool spacingGiven(const CLI::App& app) {
   return o != nullptr && o->count() > 0;
 }
 
+// Binds the pipeline's options that apply to any of `kinds` (a still-only program leaves
+// the video ones out, rather than take them and ignore them).
 inline std::vector<BoundOption> addPipelineOptions(CLI::App& app, PipelineParams& p,
                                                    unsigned kinds = kStill | kVideo | kVector) {
   return bindRows(app, p, pipelineRows(), kinds);

@@ -77,6 +77,7 @@ inline void addPresetOption(CLI::App& app) {
                  "hedcut-preview saves them); options given here override it");
   app.config_formatter(std::make_shared<JsonPreset>());
   app.allow_config_extras(false);  // a misspelt key is an error, not ignored
+  app.get_config_ptr()->group(kLook);
 }
 
 }  // namespace hedcut::app

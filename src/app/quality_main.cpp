@@ -48,8 +48,11 @@ int main(int argc, char** argv) {
       return 1;
     }
     nlohmann::json report = nlohmann::json::array();
+    const bool autoSpacing = !hedcut::app::spacingGiven(app);
     for (const auto& in : inputs) {
       const cv::Mat bgr = hedcut::io::loadImage(in, 40'000'000);
+      // The spacing as hedcut takes it for this picture.
+      if (autoSpacing) params.spacing = hedcut::spacingForPicture(bgr.cols, bgr.rows);
       hedcut::Pipeline toned(params);
       const cv::Mat out = toned.run(bgr);
       const double psnr = hedcut::metrics::blurredPsnr(out, hedcut::metrics::luminance(bgr), 4.0);

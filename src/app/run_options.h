@@ -68,26 +68,26 @@ inline std::optional<::hedcut::vector::Layers> layersNamed(const std::string& li
 inline const std::vector<OptionRow<RunOptions>>& runRowsFirst() {
   using O = RunOptions;
   static const std::vector<OptionRow<O>> rows{
-      plainRow<O>(kAll, [](auto& o) -> auto& { return o.inputs; }, [](CLI::App& app, auto& v) {
+      inGroup(kInputOutput, plainRow<O>(kAll, [](auto& o) -> auto& { return o.inputs; }, [](CLI::App& app, auto& v) {
         return app.add_option("input", v,
                      "input image (PNG, JPEG, BMP, TIFF, WebP, PNM; - for stdin) or video (anything libav reads; image "
                      "sequences as frames/%04d.png); several, or a folder, convert into the -o folder");
-      }),
-      plainRow<O>("output", kAll, [](auto& o) -> auto& { return o.output; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kInputOutput, plainRow<O>("output", kAll, [](auto& o) -> auto& { return o.output; }, [](CLI::App& app, auto& v) {
         return app.add_option("-o,--output", v,
                      "output: .png/.jpg/.jpeg for an image, .svg or .pdf for its vector shapes (- for PNG on stdout); .mp4, .mkv, "
                      "frames/%04d.png, or frames/%04d.svg or .pdf (vector frames) for a video; a folder (ending in / to "
                      "create it) for several inputs, each named after its input");
-      }),
-      plainRow<O>(kAll, [](auto& o) -> auto& { return o.overwrite; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kInputOutput, plainRow<O>(kAll, [](auto& o) -> auto& { return o.overwrite; }, [](CLI::App& app, auto& v) {
         return app.add_flag("-y,--overwrite", v,
                                "replace an existing output. Without it an existing output is kept and hedcut exits 1: it "
                                "cannot ask (it runs in scripts), and a rerun must not replace earlier work by accident");
-      }),
-      plainRow<O>(kAll, [](auto& o) -> auto& { return o.noOverwrite; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kInputOutput, plainRow<O>(kAll, [](auto& o) -> auto& { return o.noOverwrite; }, [](CLI::App& app, auto& v) {
         return app.add_flag("-n,--no-overwrite", v, "never replace an existing output (the default, made explicit)")
           ->excludes(app.get_option("--overwrite"));
-      }),
+      })),
 
   };
   return rows;
@@ -96,22 +96,22 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsFirst() {
 inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
   using O = RunOptions;
   static const std::vector<OptionRow<O>> rows{
-      plainRow<O>(kAll, [](auto& o) -> auto& { return o.dotsAcross; }, [](CLI::App& app, auto& v) {
+      inGroup(kLook, plainRow<O>(kAll, [](auto& o) -> auto& { return o.dotsAcross; }, [](CLI::App& app, auto& v) {
         return app.add_option("--dots-across", v,
                      "choose the spacing d for each input so that its shorter side is N dots across (d = side / N, "
                      "2 to 64 px): a thumbnail and a large scan both come out as hedcuts; excludes -d")
           ->check(CLI::Range(2, 100000))
           ->excludes(app.get_option("--spacing"));
-      }),
-      plainRow<O>(kStill, [](auto& o) -> auto& { return o.debugDir; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kDiagnostics, plainRow<O>(kStill, [](auto& o) -> auto& { return o.debugDir; }, [](CLI::App& app, auto& v) {
         return app.add_option("--debug-dir", v, "stills: write every intermediate stage as a PNG into this folder");
-      }),
-      plainRow<O>("maxPixels", kAll, [](auto& o) -> auto& { return o.maxPixels; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kInputOutput, plainRow<O>("maxPixels", kAll, [](auto& o) -> auto& { return o.maxPixels; }, [](CLI::App& app, auto& v) {
         return app.add_option("--max-pixels", v, "refuse a still, or a video's frames, with more pixels than this (checked "
                                                 "from the file's header, before decoding)")
           ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 32))->capture_default_str();
-      }),
-      plainRow<O>("tile", kStill, [](auto& o) -> auto& { return o.tile; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kDiagnostics, plainRow<O>("tile", kStill, [](auto& o) -> auto& { return o.tile; }, [](CLI::App& app, auto& v) {
         return app.add_option("--gpu-tile", v,
                      "stills: draw on the GPU in overlapping tiles of N x N px (plus margins each side) instead of all at once, "
                      "with no seam; 0: only when the still is over the GPU's texture limit or --gpu-memory")
@@ -123,23 +123,23 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
               },
               "0 or 16 to 1048576"))
           ->capture_default_str();
-      }),
-      plainRow<O>("gpuMemoryMiB", kStill, [](auto& o) -> auto& { return o.gpuMemoryMiB; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kDiagnostics, plainRow<O>("gpuMemoryMiB", kStill, [](auto& o) -> auto& { return o.gpuMemoryMiB; }, [](CLI::App& app, auto& v) {
         return app.add_option("--gpu-memory", v,
                      "stills: the GPU memory in MiB a still may take (about 100 bytes a pixel); a larger still is drawn "
                      "in tiles")
           ->check(finite())->check(CLI::Range(64.0, 1048576.0))->capture_default_str();
-      }),
-      plainRow<O>(kAll, [](auto& o) -> auto& { return o.timings; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kDiagnostics, plainRow<O>(kAll, [](auto& o) -> auto& { return o.timings; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--timings", v,
                    "print each pass's time to stderr (per frame on average for video, with its CPU time and every "
                    "thread's CPU by what it does)");
-      }),
-      plainRow<O>(kAll, [](auto& o) -> auto& { return o.logLevel; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kDiagnostics, plainRow<O>(kAll, [](auto& o) -> auto& { return o.logLevel; }, [](CLI::App& app, auto& v) {
         return app.add_option("--loglevel", v, "what reaches stderr: quiet (nothing), error, warning (no progress), info")
-          ->check(CLI::IsMember({"quiet", "error", "warning", "info"}))->capture_default_str();
-      }),
-      plainRow<O>("warmFlow", kVideo, [](auto& o) -> auto& { return o.video.warmFlow; }, [](CLI::App& app, auto& v) {
+          ->transform(oneOf({"quiet", "error", "warning", "info"}))->capture_default_str();
+      })),
+      inGroup(kVideoGroup, plainRow<O>("warmFlow", kVideo, [](auto& o) -> auto& { return o.video.warmFlow; }, [](CLI::App& app, auto& v) {
         return app.add_option("--warm-flow", v,
                      "video: the warm start's optical flow between the input frames: DIS at its medium preset with "
                      "patches searched down to full resolution (medium-full), the preset as it is (medium: down to "
@@ -147,137 +147,137 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
                      "our own DIS in compute shaders with the medium-full settings, computed on the GPU and free of the "
                      "CPU; auto: gpu on a real GPU, medium on a software renderer such as llvmpipe (where the GPU's "
                      "flow runs on the CPU, and slower)")
-          ->check(CLI::IsMember(hedcut::job::kWarmFlows))->capture_default_str();
-      }),
-      plainRow<O>("warmMask", kVideo, [](auto& o) -> auto& { return o.video.warmMask; }, [](CLI::App& app, auto& v) {
+          ->transform(oneOf(hedcut::job::kWarmFlows))->capture_default_str();
+      })),
+      inGroup(kVideoGroup, plainRow<O>("warmMask", kVideo, [](auto& o) -> auto& { return o.video.warmMask; }, [](CLI::App& app, auto& v) {
         return app.add_option("--warm-mask", v,
                      "video: where the warm start trusts its flow: inverse (the backward flow checked against its own "
                      "inverse, which fails at disocclusions, folds and motion boundaries) or flows (against a second flow "
                      "computed the other way: the same coherence for twice the flow's time)")
-          ->check(CLI::IsMember(hedcut::job::kWarmMasks))->capture_default_str();
-      }),
-      plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.cold; }, [](CLI::App& app, auto& v) {
+          ->transform(oneOf(hedcut::job::kWarmMasks))->capture_default_str();
+      })),
+      inGroup(kVideoGroup, plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.cold; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--cold", v, "video: process every frame independently (no warm start)");
-      }),
-      plainRow<O>("maxFrames", kVideo, [](auto& o) -> auto& { return o.video.maxFrames; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVideoGroup, plainRow<O>("maxFrames", kVideo, [](auto& o) -> auto& { return o.video.maxFrames; }, [](CLI::App& app, auto& v) {
         return app.add_option("--frames", v, "video: stop after N frames")->check(CLI::Range(int64_t{1}, int64_t{1} << 40));
-      }),
-      plainRow<O>("startSeconds", kVideo, [](auto& o) -> auto& { return o.video.startSeconds; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVideoGroup, plainRow<O>("startSeconds", kVideo, [](auto& o) -> auto& { return o.video.startSeconds; }, [](CLI::App& app, auto& v) {
         return app.add_option("--start", v, "video: begin at this time, seconds")
           ->check(finite())->check(CLI::Range(0.0, 1e9));
-      }),
-      plainRow<O>("warmupFrames", kVideo, [](auto& o) -> auto& { return o.video.warmupFrames; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVideoGroup, plainRow<O>("warmupFrames", kVideo, [](auto& o) -> auto& { return o.video.warmupFrames; }, [](CLI::App& app, auto& v) {
         return app.add_option("--warmup", v, "video: frames before --start stylised to prime the grid, not written")
           ->check(CLI::Range(0, 1000))->capture_default_str();
-      }),
-      plainRow<O>("crf", kVideo, [](auto& o) -> auto& { return o.video.crf; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVideoGroup, plainRow<O>("crf", kVideo, [](auto& o) -> auto& { return o.video.crf; }, [](CLI::App& app, auto& v) {
         return app.add_option("--crf", v, "video: libx264 quality (0 best .. 51 worst)")->check(CLI::Range(0, 51))
           ->capture_default_str();
-      }),
-      plainRow<O>("preset", kVideo, [](auto& o) -> auto& { return o.video.preset; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVideoGroup, plainRow<O>("preset", kVideo, [](auto& o) -> auto& { return o.video.preset; }, [](CLI::App& app, auto& v) {
         return app.add_option("--x264-preset", v, "video: libx264 preset (speed against size)")
-          ->check(CLI::IsMember(kX264Presets))
+          ->transform(oneOf(kX264Presets))
           ->capture_default_str();
-      }),
-      plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.noAudio; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVideoGroup, plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.noAudio; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--no-audio", v, "video: write the video stream alone (no audio copied from the input)");
-      }),
-      plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.joinable; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVideoGroup, plainRow<O>(kVideo, [](auto& o) -> auto& { return o.video.joinable; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--joinable", v,
                    "video: H.264 without B-frames, so that parts made apart join by stream copy (what hedcut run-segment "
                    "writes)");
-      }),
-      plainRow<O>(kAll, [](auto& o) -> auto& { return o.video.quiet; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kDiagnostics, plainRow<O>(kAll, [](auto& o) -> auto& { return o.video.quiet; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--quiet", v, "no progress display (--loglevel warning)");
-      }),
-      plainRow<O>(kVideo, [](auto& o) -> auto& { return o.progress; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVideoGroup, plainRow<O>(kVideo, [](auto& o) -> auto& { return o.progress; }, [](CLI::App& app, auto& v) {
         return app.add_option("--progress", v,
                      "video: the progress display: auto (a line redrawn on a terminal, a line every 5 s into a file or "
                      "pipe), frames (a line \"frame N/M\" for every frame written, for a program reading stderr)")
-          ->check(CLI::IsMember({"auto", "frames"}))->capture_default_str();
-      }),
-      plainRow<O>(kAll, [](auto& o) -> auto& { return o.helpMarkdown; }, [](CLI::App& app, auto& v) {
+          ->transform(oneOf({"auto", "frames"}))->capture_default_str();
+      })),
+      inGroup(kDiagnostics, plainRow<O>(kAll, [](auto& o) -> auto& { return o.helpMarkdown; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--help-markdown", v,
                             "print the options as a Markdown table (the README's is made from it), then exit");
-      }),
-      plainRow<O>(kAll, [](auto& o) -> auto& { return o.gpuInfo; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kDiagnostics, plainRow<O>(kAll, [](auto& o) -> auto& { return o.gpuInfo; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--gpu-info", v, "print the GPU platform, vendor and renderer, then exit");
-      }),
-      plainRow<O>("size.width", kAll, [](auto& o) -> auto& { return o.size.width; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kInputOutput, plainRow<O>("size.width", kAll, [](auto& o) -> auto& { return o.size.width; }, [](CLI::App& app, auto& v) {
         return app.add_option("--width", v,
                      "output width in pixels (the input's aspect kept): a larger raster is drawn at that size from the "
                      "grid, not enlarged; an SVG or PDF takes it as its page size")
           ->check(CLI::Range(1, 65536));
-      }),
-      plainRow<O>("size.height", kAll, [](auto& o) -> auto& { return o.size.height; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kInputOutput, plainRow<O>("size.height", kAll, [](auto& o) -> auto& { return o.size.height; }, [](CLI::App& app, auto& v) {
         return app.add_option("--height", v, "output height in pixels (with --width: the largest size inside both)")
           ->check(CLI::Range(1, 65536));
-      }),
-      plainRow<O>("size.printSize", kAll, [](auto& o) -> auto& { return o.size.printSize; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kInputOutput, plainRow<O>("size.printSize", kAll, [](auto& o) -> auto& { return o.size.printSize; }, [](CLI::App& app, auto& v) {
         return app.add_option("--print-size", v,
                      "the printed size, such as 10cm, 4in or 150x100mm (the largest inside both): an SVG's or PDF's page, "
                      "and with --dpi (300 if not given) a raster's pixels");
-      }),
-      plainRow<O>("size.dpi", kAll, [](auto& o) -> auto& { return o.size.dpi; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kInputOutput, plainRow<O>("size.dpi", kAll, [](auto& o) -> auto& { return o.size.dpi; }, [](CLI::App& app, auto& v) {
         return app.add_option("--dpi", v, "pixels per inch of a raster printed at --print-size")
           ->check(finite())->check(CLI::Range(1.0, 10000.0));
-      }),
-      plainRow<O>(kVector, [](auto& o) -> auto& { return o.plotOrder; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVectorGroup, plainRow<O>(kVector, [](auto& o) -> auto& { return o.plotOrder; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--plot-order", v,
                    "SVG/PDF: order each group's shapes for a pen plotter (nearest neighbour, then 2-opt) and print the "
                    "pen-up travel before and after");
-      }),
-      plainRow<O>(kVector, [](auto& o) -> auto& { return o.dotStyle; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVectorGroup, plainRow<O>(kVector, [](auto& o) -> auto& { return o.dotStyle; }, [](CLI::App& app, auto& v) {
         return app.add_option("--dot-style", v,
                      "SVG/PDF: how a dot is drawn: circle (filled; with --pen-width, rings a pen width apart), spiral or "
                      "hatch (one pen stroke each; need --pen-width)")
-          ->check(CLI::IsMember({"circle", "spiral", "hatch"}))->capture_default_str();
-      }),
-      plainRow<O>("size.penWidth", kVector, [](auto& o) -> auto& { return o.size.penWidth; }, [](CLI::App& app, auto& v) {
+          ->transform(oneOf({"circle", "spiral", "hatch"}))->capture_default_str();
+      })),
+      inGroup(kVectorGroup, plainRow<O>("size.penWidth", kVector, [](auto& o) -> auto& { return o.size.penWidth; }, [](CLI::App& app, auto& v) {
         return app.add_option("--pen-width", v,
                      "SVG/PDF: the plotter pen's width, in output pixels (2) or with a unit and --print-size or --page "
                      "(0.3mm): dots are drawn as strokes of this pen (--dot-style), hatching as strokes of it side by "
                      "side, and the paper is left out (a plotter draws on the paper itself; --layers keeps it)");
-      }),
-      plainRow<O>("size.page", kVector, [](auto& o) -> auto& { return o.size.page; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVectorGroup, plainRow<O>("size.page", kVector, [](auto& o) -> auto& { return o.size.page; }, [](CLI::App& app, auto& v) {
         return app.add_option("--page", v,
                      "SVG/PDF: the sheet the picture is centred on, inside --margin, its aspect kept: A5, A4, A3, A2, "
                      "Letter, Legal, Tabloid, or WxH with a unit (210x297mm); --print-size is then the picture's own "
                      "size, which must fit");
-      }),
-      plainRow<O>("size.margin", kVector, [](auto& o) -> auto& { return o.size.margin; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVectorGroup, plainRow<O>("size.margin", kVector, [](auto& o) -> auto& { return o.size.margin; }, [](CLI::App& app, auto& v) {
         return app.add_option("--margin", v, "SVG/PDF: the page's margin on every side, a length (default 10mm)");
-      }),
-      plainRow<O>("size.landscape", kVector, [](auto& o) -> auto& { return o.size.landscape; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVectorGroup, plainRow<O>("size.landscape", kVector, [](auto& o) -> auto& { return o.size.landscape; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--landscape", v, "SVG/PDF: the page turned, its long side across");
-      }),
-      plainRow<O>(kVector, [](auto& o) -> auto& { return o.penSpeed; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVectorGroup, plainRow<O>(kVector, [](auto& o) -> auto& { return o.penSpeed; }, [](CLI::App& app, auto& v) {
         return app.add_option("--pen-speed", v,
                      "SVG/PDF with --plot-order and a print size or page: the plotter's speed in mm/s, for an estimate of "
                      "the plot's time before and after the order (pen-up moves at the same speed, each pen-down 0.25 s "
                      "more for the lift)")
           ->check(finite())->check(CLI::Range(0.1, 10000.0));
-      }),
-      plainRow<O>(kVector, [](auto& o) -> auto& { return o.lineStyle; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVectorGroup, plainRow<O>(kVector, [](auto& o) -> auto& { return o.lineStyle; }, [](CLI::App& app, auto& v) {
         return app.add_option("--line-style", v,
                      "SVG/PDF: the feature lines as centreline strokes of their widths (what a pen draws; the default "
                      "with --pen-width, where a wide line is several strokes of the pen) or as filled outlines (the "
                      "default without)")
-          ->check(CLI::IsMember({"centreline", "outline"}));
-      }),
-      plainRow<O>(kVector, [](auto& o) -> auto& { return o.maxInk; }, [](CLI::App& app, auto& v) {
+          ->transform(oneOf({"centreline", "outline"}));
+      })),
+      inGroup(kVectorGroup, plainRow<O>(kVector, [](auto& o) -> auto& { return o.maxInk; }, [](CLI::App& app, auto& v) {
         return app.add_option("--max-ink", v,
                      "SVG/PDF: at most this share of the dark areas (tone below 0.25) inked: the dots and hatching there "
                      "trimmed until it holds, so that a broad pen does not flood them (with a pen width, the share is "
                      "reported)")
           ->check(finite())->check(CLI::Range(0.05, 1.0))->capture_default_str();
-      }),
-      plainRow<O>(kVector, [](auto& o) -> auto& { return o.layers; }, [](CLI::App& app, auto& v) {
+      })),
+      inGroup(kVectorGroup, plainRow<O>(kVector, [](auto& o) -> auto& { return o.layers; }, [](CLI::App& app, auto& v) {
         return app.add_option("--layers", v,
                      "SVG/PDF: the layers to write, a comma list of paper, dots, hatching and lines (default: all, "
                      "without paper when a pen draws)")
           ->type_name("LIST");
-      }),
+      })),
   };
   return rows;
 }
@@ -291,6 +291,9 @@ inline std::vector<BoundOption> addRunOptions(CLI::App& app, RunOptions& o) {
   for (const auto& b : bindRows(app, o, runRowsAfter(), kStill | kVideo | kVector)) all.push_back(b);
   addPresetOption(app);
   all.push_back({app.get_config_ptr(), kAll});
+  // --help and --version head the first section (a section's place is its first option's).
+  app.get_help_ptr()->group(kInputOutput);
+  if (CLI::Option* v = app.get_option_no_throw("--version")) v->group(kInputOutput);
   return all;
 }
 

@@ -346,7 +346,7 @@ std::function<int()> addPlanCommand(CLI::App& app) {
       ->check(CLI::Range(0, 1000))->capture_default_str();
   cmd->add_option("--crf", o->crf, "libx264 quality of every part")->check(CLI::Range(0, 51))->capture_default_str();
   cmd->add_option("--x264-preset", o->preset, "libx264 preset of every part")
-      ->check(CLI::IsMember(kX264Presets))
+      ->transform(oneOf(kX264Presets))
       ->capture_default_str();
   cmd->add_option("--hedcut", o->hedcut, "the hedcut program the scripts run (default: this one's full path)");
   cmd->add_option("args", o->args, "conversion options, after --");

@@ -83,7 +83,7 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
                   "than every DIS setting of the warm start, so favouring none of them; OpenCV's contrib optflow, "
                   "many times slower than DIS), farneback (another method, a cross-check), or "
                   "dis-medium (the warm start's own: for comparison only, it cannot see that flow's errors)")
-      ->check(CLI::IsMember({"dis-fine", "dis-medium", "farneback", "deepflow", "tvl1"}))->capture_default_str();
+      ->transform(oneOf({"dis-fine", "dis-medium", "farneback", "deepflow", "tvl1"}))->capture_default_str();
   cmd->add_option("--labels", o->labels, "names of the stylised clips in the JSON and the plot")->delimiter(',');
   cmd->add_option("--plot", o->plot, "write the per-frame warping-error curves as a PNG");
   cmd->add_option("--error-maps", o->errorMaps,

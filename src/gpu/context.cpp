@@ -1,10 +1,13 @@
 #include "gpu/context.h"
+#include "gpu/gl.h"
 #include "gpu/program_pool.h"
 
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
 
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -37,6 +40,26 @@ bool hasExtension(const char* list, const char* name) {
   return false;
 }
 
+// A process may hold several contexts on one display (a program's and a library caller's,
+// or two Stylizers): eglInitialize of an initialised display does nothing, but one
+// eglTerminate ends it for every context on it. So each context holds its display, and
+// the last to go terminates it.
+std::mutex displayMutex;
+std::map<EGLDisplay, int> displayHolders;
+
+void holdDisplay(EGLDisplay dpy) {
+  std::lock_guard<std::mutex> lock(displayMutex);
+  ++displayHolders[dpy];
+}
+
+void dropDisplay(EGLDisplay dpy) {
+  std::lock_guard<std::mutex> lock(displayMutex);
+  const auto it = displayHolders.find(dpy);
+  if (it != displayHolders.end() && --it->second > 0) return;
+  if (it != displayHolders.end()) displayHolders.erase(it);
+  eglTerminate(dpy);
+}
+
 // Initialises `dpy`, binds desktop GL and makes a 4.5 core context current without a
 // surface. Returns the context or EGL_NO_CONTEXT with `why` set.
 EGLContext makeCoreContext(EGLDisplay dpy, std::string& why) {
@@ -45,15 +68,16 @@ EGLContext makeCoreContext(EGLDisplay dpy, std::string& why) {
     why = "eglInitialize: " + eglErrorName(eglGetError());
     return EGL_NO_CONTEXT;
   }
+  holdDisplay(dpy);
   const char* exts = eglQueryString(dpy, EGL_EXTENSIONS);
   if (!hasExtension(exts, "EGL_KHR_surfaceless_context")) {
     why = "no EGL_KHR_surfaceless_context";
-    eglTerminate(dpy);
+    dropDisplay(dpy);
     return EGL_NO_CONTEXT;
   }
   if (!eglBindAPI(EGL_OPENGL_API)) {
     why = "eglBindAPI(OpenGL): " + eglErrorName(eglGetError());
-    eglTerminate(dpy);
+    dropDisplay(dpy);
     return EGL_NO_CONTEXT;
   }
   EGLConfig config = nullptr;
@@ -63,7 +87,7 @@ EGLContext makeCoreContext(EGLDisplay dpy, std::string& why) {
     EGLint n = 0;
     if (!eglChooseConfig(dpy, cfgAttr, &config, 1, &n) || n < 1) {
       why = "no OpenGL-renderable EGL config";
-      eglTerminate(dpy);
+      dropDisplay(dpy);
       return EGL_NO_CONTEXT;
     }
   }
@@ -73,13 +97,13 @@ EGLContext makeCoreContext(EGLDisplay dpy, std::string& why) {
   EGLContext ctx = eglCreateContext(dpy, config, EGL_NO_CONTEXT, ctxAttr);
   if (ctx == EGL_NO_CONTEXT) {
     why = "no OpenGL 4.5 core context (" + eglErrorName(eglGetError()) + ")";
-    eglTerminate(dpy);
+    dropDisplay(dpy);
     return EGL_NO_CONTEXT;
   }
   if (!eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx)) {
     why = "eglMakeCurrent: " + eglErrorName(eglGetError());
     eglDestroyContext(dpy, ctx);
-    eglTerminate(dpy);
+    dropDisplay(dpy);
     return EGL_NO_CONTEXT;
   }
   return ctx;
@@ -171,6 +195,12 @@ GpuContext& GpuContext::operator=(GpuContext&& o) noexcept {
 
 GpuContext::~GpuContext() { release(); }
 
+void GpuContext::makeCurrent() const {
+  if (eglGetCurrentContext() == context_) return;
+  if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
+    throw GlError("eglMakeCurrent: " + eglErrorName(eglGetError()));
+}
+
 void GpuContext::release() noexcept {
   if (display_ == EGL_NO_DISPLAY) return;
   // The pooled programs go with their context (a later context may get the same handle),
@@ -180,7 +210,7 @@ void GpuContext::release() noexcept {
     ProgramPool::clearCurrent();
   eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   if (context_ != EGL_NO_CONTEXT) eglDestroyContext(display_, context_);
-  eglTerminate(display_);
+  dropDisplay(display_);
   display_ = EGL_NO_DISPLAY;
   context_ = EGL_NO_CONTEXT;
 }

@@ -45,6 +45,9 @@ class GpuContext {
   ~GpuContext();
 
   const GpuInfo& info() const { return info_; }
+  // Makes the context current on this thread again, where another context has been made
+  // or ended since (which leaves its own current, or none). Throws GlError.
+  void makeCurrent() const;
 
  private:
   GpuContext() = default;

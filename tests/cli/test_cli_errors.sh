@@ -47,7 +47,7 @@ expect 2 "^hedcut: error: --iterations: Value -1 not in range" "$CLIPS/chelsea.p
 expect 2 "^hedcut: error: --iterations: Value 101 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --iterations 101
 expect 2 "^hedcut: error: --isophotes: Value 5 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --isophotes 5
 expect 2 "^hedcut: error: --spacing: (Value six|Failed)" "$CLIPS/chelsea.png" -o "$OUT/out.png" --spacing six
-expect 2 "^hedcut: error: --window: Check .* FAILED|^hedcut: error: --window" "$CLIPS/chelsea.png" -o "$OUT/out.png" --window round
+expect 2 "^hedcut: error: --window: round is not one of paper\|split$" "$CLIPS/chelsea.png" -o "$OUT/out.png" --window round
 expect 2 "^hedcut: error: .*--frobnicate" "$CLIPS/chelsea.png" -o "$OUT/out.png" --frobnicate
 expect 2 "^hedcut: error: --output: missing" "$CLIPS/chelsea.png"
 expect 2 "^hedcut: error: input: missing" -o "$OUT/out.png"
@@ -108,7 +108,16 @@ expect 2 "^hedcut: error: --enhance-iterations: Value 21 not in range" "$CLIPS/c
 expect 2 "^hedcut: error: --ink: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out.png" --ink '#12345g'
 expect 2 "^hedcut: error: --paper: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out.png" --paper purple-ish
 expect 2 "^hedcut: error: --gamma: Value 0 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gamma 0
-expect 2 "^hedcut: error: --background: " "$CLIPS/chelsea.png" -o "$OUT/out.png" --background grey
+expect 2 "^hedcut: error: --background: grey is not one of keep\|paper$" "$CLIPS/chelsea.png" -o "$OUT/out.png" --background grey
+expect 2 "^hedcut: error: --warm-flow: mediun is not one of .* \(did you mean medium\?\)$" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --warm-flow mediun
+# A mistyped option is named, with the nearest one; a text file is told as what it is,
+# whatever the output (it was "a video input needs a video output").
+expect 2 "^hedcut: error: --spaceing: no such option \(did you mean --spacing\?\)$" "$CLIPS/chelsea.png" -o "$OUT/out.png" --spaceing 8
+expect 2 "^hedcut: error: --blurr: no such option \(did you mean --blur\?\)$" diff "$CLIPS/chelsea.png" "$CLIPS/chelsea.png" --blurr 2
+expect 2 "^hedcut: error: --zzzzzz: no such option$" "$CLIPS/chelsea.png" -o "$OUT/out.png" --zzzzzz
+echo "# a text file" >"$OUT/notes.md"
+expect 1 "^hedcut: error: $OUT/notes.md: is neither a picture \(PNG, JPEG, BMP, TIFF, WebP, PNM\) nor a video libav can read" "$OUT/notes.md" -o "$OUT/out.png"
+expect 1 "^hedcut: error: $OUT/notes.md: is neither a picture" "$OUT/notes.md" -o "$OUT/out.mp4"
 # Tiles (--gpu-tile) where the still must be drawn whole, or on video.
 expect 2 "^hedcut: error: --gpu-tile: cannot be used here: SVG and PDF output" "$CLIPS/chelsea.png" -o "$OUT/out.svg" --gpu-tile 200
 expect 2 "^hedcut: error: --gpu-tile: cannot be used here: the debug views" "$CLIPS/chelsea.png" -o "$OUT/out.png" --gpu-tile 200 --debug-dir "$OUT/dbg"

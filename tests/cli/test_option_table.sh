@@ -52,6 +52,18 @@ echo "ok:   $passes options refused where they do nothing (of $n in the table)"
 for kind in video stills SVG,PDF; do
   grep -q "^$kind	" "$OUT/rows.txt" || { echo "FAIL: no $kind option in the table"; fails=$((fails + 1)); }
 done
+# --help in sections, every option in one of them, and names read a|b rather than CLI11's
+# enum mapping ({keep->0,paper->1} OR {0,1}).
+"$HEDCUT" --help >"$OUT/help.txt"
+for section in "Input and output" "The look" "The paper's method" "Video" "SVG, PDF and pen plotters" "Diagnostics and resources"; do
+  if grep -qx "$section:" "$OUT/help.txt"; then passes=$((passes + 1))
+  else echo "FAIL: --help has no section '$section'"; fails=$((fails + 1)); fi
+done
+if grep -qx "OPTIONS:\|Options:" "$OUT/help.txt"; then echo "FAIL: --help has options outside the sections"; fails=$((fails + 1))
+else passes=$((passes + 1)); fi
+if grep -q -- "->" "$OUT/help.txt" || ! grep -q "ENUM:{keep|paper}=keep" "$OUT/help.txt"; then
+  echo "FAIL: --help shows an enum's mapping, or --background not as {keep|paper}"; fails=$((fails + 1))
+else passes=$((passes + 1)); fi
 if "$ROOT/scripts/readme-options.sh" --check "$HEDCUT" "$ROOT/README.md"; then passes=$((passes + 1))
 else fails=$((fails + 1)); fi
 echo "$passes passed, $fails failed"

@@ -11,6 +11,7 @@
 #include <map>
 
 #include "gpu/program_pool.h"
+#include "hedcut/stylizer.h"
 #include "gpu_test.h"
 #include "io/image_io.h"
 #include "metrics/quality.h"
@@ -512,4 +513,28 @@ TEST(GpuPipeline, RefusesParametersItCannotDraw) {
   PipelineParams nan;
   nan.toneSigma = std::nanf("");
   EXPECT_THROW(Pipeline{nan}, std::invalid_argument);
+}
+
+// Several contexts in one process, on one EGL display: one that ends must not end the
+// display under the others (one eglTerminate ends it for all), and a Stylizer used after
+// another was made or ended is current again.
+TEST(GpuPipeline, StylizersOutliveEachOther) {
+  const cv::Mat img = halfChelsea();
+  cv::Mat first, again;
+  {
+    Stylizer a;
+    first = a.stylize(img);
+    {
+      Stylizer b(PipelineParams{.spacing = 8});
+      EXPECT_GT(cv::norm(b.stylize(img), first, cv::NORM_L1), 0.0);
+    }
+    again = a.stylize(img);
+  }
+  EXPECT_EQ(cv::norm(first, again, cv::NORM_INF), 0.0);
+  // The suite's own context, made first, is still whole.
+  test::context().makeCurrent();
+  Pipeline p(PipelineParams{});
+  cv::Mat out;
+  p.run(img).convertTo(out, CV_8U, 255.0);
+  EXPECT_EQ(out.size(), img.size());
 }

@@ -56,4 +56,19 @@ check "the example converts a clip (rc $rc)" test $rc = 0 -a -s "$OUT/example.mk
 check "the example's clip: 10 frames, progress through the callback, warm after the first" \
   bash -c "grep -q '^10 frames written' '$OUT/clip.log' && grep -q '^frame 1$' '$OUT/clip.err' && grep -q '^frame 10 (warm)$' '$OUT/clip.err'"
 
+# The Python module: installed where the build's python3 finds modules under that prefix,
+# importable from there alone; and under the default prefix, /usr/local, that place is on a
+# plain python3's path (Debian's site configuration).
+PY=$(cache Python_EXECUTABLE) PYDIR=$(cache HEDCUT_PYTHON_DIR)
+if [ -n "$PY" ]; then
+  check "the Python module is installed into $PYDIR" bash -c "ls '$OUT/prefix/$PYDIR'/hedcut*.so"
+  check "  ... and imported from there, in a plain python3 started elsewhere" \
+    bash -c "cd / && PYTHONPATH='$OUT/prefix/$PYDIR' '$PY' -c 'import hedcut, os; assert hedcut.__file__.startswith(\"$OUT/prefix/\"), hedcut.__file__; print(hedcut.__version__)'"
+  case $PYDIR in
+    lib/python3*/dist-packages)
+      check "  ... which a /usr/local install puts on python3's path" \
+        "$PY" -c "import sys; sys.exit(0 if '/usr/local/$PYDIR' in sys.path else 1)" ;;
+  esac
+fi
+
 summary
