@@ -161,6 +161,10 @@ target_compile_options(hedcut_still PRIVATE ${HEDCUT_WARNINGS})
 add_library(hedcut_internal INTERFACE)
 target_link_libraries(hedcut_internal INTERFACE hedcut_still hedcut_vector hedcut_job hedcut_video PkgConfig::EPOXY PkgConfig::EGL
                       nlohmann_json::nlohmann_json glm::glm)
+# The named looks (--preset newspaper): presets/, installed into share/hedcut/presets; a
+# program run from this build finds them in the source tree.
+target_compile_definitions(hedcut_internal INTERFACE HEDCUT_SOURCE_PRESETS="${CMAKE_CURRENT_SOURCE_DIR}/presets")
+install(DIRECTORY presets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hedcut/presets FILES_MATCHING PATTERN "*.json")
 
 # --- the installed package: find_package(hedcut) gives hedcut::hedcut (stills,
 # include/hedcut/stylizer.h) and hedcut::job (clips, include/hedcut/video.h); also a

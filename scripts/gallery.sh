@@ -54,6 +54,10 @@ render cuppaper cup "the cup, --background paper: the flat, light table left whi
 render cuplevels cup "the cup, --auto-levels" --auto-levels
 render cupacross cup "the cup, --dots-across 25 (d from the picture's size)" --dots-across 25
 render cupalong cup "the cup, --hatching along: one family of lines along the flow, as engravings" --hatching along
+# The named looks (--preset NAME, presets/NAME.json).
+for look in newspaper engraving stipple mosaic; do
+  render "look-$look" cup "the cup, the named look $look (presets/$look.json)" --preset "$look"
+done
 # The single-line style is a pen's path (SVG): drawn by librsvg for its row.
 "$H" "$T/eyes0001.png" -o "$T/tsp.svg" -y --quiet --style tsp
 rsvg-convert -b white "$T/tsp.svg" -o "$G/tsp.png"
@@ -79,6 +83,30 @@ rsvg-convert -w 300 -b white "$T/a4.svg" -o "$V/a4-sheet.png"
 sed -E 's/viewBox="[^"]*"/viewBox="150 100 80 50"/; s/width="210mm" height="297mm"/width="480" height="300"/' "$T/a4.svg" >"$T/a4-crop.svg"
 rsvg-convert -b white "$T/a4-crop.svg" -o "$V/a4-closeup.png"
 
+# One look at every size: the defaults (d = max(6, shorter side / 100)) on a 300-px
+# thumbnail, a 512-px portrait and photos of 2000 and 4000 px, each shown whole (drawn at
+# its size, area-averaged to 480 px wide by hedcut --width) and as a 480 x 320 crop at 1:1.
+# The inputs are the bundled stills scaled (the larger two enlarged: their detail is the
+# 600-px photo's, their spacing the rule's).
+sizes=()
+# size NAME SOURCE W H SCALE X0 CAPTION
+size() {
+  local name=$1 src=$2 w=$3 h=$4 scale=$5 x0=$6 caption=$7
+  "$MK" "$src" "$T/$name%04d.png" --width "$w" --height "$h" --scale "$scale" --x0 "$x0" --frames 1 --dx 0 >/dev/null
+  "$H" "$T/${name}0001.png" -o "$T/$name-full.png" -y --quiet
+  "$H" "$T/${name}0001.png" -o "$G/size-$name.png" -y --quiet --width 480
+  "$MK" "$T/$name-full.png" "$T/$name-crop%04d.png" --width 480 --height 320 --x0 $(( (w - 480) / 2 )) \
+    --y0 $(( (h - 320) / 2 )) --frames 1 --dx 0 >/dev/null
+  mv "$T/$name-crop0001.png" "$G/size-$name-crop.png"
+  local d=$(( ((w < h ? w : h) + 50) / 100 ))  # spacingForPicture: rounded
+  [ "$d" -lt 6 ] && d=6
+  sizes+=("$name|$caption, $w × $h: d = $d")
+}
+size thumb clips/coffee.png 450 300 0.75 0 "a 300-px thumbnail (the cup)"
+size portrait clips/chelsea.png 512 512 1.7067 60 "a 512-px portrait (the cat's face)"
+size p2000 clips/coffee.png 2000 1333 3.3334 0 "a 2000-px photo (the cup, enlarged)"
+size p4000 clips/coffee.png 4000 2667 6.6667 0 "a 4000-px photo (the cup, enlarged)"
+
 {
   echo "# Gallery"
   echo
@@ -94,6 +122,22 @@ rsvg-convert -b white "$T/a4-crop.svg" -o "$V/a4-closeup.png"
   for r in "${rows[@]}"; do
     IFS='|' read -r name caption opts <<<"$r"
     echo "| ![$name](images/gallery/$name.png) | $caption | \`${opts:-(none)}\` |"
+  done
+  echo
+  echo "## One look at every size"
+  echo
+  echo "The defaults choose the spacing from the picture, d = max(6, shorter side / 100): the"
+  echo "paper's d = 6 up to about 650 px, a hundred dots across a larger picture's shorter"
+  echo "side, so that a large photo reads as a hedcut and not as a halftone of hairlines. Each"
+  echo "picture drawn with the defaults, shown whole (area-averaged to 480 px wide) and as a"
+  echo "480 × 320 crop of its centre at 1:1. The larger two are the bundled photo enlarged, so"
+  echo "their detail is its own; their dots are the rule's."
+  echo
+  echo "| whole | 1:1 crop | picture |"
+  echo "| --- | --- | --- |"
+  for r in "${sizes[@]}"; do
+    IFS='|' read -r name caption <<<"$r"
+    echo "| ![$name](images/gallery/size-$name.png) | ![$name 1:1](images/gallery/size-$name-crop.png) | $caption |"
   done
 } >docs/gallery.md
 echo "wrote docs/gallery.md, $(ls "$G" | wc -l) pictures in $G, docs/images/eyes.svg and $V"

@@ -137,6 +137,9 @@ struct VideoJobProgress {
   int64_t total = 0;        // frames expected, 0 if unknown
   double elapsedSeconds = 0.0;
   bool warm = false;        // the last frame was warm-started
+  // The first frame written's share of input pixels darker than a quarter of white (its
+  // hedcut is then mostly ink: --auto-levels lifts it); -1 on the frames after it.
+  double darkShare = -1.0;
 };
 
 struct VideoJobCallbacks {

@@ -1,5 +1,7 @@
 #include "app/console.h"
 
+#include "core/levels.h"
+
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -52,6 +54,17 @@ int fail(const std::string& what, const std::string& why, int code) {
 
 void warnLine(const std::string& message) {
   if (gLog >= LogLevel::Warning) std::fprintf(stderr, "hedcut: warning: %s\n", message.c_str());
+}
+
+void hintLine(const std::string& message) {
+  if (gLog >= LogLevel::Info) std::fprintf(stderr, "hedcut: hint: %s\n", message.c_str());
+}
+
+void darkHint(const std::string& input, double darkShare, const PipelineParams& params) {
+  if (params.tone.autoLevels || darkShare <= core::kMostlyDark) return;
+  hintLine(input + ": " + std::to_string(static_cast<int>(darkShare * 100.0 + 0.5)) +
+           " % of it is darker than a quarter of white, so its hedcut is mostly ink: --auto-levels stretches its "
+           "tone (or --gamma 1.8 lifts the mid-tones)");
 }
 
 void installSignalHandlers() {

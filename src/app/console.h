@@ -8,6 +8,8 @@
 #include <new>
 #include <string>
 
+#include "core/params.h"
+
 #include <opencv2/core.hpp>
 
 #include "hedcut/errors.h"
@@ -26,6 +28,11 @@ LogLevel logLevelNamed(const std::string& name);
 // `code`.
 int fail(const std::string& what, const std::string& why, int code = 1);
 void warnLine(const std::string& message);
+// "hedcut: hint: <message>", at --loglevel info: a suggestion, not a fault.
+void hintLine(const std::string& message);
+// The hint a mostly dark input gets (core::darkShare over core::kMostlyDark) unless
+// --auto-levels is on: its hedcut would be mostly ink.
+void darkHint(const std::string& input, double darkShare, const PipelineParams& params);
 
 // SIGINT, SIGTERM and SIGHUP end the run; SIGXFSZ and SIGPIPE turn into write errors.
 void installSignalHandlers();

@@ -1,5 +1,7 @@
 #include "app/convert.h"
 
+#include "core/levels.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -389,6 +391,7 @@ int Conversion::runVideo(const std::string& in, const std::string& out) {
   cb.warn = warnLine;
   if (!job.quiet)
     cb.progress = [&](const job::VideoJobProgress& p) {
+      if (p.darkShare >= 0.0) darkHint(in, p.darkShare, o_.params);
       if (!perFrame && p.elapsedSeconds - lastReport < (tty ? 0.25 : 5.0)) return;
       lastReport = p.elapsedSeconds;
       const double fps = static_cast<double>(p.done) / std::max(p.elapsedSeconds, 1e-9);
@@ -475,6 +478,7 @@ int Conversion::runStill(const std::string& in, const std::string& out) {
   }
   if (out != "-") io::checkWritable(out);  // before the work, so a typo costs nothing
   if (!gpu()) return fail("GPU", gpuWhy_);
+  darkHint(in, core::darkShare(bgr), o_.params);
   still::StillJobOptions job;
   job.input = in;
   job.output = out;

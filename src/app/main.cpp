@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   try {
     app.parse(argc, argv);
+    finishRunOptions(app, o);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
@@ -61,7 +62,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hedcut: error: %s\n", unknown.empty() ? presetErrorText(e.what()).c_str() : unknown.c_str());
     return 2;
   }
-  finishRunOptions(app, o);
   applyLogLevel(o);
   if (o.helpMarkdown) {
     std::fputs(optionsMarkdown(bound).c_str(), stdout);

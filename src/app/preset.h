@@ -6,7 +6,13 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <dlfcn.h>
+
+#include <algorithm>
 #include <charconv>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <istream>
 #include <sstream>
 #include <string>
@@ -71,10 +77,86 @@ inline std::string presetErrorText(const std::string& what) {
 }
 
 // Adds --preset FILE to `app`.
+// Where the named presets are: $HEDCUT_PRESET_DIR, then beside the program or module
+// that runs (PREFIX/bin/../share/hedcut/presets, or a Python module's
+// PREFIX/lib/python3.X/dist-packages/../../../share/...), then this build's source tree.
+inline std::vector<std::string> presetDirs() {
+  namespace fs = std::filesystem;
+  std::vector<std::string> dirs;
+  if (const char* env = std::getenv("HEDCUT_PRESET_DIR"); env && *env) dirs.push_back(env);
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&presetDirs), &info) != 0 && info.dli_fname != nullptr) {
+    std::error_code ec;
+    const fs::path self = fs::canonical(fs::path(info.dli_fname), ec);
+    if (!ec)
+      for (const char* up : {"..", "../../.."})
+        dirs.push_back((self.parent_path() / up / "share/hedcut/presets").lexically_normal().string());
+  }
+#ifdef HEDCUT_SOURCE_PRESETS
+  dirs.push_back(HEDCUT_SOURCE_PRESETS);
+#endif
+  return dirs;
+}
+
+// The named looks found in presetDirs() (presets/NAME.json in the source tree), sorted.
+inline std::vector<std::string> namedPresets() {
+  namespace fs = std::filesystem;
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const std::string& d : presetDirs()) {
+    for (fs::directory_iterator it(d, ec), end; !ec && it != end; it.increment(ec))
+      if (it->path().extension() == ".json") names.push_back(it->path().stem().string());
+    if (!names.empty()) break;
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// --preset's value as a file: a file of that name, else a bare name (no folder, no
+// .json) as a named look in presetDirs(). Empty when it names a look not found.
+inline std::string presetFile(const std::string& value) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(value, ec) || value.find('/') != std::string::npos ||
+      (value.size() > 5 && value.compare(value.size() - 5, 5, ".json") == 0))
+    return value;
+  for (const std::string& d : presetDirs())
+    if (const fs::path f = fs::path(d) / (value + ".json"); fs::is_regular_file(f, ec)) return f.string();
+  return {};
+}
+
+// The keys of the preset `app` loaded (empty: none, or one that cannot be read again).
+inline std::vector<std::string> presetKeys(const CLI::App& app) {
+  std::vector<std::string> keys;
+  const CLI::Option* c = app.get_config_ptr();
+  if (c == nullptr || c->count() == 0) return keys;
+  std::ifstream in(c->as<std::string>());
+  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_object())
+    for (const auto& item : j.items()) keys.push_back(item.key());
+  return keys;
+}
+
 inline void addPresetOption(CLI::App& app) {
   app.set_config("--preset", "",
                  "load settings from a JSON preset ({\"spacing\": 8, \"smax\": 4}: keys are the long option names; "
-                 "hedcut-preview saves them); options given here override it");
+                 "hedcut-preview saves them), or a named look: newspaper, engraving, stipple or mosaic (installed in "
+                 "share/hedcut/presets); options given here override it")
+      ->transform(CLI::Validator(
+          [](std::string& v) -> std::string {
+            const std::string f = presetFile(v);
+            if (!f.empty()) {
+              v = f;
+              return {};
+            }
+            std::string names;
+            for (const auto& n : namedPresets()) names += (names.empty() ? "" : "|") + n;
+            const std::string near = nearestName(v, namedPresets());
+            return "no preset file or named look " + v + (names.empty() ? " (no named looks are installed)" : " (the looks: " + names + ")") +
+                   (near.empty() ? "" : "; did you mean " + near + "?");
+          },
+          ""))
+      ->type_name("FILE|NAME");
   app.config_formatter(std::make_shared<JsonPreset>());
   app.allow_config_extras(false);  // a misspelt key is an error, not ignored
   app.get_config_ptr()->group(kLook);

@@ -99,9 +99,9 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
       inGroup(kLook, plainRow<O>(kAll, [](auto& o) -> auto& { return o.dotsAcross; }, [](CLI::App& app, auto& v) {
         return app.add_option("--dots-across", v,
                      "choose the spacing d for each input so that its shorter side is N dots across (d = side / N, "
-                     "2 to 64 px): a thumbnail and a large scan both come out as hedcuts; excludes -d")
-          ->check(CLI::Range(2, 100000))
-          ->excludes(app.get_option("--spacing"));
+                     "2 to 64 px): a thumbnail and a large scan both come out as hedcuts; excludes -d (of a preset "
+                     "and the command line, the command line's wins)")
+          ->check(CLI::Range(2, 100000));
       })),
       inGroup(kDiagnostics, plainRow<O>(kStill, [](auto& o) -> auto& { return o.debugDir; }, [](CLI::App& app, auto& v) {
         return app.add_option("--debug-dir", v, "stills: write every intermediate stage as a PNG into this folder");
@@ -298,7 +298,19 @@ inline std::vector<BoundOption> addRunOptions(CLI::App& app, RunOptions& o) {
 }
 
 // What the parse leaves to be worked out from the options given (call after app.parse).
+// Throws CLI::ParseError.
 inline void finishRunOptions(const CLI::App& app, RunOptions& o) {
+  // --spacing and --dots-across: one of them on the command line wins over the other in a
+  // preset (the newspaper look's dots across, a -d given with it); both on the command
+  // line, or both in the preset, cannot be.
+  const CLI::Option* across = app.get_option_no_throw("--dots-across");
+  if (spacingGiven(app) && across != nullptr && across->count() > 0) {
+    const std::vector<std::string> keys = presetKeys(app);
+    const bool spacingPreset = std::count(keys.begin(), keys.end(), "spacing") > 0;
+    const bool acrossPreset = std::count(keys.begin(), keys.end(), "dots-across") > 0;
+    if (spacingPreset == acrossPreset) throw CLI::ExcludesError("--spacing", "--dots-across");
+    if (acrossPreset) o.dotsAcross = 0;  // the command line's -d
+  }
   o.autoSpacing = o.dotsAcross == 0 && !spacingGiven(app);
 }
 

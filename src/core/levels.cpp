@@ -6,7 +6,10 @@
 
 namespace hedcut::core {
 
-Levels autoLevels(const cv::Mat& bgr) {
+namespace {
+
+// The picture's Rec. 601 luminance, 8-bit levels counted.
+std::array<double, 256> luminanceHistogram(const cv::Mat& bgr) {
   CV_Assert(bgr.type() == CV_8UC3);
   std::array<double, 256> hist{};
   for (int y = 0; y < bgr.rows; ++y) {
@@ -16,6 +19,20 @@ Levels autoLevels(const cv::Mat& bgr) {
       hist[static_cast<size_t>(std::clamp(static_cast<int>(l + 0.5), 0, 255))] += 1.0;
     }
   }
+  return hist;
+}
+
+}  // namespace
+
+double darkShare(const cv::Mat& bgr) {
+  const std::array<double, 256> hist = luminanceHistogram(bgr);
+  double dark = 0.0;
+  for (size_t i = 0; i < 64; ++i) dark += hist[i];
+  return bgr.total() > 0 ? dark / static_cast<double>(bgr.total()) : 0.0;
+}
+
+Levels autoLevels(const cv::Mat& bgr) {
+  const std::array<double, 256> hist = luminanceHistogram(bgr);
   const double total = static_cast<double>(bgr.total());
   auto quantile = [&](double q) {
     double acc = 0.0;

@@ -15,6 +15,12 @@ struct Levels {
 // luminance pass's weights), and the exponent that takes the stretched median to 0.45,
 // within [0.4, 2.5] (a dark frame's mid-tones are lifted, its shadows kept apart).
 Levels autoLevels(const cv::Mat& bgr);
+// The share of an 8-bit BGR picture's pixels darker than a quarter of white. Where it is
+// over kMostlyDark the hedcut comes out almost all ink, and the programs suggest
+// --auto-levels.
+double darkShare(const cv::Mat& bgr);
+inline constexpr double kMostlyDark = 0.6;
+
 // a + w (b - a), field by field: video smooths the levels over frames with it.
 Levels blend(const Levels& a, const Levels& b, float w);
 

@@ -1,4 +1,5 @@
 #include "job/video_job.h"
+#include "core/levels.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -418,7 +419,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       ++done;
       const VideoJobProgress progress{done, result.framesExpected,
                                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-                                      w.warm};
+                                      w.warm, done == 1 ? core::darkShare(w.frame.bgr) : -1.0};
       if (callbacks.progress) callbacks.progress(progress);
       if (onFrame) onFrame(pipeline, progress);
     }

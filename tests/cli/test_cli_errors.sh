@@ -115,6 +115,8 @@ expect 2 "^hedcut: error: --warm-flow: mediun is not one of .* \(did you mean me
 expect 2 "^hedcut: error: --spaceing: no such option \(did you mean --spacing\?\)$" "$CLIPS/chelsea.png" -o "$OUT/out.png" --spaceing 8
 expect 2 "^hedcut: error: --blurr: no such option \(did you mean --blur\?\)$" diff "$CLIPS/chelsea.png" "$CLIPS/chelsea.png" --blurr 2
 expect 2 "^hedcut: error: --zzzzzz: no such option$" "$CLIPS/chelsea.png" -o "$OUT/out.png" --zzzzzz
+expect 2 "^hedcut: error: --preset: no preset file or named look newspapr \(the looks: engraving\|mosaic\|newspaper\|stipple\); did you mean newspaper\?$" "$CLIPS/chelsea.png" -o "$OUT/out.png" --preset newspapr
+expect 2 "^hedcut: error: --spacing excludes --dots-across$" "$CLIPS/chelsea.png" -o "$OUT/out.png" -d 8 --dots-across 40
 echo "# a text file" >"$OUT/notes.md"
 expect 1 "^hedcut: error: $OUT/notes.md: is neither a picture \(PNG, JPEG, BMP, TIFF, WebP, PNM\) nor a video libav can read" "$OUT/notes.md" -o "$OUT/out.png"
 expect 1 "^hedcut: error: $OUT/notes.md: is neither a picture" "$OUT/notes.md" -o "$OUT/out.mp4"

@@ -78,6 +78,27 @@ echo '{"spacing": 6}' >"$OUT/d6.json"
 "$HEDCUT" "$OUT/large.png" -o "$OUT/big-preset6.png" --preset "$OUT/d6.json" --loglevel warning
 check "  ... a preset's spacing is kept" cmp -s "$OUT/big-preset6.png" "$OUT/big-d6.png"
 check "--help says the rule" bash -c "'$HEDCUT' --help | grep -q 'shorter side / 100'"
+# Named looks (presets/, found by name): newspaper is the paper backdrop with round dots
+# at the default spacing (a hundred dots across a large picture). A preset's --dots-across
+# gives way to a -d on the command line.
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/news.png" --preset newspaper --loglevel warning
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/news-opts.png" --background paper --enhance-dots --loglevel warning
+check "--preset newspaper is --background paper --enhance-dots" cmp -s "$OUT/news.png" "$OUT/news-opts.png"
+echo '{"dots-across": 40}' >"$OUT/across40.json"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/across40-d8.png" --preset "$OUT/across40.json" -d 8 --loglevel warning
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/plain-d8.png" -d 8 --loglevel warning
+check "  ... a preset's --dots-across gives way to -d 8 on the command line" cmp -s "$OUT/across40-d8.png" "$OUT/plain-d8.png"
+for look in engraving stipple mosaic; do
+  check "--preset $look draws" "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/look-$look.png" --preset "$look" --loglevel warning
+  check "  ... its own look" bash -c "! cmp -s '$OUT/look-$look.png' '$OUT/a.png'"
+done
+# A mostly dark picture gets a hint naming --auto-levels (chelsea's hedcut drawn very
+# dark, as a low-key frame would be); with --auto-levels, none.
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/dark.png" --gamma 0.3 --loglevel warning
+"$HEDCUT" "$OUT/dark.png" -o "$OUT/dark-out.png" 2>"$OUT/dark.err"
+check "a mostly dark still: one hint naming --auto-levels" bash -c "grep -c '^hedcut: hint: .*dark.png: [0-9]* % of it is darker .*--auto-levels' '$OUT/dark.err' | grep -qx 1"
+"$HEDCUT" "$OUT/dark.png" -o "$OUT/dark-lv.png" --auto-levels 2>"$OUT/dark-lv.err"
+check "  ... none with --auto-levels, nor for chelsea itself" bash -c "! grep -q hint '$OUT/dark-lv.err' && ! '$HEDCUT' '$CLIPS/chelsea.png' -o '$OUT/light.png' 2>&1 | grep -q hint"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/d12abs.png" -d 12 --smax 3 --loglevel warning
 check "an absolute --smax wins over the relative default" bash -c "! cmp -s '$OUT/d12abs.png' '$OUT/d12.png'"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/d12rel.png" -d 12 --smax 6 --loglevel warning

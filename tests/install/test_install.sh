@@ -56,6 +56,14 @@ check "the example converts a clip (rc $rc)" test $rc = 0 -a -s "$OUT/example.mk
 check "the example's clip: 10 frames, progress through the callback, warm after the first" \
   bash -c "grep -q '^10 frames written' '$OUT/clip.log' && grep -q '^frame 1$' '$OUT/clip.err' && grep -q '^frame 10 (warm)$' '$OUT/clip.err'"
 
+# The named looks: installed, and found by name by the installed program beside it (a look
+# only the prefix has: -d 8).
+check "the named looks are installed" test -f "$OUT/prefix/share/hedcut/presets/newspaper.json"
+echo '{"spacing": 8}' >"$OUT/prefix/share/hedcut/presets/test-look.json"
+"$OUT/prefix/bin/hedcut" "$SRC/clips/chelsea.png" -o "$OUT/look.png" --preset test-look --quiet
+"$HEDCUT" "$SRC/clips/chelsea.png" -o "$OUT/d8.png" -d 8 --quiet
+check "  ... and found by name beside the installed program" cmp -s "$OUT/look.png" "$OUT/d8.png"
+
 # The Python module: installed where the build's python3 finds modules under that prefix,
 # importable from there alone; and under the default prefix, /usr/local, that place is on a
 # plain python3's path (Debian's site configuration).

@@ -170,6 +170,14 @@ class Hedcut(unittest.TestCase):
         self.assertTrue(2 <= again["frames_written"] <= 2 + 6, "... playable, the frames done and those in flight")
         self.assertFalse(any(n.startswith(".stopped") or "tmp-" in n for n in os.listdir(OUT)))
 
+    def test_named_look(self):
+        subprocess.run([HEDCUT, os.path.join(CLIPS, "chelsea.png"), "-o", os.path.join(OUT, "news.png"), "-y",
+                        "--preset", "newspaper", "--loglevel", "warning"], check=True)
+        self.assertTrue(np.array_equal(hedcut.stylize(self.photo, preset="newspaper"),
+                                       hedcut.imread(os.path.join(OUT, "news.png"))[..., 0]))
+        with self.assertRaisesRegex(ValueError, "did you mean newspaper"):
+            hedcut.stylize(self.photo, preset="newspapr")
+
     def test_imread_imwrite(self):
         self.assertEqual(self.photo.shape[2], 3)
         path = os.path.join(OUT, "round.png")

@@ -162,5 +162,13 @@ check "metrics --motion: another clip's motion, exit 1" test $? = 1
 check "metrics --motion: said so" grep -q "does not describe" "$OUT/motion2.err"
 # And the diff tool can fail.
 check "diff tells different frames apart" bash -c "! '$HEDCUT' diff '$OUT/city/0001.png' '$OUT/city/$(printf '%04d' "$frames").png' >/dev/null"
+# A mostly dark clip gets one hint naming --auto-levels, on its first frame (the city's
+# hedcut drawn very dark stands for low-key footage); the bundled clip, none.
+"$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/dark.mp4" --frames 3 --gamma 0.3 --quiet
+"$HEDCUT" "$OUT/dark.mp4" -o "$OUT/dark-out.mp4" --progress frames 2>"$OUT/dark.err"
+check "a mostly dark clip: one hint naming --auto-levels" \
+  bash -c "grep -c '^hedcut: hint: .*dark.mp4: [0-9]* % of it is darker .*--auto-levels' '$OUT/dark.err' | grep -qx 1"
+"$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/light.mp4" --frames 2 --progress frames 2>"$OUT/light.err"
+check "  ... and none for the bundled clip" bash -c "! grep -q 'hint' '$OUT/light.err'"
 
 summary
