@@ -36,6 +36,12 @@ struct VideoJobOptions {
   std::string input, output;
   double startSeconds = 0.0;   // --start
   int64_t maxFrames = -1;      // --frames; -1 = all
+  double maxSeconds = -1.0;    // --duration: frames from the start up to this long; -1 = all
+  // The output frames' size, 0 x 0: the input's. Larger, each frame's hedcut is drawn at
+  // it from its grid (Pipeline::renderAt, as for stills: dots, not enlarged pixels);
+  // smaller, area-averaged down from the input's size. The grid and the warm start stay
+  // at the input's size, as its spacing does.
+  int outputWidth = 0, outputHeight = 0;
   int warmupFrames = 0;        // decoded and stylised before the start, not written
   bool cold = false;           // --cold: every frame independent
   int crf = 18;

@@ -231,10 +231,6 @@ int checkOptions(const std::vector<BoundOption>& bound, const RunOptions& o, con
     return fail("--layers", "'" + o.layers + "' is not a comma list of paper, dots, hatching and lines", 2);
   if ((o.dotStyle == "spiral" || o.dotStyle == "hatch") && o.size.penWidth.empty())
     return fail("--dot-style", o.dotStyle + " draws dots with a pen: give its width (--pen-width)", 2);
-  if (sizeGiven && anyVideo && std::any_of(jobs.begin(), jobs.end(), [&](const Job& j) {
-        return !isStill(j.input) && !io::isVectorPath(j.output);
-      }))
-    return fail(sizeOptionOf(o.size), "applies to stills and to a clip's SVG or PDF frames; a clip's video is written at its own size", 2);
   if (o.params.style == Style::Tsp)
     for (const Job& j : jobs)
       if (!io::isVectorPath(j.output))
@@ -310,6 +306,13 @@ int Conversion::run(const Job& job) {
       if (!why.empty())
         return fail(in, "is neither a picture (PNG, JPEG, BMP, TIFF, WebP, PNM) nor a video libav can read (" + why + ")");
     }
+    // A sequence's folder is made, as a batch's output folder is (frames/%04d.png).
+    if (io::isSequencePattern(out)) {
+      const fs::path dir = fs::path(out).parent_path();
+      std::error_code ec;
+      if (!dir.empty() && !fs::is_directory(dir, ec) && !fs::create_directories(dir, ec))
+        return fail(dir.string(), "cannot make the folder for the frames: " + ec.message());
+    }
     std::optional<io::OutputLock> lock;
     if (out != "-") {
       lock.emplace(out);
@@ -348,11 +351,6 @@ int Conversion::runVideo(const std::string& in, const std::string& out) {
     return fail(out, "a clip's SVG or PDF frames need a numbered name, such as frames/%04d.svg", 2);
   if (vectorFrames && o_.params.style == Style::Mosaic)
     return fail(out, "SVG and PDF output draw the hedcut style only, not --style mosaic", 2);
-  if (vectorFrames) {
-    std::error_code ec;
-    const fs::path dir = fs::path(out).parent_path();
-    if (!dir.empty() && !fs::is_directory(dir, ec)) return fail(dir.string(), "no such folder for the frames", 1);
-  }
   // Graceful while this clip runs, whatever way it ends: a clip that fails must not leave
   // the next input's first signal swallowed.
   GracefulStop graceful;
@@ -378,6 +376,11 @@ int Conversion::runVideo(const std::string& in, const std::string& out) {
   if (const AVRational sar = info.sampleAspect; sar.num != sar.den && !job.quiet)
     std::fprintf(stderr, "hedcut: %s: its pixels are %d:%d, not square: drawn at the display size, %d x %d\n",
                  in.c_str(), sar.num, sar.den, info.width, info.height);
+  try {
+    sizeClip(o_, job, info.width, info.height);
+  } catch (const still::OutputSizeError& e) {
+    return fail(optionNamed(bound_, e.field), e.what(), 2);
+  }
   job::checkVideoJob(job, info);
   if (!gpu()) return fail("GPU", gpuWhy_);
   job.maxTextureSize = ctx_->info().maxTextureSize;

@@ -162,6 +162,11 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
       inGroup(kVideoGroup, plainRow<O>("maxFrames", kVideo, [](auto& o) -> auto& { return o.video.maxFrames; }, [](CLI::App& app, auto& v) {
         return app.add_option("--frames", v, "video: stop after N frames")->check(CLI::Range(int64_t{1}, int64_t{1} << 40));
       })),
+      inGroup(kVideoGroup, plainRow<O>("maxSeconds", kVideo, [](auto& o) -> auto& { return o.video.maxSeconds; }, [](CLI::App& app, auto& v) {
+        return app.add_option("--duration", v, "video: stop after this many seconds of the clip (from --start), as ffmpeg's -t")
+            ->check(CLI::Range(1e-3, 1e9))
+            ->check(finite());
+      })),
       inGroup(kVideoGroup, plainRow<O>("startSeconds", kVideo, [](auto& o) -> auto& { return o.video.startSeconds; }, [](CLI::App& app, auto& v) {
         return app.add_option("--start", v, "video: begin at this time, seconds")
           ->check(finite())->check(CLI::Range(0.0, 1e9));
@@ -205,8 +210,9 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
       })),
       inGroup(kInputOutput, plainRow<O>("size.width", kAll, [](auto& o) -> auto& { return o.size.width; }, [](CLI::App& app, auto& v) {
         return app.add_option("--width", v,
-                     "output width in pixels (the input's aspect kept): a larger raster is drawn at that size from the "
-                     "grid, not enlarged; an SVG or PDF takes it as its page size")
+                     "output width in pixels (the input's aspect kept): a larger still or clip is drawn at that size "
+                     "from the grid, not enlarged, a smaller one area-averaged down; an SVG or PDF takes it as its "
+                     "page size")
           ->check(CLI::Range(1, 65536));
       })),
       inGroup(kInputOutput, plainRow<O>("size.height", kAll, [](auto& o) -> auto& { return o.size.height; }, [](CLI::App& app, auto& v) {
@@ -312,6 +318,17 @@ inline void finishRunOptions(const CLI::App& app, RunOptions& o) {
     if (acrossPreset) o.dotsAcross = 0;  // the command line's -d
   }
   o.autoSpacing = o.dotsAcross == 0 && !spacingGiven(app);
+}
+
+// A clip's output frame size from the output size options (--width, --height, --print-size
+// with --dpi), as a still's raster is sized; nothing when they keep the input's. Throws
+// still::OutputSizeError.
+inline void sizeClip(const RunOptions& o, job::VideoJobOptions& job, int width, int height) {
+  const still::ResolvedSize r = still::resolveOutputSize(width, height, o.size, false);
+  if (r.width != width || r.height != height) {
+    job.outputWidth = r.width;
+    job.outputHeight = r.height;
+  }
 }
 
 // The parameters for one input of width x height: the spacing from its size unless given.

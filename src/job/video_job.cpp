@@ -58,6 +58,11 @@ std::vector<ParamError> validate(const VideoJobOptions& opt) {
   if (!known(kWarmFlows, opt.warmFlow)) errors.push_back({"warmFlow", "\"" + opt.warmFlow + "\" is not a flow hedcut knows"});
   if (!known(kWarmMasks, opt.warmMask)) errors.push_back({"warmMask", "\"" + opt.warmMask + "\" is not inverse or flows"});
   if (opt.maxFrames == 0 || opt.maxFrames < -1) errors.push_back({"maxFrames", "a count of frames, or -1 for all"});
+  if (!(opt.maxSeconds == -1.0 || (std::isfinite(opt.maxSeconds) && opt.maxSeconds > 0.0)))
+    errors.push_back({"maxSeconds", "a positive duration in seconds, or -1 for all"});
+  if (opt.outputWidth < 0 || opt.outputHeight < 0 || opt.outputWidth > 65536 || opt.outputHeight > 65536 ||
+      (opt.outputWidth > 0) != (opt.outputHeight > 0))
+    errors.push_back({"outputWidth", "an output size is a width and a height of 1 to 65536 px, or 0 x 0 for the input's"});
   if (!std::isfinite(opt.startSeconds) || opt.startSeconds < 0.0)
     errors.push_back({"startSeconds", "not a time from the start, in seconds"});
   if (opt.warmupFrames < 0) errors.push_back({"warmupFrames", "a count of frames"});
@@ -76,6 +81,15 @@ void checkVideoJob(const VideoJobOptions& opt, const video::VideoInfo& info) {
                             "maxPixels");
   if (const std::string why = gpu::textureLimitReason(info.width, info.height, opt.maxTextureSize); !why.empty())
     throw video::VideoError(opt.input, why);
+  if (opt.outputWidth > 0) {
+    const std::string out = std::to_string(opt.outputWidth) + "x" + std::to_string(opt.outputHeight);
+    if (static_cast<std::uint64_t>(opt.outputWidth) * static_cast<std::uint64_t>(opt.outputHeight) > opt.maxPixels)
+      throw video::VideoError(opt.input, "the output size " + out + " exceeds the limit of " +
+                                             std::to_string(opt.maxPixels) + " pixels a frame", "maxPixels");
+    if (const std::string why = gpu::textureLimitReason(opt.outputWidth, opt.outputHeight, opt.maxTextureSize);
+        !why.empty())
+      throw video::VideoError(opt.input, "the output size: " + why, "outputWidth");
+  }
   // (The CLI checks these as it parses; a library caller may pass anything.)
   if (const auto errors = validate(opt); !errors.empty())
     throw video::VideoError(opt.input, errors.front().reason, errors.front().field);
@@ -90,8 +104,8 @@ void checkVideoJob(const VideoJobOptions& opt, const video::VideoInfo& info) {
 video::WriterConfig writerConfig(const VideoJobOptions& opt, const video::VideoReader& reader, bool colour) {
   const video::VideoInfo& info = reader.info();
   video::WriterConfig wc;
-  wc.width = info.width;
-  wc.height = info.height;
+  wc.width = opt.outputWidth > 0 ? opt.outputWidth : info.width;
+  wc.height = opt.outputHeight > 0 ? opt.outputHeight : info.height;
   wc.timeBase = info.timeBase;
   wc.frameRate = info.frameRate;
   wc.crf = opt.crf;
@@ -180,6 +194,10 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   result.framesExpected = info.frameCountEstimate;
   if (opt.maxFrames >= 0 && (result.framesExpected == 0 || opt.maxFrames < result.framesExpected))
     result.framesExpected = opt.maxFrames;
+  if (opt.maxSeconds > 0.0 && rate > 0) {
+    const auto inTime = static_cast<int64_t>(std::ceil(opt.maxSeconds * rate - 1e-6));
+    if (result.framesExpected == 0 || inTime < result.framesExpected) result.framesExpected = inTime;
+  }
 
   const video::WriterConfig wc = writerConfig(opt, reader, params.colourOutput());
   // No output name: the frames go to onFrame alone (vector frames, written there).
@@ -253,6 +271,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         FrameWork w;
         w.write = f.seconds + 1e-9 >= opt.startSeconds;
         if (w.write && opt.maxFrames >= 0 && written >= opt.maxFrames) break;
+        if (w.write && opt.maxSeconds > 0.0 && f.seconds + 1e-9 >= opt.startSeconds + opt.maxSeconds) break;
         cv::Mat gray;
         cv::cvtColor(f.bgr, gray, cv::COLOR_BGR2GRAY);
         if (!cold && !prevGray.empty()) {
@@ -415,7 +434,14 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         (framesRun == 2 ? cpuFirstAt : cpuLastAt) = std::chrono::steady_clock::now();
       }
       if (!w.write) continue;
-      if (writer && !down.push(Rendered{io::toOutput(out, params), w.frame.pts})) break;
+      if (writer) {
+        cv::Mat drawn = out;
+        if (opt.outputWidth > 0 && (opt.outputWidth != out.cols || opt.outputHeight != out.rows)) {
+          if (opt.outputWidth > out.cols || opt.outputHeight > out.rows) drawn = pipeline.renderAt(opt.outputWidth, opt.outputHeight);
+          else cv::resize(out, drawn, cv::Size(opt.outputWidth, opt.outputHeight), 0, 0, cv::INTER_AREA);
+        }
+        if (!down.push(Rendered{io::toOutput(drawn, params), w.frame.pts})) break;
+      }
       ++done;
       const VideoJobProgress progress{done, result.framesExpected,
                                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),

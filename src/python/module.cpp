@@ -375,6 +375,7 @@ py::dict convertVideo(const std::string& src, const std::string& dst, const py::
   try {
     py::gil_scoped_release release;
     std::optional<video::VideoReader> reader(std::in_place, src, 0.0, &stop);
+    app::sizeClip(o.run, job, reader->info().width, reader->info().height);
     job::checkVideoJob(job, reader->info());
     std::string why;
     std::optional<gpu::GpuContext> ctx = gpu::GpuContext::create(why);
@@ -389,6 +390,8 @@ py::dict convertVideo(const std::string& src, const std::string& dst, const py::
         still::writeVector(pl, params, io::sequenceFrame(dst, static_cast<long long>(p.done)), w, h, o.run.size, shapes);
       };
     r = job::runVideoJob(job, params, *reader, stop, cb, onFrame);
+  } catch (const still::OutputSizeError& e) {
+    raiseValue("convert_video: '" + o.keyword(e.field) + "': " + e.what());
   } catch (const PathError& e) {
     if (raised) throw *raised;
     if (!e.field().empty()) raiseValue("convert_video: '" + o.keyword(e.field()) + "': " + e.what());

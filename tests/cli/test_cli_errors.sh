@@ -81,7 +81,9 @@ expect 2 "^hedcut: error: --adaptive-spacing: not MIN,MAX .*: 0.9,0.5" "$CLIPS/c
 expect 2 "^hedcut: error: --adaptive-spacing: not MIN,MAX .*: 0.5" "$CLIPS/chelsea.png" -o "$OUT/out.png" --adaptive-spacing 0.5
 expect 2 "^hedcut: error: .*x.svg: SVG and PDF output draw the hedcut style only" "$CLIPS/chelsea.png" -o "$OUT/x.svg" --style mosaic
 expect 2 "^hedcut: error: .*x.svg: a clip's SVG or PDF frames need a numbered name" "$CLIPS/city.mp4" -o "$OUT/x.svg"
-expect 1 "^hedcut: error: .*nowhere: no such folder for the frames" "$CLIPS/city.mp4" -o "$OUT/nowhere/%04d.svg"
+# A sequence's folder is made as a batch's is; one that cannot be is named.
+: >"$OUT/afile"
+expect 1 "^hedcut: error: .*afile/sub: cannot make the folder for the frames" "$CLIPS/city.mp4" -o "$OUT/afile/sub/%04d.svg"
 # Vector and output-size options: each bad one named, before any work.
 expect 2 "^hedcut: error: --dot-style: spiral draws dots with a pen: give its width \(--pen-width\)" "$CLIPS/chelsea.png" -o "$OUT/x.svg" --dot-style spiral
 expect 2 "^hedcut: error: --pen-width: in mm needs a print size" "$CLIPS/chelsea.png" -o "$OUT/x.svg" --pen-width 0.3mm
@@ -89,7 +91,8 @@ expect 2 "^hedcut: error: --pen-width: '0' is not a width" "$CLIPS/chelsea.png" 
 expect 2 "^hedcut: error: --plot-order: applies to SVG and PDF output only" "$CLIPS/chelsea.png" -o "$OUT/out.png" --plot-order
 expect 2 "^hedcut: error: --dpi: needs a print size" "$CLIPS/chelsea.png" -o "$OUT/out.png" --dpi 300
 expect 2 "^hedcut: error: --print-size: '10' needs a unit: mm, cm or in" "$CLIPS/chelsea.png" -o "$OUT/out.png" --print-size 10
-expect 2 "^hedcut: error: --width: applies to stills and to a clip's SVG or PDF frames" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --width 640
+expect 2 "^hedcut: error: --duration: Value 0 not in range" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --duration 0
+expect 2 "^hedcut: error: --duration: " "$CLIPS/chelsea.png" -o "$OUT/out.png" --duration 2
 expect 2 "^hedcut: error: --width: 20000 x 13304 is over the limit of 40000000 pixels" "$CLIPS/chelsea.png" -o "$OUT/out.png" --width 20000
 expect 2 "^hedcut: error: --style: mosaic is drawn at the input's size only" "$CLIPS/chelsea.png" -o "$OUT/out.png" --style mosaic --width 900
 # Vector and plotter options (docs/vector.md), refused before any work.

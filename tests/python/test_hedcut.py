@@ -154,6 +154,9 @@ class Hedcut(unittest.TestCase):
         with self.assertRaises(OSError) as e:
             hedcut.convert_video(os.path.join(OUT, "missing.mp4"), os.path.join(OUT, "m.mp4"))
         self.assertEqual(e.exception.filename, os.path.join(OUT, "missing.mp4"))
+        r = hedcut.convert_video(os.path.join(CLIPS, "city.mp4"), os.path.join(OUT, "small.mp4"), overwrite=True,
+                                 duration=0.2, width=160)
+        self.assertEqual(r["frames_written"], 5, "duration=0.2 at 25 fps")
         with self.assertRaisesRegex(ValueError, "'gpu_tile' is for stills only"):
             hedcut.convert_video(os.path.join(CLIPS, "city.mp4"), os.path.join(OUT, "t.mp4"), gpu_tile=128)
 

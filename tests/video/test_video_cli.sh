@@ -170,5 +170,16 @@ check "a mostly dark clip: one hint naming --auto-levels" \
   bash -c "grep -c '^hedcut: hint: .*dark.mp4: [0-9]* % of it is darker .*--auto-levels' '$OUT/dark.err' | grep -qx 1"
 "$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/light.mp4" --frames 2 --progress frames 2>"$OUT/light.err"
 check "  ... and none for the bundled clip" bash -c "! grep -q 'hint' '$OUT/light.err'"
+# A clip's output size: drawn larger from the grid, or area-averaged smaller; --duration
+# as ffmpeg's -t; a sequence's folder made.
+"$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/w640.mp4" --width 640 --frames 4 --quiet
+check "--width 640 on a clip: 640 x 360 frames, 4 of them" \
+  bash -c "[ '$(fact "$OUT/w640.mp4" size)' = 640x360 ] && [ '$(fact "$OUT/w640.mp4" video_frames)' = 4 ]"
+"$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/h90.mp4" --height 90 --frames 2 --quiet
+check "--height 90 on a clip: 160 x 90 frames" test "$(fact "$OUT/h90.mp4" size)" = 160x90
+"$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/dur.mp4" --duration 0.5 --quiet
+check "--duration 0.5 at 25 fps: the 13 frames before 0.5 s" test "$(fact "$OUT/dur.mp4" video_frames)" = 13
+"$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/made/sub/%04d.png" --frames 2 --quiet
+check "-o made/sub/%04d.png makes its folder" test -s "$OUT/made/sub/0002.png"
 
 summary
