@@ -4,13 +4,15 @@
 // read-back). uMode: 0 gray from R (tone, line map, output), 1 gray from G, 2 a stripe
 // pattern's t (R or G by uChannel) over [0, d/2], 3 a unit vector field as colour
 // (orientation as hue, sign-free), 4 the grid (t0 red, t1 green), 5 RGB as it is (the
-// tile mosaic).
+// tile mosaic), 6 the output in its ink and paper (R the paper's share, as the CLI
+// colours it: io::toOutput).
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0) uniform sampler2D uSource;  // nearest
 layout(rgba8, binding = 0) uniform writeonly image2D uView;
 uniform int uMode;
 uniform int uChannel;
 uniform float uSpacing;
+uniform vec3 uInk, uPaper;  // mode 6: 8-bit levels, RGB
 
 void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
@@ -25,6 +27,7 @@ void main() {
     float a = atan(v.y, v.x) * 2.0;  // a tangent and its negation are one orientation
     c = 0.5 + 0.5 * vec3(cos(a), cos(a - 2.094), cos(a + 2.094));
   } else if (uMode == 5) c = v.rgb;
+  else if (uMode == 6) c = (uInk + (uPaper - uInk) * clamp(v.r, 0.0, 1.0)) / 255.0;
   else c = vec3(v.r / (0.5 * uSpacing), v.g / (0.5 * uSpacing), 0.0);
   imageStore(uView, p, vec4(clamp(c, 0.0, 1.0), 1.0));
 }

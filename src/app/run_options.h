@@ -288,6 +288,24 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
   return rows;
 }
 
+// The main command's own rows named (long names) in `names`, bound to `o`: a program that
+// takes some of them beside the pipeline's (the preview's --dots-across).
+inline std::vector<BoundOption> addRunOptionsNamed(CLI::App& app, RunOptions& o, const std::vector<std::string>& names) {
+  std::vector<BoundOption> out;
+  // Each row's name, from the rows bound in order to a scratch command (one may refer to
+  // an earlier one, as -n to -y).
+  CLI::App scratch;
+  RunOptions unused;
+  for (const auto* rows : {&runRowsFirst(), &runRowsAfter()})
+    for (const auto& r : *rows) {
+      if (std::find(names.begin(), names.end(), longName(*r.bind(scratch, unused))) == names.end()) continue;
+      CLI::Option* opt = r.bind(app, o);
+      if (r.group) opt->group(r.group);
+      out.push_back({opt, r.applies, r.field});
+    }
+  return out;
+}
+
 // Binds every option of the main command (the subcommands have their own) and returns
 // them with what each applies to.
 inline std::vector<BoundOption> addRunOptions(CLI::App& app, RunOptions& o) {

@@ -7,10 +7,12 @@
 #include <epoxy/gl.h>  // before GLFW, which then leaves GL's headers alone
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
+#include <glm/glm.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <unistd.h>
@@ -20,6 +22,7 @@
 #include <string>
 
 #include "app/options.h"
+#include "app/run_options.h"
 #include "app/preset.h"
 #include "gpu/gl.h"
 #include "gpu/shaders.h"
@@ -50,6 +53,13 @@ const View kViews[] = {
 struct State {
   PipelineParams params;
   int view = 7;
+  int afterView = 7;  // the view `v` goes back to from the input
+  // The window's view of the picture: zoom 0 fits it to the window (never past 1:1),
+  // otherwise window pixels per picture pixel about the centre (cx, cy), picture pixels.
+  double zoom = 0.0, cx = 0.0, cy = 0.0;
+  bool dragging = false;
+  double dragX = 0.0, dragY = 0.0;
+  int width = 0, height = 0;  // the picture's
   bool dirty = true;
   bool savePreset = false;
   // Clips: the settings are fixed while one runs; paused, and a single step asked for.
@@ -78,6 +88,13 @@ void onKey(GLFWwindow* w, int key, int, int action, int mods) {
   bool changed = true;
   if (key >= GLFW_KEY_1 && key <= GLFW_KEY_8) {
     s->view = key - GLFW_KEY_1;
+    if (s->view != 0) s->afterView = s->view;
+    changed = false;
+  } else if (key == GLFW_KEY_V) {  // before (the input) and after (the view shown)
+    s->view = s->view == 0 ? s->afterView : 0;
+    changed = false;
+  } else if (key == GLFW_KEY_0) {  // fit the window again
+    s->zoom = 0.0;
     changed = false;
   } else if (s->clip && key != GLFW_KEY_SPACE && key != GLFW_KEY_N && key != GLFW_KEY_P && key != GLFW_KEY_ESCAPE &&
              key != GLFW_KEY_Q) {
@@ -115,6 +132,60 @@ void onKey(GLFWwindow* w, int key, int, int action, int mods) {
   s->dirty = s->dirty || changed;
 }
 
+// The scale the view is drawn at: the zoom, or the largest that fits the window, at most 1:1.
+double viewScale(const State& s, int fw, int fh) {
+  if (s.zoom > 0.0) return s.zoom;
+  return std::min({1.0, static_cast<double>(fw) / s.width, static_cast<double>(fh) / s.height});
+}
+
+// The wheel zooms about the cursor; a drag with the left button pans.
+void onScroll(GLFWwindow* w, double, double dy) {
+  auto* s = static_cast<State*>(glfwGetWindowUserPointer(w));
+  int fw = 0, fh = 0, ww = 0, wh = 0;
+  glfwGetFramebufferSize(w, &fw, &fh);
+  glfwGetWindowSize(w, &ww, &wh);
+  double mx = 0.0, my = 0.0;
+  glfwGetCursorPos(w, &mx, &my);
+  mx *= static_cast<double>(fw) / std::max(ww, 1);
+  my *= static_cast<double>(fh) / std::max(wh, 1);
+  const double old = viewScale(*s, fw, fh);
+  if (s->zoom == 0.0) {
+    s->cx = s->width / 2.0;
+    s->cy = s->height / 2.0;
+  }
+  const double next = std::clamp(old * std::pow(1.25, dy), 0.05, 32.0);
+  // The picture point under the cursor stays under it.
+  const double px = s->cx + (mx - fw / 2.0) / old, py = s->cy + (my - fh / 2.0) / old;
+  s->cx = px - (mx - fw / 2.0) / next;
+  s->cy = py - (my - fh / 2.0) / next;
+  s->zoom = next;
+}
+
+void onButton(GLFWwindow* w, int button, int action, int) {
+  auto* s = static_cast<State*>(glfwGetWindowUserPointer(w));
+  if (button != GLFW_MOUSE_BUTTON_LEFT) return;
+  s->dragging = action == GLFW_PRESS;
+  glfwGetCursorPos(w, &s->dragX, &s->dragY);
+}
+
+void onCursor(GLFWwindow* w, double x, double y) {
+  auto* s = static_cast<State*>(glfwGetWindowUserPointer(w));
+  if (!s->dragging) return;
+  int fw = 0, fh = 0, ww = 0, wh = 0;
+  glfwGetFramebufferSize(w, &fw, &fh);
+  glfwGetWindowSize(w, &ww, &wh);
+  if (s->zoom == 0.0) {
+    s->zoom = viewScale(*s, fw, fh);
+    s->cx = s->width / 2.0;
+    s->cy = s->height / 2.0;
+  }
+  const double perPx = static_cast<double>(fw) / std::max(ww, 1) / s->zoom;
+  s->cx -= (x - s->dragX) * perPx;
+  s->cy -= (y - s->dragY) * perPx;
+  s->dragX = x;
+  s->dragY = y;
+}
+
 std::string title(const State& s, double ms) {
   char iterations[32];
   if (s.params.coarseStart())
@@ -133,7 +204,8 @@ const char* kHelp =
     "keys: 1 input, 2 tone, 3 line map, 4 field, 5 stripes t0, 6 stripes t1, 7 grid, 8 output; "
     "+/- spacing d; ] / [ s_max; i / I isophote levels; t / T stripe iterations (the coarse ones with the coarse "
     "start); f / F ETF iterations "
-    "(field smoothness); l lines on/off; p saves the settings as a JSON preset; on a clip, space pauses "
+    "(field smoothness); l lines on/off; v before/after (the input and the view); the wheel zooms, a drag "
+    "pans, 0 fits the window again; p saves the settings as a JSON preset; on a clip, space pauses "
     "and n steps one frame (settings are fixed while a clip runs); q or Esc quits";
 
 // The window's view of one stage, on the GPU: the stage into an RGBA8 texture, then a blit.
@@ -144,8 +216,16 @@ struct Screen {
   const gpu::Framebuffer& fbo;
 
   void render(const Pipeline& pipeline, View v, int spacing) const {
-    // The output of the mosaic style is its colour picture.
-    if (v.stage == Stage::Output && pipeline.params().style == Style::Mosaic) v = {v.name, Stage::Mosaic, 5, 0};
+    const PipelineParams& p = pipeline.params();
+    // The output of the mosaic style is its colour picture; the hedcut's is in its ink and
+    // paper, as the CLI writes it (no paper: on white).
+    if (v.stage == Stage::Output && p.style == Style::Mosaic) v = {v.name, Stage::Mosaic, 5, 0};
+    else if (v.stage == Stage::Output) v.mode = 6;
+    const auto rgb = [](const std::array<std::uint8_t, 3>& c) {
+      return glm::vec3(static_cast<float>(c[0]), static_cast<float>(c[1]), static_cast<float>(c[2]));
+    };
+    program.set("uInk", rgb(p.ink));
+    program.set("uPaper", p.paperNone ? glm::vec3(255.0f) : rgb(p.paper));
     program.set("uMode", v.mode);
     program.set("uChannel", v.channel);
     program.set("uSpacing", static_cast<float>(spacing));
@@ -154,13 +234,28 @@ struct Screen {
     program.dispatch2D(view.width(), view.height());
     glMemoryBarrier(GL_FRAMEBUFFER_BARRIER_BIT);
   }
-  void blit() const {
+  // The view at the state's zoom and centre, the rest of the window grey.
+  void blit(const State& s) const {
     int fw = 0, fh = 0;
     glfwGetFramebufferSize(window, &fw, &fh);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, 0);
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo.id());
-    // Row 0 of a texture is the picture's top, the window's origin is bottom left.
-    glBlitFramebuffer(0, 0, view.width(), view.height(), 0, fh, fw, 0, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glClearColor(0.25f, 0.25f, 0.25f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    const double k = viewScale(s, fw, fh);
+    const double cx = s.zoom > 0.0 ? s.cx : s.width / 2.0, cy = s.zoom > 0.0 ? s.cy : s.height / 2.0;
+    // The picture's part in the window, in picture pixels, and where it lands.
+    const double x0 = std::max(0.0, cx - fw / (2.0 * k)), x1 = std::min<double>(s.width, cx + fw / (2.0 * k));
+    const double y0 = std::max(0.0, cy - fh / (2.0 * k)), y1 = std::min<double>(s.height, cy + fh / (2.0 * k));
+    if (x1 > x0 && y1 > y0) {
+      const auto wx = [&](double x) { return static_cast<GLint>(std::lround((x - cx) * k + fw / 2.0)); };
+      const auto wy = [&](double y) { return static_cast<GLint>(std::lround(fh / 2.0 - (y - cy) * k)); };
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo.id());
+      // Row 0 of a texture is the picture's top, the window's origin is bottom left.
+      glBlitFramebuffer(static_cast<GLint>(std::floor(x0)), static_cast<GLint>(std::floor(y0)),
+                        static_cast<GLint>(std::ceil(x1)), static_cast<GLint>(std::ceil(y1)), wx(std::floor(x0)),
+                        wy(std::floor(y0)), wx(std::ceil(x1)), wy(std::ceil(y1)), GL_COLOR_BUFFER_BIT,
+                        k >= 1.0 ? GL_NEAREST : GL_LINEAR);
+    }
     gpu::checkGl("preview: show the view");
   }
   // The window's back buffer as a PNG.
@@ -187,11 +282,14 @@ int main(int argc, char** argv) {
   CLI::App app{std::string("live preview of a hedcut still: the pipeline's GPU textures in a window, re-rendered as "
                            "settings change. ") + kHelp};
   std::string input, screenshot;
-  PipelineParams params;
+  app::RunOptions run;  // the pipeline's options and --dots-across, as the CLI takes them
   app.add_option("input", input, "input image, or a clip (played as it converts)")->required();
   std::string clipOut;
   app.add_option("-o,--output", clipOut, "clips: where the conversion is written (default: a temporary file, removed)");
   app.add_option("--screenshot", screenshot, "render, save the window's contents as this PNG and exit");
+  std::string keys;
+  app.add_option("--keys", keys,
+                 "keys pressed at the start, as typed (\"v\", \"++l\"): scripted screenshots, and the tests");
   int view = 8;
   app.add_option("--view", view, "the view to show first (1 input ... 8 output)")->check(CLI::Range(1, 8));
   std::string presetOut = "hedcut-preset.json";
@@ -199,14 +297,17 @@ int main(int argc, char** argv) {
                  "where the p key saves the settings as a JSON preset (hedcut --preset FILE loads it); with "
                  "--screenshot, given explicitly, the starting settings are saved there too")
       ->capture_default_str();
-  app::addPipelineOptions(app, params, app::kStill);  // a still: no video options
+  app::addPipelineOptions(app, run.params, app::kStill);  // a still: no video options
+  app::addRunOptionsNamed(app, run, {"dots-across"});
   app::addPresetOption(app);
   try {
     app.parse(argc, argv);
+    app::finishRunOptions(app, run);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "hedcut-preview: error: %s\n", app::presetErrorText(e.what()).c_str());
+    const std::string unknown = app::unknownOptionText(app, e);
+    std::fprintf(stderr, "hedcut-preview: error: %s\n", unknown.empty() ? app::presetErrorText(e.what()).c_str() : unknown.c_str());
     return 2;
   }
   const bool presetAsked = app.count("--save-preset") > 0;
@@ -244,14 +345,26 @@ int main(int argc, char** argv) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
-  glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
+  glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
+  // The window fits the screen's work area (a 2000-px photo does not open 2000 px wide),
+  // the picture's aspect kept; the view inside it zooms and pans.
+  int winW = width, winH = height;
+  if (GLFWmonitor* monitor = glfwGetPrimaryMonitor()) {
+    int ax = 0, ay = 0, aw = 0, ah = 0;
+    glfwGetMonitorWorkarea(monitor, &ax, &ay, &aw, &ah);
+    if (aw > 0 && ah > 0) {
+      const double fit = std::min({1.0, 0.9 * aw / width, 0.9 * ah / height});
+      winW = std::max(1, static_cast<int>(width * fit));
+      winH = std::max(1, static_cast<int>(height * fit));
+    }
+  }
   // The CLI's context type first (EGL), the window system's own if that fails.
   glfwWindowHint(GLFW_CONTEXT_CREATION_API, GLFW_EGL_CONTEXT_API);
-  GLFWwindow* window = glfwCreateWindow(width, height, "hedcut-preview", nullptr, nullptr);
+  GLFWwindow* window = glfwCreateWindow(winW, winH, "hedcut-preview", nullptr, nullptr);
   const char* api = "EGL";
   if (!window) {
     glfwWindowHint(GLFW_CONTEXT_CREATION_API, GLFW_NATIVE_CONTEXT_API);
-    window = glfwCreateWindow(width, height, "hedcut-preview", nullptr, nullptr);
+    window = glfwCreateWindow(winW, winH, "hedcut-preview", nullptr, nullptr);
     api = "native";
   }
   if (!window) {
@@ -264,11 +377,30 @@ int main(int argc, char** argv) {
   int code = 0;
   try {
     State state;
-    state.params = params;
+    state.params = app::paramsForPicture(run, width, height);  // the spacing from its size, as the CLI's
     state.view = view - 1;
+    if (state.view != 0) state.afterView = state.view;
     state.clip = clip;
+    state.width = width;
+    state.height = height;
     glfwSetWindowUserPointer(window, &state);
     glfwSetKeyCallback(window, onKey);
+    glfwSetScrollCallback(window, onScroll);
+    glfwSetMouseButtonCallback(window, onButton);
+    glfwSetCursorPosCallback(window, onCursor);
+    for (const char c : keys) {
+      int key = GLFW_KEY_UNKNOWN, mods = 0;
+      if (c >= 'a' && c <= 'z') key = GLFW_KEY_A + (c - 'a');
+      else if (c >= 'A' && c <= 'Z') key = GLFW_KEY_A + (c - 'A'), mods = GLFW_MOD_SHIFT;
+      else if (c >= '0' && c <= '9') key = GLFW_KEY_0 + (c - '0');
+      else if (c == '+' || c == '=') key = GLFW_KEY_EQUAL;
+      else if (c == '-') key = GLFW_KEY_MINUS;
+      else if (c == '[') key = GLFW_KEY_LEFT_BRACKET;
+      else if (c == ']') key = GLFW_KEY_RIGHT_BRACKET;
+      else if (c == ' ') key = GLFW_KEY_SPACE;
+      else throw std::invalid_argument(std::string("--keys: no key for '") + c + "'");
+      onKey(window, key, 0, GLFW_PRESS, mods);
+    }
     std::fprintf(stderr, "hedcut-preview: %s (%s context)\n%s\n", reinterpret_cast<const char*>(glGetString(GL_RENDERER)),
                  api, kHelp);
     const gpu::ComputeProgram viewProgram("preview_view.comp", gpu::shaderSource("preview_view.comp"));
@@ -310,7 +442,7 @@ int main(int argc, char** argv) {
                         static_cast<long long>(p.done), p.total > 0 ? std::to_string(p.total).c_str() : "?",
                         p.warm ? "warm" : "cold", fps, state.paused ? " | paused (space, n)" : "");
           glfwSetWindowTitle(window, buf);
-          screen.blit();
+          screen.blit(state);
           glfwSwapBuffers(window);
           if (!state.paused || glfwWindowShouldClose(window)) glfwPollEvents();
           else glfwWaitEventsTimeout(0.25);
@@ -326,7 +458,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "hedcut-preview: %lld frames%s\n", static_cast<long long>(r.framesWritten),
                    tmpDir.empty() ? (" written to " + clipOut).c_str() : "");
       if (!screenshot.empty()) {  // the last frame's view is still in viewTex
-        screen.blit();
+        screen.blit(state);
         screen.save(screenshot);
       }
       if (!tmpDir.empty()) {
@@ -360,7 +492,7 @@ int main(int argc, char** argv) {
           glfwSetWindowTitle(window, title(state, ms).c_str());
           shownView = state.view;
         }
-        screen.blit();
+        screen.blit(state);
         if (!screenshot.empty()) {
           screen.save(screenshot);
           break;

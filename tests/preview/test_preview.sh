@@ -36,6 +36,27 @@ shot d8 -d 8 --smax 4 --no-lines
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/cli-d8.png" --quiet -d 8 --smax 4 --no-lines
 check "with options, the same as the CLI with them" "$HEDCUT" diff "$OUT/cli-d8.png" "$OUT/d8.png" --max 1 --mean 0.01
 check "and unlike the default" bash -c "! '$HEDCUT' diff '$OUT/cli.png' '$OUT/d8.png' --max 1 --mean 0.01 >/dev/null 2>&1"
+# The colours and --dots-across, as the CLI takes them (they were black on white, and
+# refused).
+shot colour --ink sepia --paper cream
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/cli-colour.png" --quiet --ink sepia --paper cream
+check "--ink sepia --paper cream: the CLI's colours" "$HEDCUT" diff "$OUT/cli-colour.png" "$OUT/colour.png" --max 1 --mean 0.01
+check "  ... and not black on white" bash -c "! '$HEDCUT' diff '$OUT/cli.png' '$OUT/colour.png' --max 1 --mean 0.01 >/dev/null 2>&1"
+shot across --dots-across 25
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/cli-across.png" --quiet --dots-across 25
+check "--dots-across 25: the CLI's spacing" "$HEDCUT" diff "$OUT/cli-across.png" "$OUT/across.png" --max 1 --mean 0.01
+# v: before (the input) and after.
+shot before --keys v
+shot input --view 1
+check "v shows the input" "$HEDCUT" diff "$OUT/input.png" "$OUT/before.png" --max 0 --mean 0
+shot after --keys vv
+check "  ... and v again the output" "$HEDCUT" diff "$OUT/cli.png" "$OUT/after.png" --max 1 --mean 0.01
+# A picture larger than the screen opens a window that fits it (90 % of 1280 x 1024), the
+# whole picture in view; its default spacing is the CLI's (max(6, side / 100)).
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/large.png" --width 2000 --quiet
+timeout 120 "$PREVIEW" "$OUT/large.png" --screenshot "$OUT/large-shot.png" 2>"$OUT/large.err"
+"$HEDCUT" "$OUT/large.png" -o "$OUT/large-cli.png" --quiet --width 1152
+check "a 2000-px picture: a 1152-px window, the CLI's picture in it" "$HEDCUT" diff "$OUT/large-cli.png" "$OUT/large-shot.png" --blur 2 --mean 4 --max 80
 # The mosaic style's output view is its colour picture, as the CLI writes it.
 shot mosaic --style mosaic
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/cli-mosaic.png" --quiet --style mosaic

@@ -27,10 +27,14 @@ check "write error mid-video: exit 1, not a hang (rc $rc)" test $rc = 1
 check "write error: one line naming the output" bash -c "[ \$(wc -l <'$OUT/efbig.err') = 1 ] && grep -q '^hedcut: error: $OUT/big.mkv: .*File too large' '$OUT/efbig.err'"
 check "write error: no output, no temporary" bash -c "[ ! -e '$OUT/big.mkv' ] && ! ls -a '$OUT' | grep -q 'big.tmp-'"
 
-# An image sequence into a folder that does not exist: said before any work.
-timeout -k 5 $T "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/nowhere/%04d.png" 2>"$OUT/nofolder.err"; rc=$?
-check "sequence into a missing folder: exit 1 (rc $rc)" test $rc = 1
-check "sequence into a missing folder: says so" grep -q "^hedcut: error: $OUT/nowhere/%04d.png: folder $OUT/nowhere does not exist" "$OUT/nofolder.err"
+# An image sequence into a folder that does not exist: the folder is made (as a batch's
+# is); one under a file cannot be, said before any work.
+timeout -k 5 $T "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/nowhere/%04d.png" --frames 2 2>"$OUT/nofolder.err"; rc=$?
+check "sequence into a missing folder: made, the frames in it (rc $rc)" bash -c "[ $rc = 0 ] && [ -s '$OUT/nowhere/0002.png' ]"
+: >"$OUT/plainfile"
+timeout -k 5 $T "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/plainfile/x/%04d.png" 2>"$OUT/nofolder.err"; rc=$?
+check "sequence under a file: exit 1 (rc $rc), one line naming the folder" \
+  bash -c "[ $rc = 1 ] && [ \$(wc -l <'$OUT/nofolder.err') = 1 ] && grep -q '^hedcut: error: $OUT/plainfile/x: cannot make the folder' '$OUT/nofolder.err'"
 
 # A container whose header cannot be written (GIF takes no H.264): no temporary left.
 timeout -k 5 $T "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/out.gif" 2>"$OUT/gif.err"; rc=$?
