@@ -68,60 +68,60 @@ target_include_directories(hedcut_video PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT
 target_link_libraries(hedcut_video PUBLIC PkgConfig::LIBAV OpenCVModules::OpenCV hedcut_io ${CMAKE_DL_LIBS})
 target_compile_options(hedcut_video PRIVATE ${HEDCUT_WARNINGS})
 
-# --- the library ----------------------------------------------------------------------
-add_library(hedcut_core STATIC
-  src/core/grid_math.cpp
-  src/core/mba.cpp
-  src/core/levels.cpp
-  src/core/params.cpp
-  src/gpu/context.cpp
-  src/gpu/program_pool.cpp
-  src/gpu/gl.cpp
-  src/gpu/shaders.cpp
-  src/pipeline/pipeline.cpp
-  src/pipeline/tiled.cpp
-  src/pipeline/pass_util.cpp
-  src/pipeline/tone_stage.cpp
-  src/pipeline/carry_stage.cpp
-  src/pipeline/line_stage.cpp
-  src/pipeline/field_stage.cpp
-  src/pipeline/grid_stage.cpp
-  src/pipeline/warm_stage.cpp
-  src/pipeline/render_stage.cpp
-  src/pipeline/mosaic_stage.cpp
-  src/pipeline/debug_views.cpp
-  src/pipeline/stripe_source.cpp
-  src/metrics/dot_motion.cpp
-  src/metrics/quality.cpp
-  src/motion/motion.cpp
-  src/motion/contrib_flow.cpp
-  src/motion/gpu_flow.cpp
-  src/motion/gpu_motion.cpp
-  src/metrics/temporal_metrics.cpp
-  src/api/stylizer.cpp
-  ${HEDCUT_SHADER_CPP})
+# --- the library: one static library a folder, each in its own namespace -------------
 # include/hedcut/ is the public API (installed); src/ the parts inside, for this build's
-# programs and tests only.
-target_include_directories(hedcut_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                           $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
-# The public headers use OpenCV's Mat and nothing else: the GL loader, EGL, JSON and GLM
-# are the library's own business (a static library's private dependencies still reach the
-# link line, as $<LINK_ONLY:...>).
-target_link_libraries(hedcut_core PUBLIC OpenCVModules::OpenCV hedcut_io
-                      PRIVATE PkgConfig::EPOXY PkgConfig::EGL nlohmann_json::nlohmann_json $<BUILD_INTERFACE:glm::glm>
+# programs and tests only. The public headers use OpenCV's Mat and nothing else: the GL
+# loader, EGL, JSON and GLM are the library's own business (a static library's private
+# dependencies still reach the link line, as $<LINK_ONLY:...>).
+function(hedcut_part target)
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                             $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src> $<INSTALL_INTERFACE:include>)
+  target_compile_options(${target} PRIVATE ${HEDCUT_WARNINGS})
+endfunction()
+# src/core (hedcut::core): the parameters and their validation, the paper's formulas, the MBA.
+add_library(hedcut_core STATIC src/core/grid_math.cpp src/core/mba.cpp src/core/levels.cpp src/core/params.cpp)
+hedcut_part(hedcut_core)
+target_link_libraries(hedcut_core PUBLIC OpenCVModules::OpenCV PRIVATE $<BUILD_INTERFACE:glm::glm>)
+target_compile_definitions(hedcut_core PUBLIC HEDCUT_VERSION="${PROJECT_VERSION}")
+# src/gpu (hedcut::gpu): the EGL context, GL RAII, programs and the embedded shaders.
+add_library(hedcut_gpu STATIC src/gpu/context.cpp src/gpu/program_pool.cpp src/gpu/gl.cpp src/gpu/shaders.cpp
+            ${HEDCUT_SHADER_CPP})
+hedcut_part(hedcut_gpu)
+target_link_libraries(hedcut_gpu PUBLIC OpenCVModules::OpenCV PRIVATE PkgConfig::EPOXY PkgConfig::EGL $<BUILD_INTERFACE:glm::glm>
                       ${CMAKE_DL_LIBS})
-target_compile_options(hedcut_core PRIVATE ${HEDCUT_WARNINGS})
+# src/pipeline (hedcut, hedcut::detail): the paper's passes as stages of one Pipeline.
+add_library(hedcut_pipeline STATIC
+  src/pipeline/pipeline.cpp src/pipeline/tiled.cpp src/pipeline/pass_util.cpp src/pipeline/tone_stage.cpp
+  src/pipeline/carry_stage.cpp src/pipeline/line_stage.cpp src/pipeline/field_stage.cpp src/pipeline/grid_stage.cpp
+  src/pipeline/warm_stage.cpp src/pipeline/render_stage.cpp src/pipeline/mosaic_stage.cpp src/pipeline/debug_views.cpp
+  src/pipeline/stripe_source.cpp)
+hedcut_part(hedcut_pipeline)
+target_link_libraries(hedcut_pipeline PUBLIC hedcut_core hedcut_gpu hedcut_io
+                      PRIVATE PkgConfig::EPOXY nlohmann_json::nlohmann_json $<BUILD_INTERFACE:glm::glm>)
+# src/motion (hedcut::motion): the optical flows, on the CPU (OpenCV's DIS, contrib's
+# families for the yardstick) and on the GPU.
+add_library(hedcut_motion STATIC src/motion/motion.cpp src/motion/contrib_flow.cpp src/motion/gpu_flow.cpp
+            src/motion/gpu_motion.cpp)
+hedcut_part(hedcut_motion)
+target_link_libraries(hedcut_motion PUBLIC hedcut_gpu PRIVATE PkgConfig::EPOXY $<BUILD_INTERFACE:glm::glm> ${CMAKE_DL_LIBS})
 # Where an install puts libhedcut-optflow.so, relative to the prefix (motion/contrib_flow.cpp).
 include(GNUInstallDirs)
 set_source_files_properties(src/motion/contrib_flow.cpp PROPERTIES
                             COMPILE_DEFINITIONS HEDCUT_MODULE_DIR="${CMAKE_INSTALL_LIBDIR}/hedcut")
-target_compile_definitions(hedcut_core PUBLIC HEDCUT_VERSION="${PROJECT_VERSION}")
+# src/metrics (hedcut::metrics): the quality and coherence figures.
+add_library(hedcut_metrics STATIC src/metrics/dot_motion.cpp src/metrics/quality.cpp src/metrics/temporal_metrics.cpp)
+hedcut_part(hedcut_metrics)
+target_link_libraries(hedcut_metrics PUBLIC hedcut_motion hedcut_core)
+# src/api (hedcut): the public Stylizer, exported as hedcut::hedcut, which brings the parts.
+add_library(hedcut_api STATIC src/api/stylizer.cpp)
+hedcut_part(hedcut_api)
+target_link_libraries(hedcut_api PUBLIC hedcut_pipeline hedcut_metrics hedcut_motion hedcut_gpu hedcut_core hedcut_io)
 
 # --- the shader variants the pipeline really compiles (its generated defines and the
 # unrolled stripe match in place), for several spacings, validated at build time: the
 # embedding step above checks each file in its default form only. ---
 add_executable(hedcut-shader-variants src/tools/shader_variants.cpp)
-target_link_libraries(hedcut-shader-variants PRIVATE hedcut_core PkgConfig::EPOXY glm::glm)
+target_link_libraries(hedcut-shader-variants PRIVATE hedcut_api PkgConfig::EPOXY glm::glm)
 target_compile_options(hedcut-shader-variants PRIVATE ${HEDCUT_WARNINGS})
 set(HEDCUT_VARIANTS_STAMP ${CMAKE_CURRENT_BINARY_DIR}/generated/variants.validated)
 add_custom_command(
@@ -138,7 +138,7 @@ add_custom_target(shader-variants ALL DEPENDS ${HEDCUT_VARIANTS_STAMP})
 # --- job/: the video frame loop (decode, flow, GPU, encode on three threads), on both ---
 find_package(Threads REQUIRED)
 add_library(hedcut_job STATIC src/job/video_job.cpp src/job/thread_cpu.cpp)
-target_link_libraries(hedcut_job PUBLIC hedcut_core
+target_link_libraries(hedcut_job PUBLIC hedcut_api
                       PRIVATE hedcut_video PkgConfig::EPOXY $<BUILD_INTERFACE:glm::glm> Threads::Threads)
 target_compile_options(hedcut_job PRIVATE ${HEDCUT_WARNINGS})
 
@@ -146,14 +146,14 @@ target_compile_options(hedcut_job PRIVATE ${HEDCUT_WARNINGS})
 # build's programs, not installed (the library's API is rasters) ---
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-pdf)
 add_library(hedcut_vector STATIC src/vector/svg.cpp src/vector/draw.cpp src/vector/plot.cpp src/vector/centreline.cpp)
-target_link_libraries(hedcut_vector PUBLIC hedcut_core PRIVATE PkgConfig::CAIRO)
+target_link_libraries(hedcut_vector PUBLIC hedcut_api PRIVATE PkgConfig::CAIRO)
 target_compile_options(hedcut_vector PRIVATE ${HEDCUT_WARNINGS})
 
 # --- still/: the still conversion as a job (output size, tiles, raster and vector output),
 # for this build's programs, beside vector/ (not installed: the library's API for stills is
 # include/hedcut/stylizer.h) ---
 add_library(hedcut_still STATIC src/still/still_job.cpp src/still/heap_room.cpp)
-target_link_libraries(hedcut_still PUBLIC hedcut_core hedcut_vector PRIVATE PkgConfig::EPOXY $<BUILD_INTERFACE:glm::glm>)
+target_link_libraries(hedcut_still PUBLIC hedcut_api hedcut_vector PRIVATE PkgConfig::EPOXY $<BUILD_INTERFACE:glm::glm>)
 target_compile_options(hedcut_still PRIVATE ${HEDCUT_WARNINGS})
 
 # This build's own programs and tests reach inside (src/, video/): they get what the
@@ -173,11 +173,17 @@ install(DIRECTORY presets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/hedcut/presets F
 # loop; video/, hedcut::video: the libav layer). ---
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-set_target_properties(hedcut_core PROPERTIES EXPORT_NAME hedcut)
+set_target_properties(hedcut_api PROPERTIES EXPORT_NAME hedcut)
+set_target_properties(hedcut_core PROPERTIES EXPORT_NAME core)
+set_target_properties(hedcut_gpu PROPERTIES EXPORT_NAME gpu)
+set_target_properties(hedcut_pipeline PROPERTIES EXPORT_NAME pipeline)
+set_target_properties(hedcut_motion PROPERTIES EXPORT_NAME motion)
+set_target_properties(hedcut_metrics PROPERTIES EXPORT_NAME metrics)
 set_target_properties(hedcut_job PROPERTIES EXPORT_NAME job)
 set_target_properties(hedcut_video PROPERTIES EXPORT_NAME video)
 set_target_properties(hedcut_io PROPERTIES EXPORT_NAME io)
-install(TARGETS hedcut_io hedcut_core hedcut_video hedcut_job EXPORT hedcutTargets
+install(TARGETS hedcut_io hedcut_core hedcut_gpu hedcut_pipeline hedcut_motion hedcut_metrics hedcut_api hedcut_video
+                hedcut_job EXPORT hedcutTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/hedcut DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(HEDCUT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/hedcut)
@@ -271,7 +277,7 @@ foreach(h image video options manifest subcommands)
 endforeach()
 target_link_libraries(hedcut-fuzz-image PRIVATE hedcut_io)
 target_link_libraries(hedcut-fuzz-video PRIVATE hedcut_video)
-target_link_libraries(hedcut-fuzz-options PRIVATE hedcut_core hedcut_io CLI11::CLI11)
+target_link_libraries(hedcut-fuzz-options PRIVATE hedcut_api hedcut_io CLI11::CLI11)
 target_compile_definitions(hedcut-fuzz-options PRIVATE HEDCUT_VERSION="${PROJECT_VERSION}")
 # The manifest and the subcommands' options: the program's own sources (src/app/ is no library).
 foreach(h manifest subcommands)

@@ -22,11 +22,6 @@
 #include "hedcut/errors.h"
 #include "hedcut/params.h"
 
-namespace hedcut::video {
-class VideoReader;
-class VideoWriter;
-struct WriterConfig;
-}
 
 namespace hedcut::job {
 
@@ -151,12 +146,6 @@ struct VideoJobProgress {
 struct VideoJobCallbacks {
   std::function<void(const std::string&)> warn;           // one line, no newline
   std::function<void(const VideoJobProgress&)> progress;  // called on the GPU thread
-  // Makes the encoder for the output (default: a video::VideoWriter at options.output):
-  // a program can wrap it or stand in another sink, a test can make one that fails.
-  std::function<std::unique_ptr<video::VideoWriter>(const std::string& path, const video::WriterConfig&,
-                                                    const video::VideoReader*,
-                                                    std::function<void(const std::string&)> warn)>
-      makeWriter;
 };
 
 // The options that cannot be used, by their names here ("warmFlow", "maxFrames"): an

@@ -170,7 +170,8 @@ std::string resolvedWarmFlow(const std::string& choice, const std::string& rende
 
 VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& params, video::VideoReader& reader,
                            const std::atomic<bool>& stop, const VideoJobCallbacks& callbacks,
-                           const std::function<void(const Pipeline&, const VideoJobProgress&)>& onFrame) {
+                           const std::function<void(const Pipeline&, const VideoJobProgress&)>& onFrame,
+                           const MakeWriter& makeWriter) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::function<void(const std::string&)> warn = callbacks.warn ? callbacks.warn : [](const std::string&) {};
   VideoJobResult result;
@@ -211,7 +212,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   const std::unique_ptr<video::VideoWriter> writerPtr =
       opt.output.empty()     ? nullptr
       : split                ? std::make_unique<SegmentWriter>(opt, wc, warn)
-      : callbacks.makeWriter ? callbacks.makeWriter(opt.output, wc, opt.noAudio ? nullptr : &reader, warn)
+      : makeWriter           ? makeWriter(opt.output, wc, opt.noAudio ? nullptr : &reader, warn)
                              : std::make_unique<video::VideoWriter>(opt.output, wc, opt.noAudio ? nullptr : &reader, warn);
   nameThisThread(callerName);
   video::VideoWriter* writer = writerPtr.get();

@@ -12,6 +12,9 @@
 // A segment (start, count) with warm-up frames before it can run on its own: the
 // warm-up frames are decoded and stylised to prime the grid but not written.
 #include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
 
 #include "hedcut/video.h"
 
@@ -22,6 +25,7 @@ namespace hedcut::video {
 struct VideoInfo;
 struct WriterConfig;
 class VideoReader;
+class VideoWriter;
 }
 
 namespace hedcut::job {
@@ -47,8 +51,15 @@ std::string resolvedWarmFlow(const std::string& choice, const std::string& rende
 // Throws video::VideoError or gpu::GlError, or whatever a stage threw, once.
 // `onFrame`, for programs inside the project (hedcut-preview), is called on the GPU
 // thread after each written frame with the pipeline, whose textures then hold that frame.
+// `makeWriter` makes the encoder for the output (default: a video::VideoWriter at
+// options.output): a program can wrap it or stand in another sink, a test one that fails.
+// (Inside the project only: the public callbacks show nothing of the libav layer.)
+using MakeWriter = std::function<std::unique_ptr<video::VideoWriter>(
+    const std::string& path, const video::WriterConfig&, const video::VideoReader*,
+    std::function<void(const std::string&)> warn)>;
 VideoJobResult runVideoJob(const VideoJobOptions& options, const PipelineParams& params, video::VideoReader& reader,
                            const std::atomic<bool>& stop, const VideoJobCallbacks& callbacks = {},
-                           const std::function<void(const Pipeline&, const VideoJobProgress&)>& onFrame = {});
+                           const std::function<void(const Pipeline&, const VideoJobProgress&)>& onFrame = {},
+                           const MakeWriter& makeWriter = {});
 
 }  // namespace hedcut::job

@@ -277,13 +277,14 @@ TEST(VideoJob, AWriterThatFailsEndsTheRunCleanly) {
     job::VideoJobCallbacks cb;
     std::vector<std::string> warnings;
     cb.warn = [&](const std::string& w) { warnings.push_back(w); };
-    cb.makeWriter = [&](const std::string& path, const video::WriterConfig& wc, const video::VideoReader* src,
-                        std::function<void(const std::string&)> warn) -> std::unique_ptr<video::VideoWriter> {
+    const job::MakeWriter makeWriter = [&](const std::string& path, const video::WriterConfig& wc,
+                                           const video::VideoReader* src,
+                                           std::function<void(const std::string&)> warn) -> std::unique_ptr<video::VideoWriter> {
       return std::make_unique<FailingWriter>(path, wc, src, std::move(warn), failAt);
     };
     const auto t0 = std::chrono::steady_clock::now();
     const std::string error = errorWithin<video::VideoError>([&] {
-      job::runVideoJob(options(in, out), smallParams(), reader, stop, cb);
+      job::runVideoJob(options(in, out), smallParams(), reader, stop, cb, {}, makeWriter);
     });
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("[ job ] writer fails on frame %d: ended in %.2f s with \"%s\"\n", failAt, s, error.c_str());
