@@ -332,24 +332,48 @@ std::function<int()> addPlanCommand(CLI::App& app) {
     std::vector<std::string> args;
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("input", o->input, "the clip")->required();
-  cmd->add_option("-o,--output", o->dir, "the folder for the manifest, the scripts and the parts (default: INPUT.segments)");
-  auto* nOpt = cmd->add_option("--segments", o->segments, "how many segments")->check(CLI::Range(1, 100000));
-  cmd->add_option("--segment-seconds", o->segmentSeconds, "or: segments of about this length")
-      ->check(finite())->check(CLI::Range(0.1, 1e7))->excludes(nOpt);
-  cmd->add_option("--warmup", o->warmup,
+  // One row an option (app/option_table.h), as the main command's.
+  static const std::vector<OptionRow<Opts>> optionRows{
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.input; }, [](CLI::App& c, auto& v) {
+        return c.add_option("input", v, "the clip")->required();
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.dir; }, [](CLI::App& c, auto& v) {
+        return c.add_option("-o,--output", v, "the folder for the manifest, the scripts and the parts (default: INPUT.segments)");
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.segments; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--segments", v, "how many segments")->check(CLI::Range(1, 100000));
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.segmentSeconds; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--segment-seconds", v, "or: segments of about this length")
+      ->check(finite())->check(CLI::Range(0.1, 1e7))->excludes(c.get_option("--segments"));
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.warmup; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--warmup", v,
                   "frames before each segment stylised to prime its grid, not written (none at a scene cut)")
       ->check(CLI::Range(0, 1000))->capture_default_str();
-  cmd->add_option("--fade", o->fade,
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.fade; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--fade", v,
                   "frames over which each cut within a shot cross-fades from one segment's render to the next's "
                   "(0 = a hard cut)")
       ->check(CLI::Range(0, 1000))->capture_default_str();
-  cmd->add_option("--crf", o->crf, "libx264 quality of every part")->check(CLI::Range(0, 51))->capture_default_str();
-  cmd->add_option("--x264-preset", o->preset, "libx264 preset of every part")
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.crf; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--crf", v, "libx264 quality of every part")->check(CLI::Range(0, 51))->capture_default_str();
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.preset; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--x264-preset", v, "libx264 preset of every part")
       ->transform(oneOf(kX264Presets))
       ->capture_default_str();
-  cmd->add_option("--hedcut", o->hedcut, "the hedcut program the scripts run (default: this one's full path)");
-  cmd->add_option("args", o->args, "conversion options, after --");
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.hedcut; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--hedcut", v, "the hedcut program the scripts run (default: this one's full path)");
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.args; }, [](CLI::App& c, auto& v) {
+        return c.add_option("args", v, "conversion options, after --");
+      }),
+  };
+  bindRows(*cmd, *o, optionRows, kAll);
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     if (o->segments == 0 && o->segmentSeconds <= 0) throw PathError("--segments", "give --segments N or --segment-seconds S");
@@ -518,11 +542,25 @@ std::function<int()> addRunSegmentCommand(CLI::App& app) {
     std::vector<std::string> extra;
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("manifest", o->manifest, "the plan's manifest.json")->required();
-  cmd->add_option("--index", o->index, "the segment, from 0")->required()->check(CLI::Range(0, 1 << 30));
-  cmd->add_flag("--force", o->force, "make the part again even if it is whole");
-  cmd->add_flag("--quiet", o->quiet, "no progress display");
-  cmd->add_option("args", o->extra, "more conversion options after -- (--loglevel, --progress), added to the plan's");
+  // One row an option (app/option_table.h), as the main command's.
+  static const std::vector<OptionRow<Opts>> optionRows{
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.manifest; }, [](CLI::App& c, auto& v) {
+        return c.add_option("manifest", v, "the plan's manifest.json")->required();
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.index; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--index", v, "the segment, from 0")->required()->check(CLI::Range(0, 1 << 30));
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.force; }, [](CLI::App& c, auto& v) {
+        return c.add_flag("--force", v, "make the part again even if it is whole");
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.quiet; }, [](CLI::App& c, auto& v) {
+        return c.add_flag("--quiet", v, "no progress display");
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.extra; }, [](CLI::App& c, auto& v) {
+        return c.add_option("args", v, "more conversion options after -- (--loglevel, --progress), added to the plan's");
+      }),
+  };
+  bindRows(*cmd, *o, optionRows, kAll);
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     const Manifest m = loadManifest(o->manifest);
@@ -608,10 +646,22 @@ std::function<int()> addJoinCommand(CLI::App& app) {
     bool resume = false, overwrite = false;
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("manifest", o->manifest, "the plan's manifest.json")->required();
-  cmd->add_option("-o,--output", o->output, "the joined clip (.mp4 or .mkv)");
-  cmd->add_flag("--resume", o->resume, "if parts are missing or broken, print the Slurm command that reruns only those");
-  cmd->add_flag("-y,--overwrite", o->overwrite, "replace an existing output");
+  // One row an option (app/option_table.h), as the main command's.
+  static const std::vector<OptionRow<Opts>> optionRows{
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.manifest; }, [](CLI::App& c, auto& v) {
+        return c.add_option("manifest", v, "the plan's manifest.json")->required();
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.output; }, [](CLI::App& c, auto& v) {
+        return c.add_option("-o,--output", v, "the joined clip (.mp4 or .mkv)");
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.resume; }, [](CLI::App& c, auto& v) {
+        return c.add_flag("--resume", v, "if parts are missing or broken, print the Slurm command that reruns only those");
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.overwrite; }, [](CLI::App& c, auto& v) {
+        return c.add_flag("-y,--overwrite", v, "replace an existing output");
+      }),
+  };
+  bindRows(*cmd, *o, optionRows, kAll);
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     const Manifest m = loadManifest(o->manifest);

@@ -71,30 +71,52 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
     int every = 10;
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("input", o->input, "the original still or clip")->required();
-  cmd->add_option("stylised", o->outputs, "hedcut's output(s) of it")->required();
-  cmd->add_option("-d,--spacing", o->spacing, "grid spacing the output was made with")->check(CLI::Range(2, 64))
+  // One row an option (app/option_table.h), as the main command's.
+  static const std::vector<OptionRow<Opts>> optionRows{
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.input; }, [](CLI::App& c, auto& v) {
+        return c.add_option("input", v, "the original still or clip")->required();
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.outputs; }, [](CLI::App& c, auto& v) {
+        return c.add_option("stylised", v, "hedcut's output(s) of it")->required();
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.spacing; }, [](CLI::App& c, auto& v) {
+        return c.add_option("-d,--spacing", v, "grid spacing the output was made with")->check(CLI::Range(2, 64))
       ->capture_default_str();
-  cmd->add_option("--every", o->every, "grid figures on every N-th frame (from the first)")->check(CLI::Range(1, 100000))
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.every; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--every", v, "grid figures on every N-th frame (from the first)")->check(CLI::Range(1, 100000))
       ->capture_default_str();
-  cmd->add_option("--flow", o->flow,
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.flow; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--flow", v,
                   "the yardstick's optical flow, computed on the input at full resolution, both ways: dis-fine (DIS past "
                   "its medium preset: stronger than the warm start's DIS medium), deepflow or tvl1 (of another family "
                   "than every DIS setting of the warm start, so favouring none of them; OpenCV's contrib optflow, "
                   "many times slower than DIS), farneback (another method, a cross-check), or "
                   "dis-medium (the warm start's own: for comparison only, it cannot see that flow's errors)")
       ->transform(oneOf({"dis-fine", "dis-medium", "farneback", "deepflow", "tvl1"}))->capture_default_str();
-  cmd->add_option("--labels", o->labels, "names of the stylised clips in the JSON and the plot")->delimiter(',');
-  cmd->add_option("--plot", o->plot, "write the per-frame warping-error curves as a PNG");
-  cmd->add_option("--error-maps", o->errorMaps,
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.labels; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--labels", v, "names of the stylised clips in the JSON and the plot")->delimiter(',');
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.plot; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--plot", v, "write the per-frame warping-error curves as a PNG");
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.errorMaps; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--error-maps", v,
                   "write, for every frame pair, DIR/NNNN.png: each stylised frame beside its blurred warping error "
                   "(x 20, white = 0.05 or more), one row per clip")
       ->check(CLI::ExistingDirectory);
-  cmd->add_option("--motion", o->motion,
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.motion; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--motion", v,
                   "the input's exact motion (a clip made from a still by hedcut-make-clip --motion FILE): adds, per "
                   "output, the warping error with that motion instead of a flow, and each dot's own motion against it "
                   "(how far it lands from where the picture took it, how much its ink changes: percentiles)")
       ->check(CLI::ExistingFile);
+      }),
+  };
+  bindRows(*cmd, *o, optionRows, kAll);
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     const size_t n = o->outputs.size();
@@ -270,15 +292,31 @@ std::function<int()> addDiffCommand(CLI::App& app) {
     double maxDiff = 64.0, meanDiff = 1.5, blur = 0.0;
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("expected", o->a)->required();
-  cmd->add_option("actual", o->b)->required();
-  cmd->add_option("--max", o->maxDiff, "largest allowed per-pixel difference, 8-bit levels")
+  // One row an option (app/option_table.h), as the main command's.
+  static const std::vector<OptionRow<Opts>> optionRows{
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.a; }, [](CLI::App& c, auto& v) {
+        return c.add_option("expected", v)->required();
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.b; }, [](CLI::App& c, auto& v) {
+        return c.add_option("actual", v)->required();
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.maxDiff; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--max", v, "largest allowed per-pixel difference, 8-bit levels")
       ->check(finite())->check(CLI::Range(0.0, 255.0))->capture_default_str();
-  cmd->add_option("--mean", o->meanDiff, "largest allowed mean difference, 8-bit levels")
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.meanDiff; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--mean", v, "largest allowed mean difference, 8-bit levels")
       ->check(finite())->check(CLI::Range(0.0, 255.0))->capture_default_str();
-  cmd->add_option("--blur", o->blur, "Gaussian blur (sigma, px) on both before comparing, to tolerate small shifts")
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.blur; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--blur", v, "Gaussian blur (sigma, px) on both before comparing, to tolerate small shifts")
       ->check(finite())->check(CLI::Range(0.0, 64.0))->capture_default_str();
-  cmd->add_option("--diff-dir", o->diffDir, "write actual and diff images of failing frames here");
+      }),
+      plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.diffDir; }, [](CLI::App& c, auto& v) {
+        return c.add_option("--diff-dir", v, "write actual and diff images of failing frames here");
+      }),
+  };
+  bindRows(*cmd, *o, optionRows, kAll);
   return [cmd, o]() -> int {
     if (!cmd->parsed()) return -1;
     FrameSource a(o->a), b(o->b);
