@@ -73,6 +73,8 @@ if(TARGET hedcut_python)
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE HEDCUT_UBSAN_LIB
                     OUTPUT_STRIP_TRAILING_WHITESPACE)
     set_tests_properties(Python PROPERTIES ENVIRONMENT "LD_PRELOAD=${HEDCUT_ASAN_LIB}:${HEDCUT_UBSAN_LIB}")
+    # The install test imports the installed module too (its own commands are not preloaded).
+    set_tests_properties(InstalledPackage PROPERTIES ENVIRONMENT "HEDCUT_PYTHON_PRELOAD=${HEDCUT_ASAN_LIB}:${HEDCUT_UBSAN_LIB}")
   endif()
 endif()
 

@@ -71,7 +71,7 @@ PY=$(cache Python_EXECUTABLE) PYDIR=$(cache HEDCUT_PYTHON_DIR)
 if [ -n "$PY" ]; then
   check "the Python module is installed into $PYDIR" bash -c "ls '$OUT/prefix/$PYDIR'/hedcut*.so"
   check "  ... and imported from there, in a plain python3 started elsewhere" \
-    bash -c "cd / && PYTHONPATH='$OUT/prefix/$PYDIR' '$PY' -c 'import hedcut, os; assert hedcut.__file__.startswith(\"$OUT/prefix/\"), hedcut.__file__; print(hedcut.__version__)'"
+    bash -c "cd / && LD_PRELOAD='${HEDCUT_PYTHON_PRELOAD:-}' PYTHONPATH='$OUT/prefix/$PYDIR' '$PY' -c 'import hedcut, os; assert hedcut.__file__.startswith(\"$OUT/prefix/\"), hedcut.__file__; print(hedcut.__version__)'"
   case $PYDIR in
     lib/python3*/dist-packages)
       check "  ... which a /usr/local install puts on python3's path" \
