@@ -6,4 +6,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh
 cd build
-ctest --output-on-failure --timeout 600 "$@"
+ctest -j2 --output-on-failure --timeout 600 "$@"
