@@ -5,6 +5,7 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,14 @@ int main(int argc, char** argv) {
     if (const int rc = guarded("", command); rc >= 0) return rc;
   if (o.gpuInfo) return guarded("", printGpuInfo);
   if (o.inputs.empty()) return fail("input", "missing (usage: hedcut INPUT... -o OUTPUT [options]; see --help)", 2);
+  // A mistyped subcommand ("hedcut metric a b") reads as inputs: named as such when the
+  // first is no file and near a subcommand's name.
+  if (std::error_code ec; !std::filesystem::exists(o.inputs.front(), ec)) {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+    if (const std::string near = nearestName(o.inputs.front(), names); !near.empty())
+      return fail(o.inputs.front(), "no such file or subcommand (did you mean the subcommand " + near + "?)", 2);
+  }
   if (o.output.empty()) return fail("--output", "missing (usage: hedcut INPUT -o OUTPUT [options])", 2);
   return runJobs(o, bound);
 }

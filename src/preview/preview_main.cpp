@@ -60,6 +60,7 @@ struct State {
   bool dragging = false;
   double dragX = 0.0, dragY = 0.0;
   int width = 0, height = 0;  // the picture's
+  int autoSpacing = 0;        // the default rule's spacing for it; 0: one was given
   bool dirty = true;
   bool savePreset = false;
   // Clips: the settings are fixed while one runs; paused, and a single step asked for.
@@ -68,12 +69,16 @@ struct State {
 };
 
 // The settings as a JSON preset (app/preset.h), written whole or not at all, and said.
-void writePreset(const std::string& path, const PipelineParams& p) {
+// `autoSpacing`: the spacing is the default rule's for this picture, unchanged by the
+// keys, and the preset leaves it out so that it keeps following each picture's size.
+void writePreset(const std::string& path, const PipelineParams& p, int autoSpacing) {
   io::TempFile tmp(path);
   bool ok;
   {
+    nlohmann::json j = app::presetJson(p);
+    if (p.spacing == autoSpacing) j.erase("spacing");
     std::ofstream f(tmp.path());
-    f << app::presetJson(p).dump(2) << "\n";
+    f << j.dump(2) << "\n";
     ok = static_cast<bool>(f);
   }
   if (ok && tmp.commit()) std::fprintf(stderr, "hedcut-preview: saved the settings to %s\n", path.c_str());
@@ -378,6 +383,7 @@ int main(int argc, char** argv) {
   try {
     State state;
     state.params = app::paramsForPicture(run, width, height);  // the spacing from its size, as the CLI's
+    if (run.autoSpacing) state.autoSpacing = state.params.spacing;
     state.view = view - 1;
     if (state.view != 0) state.afterView = state.view;
     state.clip = clip;
@@ -435,7 +441,7 @@ int main(int argc, char** argv) {
           }
           if (state.savePreset) {
             state.savePreset = false;
-            writePreset(presetOut, state.params);
+            writePreset(presetOut, state.params, state.autoSpacing);
           }
           const double fps = static_cast<double>(p.done) / std::max(p.elapsedSeconds, 1e-9);
           std::snprintf(buf, sizeof buf, "hedcut-preview: %s | frame %lld/%s %s | %.2f fps%s", kViews[state.view].name,
@@ -485,7 +491,7 @@ int main(int argc, char** argv) {
         }
         if (state.savePreset || (!screenshot.empty() && presetAsked)) {
           state.savePreset = false;
-          writePreset(presetOut, state.params);
+          writePreset(presetOut, state.params, state.autoSpacing);
         }
         if (shownView != state.view) {
           screen.render(*pipeline, kViews[state.view], state.params.spacing);

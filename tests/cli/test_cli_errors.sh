@@ -117,6 +117,7 @@ expect 2 "^hedcut: error: --warm-flow: mediun is not one of .* \(did you mean me
 # whatever the output (it was "a video input needs a video output").
 expect 2 "^hedcut: error: --spaceing: no such option \(did you mean --spacing\?\)$" "$CLIPS/chelsea.png" -o "$OUT/out.png" --spaceing 8
 expect 2 "^hedcut: error: --blurr: no such option \(did you mean --blur\?\)$" diff "$CLIPS/chelsea.png" "$CLIPS/chelsea.png" --blurr 2
+expect 2 "^hedcut: error: metric: no such file or subcommand \(did you mean the subcommand metrics\?\)$" metric "$CLIPS/city.mp4" "$CLIPS/city.mp4"
 expect 2 "^hedcut: error: --zzzzzz: no such option$" "$CLIPS/chelsea.png" -o "$OUT/out.png" --zzzzzz
 expect 2 "^hedcut: error: --preset: no preset file or named look newspapr \(the looks: engraving\|mosaic\|newspaper\|stipple\); did you mean newspaper\?$" "$CLIPS/chelsea.png" -o "$OUT/out.png" --preset newspapr
 expect 2 "^hedcut: error: --spacing excludes --dots-across$" "$CLIPS/chelsea.png" -o "$OUT/out.png" -d 8 --dots-across 40

@@ -57,6 +57,12 @@ check "  ... and v again the output" "$HEDCUT" diff "$OUT/cli.png" "$OUT/after.p
 timeout 120 "$PREVIEW" "$OUT/large.png" --screenshot "$OUT/large-shot.png" 2>"$OUT/large.err"
 "$HEDCUT" "$OUT/large.png" -o "$OUT/large-cli.png" --quiet --width 1152
 check "a 2000-px picture: a 1152-px window, the CLI's picture in it" "$HEDCUT" diff "$OUT/large-cli.png" "$OUT/large-shot.png" --blur 2 --mean 4 --max 80
+# A preset saved at the default spacing leaves the spacing out, so that it keeps following
+# each picture's size; a spacing changed by a key is kept.
+shot autosaved --save-preset "$OUT/auto.json"
+check "a preset at the default spacing leaves it out" bash -c "! grep -q spacing '$OUT/auto.json'"
+shot keysaved --keys "+" --save-preset "$OUT/plus.json"
+check "  ... one changed by + keeps it (d = 7)" grep -q '"spacing": 7' "$OUT/plus.json"
 # The mosaic style's output view is its colour picture, as the CLI writes it.
 shot mosaic --style mosaic
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/cli-mosaic.png" --quiet --style mosaic
