@@ -25,6 +25,7 @@
 #include "app/option_table.h"
 #include "app/preset.h"
 #include "app/run_options.h"
+#include "core/levels.h"
 #include "gpu/context.h"
 #include "io/image_io.h"
 #include "io/sequence_name.h"
@@ -303,6 +304,13 @@ class PyStylizer {
       raiseValue("the picture's " + std::to_string(bgr.total()) + " pixels are over max_pixels (" +
                  std::to_string(o.run.maxPixels) + ")");
     const PipelineParams params = app::paramsForPicture(o.run, bgr.cols, bgr.rows);
+    // The CLI's hint for a mostly dark picture, as a warning.
+    if (const double dark = core::darkShare(bgr); !params.tone.autoLevels && dark > core::kMostlyDark) {
+      const std::string hint = "the picture is " + std::to_string(static_cast<int>(dark * 100.0 + 0.5)) +
+                               " % darker than a quarter of white, so its hedcut is mostly ink: auto_levels=True "
+                               "stretches its tone";
+      if (PyErr_WarnEx(PyExc_UserWarning, hint.c_str(), 1) != 0) throw py::error_already_set();
+    }
     try {
       py::gil_scoped_release release;
       ctx_->makeCurrent();  // another Stylizer made or ended since leaves this one not current

@@ -181,6 +181,16 @@ class Hedcut(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "did you mean newspaper"):
             hedcut.stylize(self.photo, preset="newspapr")
 
+    def test_dark_picture_warns(self):
+        dark = (self.photo.astype(np.float32) * 0.15).astype(np.uint8)
+        with self.assertWarnsRegex(UserWarning, "auto_levels=True"):
+            hedcut.stylize(dark)
+        import warnings
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            hedcut.stylize(dark, auto_levels=True)
+            hedcut.stylize(self.photo)
+
     def test_imread_imwrite(self):
         self.assertEqual(self.photo.shape[2], 3)
         path = os.path.join(OUT, "round.png")
