@@ -274,15 +274,6 @@ bool Conversion::gpu() {
 // The parameters for an input of this size: --dots-across sets its spacing.
 PipelineParams Conversion::paramsFor(int width, int height) const { return paramsForPicture(o_, width, height); }
 
-// The hedcut as shapes (still/still_job.h).
-still::VectorOptions Conversion::vectorOptions() const {
-  return {o_.dotStyle == "spiral"  ? vector::DotStyle::Spiral
-          : o_.dotStyle == "hatch" ? vector::DotStyle::Hatch
-                                   : vector::DotStyle::Circle,
-          o_.plotOrder, o_.layers.empty() ? std::nullopt : layersNamed(o_.layers),
-          o_.lineStyle.empty() ? std::nullopt : std::optional<bool>(o_.lineStyle == "centreline"), o_.maxInk};
-}
-
 int Conversion::run(const Job& job) {
   const std::string &in = job.input, &out = job.output;
   return guarded(in, [&]() -> int {
@@ -306,13 +297,8 @@ int Conversion::run(const Job& job) {
       if (!why.empty())
         return fail(in, "is neither a picture (PNG, JPEG, BMP, TIFF, WebP, PNM) nor a video libav can read (" + why + ")");
     }
-    // A sequence's folder is made, as a batch's output folder is (frames/%04d.png).
-    if (io::isSequencePattern(out)) {
-      const fs::path dir = fs::path(out).parent_path();
-      std::error_code ec;
-      if (!dir.empty() && !fs::is_directory(dir, ec) && !fs::create_directories(dir, ec))
-        return fail(dir.string(), "cannot make the folder for the frames: " + ec.message());
-    }
+    if (const std::error_code ec = io::makeSequenceFolder(out))
+      return fail(fs::path(out).parent_path().string(), "cannot make the folder for the frames: " + ec.message());
     std::optional<io::OutputLock> lock;
     if (out != "-") {
       lock.emplace(out);
@@ -325,10 +311,7 @@ int Conversion::run(const Job& job) {
       if (out == in || io::sameFile(in, firstOut)) return fail(out, "is the input; choose another output name", 2);
       // A sequence would replace every frame file already under its pattern, not only
       // the first: -n and the default keep them all.
-      std::error_code ec;
-      std::string existing = fs::exists(firstOut, ec) ? firstOut : std::string();
-      if (sequenceOut && existing.empty())
-        if (const auto frames = io::existingFrames(out); !frames.empty()) existing = frames.front().second;
+      const std::string existing = io::existingOutput(out);
       if (!existing.empty() && !o_.overwrite)
         return fail(existing, o_.noOverwrite ? "exists, and -n never replaces it" : "exists (-y replaces it)");
       if (!sequenceOut) io::removeStaleTemporaries(out);
@@ -404,7 +387,7 @@ int Conversion::runVideo(const std::string& in, const std::string& out) {
       if (perFrame) std::fflush(stderr);
     };
   const PipelineParams clipParams = paramsFor(info.width, info.height);
-  const still::VectorOptions shapes = vectorOptions();
+  const still::VectorOptions shapes = vectorOptionsOf(o_);
   std::function<void(const Pipeline&, const job::VideoJobProgress&)> onFrame;
   if (vectorFrames)
     onFrame = [&](const Pipeline& pl, const job::VideoJobProgress& p) {
@@ -482,15 +465,7 @@ int Conversion::runStill(const std::string& in, const std::string& out) {
   if (out != "-") io::checkWritable(out);  // before the work, so a typo costs nothing
   if (!gpu()) return fail("GPU", gpuWhy_);
   darkHint(in, core::darkShare(bgr), o_.params);
-  still::StillJobOptions job;
-  job.input = in;
-  job.output = out;
-  job.size = o_.size;
-  job.vector = vectorOptions();
-  job.tile = o_.tile;
-  job.gpuMemoryMiB = o_.gpuMemoryMiB;
-  job.maxPixels = o_.maxPixels;
-  job.debugDir = o_.debugDir;
+  still::StillJobOptions job = stillJobOf(o_, in, out);
   job.timings = o_.timings;
   // A progress line once a still takes more than a second (a large scan), on a terminal.
   bool progressShown = false;

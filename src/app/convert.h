@@ -49,7 +49,6 @@ class Conversion {
   int runVideo(const std::string& in, const std::string& out);
   bool gpu();
   PipelineParams paramsFor(int width, int height) const;
-  still::VectorOptions vectorOptions() const;
 
   const RunOptions& o_;
   const std::vector<BoundOption>& bound_;

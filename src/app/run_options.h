@@ -12,6 +12,7 @@
 
 #include "app/options.h"
 #include "still/output_size.h"
+#include "still/still_job.h"
 #include "vector/svg.h"
 #include "app/preset.h"
 #include "job/video_job.h"
@@ -336,6 +337,31 @@ inline void finishRunOptions(const CLI::App& app, RunOptions& o) {
     if (acrossPreset) o.dotsAcross = 0;  // the command line's -d
   }
   o.autoSpacing = o.dotsAcross == 0 && !spacingGiven(app);
+}
+
+// How a vector output draws its shapes, from --dot-style, --plot-order, --layers,
+// --line-style and --max-ink.
+inline still::VectorOptions vectorOptionsOf(const RunOptions& o) {
+  return {o.dotStyle == "spiral"  ? vector::DotStyle::Spiral
+          : o.dotStyle == "hatch" ? vector::DotStyle::Hatch
+                                  : vector::DotStyle::Circle,
+          o.plotOrder, o.layers.empty() ? std::nullopt : layersNamed(o.layers),
+          o.lineStyle.empty() ? std::nullopt : std::optional<bool>(o.lineStyle == "centreline"), o.maxInk};
+}
+
+// The still job of `input` into `output` (empty: kept in memory) with the options' output
+// size, shapes, tiles, limits and debug views.
+inline still::StillJobOptions stillJobOf(const RunOptions& o, const std::string& input, const std::string& output) {
+  still::StillJobOptions job;
+  job.input = input;
+  job.output = output;
+  job.size = o.size;
+  job.vector = vectorOptionsOf(o);
+  job.tile = o.tile;
+  job.gpuMemoryMiB = o.gpuMemoryMiB;
+  job.maxPixels = o.maxPixels;
+  job.debugDir = o.debugDir;
+  return job;
 }
 
 // A clip's output frame size from the output size options (--width, --height, --print-size

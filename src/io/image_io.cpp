@@ -287,19 +287,7 @@ cv::Mat decodeStill(const std::string& path, const ImageHeader& h, std::uint64_t
   }
   cv::Mat scratch;  // swscale writes past a tight row's end (scaleToPacked, video/av.h)
   cv::Mat img = scaleToPacked(sws.get(), *frame, frame->width, frame->height, alpha ? 4 : 3, scratch).clone();
-  if (alpha) {
-    cv::Mat bgr(img.rows, img.cols, CV_8UC3);
-    for (int y = 0; y < img.rows; ++y) {
-      const cv::Vec4b* in = img.ptr<cv::Vec4b>(y);
-      cv::Vec3b* out = bgr.ptr<cv::Vec3b>(y);
-      for (int x = 0; x < img.cols; ++x) {
-        const int a = in[x][3];
-        flattened = flattened || a < 255;
-        for (int c = 0; c < 3; ++c) out[x][c] = static_cast<uchar>((in[x][c] * a + 255 * (255 - a) + 127) / 255);
-      }
-    }
-    img = bgr;
-  }
+  if (alpha) img = flattenOntoWhite(img, flattened);
 
   if (const AVDictionaryEntry* e = av_dict_get(frame->metadata, "Orientation", nullptr, 0))
     img = applyOrientation(img, std::atoi(e->value));
@@ -374,6 +362,22 @@ std::vector<uchar> encodeStill(const std::string& path, const cv::Mat& image, bo
 }
 
 }  // namespace
+
+cv::Mat flattenOntoWhite(const cv::Mat& bgra, bool& flattened) {
+  CV_Assert(bgra.type() == CV_8UC4);
+  cv::Mat bgr(bgra.rows, bgra.cols, CV_8UC3);
+  flattened = false;
+  for (int y = 0; y < bgra.rows; ++y) {
+    const cv::Vec4b* in = bgra.ptr<cv::Vec4b>(y);
+    cv::Vec3b* out = bgr.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < bgra.cols; ++x) {
+      const int a = in[x][3];
+      flattened = flattened || a < 255;
+      for (int c = 0; c < 3; ++c) out[x][c] = static_cast<uchar>((in[x][c] * a + 255 * (255 - a) + 127) / 255);
+    }
+  }
+  return bgr;
+}
 
 ImageHeader readImageHeader(const std::string& path) {
   std::error_code ec;

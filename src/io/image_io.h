@@ -39,6 +39,11 @@ ImageHeader readImageHeader(const std::string& path);
 cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels,
                   const std::function<void(const std::string&)>& warn = {});
 
+// An 8-bit BGRA picture flattened onto white, the tone of paper, as loadImage reads a
+// file with alpha (a transparent pixel's colour is whatever the file left there, often
+// black, and was drawn as ink). `flattened`: some pixel was not opaque.
+cv::Mat flattenOntoWhite(const cv::Mat& bgra, bool& flattened);
+
 // The extension of `path`, dot included, in lower case ("" for none).
 std::string lowerExtension(const std::string& path);
 

@@ -107,4 +107,24 @@ std::vector<std::pair<std::string, std::filesystem::path>> numberedFiles(const s
   return out;
 }
 
+std::string existingOutput(const std::string& output) {
+  namespace fs = std::filesystem;
+  const bool sequence = isSequencePattern(output);
+  const std::string first = sequence ? sequenceFrame(output, 1) : output;
+  std::error_code ec;
+  if (fs::exists(first, ec)) return first;
+  if (sequence)
+    if (const auto frames = existingFrames(output); !frames.empty()) return frames.front().second;
+  return {};
+}
+
+std::error_code makeSequenceFolder(const std::string& output) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!isSequencePattern(output)) return ec;
+  const fs::path dir = fs::path(output).parent_path();
+  if (!dir.empty() && !fs::is_directory(dir, ec)) fs::create_directories(dir, ec);
+  return ec;
+}
+
 }  // namespace hedcut::io

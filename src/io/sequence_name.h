@@ -6,6 +6,7 @@
 // "50%done.mp4" a clip: a container is never a sequence.
 #include <filesystem>
 #include <string>
+#include <system_error>
 #include <vector>
 
 namespace hedcut::io {
@@ -18,6 +19,16 @@ std::string sequenceFrame(const std::string& pattern, long long n);
 // The files that exist under `pattern`, as (frame number, path), in number order: what a
 // sequence written there would replace. Empty for a name that is not a pattern.
 std::vector<std::pair<long long, std::string>> existingFrames(const std::string& pattern);
+
+// The file writing `output` would replace: the output itself, or for a sequence its first
+// frame's name or else the first frame already under its pattern (a sequence replaces every
+// frame there); empty when there is none.
+std::string existingOutput(const std::string& output);
+
+// A sequence's folder (frames/ of frames/%04d.png), made if it is missing, as a batch's
+// output folder is: before the output's lock, which lies beside it. Nothing for another
+// name; the error where it cannot be made.
+std::error_code makeSequenceFolder(const std::string& output);
 
 // The files of `dir` named prefix + digits + suffix, with 1 to maxDigits digits, as (the
 // digits, the file's path): the frames under a pattern, and the temporaries of an output

@@ -152,14 +152,6 @@ struct Options {
     return o.rfind("--", 0) == 0 ? keywordOf(o.substr(2)) : o;
   }
 
-  still::VectorOptions vectorOptions() const {
-    const app::RunOptions& o = run;
-    return {o.dotStyle == "spiral"  ? vector::DotStyle::Spiral
-            : o.dotStyle == "hatch" ? vector::DotStyle::Hatch
-                                    : vector::DotStyle::Circle,
-            o.plotOrder, o.layers.empty() ? std::nullopt : app::layersNamed(o.layers),
-            o.lineStyle.empty() ? std::nullopt : std::optional<bool>(o.lineStyle == "centreline"), o.maxInk};
-  }
 };
 
 // --- pictures ---------------------------------------------------------------------------
@@ -188,18 +180,10 @@ cv::Mat pictureOf(const py::array& a) {
   if (c == 1) cv::cvtColor(m, bgr, cv::COLOR_GRAY2BGR);
   else if (c == 3) cv::cvtColor(m, bgr, cv::COLOR_RGB2BGR);
   else {
-    cv::Mat rgba[4];
-    cv::split(m, rgba);
-    cv::Mat alpha;
-    rgba[3].convertTo(alpha, CV_32F, 1.0 / 255.0);
-    cv::Mat out[3];
-    for (int k = 0; k < 3; ++k) {
-      cv::Mat v;
-      rgba[2 - k].convertTo(v, CV_32F);
-      out[k] = v.mul(alpha) + 255.0 * (1.0 - alpha);
-      out[k].convertTo(out[k], CV_8U);
-    }
-    cv::merge(out, 3, bgr);
+    cv::Mat bgra;
+    cv::cvtColor(m, bgra, cv::COLOR_RGBA2BGRA);
+    bool flattened = false;
+    bgr = io::flattenOntoWhite(bgra, flattened);  // as a file with alpha is read
   }
   return bgr;
 }
@@ -291,15 +275,8 @@ class PyStylizer {
     if (std::this_thread::get_id() != owner_)
       throw std::runtime_error("hedcut: a Stylizer is used from the thread that made it");
     const cv::Mat bgr = pictureOf(image);
-    still::StillJobOptions job;
-    job.input = "<array>";
+    still::StillJobOptions job = app::stillJobOf(o.run, "<array>", "");
     job.shapesInMemory = shapes;
-    job.size = o.run.size;
-    job.vector = o.vectorOptions();
-    job.tile = o.run.tile;
-    job.gpuMemoryMiB = o.run.gpuMemoryMiB;
-    job.maxPixels = o.run.maxPixels;
-    job.debugDir = o.run.debugDir;
     if (static_cast<std::uint64_t>(bgr.total()) > o.run.maxPixels)
       raiseValue("the picture's " + std::to_string(bgr.total()) + " pixels are over max_pixels (" +
                  std::to_string(o.run.maxPixels) + ")");
@@ -344,18 +321,12 @@ py::dict convertVideo(const std::string& src, const std::string& dst, const py::
     raiseValue(dst + ": a clip's output is a video (.mp4, .mkv) or numbered frames (frames/%04d.png)");
   if (vectorFrames && !io::isSequencePattern(dst))
     raiseValue(dst + ": a clip's SVG or PDF frames need a numbered name, such as frames/%04d.svg");
+  if (const std::error_code ec = io::makeSequenceFolder(dst))
+    raiseOsError(fs::path(dst).parent_path().string(), "cannot make the folder for the frames: " + ec.message());
   io::OutputLock lock(dst);
   if (lock.contended()) raiseOsError(dst, "another hedcut run is writing it");
-  const bool sequence = io::isSequencePattern(dst);
-  std::error_code ec;
-  if (!overwrite) {
-    if (sequence ? !io::existingFrames(dst).empty() : fs::exists(dst, ec))
-      raiseOsError(dst, "exists (overwrite=True replaces it)");
-  }
-  if (sequence) {
-    const fs::path dir = fs::path(dst).parent_path();
-    if (!dir.empty()) fs::create_directories(dir, ec);
-  }
+  if (const std::string existing = io::existingOutput(dst); !existing.empty() && !overwrite)
+    raiseOsError(existing, "exists (overwrite=True replaces it)");
   job::VideoJobOptions job = o.run.video;
   job.input = src;
   job.output = vectorFrames ? std::string() : dst;
@@ -391,7 +362,7 @@ py::dict convertVideo(const std::string& src, const std::string& dst, const py::
     job.maxTextureSize = ctx->info().maxTextureSize;
     const int w = reader->info().width, h = reader->info().height;
     const PipelineParams params = app::paramsForPicture(o.run, w, h);
-    const still::VectorOptions shapes = o.vectorOptions();
+    const still::VectorOptions shapes = app::vectorOptionsOf(o.run);
     std::function<void(const Pipeline&, const job::VideoJobProgress&)> onFrame;
     if (vectorFrames)
       onFrame = [&](const Pipeline& pl, const job::VideoJobProgress& p) {

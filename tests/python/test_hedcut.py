@@ -52,6 +52,14 @@ class Hedcut(unittest.TestCase):
         self.assertEqual(hedcut.stylize(gray).shape, gray.shape)
         rgba = np.dstack([self.photo, np.full(gray.shape, 255, np.uint8)])
         self.assertTrue(np.array_equal(hedcut.stylize(rgba), self.expected), "opaque RGBA is RGB")
+        # Half transparent: flattened onto white as the CLI reads such a file.
+        half = rgba.copy()
+        half[:, : half.shape[1] // 2, 3] = 96
+        path = os.path.join(OUT, "half.png")
+        hedcut.imwrite(path, half)
+        subprocess.run([HEDCUT, path, "-o", os.path.join(OUT, "half-cli.png"), "-y", "--loglevel", "error"], check=True)
+        self.assertTrue(np.array_equal(hedcut.stylize(half), hedcut.imread(os.path.join(OUT, "half-cli.png"))[..., 0]),
+                        "a transparent array is flattened as a transparent file is")
         f = self.photo.astype(np.float32) / 255.0
         self.assertLess(np.abs(hedcut.stylize(f).astype(int) - self.expected.astype(int)).mean(), 2.0)
 
