@@ -156,10 +156,16 @@ add_library(hedcut_still STATIC src/still/still_job.cpp src/still/heap_room.cpp)
 target_link_libraries(hedcut_still PUBLIC hedcut_api hedcut_vector PRIVATE PkgConfig::EPOXY $<BUILD_INTERFACE:glm::glm>)
 target_compile_options(hedcut_still PRIVATE ${HEDCUT_WARNINGS})
 
+# --- segments/: a long clip over many machines (plan, manifest, one segment's job, join),
+# for this build's programs (docs/segments.md) ---
+add_library(hedcut_segments STATIC src/segments/segments.cpp)
+target_link_libraries(hedcut_segments PUBLIC hedcut_job PRIVATE hedcut_video nlohmann_json::nlohmann_json)
+target_compile_options(hedcut_segments PRIVATE ${HEDCUT_WARNINGS})
+
 # This build's own programs and tests reach inside (src/, video/): they get what the
 # internal headers include. Not installed.
 add_library(hedcut_internal INTERFACE)
-target_link_libraries(hedcut_internal INTERFACE hedcut_still hedcut_vector hedcut_job hedcut_video PkgConfig::EPOXY PkgConfig::EGL
+target_link_libraries(hedcut_internal INTERFACE hedcut_still hedcut_vector hedcut_segments hedcut_job hedcut_video PkgConfig::EPOXY PkgConfig::EGL
                       nlohmann_json::nlohmann_json glm::glm)
 # The named looks (--preset newspaper): presets/, installed into share/hedcut/presets; a
 # program run from this build finds them in the source tree.
@@ -279,11 +285,10 @@ target_link_libraries(hedcut-fuzz-image PRIVATE hedcut_io)
 target_link_libraries(hedcut-fuzz-video PRIVATE hedcut_video)
 target_link_libraries(hedcut-fuzz-options PRIVATE hedcut_api hedcut_io CLI11::CLI11)
 target_compile_definitions(hedcut-fuzz-options PRIVATE HEDCUT_VERSION="${PROJECT_VERSION}")
-# The manifest and the subcommands' options: the program's own sources (src/app/ is no library).
-foreach(h manifest subcommands)
-  target_sources(hedcut-fuzz-${h} PRIVATE ${HEDCUT_APP_SOURCES})
-  target_link_libraries(hedcut-fuzz-${h} PRIVATE hedcut_internal CLI11::CLI11 Threads::Threads)
-endforeach()
+target_link_libraries(hedcut-fuzz-manifest PRIVATE hedcut_segments)
+# The subcommands' options: the program's own sources (src/app/ is no library).
+target_sources(hedcut-fuzz-subcommands PRIVATE ${HEDCUT_APP_SOURCES})
+target_link_libraries(hedcut-fuzz-subcommands PRIVATE hedcut_internal CLI11::CLI11 Threads::Threads)
 add_custom_target(fuzzers DEPENDS ${HEDCUT_FUZZ_TARGETS})
 
 if(HEDCUT_BUILD_TESTS)

@@ -1,10 +1,10 @@
 // libFuzzer harness: a plan's manifest, read as run-segment and join read it
-// (app/segments.cpp). Refused with a PathError (naming the manifest and the key) is the
+// (src/segments). Refused with a PathError (naming the manifest and the key) is the
 // expected outcome of bad bytes; any other exception, a crash or a sanitizer report is a
 // finding, and so is a manifest taken whose segment files leave its folder.
 #include <filesystem>
 
-#include "app/segments.h"
+#include "segments/segments.h"
 #include "fuzz_common.h"
 #include "hedcut/errors.h"
 
@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (!hedcut::fuzz::writeFile(path, data, size)) return 0;
   std::vector<std::string> files;
   try {
-    files = hedcut::app::manifestFiles(path);
+    files = hedcut::segments::manifestFiles(path);
   } catch (const hedcut::PathError& e) {
     if (e.path() != path) __builtin_trap();  // the error names the manifest
     return 0;

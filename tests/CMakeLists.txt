@@ -9,7 +9,7 @@ set(HEDCUT_TEST_DATA_DEFS
 # Unit tests: no GL needed.
 add_executable(hedcut-unit-tests
   unit/test_grid_math.cpp unit/test_mba.cpp unit/test_image_io.cpp unit/test_metrics.cpp unit/test_vector.cpp
-  unit/test_tiles.cpp unit/test_options.cpp unit/test_sequence_name.cpp)
+  unit/test_tiles.cpp unit/test_options.cpp unit/test_sequence_name.cpp unit/test_segments.cpp)
 target_link_libraries(hedcut-unit-tests PRIVATE hedcut_internal OpenCVModules::imgcodecs GTest::gtest_main)
 target_compile_definitions(hedcut-unit-tests PRIVATE ${HEDCUT_TEST_DATA_DEFS})
 gtest_discover_tests(hedcut-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fast)

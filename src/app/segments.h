@@ -18,9 +18,4 @@ std::function<int()> addPlanCommand(CLI::App& app);
 std::function<int()> addRunSegmentCommand(CLI::App& app);
 std::function<int()> addJoinCommand(CLI::App& app);
 
-// Reads a manifest as run-segment and join do (the manifest fuzzer's entry): throws
-// PathError naming the manifest and the key at fault; else returns every file it names
-// for its segments (parts, heads, tails), relative to its folder, each confined to it.
-std::vector<std::string> manifestFiles(const std::string& path);
-
 }  // namespace hedcut::app
