@@ -1,7 +1,9 @@
 // The vector output's figures for docs/vector.md, on the bundled stills: the tone PSNR of
 // the SVG (rasterised by librsvg at 8 x, area-averaged back) beside the raster's, file
 // sizes, the time of each step, and the pen-up travel before and after --plot-order.
-// Usage: hedcut-vector-bench [OUT_DIR]   (needs rsvg-convert and an EGL context)
+// Usage: hedcut-vector-bench [OUT_DIR [PHOTO ...]]   (needs rsvg-convert and an EGL context)
+// Each PHOTO (a held-out still, docs/vector.md; bench/svg_tone.sh fetches five) adds a row at
+// the defaults; the bundled stills get a row for each variant.
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -11,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "gpu/context.h"
 #include "metrics/quality.h"
@@ -52,10 +55,18 @@ int main(int argc, char** argv) {
   const Variant variants[] = {{"defaults", {}}, {"--no-lines", noLines}, {"dots only", dots}, {"hatching only", hatching}};
   std::printf("| still, options | raster | SVG | SVG unfitted | SVG file | PDF file | shapes: dots, runs, outlines | extract, fit ms |\n");
   std::printf("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
-  for (const char* still : {"chelsea", "coffee"}) {
-    const cv::Mat bgr = cv::imread(std::string(HEDCUT_CLIPS_DIR) + "/" + still + ".png", cv::IMREAD_COLOR);
+  std::vector<std::string> stills{std::string(HEDCUT_CLIPS_DIR) + "/chelsea.png", std::string(HEDCUT_CLIPS_DIR) + "/coffee.png"};
+  for (int i = 2; i < argc; ++i) stills.push_back(argv[i]);
+  for (const std::string& path : stills) {
+    const std::string name = fs::path(path).stem().string();
+    const char* still = name.c_str();
+    const cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
+    if (bgr.empty()) {
+      std::fprintf(stderr, "%s: cannot read\n", path.c_str());
+      return 1;
+    }
     for (const Variant& v : variants) {
-      if (std::string(still) == "coffee" && std::string(v.name) != "defaults") continue;
+      if (name != "chelsea" && name != "coffee" && std::string(v.name) != "defaults") continue;
       Pipeline p(v.params);
       const cv::Mat raster = p.run(bgr);
       const cv::Mat lum = p.download(Stage::Luminance);

@@ -137,26 +137,79 @@ float bilinear(const cv::Mat& m, cv::Point2f p) {
          fy * ((1 - fx) * m.at<float>(y1, x0) + fx * m.at<float>(y1, x1));
 }
 
+// A dot at each local maximum of `shortfall` (the raster's blurred ink less the scene's)
+// of `least` or more, keeping those at least d from a larger one, of the area the
+// shortfall asks over a d x d cell.
+void addHoleDots(Scene& scene, const cv::Mat& shortfall, float d, float least) {
+  struct Peak {
+    float v;
+    int x, y;
+  };
+  std::vector<Peak> peaks;
+  const int w = shortfall.cols, h = shortfall.rows;
+  for (int y = 1; y + 1 < h; ++y)
+    for (int x = 1; x + 1 < w; ++x) {
+      const float v = shortfall.at<float>(y, x);
+      if (v < least) continue;
+      bool top = true;
+      for (int j = -1; j <= 1 && top; ++j)
+        for (int i = -1; i <= 1; ++i)
+          if ((i || j) && shortfall.at<float>(y + j, x + i) > v) top = false;
+      if (top) peaks.push_back({v, x, y});
+    }
+  std::sort(peaks.begin(), peaks.end(), [](const Peak& a, const Peak& b) { return a.v > b.v; });
+  std::vector<cv::Point2f> kept;
+  PointBuckets buckets(w, h, d);
+  for (const Peak& p : peaks) {
+    const cv::Point2f c(static_cast<float>(p.x) + 0.5f, static_cast<float>(p.y) + 0.5f);
+    bool near = false;
+    buckets.near(c, [&](int k) { near = near || cv::norm(kept[static_cast<size_t>(k)] - c) < d; });
+    if (near) continue;
+    buckets.add(c, static_cast<int>(kept.size()));
+    kept.push_back(c);
+    scene.dots.push_back({c.x, c.y, std::min(d * std::sqrt(std::min(p.v, 1.0f) / static_cast<float>(CV_PI)), 0.75f * d)});
+  }
+}
+
 // The shapes' sizes fitted to the raster renderer's tone. The circles and strokes sized
 // above agree with the raster over flat tone, but not where the grid is deformed: at
 // dark, merged dots and lattice defects the raster's per-pixel test inks what separate
-// circles leave as paper, and where dots meet hatching the two overlap (on chelsea the
-// SVG's tone PSNR was 4.4 dB below the raster's). So the scene is drawn (cairo, as
-// librsvg would), both it and the raster blurred at d/2, and each circle's area and
-// each run's ink scaled by the ratio of the raster's local ink to the scene's there; a
-// few rounds, since overlapping shapes share their gain. The positions never move:
-// only sizes change, so a dot stays where the grid put it.
+// circles leave as paper, and where dots meet hatching the two overlap. So the scene is
+// drawn (cairo, as librsvg would), both it and the raster blurred at d/2, and each
+// circle's area and each run's ink scaled by the ratio of the raster's local ink to the
+// scene's there; several rounds, since overlapping shapes share their gain. The shapes
+// never move here (extractScene placed each dot at its cell's ink).
+//
+// Where the lattice breaks (no intersection for a dot, no zero set for a run: a defect in
+// a dark patch) no shape is within reach of the raster's ink, and the rounds cannot close
+// the gap. After the second and fourth rounds, a dot is added at each place the scene
+// still lacks kHoleInk or more of the raster's ink (local maxima of the shortfall, at
+// least d apart), sized to the ink missing over a cell, and the rounds go on over every
+// shape (docs/vector.md).
 void fitTone(Scene& scene, const cv::Mat& render, float d, bool along) {
   const double sigma = 0.5 * d;
   cv::Mat targetInk = 1.0 - render, target;
   cv::GaussianBlur(targetInk, target, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
   constexpr float kFloor = 0.01f;  // ink below which paper is paper: no ratio of noise
-  for (int round = 0; round < 4; ++round) {
+  constexpr float kHoleInk = 0.04f;
+  constexpr int kRounds = 8;
+  for (int round = 0; round < kRounds; ++round) {
     cv::Mat inkNow = 1.0 - rasterise(scene), now;
     cv::GaussianBlur(inkNow, now, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
+    if (round == 2 || round == 4) addHoleDots(scene, target - now, d, kHoleInk);
     cv::Mat ratio = (target + kFloor) / (now + kFloor);
     auto ratioAt = [&](cv::Point2f p) { return std::clamp(bilinear(ratio, p), 0.5f, 2.0f); };
-    for (cv::Vec3f& c : scene.dots) c[2] = std::min(c[2] * std::sqrt(ratioAt({c[0], c[1]})), 0.75f * d);
+    // A circle's gain is the ratio over its footprint (its centre and eight points on its
+    // rim), not at its centre alone: a dot beside a tone edge or a line, which the raster
+    // draws cut off where the tone lightens, shrinks instead of spilling across it.
+    for (cv::Vec3f& c : scene.dots) {
+      float f = ratioAt({c[0], c[1]});
+      for (int k = 0; k < 8; ++k) {
+        const float a = static_cast<float>(k) * static_cast<float>(CV_PI) / 4.0f;
+        f += ratioAt({c[0] + c[2] * std::cos(a), c[1] + c[2] * std::sin(a)}) / 8.0f;
+      }
+      c[2] = std::min(c[2] * std::sqrt(0.5f * f), 0.75f * d);
+    }
     for (Polyline& pl : scene.hatching) {
       float f = 0.0f;
       for (const cv::Point2f& p : pl.points) f += ratioAt(p);
@@ -249,6 +302,7 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
     int x, y;           // the pixel it was found at
     int n = 0;          // pixels in its Voronoi cell
     double bSum = 0.0;  // their tone
+    double inkSum = 0.0, inkX = 0.0, inkY = 0.0;  // the raster's primitives' ink there, and its moments
   };
   std::vector<Site> sites;
   for (int y = 0; y < h; ++y)
@@ -301,7 +355,24 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
         Site& s = sites[static_cast<size_t>(best)];
         ++s.n;
         s.bSum += b.at<float>(y, x);
+        if (!in.render.empty() && (!lines || in.lines.at<float>(y, x) > 0.95f)) {
+          const double ink = 1.0 - in.render.at<float>(y, x);
+          s.inkSum += ink;
+          s.inkX += ink * p.x;
+          s.inkY += ink * p.y;
+        }
       }
+    // Each dot where the raster's ink of its cell is centred: the raster draws a cell's
+    // dot by each pixel's own phases and tone, so across a tone edge or a deformed cell
+    // its ink sits off the intersection (within a quarter of the spacing).
+    for (Site& s : sites) {
+      if (s.inkSum < 1e-3) continue;
+      const cv::Point2f m(static_cast<float>(s.inkX / s.inkSum), static_cast<float>(s.inkY / s.inkSum));
+      cv::Point2f v = m - s.c;
+      const float len = std::hypot(v.x, v.y), most = 0.25f * d;
+      if (len > most) v *= most / len;
+      s.c += v;
+    }
   }
   // Circles closer than the sum of their radii overlap, and the union loses the lens
   // between them: each circle grows until its area less half of each lens is the ink its
@@ -374,7 +445,9 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
       }
       return hi - lo < 0.5f * d;
     });
-    // Runs of nearly one width: a new run where the width moves 0.25 px off the run's.
+    // Runs of nearly one width: a new run where the width moves 0.25 px off the run's, or
+    // past two spacings, so that the tone fit sizes each stretch of a grid line for the
+    // tone there (a pen's strokes are joined again: mergeStrokes).
     for (const auto& pl : polylines) {
       Polyline run;
       auto widthAt = [&](cv::Point2f p) {
@@ -383,14 +456,14 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
         return along ? dp * (1.0f - std::clamp(bp, 0.0f, 1.0f)) : core::hatchWidth(bp, dp);
       };
       // A run is stroked at the mean of its points' widths.
-      float first = 0.0f, sum = 0.0f;
+      float first = 0.0f, sum = 0.0f, runLength = 0.0f;
       auto flush = [&]() {
         run.width = sum / static_cast<float>(run.points.size());
         if (run.points.size() >= 2 && run.width > 0.05f) scene.hatching.push_back(run);
       };
       for (const cv::Point2f& p : pl) {
         const float wp = widthAt(p);
-        if (!run.points.empty() && std::abs(wp - first) > 0.25f) {
+        if (!run.points.empty() && (std::abs(wp - first) > 0.25f || runLength >= 2.0f * d)) {
           run.points.push_back(p);
           sum += wp;
           flush();
@@ -399,7 +472,9 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
         if (run.points.empty()) {
           first = wp;
           sum = 0.0f;
+          runLength = 0.0f;
         }
+        if (!run.points.empty()) runLength += static_cast<float>(cv::norm(p - run.points.back()));
         run.points.push_back(p);
         sum += wp;
       }

@@ -111,6 +111,9 @@ TEST(GpuSvg, BundledStillsKeepTheRastersTonePsnr) {
                 name, a, a0, b, scene.dots.size(), scene.hatching.size());
     EXPECT_GT(a, a0) << name << ": the tone feedback made the raster's tone worse";
     EXPECT_GT(b, a0 - 1.0) << name;
+    // And within 2 dB of the raster it is fitted to (the lattice's holes filled and the
+    // dots at their cells' ink: 0.7 and 1.7 dB; 2.5 and 4.5 dB before, docs/vector.md).
+    EXPECT_GT(b, a - 2.0) << name;
   }
 }
 
