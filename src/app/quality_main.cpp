@@ -25,12 +25,26 @@ constexpr double kNearSingular = 3.0;
 int main(int argc, char** argv) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
   hedcut::PipelineParams params;
-  std::vector<std::string> inputs;
   CLI::App app{"hedcut-quality: grid alignment, spacing and tone figures of hedcut renderings, as JSON",
                "hedcut-quality"};
-  app.add_option("inputs", inputs, "input images")->required();
-  std::string dotMapDir;
-  app.add_option("--dot-map-dir", dotMapDir, "write each input's measured dots, coloured by deviation, as a PNG here");
+  // Its own options, one row each (app/option_table.h), beside the pipeline's rows.
+  struct QualityOptions {
+    std::vector<std::string> inputs;
+    std::string dotMapDir;
+  };
+  QualityOptions qo;
+  using Q = QualityOptions;
+  static const std::vector<hedcut::app::OptionRow<Q>> qualityRows{
+      hedcut::app::plainRow<Q>(hedcut::app::kAll, [](auto& o) -> auto& { return o.inputs; }, [](CLI::App& a, auto& v) {
+        return a.add_option("inputs", v, "input images")->required();
+      }),
+      hedcut::app::plainRow<Q>(hedcut::app::kAll, [](auto& o) -> auto& { return o.dotMapDir; }, [](CLI::App& a, auto& v) {
+        return a.add_option("--dot-map-dir", v, "write each input's measured dots, coloured by deviation, as a PNG here");
+      }),
+  };
+  hedcut::app::bindRows(app, qo, qualityRows, hedcut::app::kAll);
+  const std::vector<std::string>& inputs = qo.inputs;
+  const std::string& dotMapDir = qo.dotMapDir;
   hedcut::app::addPipelineOptions(app, params, hedcut::app::kStill);  // stills: no video options
   try {
     app.parse(argc, argv);

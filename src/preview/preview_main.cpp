@@ -286,22 +286,42 @@ struct Screen {
 int main(int argc, char** argv) {
   CLI::App app{std::string("live preview of a hedcut still: the pipeline's GPU textures in a window, re-rendered as "
                            "settings change. ") + kHelp};
-  std::string input, screenshot;
   app::RunOptions run;  // the pipeline's options and --dots-across, as the CLI takes them
-  app.add_option("input", input, "input image, or a clip (played as it converts)")->required();
-  std::string clipOut;
-  app.add_option("-o,--output", clipOut, "clips: where the conversion is written (default: a temporary file, removed)");
-  app.add_option("--screenshot", screenshot, "render, save the window's contents as this PNG and exit");
-  std::string keys;
-  app.add_option("--keys", keys,
-                 "keys pressed at the start, as typed (\"v\", \"++l\"): scripted screenshots, and the tests");
-  int view = 8;
-  app.add_option("--view", view, "the view to show first (1 input ... 8 output)")->check(CLI::Range(1, 8));
-  std::string presetOut = "hedcut-preset.json";
-  app.add_option("--save-preset", presetOut,
-                 "where the p key saves the settings as a JSON preset (hedcut --preset FILE loads it); with "
-                 "--screenshot, given explicitly, the starting settings are saved there too")
-      ->capture_default_str();
+  // The preview's own options, one row each (app/option_table.h), as the CLI's are.
+  struct PreviewOptions {
+    std::string input, clipOut, screenshot, keys, presetOut = "hedcut-preset.json";
+    int view = 8;
+  };
+  PreviewOptions po;
+  using P = PreviewOptions;
+  static const std::vector<app::OptionRow<P>> previewRows{
+      app::plainRow<P>(app::kAll, [](auto& o) -> auto& { return o.input; }, [](CLI::App& a, auto& v) {
+        return a.add_option("input", v, "input image, or a clip (played as it converts)")->required();
+      }),
+      app::plainRow<P>(app::kAll, [](auto& o) -> auto& { return o.clipOut; }, [](CLI::App& a, auto& v) {
+        return a.add_option("-o,--output", v, "clips: where the conversion is written (default: a temporary file, removed)");
+      }),
+      app::plainRow<P>(app::kAll, [](auto& o) -> auto& { return o.screenshot; }, [](CLI::App& a, auto& v) {
+        return a.add_option("--screenshot", v, "render, save the window's contents as this PNG and exit");
+      }),
+      app::plainRow<P>(app::kAll, [](auto& o) -> auto& { return o.keys; }, [](CLI::App& a, auto& v) {
+        return a.add_option("--keys", v,
+                            "keys pressed at the start, as typed (\"v\", \"++l\"): scripted screenshots, and the tests");
+      }),
+      app::plainRow<P>(app::kAll, [](auto& o) -> auto& { return o.view; }, [](CLI::App& a, auto& v) {
+        return a.add_option("--view", v, "the view to show first (1 input ... 8 output)")->check(CLI::Range(1, 8));
+      }),
+      app::plainRow<P>(app::kAll, [](auto& o) -> auto& { return o.presetOut; }, [](CLI::App& a, auto& v) {
+        return a.add_option("--save-preset", v,
+                            "where the p key saves the settings as a JSON preset (hedcut --preset FILE loads it); with "
+                            "--screenshot, given explicitly, the starting settings are saved there too")
+            ->capture_default_str();
+      }),
+  };
+  app::bindRows(app, po, previewRows, app::kAll);
+  const std::string &input = po.input, &screenshot = po.screenshot, &keys = po.keys, &presetOut = po.presetOut;
+  std::string& clipOut = po.clipOut;  // a clip's conversion goes to a temporary when not given
+  const int& view = po.view;
   app::addPipelineOptions(app, run.params, app::kStill);  // a still: no video options
   app::addRunOptionsNamed(app, run, {"dots-across"});
   app::addPresetOption(app);
