@@ -34,7 +34,7 @@ layout(r16, binding = 0) uniform writeonly image2D uOut;  // ink in [0, 1]: 16-b
 // noise: where the previous frame (warped along the backward flow, nearest) hatched, it
 // hatches while s > s_max - uStyleHysteresis, elsewhere once s > s_max. (The band lies
 // below s_max, not about it: dots past s_max = d/2 overlap, where Appendix B's tone is
-// least exact; on the fade clip a band about s_max cost 2.8 dB.)
+// least exact, and a band about s_max cost the fade clip its tone: docs/video.md.)
 layout(r8, binding = 1) uniform writeonly image2D uStyle;  // 0 dots, 1 hatching
 layout(binding = 5) uniform sampler2D uPrevStyle;
 layout(binding = 6) uniform sampler2D uFlow;
