@@ -57,8 +57,10 @@ for entry in "${CASES[@]}"; do
   for prog in "${progs[@]}"; do
     label=$([ "$prog" = "$H" ] && echo this || echo base)
     # As a user runs it (fps, peak memory, CPU seconds), then the passes, synchronous.
-    free=$( { "${RUN[@]}" /usr/bin/time -f 'time %e %U %S %M' "$prog" "$clip" -o "$T/out.mp4" -y; } 2>&1)
-    timed=$("${RUN[@]}" "$prog" "$clip" -o "$T/out.mp4" -y --timings --quiet 2>&1)
+    # Both builds at the paper's spacing: the default spacing now follows the picture's size
+    # (d = 11 at 1080 rows), whose frames cost more than at d = 6, the older build's default.
+    free=$( { "${RUN[@]}" /usr/bin/time -f 'time %e %U %S %M' "$prog" "$clip" -o "$T/out.mp4" -y --spacing 6; } 2>&1)
+    timed=$("${RUN[@]}" "$prog" "$clip" -o "$T/out.mp4" -y --spacing 6 --timings --quiet 2>&1)
     python3 - "$name" "$label" "$prog" "$renderer" "${CORES:-all}" <<PY >> "$OUTJ"
 import json, re, sys
 name, label, prog, renderer, cores = sys.argv[1:]
