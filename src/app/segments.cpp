@@ -77,9 +77,7 @@ std::function<int()> addPlanCommand(CLI::App& app) {
       RunOptions ro;
       std::vector<std::string> line{o->input, "-o", "check.mp4"};
       line.insert(line.end(), o->args.begin(), o->args.end());
-      for (const auto& a : o->args)
-        for (const std::string& own : segments::kPlanOwnOptions)
-          if (a == own) throw PathError(a, "is set by the plan for each segment; give it to plan itself, not after --");
+      segments::checkConversionArgs(o->args);
       try {
         parseRunOptions(check, ro, line);
       } catch (const CLI::ParseError& e) {

@@ -278,7 +278,12 @@ std::vector<std::string> manifestFiles(const std::string& path) {
 
 // --- plan -----------------------------------------------------------------------------------
 
-const std::vector<std::string> kPlanOwnOptions{"-o", "--output", "--start", "--frames", "--warmup", "--crf", "--x264-preset"};
+void checkConversionArgs(const std::vector<std::string>& args) {
+  static const std::vector<std::string> own{"-o", "--output", "--start", "--frames", "--warmup", "--crf", "--x264-preset"};
+  for (const auto& a : args)
+    if (std::find(own.begin(), own.end(), a) != own.end())
+      throw PathError(a, "is set by the plan for each segment; give it to plan itself, not after --");
+}
 
 PlanResult plan(const PlanOptions& o) {
   if (o.segments < 0 || (o.segments == 0 && !(o.segmentSeconds > 0.0)) || !std::isfinite(o.segmentSeconds))
@@ -287,9 +292,7 @@ PlanResult plan(const PlanOptions& o) {
   const std::string input = fs::absolute(o.input).lexically_normal().string();
   std::error_code ec;
   if (!fs::is_regular_file(input, ec)) throw PathError(o.input, "no such file");
-  for (const auto& a : o.args)
-    for (const std::string& own : kPlanOwnOptions)
-      if (a == own) throw PathError(a, "is set by the plan for each segment; give it to plan itself, not after --");
+  checkConversionArgs(o.args);
   const video::ClipScan clip = video::scanClip(input);
   const int64_t total = static_cast<int64_t>(clip.pts.size());
   const double rate = av_q2d(clip.frameRate) > 0 ? av_q2d(clip.frameRate) : 25.0;
@@ -487,8 +490,10 @@ int64_t join(const Manifest& m, const std::string& output, bool overwrite,
   if (!fs::is_regular_file(m.input, ec)) throw PathError(m.input, "the manifest's input (for its audio) is not there");
   if (!m.inputSha256.empty() && sha256File(m.input) != m.inputSha256)
     throw PathError(m.input, "has changed since the plan (its SHA-256 differs from the manifest's)");
-  // The parts' common codec set-up, which every fade must share to join by copy.
-  std::vector<uint8_t> extradata = checkSegment(m, 0).front().extradata;
+  // The parts' common codec set-up, which every fade must share to join by copy (read
+  // only when there is a fade to encode).
+  const bool fading = std::any_of(m.segments.begin(), m.segments.end(), [](const Segment& g) { return g.fadeIn > 0; });
+  const std::vector<uint8_t> extradata = fading ? checkSegment(m, 0).front().extradata : std::vector<uint8_t>();
 
   io::removeStaleTemporaries(output);  // a killed join's
   io::TempFile tmp(output);

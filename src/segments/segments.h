@@ -78,8 +78,9 @@ struct PlanResult {
   int sceneCuts = 0, keyFrames = 0;  // cuts placed at each; the rest at frames
 };
 
-// The options a plan sets for each segment itself, refused among its conversion options.
-extern const std::vector<std::string> kPlanOwnOptions;
+// Refuses, with a PathError naming it, an option among the conversion's that the plan
+// sets for each segment itself (-o, --start, --frames, --warmup, --crf, --x264-preset).
+void checkConversionArgs(const std::vector<std::string>& args);
 
 PlanResult plan(const PlanOptions& options);
 

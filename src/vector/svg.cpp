@@ -1,6 +1,7 @@
 #include "vector/svg.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -137,6 +138,10 @@ float bilinear(const cv::Mat& m, cv::Point2f p) {
          fy * ((1 - fx) * m.at<float>(y1, x0) + fx * m.at<float>(y1, x1));
 }
 
+// The largest circle the tone fit draws, in spacings: past it a dot would cover its
+// neighbours' cells.
+constexpr float kMaxDotRadius = 0.75f;
+
 // A dot at each local maximum of `shortfall` (the raster's blurred ink less the scene's)
 // of `least` or more, keeping those at least d from a larger one, of the area the
 // shortfall asks over a d x d cell.
@@ -167,7 +172,7 @@ void addHoleDots(Scene& scene, const cv::Mat& shortfall, float d, float least) {
     if (near) continue;
     buckets.add(c, static_cast<int>(kept.size()));
     kept.push_back(c);
-    scene.dots.push_back({c.x, c.y, std::min(d * std::sqrt(std::min(p.v, 1.0f) / static_cast<float>(CV_PI)), 0.75f * d)});
+    scene.dots.push_back({c.x, c.y, std::min(d * std::sqrt(std::min(p.v, 1.0f) / static_cast<float>(CV_PI)), kMaxDotRadius * d)});
   }
 }
 
@@ -193,6 +198,11 @@ void fitTone(Scene& scene, const cv::Mat& render, float d, bool along) {
   constexpr float kFloor = 0.01f;  // ink below which paper is paper: no ratio of noise
   constexpr float kHoleInk = 0.04f;
   constexpr int kRounds = 8;
+  std::array<cv::Point2f, 8> rim;  // unit steps to eight points on a circle's rim
+  for (size_t k = 0; k < rim.size(); ++k) {
+    const float a = static_cast<float>(k) * static_cast<float>(CV_PI) / 4.0f;
+    rim[k] = {std::cos(a), std::sin(a)};
+  }
   for (int round = 0; round < kRounds; ++round) {
     cv::Mat inkNow = 1.0 - rasterise(scene), now;
     cv::GaussianBlur(inkNow, now, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
@@ -203,12 +213,10 @@ void fitTone(Scene& scene, const cv::Mat& render, float d, bool along) {
     // rim), not at its centre alone: a dot beside a tone edge or a line, which the raster
     // draws cut off where the tone lightens, shrinks instead of spilling across it.
     for (cv::Vec3f& c : scene.dots) {
-      float f = ratioAt({c[0], c[1]});
-      for (int k = 0; k < 8; ++k) {
-        const float a = static_cast<float>(k) * static_cast<float>(CV_PI) / 4.0f;
-        f += ratioAt({c[0] + c[2] * std::cos(a), c[1] + c[2] * std::sin(a)}) / 8.0f;
-      }
-      c[2] = std::min(c[2] * std::sqrt(0.5f * f), 0.75f * d);
+      const cv::Point2f centre(c[0], c[1]);
+      float f = ratioAt(centre);
+      for (const cv::Point2f& u : rim) f += ratioAt(centre + c[2] * u) / static_cast<float>(rim.size());
+      c[2] = std::min(c[2] * std::sqrt(0.5f * f), kMaxDotRadius * d);
     }
     for (Polyline& pl : scene.hatching) {
       float f = 0.0f;
