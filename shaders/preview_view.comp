@@ -18,7 +18,10 @@ void main() {
   ivec2 p = ivec2(gl_GlobalInvocationID.xy);
   ivec2 size = imageSize(uView);
   if (p.x >= size.x || p.y >= size.y) return;
-  vec4 v = texel(uSource, p);
+  // A source of another size (a working size's stages) stretched to the view.
+  ivec2 src = textureSize(uSource, 0);
+  ivec2 q = src == size ? p : min(ivec2((vec2(p) + 0.5) * vec2(src) / vec2(size)), src - 1);
+  vec4 v = texel(uSource, q);
   vec3 c;
   if (uMode == 0) c = vec3(v.r);
   else if (uMode == 1) c = vec3(v.g);

@@ -244,4 +244,25 @@ inline int spacingForPicture(int width, int height) {
   return d < 6 ? 6 : d;
 }
 
+// The working size: a picture whose spacing d is above `workSpacing` px is drawn from a
+// copy scaled by workSpacing / d (area-averaged), its grid, lines and tone found there at
+// the spacing the paper's figures use, and its primitives drawn from that grid at the
+// output's size (render.comp's output scale: dots, not enlarged pixels). The look is the
+// d = 6 look at any size, in a fraction of the work: the frame's passes scale with its
+// pixels and their windows with d, so a picture at d = 6k costs about 1 / k^3 of its full
+// resolution's (docs/benchmarks.md). workSpacing 0, a spacing at or below it, or the mosaic
+// style (which has no scaled render): the picture's own pixels.
+struct WorkingSize {
+  int width = 0, height = 0;  // the pixels the pipeline runs at
+  double scale = 1.0;         // working pixels per input pixel, at most 1
+  bool reduced() const { return scale < 1.0; }
+};
+WorkingSize workingSize(const PipelineParams& p, int width, int height, int workSpacing);
+// The parameters at the working size: the spacing becomes workSpacing, and the settings
+// the user gives in the picture's pixels for the primitives (an explicit window radius,
+// an absolute s_max, the style hysteresis, an explicit line scale) are scaled with it, so
+// that they keep their size in the output. Pixel settings of the analysis (the tone's and
+// the ETF's radii, the MBA's cells) stay in working pixels, where they were tuned at d = 6.
+PipelineParams workingParams(const PipelineParams& p, const WorkingSize& w, int workSpacing);
+
 }  // namespace hedcut

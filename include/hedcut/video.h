@@ -37,6 +37,10 @@ struct VideoJobOptions {
   // smaller, area-averaged down from the input's size. The grid and the warm start stay
   // at the input's size, as its spacing does.
   int outputWidth = 0, outputHeight = 0;
+  // Frames whose spacing is above this many px are drawn from copies at the working size
+  // (hedcut::workingSize: scaled as they are decoded, the flow and the warm start there
+  // too) at the output size above, or the input's; 0: at the input's own pixels.
+  int workSpacing = 6;
   int warmupFrames = 0;        // decoded and stylised before the start, not written
   bool cold = false;           // --cold: every frame independent
   int crf = 18;

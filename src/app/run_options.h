@@ -107,6 +107,15 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
       inGroup(kDiagnostics, plainRow<O>(kStill, [](auto& o) -> auto& { return o.debugDir; }, [](CLI::App& app, auto& v) {
         return app.add_option("--debug-dir", v, "stills: write every intermediate stage as a PNG into this folder");
       })),
+      inGroup(kLook, row<O>("workSpacing", kAll, [](auto& o) -> auto& { return o.video.workSpacing; }, [](CLI::App& app, auto& v) {
+        return app.add_option("--work-spacing", v,
+                     "draw a picture whose spacing d is above N px from a copy scaled by N / d: its grid, lines and tone "
+                     "found there, at the paper's d = 6 by default, and its dots drawn from that grid at the output's "
+                     "size, not enlarged; the same look in a fraction of the time and memory (a 4000 x 3000 photo, d = 30, "
+                     "runs at 800 x 600). Pixel settings of the analysis, such as --tone-sigma, then count working pixels. "
+                     "0: every pixel of the input")
+          ->check(CLI::Range(0, 64))->capture_default_str();
+      })),
       inGroup(kInputOutput, plainRow<O>("maxPixels", kAll, [](auto& o) -> auto& { return o.maxPixels; }, [](CLI::App& app, auto& v) {
         return app.add_option("--max-pixels", v, "refuse a still, or a video's frames, with more pixels than this (checked "
                                                 "from the file's header, before decoding)")
@@ -360,6 +369,7 @@ inline still::StillJobOptions stillJobOf(const RunOptions& o, const std::string&
   job.tile = o.tile;
   job.gpuMemoryMiB = o.gpuMemoryMiB;
   job.maxPixels = o.maxPixels;
+  job.workSpacing = o.video.workSpacing;
   job.debugDir = o.debugDir;
   return job;
 }

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <sstream>
@@ -100,6 +101,27 @@ std::vector<ParamError> validate(const PipelineParams& p) {
   if (p.adaptive.enabled && p.adaptive.minScale > p.adaptive.maxScale)
     errors.push_back({"adaptive.minScale", "above adaptive.maxScale"});
   return errors;
+}
+
+WorkingSize workingSize(const PipelineParams& p, int width, int height, int workSpacing) {
+  WorkingSize w{width, height, 1.0};
+  if (workSpacing <= 0 || p.spacing <= workSpacing || p.style == Style::Mosaic || width <= 0 || height <= 0) return w;
+  w.scale = static_cast<double>(workSpacing) / static_cast<double>(p.spacing);
+  w.width = std::max(1, static_cast<int>(std::lround(width * w.scale)));
+  w.height = std::max(1, static_cast<int>(std::lround(height * w.scale)));
+  return w;
+}
+
+PipelineParams workingParams(const PipelineParams& p, const WorkingSize& w, int workSpacing) {
+  if (!w.reduced()) return p;
+  PipelineParams q = p;
+  const float s = static_cast<float>(w.scale);
+  q.spacing = workSpacing;
+  if (p.radius > 0) q.radius = std::max(1, static_cast<int>(std::lround(p.radius * w.scale)));
+  if (p.sMax >= 0.0f) q.sMax = p.sMax * s;
+  if (p.lineScale > 0.0f) q.lineScale = p.lineScale * s;
+  q.styleHysteresis = p.styleHysteresis * s;
+  return q;
 }
 
 }  // namespace hedcut

@@ -71,6 +71,7 @@ std::vector<ParamError> validate(const VideoJobOptions& opt) {
   if (opt.segmentHeadFrames < 0 || opt.segmentTailFrames < 0)
     errors.push_back({opt.segmentHeadFrames < 0 ? "segmentHeadFrames" : "segmentTailFrames", "a count of frames"});
   if (opt.maxPixels == 0) errors.push_back({"maxPixels", "no frame could be read"});
+  if (opt.workSpacing < 0) errors.push_back({"workSpacing", "0 (the frames' own pixels) or a spacing in px"});
   return errors;
 }
 
@@ -168,8 +169,8 @@ std::string resolvedWarmFlow(const std::string& choice, const std::string& rende
   return !renderer.empty() && !gpu::isSoftwareRenderer(renderer) ? "gpu" : "medium";
 }
 
-VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& params, video::VideoReader& reader,
-                           const std::atomic<bool>& stop, const VideoJobCallbacks& callbacks,
+VideoJobResult runVideoJob(const VideoJobOptions& options, const PipelineParams& pictureParams,
+                           video::VideoReader& reader, const std::atomic<bool>& stop, const VideoJobCallbacks& callbacks,
                            const std::function<void(const Pipeline&, const VideoJobProgress&)>& onFrame,
                            const MakeWriter& makeWriter) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -178,13 +179,26 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
   const video::VideoInfo& info = reader.info();
   const std::string size = std::to_string(info.width) + "x" + std::to_string(info.height);
 
-  checkVideoJob(opt, info);
+  checkVideoJob(options, info);
+  // A large spacing: the frames are scaled to the working size as they are decoded, and
+  // everything up to the drawing runs there (the flow, the warm start, the passes); the
+  // frames are drawn at the output size, the input's unless another is asked for.
+  const WorkingSize work = workingSize(pictureParams, info.width, info.height, options.workSpacing);
+  VideoJobOptions opt = options;
+  if (work.reduced() && opt.outputWidth == 0) {
+    opt.outputWidth = info.width;
+    opt.outputHeight = info.height;
+  }
+  const PipelineParams params = workingParams(pictureParams, work, options.workSpacing);
   // DIS needs a few patches' worth of pixels at its coarsest level; smaller frames
   // would stop in an OpenCV assertion.
-  const bool tooSmallForFlow = std::min(info.width, info.height) < kMinFlowSide;
+  const bool tooSmallForFlow = std::min(work.width, work.height) < kMinFlowSide;
   const bool cold = opt.cold || tooSmallForFlow;
   if (tooSmallForFlow && !opt.cold)
-    warn(opt.input + ": " + size + " is too small for the optical flow (" + std::to_string(kMinFlowSide) +
+    warn(opt.input + ": " + size +
+         (work.reduced() ? " (at its working size, " + std::to_string(work.width) + "x" + std::to_string(work.height) + ")"
+                         : std::string()) +
+         " is too small for the optical flow (" + std::to_string(kMinFlowSide) +
          " px a side or more); every frame runs cold");
 
   // Warm-up frames start that many frame durations before the segment.
@@ -251,7 +265,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
       // resolution (a quarter of the work), but its errors move a kept grid with them; the
       // medium preset's own half-resolution end, upsampled, keeps the suite's coherence
       // judged by a flow of another family (docs/video.md item 1).
-      motion::MotionEstimator motion(flowName == "fast-half" && info.width >= opt.halfFlowFromWidth ? 0.5 : 1.0,
+      motion::MotionEstimator motion(flowName == "fast-half" && work.width >= opt.halfFlowFromWidth ? 0.5 : 1.0,
                                        flowName == "medium"        ? motion::FlowMethod::DisMedium
                                        : flowName == "medium-full" ? motion::FlowMethod::DisMediumFull
                                                                        : motion::FlowMethod::DisFast);
@@ -267,6 +281,11 @@ VideoJobResult runVideoJob(const VideoJobOptions& opt, const PipelineParams& par
         if (stop.load()) break;
         const auto r0 = clk::now();
         if (!reader.read(f)) break;
+        if (work.reduced()) {
+          cv::Mat small;
+          cv::resize(f.bgr, small, cv::Size(work.width, work.height), 0, 0, cv::INTER_AREA);
+          f.bgr = small;
+        }
         const auto r1 = clk::now();
         decodeMs += std::chrono::duration<double, std::milli>(r1 - r0).count();
         FrameWork w;

@@ -326,12 +326,16 @@ void Pipeline::renderPass(bool warm) {
 }
 
 cv::Mat Pipeline::renderAt(int width, int height) {
-  if (params_.style == Style::Mosaic) throw std::invalid_argument("renderAt: the mosaic style has no scaled render");
   gpu::Texture out;
-  render_.runScaled(tone_.tone, renderGrid(), lines_.lines, field_.field, out, width, height);
+  renderInto(out, width, height);
   cv::Mat m(height, width, CV_32FC1);
   out.downloadRows(0, height, 1, m.ptr<float>());
   return m;
+}
+
+void Pipeline::renderInto(gpu::Texture& out, int width, int height) const {
+  if (params_.style == Style::Mosaic) throw std::invalid_argument("renderAt: the mosaic style has no scaled render");
+  render_.runScaled(tone_.tone, renderGrid(), lines_.lines, field_.field, out, width, height);
 }
 
 void Pipeline::uploadMotion(const Motion& motion) {

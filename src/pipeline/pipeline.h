@@ -180,6 +180,8 @@ class Pipeline {
   // output pixel inked by the primitives about it (render.comp), not the frame enlarged.
   // Not for the mosaic style (throws std::invalid_argument).
   cv::Mat renderAt(int width, int height);
+  // The same into `out` (made R16, width x height), for a caller that shows it on the GPU.
+  void renderInto(gpu::Texture& out, int width, int height) const;
 
   // Tiles of a picture too large for one pass (pipeline/tiled.h). setOrigin: this frame's
   // top-left pixel in the whole picture, whose coordinates the hashes, the flood's seeds

@@ -103,7 +103,7 @@ void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const 
 }
 
 void RenderStage::runScaled(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
-                            const gpu::Texture& field, gpu::Texture& out, int outW, int outH) {
+                            const gpu::Texture& field, gpu::Texture& out, int outW, int outH) const {
   ScopedPass pass(timer_, "render-scaled");
   gpu::ensureTexture(out, outW, outH, GL_R16);
   // One scale for both axes: the caller keeps the aspect (the width's ratio is used).

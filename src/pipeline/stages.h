@@ -343,7 +343,7 @@ class RenderStage {
   // The primitives again into `out`, outW x outH (the input's aspect), from the textures
   // run() drew from (its line shade included): a larger output drawn, not enlarged.
   void runScaled(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
-                 const gpu::Texture& field, gpu::Texture& out, int outW, int outH);
+                 const gpu::Texture& field, gpu::Texture& out, int outW, int outH) const;
   void keep();
 
   gpu::Texture output, lineShade, style;

@@ -219,6 +219,7 @@ struct Screen {
   const gpu::ComputeProgram& program;
   const gpu::Texture& view;
   const gpu::Framebuffer& fbo;
+  gpu::Texture& scaled;  // the output drawn at the view's size, for a working size
 
   void render(const Pipeline& pipeline, View v, int spacing) const {
     const PipelineParams& p = pipeline.params();
@@ -234,7 +235,16 @@ struct Screen {
     program.set("uMode", v.mode);
     program.set("uChannel", v.channel);
     program.set("uSpacing", static_cast<float>(spacing));
-    program.sample("uSource", pipeline.texture(v.stage));
+    // A picture drawn from its working size (hedcut::workingSize): the output drawn at the
+    // window's picture size as the CLI draws it, the other stages' working pixels
+    // stretched to it (preview_view.comp).
+    const bool working = pipeline.texture(Stage::Output).width() != view.width();
+    if (working && v.stage == Stage::Output) {
+      pipeline.renderInto(scaled, view.width(), view.height());
+      program.sample("uSource", scaled);
+    } else {
+      program.sample("uSource", pipeline.texture(v.stage));
+    }
     program.image("uView", view, GL_WRITE_ONLY);
     program.dispatch2D(view.width(), view.height());
     glMemoryBarrier(GL_FRAMEBUFFER_BARRIER_BIT);
@@ -434,7 +444,8 @@ int main(int argc, char** argv) {
     gpu::Framebuffer fbo;
     glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo.id());
     glFramebufferTexture2D(GL_READ_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, viewTex.id(), 0);
-    const Screen screen{window, viewProgram, viewTex, fbo};
+    gpu::Texture scaledOutput;
+    const Screen screen{window, viewProgram, viewTex, fbo, scaledOutput};
     if (clip) {
       // The conversion plays as it runs: the frame loop calls back on this thread after
       // every frame, with the pipeline whose textures hold it.
@@ -456,7 +467,7 @@ int main(int argc, char** argv) {
         // While paused the frame stays; it is rendered again only for another view.
         for (int shown = -1;;) {
           if (shown != state.view) {
-            screen.render(pipeline, kViews[state.view], state.params.spacing);
+            screen.render(pipeline, kViews[state.view], pipeline.params().spacing);
             shown = state.view;
           }
           if (state.savePreset) {
@@ -503,8 +514,14 @@ int main(int argc, char** argv) {
           // and compiles only those the change needs.
           const auto t0 = std::chrono::steady_clock::now();
           pipeline.reset();
-          pipeline = std::make_unique<Pipeline>(state.params);
-          pipeline->run(bgr);
+          // At the CLI's working size (hedcut::workingSize), so that the preview shows its
+          // lattice; the window shows the working pixels.
+          const int workSpacing = job::VideoJobOptions{}.workSpacing;
+          const WorkingSize work = workingSize(state.params, bgr.cols, bgr.rows, workSpacing);
+          cv::Mat working = bgr;
+          if (work.reduced()) cv::resize(bgr, working, cv::Size(work.width, work.height), 0, 0, cv::INTER_AREA);
+          pipeline = std::make_unique<Pipeline>(workingParams(state.params, work, workSpacing));
+          pipeline->run(working);
           ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
           state.dirty = false;
           shownView = -1;
@@ -514,7 +531,7 @@ int main(int argc, char** argv) {
           writePreset(presetOut, state.params, state.autoSpacing);
         }
         if (shownView != state.view) {
-          screen.render(*pipeline, kViews[state.view], state.params.spacing);
+          screen.render(*pipeline, kViews[state.view], pipeline->params().spacing);
           glfwSetWindowTitle(window, title(state, ms).c_str());
           shownView = state.view;
         }

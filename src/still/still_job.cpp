@@ -65,9 +65,50 @@ PlotReport writeVector(const Pipeline& pipeline, const PipelineParams& params, c
   return d.plot;
 }
 
+namespace {
+
+StillJobResult convertAtSize(const StillJobOptions& o, const PipelineParams& params, const cv::Mat& bgr,
+                             const gpu::GpuContext& context, std::optional<HeapRoom>* batchRoom,
+                             const StillJobCallbacks& cb, const ResolvedSize* outputSize = nullptr);
+
+}  // namespace
+
 StillJobResult convertStill(const StillJobOptions& o, const PipelineParams& params, const cv::Mat& bgr,
                             const gpu::GpuContext& context, std::optional<HeapRoom>* batchRoom,
                             const StillJobCallbacks& cb) {
+  if (o.workSpacing < 0) throw StillJobError("workSpacing", "must be 0 (the still's own pixels) or a spacing in px", true);
+  if (bgr.empty() || bgr.type() != CV_8UC3) throw StillJobError("input", "expected an 8-bit, 3-channel picture", true);
+  // Tiles asked for draw every pixel; SVG and PDF are drawn at the still's own pixels
+  // (their scene and page are sized from them).
+  const bool vector = o.output.empty() ? o.shapesInMemory : io::isVectorPath(o.output);
+  const WorkingSize work = workingSize(params, bgr.cols, bgr.rows, o.tile > 0 || vector ? 0 : o.workSpacing);
+  // A working copy that would still need tiles (a huge still at a spacing just above the
+  // working one) is drawn at its own pixels, in tiles: a scaled drawing is drawn whole.
+  // (A budget that cannot be met is refused below, by the own pixels' path.)
+  bool workTiles = true;
+  if (work.reduced() && o.gpuMemoryMiB > 0.0 && std::isfinite(o.gpuMemoryMiB)) {
+    try {
+      workTiles = autoTileCore(workingParams(params, work, o.workSpacing), work.width, work.height,
+                               context.info().maxTextureSize, o.gpuMemoryMiB * 1024.0 * 1024.0) > 0;
+    } catch (const std::invalid_argument&) {
+    }
+  }
+  if (!work.reduced() || workTiles) return convertAtSize(o, params, bgr, context, batchRoom, cb);
+  // Drawn from the working copy at the size the output would have had from the still
+  // itself (its own unless another is asked for), to the pixel: the working copy's
+  // rounded sides would give it another aspect.
+  ResolvedSize size = resolveOutputSize(bgr.cols, bgr.rows, o.size, false);
+  size.scale = static_cast<double>(size.width) / static_cast<double>(work.width);
+  cv::Mat small;
+  cv::resize(bgr, small, cv::Size(work.width, work.height), 0, 0, cv::INTER_AREA);
+  return convertAtSize(o, workingParams(params, work, o.workSpacing), small, context, batchRoom, cb, &size);
+}
+
+namespace {
+
+StillJobResult convertAtSize(const StillJobOptions& o, const PipelineParams& params, const cv::Mat& bgr,
+                             const gpu::GpuContext& context, std::optional<HeapRoom>* batchRoom,
+                             const StillJobCallbacks& cb, const ResolvedSize* outputSize) {
   // The job's own numbers (a program's options check the same; a library caller may not).
   if (!(o.gpuMemoryMiB > 0.0) || !std::isfinite(o.gpuMemoryMiB))
     throw StillJobError("gpuMemoryMiB", "must be a finite budget above 0 MiB", true);
@@ -82,7 +123,7 @@ StillJobResult convertStill(const StillJobOptions& o, const PipelineParams& para
     throw StillJobError("output", "SVG and PDF output draw the hedcut style only, not the mosaic style", true);
   StillJobResult result;
   // A raster at another size: checked against the pixel limit and the GPU before the work.
-  const ResolvedSize size = resolveOutputSize(bgr.cols, bgr.rows, o.size, vector);
+  const ResolvedSize size = outputSize ? *outputSize : resolveOutputSize(bgr.cols, bgr.rows, o.size, vector);
   result.size = size;
   if (!vector && size.changed() &&
       static_cast<std::uint64_t>(size.width) * static_cast<std::uint64_t>(size.height) > o.maxPixels)
@@ -206,5 +247,7 @@ StillJobResult convertStill(const StillJobOptions& o, const PipelineParams& para
   if (o.timings && held) result.passTimes = held->takeTimings();
   return result;
 }
+
+}  // namespace
 
 }  // namespace hedcut::still

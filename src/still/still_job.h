@@ -55,6 +55,10 @@ struct StillJobOptions {
   int tile = 0;                         // > 0: drawn in tiles with cores this wide; 0: only when it must be
   double gpuMemoryMiB = 4096;           // a still whose textures need more is drawn in tiles
   std::uint64_t maxPixels = 40'000'000;  // the largest output raster
+  // A still whose spacing is above this many px is drawn from a copy at the working size
+  // (hedcut::workingSize); 0: at its own pixels. Not with tiles asked for (o.tile > 0),
+  // which are for drawing every pixel of a large still.
+  int workSpacing = 6;
   std::string debugDir;                 // every intermediate stage as a PNG into this folder
   bool timings = false;                 // each pass's time, synchronous (StillJobResult::passTimes)
 };

@@ -125,3 +125,55 @@ TEST(StillJob, RefusalsNameTheJobsMembers) {
     EXPECT_EQ(e.field, "size.dpi");
   }
 }
+
+// A spacing above the working spacing: the still is drawn from its copy at the working
+// size (hedcut::workingSize), and the job's picture is that pipeline's, drawn at the
+// still's own size from its grid, to the byte. At its own pixels (workSpacing 0) it is
+// another drawing of the same tone.
+TEST(StillJob, LargeSpacingDrawsFromTheWorkingSize) {
+  const cv::Mat bgr = chelseaCrop();
+  PipelineParams params;
+  params.spacing = 12;
+  const WorkingSize work = workingSize(params, bgr.cols, bgr.rows, 6);
+  ASSERT_TRUE(work.reduced());
+  EXPECT_EQ(work.width, 100);
+  EXPECT_EQ(work.height, 75);
+  cv::Mat small;
+  cv::resize(bgr, small, cv::Size(work.width, work.height), 0, 0, cv::INTER_AREA);
+  const PipelineParams wp = workingParams(params, work, 6);
+  Pipeline pipeline(wp);
+  pipeline.run(small);
+  const cv::Mat expected = io::toOutput(pipeline.renderAt(bgr.cols, bgr.rows), wp);
+  still::StillJobOptions o;
+  o.input = "chelsea crop";
+  o.output = scratch("working.png");
+  const still::StillJobResult r = still::convertStill(o, params, bgr, test::context());
+  const cv::Mat written = cv::imread(o.output, cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(written.size(), bgr.size());
+  EXPECT_EQ(r.size.width, bgr.cols);
+  EXPECT_EQ(cv::norm(written, expected, cv::NORM_INF), 0.0);
+
+  o.output = scratch("own-pixels.png");
+  o.workSpacing = 0;
+  still::convertStill(o, params, bgr, test::context());
+  const cv::Mat own = cv::imread(o.output, cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(own.size(), bgr.size());
+  EXPECT_GT(cv::norm(own, written, cv::NORM_L1) / static_cast<double>(own.total()), 1.0);  // another lattice
+  // Both keep the still's tone where the dots blur into it (sigma = d), to a few levels.
+  cv::Mat gray, g0, g1, g2;
+  cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+  using Pair = std::pair<const cv::Mat*, cv::Mat*>;
+  for (auto [m, out] : {Pair{&gray, &g0}, Pair{&written, &g1}, Pair{&own, &g2}}) {
+    m->convertTo(*out, CV_32F, 1.0 / 255.0);
+    cv::GaussianBlur(*out, *out, cv::Size(), 12, 12, cv::BORDER_REFLECT);
+  }
+  const cv::Rect inner(24, 24, bgr.cols - 48, bgr.rows - 48);
+  const double errWorking = cv::norm(g1(inner), g0(inner), cv::NORM_L2) / std::sqrt(inner.area());
+  const double errOwn = cv::norm(g2(inner), g0(inner), cv::NORM_L2) / std::sqrt(inner.area());
+  EXPECT_LT(errWorking, 0.03);
+  EXPECT_LT(errOwn, 0.03);
+  std::printf("blurred tone error (rms): working size %.4f, own pixels %.4f\n", errWorking, errOwn);
+
+  o.workSpacing = -1;
+  EXPECT_EQ(refusal(o, params), "workSpacing");
+}

@@ -544,3 +544,34 @@ TEST(VideoJob, WrittenFramesReadBackAsWritten) {
     for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(m[ch], c.bgr[ch], tolerance) << "channel " << ch;
   }
 }
+
+// A spacing above the working spacing: the frames are scaled as they are decoded, the
+// pipeline runs at the working size with the working spacing, and the frames are written
+// at the clip's own size, drawn from the grid; workSpacing 0 runs at the clip's pixels.
+TEST(VideoJob, ALargeSpacingRunsAtTheWorkingSize) {
+  (void)test::context();
+  const std::string in = testClip(12);
+  PipelineParams params = smallParams();
+  params.spacing = 9;
+  for (int workSpacing : {6, 0}) {
+    const std::string out = freshOutput(in, "working-" + std::to_string(workSpacing));
+    job::VideoJobOptions o = options(in, out);
+    o.workSpacing = workSpacing;
+    std::atomic<bool> stop{false};
+    video::VideoReader reader(in);
+    int pipelineWidth = 0, pipelineSpacing = 0;
+    job::VideoJobResult r;
+    runWithin(std::chrono::seconds(120), [&] {
+      r = job::runVideoJob(o, params, reader, stop, {}, [&](const Pipeline& p, const job::VideoJobProgress&) {
+        pipelineWidth = p.texture(Stage::Output).width();
+        pipelineSpacing = p.params().spacing;
+      });
+    });
+    EXPECT_EQ(r.framesWritten, 12);
+    EXPECT_EQ(pipelineWidth, workSpacing > 0 ? 64 : 96);
+    EXPECT_EQ(pipelineSpacing, workSpacing > 0 ? 6 : 9);
+    video::VideoReader check(out);
+    EXPECT_EQ(check.info().width, 96);
+    EXPECT_EQ(check.info().height, 64);
+  }
+}

@@ -158,3 +158,35 @@ TEST(OptionTable, RangesAreTheLibrarys) {
   }
   EXPECT_GT(ranged, 30);
 }
+
+// The working size: a spacing above the working spacing scales the picture by their
+// ratio and the primitives' pixel settings with it; at or below it, or for the mosaic,
+// the picture keeps its pixels.
+TEST(WorkingSize, ScalesLargeSpacingsToTheWorkingOne) {
+  PipelineParams p;
+  p.spacing = spacingForPicture(1920, 1080);
+  EXPECT_EQ(p.spacing, 11);
+  const WorkingSize w = workingSize(p, 1920, 1080, 6);
+  EXPECT_TRUE(w.reduced());
+  EXPECT_EQ(w.width, 1047);
+  EXPECT_EQ(w.height, 589);
+  p.sMax = 4.4f;
+  p.radius = 22;
+  p.lineScale = 2.2f;
+  const PipelineParams q = workingParams(p, w, 6);
+  EXPECT_EQ(q.spacing, 6);
+  EXPECT_EQ(q.radius, 12);
+  EXPECT_NEAR(q.sMax, 2.4f, 1e-5);
+  EXPECT_NEAR(q.lineScale, 1.2f, 1e-5);
+  EXPECT_NEAR(q.styleHysteresis, p.styleHysteresis * 6.0f / 11.0f, 1e-6);
+  EXPECT_EQ(q.toneSigma, p.toneSigma);  // the analysis' pixels: working ones
+  EXPECT_FALSE(workingSize(p, 1920, 1080, 0).reduced());
+  EXPECT_FALSE(workingSize(p, 1920, 1080, 11).reduced());
+  p.style = Style::Mosaic;
+  EXPECT_FALSE(workingSize(p, 1920, 1080, 6).reduced());
+  PipelineParams paper;  // d = 6: the paper's own size
+  const WorkingSize same = workingSize(paper, 600, 450, 6);
+  EXPECT_FALSE(same.reduced());
+  EXPECT_EQ(same.width, 600);
+  EXPECT_EQ(workingParams(paper, same, 6).spacing, 6);
+}
