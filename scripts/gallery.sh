@@ -131,7 +131,8 @@ size p4000 clips/coffee.png 4000 2667 6.6667 0 "a 4000-px photo (the cup, enlarg
   echo "side, so that a large photo reads as a hedcut and not as a halftone of hairlines. Each"
   echo "picture drawn with the defaults, shown whole (area-averaged to 480 px wide) and as a"
   echo "480 × 320 crop of its centre at 1:1. The larger two are the bundled photo enlarged, so"
-  echo "their detail is its own; their dots are the rule's."
+  echo "their detail is its own; their dots are the rule's. Those two are drawn from their working"
+  echo "size (\`--work-spacing\`, docs/method.md), where d is 6, and their dots at the picture's size."
   echo
   echo "| whole | 1:1 crop | picture |"
   echo "| --- | --- | --- |"
