@@ -252,6 +252,7 @@ inline int spacingForPicture(int width, int height) {
 // pixels and their windows with d, so a picture at d = 6k costs about 1 / k^3 of its full
 // resolution's (docs/benchmarks.md). workSpacing 0, a spacing at or below it, or the mosaic
 // style (which has no scaled render): the picture's own pixels.
+inline constexpr int kDefaultWorkSpacing = 6;  // the paper's d (§7.2)
 struct WorkingSize {
   int width = 0, height = 0;  // the pixels the pipeline runs at
   double scale = 1.0;         // working pixels per input pixel, at most 1

@@ -40,7 +40,7 @@ struct VideoJobOptions {
   // Frames whose spacing is above this many px are drawn from copies at the working size
   // (hedcut::workingSize: scaled as they are decoded, the flow and the warm start there
   // too) at the output size above, or the input's; 0: at the input's own pixels.
-  int workSpacing = 6;
+  int workSpacing = kDefaultWorkSpacing;
   int warmupFrames = 0;        // decoded and stylised before the start, not written
   bool cold = false;           // --cold: every frame independent
   int crf = 18;

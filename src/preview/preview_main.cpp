@@ -516,11 +516,10 @@ int main(int argc, char** argv) {
           pipeline.reset();
           // At the CLI's working size (hedcut::workingSize), so that the preview shows its
           // lattice; the window shows the working pixels.
-          const int workSpacing = job::VideoJobOptions{}.workSpacing;
-          const WorkingSize work = workingSize(state.params, bgr.cols, bgr.rows, workSpacing);
+          const WorkingSize work = workingSize(state.params, bgr.cols, bgr.rows, kDefaultWorkSpacing);
           cv::Mat working = bgr;
           if (work.reduced()) cv::resize(bgr, working, cv::Size(work.width, work.height), 0, 0, cv::INTER_AREA);
-          pipeline = std::make_unique<Pipeline>(workingParams(state.params, work, workSpacing));
+          pipeline = std::make_unique<Pipeline>(workingParams(state.params, work, kDefaultWorkSpacing));
           pipeline->run(working);
           ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
           state.dirty = false;

@@ -85,11 +85,12 @@ StillJobResult convertStill(const StillJobOptions& o, const PipelineParams& para
   // A working copy that would still need tiles (a huge still at a spacing just above the
   // working one) is drawn at its own pixels, in tiles: a scaled drawing is drawn whole.
   // (A budget that cannot be met is refused below, by the own pixels' path.)
+  const PipelineParams workParams = workingParams(params, work, o.workSpacing);
   bool workTiles = true;
   if (work.reduced() && o.gpuMemoryMiB > 0.0 && std::isfinite(o.gpuMemoryMiB)) {
     try {
-      workTiles = autoTileCore(workingParams(params, work, o.workSpacing), work.width, work.height,
-                               context.info().maxTextureSize, o.gpuMemoryMiB * 1024.0 * 1024.0) > 0;
+      workTiles = autoTileCore(workParams, work.width, work.height, context.info().maxTextureSize,
+                               o.gpuMemoryMiB * 1024.0 * 1024.0) > 0;
     } catch (const std::invalid_argument&) {
     }
   }
@@ -101,7 +102,7 @@ StillJobResult convertStill(const StillJobOptions& o, const PipelineParams& para
   size.scale = static_cast<double>(size.width) / static_cast<double>(work.width);
   cv::Mat small;
   cv::resize(bgr, small, cv::Size(work.width, work.height), 0, 0, cv::INTER_AREA);
-  return convertAtSize(o, workingParams(params, work, o.workSpacing), small, context, batchRoom, cb, &size);
+  return convertAtSize(o, workParams, small, context, batchRoom, cb, &size);
 }
 
 namespace {
@@ -114,7 +115,6 @@ StillJobResult convertAtSize(const StillJobOptions& o, const PipelineParams& par
     throw StillJobError("gpuMemoryMiB", "must be a finite budget above 0 MiB", true);
   if (o.tile < 0) throw StillJobError("tile", "must be 0 (tiles only where needed) or a core width in px", true);
   if (o.maxPixels == 0) throw StillJobError("maxPixels", "must be at least 1", true);
-  if (bgr.empty() || bgr.type() != CV_8UC3) throw StillJobError("input", "expected an 8-bit, 3-channel picture", true);
   const bool inMemory = o.output.empty();
   const bool vector = inMemory ? o.shapesInMemory : io::isVectorPath(o.output);
   if (!vector && params.style == Style::Tsp)

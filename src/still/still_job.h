@@ -58,7 +58,7 @@ struct StillJobOptions {
   // A still whose spacing is above this many px is drawn from a copy at the working size
   // (hedcut::workingSize); 0: at its own pixels. Not with tiles asked for (o.tile > 0),
   // which are for drawing every pixel of a large still.
-  int workSpacing = 6;
+  int workSpacing = kDefaultWorkSpacing;
   std::string debugDir;                 // every intermediate stage as a PNG into this folder
   bool timings = false;                 // each pass's time, synchronous (StillJobResult::passTimes)
 };
