@@ -138,11 +138,13 @@ OutputLock::OutputLock(const std::string& finalPath) {
   const std::string pid = std::to_string(::getpid());
   if (::ftruncate(fd, 0) == 0) [[maybe_unused]] const ssize_t w = ::pwrite(fd, pid.data(), pid.size(), 0);
   fd_ = fd;
+  slot_ = claim(path_);  // an interrupt that ends the run at once removes it too
 }
 
 OutputLock::~OutputLock() {
   if (fd_ < 0) return;
   ::unlink(path_.c_str());  // before the unlock: a run waiting on it makes a fresh one
+  if (slot_ >= 0) gSlots[slot_].state.store(0);
   ::close(fd_);
 }
 

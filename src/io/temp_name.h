@@ -45,7 +45,7 @@ class TempFile {
 // that a second run writing the same output at once is told and stops, instead of both
 // succeeding and one result vanishing under the other's rename. The kernel drops the
 // lock when its process dies, so a killed run blocks nothing; the file goes with the
-// holder's end. contended(): another process holds it (its pid in holder(), if known); a
+// holder's end, and is listed for removeAllTemporaries as a TempFile is. contended(): another process holds it (its pid in holder(), if known); a
 // folder where no lock file can be made contends nothing (the write will say why).
 class OutputLock {
  public:
@@ -59,10 +59,11 @@ class OutputLock {
  private:
   std::string path_, holder_;
   int fd_ = -1;
+  int slot_ = -1;
   bool contended_ = false;
 };
 
-// Unlinks every live TempFile's file. Only async-signal-safe calls: for a signal handler
+// Unlinks every live TempFile's file and every held OutputLock's. Only async-signal-safe calls: for a signal handler
 // that is about to _exit.
 void removeAllTemporaries() noexcept;
 

@@ -9,7 +9,7 @@ set -u
 HEDCUT=$1 MAKECLIP=$2 PROBE=$3 CLIPS=$4 OUT=$5
 # shellcheck source=common.sh
 source "$(dirname "$0")/common.sh"
-notmp() { ! ls -a "$1" | grep -q '\.tmp-'; }
+notmp() { ! ls -a "$1" | grep -qE '\.tmp-|\.lock$'; }  # no temporary, no output lock
 T=30  # seconds any single case may take; a hang hits it (then SIGKILL 5 s on) and exits 124
 
 "$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/long.mkv" --width 160 --height 120 --frames 400 --dx 0.5
@@ -227,7 +227,8 @@ for _ in $(seq 1 600); do grep -q '^frame 2/' "$OUT/twice.err" && break; sleep 0
 kill -TERM $pid; sleep 0.2; start=$(date +%s.%N); kill -TERM $pid; wait $pid; rc=$?
 took=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
 check "second signal: exit 130 within 2 s (rc $rc, ${took} s)" awk -v r=$rc -v t="$took" 'BEGIN { exit !(r == 130 && t < 2) }'
-check "second signal: no output, no temporary" bash -c "[ ! -e '$OUT/twice.mkv' ] && ! ls -a '$OUT' | grep -q 'twice.tmp-'"
+check "second signal: no output, no temporary, no lock" \
+  bash -c "[ ! -e '$OUT/twice.mkv' ] && ! ls -a '$OUT' | grep -qE 'twice.tmp-|twice.mkv.lock'"
 
 # A signal stops a batch whatever happened to the inputs before: after a clip that failed
 # (it left the run marked graceful, and the stills after it swallowed SIGINT), SIGINT
