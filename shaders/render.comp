@@ -53,8 +53,9 @@ uniform int uDotModel;
 uniform int uHatchAlong;  // 1: one family of hatching, along the flow (PipelineParams::hatching)   // 0 Appendix B, 1 exact clipped-disc area
 uniform int uDrawLines;
 uniform int uSMaxFollowsSpacing;  // s_max given relative to d: it follows the local spacing
-// Output size (--width, --print-size): the output is uOutScale times the input's size.
-// Each output pixel draws the primitives of the input pixel it lies in, whose phases
+// Output size (--width, --print-size, the working size): the output is uOutScale times
+// the input's size. Each output pixel draws the primitives of the input pixel it lies in
+// (enlarged by 2 or more, of the four about it: main's enlarged branch), whose phases
 // give the lattice about it (the dot centre and the grid lines are where that pixel's
 // phases put them, seen from the output pixel's own position), with a footprint of
 // uDelta / uOutScale input pixels; the tone and the lines' white share are sampled
@@ -64,42 +65,22 @@ uniform int uSMaxFollowsSpacing;  // s_max given relative to d: it follows the l
 uniform float uOutScale;
 #include "scale_common.glsl"
 
-void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  ivec2 size = imageSize(uOut);
-  if (p.x >= size.x || p.y >= size.y) return;
-  bool scaled = uOutScale != 1.0;
-  ivec2 inSize = textureSize(uGrid, 0);
-  vec2 P = (vec2(p) + 0.5) / uOutScale;  // the output pixel's centre, in input pixels
-  ivec2 q = scaled ? clamp(ivec2(floor(P)), ivec2(0), inSize - 1) : p;
-  vec2 off = P - (vec2(q) + 0.5);        // from that input pixel's centre
-  float delta = uDelta / uOutScale;
-  float b = clamp(scaled ? textureLod(uTone, P / vec2(inSize), 0.0).r : texel(uTone, p).r, 0.0, 1.0);
-  if (uDrawLines != 0) {
-    float shade = scaled ? textureLod(uLineShade, P / vec2(inSize), 0.0).r : texel(uLineShade, p).r;
-    b = clamp(b / max(shade, 1e-3), 0.0, 1.0);
-  }
-  vec4 g = texel(uGrid, q);
-  vec2 t = texel(uField, q).xy;
+// The primitives' ink at a pixel that lies u0 past the nearest t0 grid line along the
+// normal n and u1 past the nearest t1 line along the tangent t (pixel distances), where
+// the local spacing is d = uSpacing x scale: tone b (the lines' share divided out), its
+// tone-fit correction fix (0 without the fit), and the hysteresis' lowering of s_max.
+// hatch is set to the style chosen.
+float primitiveInk(vec2 u, vec2 t, float scale, float b, float fix, float sMaxDrop, float delta, out bool hatch) {
   vec2 n = vec2(-t.y, t.x);
-  // With adaptive spacing the local spacing is scale x d, and the phases (period d) are
-  // in the window's units: pixel distances are the phases times the scale.
-  float scale = windowScale(q);
   float d = uSpacing * scale;
-  float u0 = wrapHalf(g.z, uSpacing) * scale + dot(off, n), u1 = wrapHalf(g.w, uSpacing) * scale + dot(off, t);
+  float u0 = u.x, u1 = u.y;
   float s = dotRadius(b, d, uDotModel), sStyle = s;
   if (uToneFit != 0) {
-    float fix = textureLod(uToneFix, P / vec2(inSize), 0.0).r;  // half size, bilinear
     b = clamp(b + fix, 0.0, 1.0);
     s = dotRadius(b, d, uDotModel);
   }
-  float sMax = uSMaxFollowsSpacing != 0 ? uSMax * scale : uSMax;
-  if (uWarm != 0 && texel(uValid, p).r > 0.5) {
-    ivec2 q = sourcePixel(uFlow, p, size);
-    if (texel(uPrevStyle, q).r > 0.5) sMax -= uStyleHysteresis;
-  }
-  bool hatch = sStyle > sMax;
-  if (!scaled) imageStore(uStyle, p, vec4(hatch ? 1.0 : 0.0));
+  float sMax = (uSMaxFollowsSpacing != 0 ? uSMax * scale : uSMax) - sMaxDrop;
+  hatch = sStyle > sMax;
   float ink;
   if (hatch) {
     if (uHatchAlong != 0) {
@@ -124,6 +105,99 @@ void main() {
       float a1 = discCoverage(c + sn, s, delta), a2 = discCoverage(c + st, s, delta),
             a3 = discCoverage(c + sn + st, s, delta);
       ink = s <= 0.5 * d ? min(ink + a1 + a2 + a3, 1.0) : 1.0 - (1.0 - ink) * (1.0 - a1) * (1.0 - a2) * (1.0 - a3);
+    }
+  }
+  return ink;
+}
+
+// The point `off` from an input pixel's centre as that pixel places it, from its grid
+// texel's phases x = (x0, x1), its tangent t and its window scale: (u0, u1) in pixels
+// (primitiveInk), with the tangent turned to tRef (the tensor leaves a tangent's sign
+// open, and the phases count along it).
+vec2 phasesFrom(vec2 x, vec2 t, float scale, vec2 off, vec2 tRef) {
+  if (dot(t, tRef) < 0.0) {
+    t = -t;
+    x = -x;
+  }
+  return vec2(wrapHalf(x.x, uSpacing) * scale + dot(off, vec2(-t.y, t.x)), wrapHalf(x.y, uSpacing) * scale + dot(off, t));
+}
+
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  ivec2 size = imageSize(uOut);
+  ivec2 inSize = textureSize(uGrid, 0);
+  if (p.x >= size.x || p.y >= size.y) return;
+  // Enlarged by 2 or more, an input pixel's steps show (below, they lie within a pixel or
+  // two of the output): see the enlarged branch.
+  bool enlarged = uOutScale >= 2.0;
+  bool scaled = uOutScale != 1.0;
+  vec2 P = (vec2(p) + 0.5) / uOutScale;  // the output pixel's centre, in input pixels
+  ivec2 q = scaled ? clamp(ivec2(floor(P)), ivec2(0), inSize - 1) : p;
+  vec2 off = P - (vec2(q) + 0.5);        // from that input pixel's centre
+  float delta = uDelta / uOutScale;
+  float b = clamp(scaled ? textureLod(uTone, P / vec2(inSize), 0.0).r : texel(uTone, p).r, 0.0, 1.0);
+  if (uDrawLines != 0) {
+    float shade = scaled ? textureLod(uLineShade, P / vec2(inSize), 0.0).r : texel(uLineShade, p).r;
+    b = clamp(b / max(shade, 1e-3), 0.0, 1.0);
+  }
+  float fix = uToneFit != 0 ? textureLod(uToneFix, P / vec2(inSize), 0.0).r : 0.0;  // half size, bilinear
+  float sMaxDrop = 0.0;
+  if (uWarm != 0 && texel(uValid, p).r > 0.5) {
+    ivec2 q = sourcePixel(uFlow, p, size);
+    if (texel(uPrevStyle, q).r > 0.5) sMaxDrop = uStyleHysteresis;
+  }
+  bool hatch;
+  float ink;
+  if (!enlarged) {
+    // At the input's size, or smaller (each output pixel then drawn from the input pixel
+    // it lies in).
+    vec2 t = texel(uField, q).xy;
+    ink = primitiveInk(phasesFrom(texel(uGrid, q).zw, t, windowScale(q), off, t), t, windowScale(q), b, fix, sMaxDrop,
+                       delta, hatch);
+    if (!scaled) imageStore(uStyle, p, vec4(hatch ? 1.0 : 0.0));
+  } else {
+    // An input pixel covers uOutScale output pixels a side, and its phases alone would
+    // draw its piece of the lattice with a step at its edges where the next pixel's
+    // phases place the lattice a little elsewhere: ragged dot edges, and at a defect of
+    // the lattice (a dislocation, where the phases jump) a square block of ink uOutScale
+    // pixels wide where the input's own size draws a speck. So each output pixel takes
+    // the four input pixels about it. Where their phases place the lattice alike (within
+    // a quarter of the spacing, well short of the half where a phase wraps), their places
+    // are interpolated bilinearly, so edges run smooth and a slip of the lattice is a
+    // smooth shift. Where they do not, at a dislocation, each one's primitives are drawn
+    // and their ink is interpolated, then sharpened back towards a printed edge: the
+    // shapes change across the defect over one input pixel, merging there, instead of
+    // being cut at its edge.
+    vec2 f = P - 0.5;
+    ivec2 q0 = ivec2(floor(f));
+    vec2 w = f - vec2(q0);
+    int iq = (w.x >= 0.5 ? 1 : 0) + (w.y >= 0.5 ? 2 : 0);  // q, the pixel P lies in
+    vec2 t = texel(uField, q).xy;
+    vec2 uk[4];
+    float wk[4], sk[4];
+    for (int k = 0; k < 4; ++k) {
+      ivec2 qk = clamp(q0 + ivec2(k & 1, k >> 1), ivec2(0), inSize - 1);
+      sk[k] = windowScale(qk);
+      wk[k] = ((k & 1) != 0 ? w.x : 1.0 - w.x) * ((k >> 1) != 0 ? w.y : 1.0 - w.y);
+      uk[k] = phasesFrom(texel(uGrid, qk).zw, texel(uField, qk).xy, sk[k], P - (vec2(qk) + 0.5), t);
+    }
+    vec2 u = uk[iq];
+    vec2 du = vec2(0.0);
+    bool split = false;
+    for (int k = 0; k < 4; ++k) {
+      float dd = uSpacing * sk[k];
+      vec2 e = vec2(wrapHalf(uk[k].x - u.x, dd), wrapHalf(uk[k].y - u.y, dd));
+      if (max(abs(e.x), abs(e.y)) > 0.25 * dd) split = true;
+      du += wk[k] * e;
+    }
+    if (!split) {
+      ink = primitiveInk(u + du, t, sk[iq], b, fix, sMaxDrop, delta, hatch);
+    } else {
+      float blended = 0.0;
+      for (int k = 0; k < 4; ++k) blended += wk[k] * primitiveInk(uk[k], t, sk[k], b, fix, sMaxDrop, delta, hatch);
+      // Three times the slope: an edge the blend spreads over one input pixel is printed
+      // over a third of it, and a shape of less than a sixth of the weight fades out.
+      ink = clamp((blended - 0.5) * 3.0 + 0.5, 0.0, 1.0);
     }
   }
   float v = 1.0 - ink;

@@ -538,3 +538,39 @@ TEST(GpuPipeline, StylizersOutliveEachOther) {
   p.run(img).convertTo(out, CV_8U, 255.0);
   EXPECT_EQ(out.size(), img.size());
 }
+
+// A frame drawn at k times its size (the working size's render, --width): each output
+// pixel's primitives come from the input pixels about it, so the ink has no steps at the
+// input pixels' edges. Drawn from the containing pixel's phases alone, every dot edge
+// stepped there (the next pixel places the lattice a little elsewhere) and a defect of
+// the lattice came out as a square block k pixels wide. Measured as the mean ink change
+// between output neighbours that straddle an input pixel's edge, over the same mean
+// between neighbours inside one input pixel: 1 where edges fall anywhere.
+TEST(GpuPipeline, ScaledRenderHasNoStepsAtTheInputPixels) {
+  const cv::Mat img = halfChelsea();
+  Pipeline p(PipelineParams{});
+  p.run(img);
+  constexpr int k = 6;
+  const cv::Mat out = p.renderAt(img.cols * k, img.rows * k);
+  double across[2] = {0, 0}, within[2] = {0, 0};
+  for (int y = 0; y + 1 < out.rows; ++y) {
+    for (int x = 0; x + 1 < out.cols; ++x) {
+      const float v = out.at<float>(y, x);
+      const double dx = std::abs(out.at<float>(y, x + 1) - v), dy = std::abs(out.at<float>(y + 1, x) - v);
+      ((x + 1) % k == 0 ? across : within)[0] += dx;
+      ((x + 1) % k == 0 ? across : within)[1] += 1;
+      ((y + 1) % k == 0 ? across : within)[0] += dy;
+      ((y + 1) % k == 0 ? across : within)[1] += 1;
+    }
+  }
+  const double ratio = (across[0] / across[1]) / (within[0] / within[1]);
+  std::printf("ink change across input pixels' edges / within them: %.3f\n", ratio);
+  EXPECT_LT(ratio, 1.15);
+  // Still the frame's drawing: its tone, blurred where the dots merge, is the frame's.
+  cv::Mat small, a, b;
+  cv::resize(out, small, img.size(), 0, 0, cv::INTER_AREA);
+  const cv::Mat own = p.renderAt(img.cols, img.rows);
+  cv::GaussianBlur(small, a, cv::Size(), 6, 6);
+  cv::GaussianBlur(own, b, cv::Size(), 6, 6);
+  EXPECT_LT(cv::norm(a, b, cv::NORM_L2) / std::sqrt(static_cast<double>(a.total())), 0.02);
+}
