@@ -253,6 +253,9 @@ inline int spacingForPicture(int width, int height) {
 // resolution's (docs/benchmarks.md). workSpacing 0, a spacing at or below it, or the mosaic
 // style (which has no scaled render): the picture's own pixels.
 inline constexpr int kDefaultWorkSpacing = 6;  // the paper's d (§7.2)
+// A working spacing the jobs take: 0, or a spacing the pipeline draws at
+// (paramRange("spacing")). Empty when it is; otherwise what it should be, for the error.
+std::string workSpacingProblem(int workSpacing);
 struct WorkingSize {
   int width = 0, height = 0;  // the pixels the pipeline runs at
   double scale = 1.0;         // working pixels per input pixel, at most 1

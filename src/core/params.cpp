@@ -103,6 +103,13 @@ std::vector<ParamError> validate(const PipelineParams& p) {
   return errors;
 }
 
+std::string workSpacingProblem(int workSpacing) {
+  const ParamRange& r = paramRange("spacing");
+  if (workSpacing == 0 || (workSpacing >= r.lo && workSpacing <= r.hi)) return {};
+  return "must be 0 (the picture's own pixels) or a spacing of " + std::to_string(static_cast<int>(r.lo)) + " to " +
+         std::to_string(static_cast<int>(r.hi)) + " px";
+}
+
 WorkingSize workingSize(const PipelineParams& p, int width, int height, int workSpacing) {
   WorkingSize w{width, height, 1.0};
   if (workSpacing <= 0 || p.spacing <= workSpacing || p.style == Style::Mosaic || width <= 0 || height <= 0) return w;

@@ -71,7 +71,7 @@ std::vector<ParamError> validate(const VideoJobOptions& opt) {
   if (opt.segmentHeadFrames < 0 || opt.segmentTailFrames < 0)
     errors.push_back({opt.segmentHeadFrames < 0 ? "segmentHeadFrames" : "segmentTailFrames", "a count of frames"});
   if (opt.maxPixels == 0) errors.push_back({"maxPixels", "no frame could be read"});
-  if (opt.workSpacing < 0) errors.push_back({"workSpacing", "0 (the frames' own pixels) or a spacing in px"});
+  if (const std::string why = workSpacingProblem(opt.workSpacing); !why.empty()) errors.push_back({"workSpacing", why});
   return errors;
 }
 

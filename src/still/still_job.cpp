@@ -76,7 +76,7 @@ StillJobResult convertAtSize(const StillJobOptions& o, const PipelineParams& par
 StillJobResult convertStill(const StillJobOptions& o, const PipelineParams& params, const cv::Mat& bgr,
                             const gpu::GpuContext& context, std::optional<HeapRoom>* batchRoom,
                             const StillJobCallbacks& cb) {
-  if (o.workSpacing < 0) throw StillJobError("workSpacing", "must be 0 (the still's own pixels) or a spacing in px", true);
+  if (const std::string why = workSpacingProblem(o.workSpacing); !why.empty()) throw StillJobError("workSpacing", why, true);
   if (bgr.empty() || bgr.type() != CV_8UC3) throw StillJobError("input", "expected an 8-bit, 3-channel picture", true);
   // Tiles asked for draw every pixel; SVG and PDF are drawn at the still's own pixels
   // (their scene and page are sized from them).

@@ -35,6 +35,8 @@ expect 1 "^hedcut: error: $OUT/text.jpg: not an image" "$OUT/text.jpg" -o "$OUT/
 expect 1 "^hedcut: error: $OUT/truncated.png: cannot decode" "$OUT/truncated.png" -o "$OUT/out.png"
 expect 1 "^hedcut: error: $OUT/huge.png: 65536x65536 exceeds the limit" "$OUT/huge.png" -o "$OUT/out.png"
 expect 1 "^hedcut: error: $CLIPS/chelsea.png: 451x300 exceeds the limit of 1000 pixels \(--max-pixels\)$" "$CLIPS/chelsea.png" -o "$OUT/out.png" --max-pixels 1000
+expect 2 "^hedcut: error: --work-spacing: must be 0 \(the picture's own pixels\) or a spacing of 2 to 64 px$" "$CLIPS/chelsea.png" -o "$OUT/out.png" --work-spacing 1
+expect 1 "^hedcut: error: $CLIPS/city.mp4: must be 0 .* 2 to 64 px \(--work-spacing\)$" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --work-spacing 1
 expect 2 "^hedcut: error: $OUT/out.png: a folder of inputs needs an output folder" "$OUT" -o "$OUT/out.png"
 expect 1 "^hedcut: error: $OUT/missing.mp4: no such file" "$OUT/missing.mp4" -o "$OUT/out.mp4"
 expect 2 "^hedcut: error: $OUT/out.png: a video input needs a video output" "$CLIPS/city.mp4" -o "$OUT/out.png"

@@ -189,4 +189,7 @@ TEST(WorkingSize, ScalesLargeSpacingsToTheWorkingOne) {
   EXPECT_FALSE(same.reduced());
   EXPECT_EQ(same.width, 600);
   EXPECT_EQ(workingParams(paper, same, 6).spacing, 6);
+  // A working spacing is 0 or one the pipeline draws at.
+  for (int ok : {0, 2, 6, 64}) EXPECT_EQ(workSpacingProblem(ok), "") << ok;
+  for (int bad : {-1, 1, 65}) EXPECT_NE(workSpacingProblem(bad), "") << bad;
 }
