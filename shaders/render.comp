@@ -152,8 +152,8 @@ void main() {
     // At the input's size, or smaller (each output pixel then drawn from the input pixel
     // it lies in).
     vec2 t = texel(uField, q).xy;
-    ink = primitiveInk(phasesFrom(texel(uGrid, q).zw, t, windowScale(q), off, t), t, windowScale(q), b, fix, sMaxDrop,
-                       delta, hatch);
+    float scale = windowScale(q);
+    ink = primitiveInk(phasesFrom(texel(uGrid, q).zw, t, scale, off, t), t, scale, b, fix, sMaxDrop, delta, hatch);
     if (!scaled) imageStore(uStyle, p, vec4(hatch ? 1.0 : 0.0));
   } else {
     // An input pixel covers uOutScale output pixels a side, and its phases alone would

@@ -114,7 +114,7 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
                      "size, not enlarged; the same look in a fraction of the time and memory (a 4000 x 3000 photo, d = 30, "
                      "runs at 800 x 600). Pixel settings of the analysis, such as --tone-sigma, then count working pixels. "
                      "0: every pixel of the input")
-          ->check(CLI::Range(0, 64))->capture_default_str();
+          ->check(CLI::Range(0, static_cast<int>(paramRange("spacing").hi)))->capture_default_str();
       })),
       inGroup(kInputOutput, plainRow<O>("maxPixels", kAll, [](auto& o) -> auto& { return o.maxPixels; }, [](CLI::App& app, auto& v) {
         return app.add_option("--max-pixels", v, "refuse a still, or a video's frames, with more pixels than this (checked "
