@@ -53,8 +53,8 @@ int main(int argc, char** argv) {
   dots.sMax = 100.0f;
   hatching.sMax = 0.0f;
   const Variant variants[] = {{"defaults", {}}, {"--no-lines", noLines}, {"dots only", dots}, {"hatching only", hatching}};
-  std::printf("| still, options | raster | SVG | SVG unfitted | SVG file | PDF file | shapes: dots, runs, outlines | extract, fit ms |\n");
-  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- |\n");
+  std::printf("| still, options | raster | SVG | gap | SVG unfitted | SVG file | PDF file | shapes: dots, runs, outlines | extract, fit ms |\n");
+  std::printf("| --- | --- | --- | --- | --- | --- | --- | --- | --- |\n");
   std::vector<std::string> stills{std::string(HEDCUT_CLIPS_DIR) + "/chelsea.png", std::string(HEDCUT_CLIPS_DIR) + "/coffee.png"};
   for (int i = 2; i < argc; ++i) stills.push_back(argv[i]);
   for (const std::string& path : stills) {
@@ -89,8 +89,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "rsvg-convert failed\n");
         return 1;
       }
-      std::printf("| %s, %s | %.1f dB | %.1f dB | %.1f dB | %zu KB | %zu KB | %zu, %zu, %zu | %.0f, %.0f |\n", still, v.name,
-                  tone(raster), tone(a), tone(b), svg.size() / 1000, pdf.size() / 1000, scene.dots.size(),
+      const double ta = tone(raster), tb = tone(a);
+      std::printf("| %s, %s | %.1f dB | %.1f dB | %.2f dB | %.1f dB | %zu KB | %zu KB | %zu, %zu, %zu | %.0f, %.0f |\n", still, v.name,
+                  ta, tb, ta - tb, tone(b), svg.size() / 1000, pdf.size() / 1000, scene.dots.size(),
                   scene.hatching.size(), scene.lineLoops.size(), extractMs, fitMs);
     }
   }

@@ -231,6 +231,15 @@ py::dict shapesOf(const vector::Scene& s) {
   d["dot_stroke_widths"] = widthsOf(s.dotStrokes);
   d["hatching"] = strokesOf(s.hatching);
   d["hatching_widths"] = widthsOf(s.hatching);
+  // Each run's width at each of its points (its strip widens and narrows along it).
+  py::list pointWidths;
+  for (const auto& l : s.hatching) {
+    const std::vector<float> wv = l.widths.empty() ? std::vector<float>(l.points.size(), l.width) : l.widths;
+    py::array_t<float> a(static_cast<py::ssize_t>(wv.size()));
+    std::memcpy(a.mutable_data(), wv.data(), wv.size() * sizeof(float));
+    pointWidths.append(a);
+  }
+  d["hatching_point_widths"] = pointWidths;
   py::list loops;
   for (const auto& l : s.lineLoops) loops.append(pointsOf(l));
   d["line_outlines"] = loops;

@@ -63,8 +63,23 @@ void drawScene(cairo_t* cr, const Scene& scene, Rgb ink, const Layers& layers = 
     strokeAll(cr, scene.dotStrokes);
   }
   if (layers.hatching) {
+    // Runs whose width varies along them filled, each alone (a run crossing another the
+    // other way round would cancel it under the non-zero rule); a pen's strokes stroked.
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
-    strokeAll(cr, scene.hatching);
+    for (const Polyline& pl : scene.hatching) {
+      if (pl.widths.empty()) {
+        cairo_set_line_width(cr, pl.width);
+        polyline(cr, pl);
+        cairo_stroke(cr);
+        continue;
+      }
+      const std::vector<cv::Point2f> o = outlineOf(pl);
+      if (o.empty()) continue;
+      cairo_move_to(cr, o[0].x, o[0].y);
+      for (size_t i = 1; i < o.size(); ++i) cairo_line_to(cr, o[i].x, o[i].y);
+      cairo_close_path(cr);
+      cairo_fill(cr);
+    }
   }
   if (layers.lines) {
     cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);

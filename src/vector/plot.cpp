@@ -321,7 +321,37 @@ void applyPen(Scene& scene, DotStyle style, float w) {
 // the run's width and no gap is wider than nothing (they overlap where h / w is not
 // whole). A run narrower than the pen is one stroke of it; a single point stays one
 // touch of the pen.
-std::vector<Polyline> penStrokes(const std::vector<Polyline>& runs, float w) {
+std::vector<Polyline> penStrokes(const std::vector<Polyline>& given, float w) {
+  // A run whose width varies along it (Polyline::widths) is cut where the count of pen
+  // strokes its width needs changes, each stretch of the mean width of its points.
+  std::vector<Polyline> runs;
+  for (const Polyline& run : given) {
+    const size_t m = run.points.size();
+    if (run.widths.size() != m || m < 2) {
+      runs.push_back({run.points, run.width});
+      continue;
+    }
+    auto count = [&](float width) { return std::max(1, static_cast<int>(std::ceil(width / w - 1e-3f))); };
+    // A stretch keeps its count while its width stays within a tenth of the pen past the
+    // count's bounds, so that a width hovering at a bound does not cut it at every point.
+    auto keeps = [&](float width, int n) {
+      return width <= (static_cast<float>(n) + 0.1f) * w && (n == 1 || width > (static_cast<float>(n) - 1.1f) * w);
+    };
+    size_t from = 0;
+    while (from + 1 < m) {
+      const int n = count(run.widths[from]);
+      size_t to = from + 1;  // the stretch [from, to], its last point shared with the next
+      while (to + 1 < m && keeps(run.widths[to], n)) ++to;
+      Polyline part{{run.points.begin() + static_cast<std::ptrdiff_t>(from), run.points.begin() + static_cast<std::ptrdiff_t>(to) + 1}, 0.0f};
+      float sum = 0.0f;
+      for (size_t i = from; i <= to; ++i) sum += run.widths[i];
+      // Its mean width, kept within the count's bounds (the count is the stretch's).
+      part.width = std::clamp(sum / static_cast<float>(to - from + 1), (static_cast<float>(n) - 0.999f) * w,
+                              static_cast<float>(n) * w);
+      runs.push_back(std::move(part));
+      from = to;
+    }
+  }
   std::vector<Polyline> strokes;
   for (const Polyline& run : runs) {
     if (run.points.size() == 1) {
@@ -374,7 +404,10 @@ double penUpTravel(const Scene& scene) {
 
 std::vector<TravelReport> orderForPlotter(Scene& scene) {
   std::vector<TravelReport> out;
-  auto flipPolyline = [](Polyline& p) { std::reverse(p.points.begin(), p.points.end()); };
+  auto flipPolyline = [](Polyline& p) {
+    std::reverse(p.points.begin(), p.points.end());
+    std::reverse(p.widths.begin(), p.widths.end());
+  };
   {
     TravelReport r{"hatching", scene.hatching.size()};
     const auto tour = plan(endsOf(scene.hatching), r.before, r.after);
@@ -422,8 +455,8 @@ double strokeLength(const std::vector<cv::Point2f>& p, bool closed) {
 bool isClosed(const std::vector<cv::Point2f>& p) { return p.size() > 2 && dist(p.front(), p.back()) < 1e-3f; }
 
 // Rotates closed `p` (its last point repeating its first when `repeated`) to begin at its
-// point nearest `from`.
-void startNearest(std::vector<cv::Point2f>& p, cv::Point2f from, bool repeated) {
+// point nearest `from`, and `widths` (one a point, or none) with it.
+void startNearest(std::vector<cv::Point2f>& p, cv::Point2f from, bool repeated, std::vector<float>* widths = nullptr) {
   const size_t n = repeated ? p.size() - 1 : p.size();
   if (n < 2) return;
   size_t best = 0;
@@ -431,9 +464,13 @@ void startNearest(std::vector<cv::Point2f>& p, cv::Point2f from, bool repeated) 
   for (size_t i = 1; i < n; ++i)
     if (const float d = dist(p[i], from); d < bestD) bestD = d, best = i;
   if (best == 0) return;
-  if (repeated) p.pop_back();
-  std::rotate(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(best), p.end());
-  if (repeated) p.push_back(p.front());
+  auto turn = [&](auto& v) {
+    if (repeated) v.pop_back();
+    std::rotate(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(best), v.end());
+    if (repeated) v.push_back(v.front());
+  };
+  turn(p);
+  if (widths && widths->size() == p.size()) turn(*widths);
 }
 
 }  // namespace
@@ -443,16 +480,23 @@ size_t mergeStrokes(std::vector<Polyline>& strokes, float tolerance) {
   std::vector<Ends> e = endsOf(strokes);
   const Grid grid(e, std::max(tolerance, 1e-3f));
   std::vector<char> used(strokes.size(), 0);
-  // The nearest stroke not yet used, of `width`, with an end within the tolerance of p:
-  // its index and whether its end (rather than its start) is the near one; -1: none.
-  auto nearest = [&](cv::Point2f p, float width, bool& atEnd) {
+  // The nearest stroke not yet used, of the stroke in hand's width, with an end within the
+  // tolerance of its end: its index and whether its end (rather than its start) is the
+  // near one; -1: none. Runs whose width varies along them (Polyline::widths) join where
+  // their widths at the ends that meet agree within a quarter pixel.
+  auto nearest = [&](const Polyline& cur, bool& atEnd) {
+    const cv::Point2f p = cur.points.back();
+    const bool varying = cur.widths.size() == cur.points.size() && !cur.widths.empty();
     int best = -1;
     float bestD = tolerance;
     for (int r = 0; r <= 1; ++r)
       grid.ring(p, r, [&](int id) {
         if (used[static_cast<size_t>(id)]) return;  // the stroke in hand among them
-        if (std::abs(strokes[static_cast<size_t>(id)].width - width) > 1e-4f) return;
+        const Polyline& other = strokes[static_cast<size_t>(id)];
+        if (varying != (other.widths.size() == other.points.size() && !other.widths.empty())) return;
+        if (!varying && std::abs(other.width - cur.width) > 1e-4f) return;
         for (const bool end : {false, true}) {
+          if (varying && std::abs((end ? other.widths.back() : other.widths.front()) - cur.widths.back()) > 0.25f) continue;
           const float d = dist(p, end ? e[static_cast<size_t>(id)].end : e[static_cast<size_t>(id)].start);
           if (d <= bestD && (best < 0 || d < bestD || id < best)) bestD = d, best = id, atEnd = end;
         }
@@ -469,15 +513,25 @@ size_t mergeStrokes(std::vector<Polyline>& strokes, float tolerance) {
     for (int side = 0; side < 2; ++side) {
       for (;;) {
         bool atEnd = false;
-        const int j = nearest(cur.points.back(), cur.width, atEnd);
+        const int j = nearest(cur, atEnd);
         if (j < 0) break;
         used[static_cast<size_t>(j)] = 1;
-        std::vector<cv::Point2f>& add = strokes[static_cast<size_t>(j)].points;
-        if (atEnd) std::reverse(add.begin(), add.end());
-        cur.points.insert(cur.points.end(), add.begin(), add.end());
+        Polyline& add = strokes[static_cast<size_t>(j)];
+        if (atEnd) {
+          std::reverse(add.points.begin(), add.points.end());
+          std::reverse(add.widths.begin(), add.widths.end());
+        }
+        cur.points.insert(cur.points.end(), add.points.begin(), add.points.end());
+        cur.widths.insert(cur.widths.end(), add.widths.begin(), add.widths.end());
         ++joins;
       }
       std::reverse(cur.points.begin(), cur.points.end());
+      std::reverse(cur.widths.begin(), cur.widths.end());
+    }
+    if (!cur.widths.empty()) {  // the mean of the joined widths
+      float sum = 0.0f;
+      for (float v : cur.widths) sum += v;
+      cur.width = sum / static_cast<float>(cur.widths.size());
     }
     out.push_back(std::move(cur));
   }
@@ -489,7 +543,7 @@ void reloop(Scene& scene) {
   for (std::vector<Polyline>* group : {&scene.hatching, &scene.dotStrokes, &scene.lineStrokes}) {
     cv::Point2f at(0.0f, 0.0f);  // each group's pen starts at the origin
     for (Polyline& p : *group) {
-      if (isClosed(p.points)) startNearest(p.points, at, true);
+      if (isClosed(p.points)) startNearest(p.points, at, true, &p.widths);
       if (!p.points.empty()) at = p.points.back();
     }
   }
@@ -539,8 +593,18 @@ double capInk(Scene& scene, const cv::Mat& tone, double maxInk, const std::funct
     Scene s = scene;
     for (cv::Vec3f& d : s.dots)
       if (dark({d[0], d[1]})) d[2] *= static_cast<float>(std::sqrt(k));
-    for (Polyline& run : s.hatching)
-      if (!run.points.empty() && dark(run.points[run.points.size() / 2])) run.width *= static_cast<float>(k);
+    for (Polyline& run : s.hatching) {
+      if (run.widths.size() == run.points.size() && !run.widths.empty()) {  // point by point
+        float sum = 0.0f;
+        for (size_t i = 0; i < run.points.size(); ++i) {
+          if (dark(run.points[i])) run.widths[i] *= static_cast<float>(k);
+          sum += run.widths[i];
+        }
+        run.width = sum / static_cast<float>(run.widths.size());
+      } else if (!run.points.empty() && dark(run.points[run.points.size() / 2])) {
+        run.width *= static_cast<float>(k);
+      }
+    }
     draw(s);
     return s;
   };

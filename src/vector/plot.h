@@ -24,7 +24,8 @@ enum class DotStyle {
 void applyPen(Scene& scene, DotStyle style, float penWidth);
 
 // A run of some width as ceil(width / pen) strokes of the pen side by side, covering its
-// width, drawn alternately forwards and backwards (a zigzag).
+// width, drawn alternately forwards and backwards (a zigzag). A run whose width varies
+// along it is first cut where that count changes.
 std::vector<Polyline> penStrokes(const std::vector<Polyline>& runs, float penWidth);
 
 // Pen-up travel, px: from the page's origin to each group's first shape and between the
@@ -45,8 +46,10 @@ std::vector<TravelReport> orderForPlotter(Scene& scene);
 
 // Joins strokes whose ends meet within `tolerance` px into one, as vpype's linemerge does:
 // a stroke's end to another's start, or to its end with that one reversed, for strokes of
-// one width only (a pen's), both ways from each stroke, until no two ends meet. Returns
-// the joins made. Deterministic.
+// one width only (a pen's), both ways from each stroke, until no two ends meet. Runs whose
+// width varies along them (Polyline::widths) join one another where their widths at the
+// meeting ends agree within 0.25 px, their widths joined with them. Returns the joins
+// made. Deterministic.
 size_t mergeStrokes(std::vector<Polyline>& strokes, float tolerance);
 
 // Starts every closed stroke (its ends within 1e-3 px) and every feature-line loop at its
@@ -79,7 +82,7 @@ InkShare inkShare(const Scene& scene, const cv::Mat& tone, float darkBelow = 0.2
 
 // Trims the scene, drawn by `draw` (which turns a scene of filled shapes into what the pen
 // draws, as applyPen does), until its dark areas' ink is at most `maxInk`: the dots whose
-// centre and the hatching runs whose middle lie in the dark areas shrink by one factor,
+// centre and the hatching runs' points that lie in the dark areas shrink by one factor,
 // found by bisection (their area for dots, their width for runs). Returns the factor (1:
 // nothing trimmed). The scene is left as drawn.
 double capInk(Scene& scene, const cv::Mat& tone, double maxInk, const std::function<void(Scene&)>& draw,

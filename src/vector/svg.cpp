@@ -138,6 +138,54 @@ float bilinear(const cv::Mat& m, cv::Point2f p) {
          fy * ((1 - fx) * m.at<float>(y1, x0) + fx * m.at<float>(y1, x1));
 }
 
+// Drops the points of a run that a straight segment between their neighbours, its width
+// interpolated along it, reproduces within `tol` px in place and in width: the trace has
+// a point at every pixel edge it crosses, where a stroke needs few.
+void simplifyRun(Polyline& run, float tol) {
+  const size_t n = run.points.size();
+  if (n < 3 || run.widths.size() != n) return;
+  constexpr size_t kSpan = 64;  // the longest segment tried, in points
+  auto fits = [&](size_t a, size_t b) {
+    const cv::Point2f pa = run.points[a], ab = run.points[b] - pa;
+    const float len2 = ab.dot(ab);
+    for (size_t k = a + 1; k < b; ++k) {
+      const cv::Point2f v = run.points[k] - pa;
+      const float t = len2 > 1e-12f ? std::clamp(v.dot(ab) / len2, 0.0f, 1.0f) : 0.0f;
+      const cv::Point2f off = v - t * ab;
+      if (off.dot(off) > tol * tol) return false;
+      const float wk = run.widths[a] + t * (run.widths[b] - run.widths[a]);
+      if (std::abs(wk - run.widths[k]) > tol) return false;
+    }
+    return true;
+  };
+  std::vector<cv::Point2f> points{run.points[0]};
+  std::vector<float> widths{run.widths[0]};
+  for (size_t a = 0; a + 1 < n;) {
+    size_t b = a + 1;
+    while (b + 1 < n && b + 1 - a <= kSpan && fits(a, b + 1)) ++b;
+    points.push_back(run.points[b]);
+    widths.push_back(run.widths[b]);
+    a = b;
+  }
+  run.points = std::move(points);
+  run.widths = std::move(widths);
+}
+
+// The outlines of a line map at half ink, the map padded with paper so that lines at the
+// border close too; each closed one smoothed.
+std::vector<std::vector<cv::Point2f>> lineOutlines(const cv::Mat& lineMap) {
+  cv::Mat padded;
+  cv::copyMakeBorder(lineMap, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(1.0f));
+  std::vector<std::vector<cv::Point2f>> out;
+  for (auto& loop : isolines(padded, 0.5f)) {
+    for (auto& p : loop) p -= cv::Point2f(1.0f, 1.0f);
+    if (loop.size() < 3) continue;
+    if (isClosedPolyline(loop)) smoothPolyline(loop);
+    out.push_back(std::move(loop));
+  }
+  return out;
+}
+
 // The largest circle the tone fit draws, in spacings: past it a dot would cover its
 // neighbours' cells.
 constexpr float kMaxDotRadius = 0.75f;
@@ -181,9 +229,15 @@ void addHoleDots(Scene& scene, const cv::Mat& shortfall, float d, float least) {
 // dark, merged dots and lattice defects the raster's per-pixel test inks what separate
 // circles leave as paper, and where dots meet hatching the two overlap. So the scene is
 // drawn (cairo, as librsvg would), both it and the raster blurred at d/2, and each
-// circle's area and each run's ink scaled by the ratio of the raster's local ink to the
-// scene's there; several rounds, since overlapping shapes share their gain. The shapes
-// never move here (extractScene placed each dot at its cell's ink).
+// circle's area and each run's ink at each of its points scaled by the ratio of the
+// raster's local ink to the scene's there; several rounds, since overlapping shapes share
+// their gain. The shapes never move here (extractScene placed each dot at its cell's ink).
+//
+// The feature lines take part too. The raster draws a line as its map's grey (the minimum
+// of it and the primitives); an outline at half ink has the map's shape but not its ink:
+// a faint line's map never reaches one half, and a soft edge or ink already under a line
+// makes one outline too wide, another too narrow. So each round the map (`lineMap`, empty:
+// no lines) is shifted by the ratio and its outlines traced again.
 //
 // Where the lattice breaks (no intersection for a dot, no zero set for a run: a defect in
 // a dark patch) no shape is within reach of the raster's ink, and the rounds cannot close
@@ -191,7 +245,9 @@ void addHoleDots(Scene& scene, const cv::Mat& shortfall, float d, float least) {
 // still lacks kHoleInk or more of the raster's ink (local maxima of the shortfall, at
 // least d apart), sized to the ink missing over a cell, and the rounds go on over every
 // shape (docs/vector.md).
-void fitTone(Scene& scene, const cv::Mat& render, float d, bool along) {
+void fitTone(Scene& scene, const cv::Mat& render, const cv::Mat& lineMap, float d, bool along) {
+  cv::Mat lineShift;  // what the line map is shifted by before its outlines are traced
+  if (!lineMap.empty()) lineShift = cv::Mat::zeros(lineMap.size(), CV_32F);
   const double sigma = 0.5 * d;
   cv::Mat targetInk = 1.0 - render, target;
   cv::GaussianBlur(targetInk, target, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
@@ -208,6 +264,18 @@ void fitTone(Scene& scene, const cv::Mat& render, float d, bool along) {
     cv::GaussianBlur(inkNow, now, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
     if (round == 2 || round == 4) addHoleDots(scene, target - now, d, kHoleInk);
     cv::Mat ratio = (target + kFloor) / (now + kFloor);
+    if (!lineMap.empty() && round + 1 < kRounds) {
+      // The lines' outlines follow the ratio too: the map lowered where the scene lacks
+      // ink (a wider outline), raised where it has too much, by the ratio's distance
+      // from one a round, within [-0.3, 0.15] in all (a line is thinned by less than
+      // it is widened, so that a faint one is not lost), and traced again.
+      cv::Mat r = cv::min(cv::max(ratio, 0.5f), 2.0f);
+      lineShift -= r - 1.0f;
+      lineShift = cv::min(cv::max(lineShift, -0.3f), 0.15f);
+      cv::Mat shifted = cv::min(cv::max(lineMap + lineShift, 0.0f), 1.0f);
+      lineMap.copyTo(shifted, lineMap >= 0.999f);  // paper stays paper
+      scene.lineLoops = lineOutlines(shifted);
+    }
     auto ratioAt = [&](cv::Point2f p) { return std::clamp(bilinear(ratio, p), 0.5f, 2.0f); };
     // A circle's gain is the ratio over its footprint (its centre and eight points on its
     // rim), not at its centre alone: a dot beside a tone edge or a line, which the raster
@@ -218,24 +286,67 @@ void fitTone(Scene& scene, const cv::Mat& render, float d, bool along) {
       for (const cv::Point2f& u : rim) f += ratioAt(centre + c[2] * u) / static_cast<float>(rim.size());
       c[2] = std::min(c[2] * std::sqrt(0.5f * f), kMaxDotRadius * d);
     }
+    // Each point of a run takes the ratio where it lies, so that the run's strip widens
+    // and narrows with the raster's along it.
     for (Polyline& pl : scene.hatching) {
-      float f = 0.0f;
-      for (const cv::Point2f& p : pl.points) f += ratioAt(p);
-      f /= static_cast<float>(pl.points.size());
-      // A run's family and the crossing one ink 1 - (1 - h/d)^2 together; scale that.
-      // Along the flow, one family inks h/d.
-      if (along) {
-        pl.width = d * std::clamp(pl.width / d * f, 0.0f, 0.99f);
-        continue;
+      float sum = 0.0f;
+      for (size_t i = 0; i < pl.points.size(); ++i) {
+        const float f = ratioAt(pl.points[i]);
+        float& wi = pl.widths[i];
+        // A run's family and the crossing one ink 1 - (1 - h/d)^2 together; scale that.
+        // Along the flow, one family inks h/d.
+        if (along) {
+          wi = d * std::clamp(wi / d * f, 0.0f, 0.99f);
+        } else {
+          const float a = 1.0f - wi / d;
+          const float ink = std::clamp((1.0f - a * a) * f, 0.0f, 0.99f);
+          wi = d * (1.0f - std::sqrt(1.0f - ink));
+        }
+        sum += wi;
       }
-      const float a = 1.0f - pl.width / d;
-      const float ink = std::clamp((1.0f - a * a) * f, 0.0f, 0.99f);
-      pl.width = d * (1.0f - std::sqrt(1.0f - ink));
+      pl.width = sum / static_cast<float>(pl.points.size());
     }
   }
 }
 
 }  // namespace
+
+std::vector<cv::Point2f> outlineOf(const Polyline& run) {
+  const size_t n = run.points.size();
+  std::vector<cv::Point2f> left, right;
+  if (n < 2) return left;
+  const bool closed = isClosedPolyline(run.points);
+  auto unit = [](cv::Point2f v) {
+    const float len = std::sqrt(v.dot(v));
+    return len > 1e-6f ? v * (1.0f / len) : cv::Point2f(0.0f, 0.0f);
+  };
+  auto normalOf = [&](size_t a, size_t b) {  // of the segment a -> b, to its left
+    const cv::Point2f t = unit(run.points[b] - run.points[a]);
+    return cv::Point2f(-t.y, t.x);
+  };
+  left.reserve(n);
+  right.reserve(n);
+  for (size_t i = 0; i < n; ++i) {
+    // The segments either side; a closed run's ends join round the seam.
+    cv::Point2f before, after;
+    if (i > 0) before = normalOf(i - 1, i);
+    else if (closed) before = normalOf(n - 2, 0);
+    if (i + 1 < n) after = normalOf(i, i + 1);
+    else if (closed) after = normalOf(0, 1);
+    if (before.dot(before) == 0.0f) before = after;
+    if (after.dot(after) == 0.0f) after = before;
+    cv::Point2f m = unit(before + after);
+    if (m.dot(m) == 0.0f) m = after;  // a turn back on itself
+    // Along the bisector, each side stays half the width from both segments (up to twice
+    // the half width at a sharp bend, where a miter would reach far out).
+    const float c = std::max(0.5f, m.dot(after));
+    const float half = 0.5f * (run.widths.size() == n ? run.widths[i] : run.width) / c;
+    left.push_back(run.points[i] + half * m);
+    right.push_back(run.points[i] - half * m);
+  }
+  left.insert(left.end(), right.rbegin(), right.rend());
+  return left;
+}
 
 bool isClosedPolyline(const std::vector<cv::Point2f>& p) { return p.size() > 3 && cv::norm(p.front() - p.back()) < 1e-3; }
 
@@ -453,56 +564,44 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
       }
       return hi - lo < 0.5f * d;
     });
-    // Runs of nearly one width: a new run where the width moves 0.25 px off the run's, or
-    // past two spacings, so that the tone fit sizes each stretch of a grid line for the
-    // tone there (a pen's strokes are joined again: mergeStrokes).
+    // Each grid line a run with a width at each point (the fit sizes each point for the
+    // tone there), cut where it reaches paper: the stretches wider than kPaper, each taking
+    // one point past either end so that its strip tapers to them.
+    constexpr float kPaper = 0.05f;
     for (const auto& pl : polylines) {
-      Polyline run;
       auto widthAt = [&](cv::Point2f p) {
         const int x = std::clamp(static_cast<int>(p.x), 0, w - 1), y = std::clamp(static_cast<int>(p.y), 0, h - 1);
         const float bp = bilinear(b, p), dp = d * scale.at<float>(y, x);
         return along ? dp * (1.0f - std::clamp(bp, 0.0f, 1.0f)) : core::hatchWidth(bp, dp);
       };
-      // A run is stroked at the mean of its points' widths.
-      float first = 0.0f, sum = 0.0f, runLength = 0.0f;
-      auto flush = [&]() {
-        run.width = sum / static_cast<float>(run.points.size());
-        if (run.points.size() >= 2 && run.width > 0.05f) scene.hatching.push_back(run);
-      };
-      for (const cv::Point2f& p : pl) {
-        const float wp = widthAt(p);
-        if (!run.points.empty() && (std::abs(wp - first) > 0.25f || runLength >= 2.0f * d)) {
-          run.points.push_back(p);
-          sum += wp;
-          flush();
-          run = Polyline{{}, 0.0f};
+      const size_t n = pl.size();
+      std::vector<float> wv(n);
+      for (size_t i = 0; i < n; ++i) wv[i] = widthAt(pl[i]);
+      for (size_t i = 0; i < n;) {
+        if (wv[i] <= kPaper) {
+          ++i;
+          continue;
         }
-        if (run.points.empty()) {
-          first = wp;
-          sum = 0.0f;
-          runLength = 0.0f;
-        }
-        if (!run.points.empty()) runLength += static_cast<float>(cv::norm(p - run.points.back()));
-        run.points.push_back(p);
-        sum += wp;
+        size_t j = i;
+        while (j < n && wv[j] > kPaper) ++j;
+        const size_t from = i > 0 ? i - 1 : 0, to = std::min(j + 1, n);  // [from, to)
+        Polyline run;
+        run.points.assign(pl.begin() + static_cast<std::ptrdiff_t>(from), pl.begin() + static_cast<std::ptrdiff_t>(to));
+        run.widths.assign(wv.begin() + static_cast<std::ptrdiff_t>(from), wv.begin() + static_cast<std::ptrdiff_t>(to));
+        float sum = 0.0f;
+        for (float v : run.widths) sum += v;
+        run.width = sum / static_cast<float>(run.widths.size());
+        if (run.points.size() >= 2 && run.width > kPaper) scene.hatching.push_back(std::move(run));
+        i = j;
       }
-      if (!run.points.empty()) flush();
     }
   }
 
   // Feature lines: closed outlines of the line map at half ink, the map padded with paper
   // so that lines at the border close too.
-  if (lines) {
-    cv::Mat padded;
-    cv::copyMakeBorder(in.lines, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(1.0f));
-    for (auto& loop : isolines(padded, 0.5f)) {
-      for (auto& p : loop) p -= cv::Point2f(1.0f, 1.0f);
-      if (loop.size() < 3) continue;
-      if (isClosedPolyline(loop)) smoothPolyline(loop);
-      scene.lineLoops.push_back(std::move(loop));
-    }
-  }
-  if (!in.render.empty()) fitTone(scene, in.render, d, along);
+  if (lines) scene.lineLoops = lineOutlines(in.lines);
+  if (!in.render.empty()) fitTone(scene, in.render, lines ? in.lines : cv::Mat(), d, along);
+  for (Polyline& run : scene.hatching) simplifyRun(run, 0.05f);
   return scene;
 }
 
@@ -595,9 +694,19 @@ std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& 
     out += "</g>\n";
   }
   if (layers.hatching) {
-    out += layer("hatching", "2-hatching", "fill=\"none\" stroke=\"" + ink + "\" stroke-linecap=\"butt\" stroke-linejoin=\"round\"");
+    // Runs whose width varies along them as filled outlines (the layer's fill); a pen's
+    // strokes, of one width, as stroked polylines.
+    out += layer("hatching", "2-hatching", "fill=\"" + ink + "\" stroke-linecap=\"butt\" stroke-linejoin=\"round\"");
     for (const Polyline& pl : scene.hatching) {
-      out += "<polyline stroke-width=\"" + num(pl.width) + "\" points=\"";
+      if (!pl.widths.empty()) {
+        const std::vector<cv::Point2f> o = outlineOf(pl);
+        if (o.empty()) continue;
+        out += "<path d=\"M";
+        points(o);
+        out += "Z\"/>\n";
+        continue;
+      }
+      out += "<polyline fill=\"none\" stroke=\"" + ink + "\" stroke-width=\"" + num(pl.width) + "\" points=\"";
       points(pl.points);
       out += "\"/>\n";
     }

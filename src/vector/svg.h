@@ -6,8 +6,8 @@
 //    placed at the sub-pixel dot centre its phases give, with the radius its tone gives
 //    (§6.1, Appendix B), where the style is dots;
 //  - hatching: the grid lines (x0 = 0 along the tangent, x1 = 0 along the normal) traced
-//    by marching squares where the style is hatching, as polylines cut into runs of
-//    nearly one width h = d (1 - sqrt b) (§6.2);
+//    by marching squares where the style is hatching, each a run whose width follows
+//    h = d (1 - sqrt b) point by point (§6.2), drawn as its filled outline;
 //  - feature lines: the outlines of the line map at half its ink, traced by marching
 //    squares (sub-pixel, so not a staircase), filled even-odd, on top (§3).
 // Each kind in its own Inkscape layer (<g id="dots" inkscape:groupmode="layer"
@@ -47,8 +47,16 @@ struct SceneInputs {
 
 struct Polyline {
   std::vector<cv::Point2f> points;
-  float width = 0.0f;  // stroke width, px (hatching)
+  float width = 0.0f;  // stroke width, px; with `widths`, their mean
+  // A width at each point (a hatching run, whose strip widens and narrows with the tone
+  // along it): drawn as its filled outline (outlineOf), not stroked. Empty: one width.
+  std::vector<float> widths = {};
 };
+
+// The filled outline of a run whose width varies along it (Polyline::widths): each side
+// offset by half the point's width along the bisector of its segments, with butt ends, as
+// one closed polygon (its last point not repeating its first).
+std::vector<cv::Point2f> outlineOf(const Polyline& run);
 
 struct Scene {
   int width = 0, height = 0;
@@ -56,7 +64,7 @@ struct Scene {
   // Dots drawn by a pen instead of filled (--dot-style, --pen-width; vector/plot.h):
   // strokes of the pen's width with round caps, in place of `dots`.
   std::vector<Polyline> dotStrokes;
-  std::vector<Polyline> hatching;                    // open polylines with a width
+  std::vector<Polyline> hatching;                    // open polylines with a width at each point
   std::vector<std::vector<cv::Point2f>> lineLoops;   // closed outlines of the lines
   // Or the lines as strokes along their centres, of their widths (vector/centreline.h):
   // what a pen draws.

@@ -200,7 +200,7 @@ tc=$(tone "$OUT/cross.png"); ta=$(tone "$OUT/along.png")
 check "--hatching along keeps the tone: $ta dB against $tc dB" awk -v a="$ta" -v c="$tc" 'BEGIN { exit !(a > 0 && c - a < 1.0) }'
 "$HEDCUT" "$CLIPS/coffee.png" -o "$OUT/cross.svg" --loglevel warning
 "$HEDCUT" "$CLIPS/coffee.png" -o "$OUT/along.svg" --hatching along --loglevel warning
-nc=$(grep -c '<polyline' "$OUT/cross.svg"); na=$(grep -c '<polyline' "$OUT/along.svg")
+nc=$(grep -c '[0-9]Z"/>' "$OUT/cross.svg"); na=$(grep -c '[0-9]Z"/>' "$OUT/along.svg")  # each run a filled outline
 check "--hatching along: one family in the SVG ($na runs against $nc)" test "$na" -gt 0 -a $((2 * na)) -lt "$nc"
 # The single-line style: the dots as one stroke in the dots layer; a raster refuses it.
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/tsp.svg" --style tsp --loglevel warning

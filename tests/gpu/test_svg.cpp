@@ -65,8 +65,8 @@ TEST(GpuSvg, StillHasDotsHatchingAndLines) {
   std::printf("[ svg      ] chelsea: %zu dots for %.0f cells of dots, %zu hatch runs, %zu line outlines\n",
               scene.dots.size(), dotCells, scene.hatching.size(), scene.lineLoops.size());
   EXPECT_NEAR(static_cast<double>(scene.dots.size()) / dotCells, 1.0, 0.15);
-  // The document holds the scene: a <circle> per dot, a <polyline> per run, a subpath per
-  // outline, in their groups, and librsvg parses it.
+  // The document holds the scene: a <circle> per dot, a filled outline per run (its width
+  // varies along it), a subpath per line outline, in their groups, and librsvg parses it.
   const std::string svg = vector::toSvg(scene, params);
   auto count = [&](const std::string& what) {
     size_t n = 0;
@@ -74,7 +74,13 @@ TEST(GpuSvg, StillHasDotsHatchingAndLines) {
     return n;
   };
   EXPECT_EQ(count("<circle "), scene.dots.size());
-  EXPECT_EQ(count("<polyline "), scene.hatching.size());
+  const size_t hatchingAt = svg.find("<g id=\"hatching\""), hatchingEnd = svg.find("</g>", hatchingAt);
+  ASSERT_NE(hatchingEnd, std::string::npos);
+  const std::string hatching = svg.substr(hatchingAt, hatchingEnd - hatchingAt);
+  size_t outlines = 0;
+  for (size_t at = hatching.find("<path d=\"M"); at != std::string::npos; at = hatching.find("<path d=\"M", at + 1)) ++outlines;
+  EXPECT_EQ(outlines, scene.hatching.size());
+  EXPECT_EQ(hatching.find("<polyline"), std::string::npos) << "no pen: no stroked runs";
   EXPECT_EQ(count(" Z"), scene.lineLoops.size());
   for (const char* g : {"<g id=\"hatching\"", "<g id=\"dots\"", "<g id=\"lines\""}) EXPECT_EQ(count(g), 1u) << g;
   if (haveRsvg()) EXPECT_FALSE(rasterise(svg, "counts").empty()) << "librsvg could not read the SVG";
@@ -85,9 +91,8 @@ TEST(GpuSvg, StillHasDotsHatchingAndLines) {
 // The issue's yardstick on the bundled stills: the SVG rasterised by librsvg and the
 // raster output, each blurred at sigma 4 against the input's luminance (docs/quality.md's
 // tone PSNR), over the interior (12 px in, where the page cuts circles and the raster
-// is not cut), within 1 dB of the raster as the paper draws it (--tone-fit 0). The raster
-// with the tone feedback (the default) is 5 to 7 dB truer than that; the SVG's own fit
-// follows it only part of the way (docs/vector.md), and must not fall below the paper's.
+// is not cut), within 1 dB of the raster it is fitted to (the default, with the tone
+// feedback), and so above the raster as the paper draws it (--tone-fit 0).
 TEST(GpuSvg, BundledStillsKeepTheRastersTonePsnr) {
   if (!haveRsvg()) GTEST_SKIP() << "rsvg-convert (librsvg2-bin) not installed";
   for (const char* name : {"chelsea", "coffee"}) {
@@ -111,9 +116,9 @@ TEST(GpuSvg, BundledStillsKeepTheRastersTonePsnr) {
                 name, a, a0, b, scene.dots.size(), scene.hatching.size());
     EXPECT_GT(a, a0) << name << ": the tone feedback made the raster's tone worse";
     EXPECT_GT(b, a0 - 1.0) << name;
-    // And within 2 dB of the raster it is fitted to (the lattice's holes filled and the
-    // dots at their cells' ink: 0.7 and 1.7 dB; 2.5 and 4.5 dB before, docs/vector.md).
-    EXPECT_GT(b, a - 2.0) << name;
+    // Issue 38's bound (docs/vector.md: runs whose width varies along them, and the
+    // lines' outlines fitted, took coffee from 1.7 to 0.7 dB below the raster).
+    EXPECT_GT(b, a - 1.0) << name;
   }
 }
 

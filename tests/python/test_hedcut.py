@@ -98,6 +98,9 @@ class Hedcut(unittest.TestCase):
                         "--loglevel", "warning"], check=True)
         with open(os.path.join(OUT, "a.svg")) as f:
             self.assertEqual(svg, f.read(), "the SVG is the CLI's")
+        plain = hedcut.to_svg(self.photo, shapes=True)
+        self.assertEqual([len(p) for p in plain["hatching"]], [len(w) for w in plain["hatching_point_widths"]])
+        self.assertTrue(any(w.min() < w.max() for w in plain["hatching_point_widths"]), "a run's width varies along it")
         s = hedcut.to_svg(self.photo, shapes=True, pen_width="0.3mm", print_size="100mm")
         self.assertEqual(s["dots"].shape[1], 3)
         self.assertGreater(len(s["dots"]) + len(s["dot_strokes"]), 100)

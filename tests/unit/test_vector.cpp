@@ -30,6 +30,52 @@ TEST(VectorIsolines, CircleIsOneClosedLoop) {
 
 // The SVG document: the paper, and the three groups in drawing order, each shape in the
 // ink colour.
+// A hatching run whose width varies along it: its filled outline, drawn by cairo, inks
+// the area the widths give (a trapezoid per segment, here a taper from 1 to 4 px along a
+// gently curved run), holds the widths at the run's ends, and is written as one filled
+// path; a pen cuts it where the count of pen strokes changes.
+TEST(VectorSvg, RunsOfVaryingWidthAreFilledOutlines) {
+  namespace vector = hedcut::vector;
+  vector::Polyline run;
+  float area = 0.0f;
+  for (int k = 0; k <= 40; ++k) {
+    const float t = static_cast<float>(k) / 40.0f;
+    run.points.emplace_back(20.0f + 160.0f * t, 30.0f + 6.0f * std::sin(3.0f * t));
+    run.widths.push_back(1.0f + 3.0f * t);
+    if (k > 0) area += 0.5f * (run.widths[k - 1] + run.widths[k]) * static_cast<float>(cv::norm(run.points[k] - run.points[k - 1]));
+  }
+  run.width = 2.5f;
+  const std::vector<cv::Point2f> o = vector::outlineOf(run);
+  ASSERT_EQ(o.size(), 2 * run.points.size());
+  EXPECT_NEAR(cv::norm(o.front() - o.back()), 1.0, 0.02) << "the start as wide as its width";
+  EXPECT_NEAR(cv::norm(o[run.points.size() - 1] - o[run.points.size()]), 4.0, 0.05) << "the end as wide as its";
+  vector::Scene scene;
+  scene.width = 200;
+  scene.height = 60;
+  scene.hatching.push_back(run);
+  const double ink = cv::sum(1.0 - vector::rasterise(scene, 2.0))[0];
+  std::printf("[ svg      ] a tapered run: ink %.1f px^2 against %.1f\n", ink, static_cast<double>(area));
+  EXPECT_NEAR(ink / area, 1.0, 0.02);
+  const std::string svg = vector::toSvg(scene, hedcut::PipelineParams{});
+  EXPECT_NE(svg.find("<path d=\"M"), std::string::npos);
+  EXPECT_EQ(svg.find("<polyline"), std::string::npos);
+  // A pen of 1 px: one stroke where the run is as narrow as it (its start), three where
+  // it is 2.5 px wide (its middle), four at its end.
+  const auto strokes = vector::penStrokes(scene.hatching, 1.0f);
+  auto over = [&](float x) {  // the pen's strokes that pass x
+    size_t n = 0;
+    for (const auto& pl : strokes) {
+      EXPECT_FLOAT_EQ(pl.width, 1.0f);
+      const auto [lo, hi] = std::minmax(pl.points.front().x, pl.points.back().x);
+      n += lo <= x && x <= hi ? 1 : 0;
+    }
+    return n;
+  };
+  EXPECT_EQ(over(20.5f), 1u);
+  EXPECT_EQ(over(100.5f), 3u);
+  EXPECT_EQ(over(179.0f), 4u);
+}
+
 TEST(VectorSvg, WritesTheGroupsInOrder) {
   hedcut::vector::Scene s;
   s.width = 20;
@@ -207,6 +253,21 @@ TEST(VectorPlot, MergeJoinsStrokesWhoseEndsMeet) {
   EXPECT_FLOAT_EQ(s[1].width, 2.0f);
   std::vector<Polyline> again = {{{{0, 0}, {10, 0}}, 1.0f}, {{{20, 0}, {10.4f, 0.2f}}, 1.0f}};
   EXPECT_EQ(vector::mergeStrokes(again, 0.1f), 0u);  // beyond the tolerance
+  // Runs whose width varies along them: joined where the widths at the meeting ends agree,
+  // their widths carried along (reversed with a reversed run); a run of one width apart.
+  std::vector<Polyline> runs{
+      {{{0, 0}, {10, 0}}, 1.5f, {1.0f, 2.0f}},
+      {{{20, 0}, {10.2f, 0}}, 2.5f, {3.0f, 2.1f}},  // its end meets the first's: reversed
+      {{{20.3f, 0}, {30, 0}}, 1.5f, {1.0f, 2.0f}},  // its start is 1 px narrower than 3.0
+      {{{30.2f, 0}, {40, 0}}, 2.0f},                // one width: apart
+  };
+  EXPECT_EQ(vector::mergeStrokes(runs, 0.75f), 1u);
+  ASSERT_EQ(runs.size(), 3u);
+  ASSERT_EQ(runs[0].points.size(), 4u);
+  ASSERT_EQ(runs[0].widths.size(), 4u);
+  EXPECT_EQ(runs[0].widths, (std::vector<float>{1.0f, 2.0f, 2.1f, 3.0f}));
+  EXPECT_EQ(runs[0].points.back(), cv::Point2f(20, 0));
+  EXPECT_FLOAT_EQ(runs[0].width, 2.025f);
 }
 
 // A closed stroke and a line loop begin where the pen arrives; the counts add up.
