@@ -4,7 +4,10 @@ include(GoogleTest)
 set(HEDCUT_TEST_DATA_DEFS
   HEDCUT_CLIPS_DIR="${PROJECT_SOURCE_DIR}/clips"
   HEDCUT_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
-  HEDCUT_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
+  HEDCUT_TEST_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out"
+  # The held-out photos (scripts/fetch-heldout.sh puts them there) and their list.
+  HEDCUT_HELDOUT_DIR="${CMAKE_BINARY_DIR}/coherence/pkg/x/usr/share/doc/opencv-doc/examples/data"
+  HEDCUT_HELDOUT_LIST="${CMAKE_CURRENT_SOURCE_DIR}/heldout-photos.txt")
 
 # Unit tests: no GL needed.
 add_executable(hedcut-unit-tests

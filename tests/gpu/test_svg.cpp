@@ -7,6 +7,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "gpu_test.h"
 #include "../tools/rsvg_raster.h"
@@ -26,6 +29,41 @@ cv::Mat rasterise(const std::string& svg, const std::string& name) {
 }
 
 bool haveRsvg() { return std::system("rsvg-convert --version > /dev/null 2>&1") == 0; }
+
+// The issue's yardstick (docs/quality.md's tone PSNR): the SVG rasterised by librsvg and
+// the raster output, each blurred at sigma 4 against the input's luminance, over the
+// interior (12 px in, where the page cuts circles and the raster is not cut); and with
+// `paper`, the raster as the paper draws it (--tone-fit 0).
+struct ToneGap {
+  double raster = 0, svg = 0, paper = 0;
+  bool failed = true;
+};
+ToneGap toneGap(const std::string& path, const std::string& name, bool paper) {
+  ToneGap g;
+  const cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
+  if (bgr.empty()) return g;
+  const PipelineParams params;
+  Pipeline p(params);
+  const cv::Mat raster = p.run(bgr);
+  const cv::Mat lum = p.download(Stage::Luminance);
+  const auto scene = vector::extractScene(vector::sceneInputs(p, params), params);
+  const cv::Mat svg = rasterise(vector::toSvg(scene, params), name);
+  if (svg.empty()) return g;
+  const cv::Rect inner(12, 12, raster.cols - 24, raster.rows - 24);
+  auto tone = [&](const cv::Mat& m) { return metrics::blurredPsnr(m(inner).clone(), lum(inner).clone(), 4.0); };
+  g.raster = tone(raster);
+  g.svg = tone(svg);
+  if (paper) {
+    PipelineParams paperParams;
+    paperParams.toneFitRounds = 0;
+    g.paper = tone(Pipeline(paperParams).run(bgr));
+  }
+  g.failed = false;
+  std::printf("[ svg      ] %s: tone PSNR raster %.2f dB, svg %.2f dB (%.2f below; %zu dots, %zu hatch runs)\n", name.c_str(),
+              g.raster, g.svg, g.raster - g.svg, scene.dots.size(), scene.hatching.size());
+  if (paper) std::printf("[ svg      ] %s: the paper's raster (--tone-fit 0) %.2f dB\n", name.c_str(), g.paper);
+  return g;
+}
 
 }  // namespace
 
@@ -96,29 +134,36 @@ TEST(GpuSvg, StillHasDotsHatchingAndLines) {
 TEST(GpuSvg, BundledStillsKeepTheRastersTonePsnr) {
   if (!haveRsvg()) GTEST_SKIP() << "rsvg-convert (librsvg2-bin) not installed";
   for (const char* name : {"chelsea", "coffee"}) {
-    const cv::Mat bgr = cv::imread(std::string(HEDCUT_CLIPS_DIR) + "/" + name + ".png", cv::IMREAD_COLOR);
-    ASSERT_FALSE(bgr.empty());
-    const PipelineParams params;
-    Pipeline p(params);
-    const cv::Mat raster = p.run(bgr);
-    const cv::Mat lum = p.download(Stage::Luminance);
-    const auto scene = vector::extractScene(vector::sceneInputs(p, params), params);
-    const cv::Mat svg = rasterise(vector::toSvg(scene, params), std::string("still-") + name);
-    ASSERT_FALSE(svg.empty());
-    PipelineParams paper;
-    paper.toneFitRounds = 0;
-    const cv::Mat paperRaster = Pipeline(paper).run(bgr);
-    const cv::Rect inner(12, 12, raster.cols - 24, raster.rows - 24);
-    const double a = metrics::blurredPsnr(raster(inner).clone(), lum(inner).clone(), 4.0);
-    const double a0 = metrics::blurredPsnr(paperRaster(inner).clone(), lum(inner).clone(), 4.0);
-    const double b = metrics::blurredPsnr(svg(inner).clone(), lum(inner).clone(), 4.0);
-    std::printf("[ svg      ] %s: tone PSNR raster %.2f dB (%.2f dB without the feedback), svg %.2f dB (%zu dots, %zu hatch runs)\n",
-                name, a, a0, b, scene.dots.size(), scene.hatching.size());
-    EXPECT_GT(a, a0) << name << ": the tone feedback made the raster's tone worse";
-    EXPECT_GT(b, a0 - 1.0) << name;
+    const ToneGap g = toneGap(std::string(HEDCUT_CLIPS_DIR) + "/" + name + ".png", std::string("still-") + name, true);
+    ASSERT_FALSE(g.failed) << name;
+    EXPECT_GT(g.raster, g.paper) << name << ": the tone feedback made the raster's tone worse";
+    EXPECT_GT(g.svg, g.paper - 1.0) << name;
     // Issue 38's bound (docs/vector.md: runs whose width varies along them, and the
     // lines' outlines fitted, took coffee from 1.7 to 0.7 dB below the raster).
-    EXPECT_GT(b, a - 1.0) << name;
+    EXPECT_GT(g.svg, g.raster - 1.0) << name;
+  }
+}
+
+// The same bound on the photos the fit was not tuned on (tests/heldout-photos.txt, from
+// Debian's opencv-doc: scripts/fetch-heldout.sh, which CI runs; SKIP without them).
+TEST(GpuSvg, HeldOutPhotosKeepTheRastersTonePsnr) {
+  if (!haveRsvg()) GTEST_SKIP() << "rsvg-convert (librsvg2-bin) not installed";
+  const fs::path dir = HEDCUT_HELDOUT_DIR;
+  std::ifstream list(HEDCUT_HELDOUT_LIST);
+  ASSERT_TRUE(list) << HEDCUT_HELDOUT_LIST;
+  std::vector<std::string> names;
+  for (std::string line; std::getline(list, line);) {
+    std::istringstream words(line);
+    std::string name;
+    if (words >> name && name[0] != '#') names.push_back(name);
+  }
+  ASSERT_GE(names.size(), 5u) << "issue 38 asks for five photos or more";
+  for (const std::string& name : names)
+    if (!fs::exists(dir / name)) GTEST_SKIP() << dir / name << " missing: run scripts/fetch-heldout.sh";
+  for (const std::string& name : names) {
+    const ToneGap g = toneGap((dir / name).string(), "heldout-" + fs::path(name).stem().string(), false);
+    ASSERT_FALSE(g.failed) << name;
+    EXPECT_GT(g.svg, g.raster - 1.0) << name;
   }
 }
 
