@@ -342,9 +342,6 @@ int Conversion::runVideo(const std::string& in, const std::string& out) {
   job.output = vectorFrames ? std::string() : out;
   job.timings = o_.timings;
   job.maxPixels = o_.maxPixels;
-  // Vector frames are drawn at the clip's own pixels (their scene and page are sized from
-  // them), as SVG stills are.
-  if (vectorFrames) job.workSpacing = 0;
   // Bad input is told before any GPU work. A pipe or FIFO whose writer stalls is waited
   // on only until a signal asks to stop (video/reader.h).
   std::optional<video::VideoReader> opened;

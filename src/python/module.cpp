@@ -340,7 +340,6 @@ py::dict convertVideo(const std::string& src, const std::string& dst, const py::
   job.input = src;
   job.output = vectorFrames ? std::string() : dst;
   job.maxPixels = o.run.maxPixels;
-  if (vectorFrames) job.workSpacing = 0;  // drawn at the clip's own pixels, as SVG stills are
   job.quiet = true;
   std::atomic<bool> stop{false};
   std::optional<py::error_already_set> raised;  // the progress callable's, or a signal's

@@ -25,21 +25,30 @@ namespace hedcut::still {
 VectorDrawing drawVector(const Pipeline& pipeline, const PipelineParams& params, int inW, int inH,
                          const OutputSizeOptions& size, const VectorOptions& options) {
   const ResolvedSize r = resolveOutputSize(inW, inH, size, true);
-  const vector::SceneInputs inputs = vector::sceneInputs(pipeline, params);
+  // The shapes come from the frame as the pipeline drew it, with its own spacing: a working
+  // copy's (fewer pixels than the input, docs/method.md "The working size") are then
+  // scaled to the input's pixels, the page's frame of reference.
+  const PipelineParams& drawn = pipeline.params();
+  const vector::SceneInputs inputs = vector::sceneInputs(pipeline, drawn);
   VectorDrawing d;
   vector::Scene& scene = d.scene;
-  scene = vector::extractScene(inputs, params);
+  scene = vector::extractScene(inputs, drawn);
   const float penPx = penWidthInputPx(size, r, inW);
   if (options.centrelines.value_or(penPx > 0)) vector::useCentrelines(scene, inputs.lines);
+  cv::Mat tone = inputs.tone;
+  if (scene.width != inW || scene.height != inH) {
+    vector::scaleScene(scene, inW, inH);
+    cv::resize(inputs.tone, tone, cv::Size(inW, inH), 0, 0, cv::INTER_LINEAR);
+  }
   PlotReport& plot = d.plot;
   // The single-line style draws its dots as one stroke of the pen (1 px without one).
   const auto drawWithPen = [&](vector::Scene& s) {
     if (params.style == Style::Tsp) vector::singleLineDots(s, penPx > 0 ? penPx : 1.0f);
     vector::applyPen(s, options.dotStyle, penPx);  // the hatching and lines (the dots are drawn)
   };
-  if (options.maxInk < 1.0) plot.inkTrim = vector::capInk(scene, inputs.tone, options.maxInk, drawWithPen);
+  if (options.maxInk < 1.0) plot.inkTrim = vector::capInk(scene, tone, options.maxInk, drawWithPen);
   else drawWithPen(scene);
-  if (penPx > 0) plot.ink = vector::inkShare(scene, inputs.tone);
+  if (penPx > 0) plot.ink = vector::inkShare(scene, tone);
   if (options.plotOrder) {
     plot.before = vector::penStats(scene);
     const float tolerance = penPx > 0 ? penPx : 0.5f;
@@ -69,7 +78,8 @@ namespace {
 
 StillJobResult convertAtSize(const StillJobOptions& o, const PipelineParams& params, const cv::Mat& bgr,
                              const gpu::GpuContext& context, std::optional<HeapRoom>* batchRoom,
-                             const StillJobCallbacks& cb, const ResolvedSize* outputSize = nullptr);
+                             const StillJobCallbacks& cb, const ResolvedSize* outputSize = nullptr,
+                             cv::Size original = {});
 
 }  // namespace
 
@@ -78,10 +88,10 @@ StillJobResult convertStill(const StillJobOptions& o, const PipelineParams& para
                             const StillJobCallbacks& cb) {
   if (const std::string why = workSpacingProblem(o.workSpacing); !why.empty()) throw StillJobError("workSpacing", why, true);
   if (bgr.empty() || bgr.type() != CV_8UC3) throw StillJobError("input", "expected an 8-bit, 3-channel picture", true);
-  // Tiles asked for draw every pixel; SVG and PDF are drawn at the still's own pixels
-  // (their scene and page are sized from them).
+  // Tiles asked for draw every pixel. SVG and PDF take the working copy's shapes, scaled to
+  // the still's own pixels (drawVector), which their page is sized from.
   const bool vector = o.output.empty() ? o.shapesInMemory : io::isVectorPath(o.output);
-  const WorkingSize work = workingSize(params, bgr.cols, bgr.rows, o.tile > 0 || vector ? 0 : o.workSpacing);
+  const WorkingSize work = workingSize(params, bgr.cols, bgr.rows, o.tile > 0 ? 0 : o.workSpacing);
   // A working copy that would still need tiles (a huge still at a spacing just above the
   // working one) is drawn at its own pixels, in tiles: a scaled drawing is drawn whole.
   // (A budget that cannot be met is refused below, by the own pixels' path.)
@@ -98,18 +108,20 @@ StillJobResult convertStill(const StillJobOptions& o, const PipelineParams& para
   // Drawn from the working copy at the size the output would have had from the still
   // itself (its own unless another is asked for), to the pixel: the working copy's
   // rounded sides would give it another aspect.
-  ResolvedSize size = resolveOutputSize(bgr.cols, bgr.rows, o.size, false);
+  ResolvedSize size = resolveOutputSize(bgr.cols, bgr.rows, o.size, vector);
   size.scale = static_cast<double>(size.width) / static_cast<double>(work.width);
   cv::Mat small;
   cv::resize(bgr, small, cv::Size(work.width, work.height), 0, 0, cv::INTER_AREA);
-  return convertAtSize(o, workParams, small, context, batchRoom, cb, &size);
+  return convertAtSize(o, workParams, small, context, batchRoom, cb, &size, bgr.size());
 }
 
 namespace {
 
 StillJobResult convertAtSize(const StillJobOptions& o, const PipelineParams& params, const cv::Mat& bgr,
                              const gpu::GpuContext& context, std::optional<HeapRoom>* batchRoom,
-                             const StillJobCallbacks& cb, const ResolvedSize* outputSize) {
+                             const StillJobCallbacks& cb, const ResolvedSize* outputSize, cv::Size original) {
+  // The picture's own size, which a working copy (bgr) stands for.
+  if (original.empty()) original = bgr.size();
   // The job's own numbers (a program's options check the same; a library caller may not).
   if (!(o.gpuMemoryMiB > 0.0) || !std::isfinite(o.gpuMemoryMiB))
     throw StillJobError("gpuMemoryMiB", "must be a finite budget above 0 MiB", true);
@@ -225,13 +237,13 @@ StillJobResult convertAtSize(const StillJobOptions& o, const PipelineParams& par
     room.reset();
   }
   if (vector && inMemory) {
-    VectorDrawing d = drawVector(pipeline, params, bgr.cols, bgr.rows, o.size, o.vector);
+    VectorDrawing d = drawVector(pipeline, params, original.width, original.height, o.size, o.vector);
     result.document = vector::toSvg(d.scene, params, d.page, d.layers);
     result.plot = std::move(d.plot);
     result.scene = std::move(d.scene);
   } else if (vector) {
     // The primitives as shapes, from the grid and tone the raster was drawn from.
-    result.plot = writeVector(pipeline, params, o.output, bgr.cols, bgr.rows, o.size, o.vector);
+    result.plot = writeVector(pipeline, params, o.output, original.width, original.height, o.size, o.vector);
   } else if (inMemory) {
     result.picture = picture;
   } else if (o.output == "-") {

@@ -605,6 +605,25 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
   return scene;
 }
 
+void scaleScene(Scene& scene, int width, int height) {
+  if (scene.width <= 0 || scene.height <= 0 || (scene.width == width && scene.height == height)) return;
+  const float sx = static_cast<float>(width) / static_cast<float>(scene.width);
+  const float sy = static_cast<float>(height) / static_cast<float>(scene.height);
+  const float s = 0.5f * (sx + sy);
+  auto at = [&](cv::Point2f& p) { p = {p.x * sx, p.y * sy}; };
+  for (cv::Vec3f& c : scene.dots) c = {c[0] * sx, c[1] * sy, c[2] * s};
+  for (std::vector<Polyline>* group : {&scene.dotStrokes, &scene.hatching, &scene.lineStrokes})
+    for (Polyline& pl : *group) {
+      for (cv::Point2f& p : pl.points) at(p);
+      pl.width *= s;
+      for (float& w : pl.widths) w *= s;
+    }
+  for (auto& loop : scene.lineLoops)
+    for (cv::Point2f& p : loop) at(p);
+  scene.width = width;
+  scene.height = height;
+}
+
 SceneInputs sceneInputs(const Pipeline& pipeline, const PipelineParams& params) {
   SceneInputs in;
   in.render = pipeline.download(Stage::Output);

@@ -102,6 +102,11 @@ void smoothPolyline(std::vector<cv::Point2f>& p);
 
 Scene extractScene(const SceneInputs& in, const PipelineParams& params);
 
+// The scene of a working copy (a picture drawn at fewer pixels, docs/method.md "The working
+// size") in the picture's own pixels, width x height: every point scaled by the two sides'
+// ratios, radii and widths by their mean.
+void scaleScene(Scene& scene, int width, int height);
+
 // The inputs read back from a pipeline that has just run a frame with `params`.
 SceneInputs sceneInputs(const Pipeline& pipeline, const PipelineParams& params);
 

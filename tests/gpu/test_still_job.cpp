@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
@@ -13,6 +14,7 @@
 #include "io/image_io.h"
 #include "pipeline/pipeline.h"
 #include "still/still_job.h"
+#include "vector/svg.h"
 
 using namespace hedcut;
 
@@ -176,4 +178,43 @@ TEST(StillJob, LargeSpacingDrawsFromTheWorkingSize) {
 
   o.workSpacing = -1;
   EXPECT_EQ(refusal(o, params), "workSpacing");
+}
+
+// The same still as shapes: the working copy's scene (its own spacing), scaled to the
+// still's pixels, which the SVG's viewBox and page are in; its dots keep the tone there.
+TEST(StillJob, LargeSpacingShapesComeFromTheWorkingSize) {
+  const cv::Mat bgr = chelseaCrop();
+  PipelineParams params;
+  params.spacing = 12;
+  const WorkingSize work = workingSize(params, bgr.cols, bgr.rows, 6);
+  ASSERT_TRUE(work.reduced());
+  cv::Mat small;
+  cv::resize(bgr, small, cv::Size(work.width, work.height), 0, 0, cv::INTER_AREA);
+  const PipelineParams wp = workingParams(params, work, 6);
+  Pipeline pipeline(wp);
+  pipeline.run(small);
+  vector::Scene expected = vector::extractScene(vector::sceneInputs(pipeline, wp), wp);
+  ASSERT_EQ(expected.width, work.width);
+  vector::scaleScene(expected, bgr.cols, bgr.rows);
+  still::StillJobOptions o;
+  o.input = "chelsea crop";
+  o.shapesInMemory = true;
+  const still::StillJobResult r = still::convertStill(o, params, bgr, test::context());
+  EXPECT_EQ(r.scene.width, bgr.cols);
+  EXPECT_EQ(r.scene.height, bgr.rows);
+  ASSERT_EQ(r.scene.dots.size(), expected.dots.size());
+  ASSERT_FALSE(r.scene.dots.empty());
+  for (size_t i = 0; i < r.scene.dots.size(); ++i) EXPECT_EQ(r.scene.dots[i], expected.dots[i]) << i;
+  EXPECT_NE(r.document.find("viewBox=\"0 0 200 150\""), std::string::npos);
+  // A dot of the scaled scene is about twice a working pixel's size: radii up to 0.75 of
+  // the still's spacing, not of the working one.
+  float largest = 0.0f;
+  for (const cv::Vec3f& d : r.scene.dots) largest = std::max(largest, d[2]);
+  EXPECT_GT(largest, 0.75f * 6.0f);
+  EXPECT_LE(largest, 0.75f * 12.0f * 1.01f);
+  // At its own pixels the scene is the still's at its own spacing: another drawing.
+  o.workSpacing = 0;
+  const still::StillJobResult own = still::convertStill(o, params, bgr, test::context());
+  EXPECT_EQ(own.scene.width, bgr.cols);
+  EXPECT_NE(own.scene.dots.size(), r.scene.dots.size());
 }
