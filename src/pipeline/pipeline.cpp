@@ -333,6 +333,16 @@ cv::Mat Pipeline::renderAt(int width, int height) {
   return m;
 }
 
+void Pipeline::refitAt(int width, int height) {
+  const int w = render_.output.width(), h = render_.output.height();
+  if (params_.toneFitRounds <= 0 || (width == w && height == h)) return;
+  cv::Mat back;
+  cv::resize(renderAt(width, height), back, cv::Size(w, h), 0, 0, cv::INTER_AREA);
+  gpu::Texture drawn(w, h, GL_R32F);
+  drawn.upload(back.ptr<float>(), 1);
+  render_.refit(drawn, tone_.scratch);
+}
+
 void Pipeline::renderInto(gpu::Texture& out, int width, int height) const {
   if (params_.style == Style::Mosaic) throw std::invalid_argument("renderAt: the mosaic style has no scaled render");
   render_.runScaled(tone_.tone, renderGrid(), lines_.lines, field_.field, out, width, height);

@@ -180,6 +180,12 @@ class Pipeline {
   // output pixel inked by the primitives about it (render.comp), not the frame enlarged.
   // Not for the mosaic style (throws std::invalid_argument).
   cv::Mat renderAt(int width, int height);
+  // One more round of the tone feedback (with it on) whose render is the drawing at
+  // width x height, area-averaged back to the frame's size; renderAt and renderInto then
+  // draw with that correction. The rounds run() made corrected the frame's own render,
+  // which at another scale places its dots' edges elsewhere (docs/method.md, "The working
+  // size"). Once after each run(): each call moves the correction again.
+  void refitAt(int width, int height);
   // The same into `out` (made R16, width x height), for a caller that shows it on the GPU.
   void renderInto(gpu::Texture& out, int width, int height) const;
 

@@ -72,34 +72,46 @@ void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const 
   }
   if (params_.toneFitRounds <= 0) return;
   ScopedPass pass(timer_, "tone-fit");
-  const int hw = toneFix.width(), hh = toneFix.height();
-  // A frame blurred and halved, x then y (gauss_decimate.comp). The x half goes to the
-  // left half of the tone stage's full-size scratch, free once the line shade is blurred:
-  // a texture of its own cost 2 bytes a pixel of peak memory (docs/benchmarks.md). The y
-  // half reads only that part (its x is that of its own pixel, its y clamped to the frame).
-  auto halfBlur = [&](const gpu::Texture& src, const gpu::Texture& dst) {
-    decimate_->sample("uSrc", src);
-    decimate_->set("uDir", glm::ivec2(1, 0));
-    decimate_->image("uDst", scratch, GL_WRITE_ONLY);
-    decimate_->dispatch2D(hw, h_);
-    decimate_->sample("uSrc", scratch);
-    decimate_->set("uDir", glm::ivec2(0, 1));
-    decimate_->image("uDst", dst, GL_WRITE_ONLY);
-    decimate_->dispatch2D(hw, hh);
-  };
-  decimate_->set("uWeights", halfPixelGaussian(params_.toneFitSigma()));
-  fit_->set("uLimit", params_.toneFitLimit);
-  halfBlur(tone, fitTone);
+  halfBlur(tone, fitTone, scratch);
   for (int round = 0; round < params_.toneFitRounds; ++round) {
-    halfBlur(output, fitOut);
-    fit_->set("uFirst", round == 0 ? 1 : 0);
-    fit_->sample("uOutBlur", fitOut);
-    fit_->sample("uToneBlur", fitTone);
-    fit_->image("uFix", toneFix, GL_READ_WRITE);
-    fit_->dispatch2D(hw, hh);
+    halfBlur(output, fitOut, scratch);
+    fitRound(fitOut, round == 0);
     // The style comes out as the first draw's: the correction does not enter it.
     draw(true);
   }
+}
+
+// The x half goes to the left half of the tone stage's full-size scratch, free once the
+// line shade is blurred: a texture of its own cost 2 bytes a pixel of peak memory
+// (docs/benchmarks.md). The y half reads only that part (its x is that of its own pixel,
+// its y clamped to the frame).
+void RenderStage::halfBlur(const gpu::Texture& src, const gpu::Texture& dst, const gpu::Texture& scratch) const {
+  const int hw = toneFix.width(), hh = toneFix.height();
+  decimate_->set("uWeights", halfPixelGaussian(params_.toneFitSigma()));
+  decimate_->sample("uSrc", src);
+  decimate_->set("uDir", glm::ivec2(1, 0));
+  decimate_->image("uDst", scratch, GL_WRITE_ONLY);
+  decimate_->dispatch2D(hw, h_);
+  decimate_->sample("uSrc", scratch);
+  decimate_->set("uDir", glm::ivec2(0, 1));
+  decimate_->image("uDst", dst, GL_WRITE_ONLY);
+  decimate_->dispatch2D(hw, hh);
+}
+
+void RenderStage::fitRound(const gpu::Texture& drawnBlur, bool first) const {
+  fit_->set("uLimit", params_.toneFitLimit);
+  fit_->set("uFirst", first ? 1 : 0);
+  fit_->sample("uOutBlur", drawnBlur);
+  fit_->sample("uToneBlur", fitTone);
+  fit_->image("uFix", toneFix, GL_READ_WRITE);
+  fit_->dispatch2D(toneFix.width(), toneFix.height());
+}
+
+void RenderStage::refit(const gpu::Texture& drawn, const gpu::Texture& scratch) {
+  if (params_.toneFitRounds <= 0) return;
+  ScopedPass pass(timer_, "tone-fit-scaled");
+  halfBlur(drawn, fitOut, scratch);
+  fitRound(fitOut, false);
 }
 
 void RenderStage::runScaled(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,

@@ -344,6 +344,10 @@ class RenderStage {
   // run() drew from (its line shade included): a larger output drawn, not enlarged.
   void runScaled(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
                  const gpu::Texture& field, gpu::Texture& out, int outW, int outH) const;
+  // One more round of the tone feedback, its render the scaled one (`drawn`: runScaled's
+  // output area-averaged back to the frame's size), so that the correction the next
+  // runScaled reads is that of the drawing at the output's size, not of the frame's.
+  void refit(const gpu::Texture& drawn, const gpu::Texture& scratch);
   void keep();
 
   gpu::Texture output, lineShade, style;
@@ -363,6 +367,10 @@ class RenderStage {
   // The uniforms and inputs both renders share (uOutScale 1: the frame's own size).
   void bindInputs(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
                   const gpu::Texture& field, float outScale, gpu::Filter between) const;
+  // A frame blurred at the feedback's sigma and halved into `dst` (gauss_decimate.comp).
+  void halfBlur(const gpu::Texture& src, const gpu::Texture& dst, const gpu::Texture& scratch) const;
+  // One round: the correction moved by the tone less the blurred render `drawnBlur`.
+  void fitRound(const gpu::Texture& drawnBlur, bool first) const;
   int w_ = 0, h_ = 0;
 };
 

@@ -521,6 +521,9 @@ int main(int argc, char** argv) {
           if (work.reduced()) cv::resize(bgr, working, cv::Size(work.width, work.height), 0, 0, cv::INTER_AREA);
           pipeline = std::make_unique<Pipeline>(workingParams(state.params, work, kDefaultWorkSpacing));
           pipeline->run(working);
+          // As the CLI draws a working copy at the picture's size: with the feedback's
+          // round on that drawing (Pipeline::refitAt).
+          if (work.reduced()) pipeline->refitAt(bgr.cols, bgr.rows);
           ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
           state.dirty = false;
           shownView = -1;

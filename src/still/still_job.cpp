@@ -224,7 +224,10 @@ StillJobResult convertAtSize(const StillJobOptions& o, const PipelineParams& par
   }
   // Larger: drawn at that size. Smaller: the frame area-averaged down, since an output
   // pixel then spans several dots, more than the render's one lattice cell reaches.
-  if (!vector && size.scale > 1.0) drawn = pipeline.renderAt(size.width, size.height);
+  if (!vector && size.scale > 1.0) {
+    pipeline.refitAt(size.width, size.height);  // the tone of that drawing, not the frame's
+    drawn = pipeline.renderAt(size.width, size.height);
+  }
   else if (!vector && size.changed()) cv::resize(drawn.clone(), drawn, cv::Size(size.width, size.height), 0, 0, cv::INTER_AREA);
   const cv::Mat picture = io::toOutput(drawn, params);
   // Nothing below reads the pipeline for a raster without debug views: its textures go

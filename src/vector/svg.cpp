@@ -309,6 +309,76 @@ void fitTone(Scene& scene, const cv::Mat& render, const cv::Mat& lineMap, float 
   }
 }
 
+// The points a line path's `d` holds at most before it is split (toSvg), about 16 bytes
+// each: well under libxml2's 10 MB limit on an attribute.
+constexpr size_t kMaxPathBytes = 4'000'000;
+
+// The loops' indices in groups of at most `points` points (0: one group of all), a loop
+// whose bounds lie inside another's always in that one's group (found by union over a grid
+// of 64 px cells: a loop's container covers the cell of its bounds' centre). In the
+// loops' order within a group, the groups in the order of their first loop.
+std::vector<std::vector<size_t>> loopGroups(const std::vector<std::vector<cv::Point2f>>& loops, size_t points) {
+  const size_t n = loops.size();
+  std::vector<std::vector<size_t>> out;
+  if (n == 0) return out;
+  if (points == 0) {
+    out.emplace_back(n);
+    for (size_t i = 0; i < n; ++i) out[0][i] = i;
+    return out;
+  }
+  std::vector<cv::Rect2f> box(n);
+  for (size_t i = 0; i < n; ++i) {
+    float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
+    for (const cv::Point2f& p : loops[i]) x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    box[i] = {x0, y0, x1 - x0, y1 - y0};
+  }
+  std::vector<size_t> parent(n);
+  for (size_t i = 0; i < n; ++i) parent[i] = i;
+  auto root = [&](size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];  // halving the path as it goes
+    return i;
+  };
+  constexpr float kCell = 64.0f;
+  std::unordered_map<long long, std::vector<size_t>> cells;
+  auto key = [](long long cx, long long cy) { return (cx << 32) ^ (cy & 0xffffffffLL); };
+  for (size_t i = 0; i < n; ++i)
+    for (long long cy = static_cast<long long>(std::floor(box[i].y / kCell)); cy <= static_cast<long long>(std::floor((box[i].y + box[i].height) / kCell)); ++cy)
+      for (long long cx = static_cast<long long>(std::floor(box[i].x / kCell)); cx <= static_cast<long long>(std::floor((box[i].x + box[i].width) / kCell)); ++cx)
+        cells[key(cx, cy)].push_back(i);
+  for (size_t i = 0; i < n; ++i) {
+    const cv::Point2f c(box[i].x + 0.5f * box[i].width, box[i].y + 0.5f * box[i].height);
+    const auto it = cells.find(key(static_cast<long long>(std::floor(c.x / kCell)), static_cast<long long>(std::floor(c.y / kCell))));
+    if (it == cells.end()) continue;
+    for (const size_t j : it->second) {
+      if (j == i) continue;
+      const cv::Rect2f& a = box[i];
+      const cv::Rect2f& b = box[j];
+      if (a.x >= b.x && a.y >= b.y && a.x + a.width <= b.x + b.width && a.y + a.height <= b.y + b.height)
+        parent[root(i)] = root(j);
+    }
+  }
+  // Whole families, in the order of their first loop, packed into groups of the size.
+  std::unordered_map<size_t, std::vector<size_t>> family;
+  std::vector<size_t> order;
+  for (size_t i = 0; i < n; ++i) {
+    auto& f = family[root(i)];
+    if (f.empty()) order.push_back(root(i));
+    f.push_back(i);
+  }
+  size_t inGroup = 0;
+  for (const size_t r : order) {
+    size_t size = 0;
+    for (const size_t i : family[r]) size += loops[i].size();
+    if (out.empty() || (inGroup > 0 && inGroup + size > points)) {
+      out.emplace_back();
+      inGroup = 0;
+    }
+    out.back().insert(out.back().end(), family[r].begin(), family[r].end());
+    inGroup += size;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<cv::Point2f> outlineOf(const Polyline& run) {
@@ -733,9 +803,17 @@ std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& 
   }
   if (layers.lines) {
     out += layer("lines", "3-lines", "fill=\"" + ink + "\" fill-rule=\"evenodd\"");
-    if (!scene.lineLoops.empty()) {
+    // One path, or one for each group of loops where one path would outgrow what an XML
+    // reader takes in an attribute (libxml2, which librsvg and Inkscape read with, refuses
+    // one over 10 MB): a loop inside another's bounds (a line's hole) stays in its path,
+    // so that the even-odd fill still cuts it out.
+    size_t bytes = 0;
+    for (const auto& loop : scene.lineLoops) bytes += 16 * loop.size();
+    const std::vector<std::vector<size_t>> paths = loopGroups(scene.lineLoops, bytes > kMaxPathBytes ? kMaxPathBytes / 16 : 0);
+    for (const auto& group : paths) {
       out += "<path d=\"";
-      for (const auto& loop : scene.lineLoops) {
+      for (const size_t k : group) {
+        const auto& loop = scene.lineLoops[k];
         for (size_t i = 0; i < loop.size(); ++i) {
           out += i ? " L" : "M";
           out += num(loop[i].x);

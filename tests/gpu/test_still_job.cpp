@@ -145,7 +145,26 @@ TEST(StillJob, LargeSpacingDrawsFromTheWorkingSize) {
   const PipelineParams wp = workingParams(params, work, 6);
   Pipeline pipeline(wp);
   pipeline.run(small);
-  const cv::Mat expected = io::toOutput(pipeline.renderAt(bgr.cols, bgr.rows), wp);
+  // The job's picture is the enlarged drawing with the feedback's round on it, which
+  // brings its blurred tone closer to the still's than the drawing before that round.
+  const cv::Mat plain = pipeline.renderAt(bgr.cols, bgr.rows);
+  pipeline.refitAt(bgr.cols, bgr.rows);
+  const cv::Mat fitted = pipeline.renderAt(bgr.cols, bgr.rows);
+  const cv::Mat expected = io::toOutput(fitted, wp);
+  {
+    cv::Mat g, a, b;
+    cv::cvtColor(bgr, g, cv::COLOR_BGR2GRAY);
+    g.convertTo(g, CV_32F, 1.0 / 255.0);
+    const double sigma = 6.0;  // d / 2 at the still's spacing
+    cv::GaussianBlur(g, g, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
+    cv::GaussianBlur(plain, a, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
+    cv::GaussianBlur(fitted, b, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
+    const cv::Rect in(24, 24, bgr.cols - 48, bgr.rows - 48);
+    const double before = cv::norm(a(in), g(in), cv::NORM_L2), after = cv::norm(b(in), g(in), cv::NORM_L2);
+    std::printf("blurred tone error of the enlarged drawing: %.4f before its feedback round, %.4f after\n",
+                before / std::sqrt(in.area()), after / std::sqrt(in.area()));
+    EXPECT_LT(after, 0.9 * before);
+  }
   still::StillJobOptions o;
   o.input = "chelsea crop";
   o.output = scratch("working.png");

@@ -76,6 +76,53 @@ TEST(VectorSvg, RunsOfVaryingWidthAreFilledOutlines) {
   EXPECT_EQ(over(179.0f), 4u);
 }
 
+// The feature lines of a large picture: one path would hold more than an XML reader takes
+// in an attribute (libxml2 refuses one over 10 MB), so the loops are split over paths,
+// each line's hole in its outline's path (the even-odd fill cuts it out there only).
+TEST(VectorSvg, LargeLinePathsAreSplitWithTheirHoles) {
+  namespace vector = hedcut::vector;
+  vector::Scene scene;
+  scene.width = 1200;
+  scene.height = 1000;
+  auto circle = [](float cx, float cy, float r) {
+    std::vector<cv::Point2f> loop;
+    for (int k = 0; k <= 60; ++k) {
+      const float a = 2.0f * static_cast<float>(CV_PI) * static_cast<float>(k % 60) / 60.0f;
+      loop.emplace_back(cx + r * std::cos(a), cy + r * std::sin(a));
+    }
+    return loop;
+  };
+  for (int j = 0; j < 50; ++j)
+    for (int i = 0; i < 60; ++i) {  // a ring: its outline, then (further down the list) its hole
+      scene.lineLoops.push_back(circle(10.0f + 20.0f * i, 10.0f + 20.0f * j, 8.0f));
+    }
+  for (int j = 0; j < 50; ++j)
+    for (int i = 0; i < 60; ++i) scene.lineLoops.push_back(circle(10.0f + 20.0f * i, 10.0f + 20.0f * j, 4.0f));
+  const std::string svg = vector::toSvg(scene, hedcut::PipelineParams{});
+  std::vector<std::string> paths;
+  for (size_t at = svg.find("<path d=\""); at != std::string::npos; at = svg.find("<path d=\"", at + 1))
+    paths.push_back(svg.substr(at, svg.find("/>", at) - at));
+  ASSERT_GT(paths.size(), 1u) << "split";
+  size_t loops = 0;
+  for (const auto& p : paths) {
+    EXPECT_LT(p.size(), 10'000'000u);
+    for (size_t at = p.find('M'); at != std::string::npos; at = p.find('M', at + 1)) ++loops;
+  }
+  EXPECT_EQ(loops, scene.lineLoops.size());
+  for (int j = 0; j < 50; j += 7)
+    for (int i = 0; i < 60; i += 7) {
+      const std::string outer = "M" + std::to_string(18 + 20 * i) + "," + std::to_string(10 + 20 * j) + " ";
+      const std::string hole = "M" + std::to_string(14 + 20 * i) + "," + std::to_string(10 + 20 * j) + " ";
+      const auto holder = std::find_if(paths.begin(), paths.end(), [&](const std::string& p) { return p.find(outer) != std::string::npos; });
+      ASSERT_NE(holder, paths.end()) << outer;
+      EXPECT_NE(holder->find(hole), std::string::npos) << "ring " << i << ", " << j << ": its hole in another path";
+    }
+  // A small picture's lines stay one path.
+  scene.lineLoops.resize(10);
+  const std::string small = vector::toSvg(scene, hedcut::PipelineParams{});
+  EXPECT_EQ(small.find("<path d=\"", small.find("<path d=\"") + 1), std::string::npos);
+}
+
 TEST(VectorSvg, WritesTheGroupsInOrder) {
   hedcut::vector::Scene s;
   s.width = 20;
