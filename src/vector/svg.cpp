@@ -309,9 +309,11 @@ void fitTone(Scene& scene, const cv::Mat& render, const cv::Mat& lineMap, float 
   }
 }
 
-// The points a line path's `d` holds at most before it is split (toSvg), about 16 bytes
-// each: well under libxml2's 10 MB limit on an attribute.
-constexpr size_t kMaxPathBytes = 4'000'000;
+// The bytes a line path's `d` holds at most before it is split (toSvg), about 16 a point.
+// libxml2 (which librsvg and Inkscape read with) stops at 10 MB of input it has not let
+// go of, and after elements of 500 KB or more it lets go of too little: a layer of such
+// paths failed ("Huge input lookup") past 10 MB, one of 200 KB paths read at 55 MB.
+constexpr size_t kMaxPathBytes = 100'000;
 
 // The loops' indices in groups of at most `points` points (0: one group of all), a loop
 // whose bounds lie inside another's always in that one's group (found by union over a grid
@@ -804,9 +806,8 @@ std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& 
   if (layers.lines) {
     out += layer("lines", "3-lines", "fill=\"" + ink + "\" fill-rule=\"evenodd\"");
     // One path, or one for each group of loops where one path would outgrow what an XML
-    // reader takes in an attribute (libxml2, which librsvg and Inkscape read with, refuses
-    // one over 10 MB): a loop inside another's bounds (a line's hole) stays in its path,
-    // so that the even-odd fill still cuts it out.
+    // reader takes (kMaxPathBytes): a loop inside another's bounds (a line's hole) stays
+    // in its path, so that the even-odd fill still cuts it out.
     size_t bytes = 0;
     for (const auto& loop : scene.lineLoops) bytes += 16 * loop.size();
     const std::vector<std::vector<size_t>> paths = loopGroups(scene.lineLoops, bytes > kMaxPathBytes ? kMaxPathBytes / 16 : 0);

@@ -77,8 +77,8 @@ TEST(VectorSvg, RunsOfVaryingWidthAreFilledOutlines) {
 }
 
 // The feature lines of a large picture: one path would hold more than an XML reader takes
-// in an attribute (libxml2 refuses one over 10 MB), so the loops are split over paths,
-// each line's hole in its outline's path (the even-odd fill cuts it out there only).
+// (libxml2 fails past 10 MB of large elements), so the loops are split over paths of about
+// 100 KB, each line's hole in its outline's path (the even-odd fill cuts it out there only).
 TEST(VectorSvg, LargeLinePathsAreSplitWithTheirHoles) {
   namespace vector = hedcut::vector;
   vector::Scene scene;
@@ -105,7 +105,7 @@ TEST(VectorSvg, LargeLinePathsAreSplitWithTheirHoles) {
   ASSERT_GT(paths.size(), 1u) << "split";
   size_t loops = 0;
   for (const auto& p : paths) {
-    EXPECT_LT(p.size(), 10'000'000u);
+    EXPECT_LT(p.size(), 200'000u);
     for (size_t at = p.find('M'); at != std::string::npos; at = p.find('M', at + 1)) ++loops;
   }
   EXPECT_EQ(loops, scene.lineLoops.size());
@@ -117,7 +117,7 @@ TEST(VectorSvg, LargeLinePathsAreSplitWithTheirHoles) {
       ASSERT_NE(holder, paths.end()) << outer;
       EXPECT_NE(holder->find(hole), std::string::npos) << "ring " << i << ", " << j << ": its hole in another path";
     }
-  // A small picture's lines stay one path.
+  // A few lines stay one path.
   scene.lineLoops.resize(10);
   const std::string small = vector::toSvg(scene, hedcut::PipelineParams{});
   EXPECT_EQ(small.find("<path d=\"", small.find("<path d=\"") + 1), std::string::npos);
