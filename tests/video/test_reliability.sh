@@ -226,7 +226,9 @@ for _ in $(seq 1 600); do grep -q '^frame 2/' "$OUT/twice.err" && break; sleep 0
 # (Two signals sent back to back can merge into one pending signal: 0.2 s apart.)
 kill -TERM $pid; sleep 0.2; start=$(date +%s.%N); kill -TERM $pid; wait $pid; rc=$?
 took=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
-check "second signal: exit 130 within 2 s (rc $rc, ${took} s)" awk -v r=$rc -v t="$took" 'BEGIN { exit !(r == 130 && t < 2) }'
+# (5 s: under the sanitizers on a loaded machine the exit itself took 2.9 s; what tells the
+# second signal's stop from the first's orderly one is the next check, no output at all.)
+check "second signal: exit 130 within 5 s (rc $rc, ${took} s)" awk -v r=$rc -v t="$took" 'BEGIN { exit !(r == 130 && t < 5) }'
 check "second signal: no output, no temporary, no lock" \
   bash -c "[ ! -e '$OUT/twice.mkv' ] && ! ls -a '$OUT' | grep -qE 'twice.tmp-|twice.mkv.lock'"
 
