@@ -234,7 +234,7 @@ py::dict shapesOf(const vector::Scene& s) {
   // Each run's width at each of its points (its strip widens and narrows along it).
   py::list pointWidths;
   for (const auto& l : s.hatching) {
-    const std::vector<float> wv = l.widths.empty() ? std::vector<float>(l.points.size(), l.width) : l.widths;
+    const std::vector<float> wv = l.variesInWidth() ? l.widths : std::vector<float>(l.points.size(), l.width);
     py::array_t<float> a(static_cast<py::ssize_t>(wv.size()));
     std::memcpy(a.mutable_data(), wv.data(), wv.size() * sizeof(float));
     pointWidths.append(a);

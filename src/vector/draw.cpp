@@ -67,7 +67,7 @@ void drawScene(cairo_t* cr, const Scene& scene, Rgb ink, const Layers& layers = 
     // other way round would cancel it under the non-zero rule); a pen's strokes stroked.
     cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
     for (const Polyline& pl : scene.hatching) {
-      if (pl.widths.empty()) {
+      if (!pl.variesInWidth()) {
         cairo_set_line_width(cr, pl.width);
         polyline(cr, pl);
         cairo_stroke(cr);

@@ -327,7 +327,7 @@ std::vector<Polyline> penStrokes(const std::vector<Polyline>& given, float w) {
   std::vector<Polyline> runs;
   for (const Polyline& run : given) {
     const size_t m = run.points.size();
-    if (run.widths.size() != m || m < 2) {
+    if (!run.variesInWidth() || m < 2) {
       runs.push_back({run.points, run.width});
       continue;
     }
@@ -486,14 +486,14 @@ size_t mergeStrokes(std::vector<Polyline>& strokes, float tolerance) {
   // their widths at the ends that meet agree within a quarter pixel.
   auto nearest = [&](const Polyline& cur, bool& atEnd) {
     const cv::Point2f p = cur.points.back();
-    const bool varying = cur.widths.size() == cur.points.size() && !cur.widths.empty();
+    const bool varying = cur.variesInWidth();
     int best = -1;
     float bestD = tolerance;
     for (int r = 0; r <= 1; ++r)
       grid.ring(p, r, [&](int id) {
         if (used[static_cast<size_t>(id)]) return;  // the stroke in hand among them
         const Polyline& other = strokes[static_cast<size_t>(id)];
-        if (varying != (other.widths.size() == other.points.size() && !other.widths.empty())) return;
+        if (varying != other.variesInWidth()) return;
         if (!varying && std::abs(other.width - cur.width) > 1e-4f) return;
         for (const bool end : {false, true}) {
           if (varying && std::abs((end ? other.widths.back() : other.widths.front()) - cur.widths.back()) > 0.25f) continue;
@@ -528,11 +528,7 @@ size_t mergeStrokes(std::vector<Polyline>& strokes, float tolerance) {
       std::reverse(cur.points.begin(), cur.points.end());
       std::reverse(cur.widths.begin(), cur.widths.end());
     }
-    if (!cur.widths.empty()) {  // the mean of the joined widths
-      float sum = 0.0f;
-      for (float v : cur.widths) sum += v;
-      cur.width = sum / static_cast<float>(cur.widths.size());
-    }
+    cur.meanOfWidths();  // of the joined widths
     out.push_back(std::move(cur));
   }
   strokes = std::move(out);
@@ -594,13 +590,10 @@ double capInk(Scene& scene, const cv::Mat& tone, double maxInk, const std::funct
     for (cv::Vec3f& d : s.dots)
       if (dark({d[0], d[1]})) d[2] *= static_cast<float>(std::sqrt(k));
     for (Polyline& run : s.hatching) {
-      if (run.widths.size() == run.points.size() && !run.widths.empty()) {  // point by point
-        float sum = 0.0f;
-        for (size_t i = 0; i < run.points.size(); ++i) {
+      if (run.variesInWidth()) {  // point by point
+        for (size_t i = 0; i < run.points.size(); ++i)
           if (dark(run.points[i])) run.widths[i] *= static_cast<float>(k);
-          sum += run.widths[i];
-        }
-        run.width = sum / static_cast<float>(run.widths.size());
+        run.meanOfWidths();
       } else if (!run.points.empty() && dark(run.points[run.points.size() / 2])) {
         run.width *= static_cast<float>(k);
       }

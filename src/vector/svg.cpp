@@ -143,7 +143,7 @@ float bilinear(const cv::Mat& m, cv::Point2f p) {
 // a point at every pixel edge it crosses, where a stroke needs few.
 void simplifyRun(Polyline& run, float tol) {
   const size_t n = run.points.size();
-  if (n < 3 || run.widths.size() != n) return;
+  if (n < 3 || !run.variesInWidth()) return;
   constexpr size_t kSpan = 64;  // the longest segment tried, in points
   auto fits = [&](size_t a, size_t b) {
     const cv::Point2f pa = run.points[a], ab = run.points[b] - pa;
@@ -246,8 +246,11 @@ void addHoleDots(Scene& scene, const cv::Mat& shortfall, float d, float least) {
 // least d apart), sized to the ink missing over a cell, and the rounds go on over every
 // shape (docs/vector.md).
 void fitTone(Scene& scene, const cv::Mat& render, const cv::Mat& lineMap, float d, bool along) {
-  cv::Mat lineShift;  // what the line map is shifted by before its outlines are traced
-  if (!lineMap.empty()) lineShift = cv::Mat::zeros(lineMap.size(), CV_32F);
+  cv::Mat lineShift, paper;  // what the line map is shifted by before its outlines are traced
+  if (!lineMap.empty()) {
+    lineShift = cv::Mat::zeros(lineMap.size(), CV_32F);
+    paper = lineMap >= 0.999f;  // stays paper whatever the shift
+  }
   const double sigma = 0.5 * d;
   cv::Mat targetInk = 1.0 - render, target;
   cv::GaussianBlur(targetInk, target, cv::Size(), sigma, sigma, cv::BORDER_REFLECT);
@@ -273,7 +276,7 @@ void fitTone(Scene& scene, const cv::Mat& render, const cv::Mat& lineMap, float 
       lineShift -= r - 1.0f;
       lineShift = cv::min(cv::max(lineShift, -0.3f), 0.15f);
       cv::Mat shifted = cv::min(cv::max(lineMap + lineShift, 0.0f), 1.0f);
-      lineMap.copyTo(shifted, lineMap >= 0.999f);  // paper stays paper
+      lineMap.copyTo(shifted, paper);
       scene.lineLoops = lineOutlines(shifted);
     }
     auto ratioAt = [&](cv::Point2f p) { return std::clamp(bilinear(ratio, p), 0.5f, 2.0f); };
@@ -289,7 +292,6 @@ void fitTone(Scene& scene, const cv::Mat& render, const cv::Mat& lineMap, float 
     // Each point of a run takes the ratio where it lies, so that the run's strip widens
     // and narrows with the raster's along it.
     for (Polyline& pl : scene.hatching) {
-      float sum = 0.0f;
       for (size_t i = 0; i < pl.points.size(); ++i) {
         const float f = ratioAt(pl.points[i]);
         float& wi = pl.widths[i];
@@ -302,9 +304,8 @@ void fitTone(Scene& scene, const cv::Mat& render, const cv::Mat& lineMap, float 
           const float ink = std::clamp((1.0f - a * a) * f, 0.0f, 0.99f);
           wi = d * (1.0f - std::sqrt(1.0f - ink));
         }
-        sum += wi;
       }
-      pl.width = sum / static_cast<float>(pl.points.size());
+      pl.meanOfWidths();
     }
   }
 }
@@ -387,7 +388,7 @@ std::vector<cv::Point2f> outlineOf(const Polyline& run) {
   const size_t n = run.points.size();
   std::vector<cv::Point2f> left, right;
   if (n < 2) return left;
-  const bool closed = isClosedPolyline(run.points);
+  const bool closed = isClosedPolyline(run.points), varies = run.variesInWidth();
   auto unit = [](cv::Point2f v) {
     const float len = std::sqrt(v.dot(v));
     return len > 1e-6f ? v * (1.0f / len) : cv::Point2f(0.0f, 0.0f);
@@ -412,7 +413,7 @@ std::vector<cv::Point2f> outlineOf(const Polyline& run) {
     // Along the bisector, each side stays half the width from both segments (up to twice
     // the half width at a sharp bend, where a miter would reach far out).
     const float c = std::max(0.5f, m.dot(after));
-    const float half = 0.5f * (run.widths.size() == n ? run.widths[i] : run.width) / c;
+    const float half = 0.5f * (varies ? run.widths[i] : run.width) / c;
     left.push_back(run.points[i] + half * m);
     right.push_back(run.points[i] - half * m);
   }
@@ -660,9 +661,7 @@ Scene extractScene(const SceneInputs& in, const PipelineParams& params) {
         Polyline run;
         run.points.assign(pl.begin() + static_cast<std::ptrdiff_t>(from), pl.begin() + static_cast<std::ptrdiff_t>(to));
         run.widths.assign(wv.begin() + static_cast<std::ptrdiff_t>(from), wv.begin() + static_cast<std::ptrdiff_t>(to));
-        float sum = 0.0f;
-        for (float v : run.widths) sum += v;
-        run.width = sum / static_cast<float>(run.widths.size());
+        run.meanOfWidths();
         if (run.points.size() >= 2 && run.width > kPaper) scene.hatching.push_back(std::move(run));
         i = j;
       }
@@ -789,7 +788,7 @@ std::string toSvg(const Scene& scene, const PipelineParams& params, const Page& 
     // strokes, of one width, as stroked polylines.
     out += layer("hatching", "2-hatching", "fill=\"" + ink + "\" stroke-linecap=\"butt\" stroke-linejoin=\"round\"");
     for (const Polyline& pl : scene.hatching) {
-      if (!pl.widths.empty()) {
+      if (pl.variesInWidth()) {
         const std::vector<cv::Point2f> o = outlineOf(pl);
         if (o.empty()) continue;
         out += "<path d=\"M";

@@ -51,6 +51,15 @@ struct Polyline {
   // A width at each point (a hatching run, whose strip widens and narrows with the tone
   // along it): drawn as its filled outline (outlineOf), not stroked. Empty: one width.
   std::vector<float> widths = {};
+
+  bool variesInWidth() const { return !widths.empty() && widths.size() == points.size(); }
+  // `width` set to the mean of `widths`, after they changed (none: left as it is).
+  void meanOfWidths() {
+    if (widths.empty()) return;
+    float sum = 0.0f;
+    for (const float w : widths) sum += w;
+    width = sum / static_cast<float>(widths.size());
+  }
 };
 
 // The filled outline of a run whose width varies along it (Polyline::widths): each side

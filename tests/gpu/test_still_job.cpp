@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "gpu_test.h"
@@ -40,6 +41,23 @@ std::string refusal(const still::StillJobOptions& o, const PipelineParams& p = {
     return e.field;
   }
   return "none";
+}
+
+// The crop at `params` (a spacing above the working one, 6) as the job analyses it: its
+// working copy, the working parameters, and a pipeline that has run on the copy.
+struct WorkingRun {
+  WorkingSize work;
+  PipelineParams params;
+  std::unique_ptr<Pipeline> pipeline;
+};
+WorkingRun runWorkingCopy(const cv::Mat& bgr, const PipelineParams& params) {
+  WorkingRun r{workingSize(params, bgr.cols, bgr.rows, 6), {}, nullptr};
+  cv::Mat small;
+  cv::resize(bgr, small, cv::Size(r.work.width, r.work.height), 0, 0, cv::INTER_AREA);
+  r.params = workingParams(params, r.work, 6);
+  r.pipeline = std::make_unique<Pipeline>(r.params);
+  r.pipeline->run(small);
+  return r;
 }
 
 }  // namespace
@@ -136,15 +154,12 @@ TEST(StillJob, LargeSpacingDrawsFromTheWorkingSize) {
   const cv::Mat bgr = chelseaCrop();
   PipelineParams params;
   params.spacing = 12;
-  const WorkingSize work = workingSize(params, bgr.cols, bgr.rows, 6);
-  ASSERT_TRUE(work.reduced());
-  EXPECT_EQ(work.width, 100);
-  EXPECT_EQ(work.height, 75);
-  cv::Mat small;
-  cv::resize(bgr, small, cv::Size(work.width, work.height), 0, 0, cv::INTER_AREA);
-  const PipelineParams wp = workingParams(params, work, 6);
-  Pipeline pipeline(wp);
-  pipeline.run(small);
+  const WorkingRun run = runWorkingCopy(bgr, params);
+  ASSERT_TRUE(run.work.reduced());
+  EXPECT_EQ(run.work.width, 100);
+  EXPECT_EQ(run.work.height, 75);
+  const PipelineParams& wp = run.params;
+  Pipeline& pipeline = *run.pipeline;
   // The job's picture is the enlarged drawing with the feedback's round on it, which
   // brings its blurred tone closer to the still's than the drawing before that round.
   const cv::Mat plain = pipeline.renderAt(bgr.cols, bgr.rows);
@@ -205,15 +220,10 @@ TEST(StillJob, LargeSpacingShapesComeFromTheWorkingSize) {
   const cv::Mat bgr = chelseaCrop();
   PipelineParams params;
   params.spacing = 12;
-  const WorkingSize work = workingSize(params, bgr.cols, bgr.rows, 6);
-  ASSERT_TRUE(work.reduced());
-  cv::Mat small;
-  cv::resize(bgr, small, cv::Size(work.width, work.height), 0, 0, cv::INTER_AREA);
-  const PipelineParams wp = workingParams(params, work, 6);
-  Pipeline pipeline(wp);
-  pipeline.run(small);
-  vector::Scene expected = vector::extractScene(vector::sceneInputs(pipeline, wp), wp);
-  ASSERT_EQ(expected.width, work.width);
+  const WorkingRun run = runWorkingCopy(bgr, params);
+  ASSERT_TRUE(run.work.reduced());
+  vector::Scene expected = vector::extractScene(vector::sceneInputs(*run.pipeline, run.params), run.params);
+  ASSERT_EQ(expected.width, run.work.width);
   vector::scaleScene(expected, bgr.cols, bgr.rows);
   still::StillJobOptions o;
   o.input = "chelsea crop";
