@@ -49,13 +49,13 @@ uniform float uStyleHysteresis;
 uniform float uSpacing;
 uniform float uSMax;
 uniform float uDelta;
-uniform int uDotModel;
-uniform int uHatchAlong;  // 1: one family of hatching, along the flow (PipelineParams::hatching)   // 0 Appendix B, 1 exact clipped-disc area
+uniform int uDotModel;    // 0 Appendix B, 1 exact clipped-disc area
+uniform int uHatchAlong;  // 1: one family of hatching, along the flow (PipelineParams::hatching)
 uniform int uDrawLines;
 uniform int uSMaxFollowsSpacing;  // s_max given relative to d: it follows the local spacing
 // Output size (--width, --print-size, the working size): the output is uOutScale times
 // the input's size. Each output pixel draws the primitives of the input pixel it lies in
-// (enlarged by 2 or more, of the four about it: main's enlarged branch), whose phases
+// (enlarged by 2 or more, of the four about it: the ENLARGED program), whose phases
 // give the lattice about it (the dot centre and the grid lines are where that pixel's
 // phases put them, seen from the output pixel's own position), with a footprint of
 // uDelta / uOutScale input pixels; the tone and the lines' white share are sampled
@@ -127,9 +127,6 @@ void main() {
   ivec2 size = imageSize(uOut);
   ivec2 inSize = textureSize(uGrid, 0);
   if (p.x >= size.x || p.y >= size.y) return;
-  // Enlarged by 2 or more, an input pixel's steps show (below, they lie within a pixel or
-  // two of the output): see the enlarged branch.
-  bool enlarged = uOutScale >= 2.0;
   bool scaled = uOutScale != 1.0;
   vec2 P = (vec2(p) + 0.5) / uOutScale;  // the output pixel's centre, in input pixels
   ivec2 q = scaled ? clamp(ivec2(floor(P)), ivec2(0), inSize - 1) : p;
@@ -148,15 +145,21 @@ void main() {
   }
   bool hatch;
   float ink;
-  if (!enlarged) {
+  // Two programs, not a branch on uOutScale: with the enlarged branch's four inlined
+  // draws merely present, llvmpipe ran the frame's own render at twice its cost
+  // (docs/benchmarks.md), although no pixel of it took that branch.
+#ifndef ENLARGED
+  {
     // At the input's size, or smaller (each output pixel then drawn from the input pixel
     // it lies in).
     vec2 t = texel(uField, q).xy;
     float scale = windowScale(q);
     ink = primitiveInk(phasesFrom(texel(uGrid, q).zw, t, scale, off, t), t, scale, b, fix, sMaxDrop, delta, hatch);
     if (!scaled) imageStore(uStyle, p, vec4(hatch ? 1.0 : 0.0));
-  } else {
-    // An input pixel covers uOutScale output pixels a side, and its phases alone would
+  }
+#else
+  {
+    // ENLARGED, uOutScale >= 2 (RenderStage::runScaled picks this program). An input pixel covers uOutScale output pixels a side, and its phases alone would
     // draw its piece of the lattice with a step at its edges where the next pixel's
     // phases place the lattice a little elsewhere: ragged dot edges, and at a defect of
     // the lattice (a dislocation, where the phases jump) a square block of ink uOutScale
@@ -200,6 +203,7 @@ void main() {
       ink = clamp((blended - 0.5) * 3.0 + 0.5, 0.0, 1.0);
     }
   }
+#endif
   float v = 1.0 - ink;
   if (uDrawLines != 0) {
     float line = scaled ? clamp((textureLod(uLines, P / vec2(inSize), 0.0).r - 0.5) * uOutScale + 0.5, 0.0, 1.0)

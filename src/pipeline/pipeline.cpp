@@ -93,6 +93,9 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   add("stripe_rowavg.comp#both-paired", both + "#define PAIRED_ROWS 1\n", true);
   add("stripe_match.comp#both", both, true);
   add("carry_detect.comp", "", true);  // video frames (CarryStage)
+  // A drawing enlarged by 2 or more (the working size's, a large --width): render.comp's
+  // enlarged program, a program of its own so that the frame's render stays lean.
+  add("render.comp#enlarged", ad + "#define ENLARGED 1\n", true);
   // What only some settings run is compiled only for them (each program costs start-up
   // time on every run): --background paper and the mosaic style.
   if (params.tone.background == Background::Paper) {

@@ -4,7 +4,11 @@ namespace hedcut::detail {
 
 RenderStage::RenderStage(const Programs& programs, const PipelineParams& params, gpu::PassTimer& timer,
                          const gpu::Texture& scale)
-    : params_(params), timer_(timer), scale_(scale), blur_(programs["gauss_blur.comp#lines"]),
+    : params_(params),
+      timer_(timer),
+      scale_(scale),
+      programs_(programs),
+      blur_(programs["gauss_blur.comp#lines"]),
       blurY_(programs["gauss_blur.comp#lines-y"]), render_(programs["render.comp"]) {
   if (params.toneFitRounds <= 0) return;
   decimate_ = &programs["gauss_decimate.comp"];
@@ -23,23 +27,24 @@ void RenderStage::resize(int w, int h, bool temporal) {
   if (temporal) gpu::ensureTexture(prevStyle, w, h, GL_R8);
 }
 
-void RenderStage::bindInputs(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
-                             const gpu::Texture& field, float outScale, gpu::Filter between) const {
-  render_.set("uSpacing", static_cast<float>(params_.spacing));
-  render_.set("uSMax", params_.effectiveSMax());
-  render_.set("uSMaxFollowsSpacing", params_.sMax < 0.0f ? 1 : 0);
+void RenderStage::bindInputs(const gpu::ComputeProgram& render, const gpu::Texture& tone, const gpu::Texture& grid,
+                             const gpu::Texture& lines, const gpu::Texture& field, float outScale,
+                             gpu::Filter between) const {
+  render.set("uSpacing", static_cast<float>(params_.spacing));
+  render.set("uSMax", params_.effectiveSMax());
+  render.set("uSMaxFollowsSpacing", params_.sMax < 0.0f ? 1 : 0);
   bindWindowScale(render_, params_, scale_);
-  render_.set("uDelta", params_.delta);
-  render_.set("uDotModel", params_.dotModel == DotModel::Exact ? 1 : 0);
-  render_.set("uHatchAlong", params_.hatching == Hatching::Along ? 1 : 0);
-  render_.set("uDrawLines", params_.drawLines ? 1 : 0);
-  render_.set("uOutScale", outScale);
-  render_.set("uStyleHysteresis", params_.styleHysteresis);
-  render_.sample("uTone", tone, between);
-  render_.sample("uGrid", grid);
-  render_.sample("uLines", lines, between);
-  render_.sample("uField", field);
-  render_.sample("uLineShade", lineShade, between);
+  render.set("uDelta", params_.delta);
+  render.set("uDotModel", params_.dotModel == DotModel::Exact ? 1 : 0);
+  render.set("uHatchAlong", params_.hatching == Hatching::Along ? 1 : 0);
+  render.set("uDrawLines", params_.drawLines ? 1 : 0);
+  render.set("uOutScale", outScale);
+  render.set("uStyleHysteresis", params_.styleHysteresis);
+  render.sample("uTone", tone, between);
+  render.sample("uGrid", grid);
+  render.sample("uLines", lines, between);
+  render.sample("uField", field);
+  render.sample("uLineShade", lineShade, between);
   if (params_.toneFitRounds > 0) render_.sample("uToneFix", toneFix, gpu::Filter::Linear);
 }
 
@@ -47,7 +52,7 @@ void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const 
                       const gpu::Texture& field, const gpu::Texture& scratch, const FrameMotion* warm) {
   // Every input bound again for each draw: the feedback's own passes take the same units.
   auto draw = [&](bool fit) {
-    bindInputs(tone, grid, lines, field, 1.0f, gpu::Filter::Nearest);
+    bindInputs(render_, tone, grid, lines, field, 1.0f, gpu::Filter::Nearest);
     if (warm) {
       render_.sample("uPrevStyle", prevStyle);
       render_.sample("uFlow", warm->flow);
@@ -121,13 +126,15 @@ void RenderStage::runScaled(const gpu::Texture& tone, const gpu::Texture& grid, 
   // One scale for both axes: the caller keeps the aspect (the width's ratio is used).
   // Bilinear where the output's pixels fall between the input's; at the input's own size
   // the frame's own lookups, so that the render is the frame's bit for bit.
-  bindInputs(tone, grid, lines, field, static_cast<float>(outW) / static_cast<float>(w_),
-             outW == w_ ? gpu::Filter::Nearest : gpu::Filter::Linear);
-  render_.set("uWarm", 0);
-  render_.set("uToneFit", params_.toneFitRounds > 0 ? 1 : 0);
-  render_.image("uStyle", style, GL_WRITE_ONLY);  // (not written at a scale)
-  render_.image("uOut", out, GL_WRITE_ONLY);
-  render_.dispatch2D(outW, outH);
+  const float outScale = static_cast<float>(outW) / static_cast<float>(w_);
+  if (outScale >= 2.0f && !enlarged_) enlarged_ = &programs_["render.comp#enlarged"];
+  const gpu::ComputeProgram& render = outScale >= 2.0f ? *enlarged_ : render_;
+  bindInputs(render, tone, grid, lines, field, outScale, outW == w_ ? gpu::Filter::Nearest : gpu::Filter::Linear);
+  render.set("uWarm", 0);
+  render.set("uToneFit", params_.toneFitRounds > 0 ? 1 : 0);
+  render.image("uStyle", style, GL_WRITE_ONLY);  // (not written at a scale)
+  render.image("uOut", out, GL_WRITE_ONLY);
+  render.dispatch2D(outW, outH);
 }
 
 void RenderStage::keep() {

@@ -361,12 +361,16 @@ class RenderStage {
   const PipelineParams& params_;
   gpu::PassTimer& timer_;
   const gpu::Texture& scale_;
+  const Programs& programs_;
   const gpu::ComputeProgram &blur_, &blurY_, &render_;
+  // render.comp's ENLARGED program, looked up (compiled) at the first drawing enlarged by
+  // 2 or more.
+  mutable const gpu::ComputeProgram* enlarged_ = nullptr;
   // The tone feedback's passes: compiled only with params.toneFitRounds > 0.
   const gpu::ComputeProgram *decimate_ = nullptr, *fit_ = nullptr;
   // The uniforms and inputs both renders share (uOutScale 1: the frame's own size).
-  void bindInputs(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,
-                  const gpu::Texture& field, float outScale, gpu::Filter between) const;
+  void bindInputs(const gpu::ComputeProgram& render, const gpu::Texture& tone, const gpu::Texture& grid,
+                  const gpu::Texture& lines, const gpu::Texture& field, float outScale, gpu::Filter between) const;
   // A frame blurred at the feedback's sigma and halved into `dst` (gauss_decimate.comp).
   void halfBlur(const gpu::Texture& src, const gpu::Texture& dst, const gpu::Texture& scratch) const;
   // One round: the correction moved by the tone less the blurred render `drawnBlur`.
