@@ -49,8 +49,16 @@ uniform float uStyleHysteresis;
 uniform float uSpacing;
 uniform float uSMax;
 uniform float uDelta;
-uniform int uDotModel;    // 0 Appendix B, 1 exact clipped-disc area
-uniform int uHatchAlong;  // 1: one family of hatching, along the flow (PipelineParams::hatching)
+// DOT_MODEL (0 Appendix B, 1 the exact clipped-disc area) and HATCH_ALONG (1: one family
+// of hatching, along the flow; PipelineParams::hatching) are defines, not uniforms: the
+// exact model's bisection, inlined at each radius and never run under Appendix B, cost
+// the render time of its own on llvmpipe, as the enlarged branch did (see main).
+#ifndef DOT_MODEL
+#define DOT_MODEL 0
+#endif
+#ifndef HATCH_ALONG
+#define HATCH_ALONG 0
+#endif
 uniform int uDrawLines;
 uniform int uSMaxFollowsSpacing;  // s_max given relative to d: it follows the local spacing
 // Output size (--width, --print-size, the working size): the output is uOutScale times
@@ -74,16 +82,16 @@ float primitiveInk(vec2 u, vec2 t, float scale, float b, float fix, float sMaxDr
   vec2 n = vec2(-t.y, t.x);
   float d = uSpacing * scale;
   float u0 = u.x, u1 = u.y;
-  float s = dotRadius(b, d, uDotModel), sStyle = s;
+  float s = dotRadius(b, d, DOT_MODEL), sStyle = s;
   if (uToneFit != 0) {
     b = clamp(b + fix, 0.0, 1.0);
-    s = dotRadius(b, d, uDotModel);
+    s = dotRadius(b, d, DOT_MODEL);
   }
   float sMax = (uSMaxFollowsSpacing != 0 ? uSMax * scale : uSMax) - sMaxDrop;
   hatch = sStyle > sMax;
   float ink;
   if (hatch) {
-    if (uHatchAlong != 0) {
+    if (HATCH_ALONG != 0) {
       // One family, along the flow (the lines where x0 = 0), as wide as the tone asks:
       // its strips of width h over the period d ink h / d = 1 - b.
       ink = stripCoverage(-u0, 0.5 * d * (1.0 - b), n, d, delta);

@@ -45,6 +45,9 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   // Tone-adaptive spacing is compiled in only when asked for: the fixed spacing's
   // programs stay as they were, to the bit.
   const std::string ad = params.adaptive.enabled ? define("ADAPTIVE_SPACING", 1) : "";
+  // The render's styles: defines, so that a program holds only the one it draws (render.comp).
+  const std::string render = ad + define("DOT_MODEL", params.dotModel == DotModel::Exact ? 1 : 0) +
+                             define("HATCH_ALONG", params.hatching == Hatching::Along ? 1 : 0);
   // The y halves of separable passes that write a narrower texture than their 32-bit
   // temporary (docs/benchmarks.md, memory).
   const std::string toneBlur = define("HALF", detail::gaussianRadius(params.toneSigma));
@@ -69,7 +72,7 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
       {"jfa_init.comp", ""},
       {"jfa_step.comp", ""},
       {"grid_init.comp", ad},
-      {"render.comp", ad},
+      {"render.comp", render},
       {"warm_merge.comp", ""},
       {"refine_flags.comp", ad},
       {"refine_dist.comp", ""},
@@ -95,7 +98,7 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   add("carry_detect.comp", "", true);  // video frames (CarryStage)
   // A drawing enlarged by 2 or more (the working size's, a large --width): render.comp's
   // enlarged program, a program of its own so that the frame's render stays lean.
-  add("render.comp#enlarged", ad + "#define ENLARGED 1\n", true);
+  add("render.comp#enlarged", render + "#define ENLARGED 1\n", true);
   // What only some settings run is compiled only for them (each program costs start-up
   // time on every run): --background paper and the mosaic style.
   if (params.tone.background == Background::Paper) {

@@ -35,8 +35,6 @@ void RenderStage::bindInputs(const gpu::ComputeProgram& render, const gpu::Textu
   render.set("uSMaxFollowsSpacing", params_.sMax < 0.0f ? 1 : 0);
   bindWindowScale(render_, params_, scale_);
   render.set("uDelta", params_.delta);
-  render.set("uDotModel", params_.dotModel == DotModel::Exact ? 1 : 0);
-  render.set("uHatchAlong", params_.hatching == Hatching::Along ? 1 : 0);
   render.set("uDrawLines", params_.drawLines ? 1 : 0);
   render.set("uOutScale", outScale);
   render.set("uStyleHysteresis", params_.styleHysteresis);
