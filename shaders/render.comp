@@ -154,7 +154,7 @@ void main() {
   bool hatch;
   float ink;
   // Two programs, not a branch on uOutScale: with the enlarged branch's four inlined
-  // draws merely present, llvmpipe ran the frame's own render at twice its cost
+  // draws merely present, llvmpipe ran the frame's own render markedly slower
   // (docs/benchmarks.md), although no pixel of it took that branch.
 #ifndef ENLARGED
   {
