@@ -33,7 +33,7 @@ void RenderStage::bindInputs(const gpu::ComputeProgram& render, const gpu::Textu
   render.set("uSpacing", static_cast<float>(params_.spacing));
   render.set("uSMax", params_.effectiveSMax());
   render.set("uSMaxFollowsSpacing", params_.sMax < 0.0f ? 1 : 0);
-  bindWindowScale(render_, params_, scale_);
+  bindWindowScale(render, params_, scale_);
   render.set("uDelta", params_.delta);
   render.set("uDrawLines", params_.drawLines ? 1 : 0);
   render.set("uOutScale", outScale);
@@ -43,7 +43,7 @@ void RenderStage::bindInputs(const gpu::ComputeProgram& render, const gpu::Textu
   render.sample("uLines", lines, between);
   render.sample("uField", field);
   render.sample("uLineShade", lineShade, between);
-  if (params_.toneFitRounds > 0) render_.sample("uToneFix", toneFix, gpu::Filter::Linear);
+  if (params_.toneFitRounds > 0) render.sample("uToneFix", toneFix, gpu::Filter::Linear);
 }
 
 void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const gpu::Texture& lines,

@@ -574,3 +574,30 @@ TEST(GpuPipeline, ScaledRenderHasNoStepsAtTheInputPixels) {
   cv::GaussianBlur(own, b, cv::Size(), 6, 6);
   EXPECT_LT(cv::norm(a, b, cv::NORM_L2) / std::sqrt(static_cast<double>(a.total())), 0.02);
 }
+
+// The enlarged drawing is a program of its own (render.comp#enlarged): every setting the
+// frame's render takes must reach it too. With tone-adaptive spacing its window scale
+// comes from a uniform range, unset on that program it had drawn nothing the frame's does.
+TEST(GpuPipeline, EnlargedRenderTakesTheFramesSettings) {
+  const cv::Mat img = halfChelsea();
+  PipelineParams params;
+  params.adaptive.enabled = true;
+  params.dotModel = DotModel::Exact;
+  Pipeline p(params);
+  p.run(img);
+  constexpr int k = 3;
+  const cv::Mat out = p.renderAt(img.cols * k, img.rows * k);
+  double lo = 0.0, hi = 0.0;
+  ASSERT_TRUE(cv::checkRange(out));  // no NaN or infinity
+  cv::minMaxLoc(out, &lo, &hi);
+  EXPECT_GE(lo, 0.0);
+  EXPECT_LE(hi, 1.0);
+  cv::Mat small, a, b;
+  cv::resize(out, small, img.size(), 0, 0, cv::INTER_AREA);
+  const cv::Mat own = p.renderAt(img.cols, img.rows);
+  cv::GaussianBlur(small, a, cv::Size(), 6, 6);
+  cv::GaussianBlur(own, b, cv::Size(), 6, 6);
+  const double rms = cv::norm(a, b, cv::NORM_L2) / std::sqrt(static_cast<double>(a.total()));
+  std::printf("enlarged %dx with adaptive spacing and the exact dot model: tone rms against the frame's %.4f\n", k, rms);
+  EXPECT_LT(rms, 0.02);
+}
