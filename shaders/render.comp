@@ -51,8 +51,8 @@ uniform float uSMax;
 uniform float uDelta;
 // DOT_MODEL (0 Appendix B, 1 the exact clipped-disc area) and HATCH_ALONG (1: one family
 // of hatching, along the flow; PipelineParams::hatching) are defines, not uniforms: the
-// exact model's bisection, inlined at each radius and never run under Appendix B, cost
-// the render time of its own on llvmpipe, as the enlarged branch did (see main).
+// exact model's bisection, inlined at each radius and never run under Appendix B, slowed
+// the render on llvmpipe, as the enlarged branch did (see main).
 #ifndef DOT_MODEL
 #define DOT_MODEL 0
 #endif
@@ -167,8 +167,8 @@ void main() {
   }
 #else
   {
-    // ENLARGED, uOutScale >= 2 (RenderStage::runScaled picks this program). An input pixel covers uOutScale output pixels a side, and its phases alone would
-    // draw its piece of the lattice with a step at its edges where the next pixel's
+    // ENLARGED, uOutScale >= 2 (RenderStage::runScaled picks this program). An input
+    // pixel covers uOutScale output pixels a side, and its phases alone would draw its piece of the lattice with a step at its edges where the next pixel's
     // phases place the lattice a little elsewhere: ragged dot edges, and at a defect of
     // the lattice (a dislocation, where the phases jump) a square block of ink uOutScale
     // pixels wide where the input's own size draws a speck. So each output pixel takes

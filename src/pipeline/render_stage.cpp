@@ -125,8 +125,9 @@ void RenderStage::runScaled(const gpu::Texture& tone, const gpu::Texture& grid, 
   // Bilinear where the output's pixels fall between the input's; at the input's own size
   // the frame's own lookups, so that the render is the frame's bit for bit.
   const float outScale = static_cast<float>(outW) / static_cast<float>(w_);
-  if (outScale >= 2.0f && !enlarged_) enlarged_ = &programs_["render.comp#enlarged"];
-  const gpu::ComputeProgram& render = outScale >= 2.0f ? *enlarged_ : render_;
+  const bool enlarged = outScale >= 2.0f;  // render.comp's ENLARGED program draws it
+  if (enlarged && !enlarged_) enlarged_ = &programs_["render.comp#enlarged"];
+  const gpu::ComputeProgram& render = enlarged ? *enlarged_ : render_;
   bindInputs(render, tone, grid, lines, field, outScale, outW == w_ ? gpu::Filter::Nearest : gpu::Filter::Linear);
   render.set("uWarm", 0);
   render.set("uToneFit", params_.toneFitRounds > 0 ? 1 : 0);

@@ -539,6 +539,18 @@ TEST(GpuPipeline, StylizersOutliveEachOther) {
   EXPECT_EQ(out.size(), img.size());
 }
 
+// A drawing at another size, area-averaged back to the frame's size, against the frame's
+// own render: the rms of their difference blurred at sigma 6 px, where the dots merge into
+// tone.
+static double toneRmsAgainstTheFrame(Pipeline& p, const cv::Mat& drawn, cv::Size frame) {
+  const cv::Mat own = p.renderAt(frame.width, frame.height);
+  cv::Mat small, a, b;
+  cv::resize(drawn, small, own.size(), 0, 0, cv::INTER_AREA);
+  cv::GaussianBlur(small, a, cv::Size(), 6, 6);
+  cv::GaussianBlur(own, b, cv::Size(), 6, 6);
+  return cv::norm(a, b, cv::NORM_L2) / std::sqrt(static_cast<double>(a.total()));
+}
+
 // A frame drawn at k times its size (the working size's render, --width): each output
 // pixel's primitives come from the input pixels about it, so the ink has no steps at the
 // input pixels' edges. Drawn from the containing pixel's phases alone, every dot edge
@@ -567,12 +579,7 @@ TEST(GpuPipeline, ScaledRenderHasNoStepsAtTheInputPixels) {
   std::printf("ink change across input pixels' edges / within them: %.3f\n", ratio);
   EXPECT_LT(ratio, 1.15);
   // Still the frame's drawing: its tone, blurred where the dots merge, is the frame's.
-  cv::Mat small, a, b;
-  cv::resize(out, small, img.size(), 0, 0, cv::INTER_AREA);
-  const cv::Mat own = p.renderAt(img.cols, img.rows);
-  cv::GaussianBlur(small, a, cv::Size(), 6, 6);
-  cv::GaussianBlur(own, b, cv::Size(), 6, 6);
-  EXPECT_LT(cv::norm(a, b, cv::NORM_L2) / std::sqrt(static_cast<double>(a.total())), 0.02);
+  EXPECT_LT(toneRmsAgainstTheFrame(p, out, img.size()), 0.02);
 }
 
 // The enlarged drawing is a program of its own (render.comp#enlarged): every setting the
@@ -592,12 +599,7 @@ TEST(GpuPipeline, EnlargedRenderTakesTheFramesSettings) {
   cv::minMaxLoc(out, &lo, &hi);
   EXPECT_GE(lo, 0.0);
   EXPECT_LE(hi, 1.0);
-  cv::Mat small, a, b;
-  cv::resize(out, small, img.size(), 0, 0, cv::INTER_AREA);
-  const cv::Mat own = p.renderAt(img.cols, img.rows);
-  cv::GaussianBlur(small, a, cv::Size(), 6, 6);
-  cv::GaussianBlur(own, b, cv::Size(), 6, 6);
-  const double rms = cv::norm(a, b, cv::NORM_L2) / std::sqrt(static_cast<double>(a.total()));
+  const double rms = toneRmsAgainstTheFrame(p, out, img.size());
   std::printf("enlarged %dx with adaptive spacing and the exact dot model: tone rms against the frame's %.4f\n", k, rms);
   EXPECT_LT(rms, 0.02);
 }
