@@ -13,5 +13,5 @@ ivec2 carryBlock() {
   uint b = carryBlocks[gl_WorkGroupID.x];
   return ivec2(int(b & 0xFFFFu), int(b >> 16));
 }
-// This invocation's pixel.
-ivec2 carryPixel() { return carryBlock() * 16 + ivec2(gl_LocalInvocationID.xy); }
+// This invocation's pixel (the first of its run, common.glsl).
+ivec2 carryPixel() { return carryBlock() * 16 + ivec2(gl_LocalInvocationID.xy) * (ivec2(1) + (RUN - 1) * kRunAxis); }

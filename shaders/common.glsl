@@ -9,6 +9,25 @@
 // computes it once instead of dividing per lookup.
 vec4 texel(sampler2D s, ivec2 q) { return textureLod(s, (vec2(q) + 0.5) * (1.0 / vec2(textureSize(s, 0))), 0.0); }
 
+// A separable pass's run (pipeline.cpp: programVariants): each invocation writes RUN
+// consecutive pixels along the pass's axis (ALONG_Y: y, else x) and reads its window once
+// for all of them; its work group stays a 16 x 16 block of pixels (carry_common.glsl's
+// blocks), 16 / RUN invocations along the axis. The host's dispatch divides the frame's
+// extent by the same run (ComputeProgram). RUN 1 without a define: a pixel an invocation.
+#ifndef RUN
+#define RUN 1
+#endif
+#ifdef ALONG_Y
+#define RUN_LAYOUT layout(local_size_x = 16, local_size_y = 16 / RUN) in
+const ivec2 kRunAxis = ivec2(0, 1);
+#else
+#define RUN_LAYOUT layout(local_size_x = 16 / RUN, local_size_y = 16) in
+const ivec2 kRunAxis = ivec2(1, 0);
+#endif
+// The first pixel of this invocation's run, in a frame covered as gl_GlobalInvocationID
+// covers it.
+ivec2 runStart() { return ivec2(gl_GlobalInvocationID.xy) * (ivec2(1) + (RUN - 1) * kRunAxis); }
+
 // Video warm frames refine the warped grid in blocks of REFINE_BLOCK x REFINE_BLOCK
 // pixels (refine_flags.comp; pipeline/pass_util.h holds the same three numbers for the
 // host, and a unit test checks they agree): flagged blocks are synthesised again, blocks

@@ -20,14 +20,14 @@ gtest_discover_tests(hedcut-unit-tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS fa
 # GPU tests: need an EGL context; each reports SKIP (exit 77) when none can be made.
 add_executable(hedcut-gpu-tests gpu/gpu_main.cpp gpu/test_stripes.cpp gpu/test_jfa.cpp gpu/test_tone.cpp
   gpu/test_pipeline.cpp gpu/test_quality.cpp gpu/test_temporal.cpp gpu/test_video_job.cpp gpu/test_svg.cpp
-  gpu/test_flow.cpp gpu/test_tiles.cpp gpu/test_carry.cpp gpu/test_still_job.cpp)
+  gpu/test_flow.cpp gpu/test_tiles.cpp gpu/test_carry.cpp gpu/test_still_job.cpp gpu/test_separable.cpp)
 target_link_libraries(hedcut-gpu-tests PRIVATE hedcut_internal OpenCVModules::imgcodecs GTest::gtest)
 target_compile_definitions(hedcut-gpu-tests PRIVATE ${HEDCUT_TEST_DATA_DEFS})
 # Each suite is a CTest test of its own (a mistyped name selects nothing, which fails:
 # gpu_main.cpp); GpuSuitesListed fails when the binary has a suite this list lacks. A
 # suite with a test skipped (rsvg-convert missing) is reported skipped, not passed.
 set(HEDCUT_GPU_SUITES GpuStripes GpuJfa GpuTone GpuPipeline GpuProgram GpuGolden GpuQuality GpuTemporal VideoJob GpuSvg
-    GpuTiles GpuFlow GpuCarry StillJob)
+    GpuTiles GpuFlow GpuCarry StillJob GpuSeparable)
 foreach(suite ${HEDCUT_GPU_SUITES})
   add_test(NAME ${suite} COMMAND hedcut-gpu-tests --gtest_filter=${suite}.*)
   set_tests_properties(${suite} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS gpu

@@ -107,7 +107,8 @@ void Buffer::download(void* data, size_t bytes) const {
   checkGl("buffer download");
 }
 
-ComputeProgram::ComputeProgram(const std::string& name, const std::string& source) : label_(name) {
+ComputeProgram::ComputeProgram(const std::string& name, const std::string& source, glm::ivec2 run)
+    : label_(name), run_(std::max(run.x, 1), std::max(run.y, 1)) {
   GLuint sh = glCreateShader(GL_COMPUTE_SHADER);
   const char* src = source.c_str();
   glShaderSource(sh, 1, &src, nullptr);
@@ -223,7 +224,7 @@ GLint ComputeProgram::uniform(const char* uname) const {
 
 void ComputeProgram::dispatch2D(int width, int height) const {
   use();
-  const int gx = std::max(groupSize_[0], 1), gy = std::max(groupSize_[1], 1);
+  const int gx = std::max(groupSize_[0], 1) * run_.x, gy = std::max(groupSize_[1], 1) * run_.y;
   glDispatchCompute(static_cast<GLuint>((width + gx - 1) / gx), static_cast<GLuint>((height + gy - 1) / gy), 1);
   // Command: a pass may write the group counts of a later dispatchIndirect.
   glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_TEXTURE_FETCH_BARRIER_BIT |

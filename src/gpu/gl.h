@@ -132,8 +132,10 @@ class ComputeProgram {
  public:
   ComputeProgram() = default;
   // Compiles `source`; throws GlError with the info log on failure, and keeps any
-  // warning the driver printed in warnings().
-  ComputeProgram(const std::string& name, const std::string& source);
+  // warning the driver printed in warnings(). `run`: the pixels each invocation writes
+  // along x and y (a pass that reads a window once for a run of pixels: its RUN define),
+  // which dispatch2D divides the frame's extent by.
+  ComputeProgram(const std::string& name, const std::string& source, glm::ivec2 run = glm::ivec2(1));
   GLuint id() const { return name_.id(); }
   const std::string& label() const { return label_; }
   const std::string& warnings() const { return warnings_; }
@@ -160,8 +162,9 @@ class ComputeProgram {
   // but the driver dropped it as unused; throws if the shader does not declare it.
   GLint unitOf(const char* name) const;
 
-  // Dispatches enough 16x16 groups to cover width x height and inserts the barrier the
-  // next pass needs (image and texture fetch).
+  // Dispatches enough groups to cover width x height pixels (each group its local size
+  // times the run in pixels) and inserts the barrier the next pass needs (image and
+  // texture fetch).
   void dispatch2D(int width, int height) const;
   // groupsX x groupsY work groups, whatever their size (a pass that maps groups to a list).
   void dispatchGroups(int groupsX, int groupsY = 1) const;
@@ -174,6 +177,7 @@ class ComputeProgram {
   std::string label_;
   std::string warnings_;
   GLint groupSize_[3] = {16, 16, 1};  // the shader's local size, for dispatch2D
+  glm::ivec2 run_{1, 1};
   mutable std::vector<std::pair<std::string, GLint>> uniforms_;
   std::string source_;  // to tell a dropped binding from one never declared
   std::vector<std::pair<std::string, GLint>> units_;  // samplers, images and storage blocks

@@ -61,7 +61,7 @@ void resetUniforms(GLuint program) {
   }
 }
 
-ProgramPool::Handle ProgramPool::take(const std::string& label, const std::string& source) {
+ProgramPool::Handle ProgramPool::take(const std::string& label, const std::string& source, glm::ivec2 run) {
   const EGLContext context = eglGetCurrentContext();
   std::string key = label;
   key.push_back('\0');
@@ -77,7 +77,7 @@ ProgramPool::Handle ProgramPool::take(const std::string& label, const std::strin
       }
   }
   if (found) resetUniforms(found->id());
-  else found = new ComputeProgram(label, source);
+  else found = new ComputeProgram(label, source, run);
   return Handle(found, GiveBack{context, std::move(key)});
 }
 

@@ -28,7 +28,7 @@ class ProgramPool {
 
   // The program `label` of `source` for the current context: from the pool when one is
   // there (uniforms reset), compiled otherwise (throws GlError as ComputeProgram does).
-  static Handle take(const std::string& label, const std::string& source);
+  static Handle take(const std::string& label, const std::string& source, glm::ivec2 run = glm::ivec2(1));
   // Deletes every pooled program of the current context; GpuContext calls it while its
   // context is still current, before destroying it. Programs still held are deleted by
   // their holders as before.

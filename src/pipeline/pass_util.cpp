@@ -8,8 +8,8 @@ namespace hedcut::detail {
 
 Programs::Programs(const PipelineParams& params) {
   for (ProgramVariant& v : programVariants(params)) {
-    if (v.deferred) deferred_.emplace_back(v.key, std::move(v.source));
-    else list_.emplace_back(v.key, gpu::ProgramPool::take(v.key, v.source));
+    if (v.deferred) deferred_.push_back({v.key, std::move(v.source), v.run});
+    else list_.emplace_back(v.key, gpu::ProgramPool::take(v.key, v.source, v.run));
   }
 }
 
@@ -17,8 +17,8 @@ const gpu::ComputeProgram& Programs::operator[](std::string_view key) const {
   for (const auto& [k, prog] : list_)
     if (k == key) return *prog;
   for (auto it = deferred_.begin(); it != deferred_.end(); ++it) {
-    if (it->first != key) continue;
-    list_.emplace_back(it->first, gpu::ProgramPool::take(it->first, it->second));
+    if (it->key != key) continue;
+    list_.emplace_back(it->key, gpu::ProgramPool::take(it->key, it->source, it->run));
     deferred_.erase(it);
     return *list_.back().second;
   }

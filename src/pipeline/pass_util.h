@@ -66,7 +66,11 @@ class Programs {
 
  private:
   mutable std::vector<std::pair<std::string, gpu::ProgramPool::Handle>> list_;
-  mutable std::vector<std::pair<std::string, std::string>> deferred_;  // key, source
+  struct Deferred {
+    std::string key, source;
+    glm::ivec2 run;
+  };
+  mutable std::vector<Deferred> deferred_;
 };
 
 using gpu::ScopedPass;  // one pass on the timer for as long as the scope lives

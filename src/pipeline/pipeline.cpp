@@ -53,17 +53,36 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   const std::string toneBlur = define("HALF", detail::gaussianRadius(params.toneSigma));
   const std::string shadeBlur = define("HALF", detail::gaussianRadius(params.lineShadeSigma()));
   const std::string unorm16 = "#define DST_FORMAT r16\n";
-  const std::pair<const char*, std::string> programs[] = {
+  // The separable passes read their window once for a run of pixels along their axis
+  // (common.glsl, RUN): 2 h + n reads for a run of n where one pixel an invocation took
+  // 2 h + 1 for each (h the half-width). The blurs take runs of 4 (8 gained nothing
+  // more); the ETF, whose window is of four-channel texels and whose fallback reference
+  // then reads it again for nothing, runs of 2 (at 4 its window spills, and the pass was
+  // slower than one pixel an invocation: docs/benchmarks.md).
+  struct Run {
+    std::string defines;
+    glm::ivec2 run{1, 1};
+  };
+  auto along = [&define](int n, bool y) {
+    return Run{define("RUN", n) + (y ? "#define ALONG_Y 1\n" : ""), y ? glm::ivec2(1, n) : glm::ivec2(n, 1)};
+  };
+  const Run alongX = along(4, false), alongY = along(4, true), etfX = along(2, false), etfY = along(2, true);
+  struct Entry {
+    const char* key;
+    std::string defines;
+    Run run = {};
+  };
+  const Entry programs[] = {
       {"luminance.comp", ""},
-      {"gauss_blur.comp", toneBlur},
-      {"gauss_blur.comp#y", toneBlur + unorm16},
-      {"gauss_blur.comp#lines", shadeBlur},
-      {"gauss_blur.comp#lines-y", shadeBlur + unorm16},
+      {"gauss_blur.comp", toneBlur, alongX},
+      {"gauss_blur.comp#y", toneBlur + unorm16, alongY},
+      {"gauss_blur.comp#lines", shadeBlur, alongX},
+      {"gauss_blur.comp#lines-y", shadeBlur + unorm16, alongY},
       {"etf_init.comp", ""},
       {"etf_init.comp#warm", "#define WARM 1\n"},
-      {"etf_smooth.comp", etf},
-      {"etf_smooth.comp#first", etf + "#define FIRST_PASS 1\n"},
-      {"etf_smooth.comp#y", etf + "#define DST_FORMAT rgba16f\n"},
+      {"etf_smooth.comp", etf, etfX},
+      {"etf_smooth.comp#first", etf + "#define FIRST_PASS 1\n", etfX},
+      {"etf_smooth.comp#y", etf + "#define DST_FORMAT rgba16f\n", etfY},
       {"fdog_dog.comp", define("HALF", detail::gaussianRadius(1.6f * params.fdog.sigmaC * params.effectiveLineScale()))},
       {"fdog_flow.comp", define("HALF", detail::gaussianRadius(params.fdog.sigmaM * params.effectiveLineScale()))},
       {"fdog_aa.comp", ""},
@@ -84,11 +103,11 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
       {"stripe_match.comp", radius + ad},
   };
   std::vector<ProgramVariant> out;
-  auto add = [&out](const char* key, const std::string& defines, bool deferred = false) {
+  auto add = [&out](const char* key, const std::string& defines, bool deferred = false, const Run& run = {}) {
     const std::string file = std::string(key).substr(0, std::string(key).find('#'));
-    out.push_back({key, gpu::shaderSource(file, defines), deferred});
+    out.push_back({key, gpu::shaderSource(file, run.defines + defines), deferred, run.run});
   };
-  for (const auto& [key, defines] : programs) add(key, defines);
+  for (const Entry& e : programs) add(e.key, e.defines, false, e.run);
   // Video frames synthesise both patterns at once (GridStage::stripesBoth).
   const std::string both = radius + ad + "#define BOTH_PATTERNS 1\n";
   add("stripe_rowavg.comp#both", both, true);
@@ -107,8 +126,11 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
     add("background_stats.comp", half);
     add("background.comp", "");
   }
-  if (params.adaptive.enabled)
-    add("gauss_blur.comp#spacing", define("HALF", detail::gaussianRadius(static_cast<float>(params.spacing))));
+  if (params.adaptive.enabled) {
+    const std::string half = define("HALF", detail::gaussianRadius(static_cast<float>(params.spacing)));
+    add("gauss_blur.comp#spacing", half, false, alongX);
+    add("gauss_blur.comp#spacing-y", half, false, alongY);
+  }
   if (params.coarseStart()) {
     // The half-resolution synthesis: its own spacing and radius, so its own generated match.
     const int cd = params.spacing / 2, cr = params.effectiveRadius() / 2;
@@ -120,7 +142,9 @@ std::vector<ProgramVariant> programVariants(const PipelineParams& params) {
   }
   if (params.toneFitRounds > 0) {
     add("tone_fit.comp", "");
-    add("gauss_decimate.comp", define("HALF", detail::gaussianRadius(params.toneFitSigma())));
+    const std::string half = define("HALF", detail::gaussianRadius(params.toneFitSigma()));
+    add("gauss_decimate.comp", half, false, alongX);
+    add("gauss_decimate.comp#y", half, false, alongY);
   }
   if (params.style == Style::Mosaic || params.enhanceDots) add("intersections.comp", ad);
   if (params.style == Style::Mosaic)

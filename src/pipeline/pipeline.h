@@ -66,6 +66,9 @@ struct ProgramVariant {
   // Compiled at its first use instead of with the pipeline: what only video frames run,
   // so that a still does not pay for compiling it.
   bool deferred = false;
+  // The pixels each invocation writes along x and y (ComputeProgram's run): its RUN and
+  // ALONG_Y defines are in `source`.
+  glm::ivec2 run{1, 1};
 };
 std::vector<ProgramVariant> programVariants(const PipelineParams& params);
 

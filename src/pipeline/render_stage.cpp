@@ -12,6 +12,7 @@ RenderStage::RenderStage(const Programs& programs, const PipelineParams& params,
       blurY_(programs["gauss_blur.comp#lines-y"]), render_(programs["render.comp"]) {
   if (params.toneFitRounds <= 0) return;
   decimate_ = &programs["gauss_decimate.comp"];
+  decimateY_ = &programs["gauss_decimate.comp#y"];
   fit_ = &programs["tone_fit.comp"];
 }
 
@@ -90,15 +91,15 @@ void RenderStage::run(const gpu::Texture& tone, const gpu::Texture& grid, const 
 // its y clamped to the frame).
 void RenderStage::halfBlur(const gpu::Texture& src, const gpu::Texture& dst, const gpu::Texture& scratch) const {
   const int hw = toneFix.width(), hh = toneFix.height();
-  decimate_->set("uWeights", halfPixelGaussian(params_.toneFitSigma()));
+  const std::vector<float> weights = halfPixelGaussian(params_.toneFitSigma());
+  decimate_->set("uWeights", weights);
   decimate_->sample("uSrc", src);
-  decimate_->set("uDir", glm::ivec2(1, 0));
   decimate_->image("uDst", scratch, GL_WRITE_ONLY);
   decimate_->dispatch2D(hw, h_);
-  decimate_->sample("uSrc", scratch);
-  decimate_->set("uDir", glm::ivec2(0, 1));
-  decimate_->image("uDst", dst, GL_WRITE_ONLY);
-  decimate_->dispatch2D(hw, hh);
+  decimateY_->set("uWeights", weights);
+  decimateY_->sample("uSrc", scratch);
+  decimateY_->image("uDst", dst, GL_WRITE_ONLY);
+  decimateY_->dispatch2D(hw, hh);
 }
 
 void RenderStage::fitRound(const gpu::Texture& drawnBlur, bool first) const {

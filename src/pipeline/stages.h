@@ -69,7 +69,8 @@ class ToneStage {
   const gpu::ComputeProgram &luminance_, &blur_, &blurY_;
   // --background paper only (null otherwise: programVariants compiles them for it alone).
   const gpu::ComputeProgram *statsFirst_ = nullptr, *stats_ = nullptr, *background_ = nullptr;
-  const gpu::ComputeProgram* spacingBlur_ = nullptr;  // --adaptive-spacing only
+  // --adaptive-spacing only: the x and y halves
+  const gpu::ComputeProgram *spacingBlur_ = nullptr, *spacingBlurY_ = nullptr;
   int w_ = 0, h_ = 0;
 };
 
@@ -367,7 +368,7 @@ class RenderStage {
   // 2 or more.
   mutable const gpu::ComputeProgram* enlarged_ = nullptr;
   // The tone feedback's passes: compiled only with params.toneFitRounds > 0.
-  const gpu::ComputeProgram *decimate_ = nullptr, *fit_ = nullptr;
+  const gpu::ComputeProgram *decimate_ = nullptr, *decimateY_ = nullptr, *fit_ = nullptr;
   // The uniforms and inputs both renders share (uOutScale 1: the frame's own size).
   void bindInputs(const gpu::ComputeProgram& render, const gpu::Texture& tone, const gpu::Texture& grid,
                   const gpu::Texture& lines, const gpu::Texture& field, float outScale, gpu::Filter between) const;

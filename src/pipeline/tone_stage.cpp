@@ -8,7 +8,10 @@ ToneStage::ToneStage(const Programs& programs, const PipelineParams& params, gpu
       luminance_(programs["luminance.comp"]),
       blur_(programs["gauss_blur.comp"]),
       blurY_(programs["gauss_blur.comp#y"]) {
-  if (params.adaptive.enabled) spacingBlur_ = &programs["gauss_blur.comp#spacing"];
+  if (params.adaptive.enabled) {
+    spacingBlur_ = &programs["gauss_blur.comp#spacing"];
+    spacingBlurY_ = &programs["gauss_blur.comp#spacing-y"];
+  }
   if (params.tone.background != Background::Paper) return;
   statsFirst_ = &programs["background_stats.comp#first"];
   stats_ = &programs["background_stats.comp"];
@@ -55,8 +58,10 @@ void ToneStage::run(const core::Levels& levels) {
   if (spacingBlur_) {
     // The tone the window's scale follows, smooth at the scale of the grid (sigma = d),
     // so the spacing changes over several cells instead of from pixel to pixel.
-    spacingBlur_->set("uWeights", normalisedHalf(gaussianHalf(static_cast<float>(params_.spacing))));
-    separable(*spacingBlur_, *spacingBlur_, tone, scratch, spacing, w_, h_);
+    const std::vector<float> w = normalisedHalf(gaussianHalf(static_cast<float>(params_.spacing)));
+    spacingBlur_->set("uWeights", w);
+    spacingBlurY_->set("uWeights", w);
+    separable(*spacingBlur_, *spacingBlurY_, tone, scratch, spacing, w_, h_);
   }
 }
 
