@@ -5,8 +5,10 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 namespace hedcut::motion {
 
@@ -66,17 +68,41 @@ double meanEndPointError(const cv::Mat& a, const cv::Mat& b, int margin) {
   return n > 0 ? sum / static_cast<double>(n) : 0.0;
 }
 
+namespace {
+
+// A CV_32FC2 map's bilinear value at (x, y), in pixel units, with the frame's edge
+// replicated: cv::remap's INTER_LINEAR and BORDER_REPLICATE, without its weights rounded
+// to 1/32 px and without building a map for it (the frame loop's flow thread took half
+// as long again as the flow itself in remaps: docs/benchmarks.md). A position past the
+// frame, or not a number, reads the edge.
+cv::Vec2f bilinearAt(const cv::Mat& m, float x, float y) {
+  const float w = static_cast<float>(m.cols), h = static_cast<float>(m.rows);
+  if (!(x > -1.0f)) x = -1.0f;
+  if (!(x < w)) x = w;
+  if (!(y > -1.0f)) y = -1.0f;
+  if (!(y < h)) y = h;
+  const float fx = std::floor(x), fy = std::floor(y), ax = x - fx, ay = y - fy;
+  const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
+  const int xa = std::clamp(x0, 0, m.cols - 1), xb = std::clamp(x0 + 1, 0, m.cols - 1);
+  const cv::Vec2f* ra = m.ptr<cv::Vec2f>(std::clamp(y0, 0, m.rows - 1));
+  const cv::Vec2f* rb = m.ptr<cv::Vec2f>(std::clamp(y0 + 1, 0, m.rows - 1));
+  const cv::Vec2f top = ra[xa] * (1.0f - ax) + ra[xb] * ax, bottom = rb[xa] * (1.0f - ax) + rb[xb] * ax;
+  return top * (1.0f - ay) + bottom * ay;
+}
+
+}  // namespace
+
 cv::Mat consistencyMask(const cv::Mat& backward, const cv::Mat& forward, float outsideReach) {
-  const cv::Mat fAtB = warpBackward(forward, backward, cv::INTER_LINEAR);
+  CV_Assert(backward.type() == CV_32FC2 && forward.type() == CV_32FC2 && backward.size() == forward.size());
   cv::Mat valid(backward.size(), CV_32FC1);
   for (int y = 0; y < backward.rows; ++y) {
     const cv::Vec2f* b = backward.ptr<cv::Vec2f>(y);
-    const cv::Vec2f* f = fAtB.ptr<cv::Vec2f>(y);
     float* v = valid.ptr<float>(y);
     for (int x = 0; x < backward.cols; ++x) {
-      const float sx = b[x][0] + f[x][0], sy = b[x][1] + f[x][1];
-      const float nb = b[x].dot(b[x]), nf = f[x].dot(f[x]);
       const float px = static_cast<float>(x) + b[x][0], py = static_cast<float>(y) + b[x][1];
+      const cv::Vec2f f = bilinearAt(forward, px, py);  // F at where p came from
+      const float sx = b[x][0] + f[0], sy = b[x][1] + f[1];
+      const float nb = b[x].dot(b[x]), nf = f.dot(f);
       const float r = outsideReach;
       const bool inside = px >= -r && py >= -r && px <= static_cast<float>(backward.cols - 1) + r &&
                           py <= static_cast<float>(backward.rows - 1) + r;
@@ -88,8 +114,16 @@ cv::Mat consistencyMask(const cv::Mat& backward, const cv::Mat& forward, float o
 
 cv::Mat invertFlow(const cv::Mat& backward, int iterations) {
   CV_Assert(backward.type() == CV_32FC2);
-  cv::Mat forward = -backward;
-  for (int k = 0; k < iterations; ++k) forward = -warpBackward(backward, forward, cv::INTER_LINEAR);
+  cv::Mat forward = -backward, next(backward.size(), CV_32FC2);
+  for (int k = 0; k < iterations; ++k) {
+    for (int y = 0; y < backward.rows; ++y) {
+      const cv::Vec2f* f = forward.ptr<cv::Vec2f>(y);
+      cv::Vec2f* n = next.ptr<cv::Vec2f>(y);
+      for (int x = 0; x < backward.cols; ++x)
+        n[x] = -bilinearAt(backward, static_cast<float>(x) + f[x][0], static_cast<float>(y) + f[x][1]);
+    }
+    std::swap(forward, next);
+  }
   return forward;
 }
 

@@ -225,6 +225,26 @@ TEST(InvertFlow, InvertsAnAffineMap) {
   EXPECT_EQ(cv::countNonZero(valid(cv::Rect(8, 8, size.width - 16, size.height - 16))), (size.width - 16) * (size.height - 16));
 }
 
+// invertFlow's and consistencyMask's own bilinear lookups read what cv::remap (linear,
+// the edge replicated) reads, to its weights' 1/32 px, also where a source lies past the
+// frame's edge (a flow pointing 5 px out on the left).
+TEST(InvertFlow, LooksUpAsRemapDoes) {
+  const cv::Size size(41, 23);
+  cv::Mat backward(size, CV_32FC2);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x)
+      backward.at<cv::Vec2f>(y, x) = {-5.0f + 0.07f * static_cast<float>(x) + 0.3f * std::sin(0.4f * static_cast<float>(y)),
+                                      1.5f * std::cos(0.3f * static_cast<float>(x)) - 0.05f * static_cast<float>(y)};
+  const cv::Mat once = hedcut::motion::invertFlow(backward, 1);
+  const cv::Mat byRemap = -hedcut::motion::warpBackward(backward, -backward, cv::INTER_LINEAR);
+  double worst = 0.0;
+  const cv::Mat diff = cv::abs(once - byRemap);
+  cv::minMaxLoc(diff.reshape(1), nullptr, &worst);
+  EXPECT_LT(worst, 0.02);
+  EXPECT_LT(hedcut::motion::meanEndPointError(once, byRemap, 0), 0.005);
+  EXPECT_GT(hedcut::motion::meanEndPointError(once, -backward, 0), 0.05);  // the lookup moved
+}
+
 // Where two pixels of the current frame take their picture from the same place of the
 // previous one (the right half slid 6 px over the left's edge), the inverse can serve
 // only one of them: the other fails the test, as it would against a forward flow.
