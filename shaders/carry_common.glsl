@@ -14,4 +14,4 @@ ivec2 carryBlock() {
   return ivec2(int(b & 0xFFFFu), int(b >> 16));
 }
 // This invocation's pixel (the first of its run, common.glsl).
-ivec2 carryPixel() { return carryBlock() * 16 + ivec2(gl_LocalInvocationID.xy) * (ivec2(1) + (RUN - 1) * kRunAxis); }
+ivec2 carryPixel() { return carryBlock() * 16 + ivec2(gl_LocalInvocationID.xy) * kRunExtent; }

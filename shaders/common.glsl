@@ -24,9 +24,11 @@ const ivec2 kRunAxis = ivec2(0, 1);
 #define RUN_LAYOUT layout(local_size_x = 16 / RUN, local_size_y = 16) in
 const ivec2 kRunAxis = ivec2(1, 0);
 #endif
+// An invocation's extent in pixels: RUN along the axis, 1 across it.
+const ivec2 kRunExtent = ivec2(1) + (RUN - 1) * kRunAxis;
 // The first pixel of this invocation's run, in a frame covered as gl_GlobalInvocationID
 // covers it.
-ivec2 runStart() { return ivec2(gl_GlobalInvocationID.xy) * (ivec2(1) + (RUN - 1) * kRunAxis); }
+ivec2 runStart() { return ivec2(gl_GlobalInvocationID.xy) * kRunExtent; }
 
 // Video warm frames refine the warped grid in blocks of REFINE_BLOCK x REFINE_BLOCK
 // pixels (refine_flags.comp; pipeline/pass_util.h holds the same three numbers for the

@@ -168,7 +168,8 @@ void main() {
 #else
   {
     // ENLARGED, uOutScale >= 2 (RenderStage::runScaled picks this program). An input
-    // pixel covers uOutScale output pixels a side, and its phases alone would draw its piece of the lattice with a step at its edges where the next pixel's
+    // pixel covers uOutScale output pixels a side, and its phases alone would draw its
+    // piece of the lattice with a step at its edges where the next pixel's
     // phases place the lattice a little elsewhere: ragged dot edges, and at a defect of
     // the lattice (a dislocation, where the phases jump) a square block of ink uOutScale
     // pixels wide where the input's own size draws a speck. So each output pixel takes
