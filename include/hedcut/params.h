@@ -134,7 +134,12 @@ struct PipelineParams {
   int mbaFinestCell = 32;        // finest MBA lattice spacing at most this, pixels (§4.2)
   std::uint32_t seed = 1;        // hash seed for the t1 start
   bool drawLines = true;         // feature lines on top (§3)
-  int warmIterations = 4;        // video: stripe iterations per pattern on the refined part of a warped grid
+  // video: stripe iterations per pattern on the refined part of a warped grid. Three, with
+  // the refresh below at 64 frames, rather than four at 128: the stripe passes are the
+  // largest part of a warm frame, and the pair jitters no more on the coherence suite and
+  // keeps a long clip's lattice at least as regular (docs/coherence.md, "Three refinement
+  // iterations").
+  int warmIterations = 3;
   // video: the weights of the warped previous field tensor and ETF in each frame's own
   // (where the flow is valid). 0.95 rather than 0.5: on the coherence suite's real clips the
   // heavier blend jitters less, and with the turn below it does not lag a turning picture
@@ -161,7 +166,7 @@ struct PipelineParams {
   // synthesised afresh every frame (shaders/warm_merge.comp). 0: sources outside the
   // frame are disocclusions.
   float edgeReach = 1.0f;
-  int refreshPeriod = 128;       // video: each block of a kept grid is synthesised again once
+  int refreshPeriod = 64;        // video: each block of a kept grid is synthesised again once
                                  // in this many warm frames (0: never; refine_flags.comp)
   // video: a warm frame's ETF, FDoG line map and feature map are computed again only near
   // the 16 x 16 blocks where the tone map T moved by more than this many grey levels (of

@@ -71,8 +71,11 @@ struct VideoJobOptions {
   std::string warmMask = "inverse";
   int halfFlowFromWidth = 640;
   // Frames (and audio packets) in flight between the decoder and the GPU, and between
-  // the GPU and the encoder: what keeps memory flat however long the clip.
-  int queueDepth = 3;
+  // the GPU and the encoder: what keeps memory flat however long the clip. Each frame
+  // waiting upstream holds its picture and its flow; two absorb the threads' jitter as
+  // well as three did on this CPU, in less memory (docs/benchmarks.md, "Three refinement
+  // iterations").
+  int queueDepth = 2;
   std::uint64_t maxPixels = 40'000'000;  // --max-pixels, a frame's
   int maxTextureSize = 0;               // the GPU's (GL_MAX_TEXTURE_SIZE); 0 = unchecked
 };
