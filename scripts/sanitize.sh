@@ -12,7 +12,7 @@ cmake -S . -B "$B" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHEDCUT_BUILD_BEN
   -DCMAKE_CXX_FLAGS="$FLAGS" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
 cmake --build "$B"
 # The held-out photos, so that their SVG tone test runs here too instead of reporting SKIP.
-scripts/fetch-heldout.sh "$B" >/dev/null
+scripts/fetch-heldout.sh "$B" >/dev/null || echo "sanitize.sh: held-out photos not fetched; their case reports SKIP" >&2
 export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 cd "$B"
 ctest --output-on-failure --timeout 900 "$@"
