@@ -72,9 +72,9 @@ namespace {
 
 // A CV_32FC2 map's bilinear value at (x, y), in pixel units, with the frame's edge
 // replicated: cv::remap's INTER_LINEAR and BORDER_REPLICATE, without its weights rounded
-// to 1/32 px and without building a map for it (the frame loop's flow thread took half
-// as long again as the flow itself in remaps: docs/benchmarks.md). A position past the
-// frame, or not a number, reads the edge.
+// to 1/32 px and without building a full-frame map for each lookup pass, which cost the
+// frame loop's flow thread more than the lookups (docs/benchmarks.md, "Runs of pixels in
+// the separable passes"). A position past the frame, or not a number, reads the edge.
 cv::Vec2f bilinearAt(const cv::Mat& m, float x, float y) {
   const float w = static_cast<float>(m.cols), h = static_cast<float>(m.rows);
   if (!(x > -1.0f)) x = -1.0f;
