@@ -297,7 +297,8 @@ int Conversion::run(const Job& job) {
       if (!why.empty())
         return fail(in, "is neither a picture (PNG, JPEG, BMP, TIFF, WebP, PNM) nor a video libav can read (" + why + ")");
     }
-    if (const std::error_code ec = io::makeSequenceFolder(out))
+    io::SequenceFolder folder(out);
+    if (const std::error_code& ec = folder.error(); ec)
       return fail(fs::path(out).parent_path().string(), "cannot make the folder for the frames: " + ec.message());
     std::optional<io::OutputLock> lock;
     if (out != "-") {

@@ -118,13 +118,26 @@ std::string existingOutput(const std::string& output) {
   return {};
 }
 
-std::error_code makeSequenceFolder(const std::string& output) {
+SequenceFolder::SequenceFolder(const std::string& output) {
   namespace fs = std::filesystem;
-  std::error_code ec;
-  if (!isSequencePattern(output)) return ec;
+  if (!isSequencePattern(output)) return;
   const fs::path dir = fs::path(output).parent_path();
-  if (!dir.empty() && !fs::is_directory(dir, ec)) fs::create_directories(dir, ec);
-  return ec;
+  if (dir.empty() || fs::is_directory(dir, error_)) return;
+  // The folders that are missing, so that only those are taken away again.
+  for (fs::path p = dir; !p.empty() && !fs::exists(p, error_); p = p.parent_path()) {
+    made_.insert(made_.begin(), p);
+    if (p == p.parent_path()) break;
+  }
+  error_.clear();
+  fs::create_directories(dir, error_);  // on an error, those it made are still taken away
+}
+
+SequenceFolder::~SequenceFolder() {
+  std::error_code ec;
+  for (auto it = made_.rbegin(); it != made_.rend(); ++it) {
+    if (!std::filesystem::exists(*it, ec)) continue;
+    if (!std::filesystem::remove(*it, ec)) break;  // not empty: it and the folders above it stay
+  }
 }
 
 }  // namespace hedcut::io

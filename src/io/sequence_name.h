@@ -27,8 +27,22 @@ std::string existingOutput(const std::string& output);
 
 // A sequence's folder (frames/ of frames/%04d.png), made if it is missing, as a batch's
 // output folder is: before the output's lock, which lies beside it. Nothing for another
-// name; the error where it cannot be made.
-std::error_code makeSequenceFolder(const std::string& output);
+// name; error() says why it cannot be made. A run that fails before its first frame (a
+// missing input, a refused option) must not leave folders behind that it made, so the
+// destructor removes those that are still empty, innermost first; one that holds frames,
+// or that was there before, stays.
+class SequenceFolder {
+ public:
+  explicit SequenceFolder(const std::string& output);
+  ~SequenceFolder();
+  SequenceFolder(const SequenceFolder&) = delete;
+  SequenceFolder& operator=(const SequenceFolder&) = delete;
+  const std::error_code& error() const { return error_; }
+
+ private:
+  std::vector<std::filesystem::path> made_;  // outermost first
+  std::error_code error_;
+};
 
 // The files of `dir` named prefix + digits + suffix, with 1 to maxDigits digits, as (the
 // digits, the file's path): the frames under a pattern, and the temporaries of an output

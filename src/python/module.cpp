@@ -330,7 +330,8 @@ py::dict convertVideo(const std::string& src, const std::string& dst, const py::
     raiseValue(dst + ": a clip's output is a video (.mp4, .mkv) or numbered frames (frames/%04d.png)");
   if (vectorFrames && !io::isSequencePattern(dst))
     raiseValue(dst + ": a clip's SVG or PDF frames need a numbered name, such as frames/%04d.svg");
-  if (const std::error_code ec = io::makeSequenceFolder(dst))
+  io::SequenceFolder folder(dst);
+  if (const std::error_code& ec = folder.error(); ec)
     raiseOsError(fs::path(dst).parent_path().string(), "cannot make the folder for the frames: " + ec.message());
   io::OutputLock lock(dst);
   if (lock.contended()) raiseOsError(dst, "another hedcut run is writing it");

@@ -86,6 +86,13 @@ expect 2 "^hedcut: error: .*x.svg: a clip's SVG or PDF frames need a numbered na
 # A sequence's folder is made as a batch's is; one that cannot be is named.
 : >"$OUT/afile"
 expect 1 "^hedcut: error: .*afile/sub: cannot make the folder for the frames" "$CLIPS/city.mp4" -o "$OUT/afile/sub/%04d.svg"
+# A run that fails before its first frame takes away the folders it made for the frames
+# (and only those): the folder that was there before stays.
+mkdir -p "$OUT/kept"
+expect 1 "^hedcut: error: $OUT/missing.mp4: no such file" "$OUT/missing.mp4" -o "$OUT/kept/made/deeper/%04d.png"
+if [ -d "$OUT/kept" ] && [ ! -e "$OUT/kept/made" ]; then
+  echo "ok:   a failed sequence run leaves no folder it made"; passes=$((passes + 1))
+else echo "FAIL: a failed sequence run left $(ls -R "$OUT/kept" | tr '\n' ' ')"; fails=$((fails + 1)); fi
 # Vector and output-size options: each bad one named, before any work.
 expect 2 "^hedcut: error: --dot-style: spiral draws dots with a pen: give its width \(--pen-width\)" "$CLIPS/chelsea.png" -o "$OUT/x.svg" --dot-style spiral
 expect 2 "^hedcut: error: --pen-width: in mm needs a print size" "$CLIPS/chelsea.png" -o "$OUT/x.svg" --pen-width 0.3mm
