@@ -231,7 +231,7 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
       })),
       inGroup(kInputOutput, plainRow<O>("size.printSize", kAll, [](auto& o) -> auto& { return o.size.printSize; }, [](CLI::App& app, auto& v) {
         return app.add_option("--print-size", v,
-                     "the printed size, such as 10cm, 4in or 150x100mm (the largest inside both): an SVG's or PDF's page, "
+                     "the printed size, such as 10cm, 4in, 150x100mm or a sheet, A4 (the largest inside both; a sheet turned to the picture): an SVG's or PDF's page, "
                      "and with --dpi (300 if not given) a raster's pixels");
       })),
       inGroup(kInputOutput, plainRow<O>("size.dpi", kAll, [](auto& o) -> auto& { return o.size.dpi; }, [](CLI::App& app, auto& v) {

@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <utility>
 #include <stdexcept>
 #include <string>
@@ -16,7 +17,7 @@ namespace hedcut::still {
 struct OutputSizeOptions {
   int width = 0, height = 0;  // output pixels; 0 = from the other, or the input's
   double dpi = 0.0;           // with a print size: the raster's pixels per inch
-  std::string printSize;      // "10cm", "4in", "100x80mm", "10cmx8cm"; empty: none
+  std::string printSize;      // "10cm", "4in", "100x80mm", "10cmx8cm", a sheet ("A4"); empty: none
   std::string penWidth;       // "0.3mm" (needs a print size) or output pixels, "2"
   // Vector output on a sheet: "A4", "A3", "A5", "Letter", "Legal", "Tabloid" or "WxH" with
   // a unit ("200x300mm", "8.5x11in"); empty: the sheet is the picture. The picture is
@@ -59,8 +60,9 @@ inline double parseLengthMm(const std::string& text, const std::string& field, c
   return mm;
 }
 
-// A page's size in mm, portrait (width <= height) for the named sizes; "WxH" as given.
-inline std::pair<double, double> parsePageMm(const std::string& text) {
+// A named sheet's size in mm, portrait (width <= height): A5, A4, A3, A2, Letter, Legal,
+// Tabloid, in any case; nothing for another name.
+inline std::optional<std::pair<double, double>> namedSheetMm(const std::string& text) {
   std::string lower;
   for (char c : text) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   static const std::pair<const char*, std::pair<double, double>> named[] = {
@@ -68,6 +70,14 @@ inline std::pair<double, double> parsePageMm(const std::string& text) {
       {"letter", {215.9, 279.4}}, {"legal", {215.9, 355.6}}, {"tabloid", {279.4, 431.8}}};
   for (const auto& [name, mm] : named)
     if (lower == name) return mm;
+  return std::nullopt;
+}
+
+// A page's size in mm, portrait for the named sizes; "WxH" as given.
+inline std::pair<double, double> parsePageMm(const std::string& text) {
+  if (const auto sheet = namedSheetMm(text)) return *sheet;
+  std::string lower;
+  for (char c : text) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const size_t x = lower.find('x');
   if (x == std::string::npos || x == 0 || x + 1 >= lower.size())
     throw OutputSizeError("size.page", "'" + text + "' is not a page: A5, A4, A3, A2, Letter, Legal, Tabloid, or WxH with a unit (210x297mm)");
@@ -89,7 +99,13 @@ inline ResolvedSize resolveOutputSize(int inW, int inH, const OutputSizeOptions&
   if (!o.printSize.empty()) {
     const size_t x = o.printSize.find('x');
     double w = 0, h = 0;
-    if (x == std::string::npos) {
+    if (const auto sheet = namedSheetMm(o.printSize)) {
+      // The whole sheet, turned to the picture's orientation, and the largest inside it.
+      auto [sw, sh] = *sheet;
+      if (aspect < 1.0) std::swap(sw, sh);
+      w = std::min(sw, sh / aspect);
+      h = w * aspect;
+    } else if (x == std::string::npos) {
       w = parseLengthMm(o.printSize, "size.printSize");
       h = w * aspect;
     } else {

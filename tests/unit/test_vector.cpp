@@ -465,6 +465,15 @@ TEST(OutputSize, ResolvesPixelsAndPages) {
   EXPECT_EQ(r.width, 1200);
   EXPECT_NEAR(still::penWidthInputPx(OutputSizeOptions{.printSize = "4in", .penWidth = "0.254mm"}, r, 400), 1.0, 1e-4);
   EXPECT_NEAR(still::penWidthInputPx(OutputSizeOptions{.penWidth = "3"}, r, 400), 1.0, 1e-6);  // output px
+  // A named sheet as the print size: the largest inside it, the sheet turned to the picture.
+  r = still::resolveOutputSize(400, 300, OutputSizeOptions{.printSize = "a4"}, true);
+  EXPECT_DOUBLE_EQ(r.widthMm, 280.0);  // landscape A4 is 297 x 210: the height limits
+  EXPECT_DOUBLE_EQ(r.heightMm, 210.0);
+  r = still::resolveOutputSize(300, 400, OutputSizeOptions{.printSize = "A4"}, true);
+  EXPECT_DOUBLE_EQ(r.widthMm, 210.0);  // portrait: the width limits
+  EXPECT_DOUBLE_EQ(r.heightMm, 280.0);
+  r = still::resolveOutputSize(400, 300, OutputSizeOptions{.dpi = 100, .printSize = "Letter"}, false);
+  EXPECT_EQ(r.width, 1100);  // 279.4 mm at 100 dpi: 11 in
 }
 
 // A page: the picture centred inside the margins, its aspect kept; turned with landscape;
