@@ -16,6 +16,7 @@ extern "C" {
 #include <cctype>
 #include <cerrno>
 #include <climits>
+#include <cmath>
 #include <cstdlib>
 #include <cstdio>
 #include <cstring>
@@ -298,7 +299,10 @@ cv::Mat decodeStill(const std::string& path, const ImageHeader& h, std::uint64_t
 // does: on a hedcut much faster than level 6 for files hardly larger, docs/benchmarks.md)
 // or JPEG (quantiser 2, about
 // libjpeg's quality 95; 4:4:4, so thin coloured lines keep their colour).
-std::vector<uchar> encodeStill(const std::string& path, const cv::Mat& image, bool jpeg) {
+// With dpi > 0 the file says the resolution it prints at (PNG's pHYs, JPEG's JFIF
+// density), so that a layout program or a print dialogue places a --print-size raster at
+// its size instead of at 72 or 96 dpi.
+std::vector<uchar> encodeStill(const std::string& path, const cv::Mat& image, bool jpeg, double dpi) {
   using namespace hedcut::video;
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3 && image.channels() != 4))
     throw IoError(path, "cannot encode image: not 8-bit grey or colour");
@@ -322,9 +326,11 @@ std::vector<uchar> encodeStill(const std::string& path, const cv::Mat& image, bo
     ctx->flags |= AV_CODEC_FLAG_QSCALE;
     ctx->global_quality = FF_QP2LAMBDA * 2;
     ctx->color_range = AVCOL_RANGE_JPEG;
+    ctx->sample_aspect_ratio = AVRational{1, 1};  // which makes the encoder write a JFIF header
   } else {
     ctx->compression_level = 3;
     av_opt_set(ctx->priv_data, "pred", "mixed", 0);
+    if (dpi > 0) av_opt_set_int(ctx->priv_data, "dpm", std::lround(dpi / 0.0254), 0);  // pixels a metre
   }
   int r = avcodec_open2(ctx.get(), codec, nullptr);
   if (r < 0) throw IoError(path, "cannot encode image: " + averr(r));
@@ -358,6 +364,18 @@ std::vector<uchar> encodeStill(const std::string& path, const cv::Mat& image, bo
   }
   if (r != AVERROR_EOF) throw IoError(path, "cannot encode image: " + averr(r));
   if (bytes.empty()) throw IoError(path, "cannot encode image");
+  // libav's JPEG encoder writes the JFIF header with the pixels' aspect as its density and
+  // no unit: set the unit to inches and both densities (offsets 13 to 17 of the file).
+  // (Its PNG encoder has the option, above.)
+  static constexpr unsigned char jfif[] = {0xFF, 0xD8, 0xFF, 0xE0, 0, 0, 'J', 'F', 'I', 'F', 0};
+  if (jpeg && dpi > 0) {
+    if (bytes.size() < 18 || !std::equal(jfif, jfif + 4, bytes.begin()) || !std::equal(jfif + 6, jfif + 11, bytes.begin() + 6))
+      throw IoError(path, "cannot encode image: the JPEG encoder wrote no JFIF header to hold the resolution");
+    const int d = static_cast<int>(std::clamp<long>(std::lround(dpi), 1, 65535));
+    bytes[13] = 1;
+    bytes[14] = bytes[16] = static_cast<uchar>(d >> 8);
+    bytes[15] = bytes[17] = static_cast<uchar>(d & 0xFF);
+  }
   return bytes;
 }
 
@@ -472,10 +490,28 @@ cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels, const std::f
 }
 
 
+namespace {
+
+// The still formats hedcut writes: the one list, for the check before the work and the
+// encoder after it.
+constexpr const char* rasterOutputs[] = {".png", ".jpg", ".jpeg"};
+
+bool isRasterOutput(const std::string& ext) {
+  return std::any_of(std::begin(rasterOutputs), std::end(rasterOutputs), [&](const char* e) { return ext == e; });
+}
+
+std::string rasterOutputList() {
+  std::string list;
+  for (const char* e : rasterOutputs) list += std::string(list.empty() ? "" : ", ") + e;
+  return list;
+}
+
+}  // namespace
+
 void checkWritable(const std::string& path) {
   const std::string ext = lowerExtension(path);
-  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && !isVectorPath(path))
-    throw IoError(path, "unsupported output type '" + ext + "' (use .png, .jpg, .jpeg, .svg or .pdf)");
+  if (!isRasterOutput(ext) && !isVectorPath(path))
+    throw IoError(path, "unsupported output type '" + ext + "' (use " + rasterOutputList() + ", .svg or .pdf)");
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw IoError(path, "is a folder");
   const std::string tmp = temporarySibling(path);
@@ -485,15 +521,14 @@ void checkWritable(const std::string& path) {
   std::filesystem::remove(tmp, ec);
 }
 
-std::vector<uchar> encodeImage(const std::string& path, const cv::Mat& image) {
+std::vector<uchar> encodeImage(const std::string& path, const cv::Mat& image, double dpi) {
   const std::string ext = path == "-" ? ".png" : lowerExtension(path);
-  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg")
-    throw IoError(path, "unsupported output type '" + ext + "' (use .png, .jpg or .jpeg)");
-  return encodeStill(path, image, ext != ".png");
+  if (!isRasterOutput(ext)) throw IoError(path, "unsupported output type '" + ext + "' (use " + rasterOutputList() + ")");
+  return encodeStill(path, image, ext != ".png", dpi);
 }
 
-void writeImageAtomic(const std::string& path, const cv::Mat& image) {
-  const std::vector<uchar> bytes = encodeImage(path, image);
+void writeImageAtomic(const std::string& path, const cv::Mat& image, double dpi) {
+  const std::vector<uchar> bytes = encodeImage(path, image, dpi);
   writeBytesAtomic(path, bytes.data(), bytes.size());
 }
 

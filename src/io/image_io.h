@@ -47,17 +47,17 @@ cv::Mat flattenOntoWhite(const cv::Mat& bgra, bool& flattened);
 // The extension of `path`, dot included, in lower case ("" for none).
 std::string lowerExtension(const std::string& path);
 
-// Checks that `path` has an extension we can write (.png, .jpg, .jpeg, .svg) and that its folder
+// Checks that `path` has an extension we can write (.png, .jpg, .jpeg, .svg, .pdf) and that its folder
 // accepts a new file, by creating and removing the temporary file. Throws IoError.
 void checkWritable(const std::string& path);
 
 // Encodes `image` (8-bit gray, BGR, or BGRA for a PNG) by the extension of `path` ("-": PNG), as
-// writeImageAtomic writes it.
-std::vector<uchar> encodeImage(const std::string& path, const cv::Mat& image);
+// writeImageAtomic writes it. dpi > 0: the file records that resolution (PNG pHYs, JPEG JFIF).
+std::vector<uchar> encodeImage(const std::string& path, const cv::Mat& image, double dpi = 0);
 
 // Encodes `image` (8-bit gray, BGR, or BGRA for a PNG) by the extension of `path` and writes it to a
 // temporary name beside it, then renames. Nothing is left at `path` on failure.
-void writeImageAtomic(const std::string& path, const cv::Mat& image);
+void writeImageAtomic(const std::string& path, const cv::Mat& image, double dpi = 0);
 // The same for bytes already encoded (an SVG document, say).
 void writeBytesAtomic(const std::string& path, const void* data, size_t size);
 

@@ -230,6 +230,8 @@ StillJobResult convertAtSize(const StillJobOptions& o, const PipelineParams& par
   }
   else if (!vector && size.changed()) cv::resize(drawn.clone(), drawn, cv::Size(size.width, size.height), 0, 0, cv::INTER_AREA);
   const cv::Mat picture = io::toOutput(drawn, params);
+  // A raster printed at --print-size carries its resolution, so it prints at that size.
+  const double printDpi = !vector && size.widthMm > 0 ? size.width * 25.4 / size.widthMm : 0.0;
   // Nothing below reads the pipeline for a raster without debug views: its textures go
   // before the encoder's buffers and the 8-bit copy are made, which would otherwise
   // add to the peak memory on top of them (docs/benchmarks.md, memory).
@@ -250,11 +252,11 @@ StillJobResult convertAtSize(const StillJobOptions& o, const PipelineParams& par
   } else if (inMemory) {
     result.picture = picture;
   } else if (o.output == "-") {
-    const std::vector<uchar> png = io::encodeImage("-", picture);
+    const std::vector<uchar> png = io::encodeImage("-", picture, printDpi);
     if (std::fwrite(png.data(), 1, png.size(), stdout) != png.size() || std::fflush(stdout) != 0)
       throw PathError("stdout", std::string("write failed: ") + std::strerror(errno));
   } else {
-    io::writeImageAtomic(o.output, picture);
+    io::writeImageAtomic(o.output, picture, printDpi);
   }
   if (!o.debugDir.empty())
     for (const auto& v : debugViews(pipeline))

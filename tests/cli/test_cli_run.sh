@@ -228,6 +228,13 @@ check "--width 1353 gives 1353 x 900" test "$(pngsize "$OUT/big.png")" = "1353 9
 check "--width 200 gives 200 x 133 (area-averaged down)" test "$(pngsize "$OUT/small.png")" = "200 133"
 "$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/print.png" --print-size 10cm --dpi 254 --loglevel warning
 check "--print-size 10cm --dpi 254 gives 1000 x 665" test "$(pngsize "$OUT/print.png")" = "1000 665"
+check "that PNG records 254 dpi (pHYs: 10000 px/m, unit metre)" python3 -c "
+import sys; d = open('$OUT/print.png', 'rb').read(); i = d.find(b'pHYs')
+sys.exit(0 if i > 0 and int.from_bytes(d[i + 4:i + 8], 'big') == 10000 and d[i + 12] == 1 else 1)"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/print.jpg" --print-size A5 --dpi 120 --loglevel warning
+check "--print-size A5 --dpi 120 gives a JPEG that records 120 dpi" python3 -c "
+import sys; d = open('$OUT/print.jpg', 'rb').read(18)
+sys.exit(0 if d[6:10] == b'JFIF' and d[13] == 1 and d[14] * 256 + d[15] == 120 else 1)"
 # A clip's frames as SVG and as PDF, one file each, numbered from 1.
 mkdir -p "$OUT/svg-frames" "$OUT/pdf-frames"
 "$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/svg-frames/%04d.svg" --frames 3 --loglevel warning

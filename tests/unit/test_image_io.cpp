@@ -214,6 +214,40 @@ TEST(ImageIo, EncodedStillsRoundTrip) {
   EXPECT_THROW(hedcut::io::encodeImage("x.png", cv::Mat(4, 4, CV_32F)), IoError);
 }
 
+// A resolution asked for is in the file: PNG's pHYs (pixels a metre, unit 1), JPEG's JFIF
+// density (unit 1, inches); none asked, the pixels' aspect alone (unit 0); the picture
+// itself is the same.
+TEST(ImageIo, PrintResolutionIsRecorded) {
+  const cv::Mat ref = chelsea();
+  const auto be32 = [](const std::vector<uchar>& b, size_t i) {
+    return (uint32_t{b[i]} << 24) | (uint32_t{b[i + 1]} << 16) | (uint32_t{b[i + 2]} << 8) | b[i + 3];
+  };
+  const auto phys = [](const std::vector<uchar>& b) {
+    const std::string s(b.begin(), b.end());
+    return s.find("pHYs");
+  };
+  const auto plain = hedcut::io::encodeImage("x.png", ref);  // square pixels, no unit
+  ASSERT_NE(phys(plain), std::string::npos);
+  EXPECT_EQ(plain[phys(plain) + 12], 0);
+  const auto png = hedcut::io::encodeImage("x.png", ref, 300.0);
+  const size_t at = phys(png);
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_EQ(be32(png, at - 4), 9u);        // the chunk's length
+  EXPECT_EQ(be32(png, at + 4), 11811u);    // 300 dpi = 11811 px/m
+  EXPECT_EQ(be32(png, at + 8), 11811u);
+  EXPECT_EQ(png[at + 12], 1);              // metres
+  EXPECT_EQ(maxDiff(cv::imdecode(png, cv::IMREAD_COLOR), ref), 0.0);
+  const auto jpg = hedcut::io::encodeImage("x.jpg", ref, 150.0);
+  ASSERT_GT(jpg.size(), 18u);
+  EXPECT_EQ(std::string(jpg.begin() + 6, jpg.begin() + 10), "JFIF");
+  EXPECT_EQ(jpg[13], 1);  // inches
+  EXPECT_EQ(jpg[14] * 256 + jpg[15], 150);
+  EXPECT_EQ(jpg[16] * 256 + jpg[17], 150);
+  const auto jpgPlain = hedcut::io::encodeImage("x.jpg", ref);
+  EXPECT_EQ(jpgPlain[13], 0);
+  EXPECT_EQ(cv::norm(cv::imdecode(jpg, cv::IMREAD_COLOR), cv::imdecode(jpgPlain, cv::IMREAD_COLOR), cv::NORM_INF), 0.0);
+}
+
 TEST(ImageIo, OtherImageFormatsAreNamedAsSuch) {
   const auto d = outDir();
   writeBytes(d / "anim.png", std::string("GIF89a\x10\0\x10\0\0\0\0", 13) + std::string(32, '\0'));
