@@ -34,6 +34,39 @@ inline CLI::Validator finite() {
       "");
 }
 
+// A number as a person writes it: 0.05 for a float's 0.05f, 1000000000 for 1e9, the
+// fewest digits that read back as the same value (CLI11's Range prints 0.050000 and
+// 1000000000.000000).
+template <class T>
+std::string numberText(T v) {
+  if constexpr (std::is_integral_v<T>) {
+    return std::to_string(v);
+  } else {
+    if (std::abs(v) < T(1e15) && v == std::trunc(v)) return std::to_string(static_cast<long long>(v));
+    char buf[40];
+    for (int digits = 1; digits <= 17; ++digits) {
+      std::snprintf(buf, sizeof buf, "%.*g", digits, static_cast<double>(v));
+      if (static_cast<T>(std::strtod(buf, nullptr)) == v) break;
+    }
+    return buf;
+  }
+}
+
+// CLI11's Range (a value in [lo, hi], "TYPE in [lo - hi]" in the help), its bounds written
+// by numberText in its help and in its message.
+template <class T>
+CLI::Validator range(T lo, T hi) {
+  CLI::Validator v(
+      [lo, hi](std::string& input) -> std::string {
+        T value;
+        if (!CLI::detail::lexical_cast(input, value) || value < lo || value > hi)
+          return "Value " + input + " not in range " + numberText(lo) + " to " + numberText(hi);
+        return {};
+      },
+      std::string(CLI::detail::type_name<T>()) + " in [" + numberText(lo) + " - " + numberText(hi) + "]");
+  return v;
+}
+
 // A colour: #rrggbb, #rgb (hex, the # optional) or one of a few names. Empty on a bad one.
 inline std::optional<std::array<std::uint8_t, 3>> parseColour(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -121,7 +154,7 @@ auto withLibraryChecks(const char* field, Bind bind) {
       const auto r = std::find_if(all.begin(), all.end(), [&](const ParamRange& x) { return std::string(x.field) == field; });
       if (r != all.end()) {
         if constexpr (std::is_floating_point_v<T>) o->check(finite());
-        o->check(CLI::Range(static_cast<T>(r->lo), static_cast<T>(r->hi)));
+        o->check(range(static_cast<T>(r->lo), static_cast<T>(r->hi)));
       }
     }
     return o;

@@ -102,7 +102,7 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
                      "choose the spacing d for each input so that its shorter side is N dots across (d = side / N, "
                      "2 to 64 px): a thumbnail and a large scan both come out as hedcuts; excludes -d (of a preset "
                      "and the command line, the command line's wins)")
-          ->check(CLI::Range(2, 100000));
+          ->check(range(2, 100000));
       })),
       inGroup(kDiagnostics, plainRow<O>(kStill, [](auto& o) -> auto& { return o.debugDir; }, [](CLI::App& app, auto& v) {
         return app.add_option("--debug-dir", v, "stills: write every intermediate stage as a PNG into this folder");
@@ -114,12 +114,12 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
                      "size, not enlarged; the same look in a fraction of the time and memory (a 4000 x 3000 photo, d = 30, "
                      "runs at 800 x 600). Pixel settings of the analysis, such as --tone-sigma, then count working pixels. "
                      "0: every pixel of the input")
-          ->check(CLI::Range(0, static_cast<int>(paramRange("spacing").hi)))->capture_default_str();
+          ->check(range(0, static_cast<int>(paramRange("spacing").hi)))->capture_default_str();
       })),
       inGroup(kInputOutput, plainRow<O>("maxPixels", kAll, [](auto& o) -> auto& { return o.maxPixels; }, [](CLI::App& app, auto& v) {
         return app.add_option("--max-pixels", v, "refuse a still, or a video's frames, with more pixels than this (checked "
                                                 "from the file's header, before decoding)")
-          ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 32))->capture_default_str();
+          ->check(range(std::uint64_t{1}, std::uint64_t{1} << 32))->capture_default_str();
       })),
       inGroup(kDiagnostics, plainRow<O>("tile", kStill, [](auto& o) -> auto& { return o.tile; }, [](CLI::App& app, auto& v) {
         return app.add_option("--gpu-tile", v,
@@ -138,7 +138,7 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
         return app.add_option("--gpu-memory", v,
                      "stills: the GPU memory in MiB a still may take (about 100 bytes a pixel); a larger still is drawn "
                      "in tiles")
-          ->check(finite())->check(CLI::Range(64.0, 1048576.0))->capture_default_str();
+          ->check(finite())->check(range(64.0, 1048576.0))->capture_default_str();
       })),
       inGroup(kDiagnostics, plainRow<O>(kAll, [](auto& o) -> auto& { return o.timings; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--timings", v,
@@ -170,23 +170,23 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
         return app.add_flag("--cold", v, "video: process every frame independently (no warm start)");
       })),
       inGroup(kVideoGroup, plainRow<O>("maxFrames", kVideo, [](auto& o) -> auto& { return o.video.maxFrames; }, [](CLI::App& app, auto& v) {
-        return app.add_option("--frames", v, "video: stop after N frames")->check(CLI::Range(int64_t{1}, int64_t{1} << 40));
+        return app.add_option("--frames", v, "video: stop after N frames")->check(range(int64_t{1}, int64_t{1} << 40));
       })),
       inGroup(kVideoGroup, plainRow<O>("maxSeconds", kVideo, [](auto& o) -> auto& { return o.video.maxSeconds; }, [](CLI::App& app, auto& v) {
         return app.add_option("--duration", v, "video: stop after this many seconds of the clip (from --start), as ffmpeg's -t")
-            ->check(CLI::Range(1e-3, 1e9))
+            ->check(range(1e-3, 1e9))
             ->check(finite());
       })),
       inGroup(kVideoGroup, plainRow<O>("startSeconds", kVideo, [](auto& o) -> auto& { return o.video.startSeconds; }, [](CLI::App& app, auto& v) {
         return app.add_option("--start", v, "video: begin at this time, seconds")
-          ->check(finite())->check(CLI::Range(0.0, 1e9));
+          ->check(finite())->check(range(0.0, 1e9));
       })),
       inGroup(kVideoGroup, plainRow<O>("warmupFrames", kVideo, [](auto& o) -> auto& { return o.video.warmupFrames; }, [](CLI::App& app, auto& v) {
         return app.add_option("--warmup", v, "video: frames before --start stylised to prime the grid, not written")
-          ->check(CLI::Range(0, 1000))->capture_default_str();
+          ->check(range(0, 1000))->capture_default_str();
       })),
       inGroup(kVideoGroup, plainRow<O>("crf", kVideo, [](auto& o) -> auto& { return o.video.crf; }, [](CLI::App& app, auto& v) {
-        return app.add_option("--crf", v, "video: libx264 quality (0 best .. 51 worst)")->check(CLI::Range(0, 51))
+        return app.add_option("--crf", v, "video: libx264 quality (0 best .. 51 worst)")->check(range(0, 51))
           ->capture_default_str();
       })),
       inGroup(kVideoGroup, plainRow<O>("preset", kVideo, [](auto& o) -> auto& { return o.video.preset; }, [](CLI::App& app, auto& v) {
@@ -223,11 +223,11 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
                      "output width in pixels (the input's aspect kept): a larger still or clip is drawn at that size "
                      "from the grid, not enlarged, a smaller one area-averaged down; an SVG or PDF takes it as its "
                      "page size")
-          ->check(CLI::Range(1, 65536));
+          ->check(range(1, 65536));
       })),
       inGroup(kInputOutput, plainRow<O>("size.height", kAll, [](auto& o) -> auto& { return o.size.height; }, [](CLI::App& app, auto& v) {
         return app.add_option("--height", v, "output height in pixels (with --width: the largest size inside both)")
-          ->check(CLI::Range(1, 65536));
+          ->check(range(1, 65536));
       })),
       inGroup(kInputOutput, plainRow<O>("size.printSize", kAll, [](auto& o) -> auto& { return o.size.printSize; }, [](CLI::App& app, auto& v) {
         return app.add_option("--print-size", v,
@@ -236,7 +236,7 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
       })),
       inGroup(kInputOutput, plainRow<O>("size.dpi", kAll, [](auto& o) -> auto& { return o.size.dpi; }, [](CLI::App& app, auto& v) {
         return app.add_option("--dpi", v, "pixels per inch of a raster printed at --print-size")
-          ->check(finite())->check(CLI::Range(1.0, 10000.0));
+          ->check(finite())->check(range(1.0, 10000.0));
       })),
       inGroup(kVectorGroup, plainRow<O>(kVector, [](auto& o) -> auto& { return o.plotOrder; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--plot-order", v,
@@ -272,7 +272,7 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
                      "SVG/PDF with --plot-order and a print size or page: the plotter's speed in mm/s, for an estimate of "
                      "the plot's time before and after the order (pen-up moves at the same speed, each pen-down 0.25 s "
                      "more for the lift)")
-          ->check(finite())->check(CLI::Range(0.1, 10000.0));
+          ->check(finite())->check(range(0.1, 10000.0));
       })),
       inGroup(kVectorGroup, plainRow<O>(kVector, [](auto& o) -> auto& { return o.lineStyle; }, [](CLI::App& app, auto& v) {
         return app.add_option("--line-style", v,
@@ -286,7 +286,7 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
                      "SVG/PDF: at most this share of the dark areas (tone below 0.25) inked: the dots and hatching there "
                      "trimmed until it holds, so that a broad pen does not flood them (with a pen width, the share is "
                      "reported)")
-          ->check(finite())->check(CLI::Range(0.05, 1.0))->capture_default_str();
+          ->check(finite())->check(range(0.05, 1.0))->capture_default_str();
       })),
       inGroup(kVectorGroup, plainRow<O>(kVector, [](auto& o) -> auto& { return o.layers; }, [](CLI::App& app, auto& v) {
         return app.add_option("--layers", v,

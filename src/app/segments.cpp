@@ -35,25 +35,25 @@ std::function<int()> addPlanCommand(CLI::App& app) {
         return c.add_option("-o,--output", v, "the folder for the manifest, the scripts and the parts (default: INPUT.segments)");
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.segments; }, [](CLI::App& c, auto& v) {
-        return c.add_option("--segments", v, "how many segments")->check(CLI::Range(1, 100000));
+        return c.add_option("--segments", v, "how many segments")->check(range(1, 100000));
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.segmentSeconds; }, [](CLI::App& c, auto& v) {
         return c.add_option("--segment-seconds", v, "or: segments of about this length")
-      ->check(finite())->check(CLI::Range(0.1, 1e7))->excludes(c.get_option("--segments"));
+      ->check(finite())->check(range(0.1, 1e7))->excludes(c.get_option("--segments"));
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.warmup; }, [](CLI::App& c, auto& v) {
         return c.add_option("--warmup", v,
                   "frames before each segment stylised to prime its grid, not written (none at a scene cut)")
-      ->check(CLI::Range(0, 1000))->capture_default_str();
+      ->check(range(0, 1000))->capture_default_str();
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.fade; }, [](CLI::App& c, auto& v) {
         return c.add_option("--fade", v,
                   "frames over which each cut within a shot cross-fades from one segment's render to the next's "
                   "(0 = a hard cut)")
-      ->check(CLI::Range(0, 1000))->capture_default_str();
+      ->check(range(0, 1000))->capture_default_str();
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.crf; }, [](CLI::App& c, auto& v) {
-        return c.add_option("--crf", v, "libx264 quality of every part")->check(CLI::Range(0, 51))->capture_default_str();
+        return c.add_option("--crf", v, "libx264 quality of every part")->check(range(0, 51))->capture_default_str();
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.preset; }, [](CLI::App& c, auto& v) {
         return c.add_option("--x264-preset", v, "libx264 preset of every part")
@@ -113,7 +113,7 @@ std::function<int()> addRunSegmentCommand(CLI::App& app) {
         return c.add_option("manifest", v, "the plan's manifest.json")->required();
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.index; }, [](CLI::App& c, auto& v) {
-        return c.add_option("--index", v, "the segment, from 0")->required()->check(CLI::Range(0, 1 << 30));
+        return c.add_option("--index", v, "the segment, from 0")->required()->check(range(0, 1 << 30));
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.force; }, [](CLI::App& c, auto& v) {
         return c.add_flag("--force", v, "make the part again even if it is whole");

@@ -80,11 +80,11 @@ std::function<int()> addMetricsCommand(CLI::App& app) {
         return c.add_option("stylised", v, "hedcut's output(s) of it")->required();
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.spacing; }, [](CLI::App& c, auto& v) {
-        return c.add_option("-d,--spacing", v, "grid spacing the output was made with")->check(CLI::Range(2, 64))
+        return c.add_option("-d,--spacing", v, "grid spacing the output was made with")->check(range(2, 64))
       ->capture_default_str();
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.every; }, [](CLI::App& c, auto& v) {
-        return c.add_option("--every", v, "grid figures on every N-th frame (from the first)")->check(CLI::Range(1, 100000))
+        return c.add_option("--every", v, "grid figures on every N-th frame (from the first)")->check(range(1, 100000))
       ->capture_default_str();
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.flow; }, [](CLI::App& c, auto& v) {
@@ -302,15 +302,15 @@ std::function<int()> addDiffCommand(CLI::App& app) {
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.maxDiff; }, [](CLI::App& c, auto& v) {
         return c.add_option("--max", v, "largest allowed per-pixel difference, 8-bit levels")
-      ->check(finite())->check(CLI::Range(0.0, 255.0))->capture_default_str();
+      ->check(finite())->check(range(0.0, 255.0))->capture_default_str();
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.meanDiff; }, [](CLI::App& c, auto& v) {
         return c.add_option("--mean", v, "largest allowed mean difference, 8-bit levels")
-      ->check(finite())->check(CLI::Range(0.0, 255.0))->capture_default_str();
+      ->check(finite())->check(range(0.0, 255.0))->capture_default_str();
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.blur; }, [](CLI::App& c, auto& v) {
         return c.add_option("--blur", v, "Gaussian blur (sigma, px) on both before comparing, to tolerate small shifts")
-      ->check(finite())->check(CLI::Range(0.0, 64.0))->capture_default_str();
+      ->check(finite())->check(range(0.0, 64.0))->capture_default_str();
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.diffDir; }, [](CLI::App& c, auto& v) {
         return c.add_option("--diff-dir", v, "write actual and diff images of failing frames here");

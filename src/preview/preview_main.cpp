@@ -319,7 +319,7 @@ int main(int argc, char** argv) {
                             "keys pressed at the start, as typed (\"v\", \"++l\"): scripted screenshots, and the tests");
       }),
       app::plainRow<P>(app::kAll, [](auto& o) -> auto& { return o.view; }, [](CLI::App& a, auto& v) {
-        return a.add_option("--view", v, "the view to show first (1 input ... 8 output)")->check(CLI::Range(1, 8));
+        return a.add_option("--view", v, "the view to show first (1 input ... 8 output)")->check(app::range(1, 8));
       }),
       app::plainRow<P>(app::kAll, [](auto& o) -> auto& { return o.presetOut; }, [](CLI::App& a, auto& v) {
         return a.add_option("--save-preset", v,

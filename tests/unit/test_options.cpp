@@ -193,3 +193,22 @@ TEST(WorkingSize, ScalesLargeSpacingsToTheWorkingOne) {
   for (int ok : {0, 2, 6, 64}) EXPECT_EQ(workSpacingProblem(ok), "") << ok;
   for (int bad : {-1, 1, 65}) EXPECT_NE(workSpacingProblem(bad), "") << bad;
 }
+
+// A range's bounds read as a person writes them, in the help and in the refusal, and the
+// check itself is CLI11's: inside passes, outside and unreadable fail.
+TEST(OptionTable, RangesReadAsWritten) {
+  EXPECT_EQ(app::numberText(0.05f), "0.05");
+  EXPECT_EQ(app::numberText(1e9), "1000000000");
+  EXPECT_EQ(app::numberText(1e-3), "0.001");
+  EXPECT_EQ(app::numberText(1048576.0), "1048576");
+  EXPECT_EQ(app::numberText(std::int64_t{1} << 40), "1099511627776");
+  EXPECT_EQ(app::numberText(1e300), "1e+300");
+  const CLI::Validator r = app::range(0.05f, 20.0f);
+  EXPECT_EQ(r.get_description(), "FLOAT in [0.05 - 20]");
+  std::string in = "0.05", out = "0.0499", bad = "x";
+  EXPECT_EQ(r(in), "");
+  EXPECT_EQ(r(out), "Value 0.0499 not in range 0.05 to 20");
+  EXPECT_NE(r(bad), "");
+  std::string big = "65";
+  EXPECT_EQ(app::range(2, 64)(big), "Value 65 not in range 2 to 64");
+}
