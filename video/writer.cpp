@@ -39,9 +39,11 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
   int r = avformat_alloc_output_context2(&raw, nullptr, nullptr, tmpPath_.c_str());
   if (r < 0 || !raw) throw VideoError(path, "unsupported output type (use .mp4, .mkv, or a pattern such as %04d.png)");
   fmt_.reset(raw);
-  if (!imageSequence_ && avformat_query_codec(fmt_->oformat, AV_CODEC_ID_H264, FF_COMPLIANCE_NORMAL) != 1)
+  gif_ = !imageSequence_ && std::strcmp(fmt_->oformat->name, "gif") == 0;
+  if (!imageSequence_ && !gif_ && avformat_query_codec(fmt_->oformat, AV_CODEC_ID_H264, FF_COMPLIANCE_NORMAL) != 1)
     throw VideoError(path, std::string("the ") + fmt_->oformat->name +
-                               " container cannot hold H.264 video (use .mp4, .mkv, .mov, or a pattern such as %04d.png)");
+                               " container cannot hold H.264 video (use .mp4, .mkv, .mov, .gif, or a pattern such as "
+                               "%04d.png)");
 
   // yuv420p needs even sizes: pad by one pixel (edge replicated).
   padW_ = config.width + (config.width % 2);
@@ -51,6 +53,13 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
   if (imageSequence_) {
     codec = avcodec_find_encoder(AV_CODEC_ID_PNG);
     pixFmt = config.colour ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_GRAY8;
+    padW_ = config.width;
+    padH_ = config.height;
+  } else if (gif_) {
+    // Palette indices of the ink-to-paper ramp: exact for every frame of the hedcut style,
+    // whose pixels are mixes of the two (a quantiser would dither them).
+    codec = avcodec_find_encoder(AV_CODEC_ID_GIF);
+    pixFmt = AV_PIX_FMT_PAL8;
     padW_ = config.width;
     padH_ = config.height;
   } else {
@@ -68,7 +77,7 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
   enc_->time_base = config.timeBase;
   enc_->framerate = config.frameRate;
   enc_->sample_aspect_ratio = {1, 1};
-  if (!imageSequence_) {
+  if (!imageSequence_ && !gif_) {
     enc_->color_range = config.colorRange == AVCOL_RANGE_JPEG ? AVCOL_RANGE_JPEG : AVCOL_RANGE_MPEG;
     const bool hd = config.height > 576;
     enc_->colorspace = config.colorSpace != AVCOL_SPC_UNSPECIFIED ? config.colorSpace
@@ -80,7 +89,7 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
   }
   if (fmt_->oformat->flags & AVFMT_GLOBALHEADER) enc_->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   AVDictionary* opts = nullptr;
-  if (!imageSequence_) {
+  if (!imageSequence_ && !gif_) {
     av_dict_set(&opts, "crf", std::to_string(config.crf).c_str(), 0);
     av_dict_set(&opts, "preset", config.preset.c_str(), 0);
     // x264 holds its rate-control lookahead of frames (30 or more with most presets);
@@ -109,7 +118,15 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
     av_dict_set(&fmt_->metadata, "encoder", nullptr, 0);  // the muxer writes its own
   }
 
-  if (audioSource && !imageSequence_) {
+  if (audioSource && gif_) {
+    const AVFormatContext* in = audioSource->format();
+    for (unsigned i = 0; i < in->nb_streams; ++i)
+      if (in->streams[i]->codecpar->codec_type == AVMEDIA_TYPE_AUDIO) {
+        if (warn_) warn_("a GIF holds no sound: the audio is left out");
+        break;
+      }
+  }
+  if (audioSource && !imageSequence_ && !gif_) {
     const AVFormatContext* in = audioSource->format();
     streamMap_.assign(in->nb_streams, -1);
     inputTimeBases_.resize(in->nb_streams);
@@ -163,6 +180,11 @@ VideoWriter::~VideoWriter() = default;
 void VideoWriter::write(const cv::Mat& in, int64_t pts) {
   CV_Assert(in.cols == config_.width && in.rows == config_.height);
   CV_Assert(in.type() == CV_8UC1 || in.type() == CV_8UC3);
+  if (gif_) {
+    toPaletteIndices(in);
+    encode(pts);
+    return;
+  }
   cv::Mat img = in;
   if (padded()) cv::copyMakeBorder(in, img, 0, padH_ - in.rows, 0, padW_ - in.cols, cv::BORDER_REPLICATE);
   const AVPixelFormat src = in.type() == CV_8UC1 ? AV_PIX_FMT_GRAY8 : AV_PIX_FMT_BGR24;
@@ -180,11 +202,73 @@ void VideoWriter::write(const cv::Mat& in, int64_t pts) {
   if (r < 0) throw VideoError(path_, "frame buffer: " + averr(r));
   // Through padded rows (scaleFromPacked, av.h), so no read leaves the buffer.
   scaleFromPacked(sws_.get(), img, src_, frame_->data, frame_->linesize);
+  encode(pts);
+}
+
+void VideoWriter::makeGifPalette(bool grey) {
+  // The ramp: index i is io::toOutput's colour at paper share i / 255 (grey: i itself).
+  // A narrow ramp (sepia on cream) repeats colours, and libav's GIF encoder misdraws
+  // pixels of repeated palette entries in the first frame; so each colour is kept once,
+  // its repeats' indices mapped to its first, and the unused entries take colours the
+  // ramp does not hold.
+  const std::array<std::uint8_t, 3> ink = grey ? std::array<std::uint8_t, 3>{0, 0, 0} : config_.ink;
+  const std::array<std::uint8_t, 3> paper = grey ? std::array<std::uint8_t, 3>{255, 255, 255} : config_.paper;
+  std::map<std::uint32_t, int> first;
+  std::vector<int> unused;
+  for (int i = 0; i < 256; ++i) {
+    std::uint32_t argb = 0xFF000000u;
+    for (int c = 0; c < 3; ++c)
+      argb |= static_cast<std::uint32_t>(cv::saturate_cast<uchar>(ink[c] + (paper[c] - ink[c]) * (i / 255.0f)))
+              << (16 - 8 * c);
+    const auto [at, added] = first.emplace(argb, i);
+    gifIndex_[i] = static_cast<std::uint8_t>(at->second);
+    gifPalette_[i] = argb;
+    if (!added) unused.push_back(i);
+  }
+  std::uint32_t filler = 0xFF000000u;
+  for (int i : unused) {
+    while (first.count(filler)) ++filler;
+    gifPalette_[i] = filler;
+    first.emplace(filler, i);
+  }
+  gifInk_ = ink;
+  gifPaper_ = paper;
+  gifGrey_ = grey;
+  gifPaletteMade_ = true;
+}
+
+void VideoWriter::toPaletteIndices(const cv::Mat& in) {
+  int r = av_frame_make_writable(frame_.get());
+  if (r < 0) throw VideoError(path_, "frame buffer: " + averr(r));
+  const bool grey = in.type() == CV_8UC1;
+  if (!gifPaletteMade_ || gifGrey_ != grey) makeGifPalette(grey);
+  std::memcpy(frame_->data[1], gifPalette_.data(), sizeof gifPalette_);
+  // A colour pixel's place along the ramp: the projection of (pixel - ink) on
+  // (paper - ink), which gives back the share it was mixed with.
+  const std::array<std::uint8_t, 3>&ink = gifInk_, &paper = gifPaper_;
+  const float dr = paper[0] - ink[0], dg = paper[1] - ink[1], db = paper[2] - ink[2];
+  const float norm = dr * dr + dg * dg + db * db;
+  for (int y = 0; y < in.rows; ++y) {
+    std::uint8_t* out = frame_->data[0] + static_cast<std::ptrdiff_t>(y) * frame_->linesize[0];
+    if (grey) {
+      std::memcpy(out, in.ptr<uchar>(y), static_cast<size_t>(in.cols));
+      continue;
+    }
+    const cv::Vec3b* row = in.ptr<cv::Vec3b>(y);  // BGR
+    for (int x = 0; x < in.cols; ++x) {
+      const float share = norm > 0.0f ? ((row[x][2] - ink[0]) * dr + (row[x][1] - ink[1]) * dg + (row[x][0] - ink[2]) * db) / norm
+                                       : 0.0f;
+      out[x] = gifIndex_[cv::saturate_cast<uchar>(255.0f * share)];
+    }
+  }
+}
+
+void VideoWriter::encode(int64_t pts) {
   int64_t p = pts - config_.ptsOffset;
   if (lastPts_ != AV_NOPTS_VALUE && p <= lastPts_) p = lastPts_ + 1;  // encoders need rising pts
   frame_->pts = p;
   lastPts_ = p;
-  r = avcodec_send_frame(enc_.get(), frame_.get());
+  int r = avcodec_send_frame(enc_.get(), frame_.get());
   while (r == AVERROR(EAGAIN)) {  // the encoder wants its output read first
     drain(false);
     r = avcodec_send_frame(enc_.get(), frame_.get());

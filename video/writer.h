@@ -1,7 +1,8 @@
 #pragma once
 // Encodes frames to H.264 (libx264, yuv420p) in MP4 or Matroska by the output's
-// extension, or to an image sequence (a name with %d, such as frames/%04d.png, through
-// the image2 muxer). Keeps the frame timestamps as given (variable frame rate included),
+// extension, to an animated GIF (.gif: libav's GIF encoder on 256 colours, looping), or
+// to an image sequence (a name with %d, such as frames/%04d.png, through the image2
+// muxer). Keeps the frame timestamps as given (variable frame rate included),
 // and copies the audio streams of a source reader without re-encoding where the
 // container can hold their codec; the others are converted to AAC (decode, resample to
 // planar float, re-frame to the encoder's frame size, encode).
@@ -11,6 +12,8 @@
 // naming the output.
 #include <opencv2/core.hpp>
 
+#include <array>
+#include <cstdint>
 #include <deque>
 #include <functional>
 #include <map>
@@ -49,6 +52,9 @@ struct WriterConfig {
   // The frames are colour (BGR): image sequences are written as RGB PNGs instead of gray
   // ones (H.264 is yuv420p either way).
   bool colour = false;
+  // A GIF's 256 colours: the ramp from ink to paper (RGB), of which every colour frame of
+  // the hedcut style is made (io::toOutput); grey frames take the grey ramp.
+  std::array<std::uint8_t, 3> ink{0, 0, 0}, paper{255, 255, 255};
 };
 
 class VideoWriter {
@@ -77,6 +83,7 @@ class VideoWriter {
 
  private:
   void drain(bool flush);
+  void encode(int64_t pts);  // frame_ as filled, at this pts
   void writeOtherNow(const AVPacket& pkt);
   // Writes the held packets that start before `seconds` (output time).
   void releaseHeld(double seconds);
@@ -116,6 +123,14 @@ class VideoWriter {
   std::deque<PacketPtr> held_;
   bool finished_ = false;
   bool imageSequence_ = false;
+  bool gif_ = false;
+  // A frame as the GIF's palette indices (the ramp of WriterConfig::ink and ::paper).
+  void toPaletteIndices(const cv::Mat& frame);
+  void makeGifPalette(bool grey);
+  std::array<std::uint32_t, 256> gifPalette_{};  // AV_PIX_FMT_PAL8's 0xAARRGGBB
+  std::array<std::uint8_t, 256> gifIndex_{};     // a ramp step -> its colour's palette entry
+  std::array<std::uint8_t, 3> gifInk_{}, gifPaper_{};
+  bool gifGrey_ = false, gifPaletteMade_ = false;
 };
 
 }  // namespace hedcut::video

@@ -327,7 +327,7 @@ int Conversion::run(const Job& job) {
 int Conversion::runVideo(const std::string& in, const std::string& out) {
   // Video: frames streamed through libav (video/), warm-started frame to frame.
   if (io::isStillImagePath(out) || out == "-")
-    return fail(out, "a video input needs a video output (.mp4, .mkv, or frames/%04d.png)", 2);
+    return fail(out, "a video input needs a video output (.mp4, .mkv, .gif, or frames/%04d.png)", 2);
   // Vector frames: one file per frame, written on the GPU thread as each is drawn (the
   // image2 muxer would write PNG data under any name).
   const bool vectorFrames = io::isVectorPath(out);

@@ -214,7 +214,12 @@ VideoJobResult runVideoJob(const VideoJobOptions& options, const PipelineParams&
     if (result.framesExpected == 0 || inTime < result.framesExpected) result.framesExpected = inTime;
   }
 
-  const video::WriterConfig wc = writerConfig(opt, reader, params.colourOutput());
+  video::WriterConfig wc = writerConfig(opt, reader, params.colourOutput());
+  wc.ink = params.ink;
+  wc.paper = params.paper;
+  if (params.style == Style::Mosaic && isGifPath(opt.output))
+    throw video::VideoError(opt.output, "a GIF holds 256 colours, and the mosaic style's tiles take any colour (use .mp4, "
+                                        ".mkv or PNG frames)");
   // No output name: the frames go to onFrame alone (vector frames, written there).
   // A segment of a plan with fades (hedcut run-segment): its first and last frames go to
   // files of their own, for the join's cross-fades.

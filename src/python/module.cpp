@@ -327,7 +327,7 @@ py::dict convertVideo(const std::string& src, const std::string& dst, const py::
   const bool vectorFrames = io::isVectorPath(dst);
   const Options o(kwargs, app::kVideo | (vectorFrames ? app::kVector : 0u), "convert_video");
   if (io::isStillImagePath(dst) && !io::isSequencePattern(dst))
-    raiseValue(dst + ": a clip's output is a video (.mp4, .mkv) or numbered frames (frames/%04d.png)");
+    raiseValue(dst + ": a clip's output is a video (.mp4, .mkv, .gif) or numbered frames (frames/%04d.png)");
   if (vectorFrames && !io::isSequencePattern(dst))
     raiseValue(dst + ": a clip's SVG or PDF frames need a numbered name, such as frames/%04d.svg");
   io::SequenceFolder folder(dst);
@@ -487,7 +487,7 @@ PYBIND11_MODULE(hedcut, m) {
   m.def("convert_video", &convertVideo, py::arg("src"), py::arg("dst"), py::arg("progress") = py::none(),
         py::arg("overwrite") = false,
         "convert_video(src, dst, progress=None, overwrite=False, **options): a clip to a hedcut clip (.mp4, .mkv, "
-        "frames/%04d.png or .svg), warm-started frame to frame; progress(done, total) after each frame (total 0 "
+        ".gif, frames/%04d.png or .svg), warm-started frame to frame; progress(done, total) after each frame (total 0 "
         "when unknown), and an exception it raises (or Ctrl-C) stops the run, leaving a playable file of the frames "
         "done. Returns a dict of what was written.");
   m.def("imread", &imread, py::arg("path"), py::arg("max_pixels") = std::uint64_t{40'000'000},

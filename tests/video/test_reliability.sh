@@ -36,9 +36,9 @@ timeout -k 5 $T "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/plainfile/x/%04d.png" 2>"$OUT/
 check "sequence under a file: exit 1 (rc $rc), one line naming the folder" \
   bash -c "[ $rc = 1 ] && [ \$(wc -l <'$OUT/nofolder.err') = 1 ] && grep -q '^hedcut: error: $OUT/plainfile/x: cannot make the folder' '$OUT/nofolder.err'"
 
-# A container whose header cannot be written (GIF takes no H.264): no temporary left.
-timeout -k 5 $T "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/out.gif" 2>"$OUT/gif.err"; rc=$?
-check "unwritable container: exit 1, one line naming it (rc $rc)" bash -c "[ $rc = 1 ] && [ \$(wc -l <'$OUT/gif.err') = 1 ] && grep -q '^hedcut: error: $OUT/out.gif: the gif container cannot hold H.264' '$OUT/gif.err'"
+# A container whose header cannot be written (WebM takes no H.264): no temporary left.
+timeout -k 5 $T "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/out.webm" 2>"$OUT/webm.err"; rc=$?
+check "unwritable container: exit 1, one line naming it (rc $rc)" bash -c "[ $rc = 1 ] && [ \$(wc -l <'$OUT/webm.err') = 1 ] && grep -q '^hedcut: error: $OUT/out.webm: the webm container cannot hold H.264' '$OUT/webm.err'"
 timeout -k 5 $T "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/out.wav" 2>"$OUT/wav.err"; rc=$?
 check "audio-only container (.wav): exit 1, named (rc $rc)" bash -c "[ $rc = 1 ] && grep -q '^hedcut: error: $OUT/out.wav: the wav container cannot hold H.264' '$OUT/wav.err'"
 check "unwritable container: no temporary left" notmp "$OUT"

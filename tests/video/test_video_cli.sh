@@ -181,5 +181,22 @@ check "--height 90 on a clip: 160 x 90 frames" test "$(fact "$OUT/h90.mp4" size)
 check "--duration 0.5 at 25 fps: the 13 frames before 0.5 s" test "$(fact "$OUT/dur.mp4" video_frames)" = 13
 "$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/made/sub/%04d.png" --frames 2 --quiet
 check "-o made/sub/%04d.png makes its folder" test -s "$OUT/made/sub/0002.png"
+# An animated GIF: the frames a PNG sequence of the same run holds, exactly for grey
+# (palette indices are the grey levels), within a level for ink and paper colours (the
+# ramp between them); no sound, said once; the mosaic's any-colour tiles refused.
+"$HEDCUT" "$OUT/pan.mp4" -o "$OUT/gif-ref/%04d.png" --frames 8 --quiet
+"$HEDCUT" "$OUT/pan.mp4" -o "$OUT/pan.gif" --frames 8 --loglevel warning 2>"$OUT/gif.err"
+check "gif: 8 frames of the clip's size" \
+  bash -c "[ '$(fact "$OUT/pan.gif" video_frames)' = 8 ] && [ '$(fact "$OUT/pan.gif" size)' = 160x120 ]"
+check "gif: the PNG frames exactly" "$HEDCUT" diff "$OUT/gif-ref/%04d.png" "$OUT/pan.gif" --max 0 --mean 0
+check "gif: its audio left out, said once" test "$(grep -c 'a GIF holds no sound' "$OUT/gif.err")" = 1
+"$HEDCUT" "$OUT/pan.mp4" -o "$OUT/gif-sepia/%04d.png" --frames 8 --ink sepia --paper cream --quiet
+"$HEDCUT" "$OUT/pan.mp4" -o "$OUT/sepia.gif" --frames 8 --ink sepia --paper cream --quiet
+check "gif in sepia on cream: the PNG frames within a level" \
+  "$HEDCUT" diff "$OUT/gif-sepia/%04d.png" "$OUT/sepia.gif" --max 1 --mean 0.2
+check "gif: a clip hedcut reads back" "$HEDCUT" "$OUT/sepia.gif" -o "$OUT/from-gif.mp4" --quiet
+"$HEDCUT" "$OUT/pan.mp4" -o "$OUT/mosaic.gif" --frames 2 --style mosaic --quiet 2>"$OUT/mosaic-gif.err"
+check "gif: the mosaic refused, naming the output, and no file" \
+  bash -c "grep -q '^hedcut: error: .*mosaic.gif: a GIF holds 256 colours' '$OUT/mosaic-gif.err' && [ ! -e '$OUT/mosaic.gif' ]"
 
 summary
