@@ -536,10 +536,12 @@ int runJobs(const RunOptions& o, const std::vector<BoundOption>& bound) {
   }
   if (!batch) return last;
   if (failed > 0) {
-    if (logLevel() >= LogLevel::Error) std::fprintf(stderr, "hedcut: error: %d of %zu inputs failed\n", failed, jobs.size());
+    if (logLevel() >= LogLevel::Error)
+      std::fprintf(stderr, "hedcut: error: %d of %zu %s failed\n", failed, jobs.size(), jobs.size() == 1 ? "input" : "inputs");
     return 1;
   }
-  if (logLevel() >= LogLevel::Info) std::fprintf(stderr, "hedcut: %zu inputs converted\n", jobs.size());
+  if (logLevel() >= LogLevel::Info)
+    std::fprintf(stderr, "hedcut: %zu %s converted\n", jobs.size(), jobs.size() == 1 ? "input" : "inputs");
   return 0;
 }
 

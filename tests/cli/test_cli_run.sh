@@ -51,6 +51,9 @@ check "a folder batch: the good ones written" bash -c "cmp -s '$OUT/batch-out/ch
 check "a folder batch: names the bad file and counts" bash -c "grep -q 'error: $OUT/batch-in/broken.png: cannot decode' '$OUT/batch.err' && grep -q '^hedcut: error: 1 of 3 inputs failed' '$OUT/batch.err'"
 check "several inputs into a folder: exit 0" "$HEDCUT" "$CLIPS/chelsea.png" "$CLIPS/coffee.png" -o "$OUT/batch2/" --loglevel warning
 check "several inputs: each named after its input" bash -c "cmp -s '$OUT/batch2/chelsea.png' '$OUT/a.png' && [ -s '$OUT/batch2/coffee.png' ]"
+mkdir -p "$OUT/batch-one"
+cp "$CLIPS/coffee.png" "$OUT/batch-one/"
+check "a folder of one: counted as one input" bash -c "'$HEDCUT' '$OUT/batch-one' -o '$OUT/batch-one-out/' 2>&1 | grep -qx 'hedcut: 1 input converted'"
 check "a batch keeps existing outputs without -y" bash -c "! '$HEDCUT' '$CLIPS/chelsea.png' '$CLIPS/coffee.png' -o '$OUT/batch2/' 2>/dev/null"
 # JSON presets: keys are the long option names; the command line overrides them.
 echo '{"spacing": 8, "smax": 4}' >"$OUT/p.json"
