@@ -416,12 +416,14 @@ py::array imread(const std::string& path, std::uint64_t maxPixels) {
 }
 
 // An array (gray, RGB, RGBA; uint8) written as the command line writes its output: by the
-// extension, to a temporary name renamed when whole.
-void imwrite(const std::string& path, const py::array& image) {
+// extension, to a temporary name renamed when whole; with dpi, the resolution it prints at
+// (as a --print-size raster records it).
+void imwrite(const std::string& path, const py::array& image, double dpi) {
   auto u = py::array_t<std::uint8_t, py::array::c_style>::ensure(image);
   if (!u || (u.ndim() != 2 && u.ndim() != 3)) throw py::type_error("imwrite: a uint8 (H, W) or (H, W, 3 or 4) array");
   const int c = u.ndim() == 3 ? static_cast<int>(u.shape(2)) : 1;
   if (c != 1 && c != 3 && c != 4) raiseValue("imwrite: a picture has 1, 3 or 4 channels, not " + std::to_string(c));
+  if (!std::isfinite(dpi) || dpi < 0 || dpi > 1e5) raiseValue("imwrite: 'dpi': not 0 (none) or a resolution up to 100000");
   const cv::Mat m(static_cast<int>(u.shape(0)), static_cast<int>(u.shape(1)), CV_8UC(c),
                   const_cast<std::uint8_t*>(u.data()));
   cv::Mat out = c == 1 ? m : cv::Mat();  // a conversion into a Mat of its own, not the caller's array
@@ -429,7 +431,7 @@ void imwrite(const std::string& path, const py::array& image) {
   else if (c == 4) cv::cvtColor(m, out, cv::COLOR_RGBA2BGRA);
   try {
     py::gil_scoped_release release;
-    io::writeImageAtomic(path, out);
+    io::writeImageAtomic(path, out, dpi);
   } catch (const PathError& e) {
     raiseOsError(e.path().empty() ? path : e.path(), e.what());
   }
@@ -493,7 +495,8 @@ PYBIND11_MODULE(hedcut, m) {
   m.def("imread", &imread, py::arg("path"), py::arg("max_pixels") = std::uint64_t{40'000'000},
         "imread(path): a still (PNG, JPEG, BMP, TIFF, WebP, PNM) as a uint8 RGB array, read as the command line "
         "reads it");
-  m.def("imwrite", &imwrite, py::arg("path"), py::arg("image"),
-        "imwrite(path, image): a uint8 array written by the extension (.png, .jpg), whole or not at all");
+  m.def("imwrite", &imwrite, py::arg("path"), py::arg("image"), py::arg("dpi") = 0.0,
+        "imwrite(path, image, dpi=0): a uint8 array written by the extension (.png, .jpg), whole or not at all; "
+        "dpi > 0 records the resolution it prints at");
   m.def("options", &optionsTable, "every keyword: its default, what it applies to, and its help");
 }

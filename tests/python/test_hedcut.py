@@ -207,6 +207,15 @@ class Hedcut(unittest.TestCase):
         path = os.path.join(OUT, "round.png")
         hedcut.imwrite(path, self.photo)
         self.assertTrue(np.array_equal(hedcut.imread(path), self.photo))
+        # A resolution given is recorded (PNG pHYs: pixels a metre, unit 1).
+        hedcut.imwrite(path, self.photo, dpi=254)
+        data = open(path, "rb").read()
+        at = data.find(b"pHYs")
+        self.assertGreater(at, 0)
+        self.assertEqual(int.from_bytes(data[at + 4:at + 8], "big"), 10000)
+        self.assertEqual(data[at + 12], 1)
+        with self.assertRaises(ValueError):
+            hedcut.imwrite(path, self.photo, dpi=-1)
         with self.assertRaises(OSError) as e:
             hedcut.imread(os.path.join(OUT, "none.png"))
         self.assertEqual(e.exception.filename, os.path.join(OUT, "none.png"))
