@@ -181,6 +181,18 @@ void VideoWriter::write(const cv::Mat& in, int64_t pts) {
   CV_Assert(in.cols == config_.width && in.rows == config_.height);
   CV_Assert(in.type() == CV_8UC1 || in.type() == CV_8UC3);
   if (gif_) {
+    // A GIF times its frames in whole hundredths of a second, and browsers play a frame of
+    // under 2/100 s for 1/10 s: so a frame closer than that to the last one written is left
+    // out (60 fps becomes 30), rather than the clip crawling at a tenth of its speed.
+    const int64_t cs = static_cast<int64_t>(std::llround(static_cast<double>(pts - config_.ptsOffset) *
+                                                         av_q2d(config_.timeBase) * 100.0));
+    if (lastGifCs_ != AV_NOPTS_VALUE && cs - lastGifCs_ < 2) {
+      if (!gifThinnedSaid_ && warn_)
+        warn_("frames less than 2/100 s apart: a GIF plays them too slowly in browsers, so some are left out");
+      gifThinnedSaid_ = true;
+      return;
+    }
+    lastGifCs_ = cs;
     toPaletteIndices(in);
     encode(pts);
     return;

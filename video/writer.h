@@ -130,7 +130,8 @@ class VideoWriter {
   std::array<std::uint32_t, 256> gifPalette_{};  // AV_PIX_FMT_PAL8's 0xAARRGGBB
   std::array<std::uint8_t, 256> gifIndex_{};     // a ramp step -> its colour's palette entry
   std::array<std::uint8_t, 3> gifInk_{}, gifPaper_{};
-  bool gifGrey_ = false, gifPaletteMade_ = false;
+  bool gifGrey_ = false, gifPaletteMade_ = false, gifThinnedSaid_ = false;
+  int64_t lastGifCs_ = AV_NOPTS_VALUE;  // the last GIF frame written, hundredths of a second
 };
 
 }  // namespace hedcut::video

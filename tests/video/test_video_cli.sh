@@ -195,6 +195,13 @@ check "gif: its audio left out, said once" test "$(grep -c 'a GIF holds no sound
 check "gif in sepia on cream: the PNG frames within a level" \
   "$HEDCUT" diff "$OUT/gif-sepia/%04d.png" "$OUT/sepia.gif" --max 1 --mean 0.2
 check "gif: a clip hedcut reads back" "$HEDCUT" "$OUT/sepia.gif" -o "$OUT/from-gif.mp4" --quiet
+# At 60 fps a frame would last under 2/100 s, which browsers play as 1/10 s: those closer
+# than 2/100 s to the last one written are left out, said once.
+"$MAKECLIP" "$CLIPS/chelsea.png" "$OUT/f60.mp4" --width 160 --height 96 --frames 30 --fps 60 --dx 1
+"$HEDCUT" "$OUT/f60.mp4" -o "$OUT/f60.gif" --loglevel warning 2>"$OUT/f60.err"
+check "gif from 60 fps: frames 2/100 s apart or more, 20 of the 30, said once" bash -c "
+  [ '$(fact "$OUT/f60.gif" video_frames)' = 20 ] && [ \$(grep -c 'less than 2/100 s apart' '$OUT/f60.err') = 1 ] &&
+  echo '$(fact "$OUT/f60.gif" pts)' | awk '{ for (i = 2; i <= NF; ++i) if (\$i - \$(i - 1) < 20) exit 1 }'"
 "$HEDCUT" "$OUT/pan.mp4" -o "$OUT/mosaic.gif" --frames 2 --style mosaic --quiet 2>"$OUT/mosaic-gif.err"
 check "gif: the mosaic refused, naming the output, and no file" \
   bash -c "grep -q '^hedcut: error: .*mosaic.gif: a GIF holds 256 colours' '$OUT/mosaic-gif.err' && [ ! -e '$OUT/mosaic.gif' ]"
