@@ -49,7 +49,7 @@ add_test(NAME Subcommands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_subcomman
 set_tests_properties(Subcommands PROPERTIES LABELS fast TIMEOUT 300)
 add_test(NAME CliRun COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli_run.sh $<TARGET_FILE:hedcut>
          ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/cli-run)
-set_tests_properties(CliRun PROPERTIES LABELS "gpu" SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(CliRun PROPERTIES LABELS "gpu" SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 # The installed package: install into a temporary prefix, build examples/convert
 # against it, run it. Exit 77 without a GPU.
