@@ -60,6 +60,11 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
     // whose pixels are mixes of the two (a quantiser would dither them).
     codec = avcodec_find_encoder(AV_CODEC_ID_GIF);
     pixFmt = AV_PIX_FMT_PAL8;
+    if (config.colour) {
+      gifInk_ = config.ink;
+      gifPaper_ = config.paper;
+    }
+    makeGifPalette();
     padW_ = config.width;
     padH_ = config.height;
   } else {
@@ -217,20 +222,18 @@ void VideoWriter::write(const cv::Mat& in, int64_t pts) {
   encode(pts);
 }
 
-void VideoWriter::makeGifPalette(bool grey) {
+void VideoWriter::makeGifPalette() {
   // The ramp: index i is io::toOutput's colour at paper share i / 255 (grey: i itself).
   // A narrow ramp (sepia on cream) repeats colours, and libav's GIF encoder misdraws
   // pixels of repeated palette entries in the first frame; so each colour is kept once,
   // its repeats' indices mapped to its first, and the unused entries take colours the
   // ramp does not hold.
-  const std::array<std::uint8_t, 3> ink = grey ? std::array<std::uint8_t, 3>{0, 0, 0} : config_.ink;
-  const std::array<std::uint8_t, 3> paper = grey ? std::array<std::uint8_t, 3>{255, 255, 255} : config_.paper;
   std::map<std::uint32_t, int> first;
   std::vector<int> unused;
   for (int i = 0; i < 256; ++i) {
     std::uint32_t argb = 0xFF000000u;
     for (int c = 0; c < 3; ++c)
-      argb |= static_cast<std::uint32_t>(cv::saturate_cast<uchar>(ink[c] + (paper[c] - ink[c]) * (i / 255.0f)))
+      argb |= static_cast<std::uint32_t>(cv::saturate_cast<uchar>(gifInk_[c] + (gifPaper_[c] - gifInk_[c]) * (i / 255.0f)))
               << (16 - 8 * c);
     const auto [at, added] = first.emplace(argb, i);
     gifIndex_[i] = static_cast<std::uint8_t>(at->second);
@@ -243,30 +246,27 @@ void VideoWriter::makeGifPalette(bool grey) {
     gifPalette_[i] = filler;
     first.emplace(filler, i);
   }
-  gifInk_ = ink;
-  gifPaper_ = paper;
-  gifGrey_ = grey;
-  gifPaletteMade_ = true;
 }
 
 void VideoWriter::toPaletteIndices(const cv::Mat& in) {
   int r = av_frame_make_writable(frame_.get());
   if (r < 0) throw VideoError(path_, "frame buffer: " + averr(r));
-  const bool grey = in.type() == CV_8UC1;
-  if (!gifPaletteMade_ || gifGrey_ != grey) makeGifPalette(grey);
   std::memcpy(frame_->data[1], gifPalette_.data(), sizeof gifPalette_);
-  // A colour pixel's place along the ramp: the projection of (pixel - ink) on
-  // (paper - ink), which gives back the share it was mixed with.
+  // Grey frames of the grey ramp are its indices already. Otherwise a pixel's place along
+  // the ramp is the projection of (pixel - ink) on (paper - ink), which gives back the
+  // share it was mixed with.
+  cv::Mat bgr = in;
+  if (in.type() == CV_8UC1 && config_.colour) cv::cvtColor(in, bgr, cv::COLOR_GRAY2BGR);
   const std::array<std::uint8_t, 3>&ink = gifInk_, &paper = gifPaper_;
   const float dr = paper[0] - ink[0], dg = paper[1] - ink[1], db = paper[2] - ink[2];
   const float norm = dr * dr + dg * dg + db * db;
   for (int y = 0; y < in.rows; ++y) {
     std::uint8_t* out = frame_->data[0] + static_cast<std::ptrdiff_t>(y) * frame_->linesize[0];
-    if (grey) {
-      std::memcpy(out, in.ptr<uchar>(y), static_cast<size_t>(in.cols));
+    if (bgr.type() == CV_8UC1) {
+      std::memcpy(out, bgr.ptr<uchar>(y), static_cast<size_t>(in.cols));
       continue;
     }
-    const cv::Vec3b* row = in.ptr<cv::Vec3b>(y);  // BGR
+    const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);  // BGR
     for (int x = 0; x < in.cols; ++x) {
       const float share = norm > 0.0f ? ((row[x][2] - ink[0]) * dr + (row[x][1] - ink[1]) * dg + (row[x][0] - ink[2]) * db) / norm
                                        : 0.0f;

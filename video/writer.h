@@ -126,11 +126,12 @@ class VideoWriter {
   bool gif_ = false;
   // A frame as the GIF's palette indices (the ramp of WriterConfig::ink and ::paper).
   void toPaletteIndices(const cv::Mat& frame);
-  void makeGifPalette(bool grey);
+  void makeGifPalette();
+  // The ramp's ends: WriterConfig::ink and ::paper for colour frames, black and white for grey.
+  std::array<std::uint8_t, 3> gifInk_{0, 0, 0}, gifPaper_{255, 255, 255};
   std::array<std::uint32_t, 256> gifPalette_{};  // AV_PIX_FMT_PAL8's 0xAARRGGBB
   std::array<std::uint8_t, 256> gifIndex_{};     // a ramp step -> its colour's palette entry
-  std::array<std::uint8_t, 3> gifInk_{}, gifPaper_{};
-  bool gifGrey_ = false, gifPaletteMade_ = false, gifThinnedSaid_ = false;
+  bool gifThinnedSaid_ = false;
   int64_t lastGifCs_ = AV_NOPTS_VALUE;  // the last GIF frame written, hundredths of a second
 };
 

@@ -80,27 +80,17 @@ struct VideoJobOptions {
   int maxTextureSize = 0;               // the GPU's (GL_MAX_TEXTURE_SIZE); 0 = unchecked
 };
 
-namespace path_detail {
-inline std::string lowerExtension(const std::string& path) {
-  const auto dot = path.rfind('.');
-  if (dot == std::string::npos) return {};
-  std::string ext = path.substr(dot);
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext;
-}
-}  // namespace path_detail
-
 // A file a folder batch takes as a clip, by its extension (an animated GIF included).
 inline bool isVideoPath(const std::string& path) {
-  const std::string ext = path_detail::lowerExtension(path);
+  const auto dot = path.rfind('.');
+  if (dot == std::string::npos) return false;
+  std::string ext = path.substr(dot);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   for (const char* e : {".mp4", ".mkv", ".mov", ".m4v", ".avi", ".webm", ".ts", ".mts", ".m2ts", ".mpg", ".mpeg", ".ogv",
                         ".flv", ".wmv", ".gif"})
     if (ext == e) return true;
   return false;
 }
-
-// An animated GIF output (video::VideoWriter): 256 colours, no sound.
-inline bool isGifPath(const std::string& path) { return path_detail::lowerExtension(path) == ".gif"; }
 
 // Frames smaller than this on either side run cold (too small for the optical flow).
 inline constexpr int kMinFlowSide = 16;

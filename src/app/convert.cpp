@@ -535,13 +535,12 @@ int runJobs(const RunOptions& o, const std::vector<BoundOption>& bound) {
     if (last != 0) ++failed;
   }
   if (!batch) return last;
+  const char* inputs = jobs.size() == 1 ? "input" : "inputs";
   if (failed > 0) {
-    if (logLevel() >= LogLevel::Error)
-      std::fprintf(stderr, "hedcut: error: %d of %zu %s failed\n", failed, jobs.size(), jobs.size() == 1 ? "input" : "inputs");
+    if (logLevel() >= LogLevel::Error) std::fprintf(stderr, "hedcut: error: %d of %zu %s failed\n", failed, jobs.size(), inputs);
     return 1;
   }
-  if (logLevel() >= LogLevel::Info)
-    std::fprintf(stderr, "hedcut: %zu %s converted\n", jobs.size(), jobs.size() == 1 ? "input" : "inputs");
+  if (logLevel() >= LogLevel::Info) std::fprintf(stderr, "hedcut: %zu %s converted\n", jobs.size(), inputs);
   return 0;
 }
 

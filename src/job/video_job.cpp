@@ -217,7 +217,7 @@ VideoJobResult runVideoJob(const VideoJobOptions& options, const PipelineParams&
   video::WriterConfig wc = writerConfig(opt, reader, params.colourOutput());
   wc.ink = params.ink;
   wc.paper = params.paper;
-  if (params.style == Style::Mosaic && isGifPath(opt.output))
+  if (params.style == Style::Mosaic && io::lowerExtension(opt.output) == ".gif")
     throw video::VideoError(opt.output, "a GIF holds 256 colours, and the mosaic style's tiles take any colour (use .mp4, "
                                         ".mkv or PNG frames)");
   // No output name: the frames go to onFrame alone (vector frames, written there).

@@ -60,11 +60,16 @@ inline double parseLengthMm(const std::string& text, const std::string& field, c
   return mm;
 }
 
+inline std::string lowerText(const std::string& text) {
+  std::string lower;
+  for (char c : text) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return lower;
+}
+
 // A named sheet's size in mm, portrait (width <= height): A5, A4, A3, A2, Letter, Legal,
 // Tabloid, in any case; nothing for another name.
 inline std::optional<std::pair<double, double>> namedSheetMm(const std::string& text) {
-  std::string lower;
-  for (char c : text) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string lower = lowerText(text);
   static const std::pair<const char*, std::pair<double, double>> named[] = {
       {"a5", {148, 210}},         {"a4", {210, 297}},           {"a3", {297, 420}},         {"a2", {420, 594}},
       {"letter", {215.9, 279.4}}, {"legal", {215.9, 355.6}}, {"tabloid", {279.4, 431.8}}};
@@ -76,8 +81,7 @@ inline std::optional<std::pair<double, double>> namedSheetMm(const std::string& 
 // A page's size in mm, portrait for the named sizes; "WxH" as given.
 inline std::pair<double, double> parsePageMm(const std::string& text) {
   if (const auto sheet = namedSheetMm(text)) return *sheet;
-  std::string lower;
-  for (char c : text) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string lower = lowerText(text);
   const size_t x = lower.find('x');
   if (x == std::string::npos || x == 0 || x + 1 >= lower.size())
     throw OutputSizeError("size.page", "'" + text + "' is not a page: A5, A4, A3, A2, Letter, Legal, Tabloid, or WxH with a unit (210x297mm)");
