@@ -238,6 +238,25 @@ target_link_libraries(hedcut-preview PRIVATE hedcut_internal glfw CLI11::CLI11)
 target_compile_options(hedcut-preview PRIVATE ${HEDCUT_WARNINGS})
 install(TARGETS hedcut hedcut-quality hedcut-preview RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# Each program's manual page and bash completion, made by the program from its option
+# table once it is built (--help-man, --bash-completion; src/app/manual.h), so that
+# neither is written by hand beside --help.
+set(HEDCUT_MANUALS)
+foreach(prog hedcut hedcut-preview hedcut-quality)
+  set(page ${CMAKE_CURRENT_BINARY_DIR}/man/${prog}.1)
+  set(completion ${CMAKE_CURRENT_BINARY_DIR}/completions/${prog})
+  add_custom_command(OUTPUT ${page} ${completion}
+                     COMMAND ${CMAKE_COMMAND} -E make_directory man completions
+                     COMMAND sh -c "\"$1\" --help-man > \"$2\" && \"$1\" --bash-completion > \"$3\"" sh
+                             $<TARGET_FILE:${prog}> ${page} ${completion}
+                     DEPENDS ${prog} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                     COMMENT "Making ${prog}'s manual page and bash completion" VERBATIM)
+  list(APPEND HEDCUT_MANUALS ${page} ${completion})
+  install(FILES ${page} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+  install(FILES ${completion} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
+endforeach()
+add_custom_target(hedcut-manuals ALL DEPENDS ${HEDCUT_MANUALS})
+
 # --- python/: `import hedcut` (pybind11), the library and the option table for Python
 # (docs/python.md). Built for the system's python3 (Debian's, where pybind11-dev and
 # python3-numpy are), not a python3 that comes first on PATH from elsewhere, and installed

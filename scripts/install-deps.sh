@@ -19,4 +19,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   librsvg2-bin libcairo2-dev poppler-utils \
   clang libclang-rt-14-dev \
   parallel slurm-wlm munge \
-  python3 python3-dev python3-numpy pybind11-dev
+  python3 python3-dev python3-numpy pybind11-dev \
+  man-db groff-base

@@ -44,6 +44,9 @@ set_tests_properties(CliErrors PROPERTIES LABELS "fast" TIMEOUT 300)
 add_test(NAME OptionTable COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_option_table.sh $<TARGET_FILE:hedcut>
          ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/option-table ${PROJECT_SOURCE_DIR})
 set_tests_properties(OptionTable PROPERTIES LABELS "fast" TIMEOUT 300)
+add_test(NAME Manual COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_manual.sh $<TARGET_FILE:hedcut>
+         $<TARGET_FILE:hedcut-preview> $<TARGET_FILE:hedcut-quality> ${CMAKE_CURRENT_BINARY_DIR}/manual-out)
+set_tests_properties(Manual PROPERTIES LABELS "fast" TIMEOUT 300)
 add_test(NAME Subcommands COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_subcommands.sh $<TARGET_FILE:hedcut>
          ${PROJECT_SOURCE_DIR}/clips ${CMAKE_CURRENT_BINARY_DIR}/subcommands-out)
 set_tests_properties(Subcommands PROPERTIES LABELS fast TIMEOUT 300)

@@ -11,6 +11,7 @@
 
 #include "app/console.h"
 #include "app/convert.h"
+#include "app/manual.h"
 #include "app/run_options.h"
 #include "app/segments.h"
 #include "app/subcommands.h"
@@ -30,6 +31,47 @@ int printGpuInfo() {
               i.platform.c_str(), i.vendor.c_str(), i.renderer.c_str(), i.version.c_str(), i.maxTextureSize,
               hedcut::job::resolvedWarmFlow("auto", i.renderer).c_str());
   return 0;
+}
+
+// The manual page's text besides the options (app/manual.h makes the rest from the table).
+hedcut::app::ManPage manualPage() {
+  using hedcut::app::ManSection;
+  std::string presets;
+  for (const std::string& n : hedcut::app::namedPresets()) presets += (presets.empty() ? "" : ", ") + n;
+  return {"hedcut",
+          "video clips and photographs to hedcut illustrations",
+          std::string("hedcut ") + HEDCUT_VERSION,
+          {"INPUT... -o OUTPUT [OPTIONS]", "COMMAND [OPTIONS] ARGUMENTS (COMMANDS below)"},
+          {ManSection{"EXAMPLES",
+                      "A portrait, as a picture and as a vector drawing for an A4 sheet:\n\n"
+                      "  hedcut portrait.jpg -o portrait.png\n"
+                      "  hedcut portrait.jpg -o portrait.pdf --print-size A4\n\n"
+                      "A clip in the newspaper look; its first five seconds as numbered frames:\n\n"
+                      "  hedcut clip.mp4 -o clip-hedcut.mp4 --preset newspaper\n"
+                      "  hedcut clip.mp4 -o frames/%04d.png --duration 5\n\n"
+                      "A folder of photographs into another folder, each named after its input:\n\n"
+                      "  hedcut photos/ -o hedcuts/\n\n"
+                      "A long clip cut into segments for a Slurm cluster, then joined:\n\n"
+                      "  hedcut plan film.mp4 --segments 64 -o film.seg -- --spacing 5\n"
+                      "  sbatch film.seg/hedcut.sbatch\n"
+                      "  hedcut join film.seg/manifest.json -o film-hedcut.mp4"},
+           ManSection{"EXIT STATUS",
+                      "Every error is one line on standard error, naming the file or option and the reason.\n\n"
+                      "0\tsuccess\n"
+                      "1\ta file or a run failed\n"
+                      "2\ta usage error: an option out of range, a missing argument\n"
+                      "130\tinterrupted (SIGINT, SIGTERM or SIGHUP); a video output keeps the frames done"},
+           ManSection{"ENVIRONMENT",
+                      "HEDCUT_PRESET_DIR\ta folder searched first for a named look (--preset NAME)\n"
+                      "TMPDIR\twhere a still read from standard input is buffered\n"
+                      "HEDCUT_AVFORMAT_LIBRARY\tthe libavformat to load at a video's first use, instead of the one "
+                      "hedcut was built against"},
+           ManSection{"FILES",
+                      "PREFIX/share/hedcut/presets/NAME.json\tthe named looks --preset takes: " + presets +
+                          "; --save-preset of hedcut-preview writes a file of the same form"},
+           ManSection{"SEE ALSO",
+                      "hedcut-preview(1), hedcut-quality(1). The method, the video pipeline, the errors, the "
+                      "benchmarks and the Python module are described in docs/ of the source tree."}}};
 }
 
 }  // namespace
@@ -68,6 +110,8 @@ int main(int argc, char** argv) {
     std::fputs(optionsMarkdown(bound).c_str(), stdout);
     return 0;
   }
+  if (const int rc = printManual(app, o.helpMan, o.bashCompletion, manualPage(), {{"preset", namedPresets()}}); rc >= 0)
+    return rc;
   if (const int rc = checkParams(bound, o.params); rc != 0) return rc;
   // The subcommands' errors have no input of the main command's to name.
   for (const auto& command : commands)

@@ -11,7 +11,9 @@
 #include <filesystem>
 #include <iostream>
 
+#include "app/manual.h"
 #include "app/options.h"
+#include "app/run_options.h"
 #include "gpu/context.h"
 #include "io/image_io.h"
 #include "metrics/quality.h"
@@ -46,14 +48,27 @@ int main(int argc, char** argv) {
   const std::vector<std::string>& inputs = qo.inputs;
   const std::string& dotMapDir = qo.dotMapDir;
   hedcut::app::addPipelineOptions(app, params, hedcut::app::kStill);  // stills: no video options
+  hedcut::app::RunOptions run;  // --help-man and --bash-completion, as hedcut has them
+  hedcut::app::addRunOptionsNamed(app, run, {"help-man", "bash-completion"});
+  const hedcut::app::ManPage page{
+      "hedcut-quality", "grid alignment, spacing and tone figures of hedcut renderings",
+      std::string("hedcut ") + HEDCUT_VERSION, {"INPUT... [OPTIONS]"},
+      {hedcut::app::ManSection{"OUTPUT",
+                               "A JSON array on standard output, one object an input: the dots' alignment and "
+                               "spacing on a rendering of pure stippling (no lines, no hatching), the same two near "
+                               "the flow field's singular points, and the tone's PSNR against the input, both "
+                               "blurred."},
+       hedcut::app::ManSection{"SEE ALSO", "hedcut(1); docs/quality.md of the source tree"}}};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    if (const int rc = hedcut::app::printManual(app, run.helpMan, run.bashCompletion, page); rc >= 0) return rc;
     std::fprintf(stderr, "hedcut-quality: error: %s\n", e.what());
     return 2;
   }
+  if (const int rc = hedcut::app::printManual(app, run.helpMan, run.bashCompletion, page); rc >= 0) return rc;
   try {
     std::string why;
     auto ctx = hedcut::gpu::GpuContext::create(why);

@@ -34,6 +34,7 @@ struct RunOptions {
   // Set by finishRunOptions once the command line is parsed.
   bool autoSpacing = false;
   bool gpuInfo = false, timings = false, overwrite = false, noOverwrite = false, helpMarkdown = false;
+  bool helpMan = false, bashCompletion = false;  // print the manual page or the completion script (app/manual.h)
   job::VideoJobOptions video;
   still::OutputSizeOptions size;
   bool plotOrder = false;
@@ -214,6 +215,13 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsAfter() {
       inGroup(kDiagnostics, plainRow<O>(kAll, [](auto& o) -> auto& { return o.helpMarkdown; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--help-markdown", v,
                             "print the options as a Markdown table (the README's is made from it), then exit");
+      })),
+      inGroup(kDiagnostics, plainRow<O>(kAll, [](auto& o) -> auto& { return o.helpMan; }, [](CLI::App& app, auto& v) {
+        return app.add_flag("--help-man", v, "print the manual page (man(7) markup, what man shows once installed), then exit");
+      })),
+      inGroup(kDiagnostics, plainRow<O>(kAll, [](auto& o) -> auto& { return o.bashCompletion; }, [](CLI::App& app, auto& v) {
+        return app.add_flag("--bash-completion", v,
+                            "print the bash completion script (installed under share/bash-completion), then exit");
       })),
       inGroup(kDiagnostics, plainRow<O>(kAll, [](auto& o) -> auto& { return o.gpuInfo; }, [](CLI::App& app, auto& v) {
         return app.add_flag("--gpu-info", v, "print the GPU platform, vendor and renderer, then exit");

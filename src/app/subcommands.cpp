@@ -295,10 +295,10 @@ std::function<int()> addDiffCommand(CLI::App& app) {
   // One row an option (app/option_table.h), as the main command's.
   static const std::vector<OptionRow<Opts>> optionRows{
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.a; }, [](CLI::App& c, auto& v) {
-        return c.add_option("expected", v)->required();
+        return c.add_option("expected", v, "the reference still or clip (a frame sequence as frames/%04d.png)")->required();
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.b; }, [](CLI::App& c, auto& v) {
-        return c.add_option("actual", v)->required();
+        return c.add_option("actual", v, "the still or clip compared with it, frame by frame")->required();
       }),
       plainRow<Opts>(kAll, [](auto& x) -> auto& { return x.maxDiff; }, [](CLI::App& c, auto& v) {
         return c.add_option("--max", v, "largest allowed per-pixel difference, 8-bit levels")

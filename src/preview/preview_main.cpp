@@ -21,6 +21,7 @@
 #include <memory>
 #include <string>
 
+#include "app/manual.h"
 #include "app/options.h"
 #include "app/run_options.h"
 #include "app/preset.h"
@@ -333,18 +334,30 @@ int main(int argc, char** argv) {
   std::string& clipOut = po.clipOut;  // a clip's conversion goes to a temporary when not given
   const int& view = po.view;
   app::addPipelineOptions(app, run.params, app::kStill);  // a still: no video options
-  app::addRunOptionsNamed(app, run, {"dots-across"});
+  app::addRunOptionsNamed(app, run, {"dots-across", "help-man", "bash-completion"});
   app::addPresetOption(app);
+  const app::ManPage page{"hedcut-preview", "live preview of a hedcut still or clip",
+                          std::string("hedcut ") + HEDCUT_VERSION,
+                          {"INPUT [OPTIONS]"},
+                          {app::ManSection{"EXAMPLES",
+                                           "  hedcut-preview portrait.jpg --preset newspaper\n"
+                                           "  hedcut-preview portrait.jpg --view 4 --screenshot field.png\n"
+                                           "  hedcut-preview clip.mp4 -o clip-hedcut.mp4"},
+                           app::ManSection{"SEE ALSO", "hedcut(1)"}}};
   try {
     app.parse(argc, argv);
     app::finishRunOptions(app, run);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    if (const int rc = app::printManual(app, run.helpMan, run.bashCompletion, page, {{"preset", app::namedPresets()}}); rc >= 0)
+      return rc;
     const std::string unknown = app::unknownOptionText(app, e);
     std::fprintf(stderr, "hedcut-preview: error: %s\n", unknown.empty() ? app::presetErrorText(e.what()).c_str() : unknown.c_str());
     return 2;
   }
+  if (const int rc = app::printManual(app, run.helpMan, run.bashCompletion, page, {{"preset", app::namedPresets()}}); rc >= 0)
+    return rc;
   const bool presetAsked = app.count("--save-preset") > 0;
 
   cv::Mat bgr;

@@ -56,6 +56,15 @@ check "the example converts a clip (rc $rc)" test $rc = 0 -a -s "$OUT/example.mk
 check "the example's clip: 10 frames, progress through the callback, warm after the first" \
   bash -c "grep -q '^10 frames written' '$OUT/clip.log' && grep -q '^frame 1$' '$OUT/clip.err' && grep -q '^frame 10 (warm)$' '$OUT/clip.err'"
 
+# The manual pages and the bash completions: where man and bash-completion look under the
+# prefix (PREFIX/share/man, PREFIX/share/bash-completion/completions/NAME).
+for prog in hedcut hedcut-preview hedcut-quality; do
+  check "$prog's manual page is installed, and man finds it under the prefix" \
+    bash -c "MANPATH='$OUT/prefix/share/man' MANWIDTH=80 man $prog 2>/dev/null | grep -q '^NAME'"
+  check "  ... and its bash completion, which sets $prog's completion" \
+    bash -c "source '$OUT/prefix/share/bash-completion/completions/$prog' && complete -p $prog >/dev/null"
+done
+
 # The named looks: installed, and found by name by the installed program beside it (a look
 # only the prefix has: -d 8).
 check "the named looks are installed" test -f "$OUT/prefix/share/hedcut/presets/newspaper.json"
