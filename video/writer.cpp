@@ -15,6 +15,7 @@ extern "C" {
 #include "audio_convert.h"
 #include "io/temp_name.h"
 #include "reader.h"
+#include "io/image_io.h"
 #include "io/sequence_name.h"
 
 namespace hedcut::video {
@@ -24,23 +25,30 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
     : path_(path), config_(config), warn_(std::move(warn)) {
   imageSequence_ = io::isSequencePattern(path);
   if (imageSequence_) {
-    // The image2 muxer would only say "Input/output error" at the first frame.
+    // Said here rather than at the first frame, before any work.
     const std::filesystem::path dir = std::filesystem::path(path).parent_path();
     std::error_code ec;
     if (!dir.empty() && !std::filesystem::is_directory(dir, ec))
       throw VideoError(path, "folder " + dir.string() + " does not exist");
-    tmpPath_ = path;
-  } else {
-    tmp_ = io::TempFile(path);
-    tmpPath_ = tmp_.path();
+    // Each frame is a picture of its own, encoded as a still is (io::writeImageAtomic):
+    // its extension picks the format, and a frame file is whole or absent. (The image2
+    // muxer wrote PNG bytes under any name, a .jpg's too.)
+    if (!io::isRasterOutputPath(path))
+      throw VideoError(path, "a sequence's frames are written as " + io::rasterOutputList() + ", not " +
+                                 io::lowerExtension(path));
+    padW_ = config.width;
+    padH_ = config.height;
+    return;
   }
+  tmp_ = io::TempFile(path);
+  tmpPath_ = tmp_.path();
   AVFormatContext* raw = nullptr;
   if (const std::string why = formatLibraryError(); !why.empty()) throw VideoError(path, why);
   int r = avformat_alloc_output_context2(&raw, nullptr, nullptr, tmpPath_.c_str());
   if (r < 0 || !raw) throw VideoError(path, "unsupported output type (use .mp4, .mkv, or a pattern such as %04d.png)");
   fmt_.reset(raw);
-  gif_ = !imageSequence_ && std::strcmp(fmt_->oformat->name, "gif") == 0;
-  if (!imageSequence_ && !gif_ && avformat_query_codec(fmt_->oformat, AV_CODEC_ID_H264, FF_COMPLIANCE_NORMAL) != 1)
+  gif_ = std::strcmp(fmt_->oformat->name, "gif") == 0;
+  if (!gif_ && avformat_query_codec(fmt_->oformat, AV_CODEC_ID_H264, FF_COMPLIANCE_NORMAL) != 1)
     throw VideoError(path, std::string("the ") + fmt_->oformat->name +
                                " container cannot hold H.264 video (use .mp4, .mkv, .mov, .gif, or a pattern such as "
                                "%04d.png)");
@@ -50,12 +58,7 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
   padH_ = config.height + (config.height % 2);
   const AVCodec* codec = nullptr;
   AVPixelFormat pixFmt = AV_PIX_FMT_YUV420P;
-  if (imageSequence_) {
-    codec = avcodec_find_encoder(AV_CODEC_ID_PNG);
-    pixFmt = config.colour ? AV_PIX_FMT_RGB24 : AV_PIX_FMT_GRAY8;
-    padW_ = config.width;
-    padH_ = config.height;
-  } else if (gif_) {
+  if (gif_) {
     // Palette indices of the ink-to-paper ramp: exact for every frame of the hedcut style,
     // whose pixels are mixes of the two (a quantiser would dither them).
     codec = avcodec_find_encoder(AV_CODEC_ID_GIF);
@@ -82,7 +85,7 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
   enc_->time_base = config.timeBase;
   enc_->framerate = config.frameRate;
   enc_->sample_aspect_ratio = {1, 1};
-  if (!imageSequence_ && !gif_) {
+  if (!gif_) {
     enc_->color_range = config.colorRange == AVCOL_RANGE_JPEG ? AVCOL_RANGE_JPEG : AVCOL_RANGE_MPEG;
     const bool hd = config.height > 576;
     enc_->colorspace = config.colorSpace != AVCOL_SPC_UNSPECIFIED ? config.colorSpace
@@ -94,7 +97,7 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
   }
   if (fmt_->oformat->flags & AVFMT_GLOBALHEADER) enc_->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   AVDictionary* opts = nullptr;
-  if (!imageSequence_ && !gif_) {
+  if (!gif_) {
     av_dict_set(&opts, "crf", std::to_string(config.crf).c_str(), 0);
     av_dict_set(&opts, "preset", config.preset.c_str(), 0);
     // x264 holds its rate-control lookahead of frames (30 or more with most presets);
@@ -131,7 +134,7 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
         break;
       }
   }
-  if (audioSource && !imageSequence_ && !gif_) {
+  if (audioSource && !gif_) {
     const AVFormatContext* in = audioSource->format();
     streamMap_.assign(in->nb_streams, -1);
     inputTimeBases_.resize(in->nb_streams);
@@ -185,6 +188,15 @@ VideoWriter::~VideoWriter() = default;
 void VideoWriter::write(const cv::Mat& in, int64_t pts) {
   CV_Assert(in.cols == config_.width && in.rows == config_.height);
   CV_Assert(in.type() == CV_8UC1 || in.type() == CV_8UC3);
+  if (imageSequence_) {
+    // Numbered from 1, as ffmpeg's image2 muxer numbers them; a colour sequence's frames
+    // all colour, a grey one among them too.
+    cv::Mat frame = in;
+    if (config_.colour && in.type() == CV_8UC1) cv::cvtColor(in, frame, cv::COLOR_GRAY2BGR);
+    io::writeImageAtomic(io::sequenceFrame(path_, frames_ + 1), frame);
+    ++frames_;
+    return;
+  }
   if (gif_) {
     // A GIF times its frames in whole hundredths of a second, and browsers play a frame of
     // under 2/100 s for 1/10 s: so a frame closer than that to the last one written is left
@@ -211,7 +223,7 @@ void VideoWriter::write(const cv::Mat& in, int64_t pts) {
     if (!sws_) throw VideoError(path_, "cannot convert frames for the encoder");
     // Colour frames (--ink, --paper) go through the matrix and range the stream is tagged
     // with (grey ones have the same Y under every matrix).
-    if (!imageSequence_)
+    if (!gif_)
       setSwsYuv(sws_.get(), swsMatrix(enc_->colorspace, enc_->height), enc_->color_range == AVCOL_RANGE_JPEG ? 1 : 0, false);
     swsFormat_ = src;
   }
@@ -386,6 +398,10 @@ void VideoWriter::writeOtherNow(const AVPacket& in) {
 void VideoWriter::finish() {
   if (finished_) return;
   if (frames_ == 0) throw VideoError(path_, "no frames were written");
+  if (imageSequence_) {  // every frame is in place already
+    finished_ = true;
+    return;
+  }
   releaseHeld(videoEnd_);  // what starts after the last frame's end is cut
   held_.clear();
   for (auto& [input, t] : transcodes_) t->finish();
@@ -399,7 +415,7 @@ void VideoWriter::finish() {
     if (fmt_->pb->error < 0) throw VideoError(path_, "write failed: " + averr(fmt_->pb->error));
     avio_closep(&fmt_->pb);
   }
-  if (!imageSequence_ && !tmp_.commit())
+  if (!tmp_.commit())
     throw VideoError(path_, std::string("cannot rename the finished file into place: ") + std::strerror(errno));
   finished_ = true;
 }

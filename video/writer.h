@@ -1,14 +1,15 @@
 #pragma once
 // Encodes frames to H.264 (libx264, yuv420p) in MP4 or Matroska by the output's
 // extension, to an animated GIF (.gif: libav's GIF encoder on 256 colours, looping), or
-// to an image sequence (a name with %d, such as frames/%04d.png, through the image2
-// muxer). Keeps the frame timestamps as given (variable frame rate included),
+// to an image sequence (a name with %d, such as frames/%04d.png: each frame a PNG or
+// JPEG by the extension, written as a still is, io::writeImageAtomic). Keeps the frame timestamps as given (variable frame rate included),
 // and copies the audio streams of a source reader without re-encoding where the
 // container can hold their codec; the others are converted to AAC (decode, resample to
 // planar float, re-frame to the encoder's frame size, encode).
 //
-// A file is written under a temporary name beside the output and renamed by finish(),
-// so the output name only ever holds a whole, playable file. Errors throw VideoError
+// A file is written under a temporary name beside the output and renamed by finish()
+// (a sequence's frames each by their own write), so the output name only ever holds a
+// whole, playable file. Errors throw VideoError
 // naming the output.
 #include <opencv2/core.hpp>
 
@@ -49,8 +50,8 @@ struct WriterConfig {
   AVColorPrimaries colorPrimaries = AVCOL_PRI_UNSPECIFIED;
   AVColorTransferCharacteristic colorTransfer = AVCOL_TRC_UNSPECIFIED;
   AVColorSpace colorSpace = AVCOL_SPC_UNSPECIFIED;
-  // The frames are colour (BGR): image sequences are written as RGB PNGs instead of gray
-  // ones (H.264 is yuv420p either way).
+  // The frames are colour (BGR): image sequences are written as colour pictures instead of
+  // grey ones (H.264 is yuv420p either way).
   bool colour = false;
   // A GIF's 256 colours: the ramp from ink to paper (RGB), of which every colour frame of
   // the hedcut style is made (io::toOutput); grey frames take the grey ramp.

@@ -333,6 +333,9 @@ int Conversion::runVideo(const std::string& in, const std::string& out) {
   const bool vectorFrames = io::isVectorPath(out);
   if (vectorFrames && !io::isSequencePattern(out))
     return fail(out, "a clip's SVG or PDF frames need a numbered name, such as frames/%04d.svg", 2);
+  if (io::isSequencePattern(out) && !vectorFrames && !io::isRasterOutputPath(out))
+    return fail(out, "a clip's frames are written as " + io::rasterOutputList() + " pictures or .svg, .pdf vectors, not " +
+                         io::lowerExtension(out), 2);
   if (vectorFrames && o_.params.style == Style::Mosaic)
     return fail(out, "SVG and PDF output draw the hedcut style only, not --style mosaic", 2);
   // Graceful while this clip runs, whatever way it ends: a clip that fails must not leave

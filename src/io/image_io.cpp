@@ -493,20 +493,22 @@ cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels, const std::f
 namespace {
 
 // The still formats hedcut writes: the one list, for the check before the work and the
-// encoder after it.
+// encoder after it, stills and a sequence's frames alike.
 constexpr const char* rasterOutputs[] = {".png", ".jpg", ".jpeg"};
 
 bool isRasterOutput(const std::string& ext) {
   return std::any_of(std::begin(rasterOutputs), std::end(rasterOutputs), [&](const char* e) { return ext == e; });
 }
 
+}  // namespace
+
+bool isRasterOutputPath(const std::string& path) { return isRasterOutput(lowerExtension(path)); }
+
 std::string rasterOutputList() {
   std::string list;
   for (const char* e : rasterOutputs) list += std::string(list.empty() ? "" : ", ") + e;
   return list;
 }
-
-}  // namespace
 
 void checkWritable(const std::string& path) {
   const std::string ext = lowerExtension(path);

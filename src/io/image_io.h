@@ -47,7 +47,13 @@ cv::Mat flattenOntoWhite(const cv::Mat& bgra, bool& flattened);
 // The extension of `path`, dot included, in lower case ("" for none).
 std::string lowerExtension(const std::string& path);
 
-// Checks that `path` has an extension we can write (.png, .jpg, .jpeg, .svg, .pdf) and that its folder
+// True for the extensions of the pictures hedcut writes (.png, .jpg, .jpeg): a still's
+// output, or each frame's under a sequence pattern. rasterOutputList() names them ("" is
+// none), for an error's "use ...".
+bool isRasterOutputPath(const std::string& path);
+std::string rasterOutputList();
+
+// Checks that `path` has an extension we can write (a raster output's, .svg, .pdf) and that its folder
 // accepts a new file, by creating and removing the temporary file. Throws IoError.
 void checkWritable(const std::string& path);
 

@@ -181,6 +181,18 @@ check "--height 90 on a clip: 160 x 90 frames" test "$(fact "$OUT/h90.mp4" size)
 check "--duration 0.5 at 25 fps: the 13 frames before 0.5 s" test "$(fact "$OUT/dur.mp4" video_frames)" = 13
 "$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/made/sub/%04d.png" --frames 2 --quiet
 check "-o made/sub/%04d.png makes its folder" test -s "$OUT/made/sub/0002.png"
+# A sequence's frames are in the format their names say (the image2 muxer wrote PNG bytes
+# under any name): JPEG frames for .jpg, the PNG frames' pictures within JPEG's error;
+# a name hedcut writes no pictures under refused before any work, in one line, with no
+# folder left.
+"$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/jpgseq/%04d.jpg" --frames 2 --quiet
+check "-o %04d.jpg: 2 frames, each a JPEG file" \
+  bash -c "[ \$(ls '$OUT/jpgseq' | wc -l) = 2 ] && for f in '$OUT'/jpgseq/*.jpg; do [ \"\$(od -An -tx1 -N3 \"\$f\" | tr -d ' ')\" = ffd8ff ] || exit 1; done"
+check "  ... the PNG frames' pictures, within JPEG's error" \
+  "$HEDCUT" diff "$OUT/made/sub/%04d.png" "$OUT/jpgseq/%04d.jpg" --blur 1.5 --max 24 --mean 2
+"$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/bmpseq/%04d.bmp" --frames 2 2>"$OUT/bmpseq.err"; rc=$?
+check "-o %04d.bmp: refused, exit 2, one line naming the extension, no folder left" \
+  bash -c "[ $rc = 2 ] && [ \$(wc -l <'$OUT/bmpseq.err') = 1 ] && grep -q 'bmpseq/%04d.bmp: .*not .bmp' '$OUT/bmpseq.err' && [ ! -e '$OUT/bmpseq' ]"
 # An animated GIF: the frames a PNG sequence of the same run holds, exactly for grey
 # (palette indices are the grey levels), within a level for ink and paper colours (the
 # ramp between them); no sound, said once; the mosaic's any-colour tiles refused.
