@@ -254,7 +254,7 @@ int checkOptions(const std::vector<BoundOption>& bound, const RunOptions& o, con
     for (const Job& j : jobs) {
       const std::string ext = io::lowerExtension(j.output);
       if (ext == ".jpg" || ext == ".jpeg")
-        return fail("--paper", "none needs a PNG, SVG or PDF output: " + j.output + " is a JPEG, which holds no transparency", 2);
+        return fail("--paper", "none needs a PNG, TIFF, SVG or PDF output: " + j.output + " is a JPEG, which holds no transparency", 2);
       if (!isStill(j.input) && !io::isVectorPath(j.output))
         return fail("--paper", "none needs a clip's SVG or PDF frames: its video and PNG frames hold no transparency", 2);
     }

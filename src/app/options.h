@@ -110,7 +110,7 @@ inline CLI::Option* addPaperOption(CLI::App& app, PipelineParams& p) {
                   p.paperNone = lower == "none";
                   if (!p.paperNone) p.paper = *parseColour(v);
                 },
-                "paper colour, or none: no paper (a PNG transparent where there is no ink, an SVG or PDF without its "
+                "paper colour, or none: no paper (a PNG or TIFF transparent where there is no ink, an SVG or PDF without its "
                 "paper rectangle; not for JPEG or video)")
       ->check(CLI::Validator(
           [](std::string& v) -> std::string {

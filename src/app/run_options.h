@@ -77,8 +77,8 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsFirst() {
       })),
       inGroup(kInputOutput, plainRow<O>("output", kAll, [](auto& o) -> auto& { return o.output; }, [](CLI::App& app, auto& v) {
         return app.add_option("-o,--output", v,
-                     "output: .png/.jpg/.jpeg for an image, .svg or .pdf for its vector shapes (- for PNG on stdout); .mp4, .mkv, "
-                     ".gif (animated, 256 colours, no sound), frames/%04d.png or .jpg, or frames/%04d.svg or .pdf (vector frames) for a video; a folder (ending in / to "
+                     "output: .png/.jpg/.jpeg/.tif for an image, .svg or .pdf for its vector shapes (- for PNG on stdout); .mp4, .mkv, "
+                     ".gif (animated, 256 colours, no sound), frames/%04d.png (or .jpg, .tif), or frames/%04d.svg or .pdf (vector frames) for a video; a folder (ending in / to "
                      "create it) for several inputs, each named after its input");
       })),
       inGroup(kInputOutput, plainRow<O>(kAll, [](auto& o) -> auto& { return o.overwrite; }, [](CLI::App& app, auto& v) {

@@ -295,19 +295,23 @@ cv::Mat decodeStill(const std::string& path, const ImageHeader& h, std::uint64_t
   return img;
 }
 
-// Encodes 8-bit grey, BGR or BGRA (PNG only) as PNG (zlib level 3, each row's filter chosen as libpng
-// does: on a hedcut much faster than level 6 for files hardly larger, docs/benchmarks.md)
-// or JPEG (quantiser 2, about
-// libjpeg's quality 95; 4:4:4, so thin coloured lines keep their colour).
+enum class StillFormat { Png, Jpeg, Tiff };
+
+// Encodes 8-bit grey, BGR or BGRA (not JPEG) as PNG (zlib level 3, each row's filter chosen as libpng
+// does: on a hedcut much faster than level 6 for files hardly larger, docs/benchmarks.md),
+// JPEG (quantiser 2, about
+// libjpeg's quality 95; 4:4:4, so thin coloured lines keep their colour) or TIFF (deflate,
+// what print and layout workflows take).
 // With dpi > 0 the file says the resolution it prints at (PNG's pHYs, JPEG's JFIF
-// density), so that a layout program or a print dialogue places a --print-size raster at
-// its size instead of at 72 or 96 dpi.
-std::vector<uchar> encodeStill(const std::string& path, const cv::Mat& image, bool jpeg, double dpi) {
+// density, TIFF's resolution tags, which without it say 72), so that a layout program or
+// a print dialogue places a --print-size raster at its size instead of at 72 or 96 dpi.
+std::vector<uchar> encodeStill(const std::string& path, const cv::Mat& image, StillFormat format, double dpi) {
   using namespace hedcut::video;
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3 && image.channels() != 4))
     throw IoError(path, "cannot encode image: not 8-bit grey or colour");
-  if (jpeg && image.channels() == 4) throw IoError(path, "JPEG holds no transparency (--paper none needs PNG)");
-  const AVCodecID id = jpeg ? AV_CODEC_ID_MJPEG : AV_CODEC_ID_PNG;
+  const bool jpeg = format == StillFormat::Jpeg;
+  if (jpeg && image.channels() == 4) throw IoError(path, "JPEG holds no transparency (--paper none needs PNG or TIFF)");
+  const AVCodecID id = jpeg ? AV_CODEC_ID_MJPEG : format == StillFormat::Tiff ? AV_CODEC_ID_TIFF : AV_CODEC_ID_PNG;
   const AVCodec* codec = avcodec_find_encoder(id);
   if (!codec) throw IoError(path, std::string("this libav has no ") + avcodec_get_name(id) + " encoder");
   const AVPixelFormat in = image.channels() == 1 ? AV_PIX_FMT_GRAY8 : image.channels() == 4 ? AV_PIX_FMT_BGRA : AV_PIX_FMT_BGR24;
@@ -327,6 +331,9 @@ std::vector<uchar> encodeStill(const std::string& path, const cv::Mat& image, bo
     ctx->global_quality = FF_QP2LAMBDA * 2;
     ctx->color_range = AVCOL_RANGE_JPEG;
     ctx->sample_aspect_ratio = AVRational{1, 1};  // which makes the encoder write a JFIF header
+  } else if (format == StillFormat::Tiff) {
+    av_opt_set(ctx->priv_data, "compression_algo", "deflate", 0);
+    if (dpi > 0) av_opt_set_int(ctx->priv_data, "dpi", std::clamp<long>(std::lround(dpi), 1, 65536), 0);
   } else {
     ctx->compression_level = 3;
     av_opt_set(ctx->priv_data, "pred", "mixed", 0);
@@ -494,7 +501,7 @@ namespace {
 
 // The still formats hedcut writes: the one list, for the check before the work and the
 // encoder after it, stills and a sequence's frames alike.
-constexpr const char* rasterOutputs[] = {".png", ".jpg", ".jpeg"};
+constexpr const char* rasterOutputs[] = {".png", ".jpg", ".jpeg", ".tif", ".tiff"};
 
 bool isRasterOutput(const std::string& ext) {
   return std::any_of(std::begin(rasterOutputs), std::end(rasterOutputs), [&](const char* e) { return ext == e; });
@@ -526,7 +533,10 @@ void checkWritable(const std::string& path) {
 std::vector<uchar> encodeImage(const std::string& path, const cv::Mat& image, double dpi) {
   const std::string ext = path == "-" ? ".png" : lowerExtension(path);
   if (!isRasterOutput(ext)) throw IoError(path, "unsupported output type '" + ext + "' (use " + rasterOutputList() + ")");
-  return encodeStill(path, image, ext != ".png", dpi);
+  const StillFormat format = ext == ".png"                   ? StillFormat::Png
+                             : ext == ".tif" || ext == ".tiff" ? StillFormat::Tiff
+                                                               : StillFormat::Jpeg;
+  return encodeStill(path, image, format, dpi);
 }
 
 void writeImageAtomic(const std::string& path, const cv::Mat& image, double dpi) {

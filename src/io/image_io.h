@@ -47,7 +47,7 @@ cv::Mat flattenOntoWhite(const cv::Mat& bgra, bool& flattened);
 // The extension of `path`, dot included, in lower case ("" for none).
 std::string lowerExtension(const std::string& path);
 
-// True for the extensions of the pictures hedcut writes (.png, .jpg, .jpeg): a still's
+// True for the extensions of the pictures hedcut writes (.png, .jpg, .jpeg, .tif, .tiff): a still's
 // output, or each frame's under a sequence pattern. rasterOutputList() names them ("" is
 // none), for an error's "use ...".
 bool isRasterOutputPath(const std::string& path);
@@ -58,7 +58,8 @@ std::string rasterOutputList();
 void checkWritable(const std::string& path);
 
 // Encodes `image` (8-bit gray, BGR, or BGRA for a PNG) by the extension of `path` ("-": PNG), as
-// writeImageAtomic writes it. dpi > 0: the file records that resolution (PNG pHYs, JPEG JFIF).
+// writeImageAtomic writes it. dpi > 0: the file records that resolution (PNG pHYs, JPEG JFIF,
+// TIFF's resolution tags).
 std::vector<uchar> encodeImage(const std::string& path, const cv::Mat& image, double dpi = 0);
 
 // Encodes `image` (8-bit gray, BGR, or BGRA for a PNG) by the extension of `path` and writes it to a

@@ -496,7 +496,7 @@ PYBIND11_MODULE(hedcut, m) {
         "imread(path): a still (PNG, JPEG, BMP, TIFF, WebP, PNM) as a uint8 RGB array, read as the command line "
         "reads it");
   m.def("imwrite", &imwrite, py::arg("path"), py::arg("image"), py::arg("dpi") = 0.0,
-        "imwrite(path, image, dpi=0): a uint8 array written by the extension (.png, .jpg), whole or not at all; "
+        "imwrite(path, image, dpi=0): a uint8 array written by the extension (.png, .jpg, .tif), whole or not at all; "
         "dpi > 0 records the resolution it prints at");
   m.def("options", &optionsTable, "every keyword: its default, what it applies to, and its help");
 }

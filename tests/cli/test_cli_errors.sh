@@ -42,7 +42,7 @@ expect 1 "^hedcut: error: $OUT/missing.mp4: no such file" "$OUT/missing.mp4" -o 
 expect 2 "^hedcut: error: $OUT/out.png: a video input needs a video output" "$CLIPS/city.mp4" -o "$OUT/out.png"
 expect 2 "^hedcut: error: --crf: Value 60 not in range" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --crf 60
 expect 1 "^hedcut: error: $OUT/no/such/dir/out.png: cannot write here" "$CLIPS/chelsea.png" -o "$OUT/no/such/dir/out.png"
-expect 1 "^hedcut: error: $OUT/out.tiff: unsupported output type" "$CLIPS/chelsea.png" -o "$OUT/out.tiff"
+expect 1 "^hedcut: error: $OUT/out.webp: unsupported output type '.webp' \(use .png, .jpg, .jpeg, .tif, .tiff, .svg or .pdf\)" "$CLIPS/chelsea.png" -o "$OUT/out.webp"
 expect 2 "^hedcut: error: --spacing: Value 1 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --spacing 1
 expect 2 "^hedcut: error: --spacing: Value 65 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --spacing 65
 expect 2 "^hedcut: error: --iterations: Value -1 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --iterations -1
@@ -105,7 +105,7 @@ expect 2 "^hedcut: error: --duration: " "$CLIPS/chelsea.png" -o "$OUT/out.png" -
 expect 2 "^hedcut: error: --width: 20000 x 13304 is over the limit of 40000000 pixels" "$CLIPS/chelsea.png" -o "$OUT/out.png" --width 20000
 expect 2 "^hedcut: error: --style: mosaic is drawn at the input's size only" "$CLIPS/chelsea.png" -o "$OUT/out.png" --style mosaic --width 900
 # Vector and plotter options (docs/vector.md), refused before any work.
-expect 2 "^hedcut: error: --paper: none needs a PNG, SVG or PDF output: $OUT/out.jpg is a JPEG" "$CLIPS/chelsea.png" -o "$OUT/out.jpg" --paper none
+expect 2 "^hedcut: error: --paper: none needs a PNG, TIFF, SVG or PDF output: $OUT/out.jpg is a JPEG" "$CLIPS/chelsea.png" -o "$OUT/out.jpg" --paper none
 expect 2 "^hedcut: error: --paper: none needs a clip's SVG or PDF frames" "$CLIPS/city.mp4" -o "$OUT/out.mp4" --paper none
 expect 2 "^hedcut: error: --page: 'B9' is not a page" "$CLIPS/chelsea.png" -o "$OUT/out.svg" --page B9
 expect 2 "^hedcut: error: --margin: needs a page" "$CLIPS/chelsea.png" -o "$OUT/out.svg" --margin 1cm
@@ -115,7 +115,7 @@ expect 2 "^hedcut: error: --pen-speed: needs a print size or a page" "$CLIPS/che
 expect 2 "^hedcut: error: --layers: 'dots,ink' is not a comma list" "$CLIPS/chelsea.png" -o "$OUT/out.svg" --layers dots,ink
 expect 2 "^hedcut: error: --style: tsp draws the dots as a pen's one line" "$CLIPS/chelsea.png" -o "$OUT/out.png" --style tsp
 expect 2 "^hedcut: error: --width: Value 0 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --width 0
-expect 1 "^hedcut: error: .*x.eps: unsupported output type '.eps' \(use .png, .jpg, .jpeg, .svg or .pdf\)" "$CLIPS/chelsea.png" -o "$OUT/x.eps"
+expect 1 "^hedcut: error: .*x.eps: unsupported output type '.eps' \(use \.png, .*, \.svg or \.pdf\)" "$CLIPS/chelsea.png" -o "$OUT/x.eps"
 expect 2 "^hedcut: error: --enhance-iterations: Value 21 not in range" "$CLIPS/chelsea.png" -o "$OUT/out.png" --enhance-dots --enhance-iterations 21
 expect 2 "^hedcut: error: --ink: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out.png" --ink '#12345g'
 expect 2 "^hedcut: error: --paper: not a colour" "$CLIPS/chelsea.png" -o "$OUT/out.png" --paper purple-ish

@@ -238,6 +238,18 @@ sys.exit(0 if i > 0 and int.from_bytes(d[i + 4:i + 8], 'big') == 10000 and d[i +
 check "--print-size A5 --dpi 120 gives a JPEG that records 120 dpi" python3 -c "
 import sys; d = open('$OUT/print.jpg', 'rb').read(18)
 sys.exit(0 if d[6:10] == b'JFIF' and d[13] == 1 and d[14] * 256 + d[15] == 120 else 1)"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/print.tif" --print-size 10cm --dpi 254 --loglevel warning
+check "--print-size 10cm --dpi 254 as TIFF: the PNG's pixels, and 254 dpi in its tags" bash -c "
+  '$HEDCUT' diff '$OUT/print.png' '$OUT/print.tif' --max 0 --mean 0 >/dev/null && python3 -c \"
+import struct, sys; d = open('$OUT/print.tif', 'rb').read()
+assert d[:4] == b'II*\\0'
+ifd = struct.unpack_from('<I', d, 4)[0]
+tags = {}
+for e in range(struct.unpack_from('<H', d, ifd)[0]):
+    tag, typ, n, v = struct.unpack_from('<HHII', d, ifd + 2 + 12 * e)
+    tags[tag] = struct.unpack_from('<II', d, v) if typ == 5 else v & 0xFFFF if typ == 3 else v
+x, y = tags[282], tags[283]
+sys.exit(0 if x[0] / x[1] == 254 and y[0] / y[1] == 254 and tags[296] == 2 and tags[256] == 1000 else 1)\""
 # A clip's frames as SVG and as PDF, one file each, numbered from 1.
 mkdir -p "$OUT/svg-frames" "$OUT/pdf-frames"
 "$HEDCUT" "$CLIPS/city.mp4" -o "$OUT/svg-frames/%04d.svg" --frames 3 --loglevel warning

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "io/image_io.h"
 
@@ -79,7 +80,7 @@ TEST(ImageIo, AtomicWriteLeavesNoTemporary) {
   EXPECT_EQ(files, 1u);
   EXPECT_EQ(cv::imread((d / "a.png").string(), cv::IMREAD_GRAYSCALE).at<uchar>(3, 3), 128);
   EXPECT_THROW(hedcut::io::writeImageAtomic((d / "nope" / "a.png").string(), img), IoError);
-  EXPECT_THROW(hedcut::io::checkWritable((d / "a.tiff").string()), IoError);
+  EXPECT_THROW(hedcut::io::checkWritable((d / "a.webp").string()), IoError);
 }
 
 // Output colours: black on white is exactly the 8-bit gray rendering; other colours mix
@@ -246,6 +247,60 @@ TEST(ImageIo, PrintResolutionIsRecorded) {
   const auto jpgPlain = hedcut::io::encodeImage("x.jpg", ref);
   EXPECT_EQ(jpgPlain[13], 0);
   EXPECT_EQ(cv::norm(cv::imdecode(jpg, cv::IMREAD_COLOR), cv::imdecode(jpgPlain, cv::IMREAD_COLOR), cv::NORM_INF), 0.0);
+}
+
+// TIFF, for print: lossless in grey, colour and with transparency, and its resolution
+// tags (XResolution, YResolution, ResolutionUnit = inches) say the dpi given.
+TEST(ImageIo, TiffIsLosslessAndRecordsItsResolution) {
+  const cv::Mat ref = chelsea();
+  // A little-endian TIFF's first directory: each entry's tag -> its value (for a RATIONAL,
+  // numerator / denominator read at the value's offset).
+  const auto tags = [](const std::vector<uchar>& b) {
+    const auto u16 = [&](size_t i) { return static_cast<uint32_t>(b[i] | (b[i + 1] << 8)); };
+    const auto u32 = [&](size_t i) { return u16(i) | (u16(i + 2) << 16); };
+    std::map<uint32_t, double> out;
+    if (b.size() < 8 || b[0] != 'I' || b[1] != 'I' || u16(2) != 42) return out;
+    const size_t ifd = u32(4);
+    for (uint32_t e = 0; e < u16(ifd); ++e) {
+      const size_t at = ifd + 2 + 12 * e;
+      const uint32_t tag = u16(at), type = u16(at + 2);
+      if (type == 5) out[tag] = static_cast<double>(u32(u32(at + 8))) / u32(u32(at + 8) + 4);
+      else out[tag] = type == 3 ? u16(at + 8) : u32(at + 8);
+    }
+    return out;
+  };
+  const auto tif = hedcut::io::encodeImage("x.tif", ref, 300.0);
+  auto t = tags(tif);
+  ASSERT_FALSE(t.empty()) << "not a little-endian TIFF";
+  EXPECT_DOUBLE_EQ(t[282], 300.0);  // XResolution
+  EXPECT_DOUBLE_EQ(t[283], 300.0);  // YResolution
+  EXPECT_EQ(t[296], 2.0);           // inches
+  EXPECT_EQ(t[256], ref.cols);
+  EXPECT_EQ(t[257], ref.rows);
+  EXPECT_EQ(maxDiff(cv::imdecode(tif, cv::IMREAD_COLOR), ref), 0.0);
+  cv::Mat grey;
+  cv::cvtColor(ref, grey, cv::COLOR_BGR2GRAY);
+  const auto tifGrey = hedcut::io::encodeImage("x.TIFF", grey);
+  EXPECT_EQ(cv::norm(cv::imdecode(tifGrey, cv::IMREAD_UNCHANGED), grey, cv::NORM_INF), 0.0);
+  EXPECT_EQ(tags(tifGrey)[277], 1.0);  // SamplesPerPixel: grey stays one channel
+  cv::Mat bgra;
+  cv::cvtColor(ref, bgra, cv::COLOR_BGR2BGRA);
+  for (int x = 0; x < bgra.cols; ++x) bgra.at<cv::Vec4b>(0, x)[3] = 0;
+  // Straight (unassociated) alpha, as the pixels are: ExtraSamples 2. OpenCV's reader
+  // premultiplies, so the colour is compared where the picture is opaque.
+  const auto tifAlpha = hedcut::io::encodeImage("x.tif", bgra);
+  EXPECT_EQ(tags(tifAlpha)[338], 2.0);
+  const cv::Mat back = cv::imdecode(tifAlpha, cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(back.type(), CV_8UC4);
+  cv::Mat alphaBack, alpha;
+  cv::extractChannel(back, alphaBack, 3);
+  cv::extractChannel(bgra, alpha, 3);
+  EXPECT_EQ(cv::norm(alphaBack, alpha, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(back.rowRange(1, back.rows), bgra.rowRange(1, bgra.rows), cv::NORM_INF), 0.0);
+  // The file's own reader reads it back too (a TIFF input).
+  const auto d = outDir();
+  hedcut::io::writeImageAtomic((d / "print.tif").string(), ref, 150.0);
+  EXPECT_EQ(maxDiff(hedcut::io::loadImage((d / "print.tif").string(), 40'000'000), ref), 0.0);
 }
 
 TEST(ImageIo, OtherImageFormatsAreNamedAsSuch) {
