@@ -302,7 +302,7 @@ foreach(h image video options manifest subcommands)
 endforeach()
 target_link_libraries(hedcut-fuzz-image PRIVATE hedcut_io)
 target_link_libraries(hedcut-fuzz-video PRIVATE hedcut_video)
-target_link_libraries(hedcut-fuzz-options PRIVATE hedcut_api hedcut_io CLI11::CLI11)
+target_link_libraries(hedcut-fuzz-options PRIVATE hedcut_api hedcut_io hedcut_video CLI11::CLI11)
 target_compile_definitions(hedcut-fuzz-options PRIVATE HEDCUT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(hedcut-fuzz-manifest PRIVATE hedcut_segments)
 # The subcommands' options: the program's own sources (src/app/ is no library).

@@ -20,6 +20,17 @@ extern "C" {
 
 namespace hedcut::video {
 
+namespace {
+
+// ".mp4, .mkv, .mov, .gif, or a pattern such as %04d.png": what an error advises.
+std::string offeredTypes() {
+  std::string offered;
+  for (const std::string& t : kClipOutputTypes) offered += "." + t + ", ";
+  return offered + "or a pattern such as %04d.png";
+}
+
+}  // namespace
+
 VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, const VideoReader* audioSource,
                          std::function<void(const std::string&)> warn)
     : path_(path), config_(config), warn_(std::move(warn)) {
@@ -45,13 +56,12 @@ VideoWriter::VideoWriter(const std::string& path, const WriterConfig& config, co
   AVFormatContext* raw = nullptr;
   if (const std::string why = formatLibraryError(); !why.empty()) throw VideoError(path, why);
   int r = avformat_alloc_output_context2(&raw, nullptr, nullptr, tmpPath_.c_str());
-  if (r < 0 || !raw) throw VideoError(path, "unsupported output type (use .mp4, .mkv, or a pattern such as %04d.png)");
+  if (r < 0 || !raw) throw VideoError(path, "unsupported output type (use " + offeredTypes() + ")");
   fmt_.reset(raw);
   gif_ = std::strcmp(fmt_->oformat->name, "gif") == 0;
   if (!gif_ && avformat_query_codec(fmt_->oformat, AV_CODEC_ID_H264, FF_COMPLIANCE_NORMAL) != 1)
-    throw VideoError(path, std::string("the ") + fmt_->oformat->name +
-                               " container cannot hold H.264 video (use .mp4, .mkv, .mov, .gif, or a pattern such as "
-                               "%04d.png)");
+    throw VideoError(path, std::string("the ") + fmt_->oformat->name + " container cannot hold H.264 video (use " +
+                               offeredTypes() + ")");
 
   // yuv420p needs even sizes: pad by one pixel (edge replicated).
   padW_ = config.width + (config.width % 2);

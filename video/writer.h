@@ -29,6 +29,10 @@ namespace hedcut::video {
 
 class AacConverter;
 
+// The containers a clip is offered as, by extension without the dot: H.264 in the first
+// three, the GIF's own frames in the last (a batch's --clips-as; the writer's advice).
+inline const std::vector<std::string> kClipOutputTypes{"mp4", "mkv", "mov", "gif"};
+
 class VideoReader;
 
 struct WriterConfig {

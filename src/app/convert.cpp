@@ -185,7 +185,8 @@ int listJobs(const RunOptions& o, std::vector<Job>& jobs, bool& batch) {
   // meet (the same name in two folders) stop the batch before it starts.
   auto named = [&](const std::string& in, bool whole) {
     const fs::path p(in);
-    return (fs::path(output) / ((whole ? p.filename() : p.stem()).string() + (isStill(in) ? ".png" : ".mp4"))).string();
+    return (fs::path(output) / ((whole ? p.filename() : p.stem()).string() + "." + (isStill(in) ? o.stillsAs : o.clipsAs)))
+        .string();
   };
   std::map<std::string, int> uses;
   for (const auto& in : files) ++uses[named(in, false)];
@@ -218,6 +219,14 @@ int checkOptions(const std::vector<BoundOption>& bound, const RunOptions& o, con
     if (b.applies == kVideo && !anyVideo) return fail(name, "applies to video only, and " + which + " is a still image", 2);
     if (b.applies == kStill && !anyStill) return fail(name, "applies to stills only, and " + which + " is a video", 2);
   }
+  // One output's own extension says its type.
+  for (const auto& b : bound)
+    if (const std::string name = b.option->get_name(false, false);
+        !batch && b.option->count() > 0 && (name == "--stills-as" || name == "--clips-as"))
+      return fail(name,
+                  "names the types of a batch's outputs (a folder, or several inputs, into -o DIR/); " + jobs.front().output +
+                      " takes the type of its own extension",
+                  2);
   // The output size and the plotter's options, against the outputs they apply to.
   const bool anyVector = std::any_of(jobs.begin(), jobs.end(), [&](const Job& j) { return io::isVectorPath(j.output); });
   const bool sizeGiven = o.size.width > 0 || o.size.height > 0 || o.size.dpi > 0 || !o.size.printSize.empty();

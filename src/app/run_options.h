@@ -11,11 +11,13 @@
 #include <vector>
 
 #include "app/options.h"
+#include "io/image_io.h"
 #include "still/output_size.h"
 #include "still/still_job.h"
 #include "vector/svg.h"
 #include "app/preset.h"
 #include "job/video_job.h"
+#include "video/writer.h"
 #include "core/params.h"
 
 namespace hedcut::app {
@@ -26,6 +28,7 @@ struct RunOptions {
   PipelineParams params;
   std::vector<std::string> inputs;
   std::string output, debugDir, logLevel = "info", progress = "auto";
+  std::string stillsAs = "png", clipsAs = "mp4";  // a batch's output types, by extension
   std::uint64_t maxPixels = 40'000'000;
   int tile = 0;                 // stills: > 0 draws in tiles with cores this wide (pipeline/tiled.h)
   double gpuMemoryMiB = 4096;  // stills: a larger one is drawn in tiles (kDefaultStillBudgetBytes)
@@ -80,6 +83,18 @@ inline const std::vector<OptionRow<RunOptions>>& runRowsFirst() {
                      "output: .png/.jpg/.jpeg/.tif for an image, .svg or .pdf for its vector shapes (- for PNG on stdout); .mp4, .mkv, "
                      ".gif (animated, 256 colours, no sound), frames/%04d.png (or .jpg, .tif), or frames/%04d.svg or .pdf (vector frames) for a video; a folder (ending in / to "
                      "create it) for several inputs, each named after its input");
+      })),
+      inGroup(kInputOutput, plainRow<O>(kStill, [](auto& o) -> auto& { return o.stillsAs; }, [](CLI::App& app, auto& v) {
+        return app.add_option("--stills-as", v,
+                              "a batch's stills (a folder or several inputs into -o DIR/): the type each is written as, "
+                              "DIR/NAME.TYPE (svg or pdf: vector shapes, for a plotter)")
+          ->transform(oneOf(io::stillOutputTypes()))
+          ->capture_default_str();
+      })),
+      inGroup(kInputOutput, plainRow<O>(kVideo, [](auto& o) -> auto& { return o.clipsAs; }, [](CLI::App& app, auto& v) {
+        return app.add_option("--clips-as", v, "a batch's clips: the type each is written as, DIR/NAME.TYPE")
+          ->transform(oneOf(video::kClipOutputTypes))
+          ->capture_default_str();
       })),
       inGroup(kInputOutput, plainRow<O>(kAll, [](auto& o) -> auto& { return o.overwrite; }, [](CLI::App& app, auto& v) {
         return app.add_flag("-y,--overwrite", v,

@@ -502,6 +502,8 @@ namespace {
 // The still formats hedcut writes: the one list, for the check before the work and the
 // encoder after it, stills and a sequence's frames alike.
 constexpr const char* rasterOutputs[] = {".png", ".jpg", ".jpeg", ".tif", ".tiff"};
+// And the vector ones (src/vector/svg.h writes both).
+constexpr const char* vectorOutputs[] = {".svg", ".pdf"};
 
 bool isRasterOutput(const std::string& ext) {
   return std::any_of(std::begin(rasterOutputs), std::end(rasterOutputs), [&](const char* e) { return ext == e; });
@@ -510,6 +512,13 @@ bool isRasterOutput(const std::string& ext) {
 }  // namespace
 
 bool isRasterOutputPath(const std::string& path) { return isRasterOutput(lowerExtension(path)); }
+
+std::vector<std::string> stillOutputTypes() {
+  std::vector<std::string> types;
+  for (const char* e : rasterOutputs) types.emplace_back(e + 1);
+  for (const char* e : vectorOutputs) types.emplace_back(e + 1);
+  return types;
+}
 
 std::string rasterOutputList() {
   std::string list;
@@ -562,7 +571,7 @@ bool isStillImagePath(const std::string& path) { return hasStillExtension(path) 
 
 bool isVectorPath(const std::string& path) {
   const std::string ext = lowerExtension(path);
-  return ext == ".svg" || ext == ".pdf";
+  return std::any_of(std::begin(vectorOutputs), std::end(vectorOutputs), [&](const char* e) { return ext == e; });
 }
 
 bool hasStillExtension(const std::string& path) {

@@ -52,6 +52,9 @@ std::string lowerExtension(const std::string& path);
 // none), for an error's "use ...".
 bool isRasterOutputPath(const std::string& path);
 std::string rasterOutputList();
+// Every type a still can be written as, raster and vector, by its extension's name
+// without the dot ("png", ..., "svg", "pdf"): what a batch's --stills-as offers.
+std::vector<std::string> stillOutputTypes();
 
 // Checks that `path` has an extension we can write (a raster output's, .svg, .pdf) and that its folder
 // accepts a new file, by creating and removing the temporary file. Throws IoError.

@@ -63,7 +63,7 @@ std::string keywordOf(std::string name) {
 // Options of the command line's that are no keyword here: files, what reaches stderr, and
 // what the program prints instead of converting.
 bool commandLineOnly(const std::string& name) {
-  for (const char* n : {"input", "output", "overwrite", "no-overwrite", "help-markdown", "help-man", "bash-completion", "gpu-info", "loglevel", "quiet",
+  for (const char* n : {"input", "output", "overwrite", "no-overwrite", "help-markdown", "help-man", "bash-completion", "stills-as", "clips-as", "gpu-info", "loglevel", "quiet",
                         "progress", "timings", "version", "help"})
     if (name == n) return true;
   return false;

@@ -54,6 +54,19 @@ check "several inputs: each named after its input" bash -c "cmp -s '$OUT/batch2/
 mkdir -p "$OUT/batch-one"
 cp "$CLIPS/coffee.png" "$OUT/batch-one/"
 check "a folder of one: counted as one input" bash -c "'$HEDCUT' '$OUT/batch-one' -o '$OUT/batch-one-out/' 2>&1 | grep -qx 'hedcut: 1 input converted'"
+# A batch's output types: its stills as SVG for a plotter (the still's own SVG), its
+# clips as GIF; refused for one input, whose output's extension says its type.
+"$HEDCUT" "$CLIPS/chelsea.png" "$CLIPS/coffee.png" "$CLIPS/city.mp4" -o "$OUT/batch-as/" --stills-as svg --clips-as gif \
+  --frames 3 --loglevel warning 2>"$OUT/batch-as.err"; rc=$?
+check "--stills-as svg --clips-as gif: a folder of SVGs and a GIF (rc $rc)" bash -c "[ $rc = 0 ] &&
+  [ \"\$(ls '$OUT/batch-as' | tr '\n' ' ')\" = 'chelsea.svg city.gif coffee.svg ' ] &&
+  head -c 300 '$OUT/batch-as/chelsea.svg' | grep -q '<svg' && [ \"\$(head -c 6 '$OUT/batch-as/city.gif')\" = GIF89a ]"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/svg-ref.svg" --loglevel warning
+check "  ... each SVG the one a single run writes" cmp -s "$OUT/batch-as/chelsea.svg" "$OUT/svg-ref.svg"
+"$HEDCUT" "$CLIPS/chelsea.png" -o "$OUT/one-as.png" --stills-as svg 2>"$OUT/one-as.err"; rc=$?
+check "--stills-as on one input: exit 2, one line, nothing written" bash -c "[ $rc = 2 ] && [ \$(wc -l <'$OUT/one-as.err') = 1 ] &&
+  grep -q '^hedcut: error: --stills-as: names the types of a batch' '$OUT/one-as.err' && [ ! -e '$OUT/one-as.png' ]"
+check "--stills-as gif: not a still's type, exit 2" bash -c "'$HEDCUT' '$CLIPS/chelsea.png' '$CLIPS/coffee.png' -o '$OUT/as-bad/' --stills-as gif 2>&1 | grep -q 'stills-as'; [ \${PIPESTATUS[0]} = 2 ]"
 check "a batch keeps existing outputs without -y" bash -c "! '$HEDCUT' '$CLIPS/chelsea.png' '$CLIPS/coffee.png' -o '$OUT/batch2/' 2>/dev/null"
 # JSON presets: keys are the long option names; the command line overrides them.
 echo '{"spacing": 8, "smax": 4}' >"$OUT/p.json"
