@@ -89,6 +89,8 @@ int main(int argc, char** argv) {
                "for dark tone, feature lines on top). Runs on the GPU through headless EGL + OpenGL 4.5; video\n"
                "frames are warm-started from the previous frame's grid warped by optical flow.",
                "hedcut"};
+  app.footer("The manual page (man hedcut, once installed) has these options, the subcommands' own, examples, the exit "
+             "status and the files.");
   const std::vector<BoundOption> bound = addRunOptions(app, o);
   const std::vector<std::function<int()>> commands{addMetricsCommand(app), addDiffCommand(app), addPlanCommand(app),
                                                    addRunSegmentCommand(app), addJoinCommand(app)};
