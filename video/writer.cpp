@@ -255,7 +255,8 @@ void VideoWriter::makeGifPalette() {
   for (int i = 0; i < 256; ++i) {
     std::uint32_t argb = 0xFF000000u;
     for (int c = 0; c < 3; ++c)
-      argb |= static_cast<std::uint32_t>(cv::saturate_cast<uchar>(gifInk_[c] + (gifPaper_[c] - gifInk_[c]) * (i / 255.0f)))
+      argb |= static_cast<std::uint32_t>(cv::saturate_cast<uchar>(
+                  static_cast<float>(gifInk_[c]) + static_cast<float>(gifPaper_[c] - gifInk_[c]) * (static_cast<float>(i) / 255.0f)))
               << (16 - 8 * c);
     const auto [at, added] = first.emplace(argb, i);
     gifIndex_[i] = static_cast<std::uint8_t>(at->second);
