@@ -265,7 +265,7 @@ int checkOptions(const std::vector<BoundOption>& bound, const RunOptions& o, con
       if (ext == ".jpg" || ext == ".jpeg")
         return fail("--paper", "none needs a PNG, TIFF, SVG or PDF output: " + j.output + " is a JPEG, which holds no transparency", 2);
       if (!isStill(j.input) && !io::isVectorPath(j.output))
-        return fail("--paper", "none needs a clip's SVG or PDF frames: its video and PNG frames hold no transparency", 2);
+        return fail("--paper", "none needs a clip's SVG or PDF frames: its video and picture frames are drawn on paper", 2);
     }
   }
   return 0;

@@ -214,6 +214,11 @@ class Hedcut(unittest.TestCase):
         self.assertGreater(at, 0)
         self.assertEqual(int.from_bytes(data[at + 4:at + 8], "big"), 10000)
         self.assertEqual(data[at + 12], 1)
+        # TIFF for print: the same pixels back, little-endian, its resolution given.
+        tif = os.path.join(OUT, "round.tif")
+        hedcut.imwrite(tif, self.photo, dpi=300)
+        self.assertEqual(open(tif, "rb").read(4), b"II*\0")
+        self.assertTrue(np.array_equal(hedcut.imread(tif), self.photo))
         with self.assertRaises(ValueError):
             hedcut.imwrite(path, self.photo, dpi=-1)
         with self.assertRaises(OSError) as e:
