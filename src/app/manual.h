@@ -211,8 +211,8 @@ inline std::string manPage(const CLI::App& app, const ManPage& page) {
 }
 
 // A bash completion function for the program (and its commands): option names after '-',
-// an option's values where its type lists them (or `words` gives them, by long name),
-// files where it takes text, nothing where it takes a number; at the first word the
+// an option's values where its type lists them (or `words` gives them, by long name,
+// beside files), files where it takes text, nothing where it takes a number; at the first word the
 // commands' names beside files. After a command's `--`, the main command's options (a
 // plan's conversion options).
 inline std::string bashCompletion(const CLI::App& app, const std::string& name,
@@ -247,11 +247,13 @@ inline std::string bashCompletion(const CLI::App& app, const std::string& name,
           at = comma + 2;
         }
       }
-      const bool files = values.empty() && (t.type == "TEXT" || words.count(longName(*o)));
+      // Free text is most often a file (an output, a folder); an option `words` names takes
+      // a file as well as its words (a preset's path or a named look).
+      const bool files = t.type == "TEXT" || words.count(longName(*o)) > 0;
       std::string pattern;
       for (const std::string& n : own) pattern += (pattern.empty() ? "" : "|") + n;
       if (!values.empty()) valueCases += "      " + pattern + ") _hedcut_words " + quoted(values) + (files ? " files" : "") + "; return ;;\n";
-      else if (files || t.type == "TEXT") valueCases += "      " + pattern + ") _hedcut_files; return ;;\n";
+      else if (files) valueCases += "      " + pattern + ") _hedcut_files; return ;;\n";
       else valueCases += "      " + pattern + ") return ;;\n";  // a number: nothing to offer
     }
     return std::make_pair(names, valueCases);

@@ -72,7 +72,7 @@ for prog in "$HEDCUT" "$PREVIEW" "$QUALITY"; do
   check "$name's completion script is bash" bash -n "$OUT/$name.bash"
   check "$name's completion script is for $name" grep -q "^complete -F _[a-z_]* $name\$" "$OUT/$name.bash"
 done
-touch "$OUT/cwd/portrait.png" "$OUT/cwd/plan-notes.txt"
+touch "$OUT/cwd/portrait.png" "$OUT/cwd/plan-notes.txt" "$OUT/cwd/new-look.json"
 mkdir -p "$OUT/cwd/photos"
 # What the completion offers for the words given (the last the one being completed), one
 # a line, sorted.
@@ -95,7 +95,7 @@ check "two names that start alike" is "--segment-seconds --segments" "$(complete
 check "an enum's values" is "hedcut mosaic tsp" "$(completes "$H" hedcut in.png --style '')"
 check "an enum's values from a start" is "paper" "$(completes "$H" hedcut in.png --background p)"
 check "a named list's values" is "slow slower superfast" "$(completes "$H" hedcut in.mp4 --x264-preset s)"
-check "the presets by name" is "newspaper" "$(completes "$H" hedcut in.png --preset new)"
+check "the presets by name, and files (a preset's path)" is "new-look.json newspaper" "$(completes "$H" hedcut in.png --preset new)"
 check "after a flag, the next option" is "--style --style-hysteresis" "$(completes "$H" hedcut in.png -y --sty)"
 check "after a flag, files" is "photos plan-notes.txt portrait.png" "$(completes "$H" hedcut in.png --no-lines p)"
 check "a value after = (--style=m)" is "mosaic" "$(completes "$H" hedcut in.png --style = m)"
