@@ -187,10 +187,8 @@ inline std::string manPage(const CLI::App& app, const ManPage& page) {
     out += (i ? ".br\n" : "") + std::string(".B ") + roff(page.name) + "\n" + roff(page.synopsis[i]) + "\n";
   // The description without the "name: " that opens it in --help, where NAME has it here.
   std::string description = oneLine(app.get_description());
-  if (description.rfind(page.name + ": ", 0) == 0) {
-    description.erase(0, page.name.size() + 2);
-    if (!description.empty()) description[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(description[0])));
-  }
+  if (description.rfind(page.name + ": ", 0) == 0) description.erase(0, page.name.size() + 2);
+  if (!description.empty()) description[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(description[0])));
   out += ".SH DESCRIPTION\n" + roff(description) + "\n";
   out += optionsOf(app, "OPTIONS", true);
   if (const auto commands = commandsOf(app); !commands.empty()) {
