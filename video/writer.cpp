@@ -233,8 +233,7 @@ void VideoWriter::write(const cv::Mat& in, int64_t pts) {
     if (!sws_) throw VideoError(path_, "cannot convert frames for the encoder");
     // Colour frames (--ink, --paper) go through the matrix and range the stream is tagged
     // with (grey ones have the same Y under every matrix).
-    if (!gif_)
-      setSwsYuv(sws_.get(), swsMatrix(enc_->colorspace, enc_->height), enc_->color_range == AVCOL_RANGE_JPEG ? 1 : 0, false);
+    setSwsYuv(sws_.get(), swsMatrix(enc_->colorspace, enc_->height), enc_->color_range == AVCOL_RANGE_JPEG ? 1 : 0, false);
     swsFormat_ = src;
   }
   int r = av_frame_make_writable(frame_.get());

@@ -1,8 +1,9 @@
 #pragma once
 // Encodes frames to H.264 (libx264, yuv420p) in MP4 or Matroska by the output's
 // extension, to an animated GIF (.gif: libav's GIF encoder on 256 colours, looping), or
-// to an image sequence (a name with %d, such as frames/%04d.png: each frame a PNG or
-// JPEG by the extension, written as a still is, io::writeImageAtomic). Keeps the frame timestamps as given (variable frame rate included),
+// to an image sequence (a name with %d, such as frames/%04d.png: each frame a PNG, JPEG
+// or TIFF by the extension, written as a still is, io::writeImageAtomic). Keeps the frame
+// timestamps as given (variable frame rate included),
 // and copies the audio streams of a source reader without re-encoding where the
 // container can hold their codec; the others are converted to AAC (decode, resample to
 // planar float, re-frame to the encoder's frame size, encode).

@@ -499,15 +499,28 @@ cv::Mat loadImage(const std::string& path, std::uint64_t maxPixels, const std::f
 
 namespace {
 
-// The still formats hedcut writes: the one list, for the check before the work and the
-// encoder after it, stills and a sequence's frames alike.
-constexpr const char* rasterOutputs[] = {".png", ".jpg", ".jpeg", ".tif", ".tiff"};
+// The still formats hedcut writes, each extension with its encoder: the one list, for the
+// check before the work and the encoder after it, stills and a sequence's frames alike.
+struct RasterOutput {
+  const char* ext;
+  StillFormat format;
+};
+constexpr RasterOutput rasterOutputs[] = {{".png", StillFormat::Png},
+                                          {".jpg", StillFormat::Jpeg},
+                                          {".jpeg", StillFormat::Jpeg},
+                                          {".tif", StillFormat::Tiff},
+                                          {".tiff", StillFormat::Tiff}};
 // And the vector ones (src/vector/svg.h writes both).
 constexpr const char* vectorOutputs[] = {".svg", ".pdf"};
 
-bool isRasterOutput(const std::string& ext) {
-  return std::any_of(std::begin(rasterOutputs), std::end(rasterOutputs), [&](const char* e) { return ext == e; });
+// The entry of a raster output's extension; null for another.
+const RasterOutput* rasterOutput(const std::string& ext) {
+  for (const RasterOutput& r : rasterOutputs)
+    if (ext == r.ext) return &r;
+  return nullptr;
 }
+
+bool isRasterOutput(const std::string& ext) { return rasterOutput(ext) != nullptr; }
 
 }  // namespace
 
@@ -515,14 +528,14 @@ bool isRasterOutputPath(const std::string& path) { return isRasterOutput(lowerEx
 
 std::vector<std::string> stillOutputTypes() {
   std::vector<std::string> types;
-  for (const char* e : rasterOutputs) types.emplace_back(e + 1);
+  for (const RasterOutput& r : rasterOutputs) types.emplace_back(r.ext + 1);
   for (const char* e : vectorOutputs) types.emplace_back(e + 1);
   return types;
 }
 
 std::string rasterOutputList() {
   std::string list;
-  for (const char* e : rasterOutputs) list += std::string(list.empty() ? "" : ", ") + e;
+  for (const RasterOutput& r : rasterOutputs) list += std::string(list.empty() ? "" : ", ") + r.ext;
   return list;
 }
 
@@ -541,11 +554,9 @@ void checkWritable(const std::string& path) {
 
 std::vector<uchar> encodeImage(const std::string& path, const cv::Mat& image, double dpi) {
   const std::string ext = path == "-" ? ".png" : lowerExtension(path);
-  if (!isRasterOutput(ext)) throw IoError(path, "unsupported output type '" + ext + "' (use " + rasterOutputList() + ")");
-  const StillFormat format = ext == ".png"                   ? StillFormat::Png
-                             : ext == ".tif" || ext == ".tiff" ? StillFormat::Tiff
-                                                               : StillFormat::Jpeg;
-  return encodeStill(path, image, format, dpi);
+  const RasterOutput* r = rasterOutput(ext);
+  if (!r) throw IoError(path, "unsupported output type '" + ext + "' (use " + rasterOutputList() + ")");
+  return encodeStill(path, image, r->format, dpi);
 }
 
 void writeImageAtomic(const std::string& path, const cv::Mat& image, double dpi) {
